@@ -1,0 +1,69 @@
+// An OpenGL 4.5 core context from one of two places, served by the same renderer code:
+//   - window:   a GLFW window (the game); needs a display, e.g. under `xvfb-run -a`;
+//   - headless: EGL with no X server (tests, benchmarks, the headless demo, GPU servers). It tries
+//               EGL_PLATFORM_SURFACELESS_MESA first, then EGL_PLATFORM_DEVICE_EXT, and renders into an
+//               off-screen framebuffer of the requested size.
+// GL functions come from libepoxy, which follows whichever context is current.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+struct GLFWwindow;
+
+namespace cw::gfx {
+
+struct ContextDesc {
+  int width = 1280;   // px
+  int height = 720;   // px
+  bool headless = true;
+  const char* title = "Clearway";
+  bool vsync = true;  // window only
+};
+
+class GlContext {
+ public:
+  // Creates and makes current a context. On failure returns nullptr and sets `error` to a message that
+  // names what was missing (no display, no EGL platform, no GL 4.5 core).
+  static std::unique_ptr<GlContext> create(const ContextDesc& desc, std::string& error);
+  ~GlContext();
+  GlContext(const GlContext&) = delete;
+  GlContext& operator=(const GlContext&) = delete;
+
+  bool headless() const { return window_ == nullptr; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
+  const std::string& renderer() const { return renderer_; }
+  const std::string& version() const { return version_; }
+  // How the headless context was obtained: "EGL surfaceless", "EGL device", or "GLFW window".
+  const std::string& origin() const { return origin_; }
+
+  // Binds the frame's target: the off-screen framebuffer when headless, the window's otherwise.
+  void bind_target() const;
+  // Window: shows the frame and polls events. Headless: waits for the frame to finish.
+  void present();
+  // Window: true once the user asked to close it. Headless: always false.
+  bool should_close() const;
+  GLFWwindow* window() const { return window_; }
+
+  // Reads the bound target's colour back as tightly packed RGBA8, top row first.
+  std::vector<std::uint8_t> read_rgba() const;
+
+ private:
+  GlContext() = default;
+  bool init_headless(const ContextDesc& desc, std::string& error);
+  bool init_window(const ContextDesc& desc, std::string& error);
+  bool init_common(std::string& error);
+
+  int width_ = 0, height_ = 0;
+  std::string renderer_, version_, origin_;
+  GLFWwindow* window_ = nullptr;
+  void* egl_display_ = nullptr;
+  void* egl_context_ = nullptr;
+  unsigned fbo_ = 0, color_rb_ = 0, depth_rb_ = 0;
+};
+
+}  // namespace cw::gfx

@@ -1,0 +1,190 @@
+// clearway: the driving simulator's command line. Until the game lands (scenes, physics, traffic,
+// culling), it runs the smoke demo in a window or headless.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "demo_scene.hpp"
+#include "ecs/world.hpp"
+#include "gfx/gl_context.hpp"
+#include "gfx/image_io.hpp"
+#include "platform/malloc_tuning.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: clearway [options]
+
+Runs the Clearway driving simulator. Until scenes, physics and traffic land, this is the smoke demo: a
+three-lane road with traffic boxes, moved by ECS systems and drawn by the renderer.
+
+options:
+  --headless          render off-screen through EGL; needs no display (the default when DISPLAY is unset
+                      is to stop with a hint)
+  --out DIR           headless: folder for the output frame (default: out)
+  --frames N          frames to run; headless default 120 (2 s at 60 fps), window default: until closed
+  --resolution WxH    frame size in pixels (default 1280x720)
+  --seed N            traffic seed (default 1)
+  --cars N            number of traffic cars (default 24)
+  --screenshot FILE   save the last frame as PNG (window mode; headless always saves DIR/smoke.png)
+  --print-schedule    print the system pipeline with per-system timings at exit
+  --help              show this text
+  --version           print the version
+)";
+
+struct Options {
+  bool headless = false;
+  std::string out = "out";
+  long frames = -1;
+  int width = 1280, height = 720;
+  unsigned long long seed = 1;
+  long cars = 24;
+  std::string screenshot;
+  bool print_schedule = false;
+};
+
+[[noreturn]] void usage_error(const std::string& msg) {
+  std::fprintf(stderr, "clearway: %s\nTry 'clearway --help'.\n", msg.c_str());
+  std::exit(2);
+}
+
+long parse_count(const char* flag, const char* text, long max) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text, &end, 10);
+  if (errno || end == text || *end != '\0' || v < 0 || v > max) {
+    usage_error(std::string(flag) + ": expected a whole number from 0 to " + std::to_string(max) + ", got '" +
+                text + "'");
+  }
+  return v;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* flag) -> const char* {
+      if (i + 1 >= argc) usage_error(std::string(flag) + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else if (a == "--version") {
+      std::puts("clearway 0.1.0");
+      std::exit(0);
+    } else if (a == "--headless") {
+      o.headless = true;
+    } else if (a == "--out") {
+      o.out = value("--out");
+    } else if (a == "--frames") {
+      o.frames = parse_count("--frames", value("--frames"), 10'000'000);
+    } else if (a == "--resolution") {
+      const char* v = value("--resolution");
+      int w = 0, h = 0;
+      char tail = 0;
+      if (std::sscanf(v, "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0) {
+        usage_error(std::string("--resolution: expected WIDTHxHEIGHT such as 1280x720, got '") + v + "'");
+      }
+      o.width = w;
+      o.height = h;
+    } else if (a == "--seed") {
+      o.seed = static_cast<unsigned long long>(parse_count("--seed", value("--seed"), 2'000'000'000));
+    } else if (a == "--cars") {
+      o.cars = parse_count("--cars", value("--cars"), 100'000);
+    } else if (a == "--screenshot") {
+      o.screenshot = value("--screenshot");
+    } else if (a == "--print-schedule") {
+      o.print_schedule = true;
+    } else {
+      usage_error("unknown option '" + a + "'");
+    }
+  }
+  return o;
+}
+
+// Exact 60 Hz frame lengths in ns: frame k lasts floor((k+1)·10^9/60) − floor(k·10^9/60), so any run of
+// 60 frames is exactly one second and the headless demo is deterministic.
+std::int64_t frame_ns_60hz(std::uint64_t k) {
+  const auto at = [](std::uint64_t n) { return static_cast<std::int64_t>(n * 1'000'000'000ull / 60); };
+  return at(k + 1) - at(k);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cw::apply_malloc_tuning();
+  const Options opt = parse(argc, argv);
+
+  if (!opt.headless && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+    std::fprintf(stderr,
+                 "clearway: no display (DISPLAY is unset), so no window can open.\n"
+                 "Run 'clearway --headless' to render off-screen, or start it under 'xvfb-run -a'.\n");
+    return 2;
+  }
+
+  cw::gfx::ContextDesc desc;
+  desc.width = opt.width;
+  desc.height = opt.height;
+  desc.headless = opt.headless;
+  std::string error;
+  auto gl = cw::gfx::GlContext::create(desc, error);
+  if (!gl) {
+    std::fprintf(stderr, "clearway: %s\n", error.c_str());
+    return 1;
+  }
+
+  cw::game::DemoOptions demo;
+  demo.seed = opt.seed;
+  demo.cars = static_cast<std::uint32_t>(opt.cars);
+  auto scene = cw::game::DemoScene::create(*gl, demo, error);
+  if (!scene) {
+    std::fprintf(stderr, "clearway: %s\n", error.c_str());
+    return 1;
+  }
+
+  const long frames = opt.frames >= 0 ? opt.frames : (opt.headless ? 120 : -1);
+  std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
+              gl->renderer().c_str());
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  std::uint64_t k = 0;
+  for (; frames < 0 || static_cast<long>(k) < frames; ++k) {
+    if (gl->should_close()) break;
+    std::int64_t dt_ns = frame_ns_60hz(k);
+    if (!opt.headless) {
+      const auto now = std::chrono::steady_clock::now();
+      dt_ns = k == 0 ? dt_ns : std::chrono::duration_cast<std::chrono::nanoseconds>(now - last).count();
+      last = now;
+    }
+    scene->frame(dt_ns);
+    gl->present();
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::string png = opt.screenshot;
+  if (opt.headless && png.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(opt.out, ec);
+    if (ec) {
+      std::fprintf(stderr, "clearway: cannot create output folder '%s': %s\n", opt.out.c_str(), ec.message().c_str());
+      return 1;
+    }
+    png = (std::filesystem::path(opt.out) / "smoke.png").string();
+  }
+  if (!png.empty()) {
+    if (opt.headless) gl->bind_target();
+    if (!cw::gfx::write_png(png, gl->width(), gl->height(), gl->read_rgba(), error)) {
+      std::fprintf(stderr, "clearway: %s\n", error.c_str());
+      return 1;
+    }
+  }
+  std::printf("clearway: ran %llu frames in %.2f s (%.1f ms/frame), %llu cars drawn in the last frame\n",
+              static_cast<unsigned long long>(k), wall, k ? 1000.0 * wall / static_cast<double>(k) : 0.0,
+              static_cast<unsigned long long>(scene->rendered_boxes()));
+  if (!png.empty()) std::printf("clearway: wrote %s\n", png.c_str());
+  if (opt.print_schedule) std::fputs(scene->world().schedule().describe().c_str(), stdout);
+  return 0;
+}

@@ -1,0 +1,48 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# cw_test(NAME LABEL sources...): one GoogleTest binary, each test case registered with ctest.
+function(cw_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE cw_engine GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${label})
+endfunction()
+
+cw_test(cw_test_ecs unit
+  ecs/entity_test.cpp
+  ecs/sparse_set_test.cpp
+  ecs/world_test.cpp
+  ecs/view_test.cpp
+  ecs/group_test.cpp
+  ecs/command_buffer_test.cpp
+  ecs/randomized_test.cpp
+  ecs/schedule_test.cpp
+  ecs/fixed_step_test.cpp
+  ecs/state_hash_test.cpp
+)
+
+cw_test(cw_test_gfx gfx gfx/headless_test.cpp)
+target_link_libraries(cw_test_gfx PRIVATE cw_game PkgConfig::EPOXY)
+
+# The game executable end to end: the headless demo writes its frame, and bad arguments are refused.
+add_test(NAME clearway_headless_demo
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_out
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/game/headless_demo_test.cmake)
+set_tests_properties(clearway_headless_demo PROPERTIES LABELS game)
+add_test(NAME clearway_rejects_bad_resolution COMMAND clearway --headless --resolution 12by7)
+set_tests_properties(clearway_rejects_bad_resolution PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "--resolution: expected WIDTHxHEIGHT")
+add_test(NAME clearway_help COMMAND clearway --help)
+set_tests_properties(clearway_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "usage: clearway")
+
+# A real window under a virtual X server (Xvfb), when xvfb-run is installed (make test installs it).
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME clearway_window_under_xvfb
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:clearway> --frames 5 --resolution 640x360
+            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/window.png)
+  set_tests_properties(clearway_window_under_xvfb PROPERTIES LABELS game
+    PASS_REGULAR_EXPRESSION "GLFW window.*wrote")
+endif()
+
+add_subdirectory(bench)

@@ -1,0 +1,15 @@
+# Runs the headless demo and checks that it wrote a non-empty PNG where it said it would.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${EXE} --headless --frames 30 --resolution 320x180 --out ${OUT}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}${err}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "clearway --headless exited with ${rc}")
+endif()
+if(NOT out MATCHES "wrote ${OUT}/smoke.png")
+  message(FATAL_ERROR "the demo did not say where its output went")
+endif()
+file(READ ${OUT}/smoke.png head LIMIT 8 HEX)
+if(NOT head STREQUAL "89504e470d0a1a0a")
+  message(FATAL_ERROR "${OUT}/smoke.png is not a PNG (header ${head})")
+endif()
