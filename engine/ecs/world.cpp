@@ -56,11 +56,12 @@ Entity World::create() {
 
 Status World::destroy(Entity e) {
   if (!check_alive(e, "destroy", "")) return last_status_;
+  // Check every pool before touching any, so a violated contract leaves the entity whole.
+  for (const auto& p : pools_) {
+    if (p && p->contains(e)) check_unlocked(*p);
+  }
   for (auto& p : pools_) {
-    if (p && p->contains(e)) {
-      check_unlocked(*p);
-      erase_from(*p, e);
-    }
+    if (p && p->contains(e)) erase_from(*p, e);
   }
   const std::uint32_t index = e.index();
   const std::uint32_t next = e.generation() + 1;
@@ -120,6 +121,7 @@ void World::erase_from(PoolBase& p, Entity e) {
       const std::uint32_t last = g.size - 1;
       for (TypeId t : g.types) {
         PoolBase& q = *pools_[t];
+        check_unlocked(q);
         q.swap_at(q.entities().find(e), last);
       }
       --g.size;
@@ -136,6 +138,7 @@ void World::group_on_add(int group, Entity e) {
   }
   for (TypeId t : g.types) {
     PoolBase& q = *pools_[t];
+    check_unlocked(q);
     q.swap_at(q.entities().find(e), g.size);
   }
   ++g.size;
