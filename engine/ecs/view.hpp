@@ -3,7 +3,8 @@
 //   world.view<Position, Velocity>().each([](Entity e, Position& p, Velocity& v) { ... });
 //   world.view<Position>(exclude<Frozen>).each([](Position& p) { ... });
 //
-// A view walks the smallest included pool and probes the others through their sparse sets. When the
+// A view walks the smallest included pool and probes the others through their sparse sets (first at the
+// same position, which hits when pools were filled in the same order). When the
 // included types are exactly the types of a group (World::group), the pools are already aligned, the
 // first n entries of each holding the same entities in the same order, and the view becomes a plain
 // loop over parallel arrays with no probing (EnTT's owning groups).
@@ -141,11 +142,18 @@ class View<TypeList<Ts...>, TypeList<Xs...>> {
     const PoolBase* lead_pool = lead();
     for (std::uint32_t i = 0; i < lead_pool->size(); ++i) {
       const Entity e = lead_pool->entities().at(i);
-      std::array<std::uint32_t, sizeof...(Ts)> pos{std::get<Pool<Ts>*>(pools_)->entities().find(e)...};
+      std::array<std::uint32_t, sizeof...(Ts)> pos{position_of(std::get<Pool<Ts>*>(pools_)->entities(), e, i)...};
       if (std::find(pos.begin(), pos.end(), SparseSet::kNoPosition) != pos.end()) continue;
       if (excluded(e)) continue;
       invoke_at(f, e, pos, std::index_sequence_for<Ts...>{});
     }
+  }
+
+  // Pools filled in the same order hold the same entity at the same position; checking that slot first
+  // turns the sparse probe into one compare for them (detected alignment, without declaring a group).
+  static std::uint32_t position_of(const SparseSet& set, Entity e, std::uint32_t hint) {
+    if (hint < set.size() && set.at(hint) == e) return hint;
+    return set.find(e);
   }
 
   template <class F, std::size_t... I>

@@ -3,6 +3,8 @@
 // Run with `make bench`. Not part of make test: timings on shared machines are noisy.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <random>
 #include <vector>
 
 #include "ecs/world.hpp"
@@ -60,6 +62,28 @@ void BM_plain_arrays(benchmark::State& state) {
 void BM_view2_probed(benchmark::State& state) {
   World w;
   fill(w, kViewEntities, false);
+  for (auto _ : state) {
+    w.view<Position, Velocity>().each([](Position& p, const Velocity& v) {
+      p.x += v.x;
+      p.y += v.y;
+      p.z += v.z;
+    });
+    benchmark::ClobberMemory();
+  }
+  per_entity(state, kViewEntities);
+}
+
+// The same view after the second pool was refilled in a shuffled order, so every probe goes through the
+// sparse pages (the honest cost of an unaligned view).
+void BM_view2_unaligned(benchmark::State& state) {
+  World w;
+  fill(w, kViewEntities, false);
+  std::vector<Entity> es;
+  w.view<Velocity>().each([&es](Entity e, Velocity&) { es.push_back(e); });
+  std::mt19937 rng(1);
+  std::shuffle(es.begin(), es.end(), rng);
+  for (Entity e : es) (void)w.remove<Velocity>(e);
+  for (Entity e : es) w.add<Velocity>(e, 1.0f, 2.0f, 3.0f);
   for (auto _ : state) {
     w.view<Position, Velocity>().each([](Position& p, const Velocity& v) {
       p.x += v.x;
@@ -162,6 +186,7 @@ void BM_churn_create2_destroy(benchmark::State& state) {
 
 BENCHMARK(BM_plain_arrays)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_view2_probed)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_view2_unaligned)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_view2_grouped)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_view3_probed)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_view3_grouped)->Unit(benchmark::kMillisecond);

@@ -35,7 +35,10 @@ std::uint64_t simulate(std::uint64_t seed, int steps) {
   }
   for (int s = 0; s < steps; ++s) {
     w.view<Pos, Vel>().each([](Pos& p, const Vel& v) { p.x += v.v * 0.01f; });
-    (void)w.destroy(es[rng() % es.size()]);
+    const std::size_t k = rng() % es.size();
+    EXPECT_TRUE(w.destroy(es[k]));
+    es[k] = es.back();
+    es.pop_back();
   }
   return w.state_hash<Pos, Vel>();
 }
