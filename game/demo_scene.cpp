@@ -185,15 +185,16 @@ class DemoRenderer {
 
     boxes_drawn = 0;
     world.view<Transform, Box>(ecs::exclude<EgoCar>).each([this](const Transform& t, const Box& b) {
-      const glm::mat4 model = glm::scale(glm::translate(glm::mat4(1), t.position + glm::vec3(0, b.half_extent.y, 0)),
-                                         b.half_extent);
+      const glm::mat4 model = glm::scale(
+          glm::translate(glm::mat4(1), t.position + glm::vec3(0, b.half_extent.y, 0)), b.half_extent);
       draw(model, b.colour, 0, cube_first, cube_count);
       ++boxes_drawn;
     });
   }
 };
 
-std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptions& options, std::string& error) {
+std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptions& options,
+                                             std::string& error) {
   std::unique_ptr<DemoScene> scene(new DemoScene());
   scene->renderer_ = std::make_unique<DemoRenderer>();
   if (!scene->renderer_->init(gl, error)) return nullptr;
@@ -205,8 +206,11 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   std::uniform_real_distribution<float> along(-kLoopLength, 0.0f);
   std::uniform_real_distribution<float> speed(18.0f, 33.0f);
   std::uniform_int_distribution<int> lane(0, 2);
-  const glm::vec3 palette[] = {{0.75f, 0.10f, 0.10f}, {0.10f, 0.25f, 0.70f}, {0.85f, 0.85f, 0.80f},
-                               {0.15f, 0.15f, 0.15f}, {0.90f, 0.60f, 0.10f}};
+  const glm::vec3 palette[] = {{0.75f, 0.10f, 0.10f},
+                               {0.10f, 0.25f, 0.70f},
+                               {0.85f, 0.85f, 0.80f},
+                               {0.15f, 0.15f, 0.15f},
+                               {0.90f, 0.60f, 0.10f}};
   for (std::uint32_t i = 0; i < options.cars; ++i) {
     const ecs::Entity car = w.create();
     const float x = (static_cast<float>(lane(rng)) - 1.0f) * kLaneWidth;
@@ -222,17 +226,19 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   (void)w.group<Transform, Speed>();
 
   auto& s = w.schedule();
-  (void)s.add<Transform, Speed>("toy_traffic", ecs::Phase::simulation, [](ecs::World& world, const ecs::FrameTime& t) {
-    // Constant-speed kinematics; cars that fall too far behind the ego car wrap ahead of it.
-    float ego_z = 0.0f;
-    world.view<Transform, EgoCar>().each([&ego_z](const Transform& tr, EgoCar&) { ego_z = tr.position.z; });
-    const auto dt = static_cast<float>(t.dt);
-    world.view<Transform, Speed>().each([dt, ego_z](Transform& tr, const Speed& v) {
-      tr.position.z -= v.value * dt;
-      if (tr.position.z > ego_z + 50.0f) tr.position.z -= kLoopLength;
-      if (tr.position.z < ego_z - kLoopLength + 50.0f) tr.position.z += kLoopLength;
-    });
-  });
+  (void)s.add<Transform, Speed>(
+      "toy_traffic", ecs::Phase::simulation, [](ecs::World& world, const ecs::FrameTime& t) {
+        // Constant-speed kinematics; cars that fall too far behind the ego car wrap ahead of it.
+        float ego_z = 0.0f;
+        world.view<Transform, EgoCar>().each(
+            [&ego_z](const Transform& tr, EgoCar&) { ego_z = tr.position.z; });
+        const auto dt = static_cast<float>(t.dt);
+        world.view<Transform, Speed>().each([dt, ego_z](Transform& tr, const Speed& v) {
+          tr.position.z -= v.value * dt;
+          if (tr.position.z > ego_z + 50.0f) tr.position.z -= kLoopLength;
+          if (tr.position.z < ego_z - kLoopLength + 50.0f) tr.position.z += kLoopLength;
+        });
+      });
   (void)s.add<Camera>("driver_camera", ecs::Phase::late_update, [](ecs::World& world, const ecs::FrameTime&) {
     glm::vec3 ego_pos{0.0f};
     world.view<Transform, EgoCar>().each([&ego_pos](const Transform& tr, EgoCar&) { ego_pos = tr.position; });
@@ -242,14 +248,19 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
     });
   });
   DemoRenderer* r = scene->renderer_.get();
-  (void)s.add<Camera>("render", ecs::Phase::render, [r](ecs::World& world, const ecs::FrameTime&) { r->render(world); });
+  (void)s.add<Camera>("render", ecs::Phase::render,
+                      [r](ecs::World& world, const ecs::FrameTime&) { r->render(world); });
   return scene;
 }
 
 DemoScene::~DemoScene() = default;
 
-void DemoScene::frame(std::int64_t frame_ns) { world_->run_frame_ns(frame_ns); }
+void DemoScene::frame(std::int64_t frame_ns) {
+  world_->run_frame_ns(frame_ns);
+}
 
-std::uint64_t DemoScene::rendered_boxes() const { return renderer_->boxes_drawn; }
+std::uint64_t DemoScene::rendered_boxes() const {
+  return renderer_->boxes_drawn;
+}
 
 }  // namespace cw::game

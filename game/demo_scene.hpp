@@ -18,9 +18,9 @@ class GlContext;
 namespace cw::game {
 
 struct DemoOptions {
-  std::uint32_t cars = 24;     // boxes driving on the road
-  std::uint64_t seed = 1;      // car placement and speeds
-  double ego_speed = 25.0;     // m/s of the camera car
+  std::uint32_t cars = 24;  // boxes driving on the road
+  std::uint64_t seed = 1;   // car placement and speeds
+  double ego_speed = 25.0;  // m/s of the camera car
 };
 
 class DemoRenderer;
@@ -29,7 +29,8 @@ class DemoRenderer;
 class DemoScene {
  public:
   // nullptr with `error` set when the GL program cannot be built.
-  static std::unique_ptr<DemoScene> create(gfx::GlContext& gl, const DemoOptions& options, std::string& error);
+  static std::unique_ptr<DemoScene> create(gfx::GlContext& gl, const DemoOptions& options,
+                                           std::string& error);
   ~DemoScene();
 
   // Runs one frame of the schedule (simulation at the fixed rate, then the render phase).

@@ -169,7 +169,8 @@ int main(int argc, char** argv) {
     std::error_code ec;
     std::filesystem::create_directories(opt.out, ec);
     if (ec) {
-      std::fprintf(stderr, "clearway: cannot create output folder '%s': %s\n", opt.out.c_str(), ec.message().c_str());
+      std::fprintf(stderr, "clearway: cannot create output folder '%s': %s\n", opt.out.c_str(),
+                   ec.message().c_str());
       return 1;
     }
     png = (std::filesystem::path(opt.out) / "smoke.png").string();

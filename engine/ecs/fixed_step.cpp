@@ -26,6 +26,8 @@ std::uint32_t FixedStep::advance(std::int64_t frame_ns) {
   return run;
 }
 
-double FixedStep::alpha() const { return static_cast<double>(accumulator_) / kUnitsPerStep; }
+double FixedStep::alpha() const {
+  return static_cast<double>(accumulator_) / kUnitsPerStep;
+}
 
 }  // namespace cw::ecs

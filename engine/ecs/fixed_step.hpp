@@ -29,7 +29,7 @@ class FixedStep {
   std::uint32_t rate_hz() const { return rate_hz_; }
   std::uint32_t max_steps() const { return max_steps_; }
   double dt() const { return 1.0 / rate_hz_; }  // s
-  double alpha() const;                          // [0, 1)
+  double alpha() const;                         // [0, 1)
   std::uint64_t steps() const { return steps_; }
   double sim_time() const { return static_cast<double>(steps_) / rate_hz_; }  // s
 

@@ -10,21 +10,30 @@ namespace cw::ecs {
 
 const char* to_string(Phase phase) {
   switch (phase) {
-    case Phase::input: return "input";
-    case Phase::simulation: return "simulation";
-    case Phase::late_update: return "late_update";
-    case Phase::visibility: return "visibility";
-    case Phase::render: return "render";
+    case Phase::input:
+      return "input";
+    case Phase::simulation:
+      return "simulation";
+    case Phase::late_update:
+      return "late_update";
+    case Phase::visibility:
+      return "visibility";
+    case Phase::render:
+      return "render";
   }
   return "?";
 }
 
 const char* to_string(RunState state) {
   switch (state) {
-    case RunState::not_run: return "not run";
-    case RunState::ran: return "ran";
-    case RunState::skipped: return "skipped";
-    case RunState::disabled: return "disabled";
+    case RunState::not_run:
+      return "not run";
+    case RunState::ran:
+      return "ran";
+    case RunState::skipped:
+      return "skipped";
+    case RunState::disabled:
+      return "disabled";
   }
   return "?";
 }
@@ -54,7 +63,8 @@ Status Schedule::add(std::string name, Phase phase, SystemFn fn, std::vector<Typ
   }
   if (!fn) return Status(Errc::unknown_system, "schedule: system '" + name + "' has no function");
   // Insert after the last system of the same or an earlier phase: phase order, then registration order.
-  auto at = std::find_if(systems_.begin(), systems_.end(), [phase](const System& s) { return s.phase > phase; });
+  auto at =
+      std::find_if(systems_.begin(), systems_.end(), [phase](const System& s) { return s.phase > phase; });
   System s;
   s.name = std::move(name);
   s.phase = phase;

@@ -28,7 +28,7 @@ class StateHasher {
     }
   }
   template <class T>
-    requires std::is_arithmetic_v<T>
+  requires std::is_arithmetic_v<T>
   void value(T v) {
     if constexpr (std::is_floating_point_v<T>) {
       if (v == T(0)) v = T(0);  // +0 and -0 compare equal and hash equal
@@ -56,7 +56,9 @@ class StateHasher {
 
 namespace detail {
 template <class T>
-concept HasHashAppend = requires(StateHasher& h, const T& v) { hash_append(h, v); };
+concept HasHashAppend = requires(StateHasher& h, const T& v) {
+  hash_append(h, v);
+};
 
 template <class T>
 void hash_component(StateHasher& h, const T& v) {

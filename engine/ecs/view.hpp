@@ -119,8 +119,8 @@ class View<TypeList<Ts...>, TypeList<Xs...>> {
 
   const PoolBase* lead() const {
     const PoolBase* best = nullptr;
-    ((best = (!best || std::get<Pool<Ts>*>(pools_)->size() < best->size()) ? std::get<Pool<Ts>*>(pools_)
-                                                                             : best),
+    ((best =
+          (!best || std::get<Pool<Ts>*>(pools_)->size() < best->size()) ? std::get<Pool<Ts>*>(pools_) : best),
      ...);
     return best;
   }
@@ -142,7 +142,8 @@ class View<TypeList<Ts...>, TypeList<Xs...>> {
     const PoolBase* lead_pool = lead();
     for (std::uint32_t i = 0; i < lead_pool->size(); ++i) {
       const Entity e = lead_pool->entities().at(i);
-      std::array<std::uint32_t, sizeof...(Ts)> pos{position_of(std::get<Pool<Ts>*>(pools_)->entities(), e, i)...};
+      std::array<std::uint32_t, sizeof...(Ts)> pos{
+          position_of(std::get<Pool<Ts>*>(pools_)->entities(), e, i)...};
       if (std::find(pos.begin(), pos.end(), SparseSet::kNoPosition) != pos.end()) continue;
       if (excluded(e)) continue;
       invoke_at(f, e, pos, std::index_sequence_for<Ts...>{});

@@ -15,15 +15,24 @@ TypeId next_type_id() {
 
 const char* to_string(Errc code) {
   switch (code) {
-    case Errc::ok: return "ok";
-    case Errc::stale_entity: return "stale entity";
-    case Errc::missing_component: return "missing component";
-    case Errc::duplicate_component: return "duplicate component";
-    case Errc::entity_limit: return "entity limit reached";
-    case Errc::duplicate_system: return "duplicate system";
-    case Errc::unknown_system: return "unknown system";
-    case Errc::bad_phase: return "bad phase";
-    case Errc::group_conflict: return "group conflict";
+    case Errc::ok:
+      return "ok";
+    case Errc::stale_entity:
+      return "stale entity";
+    case Errc::missing_component:
+      return "missing component";
+    case Errc::duplicate_component:
+      return "duplicate component";
+    case Errc::entity_limit:
+      return "entity limit reached";
+    case Errc::duplicate_system:
+      return "duplicate system";
+    case Errc::unknown_system:
+      return "unknown system";
+    case Errc::bad_phase:
+      return "bad phase";
+    case Errc::group_conflict:
+      return "group conflict";
   }
   return "unknown error";
 }
@@ -108,7 +117,8 @@ const Status& World::report(Errc code, const char* op, Entity e, std::string_vie
       break;
   }
   last_status_ = Status(code, msg);
-  if constexpr (kAssertsEnabled) assert_failed(__FILE__, __LINE__, to_string(code), last_status_.message().c_str());
+  if constexpr (kAssertsEnabled)
+    assert_failed(__FILE__, __LINE__, to_string(code), last_status_.message().c_str());
   return last_status_;
 }
 

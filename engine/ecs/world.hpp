@@ -255,13 +255,12 @@ void CommandBuffer::add(Entity e, T value) {
   static_assert(alignof(T) <= alignof(std::max_align_t), "over-aligned components are not deferred");
   void* mem = allocate(sizeof(T), alignof(T));
   ::new (mem) T(std::move(value));
-  commands_.push_back(Command{
-      [](World& w, Entity target, void* payload) {
-        if (!w.alive(target)) return false;
-        w.set<T>(target, std::move(*static_cast<T*>(payload)));
-        return true;
-      },
-      [](void* payload) { static_cast<T*>(payload)->~T(); }, mem, e});
+  commands_.push_back(Command{[](World& w, Entity target, void* payload) {
+                                if (!w.alive(target)) return false;
+                                w.set<T>(target, std::move(*static_cast<T*>(payload)));
+                                return true;
+                              },
+                              [](void* payload) { static_cast<T*>(payload)->~T(); }, mem, e});
 }
 
 template <class T>

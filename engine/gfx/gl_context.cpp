@@ -47,8 +47,12 @@ EGLContext create_core_context(EGLDisplay display, std::string& why) {
     }
     config = EGL_NO_CONFIG_KHR;
   }
-  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                                    EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                    4,
+                                    EGL_CONTEXT_MINOR_VERSION,
+                                    5,
+                                    EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                    EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                     EGL_NONE};
   EGLContext ctx = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attribs);
   if (ctx == EGL_NO_CONTEXT) {
@@ -151,8 +155,8 @@ bool GlContext::init_window(const ContextDesc& desc, std::string& error) {
 
 bool GlContext::init_common(std::string& error) {
   if (epoxy_gl_version() < 45) {
-    error = "OpenGL 4.5 core is required, the context offers " + std::to_string(epoxy_gl_version() / 10) + "." +
-            std::to_string(epoxy_gl_version() % 10);
+    error = "OpenGL 4.5 core is required, the context offers " + std::to_string(epoxy_gl_version() / 10) +
+            "." + std::to_string(epoxy_gl_version() % 10);
     return false;
   }
   renderer_ = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
@@ -205,7 +209,9 @@ void GlContext::present() {
   }
 }
 
-bool GlContext::should_close() const { return window_ && glfwWindowShouldClose(window_); }
+bool GlContext::should_close() const {
+  return window_ && glfwWindowShouldClose(window_);
+}
 
 std::vector<std::uint8_t> GlContext::read_rgba() const {
   const std::size_t row = static_cast<std::size_t>(width_) * 4;

@@ -16,8 +16,8 @@ struct GLFWwindow;
 namespace cw::gfx {
 
 struct ContextDesc {
-  int width = 1280;   // px
-  int height = 720;   // px
+  int width = 1280;  // px
+  int height = 720;  // px
   bool headless = true;
   const char* title = "Clearway";
   bool vsync = true;  // window only

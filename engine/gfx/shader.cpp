@@ -40,7 +40,8 @@ GLuint compile(GLenum stage, const char* src, const char* name, std::string& err
 
 }  // namespace
 
-unsigned build_program(const char* name, const char* vertex_src, const char* fragment_src, std::string& error) {
+unsigned build_program(const char* name, const char* vertex_src, const char* fragment_src,
+                       std::string& error) {
   GLuint vs = compile(GL_VERTEX_SHADER, vertex_src, name, error);
   if (!vs) return 0;
   GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_src, name, error);

@@ -35,9 +35,9 @@ inline constexpr bool kAssertsEnabled = false;
 }  // namespace cw
 
 #if defined(CW_ASSERTS_ENABLED)
-#define CW_ASSERT(cond, msg)                                           \
-  do {                                                                 \
-    if (!(cond)) ::cw::assert_failed(__FILE__, __LINE__, #cond, msg);  \
+#define CW_ASSERT(cond, msg)                                          \
+  do {                                                                \
+    if (!(cond)) ::cw::assert_failed(__FILE__, __LINE__, #cond, msg); \
   } while (0)
 #else
 #define CW_ASSERT(cond, msg) \

@@ -38,8 +38,9 @@ void fill(World& w, std::uint32_t n, bool third) {
 }
 
 void per_entity(benchmark::State& state, std::uint64_t entities) {
-  state.counters["ns_per_entity"] = benchmark::Counter(static_cast<double>(state.iterations() * entities),
-                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_entity"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * entities),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // The baseline: a plain loop over two arrays.

@@ -15,7 +15,9 @@ struct ContractViolation : std::runtime_error {
   explicit ContractViolation(const std::string& m) : std::runtime_error(m) {}
 };
 
-inline void throwing_assert_handler(const AssertInfo& info) { throw ContractViolation(info.message); }
+inline void throwing_assert_handler(const AssertInfo& info) {
+  throw ContractViolation(info.message);
+}
 
 // Installs the throwing handler for the lifetime of the object.
 class ThrowingAsserts {

@@ -30,15 +30,18 @@ TEST(Schedule, order_is_phase_order_then_registration_order) {
   ASSERT_TRUE(s.add("traffic", Phase::simulation, noop));
   ASSERT_TRUE(s.add("visibility", "visibility", noop));
   ASSERT_TRUE(s.add("camera", "late-update", noop));
-  const std::vector<std::string> expected = {"input/keyboard",      "simulation/physics",    "simulation/traffic",
-                                             "late_update/camera", "visibility/visibility", "render/render"};
+  const std::vector<std::string> expected = {"input/keyboard",        "simulation/physics",
+                                             "simulation/traffic",    "late_update/camera",
+                                             "visibility/visibility", "render/render"};
   EXPECT_EQ(s.order(), expected);
 }
 
 TEST(Schedule, systems_run_in_the_printed_order) {
   World w;
   std::vector<std::string> ran;
-  auto record = [&ran](const char* name) { return [&ran, name](World&, const FrameTime&) { ran.push_back(name); }; };
+  auto record = [&ran](const char* name) {
+    return [&ran, name](World&, const FrameTime&) { ran.push_back(name); };
+  };
   Schedule& s = w.schedule();
   ASSERT_TRUE(s.add("draw", Phase::render, record("draw")));
   ASSERT_TRUE(s.add("cull", Phase::visibility, record("cull")));
@@ -55,8 +58,10 @@ TEST(Schedule, a_system_added_by_a_test_runs_in_its_place) {
   w.add<Position>(ball, 100.0);
   w.add<Velocity>(ball, 0.0);
   std::vector<std::string> ran;
-  ASSERT_TRUE(w.schedule().add("before", Phase::simulation, [&](World&, const FrameTime&) { ran.push_back("before"); }));
-  ASSERT_TRUE(w.schedule().add("after", Phase::late_update, [&](World&, const FrameTime&) { ran.push_back("after"); }));
+  ASSERT_TRUE(w.schedule().add("before", Phase::simulation,
+                               [&](World&, const FrameTime&) { ran.push_back("before"); }));
+  ASSERT_TRUE(w.schedule().add("after", Phase::late_update,
+                               [&](World&, const FrameTime&) { ran.push_back("after"); }));
 
   const Status added = w.schedule().add<Position, Velocity>(
       "gravity", Phase::simulation, [&](World& world, const FrameTime& t) {
@@ -77,7 +82,8 @@ TEST(Schedule, a_system_added_by_a_test_runs_in_its_place) {
 TEST(Schedule, system_whose_components_have_no_entities_is_skipped_and_reported) {
   World w;
   int calls = 0;
-  ASSERT_TRUE(w.schedule().add<Unused>("idle", Phase::late_update, [&](World&, const FrameTime&) { ++calls; }));
+  ASSERT_TRUE(
+      w.schedule().add<Unused>("idle", Phase::late_update, [&](World&, const FrameTime&) { ++calls; }));
   w.run_frame(1.0 / 60);
   EXPECT_EQ(calls, 0);
   std::vector<SystemStats> st = w.schedule().stats();

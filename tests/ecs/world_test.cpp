@@ -106,7 +106,8 @@ TEST(World, stale_entity_is_rejected_everywhere_and_world_is_unchanged) {
 
   CW_EXPECT_REJECTED(w.destroy(stale), EXPECT_EQ(w.destroy(stale).code(), Errc::stale_entity));
   CW_EXPECT_REJECTED(w.add<Velocity>(stale), EXPECT_EQ(w.add<Velocity>(stale), nullptr));
-  CW_EXPECT_REJECTED(w.remove<Position>(stale), EXPECT_EQ(w.remove<Position>(stale).code(), Errc::stale_entity));
+  CW_EXPECT_REJECTED(w.remove<Position>(stale),
+                     EXPECT_EQ(w.remove<Position>(stale).code(), Errc::stale_entity));
   CW_EXPECT_REJECTED(w.set<Position>(stale, {}), EXPECT_EQ(w.set<Position>(stale, {}), nullptr));
   CW_EXPECT_REJECTED(w.get<Position>(stale), EXPECT_THROW(w.get<Position>(stale), Error));
   EXPECT_FALSE(w.has<Position>(stale));
@@ -122,7 +123,8 @@ TEST(World, stale_entity_is_rejected_everywhere_and_world_is_unchanged) {
 
 TEST(World, never_created_and_null_entities_are_stale) {
   World w;
-  CW_EXPECT_REJECTED(w.destroy(Entity::make(42, 0)), EXPECT_EQ(w.destroy(Entity::make(42, 0)).code(), Errc::stale_entity));
+  CW_EXPECT_REJECTED(w.destroy(Entity::make(42, 0)),
+                     EXPECT_EQ(w.destroy(Entity::make(42, 0)).code(), Errc::stale_entity));
   EXPECT_NE(w.last_error().find("never created"), std::string::npos) << w.last_error();
   CW_EXPECT_REJECTED(w.add<Position>(kNullEntity), EXPECT_EQ(w.add<Position>(kNullEntity), nullptr));
   EXPECT_NE(w.last_error().find("null entity"), std::string::npos) << w.last_error();

@@ -91,8 +91,8 @@ TEST(HeadlessContext, read_back_puts_the_top_row_first) {
   glClear(GL_COLOR_BUFFER_BIT);
   glDisable(GL_SCISSOR_TEST);
   const std::vector<std::uint8_t> px = gl->read_rgba();
-  EXPECT_EQ(px[0], 255);                 // image row 0
-  EXPECT_EQ(px[(7 * 8) * 4], 0);         // image row 7
+  EXPECT_EQ(px[0], 255);          // image row 0
+  EXPECT_EQ(px[(7 * 8) * 4], 0);  // image row 7
 }
 
 TEST(HeadlessContext, bad_resolution_is_refused_with_a_message) {
@@ -108,8 +108,9 @@ TEST(Shader, compile_error_names_the_program_and_stage) {
   auto gl = headless(8, 8);
   ASSERT_NE(gl, nullptr);
   std::string error;
-  const unsigned p = cw::gfx::build_program("broken", "#version 450 core\nvoid main() { gl_Position = vec4(0); }\n",
-                                            "#version 450 core\nvoid main() { this is not glsl }\n", error);
+  const unsigned p =
+      cw::gfx::build_program("broken", "#version 450 core\nvoid main() { gl_Position = vec4(0); }\n",
+                             "#version 450 core\nvoid main() { this is not glsl }\n", error);
   EXPECT_EQ(p, 0u);
   EXPECT_NE(error.find("broken: fragment shader"), std::string::npos) << error;
 }
