@@ -2,7 +2,7 @@
 #   make run              install missing packages, build Release into build/, start clearway
 #   make test             same set-up, then the whole suite with ctest
 #   make test SANITIZE=1  address + undefined sanitizers, asserts on, into build-asan/ (unit tests)
-#   make bench            ECS micro-benchmarks (not part of make test)
+#   make bench            all benchmarks (not part of make test); BENCH=ecs runs cw_bench_ecs only
 JOBS ?= 2
 ifeq ($(SANITIZE),1)
   BUILD_DIR ?= build-asan
@@ -31,9 +31,13 @@ run: build
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS) $(CTEST_ARGS)
 
+# Every benchmark binary (build/bench/cw_bench_*), or only those matching BENCH=pattern.
+BENCH ?= *
 bench: configure
-	@cmake --build $(BUILD_DIR) -j$(JOBS) --target cw_bench_ecs
-	@$(BUILD_DIR)/tests/bench/cw_bench_ecs --benchmark_repetitions=5 --benchmark_report_aggregates_only=true $(ARGS)
+	@cmake --build $(BUILD_DIR) -j$(JOBS) --target benchmarks
+	@for b in $(BUILD_DIR)/bench/cw_bench_$(BENCH); do \
+	  echo "== $$b"; $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true $(ARGS) || exit 1; \
+	done
 
 clean:
 	rm -rf build build-asan

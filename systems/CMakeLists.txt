@@ -1,2 +1,6 @@
-# One folder per system (physics/, traffic/, spatial/, visibility/, render/, camera/), each over component
-# arrays and depending only on engine/. Systems land with their issues.
+# One folder per system, each over component arrays and depending only on engine/ (DESIGN.md §2).
+foreach(system spatial)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${system}/CMakeLists.txt)
+    add_subdirectory(${system})
+  endif()
+endforeach()

@@ -1,11 +1,24 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-# cw_test(NAME LABEL sources...): one GoogleTest binary, each test case registered with ctest.
+# cw_test(NAME LABEL sources...): one GoogleTest binary linked to cw_core, each test case registered with
+# ctest under LABEL ("unit" tests also run in the sanitizer build). Link further targets as needed.
 function(cw_test name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE cw_engine GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE cw_core GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${label})
+endfunction()
+
+# cw_bench(NAME sources...): a Google Benchmark binary in build/bench/, built and run by `make bench` only.
+find_package(benchmark CONFIG REQUIRED)
+add_custom_target(benchmarks)
+function(cw_bench name)
+  add_executable(${name} EXCLUDE_FROM_ALL ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE cw_core benchmark::benchmark)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(benchmarks ${name})
 endfunction()
 
 cw_test(cw_test_ecs unit
@@ -22,7 +35,7 @@ cw_test(cw_test_ecs unit
 )
 
 cw_test(cw_test_gfx gfx gfx/headless_test.cpp)
-target_link_libraries(cw_test_gfx PRIVATE cw_game PkgConfig::EPOXY)
+target_link_libraries(cw_test_gfx PRIVATE cw_gfx cw_game PkgConfig::EPOXY)
 
 # The game executable end to end: the headless demo writes its frame, and bad arguments are refused.
 add_test(NAME clearway_headless_demo
@@ -46,3 +59,9 @@ if(XVFB_RUN)
 endif()
 
 add_subdirectory(bench)
+# Test folders of the systems, mirroring systems/.
+foreach(system spatial)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${system}/CMakeLists.txt)
+    add_subdirectory(${system})
+  endif()
+endforeach()
