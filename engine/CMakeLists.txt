@@ -1,6 +1,7 @@
 # The reusable engine, which knows nothing of cars. Split so that a target links only what it uses:
 #   cw_core  platform/ and ecs/: no GL, no windowing (systems that only compute link just this)
-#   cw_gfx   gfx/: GL context (GLFW window or headless EGL), shaders, PNG output
+#   cw_gfx   gfx/: GL context (GLFW window or headless EGL), device and typed handles, queries, PNG I/O
+#   cw_assets  assets/: meshes, glTF loading, generators (no GL)
 #   cw_engine  everything above
 add_library(cw_core STATIC
   platform/assert.cpp
@@ -11,14 +12,24 @@ add_library(cw_core STATIC
   ecs/fixed_step.cpp
 )
 target_include_directories(cw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cw_core PUBLIC glm::glm)
 target_link_libraries(cw_core PUBLIC cw_options)
 
 add_library(cw_gfx STATIC
   gfx/gl_context.cpp
   gfx/shader.cpp
   gfx/image_io.cpp
+  gfx/device.cpp
+  gfx/query_pool.cpp
+  gfx/debug_output.cpp
 )
-target_link_libraries(cw_gfx PUBLIC cw_core PRIVATE PkgConfig::EPOXY OpenGL::EGL glfw PkgConfig::STB)
+target_link_libraries(cw_gfx PUBLIC cw_core glm::glm PRIVATE PkgConfig::EPOXY OpenGL::EGL glfw PkgConfig::STB)
+
+# assets/: CPU-side meshes and their loaders and generators.
+add_library(cw_assets STATIC
+  assets/mesh_data.cpp
+)
+target_link_libraries(cw_assets PUBLIC cw_core)
 
 add_library(cw_engine INTERFACE)
-target_link_libraries(cw_engine INTERFACE cw_core cw_gfx)
+target_link_libraries(cw_engine INTERFACE cw_core cw_gfx cw_assets)

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "gfx/debug_output.hpp"
 #include "platform/log.hpp"
 
 namespace cw::gfx {
@@ -23,7 +24,7 @@ bool has_extension(const char* list, const char* name) {
 }
 
 // Initialises `display` and creates a 4.5 core context on it. Returns the context or EGL_NO_CONTEXT.
-EGLContext create_core_context(EGLDisplay display, std::string& why) {
+EGLContext create_core_context(EGLDisplay display, bool debug, std::string& why) {
   EGLint major = 0, minor = 0;
   if (!eglInitialize(display, &major, &minor)) {
     char code[32];
@@ -53,6 +54,8 @@ EGLContext create_core_context(EGLDisplay display, std::string& why) {
                                     5,
                                     EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                    EGL_CONTEXT_OPENGL_DEBUG,
+                                    debug ? EGL_TRUE : EGL_FALSE,
                                     EGL_NONE};
   EGLContext ctx = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attribs);
   if (ctx == EGL_NO_CONTEXT) {
@@ -82,16 +85,17 @@ std::unique_ptr<GlContext> GlContext::create(const ContextDesc& desc, std::strin
   }
   const bool ok = desc.headless ? ctx->init_headless(desc, error) : ctx->init_window(desc, error);
   if (!ok || !ctx->init_common(error)) return nullptr;
+  if (desc.debug) install_debug_output();
   return ctx;
 }
 
-bool GlContext::init_headless(const ContextDesc&, std::string& error) {
+bool GlContext::init_headless(const ContextDesc& desc, std::string& error) {
   const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   std::string why_surfaceless = "EGL_MESA_platform_surfaceless is not offered";
   if (has_extension(client_ext, "EGL_MESA_platform_surfaceless")) {
     EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (d != EGL_NO_DISPLAY) {
-      EGLContext c = create_core_context(d, why_surfaceless);
+      EGLContext c = create_core_context(d, desc.debug, why_surfaceless);
       if (c != EGL_NO_CONTEXT) {
         egl_display_ = d;
         egl_context_ = c;
@@ -109,7 +113,7 @@ bool GlContext::init_headless(const ContextDesc&, std::string& error) {
       for (EGLint i = 0; i < n; ++i) {
         EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
         if (d == EGL_NO_DISPLAY) continue;
-        EGLContext c = create_core_context(d, why_device);
+        EGLContext c = create_core_context(d, desc.debug, why_device);
         if (c != EGL_NO_CONTEXT) {
           egl_display_ = d;
           egl_context_ = c;
@@ -139,6 +143,7 @@ bool GlContext::init_window(const ContextDesc& desc, std::string& error) {
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
   glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
+  glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, desc.debug ? GLFW_TRUE : GLFW_FALSE);
   window_ = glfwCreateWindow(desc.width, desc.height, desc.title, nullptr, nullptr);
   if (!window_) {
     const char* msg = nullptr;

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "platform/assert.hpp"
+
 struct GLFWwindow;
 
 namespace cw::gfx {
@@ -21,6 +23,15 @@ struct ContextDesc {
   bool headless = true;
   const char* title = "Clearway";
   bool vsync = true;  // window only
+  // A debug context with KHR_debug output routed to the log (debug_output.hpp). On by default in builds
+  // with contract asserts, and in tests.
+  bool debug = kDebugDefault;
+
+#if defined(CW_ASSERTS_ENABLED)
+  static constexpr bool kDebugDefault = true;
+#else
+  static constexpr bool kDebugDefault = false;
+#endif
 };
 
 class GlContext {

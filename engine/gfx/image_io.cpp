@@ -1,5 +1,6 @@
 #include "gfx/image_io.hpp"
 
+#include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
 namespace cw::gfx {
@@ -15,6 +16,20 @@ bool write_png(const std::string& path, int width, int height, const std::vector
     error = path + ": cannot write PNG (does the folder exist and is it writable?)";
     return false;
   }
+  return true;
+}
+
+bool read_png(const std::string& path, int& width, int& height, std::vector<std::uint8_t>& rgba,
+              std::string& error) {
+  int channels = 0;
+  stbi_uc* data = stbi_load(path.c_str(), &width, &height, &channels, 4);
+  if (!data) {
+    error =
+        path + ": cannot read image: " + (stbi_failure_reason() ? stbi_failure_reason() : "unknown error");
+    return false;
+  }
+  rgba.assign(data, data + static_cast<std::size_t>(width) * height * 4);
+  stbi_image_free(data);
   return true;
 }
 

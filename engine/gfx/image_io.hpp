@@ -1,4 +1,4 @@
-// PNG output of RGBA8 frames (stb_image_write, from Debian's libstb).
+// PNG input and output of RGBA8 frames (stb_image_write, from Debian's libstb).
 #pragma once
 
 #include <cstdint>
@@ -11,5 +11,9 @@ namespace cw::gfx {
 // `error` to a message naming the file.
 bool write_png(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgba,
                std::string& error);
+
+// Reads a PNG (any channel count) as RGBA8, top row first. False with `error` naming the file.
+bool read_png(const std::string& path, int& width, int& height, std::vector<std::uint8_t>& rgba,
+              std::string& error);
 
 }  // namespace cw::gfx

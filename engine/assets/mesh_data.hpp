@@ -1,0 +1,30 @@
+// CPU-side triangle meshes, the form every asset path (glTF, generators, LOD) produces and the Device
+// uploads.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "gfx/vertex.hpp"
+#include "math/aabb.hpp"
+
+namespace cw::assets {
+
+struct MeshData {
+  std::vector<gfx::Vertex> vertices;
+  std::vector<std::uint32_t> indices;  // three per triangle, counter-clockwise seen from outside
+
+  std::uint32_t triangles() const { return static_cast<std::uint32_t>(indices.size() / 3); }
+  math::Aabb bounds() const;
+  // Appends `other` (vertices and re-based indices).
+  void append(const MeshData& other);
+};
+
+// Procedural primitives, in metres, centred on the origin.
+MeshData make_box(const glm::vec3& half_extent);
+// A w × d rectangle in the xz plane facing +y, with UVs spanning [0, uv_repeat].
+MeshData make_ground_quad(float width, float depth, float uv_repeat = 1.0f);
+// A w × h rectangle in the xy plane facing +z.
+MeshData make_wall_quad(float width, float height);
+
+}  // namespace cw::assets

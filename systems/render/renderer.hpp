@@ -1,0 +1,115 @@
+// The renderer: draws the visible Renderables of a World from its active camera.
+//
+// Per frame it gathers every entity with scene::Transform + Renderable whose scene::Visibility (if any)
+// says visible, sorts them by (material, mesh), uploads one Instance per entity into a dynamic buffer and
+// issues one instanced draw per (material, mesh) run. Entities without a Visibility component are drawn:
+// until a visibility system runs, everything is visible. The same batches also drive the object-id pass
+// (render_ids), which the oracle and the error metrics of DESIGN.md §5 read back as pixel counts.
+//
+// Positions are doubles; model matrices are built relative to the camera in double and only then
+// converted to float (camera-relative rendering), so precision does not degrade far from the origin.
+// Steady-state frames do not allocate: the gather and instance arrays keep their capacity.
+#pragma once
+
+#include <cstdint>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+#include <string>
+#include <vector>
+
+#include "ecs/entity.hpp"
+#include "gfx/device.hpp"
+#include "gfx/handle.hpp"
+
+namespace cw::ecs {
+class World;
+}
+
+namespace cw::render {
+
+struct Material {
+  glm::vec4 base_colour{1.0f};  // multiplies the texture, in display space
+  gfx::TextureId texture;       // optional
+};
+
+struct Lighting {
+  glm::vec3 sky{0.62f, 0.75f, 0.90f};            // clear colour and fog colour
+  glm::vec3 sun_direction{0.35f, 0.85f, 0.40f};  // towards the sun; normalised on use
+  glm::vec3 sun_colour{0.75f, 0.72f, 0.66f};
+  glm::vec3 ambient{0.32f, 0.34f, 0.38f};
+  double fog_distance_m = 0.0;  // distance where fog hides everything (< 1/255 left); 0 = no fog
+};
+
+// What the camera sees this frame, in camera-relative terms.
+struct CameraView {
+  glm::dvec3 eye{0.0};       // world position, m
+  glm::mat4 view_rot{1.0f};  // world → camera rotation only (no translation)
+  glm::mat4 proj{1.0f};
+  glm::mat4 view_proj{1.0f};  // proj · view_rot: applied to camera-relative positions
+  float near_m = 0.1f, far_m = 3000.0f;
+  int width = 0, height = 0;  // px
+};
+
+struct RenderStats {
+  std::uint32_t drawn_objects = 0;
+  std::uint64_t drawn_triangles = 0;
+  std::uint32_t draw_calls = 0;
+};
+
+class Renderer {
+ public:
+  explicit Renderer(gfx::Device& device) : device_(device) {}
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Builds the programs. False with `error` naming the shader on failure.
+  bool init(std::string& error);
+
+  std::uint32_t add_material(const Material& material);
+  Lighting& lighting() { return lighting_; }
+
+  // The view of the world's active camera (Camera + ActiveCamera + scene::Transform) for a target of
+  // width × height px. False when the world has no active camera.
+  bool camera_view(ecs::World& world, int width, int height, CameraView& out) const;
+
+  // Clears the bound target to the sky and draws the visible renderables.
+  RenderStats render(ecs::World& world, const CameraView& view);
+
+  // Object-id pass into an r32ui target: each drawn entity writes index + 1 (0 is background), then the
+  // target is read back and `pixels_per_id[i + 1]` counts the pixels of entity index i. Draws what
+  // render() would draw, unless `all` is set, in which case Visibility is ignored (the oracle's view).
+  bool render_ids(ecs::World& world, const CameraView& view, gfx::TargetId target, bool all,
+                  std::vector<std::uint32_t>& pixels_per_id);
+
+ private:
+  struct Item {
+    std::uint64_t key;  // material << 32 | mesh id: draws sort into runs of one state
+    gfx::MeshId mesh;
+    std::uint32_t material;
+    gfx::Instance instance;
+  };
+  void gather(ecs::World& world, const CameraView& view, bool all);
+  RenderStats submit(bool ids);
+
+  gfx::Device& device_;
+  gfx::ProgramId shade_, ids_;
+  gfx::BufferId instances_;
+  std::vector<Material> materials_;
+  std::vector<Item> items_;
+  std::vector<gfx::Instance> upload_;
+  Lighting lighting_;
+  struct {
+    int view_proj = -1, base_colour = -1, has_texture = -1, texture = -1, sun_dir = -1, sun_colour = -1,
+        ambient = -1, sky = -1, fog_density = -1;
+  } loc_;
+  int ids_view_proj_ = -1;
+  std::vector<std::uint32_t> id_pixels_;
+};
+
+// Registers the render system (phase render) that draws the world through `renderer` into the bound
+// target of `width` × `height` px.
+void add_render_system(ecs::World& world, Renderer& renderer, int width, int height);
+
+}  // namespace cw::render

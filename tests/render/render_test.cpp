@@ -1,0 +1,211 @@
+// The render system on the headless context (llvmpipe renders bit-exactly, DESIGN.md §6).
+#include "render/renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <glm/gtc/quaternion.hpp>
+
+#include "assets/mesh_data.hpp"
+#include "ecs/world.hpp"
+#include "gfx/gl_test.hpp"
+#include "gfx/image_io.hpp"
+#include "render/components.hpp"
+#include "scene/components.hpp"
+
+using namespace cw;
+
+namespace {
+
+gfx::MeshId upload(gfx::Device& d, const assets::MeshData& m) {
+  return d.create_mesh(m.vertices, m.indices);
+}
+
+ecs::Entity add_object(ecs::World& w, gfx::MeshId mesh, std::uint32_t material, glm::dvec3 pos,
+                       glm::vec4 tint = glm::vec4(1.0f), glm::quat rot = glm::quat(1, 0, 0, 0)) {
+  const ecs::Entity e = w.create();
+  w.add<scene::Transform>(e, scene::Transform{pos, rot, glm::vec3(1.0f)});
+  w.add<render::Renderable>(e, render::Renderable{mesh, material, tint});
+  return e;
+}
+
+ecs::Entity add_camera(ecs::World& w, glm::dvec3 eye, glm::quat rot, float fov = 60.0f) {
+  const ecs::Entity c = w.create();
+  w.add<scene::Transform>(c, scene::Transform{eye, rot, glm::vec3(1.0f)});
+  w.add<render::Camera>(c, render::Camera{fov, 0.1f, 500.0f});
+  w.add<render::ActiveCamera>(c);
+  return c;
+}
+
+// A fixed scene: ground, a checker-textured wall, three tinted boxes, fog; `offset` moves everything.
+void build_scene(ecs::World& w, gfx::Device& d, render::Renderer& r, glm::dvec3 offset) {
+  static std::vector<std::uint8_t> checker;
+  if (checker.empty()) {
+    for (int y = 0; y < 8; ++y) {
+      for (int x = 0; x < 8; ++x) {
+        const std::uint8_t c = ((x + y) % 2) ? 230 : 40;
+        checker.insert(checker.end(), {c, c, c, 255});
+      }
+    }
+  }
+  gfx::TextureDesc td;
+  td.width = td.height = 8;
+  td.rgba = checker.data();
+  td.mipmaps = false;
+  const gfx::TextureId tex = d.create_texture(td);
+  const std::uint32_t grass = r.add_material({{0.35f, 0.55f, 0.25f, 1.0f}, {}});
+  const std::uint32_t wall = r.add_material({{1.0f, 0.9f, 0.8f, 1.0f}, tex});
+  const std::uint32_t paint = r.add_material({{1.0f, 1.0f, 1.0f, 1.0f}, {}});
+  const gfx::MeshId ground = upload(d, assets::make_ground_quad(400.0f, 400.0f));
+  const gfx::MeshId board = upload(d, assets::make_wall_quad(8.0f, 4.0f));
+  const gfx::MeshId box = upload(d, assets::make_box({0.9f, 0.7f, 2.3f}));
+  add_object(w, ground, grass, offset + glm::dvec3(0, 0, 0));
+  add_object(w, board, wall, offset + glm::dvec3(0, 2.0, -30.0));
+  add_object(w, box, paint, offset + glm::dvec3(-3.5, 0.7, -12.0), {0.8f, 0.1f, 0.1f, 1.0f});
+  add_object(w, box, paint, offset + glm::dvec3(0.0, 0.7, -20.0), {0.1f, 0.2f, 0.8f, 1.0f},
+             glm::angleAxis(0.4f, glm::vec3(0, 1, 0)));
+  add_object(w, box, paint, offset + glm::dvec3(3.5, 0.7, -60.0), {0.9f, 0.7f, 0.1f, 1.0f});
+  add_camera(w, offset + glm::dvec3(0.5, 1.6, 0.0), glm::angleAxis(-0.08f, glm::vec3(1, 0, 0)));
+  r.lighting().fog_distance_m = 150.0;
+}
+
+class RenderTest : public test::GlTest {
+ protected:
+  std::vector<std::uint8_t> render_scene(glm::dvec3 offset) {
+    gfx::Device device;
+    render::Renderer renderer(device);
+    std::string error;
+    EXPECT_TRUE(renderer.init(error)) << error;
+    ecs::World w;
+    build_scene(w, device, renderer, offset);
+    render::CameraView view;
+    EXPECT_TRUE(renderer.camera_view(w, gl_->width(), gl_->height(), view));
+    gl_->bind_target();
+    stats_ = renderer.render(w, view);
+    return gl_->read_rgba();
+  }
+  render::RenderStats stats_;
+};
+
+}  // namespace
+
+TEST_F(RenderTest, golden_image_of_the_fixed_scene_matches_exactly) {
+  const std::vector<std::uint8_t> px = render_scene(glm::dvec3(0.0));
+  const std::string golden = std::string(CW_GOLDEN_DIR) + "/render_basic.png";
+  std::string error;
+  if (std::getenv("CW_UPDATE_GOLDEN")) {
+    ASSERT_TRUE(gfx::write_png(golden, gl_->width(), gl_->height(), px, error)) << error;
+  }
+  int w = 0, h = 0;
+  std::vector<std::uint8_t> expected;
+  ASSERT_TRUE(gfx::read_png(golden, w, h, expected, error)) << error << " (CW_UPDATE_GOLDEN=1 writes it)";
+  ASSERT_EQ(w, gl_->width());
+  ASSERT_EQ(h, gl_->height());
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < px.size(); i += 4) {
+    for (int c = 0; c < 4; ++c) {
+      if (px[i + c] != expected[i + c]) {
+        ++differing;
+        break;
+      }
+    }
+  }
+  if (differing) {
+    const std::string actual = std::string(CW_TEST_OUT_DIR) + "/render_basic.actual.png";
+    (void)gfx::write_png(actual, gl_->width(), gl_->height(), px, error);
+    ADD_FAILURE() << differing << " pixels differ from " << golden << "; this frame is in " << actual;
+  }
+  EXPECT_EQ(stats_.drawn_objects, 5u);
+}
+
+TEST_F(RenderTest, scene_100_km_from_the_origin_renders_the_same_image) {
+  const std::vector<std::uint8_t> near_origin = render_scene(glm::dvec3(0.0));
+  const std::vector<std::uint8_t> far_away = render_scene(glm::dvec3(100'000.0, 35.0, -100'000.0));
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < near_origin.size(); i += 4) {
+    differing += near_origin[i] != far_away[i] || near_origin[i + 1] != far_away[i + 1] ||
+                 near_origin[i + 2] != far_away[i + 2];
+  }
+  // Camera-relative rendering subtracts in double: the float inputs to the GPU are identical.
+  EXPECT_EQ(differing, 0u);
+}
+
+TEST_F(RenderTest, instances_of_one_mesh_and_material_are_one_draw_call) {
+  gfx::Device device;
+  render::Renderer renderer(device);
+  std::string error;
+  ASSERT_TRUE(renderer.init(error)) << error;
+  ecs::World w;
+  const gfx::MeshId box = upload(device, assets::make_box({0.5f, 0.5f, 0.5f}));
+  for (int i = 0; i < 10; ++i) add_object(w, box, 0, glm::dvec3(i * 2.0 - 9.0, 0.0, -15.0));
+  add_camera(w, glm::dvec3(0.0), glm::quat(1, 0, 0, 0));
+  render::CameraView view;
+  ASSERT_TRUE(renderer.camera_view(w, gl_->width(), gl_->height(), view));
+  gl_->bind_target();
+  const render::RenderStats s = renderer.render(w, view);
+  EXPECT_EQ(s.drawn_objects, 10u);
+  EXPECT_EQ(s.draw_calls, 1u);
+  EXPECT_EQ(s.drawn_triangles, 120u);
+}
+
+class IdPassTest : public test::GlTest {
+ protected:
+  IdPassTest() : GlTest(64, 64) {}
+};
+
+TEST_F(IdPassTest, quad_covering_a_known_rectangle_counts_its_pixels) {
+  gfx::Device device;
+  render::Renderer renderer(device);
+  std::string error;
+  ASSERT_TRUE(renderer.init(error)) << error;
+  ecs::World w;
+  // With a 90° vertical field of view and a square target, the plane at 1 m spans [-1, 1] in x and y.
+  // A 1 × 1 m quad centred there covers NDC [-0.5, 0.5]², i.e. pixel columns and rows 16..47 of 64:
+  // 32 × 32 = 1024 pixels. Its edges fall on pixel borders, never on centres, so no tie rule applies.
+  const gfx::MeshId quad = upload(device, assets::make_wall_quad(1.0f, 1.0f));
+  const ecs::Entity front = add_object(w, quad, 0, glm::dvec3(0.0, 0.0, -1.0));
+  // A larger quad 2 m behind: visible around the first one only. At 3 m the view spans [-3, 3]; a 3 × 3 m
+  // quad covers NDC [-0.5, 0.5]² too, so it is hidden entirely behind the first one.
+  const ecs::Entity hidden =
+      add_object(w, upload(device, assets::make_wall_quad(3.0f, 3.0f)), 0, glm::dvec3(0, 0, -3.0));
+  // A 6 × 6 m quad at 6 m spans NDC [-0.5, 0.5]² as well; moved right by 3 m it covers NDC [0, 1] × [-0.5,
+  // 0.5] minus what the front quad hides ([0, 0.5] × [-0.5, 0.5]): columns 48..63 of rows 16..47 = 16 × 32 =
+  // 512.
+  const ecs::Entity side =
+      add_object(w, upload(device, assets::make_wall_quad(6.0f, 6.0f)), 0, glm::dvec3(3.0, 0, -6.0));
+  add_camera(w, glm::dvec3(0.0), glm::quat(1, 0, 0, 0), 90.0f);
+
+  const gfx::TargetId ids = device.create_target(64, 64, gfx::TargetFormat::r32ui);
+  ASSERT_TRUE(ids.valid()) << device.last_error();
+  render::CameraView view;
+  ASSERT_TRUE(renderer.camera_view(w, 64, 64, view));
+  std::vector<std::uint32_t> counts;
+  ASSERT_TRUE(renderer.render_ids(w, view, ids, true, counts));
+  ASSERT_GT(counts.size(), side.index() + 1);
+  EXPECT_EQ(counts[front.index() + 1], 1024u);
+  EXPECT_EQ(counts[hidden.index() + 1], 0u);
+  EXPECT_EQ(counts[side.index() + 1], 512u);
+  EXPECT_EQ(counts[0], 64u * 64u - 1024u - 512u);  // background
+}
+
+TEST_F(IdPassTest, entities_marked_invisible_are_not_drawn) {
+  gfx::Device device;
+  render::Renderer renderer(device);
+  std::string error;
+  ASSERT_TRUE(renderer.init(error)) << error;
+  ecs::World w;
+  const gfx::MeshId quad = upload(device, assets::make_wall_quad(1.0f, 1.0f));
+  const ecs::Entity e = add_object(w, quad, 0, glm::dvec3(0.0, 0.0, -1.0));
+  w.add<scene::Visibility>(e, scene::Visibility{false});
+  add_camera(w, glm::dvec3(0.0), glm::quat(1, 0, 0, 0), 90.0f);
+  const gfx::TargetId ids = device.create_target(64, 64, gfx::TargetFormat::r32ui);
+  render::CameraView view;
+  ASSERT_TRUE(renderer.camera_view(w, 64, 64, view));
+  std::vector<std::uint32_t> counts;
+  ASSERT_TRUE(renderer.render_ids(w, view, ids, false, counts));
+  EXPECT_EQ(counts.size() > e.index() + 1 ? counts[e.index() + 1] : 0u, 0u);
+  ASSERT_TRUE(renderer.render_ids(w, view, ids, true, counts));  // the oracle's view ignores Visibility
+  EXPECT_EQ(counts[e.index() + 1], 1024u);
+  gl_->bind_target();
+  EXPECT_EQ(renderer.render(w, view).drawn_objects, 0u);
+}
