@@ -1,266 +1,174 @@
 #include "demo_scene.hpp"
 
-#include <epoxy/gl.h>
-
 #include <cmath>
-#include <glm/glm.hpp>
-#include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/type_ptr.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <random>
+#include <vector>
 
+#include "assets/mesh_data.hpp"
 #include "ecs/world.hpp"
+#include "gfx/device.hpp"
 #include "gfx/gl_context.hpp"
-#include "gfx/shader.hpp"
+#include "render/components.hpp"
+#include "render/renderer.hpp"
+#include "scene/components.hpp"
 
 namespace cw::game {
 namespace {
 
-// Components of the demo. Plain structs; units are metres and m/s, +y up, cars drive towards -z.
-struct Transform {
-  glm::vec3 position{0.0f};
-};
+// Components of the demo. Units are metres and m/s, +y up, cars drive towards −z.
 struct Speed {
-  float value = 0;  // m/s along -z
-};
-struct Box {
-  glm::vec3 half_extent{1.0f};  // m
-  glm::vec3 colour{1.0f};       // linear RGB
+  float value = 0;  // m/s along −z
 };
 struct EgoCar {};
-struct Camera {
-  glm::vec3 eye{0.0f};
-  glm::vec3 target{0.0f, 0.0f, -1.0f};
-};
+struct FollowsCamera {};  // ground and road strips that move with the camera in whole texture periods
 
 constexpr float kLaneWidth = 3.5f;  // m, a typical motorway lane
-constexpr float kRoadHalfWidth = 1.5f * kLaneWidth;
-constexpr float kLoopLength = 600.0f;  // m: cars wrap around this stretch
-constexpr float kFogDensity = 0.006f;  // 1/m: exp² fog, about 20% visibility at 300 m
-const glm::vec3 kSky{0.62f, 0.75f, 0.90f};
+constexpr float kRoadWidth = 3 * kLaneWidth + 1.0f;
+constexpr float kLoopLength = 600.0f;    // m: traffic wraps around this stretch ahead of the ego car
+constexpr float kMarkingPeriod = 12.0f;  // m: a 4 m dash and an 8 m gap
 
-const char* kVertex = R"(#version 450 core
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-uniform mat4 u_view_proj;
-uniform mat4 u_model;
-out vec3 v_world;
-out vec3 v_normal;
-void main() {
-  vec4 world = u_model * vec4(a_position, 1.0);
-  v_world = world.xyz;
-  v_normal = mat3(u_model) * a_normal;
-  gl_Position = u_view_proj * world;
-}
-)";
-
-// material 0: flat colour; 1: road with procedural lane markings (in the road's own shading, so no
-// coplanar decal ever fights for depth); 2: grass.
-const char* kFragment = R"(#version 450 core
-in vec3 v_world;
-in vec3 v_normal;
-uniform vec3 u_colour;
-uniform int u_material;
-uniform vec3 u_eye;
-uniform vec3 u_sky;
-uniform float u_fog_density;
-uniform float u_lane_width;
-out vec4 o_colour;
-void main() {
-  vec3 base = u_colour;
-  if (u_material == 1) {
-    float x = v_world.x / u_lane_width + 1.5;           // 0..3 across the road
-    float edge = min(abs(x - 0.0), abs(x - 3.0));
-    float lane = min(abs(x - 1.0), abs(x - 2.0));
-    bool dash = mod(v_world.z, 12.0) < 4.0;              // 4 m dash, 8 m gap
-    if (edge * u_lane_width < 0.12 || (dash && lane * u_lane_width < 0.08)) base = vec3(0.92);
+// Asphalt with edge lines and dashed lane lines, one 12 m period along v. Lane markings live in the
+// road's texture rather than as coplanar decals, so no depth tie ever decides a pixel (DESIGN.md §4).
+std::vector<std::uint8_t> road_texture(int w, int h) {
+  std::vector<std::uint8_t> px;
+  px.reserve(static_cast<std::size_t>(w) * h * 4);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const float across =
+          (static_cast<float>(x) + 0.5f) / static_cast<float>(w) * kRoadWidth - 0.5f * kRoadWidth;  // m
+      const float along = (static_cast<float>(y) + 0.5f) / static_cast<float>(h) * kMarkingPeriod;  // m
+      const float edge = std::abs(std::abs(across) - 1.5f * kLaneWidth);
+      const float lane = std::abs(std::abs(across) - 0.5f * kLaneWidth);
+      const bool white = edge < 0.12f || (lane < 0.08f && along < 4.0f);
+      const std::uint8_t grey = static_cast<std::uint8_t>(58 + ((x * 7 + y * 13) % 5));  // slight grain
+      const std::uint8_t c = white ? 235 : grey;
+      px.insert(px.end(), {c, c, static_cast<std::uint8_t>(white ? 235 : grey + 3), 255});
+    }
   }
-  vec3 n = normalize(v_normal);
-  vec3 light = normalize(vec3(0.4, 1.0, 0.3));
-  vec3 lit = base * (0.35 + 0.65 * max(dot(n, light), 0.0));
-  float d = length(v_world - u_eye);
-  float fog = exp(-pow(u_fog_density * d, 2.0));
-  o_colour = vec4(mix(u_sky, lit, fog), 1.0);
+  return px;
 }
-)";
 
 }  // namespace
 
-class DemoRenderer {
- public:
-  unsigned program = 0;
-  unsigned vao = 0, vbo = 0;
-  int cube_first = 0, cube_count = 36;
-  int quad_first = 36, quad_count = 6;
-  int loc_view_proj = -1, loc_model = -1, loc_colour = -1, loc_material = -1, loc_eye = -1;
-  std::uint64_t boxes_drawn = 0;
-  gfx::GlContext* gl = nullptr;
-
-  bool init(gfx::GlContext& context, std::string& error) {
-    gl = &context;
-    program = gfx::build_program("demo", kVertex, kFragment, error);
-    if (!program) return false;
-    loc_view_proj = glGetUniformLocation(program, "u_view_proj");
-    loc_model = glGetUniformLocation(program, "u_model");
-    loc_colour = glGetUniformLocation(program, "u_colour");
-    loc_material = glGetUniformLocation(program, "u_material");
-    loc_eye = glGetUniformLocation(program, "u_eye");
-    glUseProgram(program);
-    glUniform3fv(glGetUniformLocation(program, "u_sky"), 1, glm::value_ptr(kSky));
-    glUniform1f(glGetUniformLocation(program, "u_fog_density"), kFogDensity);
-    glUniform1f(glGetUniformLocation(program, "u_lane_width"), kLaneWidth);
-
-    // A unit cube (±1) with face normals, then a unit quad in the xz plane (±1), facing up.
-    std::vector<float> v;
-    auto face = [&v](glm::vec3 n, glm::vec3 u, glm::vec3 w) {
-      const glm::vec3 c[4] = {n - u - w, n + u - w, n + u + w, n - u + w};
-      for (int i : {0, 1, 2, 0, 2, 3}) {
-        v.insert(v.end(), {c[i].x, c[i].y, c[i].z, n.x, n.y, n.z});
-      }
-    };
-    // Each face is wound counter-clockwise seen from outside: u × w = n.
-    face({1, 0, 0}, {0, 1, 0}, {0, 0, 1});
-    face({-1, 0, 0}, {0, 0, 1}, {0, 1, 0});
-    face({0, 1, 0}, {0, 0, 1}, {1, 0, 0});
-    face({0, -1, 0}, {1, 0, 0}, {0, 0, 1});
-    face({0, 0, 1}, {1, 0, 0}, {0, 1, 0});
-    face({0, 0, -1}, {0, 1, 0}, {1, 0, 0});
-    const glm::vec3 up{0, 1, 0};
-    const glm::vec3 q[4] = {{-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}};
-    for (int i : {0, 1, 2, 0, 2, 3}) v.insert(v.end(), {q[i].x, q[i].y, q[i].z, up.x, up.y, up.z});
-
-    glCreateBuffers(1, &vbo);
-    glNamedBufferStorage(vbo, static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data(), 0);
-    glCreateVertexArrays(1, &vao);
-    glVertexArrayVertexBuffer(vao, 0, vbo, 0, 6 * sizeof(float));
-    glEnableVertexArrayAttrib(vao, 0);
-    glEnableVertexArrayAttrib(vao, 1);
-    glVertexArrayAttribFormat(vao, 0, 3, GL_FLOAT, GL_FALSE, 0);
-    glVertexArrayAttribFormat(vao, 1, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float));
-    glVertexArrayAttribBinding(vao, 0, 0);
-    glVertexArrayAttribBinding(vao, 1, 0);
-    return true;
-  }
-
-  ~DemoRenderer() {
-    gfx::destroy_program(program);
-    if (vbo) glDeleteBuffers(1, &vbo);
-    if (vao) glDeleteVertexArrays(1, &vao);
-  }
-
-  void draw(const glm::mat4& model, glm::vec3 colour, int material, int first, int count) const {
-    glUniformMatrix4fv(loc_model, 1, GL_FALSE, glm::value_ptr(model));
-    glUniform3fv(loc_colour, 1, glm::value_ptr(colour));
-    glUniform1i(loc_material, material);
-    glDrawArrays(GL_TRIANGLES, first, count);
-  }
-
-  void render(ecs::World& world) {
-    const Camera* cam = nullptr;
-    world.view<Camera>().each([&cam](const Camera& c) { cam = &c; });
-    if (!cam) return;
-    gl->bind_target();
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glEnable(GL_CULL_FACE);
-    glCullFace(GL_BACK);
-    glClearColor(kSky.r, kSky.g, kSky.b, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-    const float aspect = static_cast<float>(gl->width()) / static_cast<float>(gl->height());
-    const glm::mat4 proj = glm::perspective(glm::radians(60.0f), aspect, 0.1f, 2000.0f);
-    const glm::mat4 view = glm::lookAt(cam->eye, cam->target, glm::vec3(0, 1, 0));
-    const glm::mat4 view_proj = proj * view;
-    glUseProgram(program);
-    glBindVertexArray(vao);
-    glUniformMatrix4fv(loc_view_proj, 1, GL_FALSE, glm::value_ptr(view_proj));
-    glUniform3fv(loc_eye, 1, glm::value_ptr(cam->eye));
-
-    // Ground and road follow the camera along z so the stretch never ends; the road sits 2 cm above the
-    // grass, never coplanar with it.
-    const float z = std::floor(cam->eye.z / 12.0f) * 12.0f;
-    draw(glm::scale(glm::translate(glm::mat4(1), {0, 0, z}), {1500, 1, 1500}), {0.30f, 0.52f, 0.25f}, 2,
-         quad_first, quad_count);
-    draw(glm::scale(glm::translate(glm::mat4(1), {0, 0.02f, z}), {kRoadHalfWidth + 0.5f, 1, 1500}),
-         {0.22f, 0.22f, 0.24f}, 1, quad_first, quad_count);
-
-    boxes_drawn = 0;
-    world.view<Transform, Box>(ecs::exclude<EgoCar>).each([this](const Transform& t, const Box& b) {
-      const glm::mat4 model = glm::scale(
-          glm::translate(glm::mat4(1), t.position + glm::vec3(0, b.half_extent.y, 0)), b.half_extent);
-      draw(model, b.colour, 0, cube_first, cube_count);
-      ++boxes_drawn;
-    });
-  }
+struct DemoScene::Gpu {
+  gfx::Device device;
+  render::Renderer renderer{device};
 };
 
 std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptions& options,
                                              std::string& error) {
   std::unique_ptr<DemoScene> scene(new DemoScene());
-  scene->renderer_ = std::make_unique<DemoRenderer>();
-  if (!scene->renderer_->init(gl, error)) return nullptr;
+  scene->gpu_ = std::make_unique<Gpu>();
+  gfx::Device& device = scene->gpu_->device;
+  render::Renderer& renderer = scene->gpu_->renderer;
+  if (!renderer.init(error)) return nullptr;
+  renderer.lighting().fog_distance_m = 450.0;
+
+  const std::vector<std::uint8_t> road_px = road_texture(64, 128);
+  gfx::TextureDesc td;
+  td.width = 64;
+  td.height = 128;
+  td.rgba = road_px.data();
+  const std::uint32_t road_material = renderer.add_material({glm::vec4(1.0f), device.create_texture(td)});
+  const std::uint32_t grass_material = renderer.add_material({{0.30f, 0.52f, 0.25f, 1.0f}, {}});
+  const std::uint32_t paint_material = renderer.add_material({glm::vec4(1.0f), {}});
+
+  auto upload = [&device](const assets::MeshData& m) { return device.create_mesh(m.vertices, m.indices); };
+  const float strip = 1500.0f;  // m
+  assets::MeshData road = assets::make_ground_quad(kRoadWidth, strip, 1.0f);
+  for (gfx::Vertex& v : road.vertices) v.uv[1] *= strip / kMarkingPeriod;  // one texture period per 12 m
+  const gfx::MeshId road_mesh = upload(road);
+  const gfx::MeshId ground_mesh = upload(assets::make_ground_quad(3000.0f, strip));
+  const gfx::MeshId car_mesh =
+      upload(assets::make_box({0.9f, 0.72f, 2.3f}));  // 1.8 × 1.45 × 4.6 m (DESIGN.md §9)
+
   scene->world_ = std::make_unique<ecs::World>();
   ecs::World& w = *scene->world_;
+  auto add_static = [&w](gfx::MeshId mesh, std::uint32_t material, glm::dvec3 pos) {
+    const ecs::Entity e = w.create();
+    w.add<scene::Transform>(e, scene::Transform{pos, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
+    w.add<render::Renderable>(e, render::Renderable{mesh, material, glm::vec4(1.0f)});
+    w.add<FollowsCamera>(e);
+  };
+  add_static(ground_mesh, grass_material, {0.0, 0.0, 0.0});
+  add_static(road_mesh, road_material, {0.0, 0.02, 0.0});  // 2 cm above the grass: never coplanar
 
   // Traffic: boxes in three lanes, positions and speeds from the seed (deterministic).
   std::mt19937_64 rng(options.seed);
   std::uniform_real_distribution<float> along(-kLoopLength, 0.0f);
   std::uniform_real_distribution<float> speed(18.0f, 33.0f);
   std::uniform_int_distribution<int> lane(0, 2);
-  const glm::vec3 palette[] = {{0.75f, 0.10f, 0.10f},
-                               {0.10f, 0.25f, 0.70f},
-                               {0.85f, 0.85f, 0.80f},
-                               {0.15f, 0.15f, 0.15f},
-                               {0.90f, 0.60f, 0.10f}};
+  const glm::vec4 palette[] = {{0.75f, 0.10f, 0.10f, 1},
+                               {0.10f, 0.25f, 0.70f, 1},
+                               {0.85f, 0.85f, 0.80f, 1},
+                               {0.15f, 0.15f, 0.15f, 1},
+                               {0.90f, 0.60f, 0.10f, 1}};
   for (std::uint32_t i = 0; i < options.cars; ++i) {
     const ecs::Entity car = w.create();
-    const float x = (static_cast<float>(lane(rng)) - 1.0f) * kLaneWidth;
-    w.add<Transform>(car, glm::vec3{x, 0.0f, along(rng)});
+    const double x = (static_cast<double>(lane(rng)) - 1.0) * kLaneWidth;
+    w.add<scene::Transform>(car,
+                            scene::Transform{{x, 0.72, along(rng)}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
     w.add<Speed>(car, speed(rng));
-    w.add<Box>(car, glm::vec3{0.9f, 0.72f, 2.3f}, palette[i % 5]);  // 1.8 × 1.45 × 4.6 m (DESIGN.md §9)
+    w.add<render::Renderable>(car, render::Renderable{car_mesh, paint_material, palette[i % 5]});
   }
   const ecs::Entity ego = w.create();
-  w.add<Transform>(ego, glm::vec3{0.0f, 0.0f, 20.0f});
+  w.add<scene::Transform>(ego, scene::Transform{{0.0, 0.0, 20.0}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
   w.add<Speed>(ego, static_cast<float>(options.ego_speed));
   w.add<EgoCar>(ego);
-  w.add<Camera>(w.create());
-  (void)w.group<Transform, Speed>();
+  const ecs::Entity camera = w.create();
+  w.add<scene::Transform>(camera);
+  w.add<render::Camera>(camera, render::Camera{60.0f, 0.1f, 2000.0f});
+  w.add<render::ActiveCamera>(camera);
+  (void)w.group<scene::Transform, Speed>();
 
   auto& s = w.schedule();
-  (void)s.add<Transform, Speed>(
+  (void)s.add<scene::Transform, Speed>(
       "toy_traffic", ecs::Phase::simulation, [](ecs::World& world, const ecs::FrameTime& t) {
         // Constant-speed kinematics; cars that fall too far behind the ego car wrap ahead of it.
-        float ego_z = 0.0f;
-        world.view<Transform, EgoCar>().each(
-            [&ego_z](const Transform& tr, EgoCar&) { ego_z = tr.position.z; });
-        const auto dt = static_cast<float>(t.dt);
-        world.view<Transform, Speed>().each([dt, ego_z](Transform& tr, const Speed& v) {
-          tr.position.z -= v.value * dt;
-          if (tr.position.z > ego_z + 50.0f) tr.position.z -= kLoopLength;
-          if (tr.position.z < ego_z - kLoopLength + 50.0f) tr.position.z += kLoopLength;
+        double ego_z = 0.0;
+        world.view<scene::Transform, EgoCar>().each(
+            [&ego_z](const scene::Transform& tr, EgoCar&) { ego_z = tr.position.z; });
+        world.view<scene::Transform, Speed>().each([&t, ego_z](scene::Transform& tr, const Speed& v) {
+          tr.position.z -= v.value * t.dt;
+          if (tr.position.z > ego_z + 50.0) tr.position.z -= kLoopLength;
+          if (tr.position.z < ego_z - kLoopLength + 50.0) tr.position.z += kLoopLength;
         });
       });
-  (void)s.add<Camera>("driver_camera", ecs::Phase::late_update, [](ecs::World& world, const ecs::FrameTime&) {
-    glm::vec3 ego_pos{0.0f};
-    world.view<Transform, EgoCar>().each([&ego_pos](const Transform& tr, EgoCar&) { ego_pos = tr.position; });
-    world.view<Camera>().each([ego_pos](Camera& c) {
-      c.eye = ego_pos + glm::vec3(0.0f, 1.2f, 0.0f);  // driver's eye height, m
-      c.target = c.eye + glm::vec3(0.0f, -0.05f, -1.0f);
-    });
-  });
-  DemoRenderer* r = scene->renderer_.get();
-  (void)s.add<Camera>("render", ecs::Phase::render,
-                      [r](ecs::World& world, const ecs::FrameTime&) { r->render(world); });
+  (void)s.add<render::ActiveCamera>(
+      "driver_camera", ecs::Phase::late_update, [](ecs::World& world, const ecs::FrameTime&) {
+        glm::dvec3 ego_pos{0.0};
+        world.view<scene::Transform, EgoCar>().each(
+            [&ego_pos](const scene::Transform& tr, EgoCar&) { ego_pos = tr.position; });
+        world.view<scene::Transform, render::ActiveCamera>().each([ego_pos](scene::Transform& c,
+                                                                            render::ActiveCamera&) {
+          c.position = ego_pos + glm::dvec3(0.0, 1.2, 0.0);                  // driver's eye height, m
+          c.rotation = glm::angleAxis(-0.05f, glm::vec3(1.0f, 0.0f, 0.0f));  // looking slightly down the road
+        });
+        // Ground and road follow in whole marking periods, so the texture never slides.
+        const double z = std::floor(ego_pos.z / kMarkingPeriod) * kMarkingPeriod;
+        world.view<scene::Transform, FollowsCamera>().each(
+            [z](scene::Transform& tr, FollowsCamera&) { tr.position.z = z; });
+      });
+  render::add_render_system(w, renderer, gl.width(), gl.height());
+  scene->gl_ = &gl;
   return scene;
 }
 
-DemoScene::~DemoScene() = default;
+DemoScene::~DemoScene() {
+  world_.reset();
+  gpu_.reset();
+}
 
 void DemoScene::frame(std::int64_t frame_ns) {
+  gl_->bind_target();
   world_->run_frame_ns(frame_ns);
 }
 
 std::uint64_t DemoScene::rendered_boxes() const {
-  return renderer_->boxes_drawn;
+  // Everything the renderer drew last frame, less the ground and the road.
+  const std::uint32_t n = gpu_->renderer.last_stats().drawn_objects;
+  return n >= 2 ? n - 2 : 0;
 }
 
 }  // namespace cw::game

@@ -1,6 +1,6 @@
 // The smoke demo that stands in for the game until scenes, physics and traffic land: a three-lane road
-// with boxes for cars, all ECS entities moved by ordered systems and drawn by a render system. It proves
-// the path window/headless context → World → schedule → GL frame → PNG end to end.
+// with boxes for cars, all ECS entities moved by ordered systems and drawn by the render system
+// (systems/render). It proves the path window/headless context → World → schedule → frame → PNG.
 #pragma once
 
 #include <cstdint>
@@ -23,25 +23,26 @@ struct DemoOptions {
   double ego_speed = 25.0;  // m/s of the camera car
 };
 
-class DemoRenderer;
-
 // Owns the demo's World (entities and systems) and its GL resources. Needs a current GL context.
 class DemoScene {
  public:
-  // nullptr with `error` set when the GL program cannot be built.
+  // nullptr with `error` set when the GL programs cannot be built. `gl` must outlive the scene.
   static std::unique_ptr<DemoScene> create(gfx::GlContext& gl, const DemoOptions& options,
                                            std::string& error);
   ~DemoScene();
 
-  // Runs one frame of the schedule (simulation at the fixed rate, then the render phase).
+  // Runs one frame of the schedule (simulation at the fixed rate, then the render phase) into the
+  // context's target.
   void frame(std::int64_t frame_ns);
   ecs::World& world() { return *world_; }
   std::uint64_t rendered_boxes() const;
 
  private:
   DemoScene() = default;
+  struct Gpu;
+  std::unique_ptr<Gpu> gpu_;
   std::unique_ptr<ecs::World> world_;
-  std::unique_ptr<DemoRenderer> renderer_;
+  gfx::GlContext* gl_ = nullptr;
 };
 
 }  // namespace cw::game

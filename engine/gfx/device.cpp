@@ -129,6 +129,10 @@ TextureId Device::create_texture(const TextureDesc& d) {
   if (d.mipmaps) glGenerateTextureMipmap(t.name);
   glTextureParameteri(t.name, GL_TEXTURE_MIN_FILTER, d.mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
   glTextureParameteri(t.name, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  // Roads are seen at grazing angles; without anisotropic filtering their markings blur to grey.
+  if (d.mipmaps && epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic")) {
+    glTextureParameterf(t.name, GL_TEXTURE_MAX_ANISOTROPY_EXT, 8.0f);
+  }
   const GLint wrap = d.repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
   glTextureParameteri(t.name, GL_TEXTURE_WRAP_S, wrap);
   glTextureParameteri(t.name, GL_TEXTURE_WRAP_T, wrap);

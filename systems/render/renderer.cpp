@@ -147,7 +147,8 @@ RenderStats Renderer::render(ecs::World& world, const CameraView& view) {
   const double d = lighting_.fog_distance_m;
   device_.set_uniform(shade_, loc_.fog_density,
                       d > 0.0 ? static_cast<float>(std::sqrt(std::log(255.0)) / d) : 0.0f);
-  return submit(false);
+  last_stats_ = submit(false);
+  return last_stats_;
 }
 
 bool Renderer::render_ids(ecs::World& world, const CameraView& view, gfx::TargetId target, bool all,

@@ -68,6 +68,8 @@ class Renderer {
   bool init(std::string& error);
 
   std::uint32_t add_material(const Material& material);
+  // What the latest render() drew.
+  const RenderStats& last_stats() const { return last_stats_; }
   Lighting& lighting() { return lighting_; }
 
   // The view of the world's active camera (Camera + ActiveCamera + scene::Transform) for a target of
@@ -100,6 +102,7 @@ class Renderer {
   std::vector<Item> items_;
   std::vector<gfx::Instance> upload_;
   Lighting lighting_;
+  RenderStats last_stats_;
   struct {
     int view_proj = -1, base_colour = -1, has_texture = -1, texture = -1, sun_dir = -1, sun_colour = -1,
         ambient = -1, sky = -1, fog_density = -1;
