@@ -28,8 +28,9 @@ target_link_libraries(cw_gfx PUBLIC cw_core glm::glm PRIVATE PkgConfig::EPOXY Op
 # assets/: CPU-side meshes and their loaders and generators.
 add_library(cw_assets STATIC
   assets/mesh_data.cpp
+  assets/gltf.cpp
 )
-target_link_libraries(cw_assets PUBLIC cw_core)
+target_link_libraries(cw_assets PUBLIC cw_core PRIVATE TinyGLTF::TinyGLTF)
 
 add_library(cw_engine INTERFACE)
 target_link_libraries(cw_engine INTERFACE cw_core cw_gfx cw_assets)
