@@ -29,8 +29,9 @@ target_link_libraries(cw_gfx PUBLIC cw_core glm::glm PRIVATE PkgConfig::EPOXY Op
 add_library(cw_assets STATIC
   assets/mesh_data.cpp
   assets/gltf.cpp
+  assets/lod.cpp
 )
-target_link_libraries(cw_assets PUBLIC cw_core PRIVATE TinyGLTF::TinyGLTF)
+target_link_libraries(cw_assets PUBLIC cw_core PRIVATE TinyGLTF::TinyGLTF OpenMeshCore OpenMeshTools)
 
 add_library(cw_engine INTERFACE)
 target_link_libraries(cw_engine INTERFACE cw_core cw_gfx cw_assets)

@@ -1,5 +1,7 @@
 #include "assets/mesh_data.hpp"
 
+#include <cmath>
+
 namespace cw::assets {
 
 math::Aabb MeshData::bounds() const {
@@ -52,6 +54,31 @@ MeshData make_ground_quad(float width, float depth, float uv_repeat) {
 MeshData make_wall_quad(float width, float height) {
   MeshData m;
   add_face(m, {0, 0, 0}, {0.5f * width, 0, 0}, {0, 0.5f * height, 0}, {0, 0, 1});
+  return m;
+}
+
+MeshData make_uv_sphere(float radius, std::uint32_t segments, std::uint32_t rings) {
+  MeshData m;
+  constexpr float kPi = 3.14159265358979f;
+  for (std::uint32_t r = 0; r <= rings; ++r) {
+    const float theta = kPi * static_cast<float>(r) / static_cast<float>(rings);  // from +y
+    for (std::uint32_t s = 0; s <= segments; ++s) {
+      const float phi = 2.0f * kPi * static_cast<float>(s) / static_cast<float>(segments);
+      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+      m.vertices.push_back(gfx::Vertex{{radius * n.x, radius * n.y, radius * n.z},
+                                       {n.x, n.y, n.z},
+                                       {static_cast<float>(s) / static_cast<float>(segments),
+                                        static_cast<float>(r) / static_cast<float>(rings)}});
+    }
+  }
+  const std::uint32_t row = segments + 1;
+  for (std::uint32_t r = 0; r < rings; ++r) {
+    for (std::uint32_t s = 0; s < segments; ++s) {
+      const std::uint32_t a = r * row + s, b = a + row, c = b + 1, d = a + 1;
+      if (r != 0) m.indices.insert(m.indices.end(), {a, b, d});
+      if (r != rings - 1) m.indices.insert(m.indices.end(), {d, b, c});
+    }
+  }
   return m;
 }
 

@@ -26,5 +26,7 @@ MeshData make_box(const glm::vec3& half_extent);
 MeshData make_ground_quad(float width, float depth, float uv_repeat = 1.0f);
 // A w × h rectangle in the xy plane facing +z.
 MeshData make_wall_quad(float width, float height);
+// A UV sphere: `segments` around y, `rings` from pole to pole; 2·segments·(rings − 1) triangles.
+MeshData make_uv_sphere(float radius, std::uint32_t segments, std::uint32_t rings);
 
 }  // namespace cw::assets

@@ -1,0 +1,59 @@
+// Mesh processing with OpenMesh: vertex welding, crease-aware normals, and LOD chains by quadric
+// decimation (Garland & Heckbert, "Surface simplification using quadric error metrics", SIGGRAPH 1997,
+// as implemented by OpenMesh's DecimaterT with ModQuadricT), cached on disk.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "assets/mesh_data.hpp"
+
+namespace cw::assets {
+
+struct LodOptions {
+  std::vector<float> ratios{0.5f, 0.25f, 0.10f};  // triangle fractions of LOD1.. relative to LOD0
+  float weld_epsilon = 1e-5f;                     // m: positions closer than this become one vertex
+  float crease_deg = 45.0f;                       // faces meeting at a sharper angle keep a hard edge
+};
+
+struct LodChain {
+  std::vector<MeshData> levels;  // levels[0] is the source mesh; each later one has fewer triangles
+};
+
+// Merges vertices whose positions agree within `epsilon` (m), keeping the first one's UV. Degenerate
+// triangles (two corners welded together) are dropped.
+MeshData weld(const MeshData& mesh, float epsilon);
+
+// Vertex normals from face normals: each corner averages the area-weighted normals of the faces around
+// its vertex that lie within `crease_deg` of its own face; vertices are split where normals differ.
+MeshData with_crease_normals(const MeshData& mesh, float crease_deg);
+
+// Builds the chain: LOD0 is `source` unchanged; each further level is the welded source decimated to the
+// ratio's triangle count (or as close as the quadric decimater gets while keeping the mesh manifold).
+bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain& out, std::string& error);
+
+// The chain from `cache_dir`, keyed by a 64-bit FNV-1a hash of the source mesh and the options, built and
+// stored on a miss. A missing, corrupt or stale cache file is rebuilt, never an error. `from_cache` tells
+// which happened. Errors only when decimation itself fails.
+bool lod_chain_cached(const MeshData& source, const LodOptions& options,
+                      const std::filesystem::path& cache_dir, LodChain& out, bool& from_cache,
+                      std::string& error);
+
+// Chooses a level from the projected size of an object, with hysteresis so that an object at a threshold
+// does not flicker between levels.
+struct LodSelector {
+  // Projected diameters (px) below which level i + 1 takes over from level i, decreasing.
+  std::vector<float> thresholds_px{160.0f, 70.0f, 28.0f};
+  float hysteresis = 0.15f;  // fraction: switch coarser below t·(1−h), finer above t·(1+h)
+
+  // Level for an object of `diameter_px` that was drawn at level `current` last frame.
+  std::uint32_t select(std::uint32_t current, float diameter_px) const;
+};
+
+// Projected diameter (px) of a sphere of radius `radius_m` at `distance_m` for a perspective camera with
+// vertical field of view `fov_y_rad` and a target `height_px` tall: 2r / d · (h / 2) / tan(fov / 2).
+float projected_diameter_px(float radius_m, float distance_m, float fov_y_rad, int height_px);
+
+}  // namespace cw::assets
