@@ -79,8 +79,9 @@ Aabb DynamicTree::fatten(const Aabb& box, const Vec3& d, float extra) const {
   float lo[3] = {box.min.x - m, box.min.y - m, box.min.z - m};
   float hi[3] = {box.max.x + m, box.max.y + m, box.max.z + m};
   for (int i = 0; i < 3; ++i) {
-    float s = config_.prediction * d[i];
-    s = fmax2(-config_.max_reach, fmin2(config_.max_reach, s));
+    const float s = config_.prediction * d[i];
+    // A jump beyond max_reach is a teleport (a car re-entering the road), not motion to extrapolate.
+    if (!(s >= -config_.max_reach && s <= config_.max_reach)) continue;
     if (s < 0) {
       lo[i] += s;
     } else {
@@ -122,9 +123,19 @@ SpatialStatus DynamicTree::move_proxy(ProxyId id, const Aabb& box, bool* reinser
   boxes_[leaf] = box;
   dirty_ = true;
   if (contains(fat_[leaf], box)) {
-    // Box2D v2.4: keep the fat box unless it has grown far larger than a fresh one (a car that stopped
-    // after a fast stretch), here by more than four margins on a side.
-    if (contains(fatten(box, d, 4.0f * config_.margin), fat_[leaf])) return SpatialStatus::ok();
+    // As Box2D v2.4, keep the fat box unless it is far larger than a fresh one would be (a car that
+    // stopped after a fast stretch): here, longer on some axis by more than eight margins. Only sizes
+    // are compared, so a fat box that the car is still driving through is kept.
+    const Aabb& fat = fat_[leaf];
+    const float slack = 10.0f * config_.margin;  // the fresh box's own 2 margins, plus 8
+    bool oversized = false;
+    for (int i = 0; i < 3; ++i) {
+      const float reach = config_.prediction * d[i];
+      const float stretch =
+          reach >= -config_.max_reach && reach <= config_.max_reach ? std::fabs(reach) : 0.0f;
+      oversized |= (fat.max[i] - fat.min[i]) > (box.max[i] - box.min[i]) + stretch + slack;
+    }
+    if (!oversized) return SpatialStatus::ok();
   }
   remove_leaf(leaf);
   fat_[leaf] = fatten(box, d, 0.0f);
@@ -217,7 +228,8 @@ void DynamicTree::insert_leaf(std::uint32_t leaf) {
   parent_[sibling] = np;
   parent_[leaf] = np;
   update_node(np);
-  fix_upwards(np);
+  (void)rotate(np, fat_.data(), 0.0f);
+  fix_upwards(old_parent);
 }
 
 void DynamicTree::remove_leaf(std::uint32_t leaf) {
@@ -243,10 +255,15 @@ void DynamicTree::remove_leaf(std::uint32_t leaf) {
 
 void DynamicTree::fix_upwards(std::uint32_t node) {
   while (node != kNullNode) {
-    node = balance(node);
-    update_node(node);
-    rotate(node);
-    node = parent_[node];
+    const std::int32_t old_height = height_[node];
+    const Aabb old_fat = fat_[node];
+    const std::uint32_t balanced = balance(node);
+    update_node(balanced);
+    const bool rotated = rotate(balanced, fat_.data(), 0.0f);
+    // Nothing above can change once a node keeps its place, height and fat box: every ancestor's
+    // height and box are functions of its children's. This early out keeps a re-insertion local.
+    if (balanced == node && !rotated && height_[node] == old_height && fat_[node] == old_fat) return;
+    node = parent_[balanced];
   }
 }
 
@@ -261,7 +278,11 @@ std::uint32_t DynamicTree::balance(std::uint32_t a) {
   const int side = bal > 1 ? 1 : 0;
   const std::uint32_t x = links_[a].child[side];
   const std::uint32_t f = links_[x].child[0], g = links_[x].child[1];
-  const bool keep_f = height_[f] >= height_[g];
+  // With equal heights either grandchild may go down; the one that makes a's new box smaller does.
+  const std::uint32_t y = links_[a].child[1 - side];
+  const bool keep_f = height_[f] != height_[g]
+                          ? height_[f] > height_[g]
+                          : half_area(merge(fat_[y], fat_[g])) <= half_area(merge(fat_[y], fat_[f]));
   const std::uint32_t big = keep_f ? f : g, small = keep_f ? g : f;
   const std::uint32_t up = parent_[a];
   parent_[x] = up;
@@ -281,12 +302,12 @@ std::uint32_t DynamicTree::balance(std::uint32_t a) {
   return x;
 }
 
-void DynamicTree::rotate(std::uint32_t a) {
+bool DynamicTree::rotate(std::uint32_t a, const Aabb* boxes, float min_gain) {
   // Tree rotations (Kopta, Ize, Spjut, Brunvand, Davis & Kensler 2012; Box2D v3 b2RotateNodes): swap a
   // child with a grandchild on the other side when that shrinks the surface area of the node that
   // changes. a's own box holds the same leaves either way. A swap is only taken when it keeps both
   // changed nodes balanced and leaves a's height as it was, so the AVL rebalancing above is unaffected.
-  if (height_[a] < 2) return;
+  if (height_[a] < 2) return false;
   float best_gain = 0;
   int best_side = -1, best_grand = -1;
   for (int side = 0; side < 2; ++side) {
@@ -294,21 +315,21 @@ void DynamicTree::rotate(std::uint32_t a) {
     const std::uint32_t down = links_[a].child[1 - side];
     const std::uint32_t s = links_[a].child[side];
     if (height_[s] == 0) continue;
-    const float area_s = half_area(fat_[s]);
+    const float area_s = half_area(boxes[s]);
     for (int gi = 0; gi < 2; ++gi) {
       const std::uint32_t up = links_[s].child[gi], keep = links_[s].child[1 - gi];
       const int h_s = 1 + (height_[down] > height_[keep] ? height_[down] : height_[keep]);
       if (std::abs(height_[down] - height_[keep]) > 1 || std::abs(height_[up] - h_s) > 1) continue;
       if (1 + (height_[up] > h_s ? height_[up] : h_s) != height_[a]) continue;
-      const float gain = area_s - half_area(merge(fat_[down], fat_[keep]));
-      if (gain > best_gain) {
+      const float gain = area_s - half_area(merge(boxes[down], boxes[keep]));
+      if (gain > best_gain && gain > min_gain * area_s) {
         best_gain = gain;
         best_side = side;
         best_grand = gi;
       }
     }
   }
-  if (best_side < 0) return;
+  if (best_side < 0) return false;
   const std::uint32_t s = links_[a].child[best_side];
   const std::uint32_t down = links_[a].child[1 - best_side];
   const std::uint32_t up = links_[s].child[best_grand];
@@ -318,13 +339,18 @@ void DynamicTree::rotate(std::uint32_t a) {
   parent_[down] = s;
   update_node(s);
   update_node(a);
+  boxes_[s] = merge(boxes_[down], boxes_[links_[s].child[1 - best_grand]]);
   dirty_ = true;
+  return true;
 }
 
 void DynamicTree::refit() {
   if (!dirty_) return;
-  dirty_ = false;
-  if (root_ == kNullNode) return;
+  if (root_ == kNullNode) {
+    dirty_ = false;
+    return;
+  }
+  const bool rotate_now = config_.rotation_period > 0 && ++refits_ % config_.rotation_period == 0;
   // Breadth-first order puts every parent before its children; walking it backwards refits children
   // first.
   scratch_.clear();
@@ -339,8 +365,13 @@ void DynamicTree::refit() {
     const std::uint32_t n = scratch_[i];
     const Link& l = links_[n];
     if (l.child[0] == kNullNode) continue;
+    // Every node below n is refitted by now, so a rotation can be judged on the tight boxes, the ones
+    // that traversal pays for (Kopta et al. 2012 rotate the whole tree each frame the same way). n's
+    // leaves, height and box stay the same, so nothing above notices.
+    if (rotate_now && height_[n] >= 2) (void)rotate(n, boxes_.data(), config_.min_rotation_gain);
     boxes_[n] = merge(boxes_[l.child[0]], boxes_[l.child[1]]);
   }
+  dirty_ = false;
 }
 
 void DynamicTree::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out) const {

@@ -37,9 +37,17 @@ namespace cw::spatial {
 class DynamicTree {
  public:
   struct Config {
-    float margin = 0.25f;     // m added on every side of a fat box
-    float prediction = 4.0f;  // fat boxes reach this many displacements ahead of the box
-    float max_reach = 8.0f;   // m: cap on the predicted stretch per axis, so a teleport is not stretched
+    float margin = 0.25f;  // m added on every side of a fat box
+    // Fat boxes reach this many displacements (frames of motion) ahead. Measured with 10,000 cars at
+    // 22-33 m/s, 60 Hz (spatial_bench): 4 → 2,000 re-insertions per frame, 1.8 ms; 12 → 770, 1.0 ms;
+    // 16 → 580, 0.8 ms but a worse tree.
+    float prediction = 12.0f;
+    float max_reach = 16.0f;  // m: a predicted stretch beyond this is a teleport and is not applied
+    // Every rotation_period-th refit() (0: never) also offers every internal node a rotation judged on
+    // tight boxes, taken when it shrinks the changed child's area by more than min_rotation_gain (the
+    // threshold keeps nodes from flapping between two near-equal layouts).
+    std::uint32_t rotation_period = 2;
+    float min_rotation_gain = 0.05f;
   };
 
   DynamicTree() = default;
@@ -106,7 +114,7 @@ class DynamicTree {
   std::uint32_t find_best_sibling(const Aabb& box) const;
   void fix_upwards(std::uint32_t node);
   std::uint32_t balance(std::uint32_t a);
-  void rotate(std::uint32_t a);
+  bool rotate(std::uint32_t a, const Aabb* boxes, float min_gain);
   void replace_child(std::uint32_t parent, std::uint32_t old_child, std::uint32_t new_child);
   void update_node(std::uint32_t node);
   Aabb fatten(const Aabb& box, const Vec3& displacement, float extra) const;
@@ -126,6 +134,7 @@ class DynamicTree {
   std::uint32_t proxies_ = 0;
   std::uint32_t free_count_ = 0;
   bool dirty_ = false;
+  std::uint32_t refits_ = 0;
   std::vector<std::uint32_t> scratch_;  // refit order, kept to avoid allocation per frame
 };
 

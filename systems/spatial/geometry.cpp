@@ -26,6 +26,10 @@ const char* to_string(SpatialErrc code) {
 SpatialStatus check_box(const Aabb& box, const char* what, std::uint32_t user) {
   static constexpr const char* kField[6] = {"min.x", "min.y", "min.z", "max.x", "max.y", "max.z"};
   const float v[6] = {box.min.x, box.min.y, box.min.z, box.max.x, box.max.y, box.max.z};
+  // The common case in one pass: NaN fails every comparison, so it falls through to the slow path too.
+  bool sound = box.min.x <= box.max.x && box.min.y <= box.max.y && box.min.z <= box.max.z;
+  for (const float x : v) sound &= x >= -kMaxCoordinate && x <= kMaxCoordinate;
+  if (sound) return SpatialStatus::ok();
   for (int i = 0; i < 6; ++i) {
     if (std::isnan(v[i]) || std::isinf(v[i])) {
       return {SpatialErrc::non_finite_box, std::string(what) + " (user " + std::to_string(user) + "): box " +
