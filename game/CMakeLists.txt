@@ -1,7 +1,24 @@
-# The driving game and its command line.
+# The driving game, its content generators and its command line.
+add_library(cw_content STATIC content/vehicle_shapes.cpp)
+target_include_directories(cw_content PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cw_content PUBLIC cw_assets glm::glm)
+
+# Default vehicles and props are generated at build time into build/assets/ (not committed).
+add_executable(clearway-assetgen tools/assetgen.cpp)
+target_link_libraries(clearway-assetgen PRIVATE cw_content)
+set(generated_assets ${CMAKE_BINARY_DIR}/assets/vehicles/sedan.glb ${CMAKE_BINARY_DIR}/assets/vehicles/van.glb
+    ${CMAKE_BINARY_DIR}/assets/props/tree.glb ${CMAKE_BINARY_DIR}/assets/props/noise_barrier.glb
+    ${CMAKE_BINARY_DIR}/assets/props/building.glb)
+add_custom_command(OUTPUT ${generated_assets}
+  COMMAND clearway-assetgen --out ${CMAKE_BINARY_DIR}/assets
+  DEPENDS clearway-assetgen
+  COMMENT "Generating default vehicles and props")
+add_custom_target(default_assets ALL DEPENDS ${generated_assets})
+
 add_library(cw_game STATIC demo_scene.cpp)
 target_include_directories(cw_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cw_game PUBLIC cw_engine cw_render glm::glm)
+target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_content glm::glm)
 
 add_executable(clearway main.cpp)
 target_link_libraries(clearway PRIVATE cw_game cw_engine)
+add_dependencies(clearway default_assets)

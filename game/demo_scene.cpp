@@ -6,10 +6,12 @@
 #include <vector>
 
 #include "assets/mesh_data.hpp"
+#include "content/vehicle_shapes.hpp"
 #include "ecs/world.hpp"
 #include "gfx/device.hpp"
 #include "gfx/gl_context.hpp"
 #include "render/components.hpp"
+#include "render/model_upload.hpp"
 #include "render/renderer.hpp"
 #include "scene/components.hpp"
 
@@ -65,14 +67,13 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   if (!renderer.init(error)) return nullptr;
   renderer.lighting().fog_distance_m = 450.0;
 
-  const std::vector<std::uint8_t> road_px = road_texture(64, 128);
+  const std::vector<std::uint8_t> road_px = road_texture(256, 512);
   gfx::TextureDesc td;
-  td.width = 64;
-  td.height = 128;
+  td.width = 256;
+  td.height = 512;
   td.rgba = road_px.data();
   const std::uint32_t road_material = renderer.add_material({glm::vec4(1.0f), device.create_texture(td)});
   const std::uint32_t grass_material = renderer.add_material({{0.30f, 0.52f, 0.25f, 1.0f}, {}});
-  const std::uint32_t paint_material = renderer.add_material({glm::vec4(1.0f), {}});
 
   auto upload = [&device](const assets::MeshData& m) { return device.create_mesh(m.vertices, m.indices); };
   const float strip = 1500.0f;  // m
@@ -80,15 +81,24 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   for (gfx::Vertex& v : road.vertices) v.uv[1] *= strip / kMarkingPeriod;  // one texture period per 12 m
   const gfx::MeshId road_mesh = upload(road);
   const gfx::MeshId ground_mesh = upload(assets::make_ground_quad(3000.0f, strip));
-  const gfx::MeshId car_mesh =
-      upload(assets::make_box({0.9f, 0.72f, 2.3f}));  // 1.8 × 1.45 × 4.6 m (DESIGN.md §9)
+  // The default vehicles, generated in memory (the build also writes them to build/assets/vehicles/).
+  render::UploadOptions upload_options;
+  upload_options.cache_dir = options.lod_cache_dir;
+  upload_options.tinted_materials = {"paint"};
+  const std::uint32_t sedan =
+      render::upload_model(device, renderer, content::make_vehicle(content::sedan()), upload_options, error);
+  const std::uint32_t van =
+      sedan ? render::upload_model(device, renderer, content::make_vehicle(content::van()), upload_options,
+                                   error)
+            : 0;
+  if (!sedan || !van) return nullptr;
 
   scene->world_ = std::make_unique<ecs::World>();
   ecs::World& w = *scene->world_;
-  auto add_static = [&w](gfx::MeshId mesh, std::uint32_t material, glm::dvec3 pos) {
+  auto add_static = [&w, &renderer](gfx::MeshId mesh, std::uint32_t material, glm::dvec3 pos) {
     const ecs::Entity e = w.create();
     w.add<scene::Transform>(e, scene::Transform{pos, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
-    w.add<render::Renderable>(e, render::Renderable{mesh, material, glm::vec4(1.0f)});
+    w.add<render::Renderable>(e, render::Renderable{renderer.add_mesh(mesh, material), glm::vec4(1.0f)});
     w.add<FollowsCamera>(e);
   };
   add_static(ground_mesh, grass_material, {0.0, 0.0, 0.0});
@@ -107,10 +117,12 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   for (std::uint32_t i = 0; i < options.cars; ++i) {
     const ecs::Entity car = w.create();
     const double x = (static_cast<double>(lane(rng)) - 1.0) * kLaneWidth;
-    w.add<scene::Transform>(car,
-                            scene::Transform{{x, 0.72, along(rng)}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
+    // Models face +z (glTF); traffic drives towards −z, so turn them half a revolution about +y.
+    const glm::quat heading = glm::angleAxis(3.14159265f, glm::vec3(0.0f, 1.0f, 0.0f));
+    w.add<scene::Transform>(car, scene::Transform{{x, 0.0, along(rng)}, heading, glm::vec3(1.0f)});
     w.add<Speed>(car, speed(rng));
-    w.add<render::Renderable>(car, render::Renderable{car_mesh, paint_material, palette[i % 5]});
+    const bool is_van = rng() % 10 < 3;  // 30% vans
+    w.add<render::Renderable>(car, render::Renderable{is_van ? van : sedan, palette[i % 5]});
   }
   const ecs::Entity ego = w.create();
   w.add<scene::Transform>(ego, scene::Transform{{0.0, 0.0, 20.0}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});

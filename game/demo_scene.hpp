@@ -18,9 +18,10 @@ class GlContext;
 namespace cw::game {
 
 struct DemoOptions {
-  std::uint32_t cars = 24;  // boxes driving on the road
-  std::uint64_t seed = 1;   // car placement and speeds
-  double ego_speed = 25.0;  // m/s of the camera car
+  std::uint32_t cars = 24;    // boxes driving on the road
+  std::uint64_t seed = 1;     // car placement and speeds
+  double ego_speed = 25.0;    // m/s of the camera car
+  std::string lod_cache_dir;  // empty: the user's cache folder (render::default_lod_cache_dir)
 };
 
 // Owns the demo's World (entities and systems) and its GL resources. Needs a current GL context.

@@ -9,6 +9,7 @@ in vec4 v_colour;
 flat in uint v_id;
 
 uniform vec4 u_base_colour;
+uniform float u_tinted;      // 1: the instance tint applies to this material, 0: it does not
 uniform int u_has_texture;
 uniform sampler2D u_texture;
 uniform vec3 u_sun_dir;      // towards the sun, unit
@@ -20,7 +21,7 @@ uniform float u_fog_density; // 1/m; 0 disables fog
 out vec4 o_colour;
 
 void main() {
-  vec4 base = u_base_colour * v_colour;
+  vec4 base = u_base_colour * mix(vec4(1.0), v_colour, u_tinted);
   if (u_has_texture != 0) base *= texture(u_texture, v_uv);
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;

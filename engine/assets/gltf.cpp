@@ -2,6 +2,7 @@
 
 #include <tiny_gltf.h>
 
+#include <cstddef>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -510,6 +511,107 @@ bool load_gltf(const std::string& path, const GltfOptions& options, Model& out, 
   }
   for (int root : m.roots) m.bounds.grow(m.nodes[static_cast<std::size_t>(root)].bounds);
   out = std::move(m);
+  return true;
+}
+
+namespace {
+// Appends `bytes` to buffer 0 as a new buffer view (4-byte aligned) and returns its index.
+int add_view(tinygltf::Model& g, const void* data, std::size_t bytes, int target) {
+  std::vector<unsigned char>& buf = g.buffers[0].data;
+  while (buf.size() % 4) buf.push_back(0);
+  tinygltf::BufferView v;
+  v.buffer = 0;
+  v.byteOffset = buf.size();
+  v.byteLength = bytes;
+  v.target = target;
+  const auto* p = static_cast<const unsigned char*>(data);
+  buf.insert(buf.end(), p, p + bytes);
+  g.bufferViews.push_back(v);
+  return static_cast<int>(g.bufferViews.size() - 1);
+}
+
+int add_accessor(tinygltf::Model& g, int view, std::size_t offset, int component, int type,
+                 std::size_t count) {
+  tinygltf::Accessor a;
+  a.bufferView = view;
+  a.byteOffset = offset;
+  a.componentType = component;
+  a.type = type;
+  a.count = count;
+  g.accessors.push_back(a);
+  return static_cast<int>(g.accessors.size() - 1);
+}
+}  // namespace
+
+bool write_glb(const std::string& path, const Model& model, std::string& error) {
+  tinygltf::Model g;
+  g.asset.version = "2.0";
+  g.asset.generator = "Clearway";
+  g.buffers.resize(1);
+  for (const ModelMaterial& mat : model.materials) {
+    tinygltf::Material gm;
+    gm.name = mat.name;
+    gm.doubleSided = mat.double_sided;
+    gm.pbrMetallicRoughness.baseColorFactor = {mat.base_colour.r, mat.base_colour.g, mat.base_colour.b,
+                                               mat.base_colour.a};
+    g.materials.push_back(gm);
+  }
+  for (const ModelMesh& mesh : model.meshes) {
+    tinygltf::Mesh gm;
+    gm.name = mesh.name;
+    for (const ModelPrimitive& prim : mesh.primitives) {
+      const MeshData& m = prim.mesh;
+      if (m.vertices.empty() || m.indices.empty()) {
+        error = path + ": mesh '" + mesh.name + "' has an empty primitive";
+        return false;
+      }
+      // Interleaved vertices in one view (stride 32), as the Vertex struct lays them out.
+      const int vview = add_view(g, m.vertices.data(), m.vertices.size() * sizeof(gfx::Vertex),
+                                 TINYGLTF_TARGET_ARRAY_BUFFER);
+      g.bufferViews[static_cast<std::size_t>(vview)].byteStride = sizeof(gfx::Vertex);
+      const int iview =
+          add_view(g, m.indices.data(), m.indices.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+      tinygltf::Primitive gp;
+      gp.mode = TINYGLTF_MODE_TRIANGLES;
+      gp.material = prim.material;
+      const int pos = add_accessor(g, vview, offsetof(gfx::Vertex, position), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                   TINYGLTF_TYPE_VEC3, m.vertices.size());
+      const math::Aabb b = m.bounds();
+      g.accessors[static_cast<std::size_t>(pos)].minValues = {b.min.x, b.min.y, b.min.z};
+      g.accessors[static_cast<std::size_t>(pos)].maxValues = {b.max.x, b.max.y, b.max.z};
+      gp.attributes["POSITION"] = pos;
+      gp.attributes["NORMAL"] =
+          add_accessor(g, vview, offsetof(gfx::Vertex, normal), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                       TINYGLTF_TYPE_VEC3, m.vertices.size());
+      gp.attributes["TEXCOORD_0"] =
+          add_accessor(g, vview, offsetof(gfx::Vertex, uv), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2,
+                       m.vertices.size());
+      gp.indices = add_accessor(g, iview, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                m.indices.size());
+      gm.primitives.push_back(gp);
+    }
+    g.meshes.push_back(gm);
+  }
+  for (const ModelNode& node : model.nodes) {
+    tinygltf::Node gn;
+    gn.name = node.name;
+    gn.mesh = node.mesh;
+    gn.children = node.children;
+    const float* m = glm::value_ptr(node.local);
+    bool identity = true;
+    for (int i = 0; i < 16; ++i) identity = identity && m[i] == ((i % 5 == 0) ? 1.0f : 0.0f);
+    if (!identity) gn.matrix.assign(m, m + 16);
+    g.nodes.push_back(gn);
+  }
+  tinygltf::Scene scene;
+  scene.nodes = model.roots;
+  g.scenes.push_back(scene);
+  g.defaultScene = 0;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToFile(&g, path, false, true, false, true)) {
+    error = path + ": cannot write the .glb (does the folder exist and is it writable?)";
+    return false;
+  }
   return true;
 }
 

@@ -79,6 +79,11 @@ struct Model {
   std::uint32_t triangles() const;             // over all meshes drawn by nodes
 };
 
+// Writes `model` as a binary .glb: meshes (positions with bounds, normals, UVs, u32 indices), materials
+// (base-colour factor; textures are not written), and the node tree with each node's local matrix.
+// False with `error` naming the file on failure.
+bool write_glb(const std::string& path, const Model& model, std::string& error);
+
 // Loads `path` (.gltf or .glb by extension). On failure returns false, leaves `out` empty and sets
 // `error` to a message that begins with the file name.
 bool load_gltf(const std::string& path, const GltfOptions& options, Model& out, std::string& error);

@@ -8,11 +8,11 @@
 
 namespace cw::render {
 
-// Something the renderer can draw: a mesh, a material from Renderer::add_material(), and a tint that
-// multiplies the material's base colour (per instance, so tinted copies still batch).
+// Something the renderer can draw: a model registered with Renderer::add_model() or add_mesh() (all of
+// its parts and LOD levels), and a tint that multiplies every part's base colour (per instance, so tinted
+// copies still batch).
 struct Renderable {
-  gfx::MeshId mesh;
-  std::uint32_t material = 0;
+  std::uint32_t model = 0;
   glm::vec4 tint{1.0f};
 };
 

@@ -43,11 +43,46 @@ bool Renderer::init(std::string& error) {
   loc_.ambient = device_.uniform(shade_, "u_ambient");
   loc_.sky = device_.uniform(shade_, "u_sky");
   loc_.fog_density = device_.uniform(shade_, "u_fog_density");
+  loc_.tinted = device_.uniform(shade_, "u_tinted");
   ids_view_proj_ = device_.uniform(ids_, "u_view_proj");
   device_.set_uniform(shade_, loc_.texture, 0);
   instances_ = device_.create_buffer(64 * sizeof(gfx::Instance), nullptr, true);
-  materials_.push_back(Material{});  // material 0: plain white
+  materials_.push_back(Material{});                         // material 0: plain white
+  models_.push_back(RenderModel{{{}}, math::Aabb{}, {0}});  // model 0: nothing
   return true;
+}
+
+std::uint32_t Renderer::add_model(RenderModel model) {
+  if (model.lods.empty()) model.lods.emplace_back();
+  model.lod_triangles.clear();
+  for (const auto& level : model.lods) {
+    std::uint32_t tris = 0;
+    for (const RenderPart& p : level) tris += device_.mesh_info(p.mesh).indices / 3;
+    model.lod_triangles.push_back(tris);
+  }
+  models_.push_back(std::move(model));
+  return static_cast<std::uint32_t>(models_.size() - 1);
+}
+
+std::uint32_t Renderer::add_mesh(gfx::MeshId mesh, std::uint32_t material) {
+  RenderModel m;
+  m.lods.push_back({RenderPart{mesh, material, glm::mat4(1.0f)}});
+  return add_model(std::move(m));
+}
+
+std::uint32_t Renderer::lod_for(ecs::Entity e, const RenderModel& m, const glm::vec3& rel, float scale,
+                                const CameraView& view) {
+  if (!lod_enabled_ || m.lods.size() < 2 || m.bounds.empty()) return 0;
+  const std::uint32_t i = e.index();
+  if (i >= lod_state_.size()) lod_state_.resize(i + 1, 0);
+  const float radius = 0.5f * glm::length(m.bounds.extent()) * scale;
+  const float distance = glm::length(rel + m.bounds.centre() * scale);
+  const float fov = 2.0f * std::atan(1.0f / view.proj[1][1]);
+  std::uint32_t level =
+      lod_.select(lod_state_[i], assets::projected_diameter_px(radius, distance, fov, view.height));
+  level = std::min<std::uint32_t>(level, static_cast<std::uint32_t>(m.lods.size() - 1));
+  lod_state_[i] = static_cast<std::uint8_t>(level);
+  return level;
 }
 
 std::uint32_t Renderer::add_material(const Material& material) {
@@ -76,27 +111,34 @@ bool Renderer::camera_view(ecs::World& world, int width, int height, CameraView&
 
 void Renderer::gather(ecs::World& world, const CameraView& view, bool all) {
   items_.clear();
+  drawn_entities_ = 0;
   world.view<scene::Transform, Renderable>().each(
       [&](ecs::Entity e, const scene::Transform& t, const Renderable& r) {
         if (!all) {
           if (const scene::Visibility* v = world.try_get<scene::Visibility>(e); v && !v->visible) return;
         }
-        Item item;
-        item.mesh = r.mesh;
-        item.material = r.material < materials_.size() ? r.material : 0;
-        item.key = (static_cast<std::uint64_t>(item.material) << 32) | r.mesh.id;
+        const RenderModel& model = r.model < models_.size() ? models_[r.model] : models_[0];
         // Camera-relative translation computed in double, then rounded once to float.
         const glm::vec3 rel(t.position - view.eye);
-        const glm::mat4 model =
+        const glm::mat4 entity =
             glm::scale(glm::translate(glm::mat4(1.0f), rel) * glm::mat4_cast(t.rotation), t.scale);
-        std::copy(&model[0][0], &model[0][0] + 16, item.instance.model);
-        item.instance.colour[0] = r.tint.r;
-        item.instance.colour[1] = r.tint.g;
-        item.instance.colour[2] = r.tint.b;
-        item.instance.colour[3] = r.tint.a;
-        item.instance.id = e.index() + 1;
-        item.instance.pad[0] = item.instance.pad[1] = item.instance.pad[2] = 0;
-        items_.push_back(item);
+        const std::uint32_t level = lod_for(e, model, rel, std::max({t.scale.x, t.scale.y, t.scale.z}), view);
+        for (const RenderPart& part : model.lods[level]) {
+          Item item;
+          item.mesh = part.mesh;
+          item.material = part.material < materials_.size() ? part.material : 0;
+          item.key = (static_cast<std::uint64_t>(item.material) << 32) | part.mesh.id;
+          const glm::mat4 m = entity * part.local;
+          std::copy(&m[0][0], &m[0][0] + 16, item.instance.model);
+          item.instance.colour[0] = r.tint.r;
+          item.instance.colour[1] = r.tint.g;
+          item.instance.colour[2] = r.tint.b;
+          item.instance.colour[3] = r.tint.a;
+          item.instance.id = e.index() + 1;
+          item.instance.pad[0] = item.instance.pad[1] = item.instance.pad[2] = 0;
+          items_.push_back(item);
+        }
+        ++drawn_entities_;
       });
   // Stable on equal keys, and entity order is deterministic, so draw order is reproducible.
   std::stable_sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) { return a.key < b.key; });
@@ -120,16 +162,18 @@ RenderStats Renderer::submit(bool ids) {
       device_.set_uniform(shade_, loc_.base_colour, m.base_colour);
       const bool textured = device_.bind_texture(0, m.texture);
       device_.set_uniform(shade_, loc_.has_texture, textured ? 1 : 0);
+      device_.set_uniform(shade_, loc_.tinted, m.tinted ? 1.0f : 0.0f);
       bound_material = first.material;
     }
     const auto count = static_cast<std::uint32_t>(end - begin);
     if (device_.draw_instanced(first.mesh, instances_, static_cast<std::uint32_t>(begin), count)) {
-      stats.drawn_objects += count;
+      stats.drawn_parts += count;
       stats.drawn_triangles += static_cast<std::uint64_t>(device_.mesh_info(first.mesh).indices / 3) * count;
       ++stats.draw_calls;
     }
     begin = end;
   }
+  stats.drawn_objects = drawn_entities_;
   return stats;
 }
 

@@ -1,8 +1,10 @@
 // The renderer: draws the visible Renderables of a World from its active camera.
 //
-// Per frame it gathers every entity with scene::Transform + Renderable whose scene::Visibility (if any)
-// says visible, sorts them by (material, mesh), uploads one Instance per entity into a dynamic buffer and
-// issues one instanced draw per (material, mesh) run. Entities without a Visibility component are drawn:
+// A model is a list of parts (mesh, material, transform relative to the entity) per LOD level. Per frame
+// the renderer gathers every entity with scene::Transform + Renderable whose scene::Visibility (if any)
+// says visible, picks each one's LOD level from its projected size (with hysteresis), expands the level's
+// parts, sorts them by (material, mesh), uploads one Instance per part into a dynamic buffer and issues
+// one instanced draw per (material, mesh) run. Entities without a Visibility component are drawn:
 // until a visibility system runs, everything is visible. The same batches also drive the object-id pass
 // (render_ids), which the oracle and the error metrics of DESIGN.md §5 read back as pixel counts.
 //
@@ -18,9 +20,11 @@
 #include <string>
 #include <vector>
 
+#include "assets/lod.hpp"
 #include "ecs/entity.hpp"
 #include "gfx/device.hpp"
 #include "gfx/handle.hpp"
+#include "math/aabb.hpp"
 
 namespace cw::ecs {
 class World;
@@ -31,6 +35,19 @@ namespace cw::render {
 struct Material {
   glm::vec4 base_colour{1.0f};  // multiplies the texture, in display space
   gfx::TextureId texture;       // optional
+  bool tinted = true;           // whether Renderable::tint applies (paint: yes; glass, tyres, lights: no)
+};
+
+struct RenderPart {
+  gfx::MeshId mesh;
+  std::uint32_t material = 0;
+  glm::mat4 local{1.0f};  // part → entity (e.g. a wheel node's transform)
+};
+
+struct RenderModel {
+  std::vector<std::vector<RenderPart>> lods;  // lods[0] is the full-detail level; at least one
+  math::Aabb bounds;                          // entity space, over all parts of level 0
+  std::vector<std::uint32_t> lod_triangles;   // per level, filled by add_model
 };
 
 struct Lighting {
@@ -52,7 +69,8 @@ struct CameraView {
 };
 
 struct RenderStats {
-  std::uint32_t drawn_objects = 0;
+  std::uint32_t drawn_objects = 0;  // entities
+  std::uint32_t drawn_parts = 0;    // instances submitted
   std::uint64_t drawn_triangles = 0;
   std::uint32_t draw_calls = 0;
 };
@@ -68,6 +86,14 @@ class Renderer {
   bool init(std::string& error);
 
   std::uint32_t add_material(const Material& material);
+  // Registers a model and returns its id for Renderable::model. Model 0 is reserved (draws nothing).
+  std::uint32_t add_model(RenderModel model);
+  // A one-part, one-level model.
+  std::uint32_t add_mesh(gfx::MeshId mesh, std::uint32_t material);
+  const RenderModel* model(std::uint32_t id) const { return id < models_.size() ? &models_[id] : nullptr; }
+  // LOD selection by projected size; `lod_enabled = false` always draws level 0.
+  assets::LodSelector& lod_selector() { return lod_; }
+  void set_lod_enabled(bool on) { lod_enabled_ = on; }
   // What the latest render() drew.
   const RenderStats& last_stats() const { return last_stats_; }
   Lighting& lighting() { return lighting_; }
@@ -92,6 +118,8 @@ class Renderer {
     std::uint32_t material;
     gfx::Instance instance;
   };
+  std::uint32_t lod_for(ecs::Entity e, const RenderModel& m, const glm::vec3& rel, float scale,
+                        const CameraView& view);
   void gather(ecs::World& world, const CameraView& view, bool all);
   RenderStats submit(bool ids);
 
@@ -99,13 +127,18 @@ class Renderer {
   gfx::ProgramId shade_, ids_;
   gfx::BufferId instances_;
   std::vector<Material> materials_;
+  std::vector<RenderModel> models_;
+  std::vector<std::uint8_t> lod_state_;  // last level per entity index (hysteresis needs it)
+  assets::LodSelector lod_;
+  bool lod_enabled_ = true;
+  std::uint32_t drawn_entities_ = 0;
   std::vector<Item> items_;
   std::vector<gfx::Instance> upload_;
   Lighting lighting_;
   RenderStats last_stats_;
   struct {
     int view_proj = -1, base_colour = -1, has_texture = -1, texture = -1, sun_dir = -1, sun_colour = -1,
-        ambient = -1, sky = -1, fog_density = -1;
+        ambient = -1, sky = -1, fog_density = -1, tinted = -1;
   } loc_;
   int ids_view_proj_ = -1;
   std::vector<std::uint32_t> id_pixels_;

@@ -42,9 +42,11 @@ class QueryTest : public test::GlTest {
     world_.add<scene::Transform>(
         wall, scene::Transform{glm::dvec3(0, 0, -10), glm::quat(1, 0, 0, 0), glm::vec3(1)});
     world_.add<render::Renderable>(
-        wall, render::Renderable{device_->create_mesh(assets::make_wall_quad(20, 10).vertices,
-                                                      assets::make_wall_quad(20, 10).indices),
-                                 0, glm::vec4(1)});
+        wall,
+        render::Renderable{renderer_->add_mesh(device_->create_mesh(assets::make_wall_quad(20, 10).vertices,
+                                                                    assets::make_wall_quad(20, 10).indices),
+                                               0),
+                           glm::vec4(1)});
     const ecs::Entity cam = world_.create();
     world_.add<scene::Transform>(cam, scene::Transform{});
     world_.add<render::Camera>(cam);

@@ -17,6 +17,8 @@ using namespace cw;
 
 namespace {
 
+render::Renderer* g_renderer = nullptr;  // the renderer of the running test, for add_object
+
 gfx::MeshId upload(gfx::Device& d, const assets::MeshData& m) {
   return d.create_mesh(m.vertices, m.indices);
 }
@@ -25,7 +27,7 @@ ecs::Entity add_object(ecs::World& w, gfx::MeshId mesh, std::uint32_t material, 
                        glm::vec4 tint = glm::vec4(1.0f), glm::quat rot = glm::quat(1, 0, 0, 0)) {
   const ecs::Entity e = w.create();
   w.add<scene::Transform>(e, scene::Transform{pos, rot, glm::vec3(1.0f)});
-  w.add<render::Renderable>(e, render::Renderable{mesh, material, tint});
+  w.add<render::Renderable>(e, render::Renderable{g_renderer->add_mesh(mesh, material), tint});
   return e;
 }
 
@@ -76,6 +78,7 @@ class RenderTest : public test::GlTest {
     render::Renderer renderer(device);
     std::string error;
     EXPECT_TRUE(renderer.init(error)) << error;
+    g_renderer = &renderer;
     ecs::World w;
     build_scene(w, device, renderer, offset);
     render::CameraView view;
@@ -135,6 +138,7 @@ TEST_F(RenderTest, instances_of_one_mesh_and_material_are_one_draw_call) {
   render::Renderer renderer(device);
   std::string error;
   ASSERT_TRUE(renderer.init(error)) << error;
+  g_renderer = &renderer;
   ecs::World w;
   const gfx::MeshId box = upload(device, assets::make_box({0.5f, 0.5f, 0.5f}));
   for (int i = 0; i < 10; ++i) add_object(w, box, 0, glm::dvec3(i * 2.0 - 9.0, 0.0, -15.0));
@@ -158,6 +162,7 @@ TEST_F(IdPassTest, quad_covering_a_known_rectangle_counts_its_pixels) {
   render::Renderer renderer(device);
   std::string error;
   ASSERT_TRUE(renderer.init(error)) << error;
+  g_renderer = &renderer;
   ecs::World w;
   // With a 90° vertical field of view and a square target, the plane at 1 m spans [-1, 1] in x and y.
   // A 1 × 1 m quad centred there covers NDC [-0.5, 0.5]², i.e. pixel columns and rows 16..47 of 64:
@@ -193,6 +198,7 @@ TEST_F(IdPassTest, entities_marked_invisible_are_not_drawn) {
   render::Renderer renderer(device);
   std::string error;
   ASSERT_TRUE(renderer.init(error)) << error;
+  g_renderer = &renderer;
   ecs::World w;
   const gfx::MeshId quad = upload(device, assets::make_wall_quad(1.0f, 1.0f));
   const ecs::Entity e = add_object(w, quad, 0, glm::dvec3(0.0, 0.0, -1.0));
