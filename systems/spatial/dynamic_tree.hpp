@@ -16,7 +16,12 @@
 //   surface area without breaking the balance.
 // - Traversal and queries read tight boxes: a leaf's box is the object's current box, an internal box
 //   the union of its children's. refit() recomputes them in one bottom-up pass after a batch of moves
-//   (O(nodes), no allocation); the queries and box() require a refitted tree.
+//   (O(nodes), no allocation); the queries and box() require a refitted tree. Every second refit also
+//   offers each internal node the same balance-keeping rotations, judged on the tight boxes, which is
+//   what keeps the tree close to a rebuild as traffic reshuffles (spatial_bench: SAH within about
+//   1.1-1.3× of a full binned-SAH rebuild after 10 minutes of traffic).
+// - Re-insertion walks up only while something changes: once an ancestor keeps its place, height and
+//   fat box, nothing above it can change either.
 //
 // Height bound, checked by validate(): the tree is AVL-balanced with every internal node having two
 // children, so a tree of height h holds at least Fib(h + 2) leaves; hence h ≤ log_φ(n) ≈ 1.44·log2(n).

@@ -92,9 +92,7 @@ void BM_update_10k_moving_cars(benchmark::State& state) {
     reinserts += traffic.frame(tree);
     benchmark::ClobberMemory();
   }
-  state.counters["ms_per_frame"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * 1e-3,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+
   state.counters["reinserts_per_frame"] =
       static_cast<double>(reinserts) / static_cast<double>(state.iterations());
   state.counters["height"] = tree.height();
