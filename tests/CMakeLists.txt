@@ -65,3 +65,10 @@ foreach(system spatial render assets)
     add_subdirectory(${system})
   endif()
 endforeach()
+
+# The game's default content (vehicles, props) and the .glb files the build generates from it.
+cw_test(cw_test_content unit game/content_test.cpp)
+target_link_libraries(cw_test_content PRIVATE cw_content)
+add_dependencies(cw_test_content default_assets)
+target_compile_definitions(cw_test_content PRIVATE CW_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+                                                   CW_GENERATED_ASSETS="${CMAKE_BINARY_DIR}/assets")

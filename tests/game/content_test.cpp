@@ -1,0 +1,135 @@
+// The default vehicles and props: sizes, triangle budgets, separate wheel nodes, closed bodies, and the
+// .glb files the build generates.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+
+#include "assets/gltf.hpp"
+#include "assets/lod.hpp"
+#include "content/vehicle_shapes.hpp"
+
+using namespace cw;
+
+namespace {
+
+// Counts the edges of `m` (after welding) used by other than exactly two triangles: 0 for a closed surface.
+std::size_t open_edges(const assets::MeshData& m) {
+  const assets::MeshData w = assets::weld(m, 1e-5f);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+  for (std::size_t t = 0; t < w.indices.size(); t += 3) {
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t a = w.indices[t + static_cast<std::size_t>(k)],
+                    b = w.indices[t + static_cast<std::size_t>((k + 1) % 3)];
+      if (a > b) std::swap(a, b);
+      ++uses[{a, b}];
+    }
+  }
+  std::size_t open = 0;
+  for (const auto& [edge, n] : uses) open += n != 2;
+  return open;
+}
+
+const assets::ModelNode& node(const assets::Model& m, const char* name) {
+  const int i = m.find_node(name);
+  EXPECT_GE(i, 0) << name;
+  return m.nodes[static_cast<std::size_t>(i < 0 ? 0 : i)];
+}
+
+}  // namespace
+
+TEST(DefaultVehicles, sedan_is_about_20k_triangles_and_car_sized) {
+  const content::VehicleShape shape = content::sedan();
+  const assets::Model car = content::make_vehicle(shape);
+  EXPECT_GE(car.triangles(), 18'000u);
+  EXPECT_LE(car.triangles(), 22'000u);
+  // DESIGN.md §9: about 4.6 × 1.8 × 1.45 m.
+  const glm::vec3 size = car.bounds.extent();
+  EXPECT_NEAR(size.z, 4.6f, 0.1f);
+  EXPECT_NEAR(size.x, 1.8f, 0.1f);
+  EXPECT_NEAR(size.y, 1.45f, 0.05f);
+  EXPECT_NEAR(car.bounds.min.y, 0.0f, 1e-3f);  // wheels stand on y = 0
+}
+
+TEST(DefaultVehicles, van_is_about_30k_triangles_and_larger) {
+  const assets::Model van = content::make_vehicle(content::van());
+  EXPECT_GE(van.triangles(), 27'000u);
+  EXPECT_LE(van.triangles(), 33'000u);
+  const assets::Model car = content::make_vehicle(content::sedan());
+  EXPECT_GT(van.bounds.extent().y, car.bounds.extent().y + 0.5f);
+  EXPECT_GT(van.bounds.extent().z, car.bounds.extent().z);
+}
+
+TEST(DefaultVehicles, wheels_are_separate_nodes_at_the_wheel_centres) {
+  const content::VehicleShape s = content::sedan();
+  const assets::Model car = content::make_vehicle(s);
+  const int root = car.find_node("vehicle");
+  ASSERT_GE(root, 0);
+  for (const char* name : {"body", "wheel_fl", "wheel_fr", "wheel_rl", "wheel_rr"}) {
+    EXPECT_EQ(node(car, name).parent, root) << name;
+  }
+  const glm::vec3 fl(node(car, "wheel_fl").world[3]);
+  const glm::vec3 rr(node(car, "wheel_rr").world[3]);
+  EXPECT_FLOAT_EQ(fl.x, 0.5f * s.track);
+  EXPECT_FLOAT_EQ(fl.y, s.wheel_radius);
+  EXPECT_FLOAT_EQ(fl.z, 0.5f * s.wheelbase);  // front faces +z (glTF)
+  EXPECT_FLOAT_EQ(rr.x, -0.5f * s.track);
+  EXPECT_FLOAT_EQ(rr.z, -0.5f * s.wheelbase);
+  EXPECT_NEAR(node(car, "wheel_fl").bounds.extent().y, 2.0f * s.wheel_radius, 1e-3f);
+}
+
+TEST(DefaultVehicles, sedan_silhouette_has_a_bonnet_a_roof_and_a_boot) {
+  // Not a box: the body is lower at the bonnet and the boot than at the roof.
+  const assets::Model car = content::make_vehicle(content::sedan());
+  const assets::MeshData& paint = car.meshes[0].primitives[0].mesh;
+  auto top_at = [&paint](float z0, float z1) {
+    float top = 0.0f;
+    for (const gfx::Vertex& v : paint.vertices) {
+      if (v.position[2] >= z0 && v.position[2] <= z1) top = std::max(top, v.position[1]);
+    }
+    return top;
+  };
+  const float bonnet = top_at(1.5f, 2.0f), roof = top_at(-0.3f, 0.3f), boot = top_at(-2.0f, -1.6f);
+  EXPECT_GT(roof - bonnet, 0.4f);
+  EXPECT_GT(roof - boot, 0.3f);
+}
+
+TEST(DefaultVehicles, body_paint_and_glass_together_form_a_closed_surface) {
+  const assets::Model car = content::make_vehicle(content::sedan());
+  assets::MeshData shell = car.meshes[0].primitives[0].mesh;
+  shell.append(car.meshes[0].primitives[1].mesh);
+  EXPECT_GT(car.meshes[0].primitives[1].mesh.triangles(), 200u);  // there are windows
+  EXPECT_EQ(open_edges(shell), 0u);
+}
+
+TEST(DefaultVehicles, glb_round_trip_keeps_nodes_and_geometry) {
+  const assets::Model car = content::make_vehicle(content::van());
+  const std::string path = std::string(CW_TEST_OUT_DIR) + "/van_roundtrip.glb";
+  std::string error;
+  ASSERT_TRUE(assets::write_glb(path, car, error)) << error;
+  assets::Model back;
+  ASSERT_TRUE(assets::load_gltf(path, assets::GltfOptions{}, back, error)) << error;
+  EXPECT_EQ(back.triangles(), car.triangles());
+  EXPECT_EQ(back.nodes.size(), car.nodes.size());
+  EXPECT_GE(back.find_node("wheel_rl"), 0);
+  EXPECT_NEAR(back.bounds.min.z, car.bounds.min.z, 1e-5f);
+  EXPECT_NEAR(back.bounds.max.y, car.bounds.max.y, 1e-5f);
+  EXPECT_EQ(back.materials.size(), car.materials.size());
+}
+
+TEST(DefaultVehicles, build_generated_files_load) {
+  const std::filesystem::path dir(CW_GENERATED_ASSETS);
+  for (const char* f : {"vehicles/sedan.glb", "vehicles/van.glb", "props/tree.glb", "props/noise_barrier.glb",
+                        "props/building.glb"}) {
+    assets::Model m;
+    std::string error;
+    EXPECT_TRUE(assets::load_gltf((dir / f).string(), assets::GltfOptions{}, m, error)) << error;
+    EXPECT_GT(m.triangles(), 0u) << f;
+  }
+}
+
+TEST(DefaultProps, occluders_have_their_sizes) {
+  EXPECT_NEAR(content::make_building().bounds.extent().y, 15.6f, 0.01f);
+  EXPECT_NEAR(content::make_noise_barrier().bounds.extent().x, 4.3f, 0.01f);
+  EXPECT_GT(content::make_tree().bounds.extent().y, 6.5f);
+}
