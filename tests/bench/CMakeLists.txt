@@ -1,2 +1,4 @@
 # Benchmarks of engine/: built on demand (make bench), never part of make test.
 cw_bench(cw_bench_ecs ecs_bench.cpp)
+cw_bench(cw_bench_render render_bench.cpp)
+target_link_libraries(cw_bench_render PRIVATE cw_render cw_content PkgConfig::EPOXY)

@@ -11,6 +11,7 @@
 #include "gfx/gl_test.hpp"
 #include "gfx/image_io.hpp"
 #include "render/components.hpp"
+#include "render/model_upload.hpp"
 #include "scene/components.hpp"
 
 using namespace cw;
@@ -214,4 +215,58 @@ TEST_F(IdPassTest, entities_marked_invisible_are_not_drawn) {
   EXPECT_EQ(counts[e.index() + 1], 1024u);
   gl_->bind_target();
   EXPECT_EQ(renderer.render(w, view).drawn_objects, 0u);
+}
+
+namespace {
+assets::Model sphere_model() {
+  assets::Model m;
+  m.source = "sphere";
+  assets::ModelMesh mesh;
+  mesh.name = "sphere";
+  mesh.primitives.push_back({assets::make_uv_sphere(1.0f, 64, 32), -1});
+  m.meshes.push_back(mesh);
+  assets::ModelNode n;
+  n.name = "sphere";
+  n.mesh = 0;
+  m.nodes.push_back(n);
+  m.roots.push_back(0);
+  return m;
+}
+}  // namespace
+
+TEST_F(RenderTest, distant_objects_are_drawn_at_coarser_lod_levels) {
+  gfx::Device device;
+  render::Renderer renderer(device);
+  std::string error;
+  ASSERT_TRUE(renderer.init(error)) << error;
+  render::UploadOptions opt;
+  opt.cache_dir = std::string(CW_TEST_OUT_DIR) + "/lod_cache";
+  const std::uint32_t model = render::upload_model(device, renderer, sphere_model(), opt, error);
+  ASSERT_NE(model, 0u) << error;
+  const render::RenderModel* rm = renderer.model(model);
+  ASSERT_EQ(rm->lod_triangles.size(), 4u);
+  EXPECT_EQ(rm->lod_triangles[0], 64u * 31u * 2u);
+  EXPECT_LT(rm->lod_triangles[3], rm->lod_triangles[0] / 8);
+
+  ecs::World w;
+  const ecs::Entity e = w.create();
+  w.add<scene::Transform>(e, scene::Transform{glm::dvec3(0, 0, -4), glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
+  w.add<render::Renderable>(e, render::Renderable{model, glm::vec4(1.0f)});
+  add_camera(w, glm::dvec3(0.0), glm::quat(1, 0, 0, 0));
+  auto draw = [&] {
+    render::CameraView view;
+    EXPECT_TRUE(renderer.camera_view(w, gl_->width(), gl_->height(), view));
+    gl_->bind_target();
+    return renderer.render(w, view).drawn_triangles;
+  };
+  // Thresholds suited to this 90 px tall frame. The bounding sphere has radius √3 m (the box's half
+  // diagonal), so at 4 m it projects to 2·√3/4 · 45 / tan 30° ≈ 67 px: level 0.
+  renderer.lod_selector().thresholds_px = {40.0f, 15.0f, 5.0f};
+  EXPECT_EQ(draw(), rm->lod_triangles[0]);
+  w.get<scene::Transform>(e).position.z = -10.0;  // ≈ 27 px: level 1
+  EXPECT_EQ(draw(), rm->lod_triangles[1]);
+  w.get<scene::Transform>(e).position.z = -300.0;  // ≈ 0.9 px: level 3
+  EXPECT_EQ(draw(), rm->lod_triangles[3]);
+  renderer.set_lod_enabled(false);
+  EXPECT_EQ(draw(), rm->lod_triangles[0]);
 }
