@@ -35,3 +35,6 @@ target_link_libraries(cw_assets PUBLIC cw_core PRIVATE TinyGLTF::TinyGLTF OpenMe
 
 add_library(cw_engine INTERFACE)
 target_link_libraries(cw_engine INTERFACE cw_core cw_gfx cw_assets)
+# OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized inside its own headers when
+# optimising with sanitizers (a known false positive of value-initialised VectorT temporaries).
+set_source_files_properties(assets/lod.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
