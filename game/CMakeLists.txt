@@ -1,7 +1,7 @@
 # The driving game, its content generators and its command line.
-add_library(cw_content STATIC content/vehicle_shapes.cpp)
+add_library(cw_content STATIC content/vehicle_shapes.cpp content/vehicle_def.cpp)
 target_include_directories(cw_content PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cw_content PUBLIC cw_assets glm::glm)
+target_link_libraries(cw_content PUBLIC cw_assets glm::glm PRIVATE nlohmann_json::nlohmann_json)
 
 # Default vehicles and props are generated at build time into build/assets/ (not committed).
 add_executable(clearway-assetgen tools/assetgen.cpp)

@@ -60,7 +60,7 @@ endif()
 
 add_subdirectory(bench)
 # Test folders of the systems, mirroring systems/.
-foreach(system spatial render assets)
+foreach(system spatial render assets road)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${system}/CMakeLists.txt)
     add_subdirectory(${system})
   endif()
@@ -71,4 +71,6 @@ cw_test(cw_test_content unit game/content_test.cpp)
 target_link_libraries(cw_test_content PRIVATE cw_content)
 add_dependencies(cw_test_content default_assets)
 target_compile_definitions(cw_test_content PRIVATE CW_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}"
-                                                   CW_GENERATED_ASSETS="${CMAKE_BINARY_DIR}/assets")
+                                                   CW_GENERATED_ASSETS="${CMAKE_BINARY_DIR}/assets"
+                                                   CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+                                                   CW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "assets/gltf.hpp"
 #include "assets/lod.hpp"
+#include "content/vehicle_def.hpp"
 #include "content/vehicle_shapes.hpp"
 
 using namespace cw;
@@ -132,4 +134,73 @@ TEST(DefaultProps, occluders_have_their_sizes) {
   EXPECT_NEAR(content::make_building().bounds.extent().y, 15.6f, 0.01f);
   EXPECT_NEAR(content::make_noise_barrier().bounds.extent().x, 4.3f, 0.01f);
   EXPECT_GT(content::make_tree().bounds.extent().y, 6.5f);
+}
+
+TEST(VehicleDef, shipped_definitions_name_nodes_of_their_models) {
+  for (const char* name : {"sedan", "van"}) {
+    content::VehicleDef def;
+    std::string error;
+    ASSERT_TRUE(
+        content::load_vehicle_def(std::string(CW_ASSETS_DIR) + "/vehicles/" + name + ".json", def, error))
+        << error;
+    EXPECT_EQ(def.name, name);
+    EXPECT_EQ(def.wheels.size(), 4u);
+    assets::Model model;
+    ASSERT_TRUE(assets::load_gltf(std::string(CW_GENERATED_ASSETS) + "/" + def.model, assets::GltfOptions{},
+                                  model, error))
+        << error;
+    EXPECT_TRUE(content::check_vehicle_nodes(def, model, error)) << error;
+  }
+}
+
+TEST(VehicleDef, a_new_vehicle_is_a_json_file_over_any_gltf) {
+  // ToyCar has no wheel nodes of its own; a definition naming its body node loads, one naming a
+  // missing wheel node is refused with the node's name.
+  const std::string toycar = std::string(CW_SHARED_DATA) + "/gltf/ToyCar/glTF/ToyCar.gltf";
+  if (!std::filesystem::exists(toycar)) GTEST_SKIP() << toycar << " is absent";
+  const std::string path = std::string(CW_TEST_OUT_DIR) + "/toycar.json";
+  {
+    std::ofstream f(path);
+    f << R"({"name": "toycar", "model": "ToyCar.gltf", "body_node": "ToyCar",
+             "wheels": [{"node": "Fabric", "axle": "front", "side": "left"},
+                        {"node": "Glass", "axle": "rear", "side": "right"}]})";
+  }
+  content::VehicleDef def;
+  std::string error;
+  ASSERT_TRUE(content::load_vehicle_def(path, def, error)) << error;
+  assets::Model model;
+  ASSERT_TRUE(assets::load_gltf(toycar, assets::GltfOptions{}, model, error)) << error;
+  EXPECT_TRUE(content::check_vehicle_nodes(def, model, error)) << error;
+  def.wheels[0].node = "wheel_fl";
+  EXPECT_FALSE(content::check_vehicle_nodes(def, model, error));
+  EXPECT_NE(error.find("wheel node 'wheel_fl'"), std::string::npos) << error;
+}
+
+TEST(VehicleDef, bad_fields_name_the_file_and_the_json_path) {
+  const std::string path = std::string(CW_TEST_OUT_DIR) + "/bad_vehicle.json";
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"model": "x.glb", "body_node": "b", "wheels": []})", "/name: missing"},
+      {R"({"name": 5, "model": "x.glb", "body_node": "b", "wheels": []})",
+       "/name: expected a string, got number"},
+      {R"({"name": "v", "model": "x.glb", "body_node": "b", "wheels": [{"node": "w", "axle": "front", "side": "left"}]})",
+       "/wheels: expected at least two wheels"},
+      {R"({"name": "v", "model": "x.glb", "body_node": "b", "wheels": [{"node": "w", "axle": "front", "side": "left"},
+          {"node": "w2", "axle": "middle", "side": "left"}]})",
+       "/wheels/1/axle: expected \"front\" or \"rear\", got \"middle\""},
+      {R"({"name": "v", "model": "x.glb", "body_node": "b", "wheels": [{"node": "w", "axle": "front", "side": "left",
+          "steered": "yes"}, {"node": "w2", "axle": "rear", "side": "left"}]})",
+       "/wheels/0/steered: expected true or false"},
+      {R"({"name": "v", )", "not valid JSON"},
+  };
+  for (const auto& [text, expected] : cases) {
+    {
+      std::ofstream f(path);
+      f << text;
+    }
+    content::VehicleDef def;
+    std::string error;
+    EXPECT_FALSE(content::load_vehicle_def(path, def, error)) << text;
+    EXPECT_NE(error.find("bad_vehicle.json"), std::string::npos) << error;
+    EXPECT_NE(error.find(expected), std::string::npos) << error;
+  }
 }
