@@ -1,0 +1,55 @@
+// Reference-line geometries of an OpenDRIVE road (ASAM OpenDRIVE 1.6 §7.3–7.7), in the road's inertial
+// frame: x east, y north (m), heading counter-clockwise from +x (rad).
+//
+// Every geometry is evaluated by its arc length ds ∈ [0, length] from its start, so the road coordinate s
+// is the true arc length of the reference line (§7.2):
+//   line, arc: closed form;
+//   spiral: a clothoid, curvature linear in s, through Fresnel integrals (road/fresnel.hpp);
+//   poly3 (§7.6) and paramPoly3 (§7.7): the polynomial parameter p is found from ds by inverting the curve's
+//     arc length, tabulated once at load time with 5-point Gauss–Legendre panels and refined per query by
+//     Newton steps. paramPoly3 with pRange="normalized" has p ∈ [0, 1], with "arcLength" p ∈ [0, length];
+//     the file's `length` is taken as the arc length of that p range, and s maps proportionally onto the
+//     curve's computed arc length, so both ends stay exactly where the file puts them.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace cw::road {
+
+enum class GeometryKind : std::uint8_t { line, arc, spiral, poly3, param_poly3 };
+const char* to_string(GeometryKind kind);
+
+// A point of the reference line with its tangent direction and signed curvature (1/m, positive left).
+struct RefPoint {
+  double x = 0, y = 0;  // m
+  double hdg = 0;       // rad
+  double curvature = 0;
+};
+
+struct Geometry {
+  GeometryKind kind = GeometryKind::line;
+  double s = 0;  // start on the road (m)
+  double x = 0, y = 0, hdg = 0;
+  double length = 0;  // m, ≥ 0
+  // arc: k0 = curvature. spiral: k0 = curvStart, k1 = curvEnd.
+  double k0 = 0, k1 = 0;
+  // poly3: v(u) = c[0] + c[1]u + c[2]u² + c[3]u³ (c[4..7] unused).
+  // paramPoly3: u(p) = c[0..3], v(p) = c[4..7].
+  double c[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  bool normalized = true;  // paramPoly3 pRange
+
+  // Filled by prepare() for poly3 and paramPoly3: p at the panel boundaries and the cumulative arc length.
+  double p_end = 0;
+  std::vector<double> table_p, table_len;
+
+  // Must be called once after the fields above are set (the parser and the generator do).
+  void prepare();
+  // The reference point `ds` metres after the start; ds is clamped to [0, length].
+  RefPoint eval(double ds) const;
+};
+
+// The clothoid of curvature k0 + (k1 − k0)·ds/L from (x, y, hdg): exposed for tests.
+RefPoint eval_spiral(double x, double y, double hdg, double k0, double k1, double length, double ds);
+
+}  // namespace cw::road

@@ -1,0 +1,10 @@
+# Tests of systems/road (issue 4): geometry accuracy against independent references, the esmini files in
+# ../shared/data/xodr, bad input and mutated files, projection, lane graph, meshes and the generator.
+cw_test(cw_test_road unit
+  geometry_test.cpp
+)
+target_link_libraries(cw_test_road PRIVATE cw_road)
+# Shared test data lives beside the repository (../shared/data); tests skip with a message without it.
+target_compile_definitions(cw_test_road PRIVATE CW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+                                                CW_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+                                                CW_ROAD_ASSETS="${PROJECT_SOURCE_DIR}/assets/roads")
