@@ -109,6 +109,31 @@ bool Renderer::camera_view(ecs::World& world, int width, int height, CameraView&
   return found;
 }
 
+void Renderer::append(ecs::Entity e, const scene::Transform& t, const Renderable& r, const CameraView& view) {
+  const RenderModel& model = r.model < models_.size() ? models_[r.model] : models_[0];
+  // Camera-relative translation computed in double, then rounded once to float.
+  const glm::vec3 rel(t.position - view.eye);
+  const glm::mat4 entity =
+      glm::scale(glm::translate(glm::mat4(1.0f), rel) * glm::mat4_cast(t.rotation), t.scale);
+  const std::uint32_t level = lod_for(e, model, rel, std::max({t.scale.x, t.scale.y, t.scale.z}), view);
+  for (const RenderPart& part : model.lods[level]) {
+    Item item;
+    item.mesh = part.mesh;
+    item.material = part.material < materials_.size() ? part.material : 0;
+    item.key = (static_cast<std::uint64_t>(item.material) << 32) | part.mesh.id;
+    const glm::mat4 m = entity * part.local;
+    std::copy(&m[0][0], &m[0][0] + 16, item.instance.model);
+    item.instance.colour[0] = r.tint.r;
+    item.instance.colour[1] = r.tint.g;
+    item.instance.colour[2] = r.tint.b;
+    item.instance.colour[3] = r.tint.a;
+    item.instance.id = e.index() + 1;
+    item.instance.pad[0] = item.instance.pad[1] = item.instance.pad[2] = 0;
+    items_.push_back(item);
+  }
+  ++drawn_entities_;
+}
+
 void Renderer::gather(ecs::World& world, const CameraView& view, bool all) {
   items_.clear();
   drawn_entities_ = 0;
@@ -117,31 +142,36 @@ void Renderer::gather(ecs::World& world, const CameraView& view, bool all) {
         if (!all) {
           if (const scene::Visibility* v = world.try_get<scene::Visibility>(e); v && !v->visible) return;
         }
-        const RenderModel& model = r.model < models_.size() ? models_[r.model] : models_[0];
-        // Camera-relative translation computed in double, then rounded once to float.
-        const glm::vec3 rel(t.position - view.eye);
-        const glm::mat4 entity =
-            glm::scale(glm::translate(glm::mat4(1.0f), rel) * glm::mat4_cast(t.rotation), t.scale);
-        const std::uint32_t level = lod_for(e, model, rel, std::max({t.scale.x, t.scale.y, t.scale.z}), view);
-        for (const RenderPart& part : model.lods[level]) {
-          Item item;
-          item.mesh = part.mesh;
-          item.material = part.material < materials_.size() ? part.material : 0;
-          item.key = (static_cast<std::uint64_t>(item.material) << 32) | part.mesh.id;
-          const glm::mat4 m = entity * part.local;
-          std::copy(&m[0][0], &m[0][0] + 16, item.instance.model);
-          item.instance.colour[0] = r.tint.r;
-          item.instance.colour[1] = r.tint.g;
-          item.instance.colour[2] = r.tint.b;
-          item.instance.colour[3] = r.tint.a;
-          item.instance.id = e.index() + 1;
-          item.instance.pad[0] = item.instance.pad[1] = item.instance.pad[2] = 0;
-          items_.push_back(item);
-        }
-        ++drawn_entities_;
+        append(e, t, r, view);
       });
+  sort_items();
+}
+
+void Renderer::sort_items() {
   // Stable on equal keys, and entity order is deterministic, so draw order is reproducible.
   std::stable_sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) { return a.key < b.key; });
+}
+
+void Renderer::begin_frame(const CameraView&) {
+  device_.clear(glm::vec4(lighting_.sky, 1.0f), true, true);
+}
+
+RenderStats Renderer::draw_depth(ecs::World& world, const CameraView& view,
+                                 std::span<const ecs::Entity> entities) {
+  items_.clear();
+  drawn_entities_ = 0;
+  for (ecs::Entity e : entities) {
+    const scene::Transform* t = world.try_get<scene::Transform>(e);
+    const Renderable* r = world.try_get<Renderable>(e);
+    if (t && r) append(e, *t, *r, view);
+  }
+  sort_items();
+  device_.set_state(false, true, true, true);
+  device_.use_program(ids_);  // same vertex shader as the shading pass (invariant gl_Position)
+  device_.set_uniform(ids_, ids_view_proj_, view.view_proj);
+  const RenderStats s = submit(true);
+  device_.set_state(true, true, true, true);
+  return s;
 }
 
 RenderStats Renderer::submit(bool ids) {
@@ -177,9 +207,9 @@ RenderStats Renderer::submit(bool ids) {
   return stats;
 }
 
-RenderStats Renderer::render(ecs::World& world, const CameraView& view) {
+RenderStats Renderer::render(ecs::World& world, const CameraView& view, bool clear) {
   gather(world, view, false);
-  device_.clear(glm::vec4(lighting_.sky, 1.0f), true, true);
+  if (clear) begin_frame(view);
   device_.set_state(true, true, true, true);
   device_.use_program(shade_);
   device_.set_uniform(shade_, loc_.view_proj, view.view_proj);

@@ -17,6 +17,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,13 @@
 namespace cw::ecs {
 class World;
 }
+namespace cw::scene {
+struct Transform;
+}
 
 namespace cw::render {
+
+struct Renderable;
 
 struct Material {
   glm::vec4 base_colour{1.0f};  // multiplies the texture, in display space
@@ -102,8 +108,18 @@ class Renderer {
   // width × height px. False when the world has no active camera.
   bool camera_view(ecs::World& world, int width, int height, CameraView& out) const;
 
-  // Clears the bound target to the sky and draws the visible renderables.
-  RenderStats render(ecs::World& world, const CameraView& view);
+  // Draws the visible renderables into the bound target. With `clear` (the default) the target is cleared
+  // to the sky first; without it, depth laid down by draw_depth() this frame is kept, and the shading
+  // pass (depth test LEQUAL) only shades what survives it.
+  RenderStats render(ecs::World& world, const CameraView& view, bool clear = true);
+
+  // Clears colour (to the sky) and depth of the bound target: the start of a frame drawn in passes.
+  void begin_frame(const CameraView& view);
+
+  // Depth-only draw of `entities` (colour writes off), for occlusion culling: visible objects fill the
+  // depth buffer while the queries run. Uses the same vertex shader as the shading pass, and the vertex
+  // shader's gl_Position is invariant, so the later shading pass lands on exactly the same depths.
+  RenderStats draw_depth(ecs::World& world, const CameraView& view, std::span<const ecs::Entity> entities);
 
   // Object-id pass into an r32ui target: each drawn entity writes index + 1 (0 is background), then the
   // target is read back and `pixels_per_id[i + 1]` counts the pixels of entity index i. Draws what
@@ -121,6 +137,8 @@ class Renderer {
   std::uint32_t lod_for(ecs::Entity e, const RenderModel& m, const glm::vec3& rel, float scale,
                         const CameraView& view);
   void gather(ecs::World& world, const CameraView& view, bool all);
+  void append(ecs::Entity e, const scene::Transform& t, const Renderable& r, const CameraView& view);
+  void sort_items();
   RenderStats submit(bool ids);
 
   gfx::Device& device_;
