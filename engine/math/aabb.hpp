@@ -34,6 +34,45 @@ struct Aabb {
   }
 };
 
+// Exact comparison of the stored floats; invariant checks compare a stored box with a recomputed one.
+inline bool operator==(const Aabb& a, const Aabb& b) {
+  return a.min.x == b.min.x && a.min.y == b.min.y && a.min.z == b.min.z && a.max.x == b.max.x &&
+         a.max.y == b.max.y && a.max.z == b.max.z;
+}
+
+// The union of two boxes, component by component. The default (empty) box is its identity, since its
+// min is +FLT_MAX and its max −FLT_MAX. Written with plain comparisons so it compiles to min/max
+// instructions in the spatial hierarchy's refit loop.
+inline Aabb merge(const Aabb& a, const Aabb& b) {
+  Aabb u;
+  u.min.x = b.min.x < a.min.x ? b.min.x : a.min.x;
+  u.min.y = b.min.y < a.min.y ? b.min.y : a.min.y;
+  u.min.z = b.min.z < a.min.z ? b.min.z : a.min.z;
+  u.max.x = a.max.x < b.max.x ? b.max.x : a.max.x;
+  u.max.y = a.max.y < b.max.y ? b.max.y : a.max.y;
+  u.max.z = a.max.z < b.max.z ? b.max.z : a.max.z;
+  return u;
+}
+
+// True when `outer` contains `inner` (closed boxes, so equal boxes contain each other).
+inline bool contains(const Aabb& outer, const Aabb& inner) {
+  return outer.min.x <= inner.min.x && outer.min.y <= inner.min.y && outer.min.z <= inner.min.z &&
+         inner.max.x <= outer.max.x && inner.max.y <= outer.max.y && inner.max.z <= outer.max.z;
+}
+
+// Closed boxes: touching faces overlap.
+inline bool overlaps(const Aabb& a, const Aabb& b) {
+  return a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y &&
+         a.min.z <= b.max.z && b.min.z <= a.max.z;
+}
+
+// Half the surface area, xy + yz + zx (m²): the weight of the surface area heuristic (MacDonald & Booth
+// 1990), where the factor 2 cancels in every ratio. Meaningless for an empty box.
+inline float half_area(const Aabb& b) {
+  const float dx = b.max.x - b.min.x, dy = b.max.y - b.min.y, dz = b.max.z - b.min.z;
+  return dx * dy + dy * dz + dz * dx;
+}
+
 // The box of `b` transformed by `m` (Arvo, "Transforming axis-aligned bounding boxes", Graphics Gems 1990).
 inline Aabb transform(const Aabb& b, const glm::mat4& m) {
   if (b.empty()) return b;

@@ -12,7 +12,7 @@
 namespace cw::spatial {
 
 // The world-space box of the entity's current pose (m). Whoever computes it from a double pose should
-// round outward (Aabb::outward) so the float box still contains the object far from the origin.
+// round outward (outward_box) so the float box still contains the object far from the origin.
 struct WorldBounds {
   Aabb box;
 };

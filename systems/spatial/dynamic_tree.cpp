@@ -118,7 +118,7 @@ SpatialStatus DynamicTree::move_proxy(ProxyId id, const Aabb& box, bool* reinser
   if (!valid(id)) return stale("move_proxy", id);
   const std::uint32_t leaf = id.index;
   if (SpatialStatus s = check_box(box, "move_proxy", users_[leaf]); !s) return s;
-  const Vec3 c0 = centre(boxes_[leaf]), c1 = centre(box);
+  const Vec3 c0 = boxes_[leaf].centre(), c1 = box.centre();
   const Vec3 d{c1.x - c0.x, c1.y - c0.y, c1.z - c0.z};
   boxes_[leaf] = box;
   dirty_ = true;
@@ -195,7 +195,7 @@ std::uint32_t DynamicTree::find_best_sibling(const Aabb& d) const {
         }
         lower[i] = std::numeric_limits<float>::infinity();
       } else {
-        lower[i] = inherited + direct_c[i] + fmin2(area_d - half_area(fat_[c[i]]), 0.0f);
+        lower[i] = inherited + direct_c[i] + std::fmin(area_d - half_area(fat_[c[i]]), 0.0f);
       }
     }
     if (leaf[0] && leaf[1]) break;

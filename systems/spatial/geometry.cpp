@@ -51,7 +51,7 @@ SpatialStatus check_box(const Aabb& box, const char* what, std::uint32_t user) {
   return SpatialStatus::ok();
 }
 
-Aabb Aabb::outward(const double lo[3], const double hi[3]) {
+Aabb outward_box(const double lo[3], const double hi[3]) {
   float out[6];
   for (int i = 0; i < 3; ++i) {
     float a = static_cast<float>(lo[i]);
@@ -80,43 +80,43 @@ Frustum Frustum::from_matrix(const float m[16]) {
 }
 
 namespace {
-Vec3 add(const Vec3& a, const Vec3& b) {
+Vec3 vadd(const Vec3& a, const Vec3& b) {
   return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
-Vec3 scale(const Vec3& a, float s) {
+Vec3 vscale(const Vec3& a, float s) {
   return {a.x * s, a.y * s, a.z * s};
 }
-Vec3 cross(const Vec3& a, const Vec3& b) {
+Vec3 vcross(const Vec3& a, const Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-float dot(const Vec3& a, const Vec3& b) {
+float vdot(const Vec3& a, const Vec3& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
-Vec3 normalised(const Vec3& a) {
-  return scale(a, 1.0f / std::sqrt(dot(a, a)));
+Vec3 vnormalised(const Vec3& a) {
+  return vscale(a, 1.0f / std::sqrt(vdot(a, a)));
 }
 // The plane through `point` with inward normal `n`.
 Plane plane_through(const Vec3& n, const Vec3& point) {
-  return {n, -dot(n, point)};
+  return {n, -vdot(n, point)};
 }
 }  // namespace
 
 Frustum Frustum::perspective(const Vec3& eye, const Vec3& forward, const Vec3& up, float fov_y, float aspect,
                              float near_m, float far_m) {
-  const Vec3 f = normalised(forward);
-  const Vec3 r = normalised(cross(f, up));
-  const Vec3 u = cross(r, f);
+  const Vec3 f = vnormalised(forward);
+  const Vec3 r = vnormalised(vcross(f, up));
+  const Vec3 u = vcross(r, f);
   const float ty = std::tan(0.5f * fov_y), tx = ty * aspect;
   // Each side plane contains the eye; its inward normal is the cross product of two edge directions.
-  const Vec3 left_edge = add(f, scale(r, -tx)), right_edge = add(f, scale(r, tx));
-  const Vec3 bottom_edge = add(f, scale(u, -ty)), top_edge = add(f, scale(u, ty));
+  const Vec3 left_edge = vadd(f, vscale(r, -tx)), right_edge = vadd(f, vscale(r, tx));
+  const Vec3 bottom_edge = vadd(f, vscale(u, -ty)), top_edge = vadd(f, vscale(u, ty));
   Frustum out;
-  out.planes[0] = plane_through(normalised(cross(left_edge, u)), eye);
-  out.planes[1] = plane_through(normalised(cross(u, right_edge)), eye);
-  out.planes[2] = plane_through(normalised(cross(r, bottom_edge)), eye);
-  out.planes[3] = plane_through(normalised(cross(top_edge, r)), eye);
-  out.planes[4] = plane_through(f, add(eye, scale(f, near_m)));
-  out.planes[5] = plane_through(scale(f, -1.0f), add(eye, scale(f, far_m)));
+  out.planes[0] = plane_through(vnormalised(vcross(left_edge, u)), eye);
+  out.planes[1] = plane_through(vnormalised(vcross(u, right_edge)), eye);
+  out.planes[2] = plane_through(vnormalised(vcross(r, bottom_edge)), eye);
+  out.planes[3] = plane_through(vnormalised(vcross(top_edge, r)), eye);
+  out.planes[4] = plane_through(f, vadd(eye, vscale(f, near_m)));
+  out.planes[5] = plane_through(vscale(f, -1.0f), vadd(eye, vscale(f, far_m)));
   return out;
 }
 

@@ -1,19 +1,25 @@
-// Geometry of the spatial hierarchy: float boxes, planes, frusta, rays and spheres, and the exact
-// predicates that every query and every brute-force reference share.
+// Geometry of the spatial hierarchy: boxes, planes, frusta, rays and spheres, and the exact predicates
+// that every query and every brute-force reference share.
 //
-// Units are metres. Boxes are stored in float, as the renderer and physics hand them over. At 1e6 m a
-// float has a spacing of 0.0625 m, so a box computed from a double pose must be rounded outward
-// (Aabb::outward) or it may lose up to 0.03 m of the car. Once a box is in float, every predicate below
-// evaluates its arithmetic in double: the products and sums of float inputs are then exact or within
-// 1e-16 relative, so at ±1e6 m the answers are the true answers for the float boxes, not artefacts of
-// rounding. Each predicate is also monotone in the box (a box that contains another never gets a "less
-// inside" answer, because rounding is monotone), which is what makes hierarchical pruning agree exactly
-// with the brute-force loop: a parent is never rejected when one of its children would be accepted.
+// Units are metres. The box is the engine's one box type, cw::math::Aabb (engine/math/aabb.hpp), and
+// points are glm::vec3: float, as the renderer and physics hand them over. At 1e6 m a float has a
+// spacing of 0.0625 m, so a box computed from a double pose must be rounded outward (outward_box) or it
+// may lose up to 0.03 m of the car. Once a box is in float, every predicate below evaluates its
+// arithmetic in double: the products and sums of float inputs are then exact or within 1e-16 relative,
+// so at ±1e6 m the answers are the true answers for the float boxes, not artefacts of rounding. Each
+// predicate is also monotone in the box (a box that contains another never gets a "less inside" answer,
+// because rounding is monotone), which is what makes hierarchical pruning agree exactly with the
+// brute-force loop: a parent is never rejected when one of its children would be accepted.
+//
+// The box helpers merge, contains, overlaps (box-box) and half_area come from engine/math/aabb.hpp and
+// compare floats directly, which is exact.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+#include <glm/vec3.hpp>
 
+#include "math/aabb.hpp"
 #include "spatial/status.hpp"
 
 namespace cw::spatial {
@@ -22,57 +28,16 @@ namespace cw::spatial {
 // float's range, so the SAH arithmetic never overflows to inf.
 inline constexpr float kMaxCoordinate = 1e9f;  // m
 
-struct Vec3 {
-  float x = 0, y = 0, z = 0;
-  constexpr float operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
-  friend constexpr bool operator==(const Vec3&, const Vec3&) = default;
-};
+using Vec3 = glm::vec3;  // m
+using Aabb = cw::math::Aabb;
+using cw::math::contains;
+using cw::math::half_area;
+using cw::math::merge;
+using cw::math::overlaps;
 
-inline constexpr float fmin2(float a, float b) {
-  return b < a ? b : a;
-}
-inline constexpr float fmax2(float a, float b) {
-  return a < b ? b : a;
-}
-
-struct Aabb {
-  Vec3 min;  // m
-  Vec3 max;  // m
-
-  // The smallest float box that contains the double box [lo, hi]: each bound is rounded to the
-  // nearest float and then stepped one ulp outward when rounding went inward.
-  static Aabb outward(const double lo[3], const double hi[3]);
-
-  friend constexpr bool operator==(const Aabb&, const Aabb&) = default;
-};
-
-inline constexpr Aabb merge(const Aabb& a, const Aabb& b) {
-  return {{fmin2(a.min.x, b.min.x), fmin2(a.min.y, b.min.y), fmin2(a.min.z, b.min.z)},
-          {fmax2(a.max.x, b.max.x), fmax2(a.max.y, b.max.y), fmax2(a.max.z, b.max.z)}};
-}
-
-// True when `outer` contains `inner` (closed boxes, so equal boxes contain each other).
-inline constexpr bool contains(const Aabb& outer, const Aabb& inner) {
-  return outer.min.x <= inner.min.x && outer.min.y <= inner.min.y && outer.min.z <= inner.min.z &&
-         inner.max.x <= outer.max.x && inner.max.y <= outer.max.y && inner.max.z <= outer.max.z;
-}
-
-// Closed boxes: touching faces overlap.
-inline constexpr bool overlaps(const Aabb& a, const Aabb& b) {
-  return a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y &&
-         a.min.z <= b.max.z && b.min.z <= a.max.z;
-}
-
-// Half the surface area, xy + yz + zx (m²): the SAH weight (MacDonald & Booth 1990); the factor 2
-// cancels in every ratio.
-inline constexpr float half_area(const Aabb& b) {
-  const float dx = b.max.x - b.min.x, dy = b.max.y - b.min.y, dz = b.max.z - b.min.z;
-  return dx * dy + dy * dz + dz * dx;
-}
-
-inline constexpr Vec3 centre(const Aabb& b) {
-  return {0.5f * (b.min.x + b.max.x), 0.5f * (b.min.y + b.max.y), 0.5f * (b.min.z + b.max.z)};
-}
+// The smallest float box that contains the double box [lo, hi] (m): each bound is rounded to the nearest
+// float and then stepped one ulp outward when rounding went inward.
+Aabb outward_box(const double lo[3], const double hi[3]);
 
 // Checks that a box can enter a tree: finite, within ±kMaxCoordinate, min ≤ max. `what` names the
 // object in the message, e.g. "create_proxy(user 42)"; the field is named too ("min.y is NaN").
@@ -90,7 +55,7 @@ inline double distance2(const Aabb& b, const Vec3& p) {
 }
 
 struct Sphere {
-  Vec3 centre;       // m
+  Vec3 centre{};     // m
   float radius = 0;  // m
 };
 
@@ -102,7 +67,7 @@ inline bool overlaps(const Aabb& b, const Sphere& s) {
 
 // A plane n·x + d = 0; the inside half-space is n·x + d ≥ 0. n need not be unit length.
 struct Plane {
-  Vec3 n;
+  Vec3 n{};
   float d = 0;
 };
 
@@ -143,8 +108,8 @@ inline bool intersects(const Frustum& f, const Aabb& b) {
 
 // A ray origin + t·dir for t in [0, t_max]; t is in units of |dir| (m when dir is unit length).
 struct Ray {
-  Vec3 origin;
-  Vec3 dir;
+  Vec3 origin{};
+  Vec3 dir{};
   float t_max = INFINITY;
 };
 

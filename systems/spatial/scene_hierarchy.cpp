@@ -21,7 +21,7 @@ void SceneHierarchy::refit_root() {
   } else if (has_dynamic) {
     root_box_ = dynamic_.box(dynamic_.root());
   } else {
-    root_box_ = Aabb{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+    root_box_ = Aabb{};  // empty
   }
 }
 

@@ -120,7 +120,7 @@ class SceneHierarchy {
 
   StaticBvh static_;
   DynamicTree dynamic_;
-  Aabb root_box_{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+  Aabb root_box_;  // the empty box until refit_root()
 };
 
 }  // namespace cw::spatial

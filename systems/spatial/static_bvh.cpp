@@ -147,7 +147,7 @@ SpatialStatus StaticBvh::build(std::span<const StaticObject> objects) {
   b.centres.reserve(objects.size());
   b.ids.resize(objects.size());
   for (std::uint32_t i = 0; i < objects.size(); ++i) {
-    b.centres.push_back(centre(objects[i].box));
+    b.centres.push_back(objects[i].box.centre());
     b.ids[i] = i;
   }
   b.boxes.reserve(2 * objects.size() - 1);

@@ -121,7 +121,7 @@ TEST(DynamicTreeDegenerate, coordinates_at_a_million_metres_agree_with_brute_for
 TEST(DynamicTreeDegenerate, outward_rounding_keeps_a_double_box_inside_its_float_box) {
   const double lo[3] = {1e6 + 0.03, -1e6 - 0.01, 0.1};
   const double hi[3] = {1e6 + 4.63, -1e6 + 1.79, 1.45};
-  const Aabb b = Aabb::outward(lo, hi);
+  const Aabb b = outward_box(lo, hi);
   for (int i = 0; i < 3; ++i) {
     EXPECT_LE(double(b.min[i]), lo[i]);
     EXPECT_GE(double(b.max[i]), hi[i]);
