@@ -6,6 +6,17 @@ add_library(cw_road STATIC
   geometry.cpp
   query.cpp
   xodr.cpp
+  locator.cpp
+  lane_graph.cpp
+  tiles.cpp
+  surface.cpp
+  terrain.cpp
+  scene_tiles.cpp
+  generator.cpp
 )
 target_include_directories(cw_road PUBLIC ${PROJECT_SOURCE_DIR}/systems)
 target_link_libraries(cw_road PUBLIC cw_core cw_assets glm::glm PRIVATE pugixml::pugixml)
+
+# clearway-xodrgen: writes the shipped scenes' road networks (assets/roads/*.xodr are its output).
+add_executable(clearway-xodrgen tools/xodr_gen.cpp)
+target_link_libraries(clearway-xodrgen PRIVATE cw_road)

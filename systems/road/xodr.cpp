@@ -19,6 +19,8 @@ namespace {
 // Largest magnitude accepted for any number in the file: 1e9 m is far beyond any real road network, and
 // the bound keeps every later computation finite.
 constexpr double kMaxMagnitude = 1e9;
+// Longest road or geometry accepted (m): 1000 km, which bounds the samples that meshing and projection take.
+constexpr double kMaxLength = 1e6;
 
 // Numbers in messages: "%g" for values as written, "%.6f" for coordinates, "%.3g" for small gaps.
 std::string fmt_g(double v) {
@@ -160,6 +162,7 @@ class Parser {
         !number(node, "hdg", el, g.hdg) || !number(node, "length", el, g.length))
       return false;
     if (g.length < 0) return fail(node, el, "negative length " + fmt_g(g.length));
+    if (g.length > kMaxLength) return fail(node, el, "length " + fmt_g(g.length) + " exceeds 1000 km");
     pugi::xml_node shape;
     for (pugi::xml_node c = node.first_child(); c; c = c.next_sibling()) {
       if (c.type() != pugi::node_element) continue;
@@ -298,6 +301,7 @@ class Parser {
     if (!node.attribute("id")) return fail(node, desc, "missing attribute 'id'");
     if (!number(node, "length", desc, r.length)) return false;
     if (r.length < 0) return fail(node, desc, "negative length " + fmt_g(r.length));
+    if (r.length > kMaxLength) return fail(node, desc, "length " + fmt_g(r.length) + " exceeds 1000 km");
     r.junction_id = node.attribute("junction") ? node.attribute("junction").value() : "-1";
     if (const pugi::xml_node link = node.child("link")) {
       if (!road_link(link.child("predecessor"), "<predecessor> of " + desc, r.predecessor)) return false;

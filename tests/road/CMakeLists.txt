@@ -2,6 +2,8 @@
 # ../shared/data/xodr, bad input and mutated files, projection, lane graph, meshes and the generator.
 cw_test(cw_test_road unit
   geometry_test.cpp
+  bad_input_test.cpp
+  locator_test.cpp
 )
 target_link_libraries(cw_test_road PRIVATE cw_road)
 # Shared test data lives beside the repository (../shared/data); tests skip with a message without it.

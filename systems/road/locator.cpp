@@ -1,0 +1,215 @@
+#include "road/locator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "road/query.hpp"
+
+namespace cw::road {
+
+namespace {
+
+// The extent of the road's lanes either side of the reference line at s (m, ≥ 0), capped at kMaxReach:
+// no real road is wider, and the cap bounds the grid on absurd lane widths.
+constexpr double kMaxReach = 500.0;
+double reach_at(const Road& r, double s) {
+  double t_min = 0, t_max = 0;
+  road_extent(r, s, t_min, t_max);
+  return std::min(std::max({std::abs(t_min), std::abs(t_max), 0.0}), kMaxReach);
+}
+
+// Largest number of (cell, chord) entries: the cell size grows until the grid fits.
+constexpr double kMaxEntries = 1.6e7;
+
+// Largest number of grid cells (memory bound: 4 bytes each plus the chord lists).
+constexpr double kMaxCells = 4e6;
+
+}  // namespace
+
+RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double margin)
+    : net_(&net), margin_(margin) {
+  sample_step = std::max(sample_step, 0.05);
+  struct Box {
+    double x0, y0, x1, y1;
+  };
+  std::vector<Box> boxes;
+  double bx0 = std::numeric_limits<double>::max(), by0 = bx0, bx1 = -bx0, by1 = -bx0;
+  for (std::size_t ri = 0; ri < net.roads.size(); ++ri) {
+    const Road& r = net.roads[ri];
+    for (const Geometry& g : r.geometry) {
+      // Chords short enough on curves that the sagitta (L²κ/8) stays below 5 cm, so the nearest chord
+      // starts Newton in the right basin.
+      double step = sample_step;
+      const double k = std::max(std::abs(g.k0), std::abs(g.k1));
+      if (g.kind == GeometryKind::arc || g.kind == GeometryKind::spiral) {
+        if (k > 0) step = std::min(step, std::sqrt(8 * 0.05 / k));
+      } else if (g.kind != GeometryKind::line) {
+        step = std::min(step, 1.0);
+      }
+      const int n = std::clamp(static_cast<int>(std::ceil(g.length / step)), 1, 1 << 22);
+      RefPoint prev = g.eval(0);
+      double prev_reach = reach_at(r, g.s);
+      for (int i = 1; i <= n; ++i) {
+        const double ds = g.length * i / n;
+        const RefPoint p = g.eval(ds);
+        const double reach = reach_at(r, g.s + ds);
+        Chord c{prev.x, prev.y, p.x, p.y, g.s + g.length * (i - 1) / n, g.s + ds, static_cast<int>(ri)};
+        const double grow = std::max(prev_reach, reach) + margin_ + 0.05;
+        boxes.push_back({std::min(c.x0, c.x1) - grow, std::min(c.y0, c.y1) - grow,
+                         std::max(c.x0, c.x1) + grow, std::max(c.y0, c.y1) + grow});
+        bx0 = std::min(bx0, boxes.back().x0);
+        by0 = std::min(by0, boxes.back().y0);
+        bx1 = std::max(bx1, boxes.back().x1);
+        by1 = std::max(by1, boxes.back().y1);
+        chords_.push_back(c);
+        prev = p;
+        prev_reach = reach;
+      }
+    }
+  }
+  if (chords_.empty()) return;
+  const double area = (bx1 - bx0) * (by1 - by0);
+  cell_ = std::max(cell_, std::sqrt(area / kMaxCells));
+  for (;;) {
+    double entries = 0;
+    for (const Box& b : boxes)
+      entries += (std::floor((b.x1 - b.x0) / cell_) + 2) * (std::floor((b.y1 - b.y0) / cell_) + 2);
+    if (entries <= kMaxEntries) break;
+    cell_ *= 2;
+  }
+  min_x_ = bx0;
+  min_y_ = by0;
+  nx_ = std::max(1, static_cast<int>(std::ceil((bx1 - bx0) / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((by1 - by0) / cell_)));
+  const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  std::vector<std::uint32_t> counts(cells + 1, 0);
+  auto cell_range = [&](const Box& b, int& i0, int& j0, int& i1, int& j1) {
+    i0 = std::clamp(static_cast<int>((b.x0 - min_x_) / cell_), 0, nx_ - 1);
+    i1 = std::clamp(static_cast<int>((b.x1 - min_x_) / cell_), 0, nx_ - 1);
+    j0 = std::clamp(static_cast<int>((b.y0 - min_y_) / cell_), 0, ny_ - 1);
+    j1 = std::clamp(static_cast<int>((b.y1 - min_y_) / cell_), 0, ny_ - 1);
+  };
+  for (const Box& b : boxes) {
+    int i0, j0, i1, j1;
+    cell_range(b, i0, j0, i1, j1);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) ++counts[static_cast<std::size_t>(j) * nx_ + i + 1];
+    }
+  }
+  for (std::size_t i = 1; i <= cells; ++i) counts[i] += counts[i - 1];
+  cell_start_ = counts;
+  cell_chords_.resize(counts[cells]);
+  for (std::size_t b = 0; b < boxes.size(); ++b) {
+    int i0, j0, i1, j1;
+    cell_range(boxes[b], i0, j0, i1, j1);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i)
+        cell_chords_[counts[static_cast<std::size_t>(j) * nx_ + i]++] = static_cast<std::uint32_t>(b);
+    }
+  }
+}
+
+void RoadLocator::refine(int road, double s, double x, double y, const double* z, RoadCoord& c) const {
+  const Road& r = net_->roads[static_cast<std::size_t>(road)];
+  RefPoint p{};
+  double along = 0, across = 0;
+  for (int iter = 0; iter < 12; ++iter) {
+    p = reference_at(r, s);
+    const double tx = std::cos(p.hdg), ty = std::sin(p.hdg);
+    const double dx = x - p.x, dy = y - p.y;
+    along = dx * tx + dy * ty;
+    across = -dx * ty + dy * tx;
+    double denom = 1.0 - p.curvature * across;
+    if (denom < 0.2) denom = 0.2;  // near the centre of curvature: damp instead of overshooting
+    const double next = std::clamp(s + along / denom, 0.0, r.length);
+    const double step = next - s;
+    s = next;
+    if (std::abs(step) < 1e-10) break;
+  }
+  p = reference_at(r, s);
+  const double tx = std::cos(p.hdg), ty = std::sin(p.hdg);
+  const double dx = x - p.x, dy = y - p.y;
+  along = dx * tx + dy * ty;
+  across = -dx * ty + dy * tx;
+  const double phi = r.superelevation.eval(s);
+  const double cphi = std::cos(phi);
+  c.road = road;
+  c.s = s;
+  c.t = std::abs(cphi) > 1e-6 ? across / cphi : across;
+  double t_min = 0, t_max = 0;
+  road_extent(r, s, t_min, t_max);
+  const double lateral = std::max({0.0, t_min - c.t, c.t - t_max}) * std::abs(cphi);
+  c.outside = lateral + (std::abs(along) > 1e-6 ? std::abs(along) : 0.0);
+  c.dz = z ? *z - (r.elevation.eval(s) + c.t * std::sin(phi)) : 0.0;
+}
+
+bool RoadLocator::query(double x, double y, const double* z, RoadCoord& out) const {
+  if (chords_.empty() || !std::isfinite(x) || !std::isfinite(y)) return false;
+  const double fi = (x - min_x_) / cell_, fj = (y - min_y_) / cell_;
+  if (fi < 0 || fj < 0 || fi >= nx_ || fj >= ny_) return false;
+  const std::size_t cell = static_cast<std::size_t>(fj) * nx_ + static_cast<std::size_t>(fi);
+  // Nearest chord per road (few roads meet in one cell: a small fixed array, no allocation).
+  constexpr int kMaxRoads = 16;
+  int roads[kMaxRoads];
+  double best_d2[kMaxRoads], best_s[kMaxRoads];
+  int found = 0;
+  for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+    const Chord& c = chords_[cell_chords_[k]];
+    const double ex = c.x1 - c.x0, ey = c.y1 - c.y0;
+    const double len2 = ex * ex + ey * ey;
+    double u = len2 > 0 ? ((x - c.x0) * ex + (y - c.y0) * ey) / len2 : 0.0;
+    u = std::clamp(u, 0.0, 1.0);
+    const double px = c.x0 + u * ex - x, py = c.y0 + u * ey - y;
+    const double d2 = px * px + py * py;
+    const double s = c.s0 + u * (c.s1 - c.s0);
+    int slot = -1;
+    for (int i = 0; i < found; ++i) {
+      if (roads[i] == c.road) slot = i;
+    }
+    if (slot < 0) {
+      if (found == kMaxRoads) {
+        // Replace the farthest road.
+        slot = 0;
+        for (int i = 1; i < found; ++i) {
+          if (best_d2[i] > best_d2[slot]) slot = i;
+        }
+        if (best_d2[slot] <= d2) continue;
+      } else {
+        slot = found++;
+      }
+      roads[slot] = c.road;
+      best_d2[slot] = d2;
+      best_s[slot] = s;
+    } else if (d2 < best_d2[slot]) {
+      best_d2[slot] = d2;
+      best_s[slot] = s;
+    }
+  }
+  bool have = false;
+  for (int i = 0; i < found; ++i) {
+    RoadCoord c;
+    refine(roads[i], best_s[i], x, y, z, c);
+    if (c.outside > margin_ + 1e-6) continue;
+    const bool better =
+        !have || c.outside < out.outside - 1e-9 ||
+        (std::abs(c.outside - out.outside) <= 1e-9 &&
+         (std::abs(c.dz) < std::abs(out.dz) - 1e-6 ||
+          (std::abs(std::abs(c.dz) - std::abs(out.dz)) <= 1e-6 && std::abs(c.t) < std::abs(out.t))));
+    if (better) {
+      out = c;
+      have = true;
+    }
+  }
+  return have;
+}
+
+bool RoadLocator::project(double x, double y, RoadCoord& out) const {
+  return query(x, y, nullptr, out);
+}
+
+bool RoadLocator::project(double x, double y, double z, RoadCoord& out) const {
+  return query(x, y, &z, out);
+}
+
+}  // namespace cw::road

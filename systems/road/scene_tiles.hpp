@@ -1,0 +1,23 @@
+// Everything static that a road network puts into a scene, as tiles with bounds: road and shoulder
+// surfaces, guardrails and terrain (surface.hpp, terrain.hpp, tiles.hpp). The caller turns each tile into
+// a static entity: Transform.position = tile.origin, the mesh uploaded as is, and tile.bounds for culling.
+#pragma once
+
+#include <vector>
+
+#include "road/surface.hpp"
+#include "road/terrain.hpp"
+#include "road/tiles.hpp"
+
+namespace cw::road {
+
+struct SceneOptions {
+  SurfaceOptions surface;
+  TerrainOptions terrain;
+  bool terrain_enabled = true;
+  double tile_size = 128.0;  // m
+};
+
+std::vector<Tile> build_scene_tiles(const RoadNetwork& net, const SceneOptions& options = {});
+
+}  // namespace cw::road

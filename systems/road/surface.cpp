@@ -1,0 +1,210 @@
+#include "road/surface.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "road/query.hpp"
+
+namespace cw::road {
+
+namespace {
+
+// The frame of a cross-section at s: reference point, elevation, slope and roll.
+struct Section {
+  RefPoint ref;
+  double z, dz, phi;
+};
+
+Section section_frame(const Road& r, double s) {
+  return {reference_at(r, s), r.elevation.eval(s), r.elevation.slope(s), r.superelevation.eval(s)};
+}
+
+glm::dvec3 point_at(const Section& f, double t) {
+  const double c = std::cos(f.phi);
+  return {f.ref.x - std::sin(f.ref.hdg) * t * c, f.ref.y + std::cos(f.ref.hdg) * t * c,
+          f.z + t * std::sin(f.phi)};
+}
+
+// Surface normal (inertial): along-s tangent × across-t direction.
+glm::dvec3 normal_at(const Section& f) {
+  const glm::dvec3 along(std::cos(f.ref.hdg), std::sin(f.ref.hdg), f.dz);
+  const glm::dvec3 across(-std::sin(f.ref.hdg) * std::cos(f.phi), std::cos(f.ref.hdg) * std::cos(f.phi),
+                          std::sin(f.phi));
+  return glm::normalize(glm::cross(along, across));
+}
+
+glm::vec3 engine_normal(const glm::dvec3& n) {
+  return glm::vec3(to_engine(n));
+}
+
+// Appends the quad (a0, a1 at sample i; b0, b1 at sample i+1) as two triangles, counter-clockwise seen from
+// the side the normal points to. `flip` reverses the winding.
+void quad(WorldMesh& m, std::uint32_t a0, std::uint32_t a1, std::uint32_t b0, std::uint32_t b1, bool flip) {
+  if (!flip) {
+    m.indices.insert(m.indices.end(), {a0, a1, b0, b0, a1, b1});
+  } else {
+    m.indices.insert(m.indices.end(), {a0, b0, a1, b0, b1, a1});
+  }
+}
+
+// Largest number of cross-sections per lane section: bounds the work on absurd input.
+constexpr std::size_t kMaxSamples = 1u << 20;
+
+}  // namespace
+
+bool lane_tile_kind(LaneType type, TileKind& kind) {
+  switch (type) {
+    case LaneType::none:
+      return false;
+    case LaneType::driving:
+    case LaneType::entry:
+    case LaneType::exit:
+    case LaneType::on_ramp:
+    case LaneType::off_ramp:
+    case LaneType::connecting_ramp:
+    case LaneType::bidirectional:
+      kind = TileKind::road;
+      return true;
+    default:
+      kind = TileKind::shoulder;
+      return true;
+  }
+}
+
+std::vector<double> surface_samples(const Road& r, double s0, double s1, const SurfaceOptions& o) {
+  std::vector<double> out;
+  s1 = std::min(s1, r.length);
+  out.push_back(s0);
+  if (!(s1 > s0)) return out;
+  const double tol = std::max(o.max_chord_error, 1e-4);
+  const double max_step = std::max(o.max_step, 0.05);
+  const double min_step = std::max(0.05, (s1 - s0) / static_cast<double>(kMaxSamples));
+  double s = s0;
+  while (s < s1 - 1e-9) {
+    double step = max_step;
+    const RefPoint p = reference_at(r, s);
+    double t_min = 0, t_max = 0;
+    road_extent(r, s, t_min, t_max);
+    const double k = std::abs(p.curvature);
+    if (k > 1e-12) {
+      const double t_in = p.curvature > 0 ? t_max : -t_min;  // the edge on the inside of the curve
+      const double k_edge = k / std::max(0.05, 1.0 - k * std::max(0.0, t_in));
+      step = std::min(step, std::sqrt(8.0 * tol / k_edge));
+    }
+    if (const Cubic* e = r.elevation.at(s)) {
+      const double zpp = std::abs(2 * e->c + 6 * e->d * (s - e->s0)) + std::abs(6 * e->d) * max_step;
+      if (zpp > 1e-12) step = std::min(step, std::sqrt(8.0 * tol / zpp));
+    }
+    step = std::max(step, min_step);
+    double next = std::min(s + step, s1);
+    // Stop at the next geometry or elevation boundary, where curvature or z'' may jump.
+    for (const Geometry& g : r.geometry) {
+      if (g.s > s + 1e-9 && g.s < next) next = g.s;
+    }
+    for (const Cubic& c : r.elevation.pieces) {
+      if (c.s0 > s + 1e-9 && c.s0 < next) next = c.s0;
+    }
+    out.push_back(next);
+    s = next;
+  }
+  return out;
+}
+
+RoadSurface build_road_surface(const RoadNetwork& net, const SurfaceOptions& o) {
+  RoadSurface out;
+  for (const Road& r : net.roads) {
+    for (std::size_t si = 0; si < r.sections.size(); ++si) {
+      const LaneSection& sec = r.sections[si];
+      const std::vector<double> ss = surface_samples(r, sec.s0, sec.s1, o);
+      if (ss.size() < 2) continue;
+      std::vector<Section> frames;
+      frames.reserve(ss.size());
+      for (double s : ss) frames.push_back(section_frame(r, s));
+      for (const std::vector<Lane>* side : {&sec.left, &sec.right}) {
+        const bool left = side == &sec.left;
+        for (const Lane& lane : *side) {
+          TileKind kind;
+          if (!lane_tile_kind(lane.type, kind)) continue;
+          WorldMesh& m = kind == TileKind::road ? out.road : out.shoulder;
+          const auto base = static_cast<std::uint32_t>(m.positions.size());
+          std::vector<char> empty(ss.size());
+          for (std::size_t i = 0; i < ss.size(); ++i) {
+            double ti = 0, to = 0;
+            lane_edges(r, si, lane.id, ss[i], ti, to);
+            empty[i] = std::abs(to - ti) < 1e-4;
+            const glm::vec3 n = engine_normal(normal_at(frames[i]));
+            const float v = static_cast<float>(ss[i] / o.texture_period);
+            m.add_vertex(to_engine(point_at(frames[i], ti)), n, 0.0f, v);
+            m.add_vertex(to_engine(point_at(frames[i], to)), n, 1.0f, v);
+          }
+          for (std::size_t i = 0; i + 1 < ss.size(); ++i) {
+            if (empty[i] && empty[i + 1]) continue;
+            const auto a = base + static_cast<std::uint32_t>(2 * i);
+            // Right lanes: outer edge to the right of travel in +s, so (inner_i, outer_i, inner_i+1) is
+            // counter-clockwise seen from above; left lanes mirror it.
+            quad(m, a, a + 1, a + 2, a + 3, left);
+          }
+        }
+      }
+      if (!o.guardrails || r.junction >= 0) continue;
+      for (const std::vector<Lane>* side : {&sec.left, &sec.right}) {
+        if (side->empty()) continue;
+        const bool left = side == &sec.left;
+        const double sign = left ? 1.0 : -1.0;
+        const int outer_id = side->back().id;
+        // Four faces (inner, top, outer, bottom), each a strip with its own normal for flat shading.
+        for (int face = 0; face < 4; ++face) {
+          WorldMesh& m = out.guardrail;
+          const auto base = static_cast<std::uint32_t>(m.positions.size());
+          for (std::size_t i = 0; i < ss.size(); ++i) {
+            double ti = 0, to = 0;
+            lane_edges(r, si, outer_id, ss[i], ti, to);
+            const Section& f = frames[i];
+            const double t_in = to + sign * o.guardrail_offset, t_out = t_in + sign * o.guardrail_thickness;
+            const double z_edge = point_at(f, to).z;
+            const glm::dvec3 pin = point_at(f, t_in), pout = point_at(f, t_out);
+            const glm::dvec3 lo_in(pin.x, pin.y, z_edge + o.guardrail_bottom),
+                hi_in(pin.x, pin.y, z_edge + o.guardrail_top);
+            const glm::dvec3 lo_out(pout.x, pout.y, z_edge + o.guardrail_bottom),
+                hi_out(pout.x, pout.y, z_edge + o.guardrail_top);
+            const glm::dvec3 outward = sign * glm::dvec3(-std::sin(f.ref.hdg), std::cos(f.ref.hdg), 0.0);
+            glm::dvec3 a, b, n;
+            switch (face) {
+              case 0:
+                a = lo_in;
+                b = hi_in;
+                n = -outward;
+                break;
+              case 1:
+                a = hi_in;
+                b = hi_out;
+                n = {0, 0, 1};
+                break;
+              case 2:
+                a = hi_out;
+                b = lo_out;
+                n = outward;
+                break;
+              default:
+                a = lo_out;
+                b = lo_in;
+                n = {0, 0, -1};
+                break;
+            }
+            const float v = static_cast<float>(ss[i] / o.texture_period);
+            m.add_vertex(to_engine(a), engine_normal(n), 0.0f, v);
+            m.add_vertex(to_engine(b), engine_normal(n), 1.0f, v);
+          }
+          for (std::size_t i = 0; i + 1 < ss.size(); ++i) {
+            const auto a = base + static_cast<std::uint32_t>(2 * i);
+            quad(m, a, a + 1, a + 2, a + 3, left);
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace cw::road

@@ -1,0 +1,183 @@
+// Projection world → (road, s, t) and the lane graph, on the esmini files and the generated scenes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "road/generator.hpp"
+#include "road/lane_graph.hpp"
+#include "road/locator.hpp"
+#include "road/query.hpp"
+#include "road/xodr.hpp"
+
+using namespace cw::road;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kXodrDir = std::string(CW_SHARED_DATA) + "/xodr";
+
+RoadNetwork parse(const std::string& text, const char* name) {
+  RoadNetwork net;
+  std::string error;
+  EXPECT_TRUE(parse_xodr(text, name, net, error)) << error;
+  return net;
+}
+
+// Random road points (s, t inside the lanes) → world → projection → world again. Reference: the
+// starting world point. Where roads overlap (junctions) another road may be found; its point must still
+// be the same world point in x–y, and in z too when it is the same road.
+void round_trip(const RoadNetwork& net, const std::string& what, int points, std::uint32_t seed) {
+  const RoadLocator loc(net);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int same_road = 0;
+  for (int i = 0; i < points; ++i) {
+    const int ri = static_cast<int>(rng() % net.roads.size());
+    const Road& r = net.roads[static_cast<std::size_t>(ri)];
+    const double s = unit(rng) * r.length;
+    double t_min = 0, t_max = 0;
+    road_extent(r, s, t_min, t_max);
+    const double t = t_min + (t_max - t_min) * (0.02 + 0.96 * unit(rng));
+    const glm::dvec3 w = pose_at(r, s, t).position;
+    RoadCoord c;
+    ASSERT_TRUE(loc.project(w.x, w.y, w.z, c)) << what << " road " << r.id << " s=" << s << " t=" << t;
+    const glm::dvec3 back = pose_at(net.roads[static_cast<std::size_t>(c.road)], c.s, c.t).position;
+    EXPECT_NEAR(back.x, w.x, 1e-4) << what << " road " << r.id << " s=" << s << " t=" << t << " → road "
+                                   << c.road << " s=" << c.s << " t=" << c.t;
+    EXPECT_NEAR(back.y, w.y, 1e-4) << what << " road " << r.id << " s=" << s << " t=" << t;
+    if (c.road == ri) {
+      ++same_road;
+      EXPECT_NEAR(back.z, w.z, 1e-4) << what << " road " << r.id << " s=" << s;
+      EXPECT_NEAR(c.s, s, 1e-4) << what << " road " << r.id;
+      EXPECT_NEAR(c.t, t, 1e-4) << what << " road " << r.id;
+    }
+  }
+  EXPECT_GT(same_road, points / 2) << what;
+}
+
+}  // namespace
+
+TEST(Projection, round_trip_returns_within_0_1mm_on_the_esmini_files) {
+  if (!fs::exists(kXodrDir))
+    GTEST_SKIP() << kXodrDir << " is absent (../shared/data is not beside the repository)";
+  std::uint32_t seed = 1;
+  for (const auto& e : fs::directory_iterator(kXodrDir)) {
+    if (e.path().extension() != ".xodr") continue;
+    RoadNetwork net;
+    std::string error;
+    ASSERT_TRUE(load_xodr(e.path().string(), net, error)) << error;
+    round_trip(net, e.path().filename().string(), 2000, seed++);
+  }
+}
+
+TEST(Projection, round_trip_returns_within_0_1mm_on_the_generated_scenes) {
+  round_trip(parse(make_highway_xodr(), "highway.xodr"), "highway", 3000, 11);
+  round_trip(parse(make_hills_xodr(), "hills.xodr"), "hills", 5000, 12);
+  round_trip(parse(make_town_xodr(), "town.xodr"), "town", 3000, 13);
+}
+
+TEST(Projection, points_far_from_roads_are_not_found_and_2d_queries_work) {
+  const RoadNetwork net = parse(make_highway_xodr(), "highway.xodr");
+  const RoadLocator loc(net);
+  RoadCoord c;
+  EXPECT_FALSE(loc.project(500.0, 300.0, c));
+  EXPECT_FALSE(loc.project(-1e7, 0.0, c));
+  ASSERT_TRUE(loc.project(2345.0, -5.0, c));
+  EXPECT_EQ(net.roads[static_cast<std::size_t>(c.road)].id, "2");
+  EXPECT_NEAR(c.s, 345.0, 1e-9);
+  EXPECT_NEAR(c.t, -5.0, 1e-9);
+  EXPECT_EQ(c.outside, 0.0);
+  EXPECT_EQ(lane_at(net.roads[static_cast<std::size_t>(c.road)], c.s, c.t).lane, -2);
+}
+
+// Reference: the generated highway's topology (5 roads in a row, lane i links to lane i) and the town's
+// junctions (each incoming lane reaches every other arm of its intersection).
+TEST(LaneGraph, highway_lanes_run_with_s_on_the_right_and_against_it_on_the_left) {
+  const RoadNetwork net = parse(make_highway_xodr(), "highway.xodr");
+  const LaneGraph g(net);
+  EXPECT_EQ(g.lanes_of_road(0).size(), 8u);  // 3 driving + 1 shoulder each side
+  const int r0 = g.node(0, 0, -1), r1 = g.node(1, 0, -1), l0 = g.node(0, 0, 1), l1 = g.node(1, 0, 1);
+  ASSERT_GE(r0, 0);
+  ASSERT_EQ(g.successors(r0).size(), 1u);
+  EXPECT_EQ(g.successors(r0)[0], r1);
+  ASSERT_EQ(g.successors(l1).size(), 1u);
+  EXPECT_EQ(g.successors(l1)[0], l0);
+  EXPECT_TRUE(g.successors(l0).empty());  // the highway's start: left lanes leave the network here
+  ASSERT_EQ(g.predecessors(r1).size(), 1u);
+  EXPECT_EQ(g.predecessors(r1)[0], r0);
+  EXPECT_EQ(g.type(g.node(0, 0, -4)), LaneType::shoulder);
+  // Walking 5 km from s = 1000 on road 0 lane −2 (2 km roads): 1 km left on road 0, all of roads 1 and 2.
+  const WalkResult w = walk(net, g, {0, 0, -2, 1000.0}, 5000.0);
+  EXPECT_FALSE(w.dead_end);
+  EXPECT_EQ(w.position.road, 2);
+  EXPECT_EQ(w.position.lane, -2);
+  EXPECT_NEAR(w.position.s, 2000.0, 1e-9);
+  const WalkResult back = walk(net, g, {4, 0, 3, 1500.0}, 8000.0);
+  EXPECT_EQ(back.position.road, 0);
+  EXPECT_NEAR(back.position.s, 1500.0, 1e-9);
+  const WalkResult end = walk(net, g, {4, 0, -1, 1500.0}, 800.0);
+  EXPECT_TRUE(end.dead_end);
+  EXPECT_NEAR(end.travelled, 500.0, 1e-9);
+}
+
+TEST(LaneGraph, town_junctions_lead_from_each_incoming_lane_to_every_other_arm) {
+  const RoadNetwork net = parse(make_town_xodr(), "town.xodr");
+  const LaneGraph g(net);
+  // Street 1 runs east from junction (0,0) to (1,0); its lane −1 enters junction (1,0), whose arms are
+  // west (street 1 itself: no U-turns), east and north.
+  const int in = g.node(net.road_index("1"), 0, -1);
+  ASSERT_GE(in, 0);
+  const auto via = g.successors(in);
+  ASSERT_EQ(via.size(),
+            2u);  // straight on (street 2) and left (north street); junction (1,0) has no south arm
+  for (int c : via) {
+    const Road& conn = net.roads[static_cast<std::size_t>(g.key(c).road)];
+    EXPECT_GE(conn.junction, 0);
+    ASSERT_EQ(g.successors(c).size(), 1u);
+    const Road& out = net.roads[static_cast<std::size_t>(g.key(g.successors(c)[0]).road)];
+    EXPECT_LT(out.junction, 0);
+  }
+  // Every driving lane of the town has a successor: no dead ends in a closed grid, and a long walk stays
+  // on the network.
+  for (std::size_t n = 0; n < g.size(); ++n) {
+    if (g.type(static_cast<int>(n)) != LaneType::driving) continue;
+    EXPECT_FALSE(g.successors(static_cast<int>(n)).empty())
+        << "road " << net.roads[static_cast<std::size_t>(g.key(static_cast<int>(n)).road)].id << " lane "
+        << g.key(static_cast<int>(n)).lane;
+    EXPECT_FALSE(g.predecessors(static_cast<int>(n)).empty());
+  }
+  for (std::uint32_t choice = 0; choice < 5; ++choice) {
+    const WalkResult w = walk(net, g, {net.road_index("1"), 0, -1, 10.0}, 3000.0, choice);
+    EXPECT_FALSE(w.dead_end);
+    EXPECT_NEAR(w.travelled, 3000.0, 1e-6);
+    // The walk ends on a lane point: its world position lies in that lane.
+    const Road& r = net.roads[static_cast<std::size_t>(w.position.road)];
+    double ti = 0, to = 0;
+    ASSERT_TRUE(
+        lane_edges(r, static_cast<std::size_t>(w.position.section), w.position.lane, w.position.s, ti, to));
+  }
+}
+
+TEST(LaneGraph, fabriksgatan_junction_connects_incoming_roads_through_connecting_roads) {
+  const std::string path = kXodrDir + "/fabriksgatan.xodr";
+  if (!fs::exists(path)) GTEST_SKIP() << path << " is absent";
+  RoadNetwork net;
+  std::string error;
+  ASSERT_TRUE(load_xodr(path, net, error)) << error;
+  const LaneGraph g(net);
+  ASSERT_EQ(net.junctions.size(), 1u);
+  int through = 0;
+  for (std::size_t n = 0; n < g.size(); ++n) {
+    const LaneKey& k = g.key(static_cast<int>(n));
+    if (net.roads[static_cast<std::size_t>(k.road)].junction >= 0) continue;
+    for (int c : g.successors(static_cast<int>(n))) {
+      if (net.roads[static_cast<std::size_t>(g.key(c).road)].junction < 0) continue;
+      for (int o : g.successors(c)) {
+        if (net.roads[static_cast<std::size_t>(g.key(o).road)].junction < 0) ++through;
+      }
+    }
+  }
+  // Reference: the file's 12 connections, each with its lane links, lead on to an outgoing road.
+  EXPECT_GE(through, 12);
+}
