@@ -7,6 +7,7 @@ std::vector<Tile> build_scene_tiles(const RoadNetwork& net, const SceneOptions& 
   const RoadSurface surface = build_road_surface(net, o.surface);
   split_into_tiles(surface.road, TileKind::road, o.tile_size, tiles);
   split_into_tiles(surface.shoulder, TileKind::shoulder, o.tile_size, tiles);
+  split_into_tiles(surface.junction, TileKind::junction, o.tile_size, tiles);
   split_into_tiles(surface.guardrail, TileKind::guardrail, o.tile_size, tiles);
   if (o.terrain_enabled) {
     const Heightfield field = build_heightfield(net, o.terrain);

@@ -48,6 +48,28 @@ void quad(WorldMesh& m, std::uint32_t a0, std::uint32_t a1, std::uint32_t b0, st
   }
 }
 
+// Andrew's monotone chain convex hull (counter-clockwise), on inertial x–y; z rides along.
+std::vector<glm::dvec3> convex_hull(std::vector<glm::dvec3> pts) {
+  std::sort(pts.begin(), pts.end(),
+            [](const glm::dvec3& a, const glm::dvec3& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+  if (pts.size() < 3) return pts;
+  auto cross = [](const glm::dvec3& o, const glm::dvec3& a, const glm::dvec3& b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  std::vector<glm::dvec3> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
 // Largest number of cross-sections per lane section: bounds the work on absurd input.
 constexpr std::size_t kMaxSamples = 1u << 20;
 
@@ -113,7 +135,22 @@ std::vector<double> surface_samples(const Road& r, double s0, double s1, const S
 
 RoadSurface build_road_surface(const RoadNetwork& net, const SurfaceOptions& o) {
   RoadSurface out;
+  std::vector<std::vector<glm::dvec3>> floor_points(net.junctions.size());
   for (const Road& r : net.roads) {
+    if (o.junction_floors && r.junction >= 0 && static_cast<std::size_t>(r.junction) < net.junctions.size()) {
+      std::vector<glm::dvec3>& pts = floor_points[static_cast<std::size_t>(r.junction)];
+      for (std::size_t si = 0; si < r.sections.size(); ++si) {
+        const LaneSection& sec = r.sections[si];
+        for (double s : surface_samples(r, sec.s0, sec.s1, o)) {
+          const Section f = section_frame(r, s);
+          double t_min = 0, t_max = 0;
+          road_extent(r, s, t_min, t_max);
+          pts.push_back(point_at(f, t_min));
+          pts.push_back(point_at(f, t_max));
+        }
+      }
+      continue;
+    }
     for (std::size_t si = 0; si < r.sections.size(); ++si) {
       const LaneSection& sec = r.sections[si];
       const std::vector<double> ss = surface_samples(r, sec.s0, sec.s1, o);
@@ -202,6 +239,26 @@ RoadSurface build_road_surface(const RoadNetwork& net, const SurfaceOptions& o) 
           }
         }
       }
+    }
+  }
+  for (const std::vector<glm::dvec3>& pts : floor_points) {
+    const std::vector<glm::dvec3> hull = convex_hull(pts);
+    if (hull.size() < 3) continue;
+    glm::dvec3 c(0.0);
+    for (const glm::dvec3& p : hull) c += p;
+    c /= static_cast<double>(hull.size());
+    WorldMesh& m = out.junction;
+    const auto base = static_cast<std::uint32_t>(m.positions.size());
+    const glm::vec3 up(0.0f, 1.0f, 0.0f);
+    m.add_vertex(to_engine(c), up, static_cast<float>(c.x / o.texture_period),
+                 static_cast<float>(c.y / o.texture_period));
+    for (const glm::dvec3& p : hull)
+      m.add_vertex(to_engine(p), up, static_cast<float>(p.x / o.texture_period),
+                   static_cast<float>(p.y / o.texture_period));
+    const auto n = static_cast<std::uint32_t>(hull.size());
+    for (std::uint32_t i = 0; i < n; ++i) {
+      // The hull is counter-clockwise seen from +z, so (centre, p_i, p_i+1) faces up.
+      m.indices.insert(m.indices.end(), {base, base + 1 + i, base + 1 + (i + 1) % n});
     }
   }
   return out;

@@ -7,6 +7,10 @@
 // share their edges exactly and the surface has no cracks. Points follow elevation and superelevation
 // (query.hpp).
 //
+// Junctions: connecting roads overlap each other, and overlapping coplanar strips would leave depth ties
+// to decide pixels (DESIGN.md §4). So each junction gets one floor instead, the convex hull of its
+// connecting roads' lane edges, fanned from its centroid (at the mean height of the hull points).
+//
 // Texture coordinates: u runs across each lane from 0 at its inner edge (towards the centre lane) to 1 at
 // its outer edge; v = s / texture_period (12 m by default), so a lane-marking texture with a 12 m period
 // repeats along the road. Lane markings belong in that texture, never in coplanar decals (DESIGN.md §4).
@@ -20,11 +24,12 @@
 namespace cw::road {
 
 struct SurfaceOptions {
-  double max_step = 10.0;                              // m between cross-sections
-  double max_chord_error = 0.02;                       // m
-  double texture_period = 12.0;                        // m of s per unit of v
-  bool guardrails = true;                              // along the outer edges of roads outside junctions
-  double guardrail_offset = 0.4;                       // m beyond the outermost lane edge
+  double max_step = 10.0;         // m between cross-sections
+  double max_chord_error = 0.02;  // m
+  double texture_period = 12.0;   // m of s per unit of v
+  bool guardrails = true;         // along the outer edges of roads outside junctions
+  bool junction_floors = true;    // one floor per junction instead of the connecting roads' lanes
+  double guardrail_offset = 0.4;  // m beyond the outermost lane edge
   double guardrail_bottom = 0.5, guardrail_top = 0.8;  // m above the edge
   double guardrail_thickness = 0.1;                    // m
 };
@@ -36,7 +41,7 @@ bool lane_tile_kind(LaneType type, TileKind& kind);
 std::vector<double> surface_samples(const Road& road, double s0, double s1, const SurfaceOptions& options);
 
 struct RoadSurface {
-  WorldMesh road, shoulder, guardrail;  // engine frame
+  WorldMesh road, shoulder, junction, guardrail;  // engine frame
 };
 
 RoadSurface build_road_surface(const RoadNetwork& net, const SurfaceOptions& options = {});

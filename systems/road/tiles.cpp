@@ -12,6 +12,8 @@ const char* to_string(TileKind kind) {
       return "road";
     case TileKind::shoulder:
       return "shoulder";
+    case TileKind::junction:
+      return "junction";
     case TileKind::guardrail:
       return "guardrail";
     case TileKind::terrain:

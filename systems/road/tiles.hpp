@@ -19,6 +19,7 @@ namespace cw::road {
 enum class TileKind : std::uint8_t {
   road,       // driving lanes (and other lanes traffic uses): the lane-marking texture applies
   shoulder,   // shoulders, borders, parking, medians, sidewalks and the like: plain paving
+  junction,   // the floor of a junction: plain paving under all its connecting roads
   guardrail,  // beams along the outer road edges
   terrain,    // the heightfield
 };
