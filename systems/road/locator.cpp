@@ -54,8 +54,8 @@ RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double marg
         const double ds = g.length * i / n;
         const RefPoint p = g.eval(ds);
         const double reach = reach_at(r, g.s + ds);
-        Chord c{prev.x, prev.y, p.x, p.y, g.s + g.length * (i - 1) / n, g.s + ds, static_cast<int>(ri)};
         const double grow = std::max(prev_reach, reach) + margin_ + 0.05;
+        Chord c{prev.x, prev.y, p.x, p.y, g.s + g.length * (i - 1) / n, g.s + ds, grow, static_cast<int>(ri)};
         boxes.push_back({std::min(c.x0, c.x1) - grow, std::min(c.y0, c.y1) - grow,
                          std::max(c.x0, c.x1) + grow, std::max(c.y0, c.y1) + grow});
         bx0 = std::min(bx0, boxes.back().x0);
@@ -162,6 +162,7 @@ bool RoadLocator::query(double x, double y, const double* z, RoadCoord& out) con
     u = std::clamp(u, 0.0, 1.0);
     const double px = c.x0 + u * ex - x, py = c.y0 + u * ey - y;
     const double d2 = px * px + py * py;
+    if (d2 > c.reach * c.reach) continue;  // outside this chord's lanes plus margin: cannot be the answer
     const double s = c.s0 + u * (c.s1 - c.s0);
     int slot = -1;
     for (int i = 0; i < found; ++i) {

@@ -42,6 +42,7 @@ class RoadLocator {
   struct Chord {
     double x0, y0, x1, y1;
     double s0, s1;
+    double reach;  // the road's lateral extent over the chord plus the margin (m)
     int road;
   };
   bool query(double x, double y, const double* z, RoadCoord& out) const;
