@@ -60,7 +60,7 @@ endif()
 
 add_subdirectory(bench)
 # Test folders of the systems, mirroring systems/.
-foreach(system spatial render assets road)
+foreach(system spatial render assets road visibility)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${system}/CMakeLists.txt)
     add_subdirectory(${system})
   endif()

@@ -14,7 +14,7 @@ layout(location = 8) in uint i_id;
 uniform mat4 u_view_proj;
 
 // The depth pre-pass (occlusion culling) and the shading pass use different fragment shaders with this
-// vertex shader; invariance makes them compute bit-identical depths, so LEQUAL never rejects a surface
+// vertex shader; invariance makes them compute bit-identical depths, so GEQUAL never rejects a surface
 // against its own depth (GLSL 4.50 §4.8.1).
 invariant gl_Position;
 

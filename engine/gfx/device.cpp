@@ -75,6 +75,7 @@ MeshId Device::create_mesh(std::span<const Vertex> vertices, std::span<const std
   Mesh m;
   m.info.vertices = static_cast<std::uint32_t>(vertices.size());
   m.info.indices = static_cast<std::uint32_t>(indices.size());
+  for (const Vertex& v : vertices) m.info.bounds.grow(glm::vec3(v.position[0], v.position[1], v.position[2]));
   glCreateBuffers(1, &m.vbo);
   glNamedBufferStorage(m.vbo, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data(), 0);
   glCreateBuffers(1, &m.ibo);
@@ -161,10 +162,10 @@ TargetId Device::create_target(int width, int height, TargetFormat format) {
   glCreateRenderbuffers(1, &t.colour);
   glNamedRenderbufferStorage(t.colour, format == TargetFormat::r32ui ? GL_R32UI : GL_RGBA8, width, height);
   glCreateRenderbuffers(1, &t.depth);
-  glNamedRenderbufferStorage(t.depth, GL_DEPTH24_STENCIL8, width, height);
+  glNamedRenderbufferStorage(t.depth, GL_DEPTH_COMPONENT32F, width, height);  // reversed-Z (gl_context.hpp)
   glCreateFramebuffers(1, &t.fbo);
   glNamedFramebufferRenderbuffer(t.fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.colour);
-  glNamedFramebufferRenderbuffer(t.fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, t.depth);
+  glNamedFramebufferRenderbuffer(t.fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
   if (glCheckNamedFramebufferStatus(t.fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     glDeleteFramebuffers(1, &t.fbo);
     glDeleteRenderbuffers(1, &t.colour);
@@ -278,7 +279,7 @@ void Device::set_state(bool colour_write, bool depth_write, bool depth_test, boo
   glDepthMask(depth_write ? GL_TRUE : GL_FALSE);
   if (depth_test) {
     glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
+    glDepthFunc(GL_GEQUAL);  // reversed-Z: nearer is larger
   } else {
     glDisable(GL_DEPTH_TEST);
   }
@@ -294,7 +295,7 @@ void Device::clear(const glm::vec4& colour, bool colour_buffer, bool depth_buffe
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDepthMask(GL_TRUE);
   glClearColor(colour.r, colour.g, colour.b, colour.a);
-  glClearDepth(1.0);
+  glClearDepth(0.0);  // reversed-Z: 0 is the far plane
   glClear((colour_buffer ? GL_COLOR_BUFFER_BIT : 0u) | (depth_buffer ? GL_DEPTH_BUFFER_BIT : 0u));
 }
 
@@ -304,8 +305,8 @@ void Device::clear_ids(bool depth_buffer) {
   glClearBufferuiv(GL_COLOR, 0, zero);
   if (depth_buffer) {
     glDepthMask(GL_TRUE);
-    const GLfloat one = 1.0f;
-    glClearBufferfv(GL_DEPTH, 0, &one);
+    const GLfloat far_depth = 0.0f;  // reversed-Z
+    glClearBufferfv(GL_DEPTH, 0, &far_depth);
   }
 }
 

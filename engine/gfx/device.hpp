@@ -18,6 +18,7 @@
 
 #include "gfx/handle.hpp"
 #include "gfx/vertex.hpp"
+#include "math/aabb.hpp"
 
 namespace cw::gfx {
 
@@ -36,6 +37,7 @@ enum class TargetFormat : std::uint8_t {
 struct MeshInfo {
   std::uint32_t vertices = 0;
   std::uint32_t indices = 0;  // triangles = indices / 3
+  math::Aabb bounds;          // of the vertex positions, object space (m)
 };
 
 class Device {
@@ -78,7 +80,8 @@ class Device {
   // `first` (Instance layout, vertex.hpp).
   bool draw_instanced(MeshId mesh, BufferId instances, std::uint32_t first, std::uint32_t count);
 
-  // Pipeline state for the passes: colour writes, depth writes, depth test (GL_LEQUAL), back-face culling.
+  // Pipeline state for the passes: colour writes, depth writes, depth test (GL_GEQUAL: reversed-Z, see
+  // gl_context.hpp), back-face culling.
   void set_state(bool colour_write, bool depth_write, bool depth_test, bool cull_back);
   void clear(const glm::vec4& colour, bool colour_buffer, bool depth_buffer);
   void clear_ids(bool depth_buffer);  // r32ui target: every id to 0

@@ -164,16 +164,21 @@ bool GlContext::init_common(std::string& error) {
             "." + std::to_string(epoxy_gl_version() % 10);
     return false;
   }
+  // Reversed-Z: clip depth in [0, 1] with the near plane at 1, stored as 32-bit float, so depth precision
+  // is nearly uniform in relative terms (Reed, "Depth Precision Visualized", 2015). A driving scene spans
+  // 0.1 m to kilometres; with 24-bit fixed depth, objects touching the road a kilometre away would tie
+  // with it, and culled and full frames could then differ by draw order.
+  glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   renderer_ = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   version_ = reinterpret_cast<const char*>(glGetString(GL_VERSION));
   if (headless()) {
     glCreateRenderbuffers(1, &color_rb_);
     glNamedRenderbufferStorage(color_rb_, GL_RGBA8, width_, height_);
     glCreateRenderbuffers(1, &depth_rb_);
-    glNamedRenderbufferStorage(depth_rb_, GL_DEPTH24_STENCIL8, width_, height_);
+    glNamedRenderbufferStorage(depth_rb_, GL_DEPTH_COMPONENT32F, width_, height_);
     glCreateFramebuffers(1, &fbo_);
     glNamedFramebufferRenderbuffer(fbo_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb_);
-    glNamedFramebufferRenderbuffer(fbo_, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
+    glNamedFramebufferRenderbuffer(fbo_, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
     if (glCheckNamedFramebufferStatus(fbo_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       error = "the off-screen framebuffer is incomplete";
       return false;

@@ -4,6 +4,10 @@
 //               EGL_PLATFORM_SURFACELESS_MESA first, then EGL_PLATFORM_DEVICE_EXT, and renders into an
 //               off-screen framebuffer of the requested size.
 // GL functions come from libepoxy, which follows whichever context is current.
+//
+// Depth convention, everywhere: reversed-Z. glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE) is set at
+// creation, projections map the near plane to depth 1 and the far plane to 0 (render::reversed_z_
+// perspective), depth clears to 0 and tests with GL_GEQUAL, and the off-screen depth is 32-bit float.
 #pragma once
 
 #include <cstdint>

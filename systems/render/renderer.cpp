@@ -52,9 +52,26 @@ bool Renderer::init(std::string& error) {
   return true;
 }
 
+glm::mat4 reversed_z_perspective(float fov_y_rad, float aspect, float near_m, float far_m) {
+  // Right-handed, looking down −z, clip z in [0, w] with z_ndc = 1 at the near plane and 0 at the far:
+  // z_clip = (n / (f − n))·z_eye + f·n / (f − n), w_clip = −z_eye.
+  const float f = 1.0f / std::tan(0.5f * fov_y_rad);
+  glm::mat4 p(0.0f);
+  p[0][0] = f / aspect;
+  p[1][1] = f;
+  p[2][2] = near_m / (far_m - near_m);
+  p[2][3] = -1.0f;
+  p[3][2] = far_m * near_m / (far_m - near_m);
+  return p;
+}
+
 std::uint32_t Renderer::add_model(RenderModel model) {
   if (model.lods.empty()) model.lods.emplace_back();
   model.lod_triangles.clear();
+  if (model.bounds.empty()) {  // derive it from level 0's parts
+    for (const RenderPart& p : model.lods[0])
+      model.bounds.grow(math::transform(device_.mesh_info(p.mesh).bounds, p.local));
+  }
   for (const auto& level : model.lods) {
     std::uint32_t tris = 0;
     for (const RenderPart& p : level) tris += device_.mesh_info(p.mesh).indices / 3;
@@ -99,7 +116,7 @@ bool Renderer::camera_view(ecs::World& world, int width, int height, CameraView&
         out.eye = t.position;
         out.view_rot = glm::mat4_cast(glm::conjugate(t.rotation));
         const float aspect = static_cast<float>(width) / static_cast<float>(height);
-        out.proj = glm::perspective(glm::radians(c.fov_y_deg), aspect, c.near_m, c.far_m);
+        out.proj = reversed_z_perspective(glm::radians(c.fov_y_deg), aspect, c.near_m, c.far_m);
         out.view_proj = out.proj * out.view_rot;
         out.near_m = c.near_m;
         out.far_m = c.far_m;

@@ -52,7 +52,7 @@ struct RenderPart {
 
 struct RenderModel {
   std::vector<std::vector<RenderPart>> lods;  // lods[0] is the full-detail level; at least one
-  math::Aabb bounds;                          // entity space, over all parts of level 0
+  math::Aabb bounds;                          // entity space, over all parts of level 0 (derived if empty)
   std::vector<std::uint32_t> lod_triangles;   // per level, filled by add_model
 };
 
@@ -73,6 +73,9 @@ struct CameraView {
   float near_m = 0.1f, far_m = 3000.0f;
   int width = 0, height = 0;  // px
 };
+
+// The projection of every camera: reversed-Z with clip depth in [0, 1] (gl_context.hpp).
+glm::mat4 reversed_z_perspective(float fov_y_rad, float aspect, float near_m, float far_m);
 
 struct RenderStats {
   std::uint32_t drawn_objects = 0;  // entities
@@ -110,7 +113,7 @@ class Renderer {
 
   // Draws the visible renderables into the bound target. With `clear` (the default) the target is cleared
   // to the sky first; without it, depth laid down by draw_depth() this frame is kept, and the shading
-  // pass (depth test LEQUAL) only shades what survives it.
+  // pass (depth test GEQUAL, reversed-Z) only shades what survives it.
   RenderStats render(ecs::World& world, const CameraView& view, bool clear = true);
 
   // Clears colour (to the sky) and depth of the bound target: the start of a frame drawn in passes.
