@@ -99,7 +99,8 @@ Heightfield build_heightfield(const RoadNetwork& net, const TerrainOptions& o) {
   hf.height.assign(static_cast<std::size_t>(hf.nx) * static_cast<std::size_t>(hf.ny), 0.0f);
 
   // The base level on a coarse grid (64 m), by inverse-distance weighting (power 2) of the road samples.
-  const double coarse = std::max(64.0, spacing);
+  // At most ~20,000 coarse points, which bounds the weighting work (points × 4,000 samples).
+  const double coarse = std::max({64.0, spacing, std::sqrt(area / 2e4)});
   const int cx = static_cast<int>(std::ceil((bx1 - bx0) / coarse)) + 1;
   const int cy = static_cast<int>(std::ceil((by1 - by0) / coarse)) + 1;
   std::vector<double> base(static_cast<std::size_t>(cx) * static_cast<std::size_t>(cy));
