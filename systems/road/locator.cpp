@@ -187,8 +187,22 @@ bool RoadLocator::query(double x, double y, const double* z, RoadCoord& out) con
       best_s[slot] = s;
     }
   }
-  bool have = false;
+  // Refine the nearest reference lines first (insertion sort of at most 16). Chord distance is |t| to
+  // within the chords' 5 cm sagitta, so once a road contains the point (and matches z within 0.5 m), the
+  // farther ones could only win the |t| tie-break by centimetres: stop there.
+  int order[kMaxRoads];
   for (int i = 0; i < found; ++i) {
+    int k = i;
+    while (k > 0 && best_d2[order[k - 1]] > best_d2[i]) {
+      order[k] = order[k - 1];
+      --k;
+    }
+    order[k] = i;
+  }
+  bool have = false;
+  for (int oi = 0; oi < found; ++oi) {
+    const int i = order[oi];
+    if (have && out.outside == 0 && std::abs(out.dz) <= 0.5) break;
     RoadCoord c;
     refine(roads[i], best_s[i], x, y, z, c);
     if (c.outside > margin_ + 1e-6) continue;

@@ -6,7 +6,8 @@
 // starting s, and refines it by Newton's method on f(s) = (p − r(s))·T(s) = 0, whose derivative is
 // −1 + κ·(p − r)·N (T, N the unit tangent and normal, κ the curvature). t follows from the horizontal
 // offset along N divided by cos φ (superelevation, query.hpp). Among candidate roads the one whose lanes
-// contain the point wins, then the nearest in z (when given), then the smallest |t|.
+// contain the point wins, then the nearest in z (when given), then the smallest |t|; candidates are
+// refined nearest first and the search stops at the first road that contains the point within 0.5 m in z.
 #pragma once
 
 #include <cstdint>
