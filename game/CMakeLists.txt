@@ -17,7 +17,7 @@ add_custom_target(default_assets ALL DEPENDS ${generated_assets})
 
 add_library(cw_game STATIC demo_scene.cpp)
 target_include_directories(cw_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_content glm::glm)
+target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_content glm::glm)
 
 add_executable(clearway main.cpp)
 target_link_libraries(clearway PRIVATE cw_game cw_engine)

@@ -14,6 +14,8 @@
 #include "render/model_upload.hpp"
 #include "render/renderer.hpp"
 #include "scene/components.hpp"
+#include "spatial/components.hpp"
+#include "visibility/culler.hpp"
 
 namespace cw::game {
 namespace {
@@ -56,6 +58,10 @@ std::vector<std::uint8_t> road_texture(int w, int h) {
 struct DemoScene::Gpu {
   gfx::Device device;
   render::Renderer renderer{device};
+  visibility::Culler culler{device, renderer};
+  spatial::SceneHierarchy hierarchy;
+  spatial::SpatialUpdate spatial_update{hierarchy};
+  visibility::CullStats cull_stats;
 };
 
 std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptions& options,
@@ -123,6 +129,10 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
     w.add<Speed>(car, speed(rng));
     const bool is_van = rng() % 10 < 3;  // 30% vans
     w.add<render::Renderable>(car, render::Renderable{is_van ? van : sedan, palette[i % 5]});
+    // Culled by the visibility system, through the dynamic tree.
+    w.add<scene::Visibility>(car);
+    w.add<spatial::WorldBounds>(car);
+    w.add<spatial::Dynamic>(car);
   }
   const ecs::Entity ego = w.create();
   w.add<scene::Transform>(ego, scene::Transform{{0.0, 0.0, 20.0}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
@@ -162,7 +172,13 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
         world.view<scene::Transform, FollowsCamera>().each(
             [z](scene::Transform& tr, FollowsCamera&) { tr.position.z = z; });
       });
-  render::add_render_system(w, renderer, gl.width(), gl.height());
+  if (!scene->gpu_->culler.init(gl.width(), gl.height(), error)) return nullptr;
+  scene->gpu_->culler.params().algorithm = options.algorithm;
+  gfx::GlContext* context = &gl;
+  visibility::add_visibility_systems(
+      w, scene->gpu_->culler, renderer, scene->gpu_->hierarchy, scene->gpu_->spatial_update, gl.width(),
+      gl.height(), [context] { context->bind_target(); }, scene->gpu_->cull_stats);
+  render::add_render_system(w, renderer, gl.width(), gl.height(), /*clear=*/false);
   scene->gl_ = &gl;
   return scene;
 }
@@ -175,6 +191,10 @@ DemoScene::~DemoScene() {
 void DemoScene::frame(std::int64_t frame_ns) {
   gl_->bind_target();
   world_->run_frame_ns(frame_ns);
+}
+
+const visibility::CullStats& DemoScene::cull_stats() const {
+  return gpu_->cull_stats;
 }
 
 std::uint64_t DemoScene::rendered_boxes() const {

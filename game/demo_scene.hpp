@@ -8,19 +8,25 @@
 #include <string>
 #include <vector>
 
+#include "visibility/algorithm.hpp"
+
 namespace cw::ecs {
 class World;
 }
 namespace cw::gfx {
 class GlContext;
 }
+namespace cw::visibility {
+struct CullStats;
+}
 
 namespace cw::game {
 
 struct DemoOptions {
-  std::uint32_t cars = 24;    // boxes driving on the road
-  std::uint64_t seed = 1;     // car placement and speeds
-  double ego_speed = 25.0;    // m/s of the camera car
+  std::uint32_t cars = 24;  // boxes driving on the road
+  std::uint64_t seed = 1;   // car placement and speeds
+  double ego_speed = 25.0;  // m/s of the camera car
+  visibility::Algorithm algorithm = visibility::Algorithm::chc;
   std::string lod_cache_dir;  // empty: the user's cache folder (render::default_lod_cache_dir)
 };
 
@@ -37,6 +43,7 @@ class DemoScene {
   void frame(std::int64_t frame_ns);
   ecs::World& world() { return *world_; }
   std::uint64_t rendered_boxes() const;
+  const visibility::CullStats& cull_stats() const;
 
  private:
   DemoScene() = default;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "demo_scene.hpp"
+#include "visibility/culler.hpp"
 #include "ecs/world.hpp"
 #include "gfx/gl_context.hpp"
 #include "gfx/image_io.hpp"
@@ -28,6 +29,7 @@ options:
   --resolution WxH    frame size in pixels (default 1280x720)
   --seed N            traffic seed (default 1)
   --cars N            number of traffic cars (default 24)
+  --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default) or oracle
   --screenshot FILE   save the last frame as PNG (window mode; headless always saves DIR/smoke.png)
   --print-schedule    print the system pipeline with per-system timings at exit
   --help              show this text
@@ -43,6 +45,7 @@ struct Options {
   long cars = 24;
   std::string screenshot;
   bool print_schedule = false;
+  cw::visibility::Algorithm algorithm = cw::visibility::Algorithm::chc;
 };
 
 [[noreturn]] void usage_error(const std::string& msg) {
@@ -94,6 +97,12 @@ Options parse(int argc, char** argv) {
       o.seed = static_cast<unsigned long long>(parse_count("--seed", value("--seed"), 2'000'000'000));
     } else if (a == "--cars") {
       o.cars = parse_count("--cars", value("--cars"), 100'000);
+    } else if (a == "--algorithm") {
+      const char* v = value("--algorithm");
+      if (!cw::visibility::parse_algorithm(v, o.algorithm)) {
+        usage_error(std::string("--algorithm: expected none, vfc, stop-and-wait, chc or oracle, got '") + v +
+                    "'");
+      }
     } else if (a == "--screenshot") {
       o.screenshot = value("--screenshot");
     } else if (a == "--print-schedule") {
@@ -139,6 +148,7 @@ int main(int argc, char** argv) {
   cw::game::DemoOptions demo;
   demo.seed = opt.seed;
   demo.cars = static_cast<std::uint32_t>(opt.cars);
+  demo.algorithm = opt.algorithm;
   auto scene = cw::game::DemoScene::create(*gl, demo, error);
   if (!scene) {
     std::fprintf(stderr, "clearway: %s\n", error.c_str());
@@ -185,6 +195,11 @@ int main(int argc, char** argv) {
   std::printf("clearway: ran %llu frames in %.2f s (%.1f ms/frame), %llu cars drawn in the last frame\n",
               static_cast<unsigned long long>(k), wall, k ? 1000.0 * wall / static_cast<double>(k) : 0.0,
               static_cast<unsigned long long>(scene->rendered_boxes()));
+  const cw::visibility::CullStats& cs = scene->cull_stats();
+  std::printf(
+      "clearway: visibility %s: %u of %u cars visible, %u queries, %u nodes, cull %.2f ms, wait %.2f ms\n",
+      cw::visibility::to_string(opt.algorithm), cs.rendered_objects, cs.candidates, cs.queries,
+      cs.nodes_traversed, cs.cull_ms, cs.wait_ms);
   if (!png.empty()) std::printf("clearway: wrote %s\n", png.c_str());
   if (opt.print_schedule) std::fputs(scene->world().schedule().describe().c_str(), stdout);
   return 0;

@@ -42,6 +42,13 @@ add_test(NAME clearway_headless_demo
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_out
           -P ${CMAKE_CURRENT_SOURCE_DIR}/game/headless_demo_test.cmake)
 set_tests_properties(clearway_headless_demo PROPERTIES LABELS game)
+add_test(NAME clearway_algorithms_draw_the_same_frame
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/algorithms_out
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/game/algorithms_same_image.cmake)
+set_tests_properties(clearway_algorithms_draw_the_same_frame PROPERTIES LABELS game)
+add_test(NAME clearway_rejects_unknown_algorithm COMMAND clearway --headless --algorithm chc+)
+set_tests_properties(clearway_rejects_unknown_algorithm PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "--algorithm: expected none, vfc, stop-and-wait, chc or oracle")
 add_test(NAME clearway_rejects_bad_resolution COMMAND clearway --headless --resolution 12by7)
 set_tests_properties(clearway_rejects_bad_resolution PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "--resolution: expected WIDTHxHEIGHT")

@@ -261,11 +261,11 @@ bool Renderer::render_ids(ecs::World& world, const CameraView& view, gfx::Target
   return true;
 }
 
-void add_render_system(ecs::World& world, Renderer& renderer, int width, int height) {
+void add_render_system(ecs::World& world, Renderer& renderer, int width, int height, bool clear) {
   (void)world.schedule().add<scene::Transform, Renderable>(
-      "render", ecs::Phase::render, [&renderer, width, height](ecs::World& w, const ecs::FrameTime&) {
+      "render", ecs::Phase::render, [&renderer, width, height, clear](ecs::World& w, const ecs::FrameTime&) {
         CameraView view;
-        if (renderer.camera_view(w, width, height, view)) renderer.render(w, view);
+        if (renderer.camera_view(w, width, height, view)) renderer.render(w, view, clear);
       });
 }
 

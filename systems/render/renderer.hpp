@@ -166,7 +166,8 @@ class Renderer {
 };
 
 // Registers the render system (phase render) that draws the world through `renderer` into the bound
-// target of `width` × `height` px.
-void add_render_system(ecs::World& world, Renderer& renderer, int width, int height);
+// target of `width` × `height` px. Pass clear = false when a visibility system already began the frame
+// and laid depth (visibility::add_visibility_system).
+void add_render_system(ecs::World& world, Renderer& renderer, int width, int height, bool clear = true);
 
 }  // namespace cw::render

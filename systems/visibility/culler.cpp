@@ -428,6 +428,27 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
   return stats_;
 }
 
+void add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer& renderer,
+                            spatial::SceneHierarchy& hierarchy, spatial::SpatialUpdate& spatial_update,
+                            int width, int height, std::function<void()> bind_target, CullStats& stats) {
+  ecs::Schedule& s = world.schedule();
+  (void)s.add<spatial::WorldBounds>(
+      "world_bounds", ecs::Phase::late_update,
+      [&renderer](ecs::World& w, const ecs::FrameTime&) { update_world_bounds(w, renderer); });
+  // No required components: it must also run on the frame the last car is removed, to drop its proxy.
+  (void)s.add("spatial_update", ecs::Phase::late_update,
+              [&spatial_update](ecs::World& w, const ecs::FrameTime& t) { spatial_update(w, t); });
+  (void)s.add<render::ActiveCamera>(
+      "visibility", ecs::Phase::visibility,
+      [&culler, &renderer, &hierarchy, width, height, bind = std::move(bind_target), &stats](
+          ecs::World& w, const ecs::FrameTime&) {
+        render::CameraView view;
+        if (!renderer.camera_view(w, width, height, view)) return;
+        bind();
+        stats = culler.cull(w, hierarchy, view, bind);
+      });
+}
+
 void update_world_bounds(ecs::World& world, const render::Renderer& renderer) {
   world.view<scene::Transform, render::Renderable, spatial::WorldBounds>().each(
       [&renderer](const scene::Transform& t, const render::Renderable& r, spatial::WorldBounds& wb) {

@@ -31,6 +31,7 @@
 #include "gfx/query_pool.hpp"
 #include "render/renderer.hpp"
 #include "spatial/scene_hierarchy.hpp"
+#include "spatial/spatial_update.hpp"
 #include "visibility/algorithm.hpp"
 
 namespace cw::ecs {
@@ -142,6 +143,14 @@ class Culler {
   std::vector<spatial::NodeId> parent_;  // by node: the parent it was reached from this frame
   std::vector<spatial::NodeId> stack_;
 };
+
+// Registers, in order, the systems that keep the hierarchy current and cull: "world_bounds" and
+// "spatial_update" (phase late_update) and "visibility" (phase visibility), which culls from the active
+// camera into the target that `bind_target` binds. Register the renderer with clear = false after it.
+// The latest frame's metrics land in `stats`.
+void add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer& renderer,
+                            spatial::SceneHierarchy& hierarchy, spatial::SpatialUpdate& spatial_update,
+                            int width, int height, std::function<void()> bind_target, CullStats& stats);
 
 // Writes spatial::WorldBounds for every entity with scene::Transform + render::Renderable +
 // spatial::WorldBounds: the model's bounds under the entity's pose, rounded outward to float.
