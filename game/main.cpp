@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "demo_scene.hpp"
 #include "visibility/culler.hpp"
@@ -30,7 +31,8 @@ options:
   --seed N            traffic seed (default 1)
   --cars N            number of traffic cars (default 24)
   --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default) or oracle
-  --screenshot FILE   save the last frame as PNG (window mode; headless always saves DIR/smoke.png)
+  --screenshot FILE   save the last frame as PNG (default headless: DIR/smoke.png; a window needs --frames)
+  --screenshot-at K   also save frame K (0-based) as DIR/frame_K.png
   --print-schedule    print the system pipeline with per-system timings at exit
   --help              show this text
   --version           print the version
@@ -44,6 +46,7 @@ struct Options {
   unsigned long long seed = 1;
   long cars = 24;
   std::string screenshot;
+  long screenshot_at = -1;
   bool print_schedule = false;
   cw::visibility::Algorithm algorithm = cw::visibility::Algorithm::chc;
 };
@@ -105,6 +108,8 @@ Options parse(int argc, char** argv) {
       }
     } else if (a == "--screenshot") {
       o.screenshot = value("--screenshot");
+    } else if (a == "--screenshot-at") {
+      o.screenshot_at = parse_count("--screenshot-at", value("--screenshot-at"), 10'000'000);
     } else if (a == "--print-schedule") {
       o.print_schedule = true;
     } else {
@@ -156,6 +161,28 @@ int main(int argc, char** argv) {
   }
 
   const long frames = opt.frames >= 0 ? opt.frames : (opt.headless ? 120 : -1);
+  std::string png = opt.screenshot;
+  if ((opt.headless && png.empty()) || opt.screenshot_at >= 0) {
+    std::error_code ec;
+    std::filesystem::create_directories(opt.out, ec);
+    if (ec) {
+      std::fprintf(stderr, "clearway: cannot create output folder '%s': %s\n", opt.out.c_str(),
+                   ec.message().c_str());
+      return 1;
+    }
+    if (opt.headless && png.empty()) png = (std::filesystem::path(opt.out) / "smoke.png").string();
+  }
+  // Frames are read back after drawing and before presenting, while the back buffer still holds them.
+  std::vector<std::string> written;
+  auto save = [&](const std::string& path) {
+    gl->bind_target();
+    if (!cw::gfx::write_png(path, gl->width(), gl->height(), gl->read_rgba(), error)) {
+      std::fprintf(stderr, "clearway: %s\n", error.c_str());
+      return false;
+    }
+    written.push_back(path);
+    return true;
+  };
   std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
               gl->renderer().c_str());
   const auto start = std::chrono::steady_clock::now();
@@ -170,28 +197,15 @@ int main(int argc, char** argv) {
       last = now;
     }
     scene->frame(dt_ns);
+    if (opt.screenshot_at == static_cast<long>(k) &&
+        !save((std::filesystem::path(opt.out) / ("frame_" + std::to_string(k) + ".png")).string())) {
+      return 1;
+    }
+    if (!png.empty() && frames >= 0 && static_cast<long>(k) + 1 == frames && !save(png)) return 1;
     gl->present();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::string png = opt.screenshot;
-  if (opt.headless && png.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(opt.out, ec);
-    if (ec) {
-      std::fprintf(stderr, "clearway: cannot create output folder '%s': %s\n", opt.out.c_str(),
-                   ec.message().c_str());
-      return 1;
-    }
-    png = (std::filesystem::path(opt.out) / "smoke.png").string();
-  }
-  if (!png.empty()) {
-    if (opt.headless) gl->bind_target();
-    if (!cw::gfx::write_png(png, gl->width(), gl->height(), gl->read_rgba(), error)) {
-      std::fprintf(stderr, "clearway: %s\n", error.c_str());
-      return 1;
-    }
-  }
   std::printf("clearway: ran %llu frames in %.2f s (%.1f ms/frame), %llu cars drawn in the last frame\n",
               static_cast<unsigned long long>(k), wall, k ? 1000.0 * wall / static_cast<double>(k) : 0.0,
               static_cast<unsigned long long>(scene->rendered_boxes()));
@@ -200,7 +214,7 @@ int main(int argc, char** argv) {
       "clearway: visibility %s: %u of %u cars visible, %u queries, %u nodes, cull %.2f ms, wait %.2f ms\n",
       cw::visibility::to_string(opt.algorithm), cs.rendered_objects, cs.candidates, cs.queries,
       cs.nodes_traversed, cs.cull_ms, cs.wait_ms);
-  if (!png.empty()) std::printf("clearway: wrote %s\n", png.c_str());
+  for (const std::string& path : written) std::printf("clearway: wrote %s\n", path.c_str());
   if (opt.print_schedule) std::fputs(scene->world().schedule().describe().c_str(), stdout);
   return 0;
 }
