@@ -1,5 +1,6 @@
 #include "spatial/dynamic_tree.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -45,29 +46,32 @@ std::uint32_t DynamicTree::allocate_node() {
     const std::uint32_t grown = old < 16 ? 16 : old * 2;
     boxes_.resize(grown);
     links_.resize(grown);
-    fat_.resize(grown);
-    parent_.resize(grown);
-    height_.resize(grown, -1);
+    nodes_.resize(grown);
+    meta_.resize(grown);
+    stale_.resize(grown, 0);
+    sah_.resize(grown, 0.0f);
     generation_.resize(grown, 0);
     users_.resize(grown, kNullNode);
-    for (std::uint32_t i = old; i < grown; ++i) parent_[i] = i + 1 < grown ? i + 1 : kNullNode;
+    for (std::uint32_t i = old; i < grown; ++i) meta_[i].parent = i + 1 < grown ? i + 1 : kNullNode;
     free_ = old;
     free_count_ += grown - old;
   }
   const std::uint32_t n = free_;
-  free_ = parent_[n];
+  free_ = meta_[n].parent;
   --free_count_;
-  parent_[n] = kNullNode;
-  links_[n] = Link{};
-  height_[n] = 0;
+  meta_[n].parent = kNullNode;
+  set_children(n, kNullNode, kNullNode);
+  meta_[n].height = 0;
+  stale_[n] = 0;
   users_[n] = kNullNode;
   return n;
 }
 
 void DynamicTree::free_node(std::uint32_t node) {
-  parent_[node] = free_;
-  links_[node] = Link{};
-  height_[node] = -1;
+  meta_[node].parent = free_;
+  set_children(node, kNullNode, kNullNode);
+  meta_[node].height = -1;
+  stale_[node] = 0;
   ++generation_[node];
   users_[node] = kNullNode;
   free_ = node;
@@ -92,10 +96,10 @@ Aabb DynamicTree::fatten(const Aabb& box, const Vec3& d, float extra) const {
 }
 
 SpatialStatus DynamicTree::create_proxy(const Aabb& box, std::uint32_t user, ProxyId& out) {
-  if (SpatialStatus s = check_box(box, "create_proxy", user); !s) return s;
+  if (!box_is_sound(box)) return check_box(box, "create_proxy", user);
   const std::uint32_t leaf = allocate_node();
   boxes_[leaf] = box;
-  fat_[leaf] = fatten(box, Vec3{}, 0.0f);
+  nodes_[leaf].fat = fatten(box, Vec3{}, 0.0f);
   users_[leaf] = user;
   insert_leaf(leaf);
   ++proxies_;
@@ -117,16 +121,24 @@ SpatialStatus DynamicTree::move_proxy(ProxyId id, const Aabb& box, bool* reinser
   if (reinserted) *reinserted = false;
   if (!valid(id)) return stale("move_proxy", id);
   const std::uint32_t leaf = id.index;
-  if (SpatialStatus s = check_box(box, "move_proxy", users_[leaf]); !s) return s;
+  if (!box_is_sound(box)) return check_box(box, "move_proxy", users_[leaf]);
   const Vec3 c0 = boxes_[leaf].centre(), c1 = box.centre();
   const Vec3 d{c1.x - c0.x, c1.y - c0.y, c1.z - c0.z};
   boxes_[leaf] = box;
   dirty_ = true;
-  if (contains(fat_[leaf], box)) {
+  if (contains(nodes_[leaf].fat, box)) {
+    // Its ancestors' tight boxes are marked stale in refit(), which first decides whether marking pays.
+    if (!refit_all_) {
+      if (moved_.size() < node_capacity()) {
+        moved_.push_back(leaf);
+      } else {
+        refit_all_ = true;  // more moves than nodes: refit() refits everything anyway
+      }
+    }
     // As Box2D v2.4, keep the fat box unless it is far larger than a fresh one would be (a car that
     // stopped after a fast stretch): here, longer on some axis by more than eight margins. Only sizes
     // are compared, so a fat box that the car is still driving through is kept.
-    const Aabb& fat = fat_[leaf];
+    const Aabb& fat = nodes_[leaf].fat;
     const float slack = 10.0f * config_.margin;  // the fresh box's own 2 margins, plus 8
     bool oversized = false;
     for (int i = 0; i < 3; ++i) {
@@ -138,55 +150,59 @@ SpatialStatus DynamicTree::move_proxy(ProxyId id, const Aabb& box, bool* reinser
     if (!oversized) return SpatialStatus::ok();
   }
   remove_leaf(leaf);
-  fat_[leaf] = fatten(box, d, 0.0f);
+  nodes_[leaf].fat = fatten(box, d, 0.0f);
   insert_leaf(leaf);
   if (reinserted) *reinserted = true;
   return SpatialStatus::ok();
 }
 
 void DynamicTree::replace_child(std::uint32_t parent, std::uint32_t old_child, std::uint32_t new_child) {
-  Link& l = links_[parent];
-  if (l.child[0] == old_child) {
-    l.child[0] = new_child;
+  if (links_[parent].child[0] == old_child) {
+    set_child(parent, 0, new_child);
   } else {
-    CW_ASSERT(l.child[1] == old_child, "replace_child: not a child of this parent");
-    l.child[1] = new_child;
+    CW_ASSERT(links_[parent].child[1] == old_child, "replace_child: not a child of this parent");
+    set_child(parent, 1, new_child);
   }
 }
 
 void DynamicTree::update_node(std::uint32_t n) {
   const std::uint32_t a = links_[n].child[0], b = links_[n].child[1];
-  height_[n] = 1 + (height_[a] > height_[b] ? height_[a] : height_[b]);
-  fat_[n] = merge(fat_[a], fat_[b]);
+  meta_[n].height = 1 + (meta_[a].height > meta_[b].height ? meta_[a].height : meta_[b].height);
+  nodes_[n].fat = merge(nodes_[a].fat, nodes_[b].fat);
 }
 
 std::uint32_t DynamicTree::find_best_sibling(const Aabb& d) const {
   // Branch and bound over the SAH cost of inserting `d` as the sibling of a node (Bittner et al. 2012;
   // Box2D v3 b2FindBestSibling): the cost is the new parent's area plus the area growth of every
-  // ancestor. Only a node of height ≤ 1 may become the sibling, so the new parent (heights ≤ 1 and 0)
-  // is balanced and the AVL rebalancing on the way up needs one rotation per node.
+  // ancestor. Only a node of height ≤ 1 (a leaf, or a node whose children are both leaves) may become
+  // the sibling, so the new parent (heights ≤ 1 and 0) is balanced and the AVL rebalancing on the way
+  // up needs one rotation per node. Reads only nodes_: see UpdateNode.
   const float area_d = half_area(d);
   std::uint32_t index = root_;
-  float direct = half_area(merge(fat_[root_], d));
+  float direct = half_area(merge(nodes_[root_].fat, d));
   float inherited = 0;
   std::uint32_t best = kNullNode;
   float best_cost = std::numeric_limits<float>::infinity();
   while (true) {
-    if (height_[index] <= 1) {
+    const UpdateNode& node = nodes_[index];
+    if (node.child[0] == kNullNode) {  // a leaf: only the root can get here
+      best = index;
+      break;
+    }
+    const std::uint32_t c[2] = {node.child[0], node.child[1]};
+    const UpdateNode* cn[2] = {&nodes_[c[0]], &nodes_[c[1]]};
+    const bool leaf[2] = {cn[0]->child[0] == kNullNode, cn[1]->child[0] == kNullNode};
+    if (leaf[0] && leaf[1]) {  // height 1
       const float cost = direct + inherited;
       if (cost < best_cost) {
         best = index;
         best_cost = cost;
       }
     }
-    if (height_[index] == 0) break;
-    inherited += direct - half_area(fat_[index]);
-    const std::uint32_t c[2] = {links_[index].child[0], links_[index].child[1]};
+    inherited += direct - half_area(node.fat);
     float lower[2], direct_c[2];
-    bool leaf[2];
     for (int i = 0; i < 2; ++i) {
-      direct_c[i] = half_area(merge(fat_[c[i]], d));
-      leaf[i] = height_[c[i]] == 0;
+      direct_c[i] = half_area(merge(cn[i]->fat, d));
       if (leaf[i]) {
         const float cost = direct_c[i] + inherited;
         if (cost < best_cost) {
@@ -195,7 +211,8 @@ std::uint32_t DynamicTree::find_best_sibling(const Aabb& d) const {
         }
         lower[i] = std::numeric_limits<float>::infinity();
       } else {
-        lower[i] = inherited + direct_c[i] + std::fmin(area_d - half_area(fat_[c[i]]), 0.0f);
+        const float shrink = area_d - half_area(cn[i]->fat);
+        lower[i] = inherited + direct_c[i] + (shrink < 0.0f ? shrink : 0.0f);
       }
     }
     if (leaf[0] && leaf[1]) break;
@@ -211,24 +228,25 @@ std::uint32_t DynamicTree::find_best_sibling(const Aabb& d) const {
 void DynamicTree::insert_leaf(std::uint32_t leaf) {
   if (root_ == kNullNode) {
     root_ = leaf;
-    parent_[leaf] = kNullNode;
+    meta_[leaf].parent = kNullNode;
     return;
   }
-  const std::uint32_t sibling = find_best_sibling(fat_[leaf]);
-  const std::uint32_t old_parent = parent_[sibling];
+  const std::uint32_t sibling = find_best_sibling(nodes_[leaf].fat);
+  const std::uint32_t old_parent = meta_[sibling].parent;
   const std::uint32_t np = allocate_node();
-  parent_[np] = old_parent;
-  links_[np].child[0] = sibling;
-  links_[np].child[1] = leaf;
+  meta_[np].parent = old_parent;
+  set_children(np, sibling, leaf);
   if (old_parent != kNullNode) {
     replace_child(old_parent, sibling, np);
   } else {
     root_ = np;
   }
-  parent_[sibling] = np;
-  parent_[leaf] = np;
+  meta_[sibling].parent = np;
+  meta_[leaf].parent = np;
   update_node(np);
-  (void)rotate(np, fat_.data(), 0.0f);
+  stale_[np] = 1;
+  mark_up(old_parent);
+  (void)rotate<false>(np, 0.0f);
   fix_upwards(old_parent);
 }
 
@@ -237,33 +255,36 @@ void DynamicTree::remove_leaf(std::uint32_t leaf) {
     root_ = kNullNode;
     return;
   }
-  const std::uint32_t p = parent_[leaf];
-  const std::uint32_t gp = parent_[p];
+  const std::uint32_t p = meta_[leaf].parent;
+  const std::uint32_t gp = meta_[p].parent;
   const std::uint32_t sibling = links_[p].child[0] == leaf ? links_[p].child[1] : links_[p].child[0];
-  parent_[leaf] = kNullNode;
+  meta_[leaf].parent = kNullNode;
   if (gp != kNullNode) {
     replace_child(gp, p, sibling);
-    parent_[sibling] = gp;
+    meta_[sibling].parent = gp;
     free_node(p);
+    stale_[gp] = 1;
+    mark_up(meta_[gp].parent);
     fix_upwards(gp);
   } else {
     root_ = sibling;
-    parent_[sibling] = kNullNode;
+    meta_[sibling].parent = kNullNode;
     free_node(p);
   }
 }
 
 void DynamicTree::fix_upwards(std::uint32_t node) {
   while (node != kNullNode) {
-    const std::int32_t old_height = height_[node];
-    const Aabb old_fat = fat_[node];
+    const std::int32_t old_height = meta_[node].height;
+    const Aabb old_fat = nodes_[node].fat;
     const std::uint32_t balanced = balance(node);
     update_node(balanced);
-    const bool rotated = rotate(balanced, fat_.data(), 0.0f);
+    const bool rotated = rotate<false>(balanced, 0.0f);
     // Nothing above can change once a node keeps its place, height and fat box: every ancestor's
     // height and box are functions of its children's. This early out keeps a re-insertion local.
-    if (balanced == node && !rotated && height_[node] == old_height && fat_[node] == old_fat) return;
-    node = parent_[balanced];
+    if (balanced == node && !rotated && meta_[node].height == old_height && nodes_[node].fat == old_fat)
+      return;
+    node = meta_[balanced].parent;
   }
 }
 
@@ -271,57 +292,62 @@ std::uint32_t DynamicTree::balance(std::uint32_t a) {
   // Box2D v2.4 b2DynamicTree::Balance: when one child is two levels taller, it takes a's place, keeps
   // its taller child and gives the shorter one to a. With both subtrees balanced and the imbalance
   // exactly 2 (one insertion or removal below), both a and its new parent come out balanced.
-  if (height_[a] < 2) return a;
+  if (meta_[a].height < 2) return a;
   const std::uint32_t b = links_[a].child[0], c = links_[a].child[1];
-  const int bal = height_[c] - height_[b];
+  const int bal = meta_[c].height - meta_[b].height;
   if (bal >= -1 && bal <= 1) return a;
   const int side = bal > 1 ? 1 : 0;
   const std::uint32_t x = links_[a].child[side];
   const std::uint32_t f = links_[x].child[0], g = links_[x].child[1];
   // With equal heights either grandchild may go down; the one that makes a's new box smaller does.
   const std::uint32_t y = links_[a].child[1 - side];
-  const bool keep_f = height_[f] != height_[g]
-                          ? height_[f] > height_[g]
-                          : half_area(merge(fat_[y], fat_[g])) <= half_area(merge(fat_[y], fat_[f]));
+  const bool keep_f = meta_[f].height != meta_[g].height ? meta_[f].height > meta_[g].height
+                                                         : half_area(merge(nodes_[y].fat, nodes_[g].fat)) <=
+                                                               half_area(merge(nodes_[y].fat, nodes_[f].fat));
   const std::uint32_t big = keep_f ? f : g, small = keep_f ? g : f;
-  const std::uint32_t up = parent_[a];
-  parent_[x] = up;
+  const std::uint32_t up = meta_[a].parent;
+  meta_[x].parent = up;
   if (up != kNullNode) {
     replace_child(up, a, x);
   } else {
     root_ = x;
   }
-  parent_[a] = x;
-  links_[x].child[0] = a;
-  links_[x].child[1] = big;
-  links_[a].child[side] = small;
-  parent_[small] = a;
+  meta_[a].parent = x;
+  set_children(x, a, big);
+  set_child(a, side, small);
+  meta_[small].parent = a;
   update_node(a);
   update_node(x);
+  stale_[a] = 1;  // both lost or gained a child; x's parent `up` is marked when a was
+  stale_[x] = 1;
+  mark_up(up);
   dirty_ = true;
   return x;
 }
 
-bool DynamicTree::rotate(std::uint32_t a, const Aabb* boxes, float min_gain) {
+template <bool kTight>
+bool DynamicTree::rotate(std::uint32_t a, float min_gain) {
   // Tree rotations (Kopta, Ize, Spjut, Brunvand, Davis & Kensler 2012; Box2D v3 b2RotateNodes): swap a
   // child with a grandchild on the other side when that shrinks the surface area of the node that
   // changes. a's own box holds the same leaves either way. A swap is only taken when it keeps both
   // changed nodes balanced and leaves a's height as it was, so the AVL rebalancing above is unaffected.
-  if (height_[a] < 2) return false;
+  if (meta_[a].height < 2) return false;
+  const auto box = [this](std::uint32_t n) -> const Aabb& { return kTight ? boxes_[n] : nodes_[n].fat; };
   float best_gain = 0;
   int best_side = -1, best_grand = -1;
   for (int side = 0; side < 2; ++side) {
     // `side` is the child that keeps its place and loses a grandchild; the other child moves down.
     const std::uint32_t down = links_[a].child[1 - side];
     const std::uint32_t s = links_[a].child[side];
-    if (height_[s] == 0) continue;
-    const float area_s = half_area(boxes[s]);
+    if (meta_[s].height == 0) continue;
+    const float area_s = half_area(box(s));
     for (int gi = 0; gi < 2; ++gi) {
       const std::uint32_t up = links_[s].child[gi], keep = links_[s].child[1 - gi];
-      const int h_s = 1 + (height_[down] > height_[keep] ? height_[down] : height_[keep]);
-      if (std::abs(height_[down] - height_[keep]) > 1 || std::abs(height_[up] - h_s) > 1) continue;
-      if (1 + (height_[up] > h_s ? height_[up] : h_s) != height_[a]) continue;
-      const float gain = area_s - half_area(merge(boxes[down], boxes[keep]));
+      const int h_s = 1 + (meta_[down].height > meta_[keep].height ? meta_[down].height : meta_[keep].height);
+      if (std::abs(meta_[down].height - meta_[keep].height) > 1 || std::abs(meta_[up].height - h_s) > 1)
+        continue;
+      if (1 + (meta_[up].height > h_s ? meta_[up].height : h_s) != meta_[a].height) continue;
+      const float gain = area_s - half_area(merge(box(down), box(keep)));
       if (gain > best_gain && gain > min_gain * area_s) {
         best_gain = gain;
         best_side = side;
@@ -333,45 +359,232 @@ bool DynamicTree::rotate(std::uint32_t a, const Aabb* boxes, float min_gain) {
   const std::uint32_t s = links_[a].child[best_side];
   const std::uint32_t down = links_[a].child[1 - best_side];
   const std::uint32_t up = links_[s].child[best_grand];
-  links_[a].child[1 - best_side] = up;
-  parent_[up] = a;
-  links_[s].child[best_grand] = down;
-  parent_[down] = s;
+  set_child(a, 1 - best_side, up);
+  meta_[up].parent = a;
+  set_child(s, best_grand, down);
+  meta_[down].parent = s;
   update_node(s);
   update_node(a);
-  boxes_[s] = merge(boxes_[down], boxes_[links_[s].child[1 - best_grand]]);
-  dirty_ = true;
+  if (kTight) {
+    // Called on a node whose subtree is refitted: s gets its tight box now, a right after.
+    boxes_[s] = merge(boxes_[down], boxes_[links_[s].child[1 - best_grand]]);
+    sah_[s] = node_area_sum(s);
+  } else {
+    stale_[s] = 1;
+    stale_[a] = 1;
+    mark_up(meta_[a].parent);
+    dirty_ = true;
+  }
   return true;
 }
 
 void DynamicTree::refit() {
   if (!dirty_) return;
-  if (root_ == kNullNode) {
-    dirty_ = false;
+  dirty_ = false;
+  // When many leaves moved (the usual frame: every car drives), nearly every internal node needs a new
+  // box, and walking up from each moved leaf to mark its ancestors costs a dependent load per level for
+  // nothing; refit them all. When few moved (parked cars, a traffic jam), mark their paths and refit
+  // only those. One in eight is where, with 10,000 cars (spatial_bench), marking starts to cost more
+  // than it saves.
+  const bool all = refit_all_ || moved_.size() * 8 >= proxies_;
+  if (!all) {
+    for (const std::uint32_t leaf : moved_) {
+      // A leaf moved and later destroyed (its node free, or reused) needs nothing; marking a reused
+      // node's parent is only extra work.
+      if (meta_[leaf].height >= 0) mark_up(meta_[leaf].parent);
+    }
+  }
+  moved_.clear();
+  refit_all_ = false;
+  if (root_ == kNullNode || links_[root_].child[0] == kNullNode) return;
+  if (all) {
+    refit_subtree<true>();
+  } else if (stale_[root_]) {
+    refit_subtree<false>();
+  }
+  guard_quality();
+}
+
+double DynamicTree::tracked_sah_cost() const {
+  CW_ASSERT(!dirty_, kNeedsRefit);
+  if (root_ == kNullNode) return 0;
+  const double root_area = half_area(boxes_[root_]);
+  return root_area > 0 ? double(subtree_area(root_)) / root_area : 0.0;
+}
+
+void DynamicTree::guard_quality() {
+  if (config_.rebuild_ratio <= 0 || proxies_ < config_.rebuild_min_leaves) return;
+  const double n = proxies_, n_ref = reference_leaves_;
+  // The SAH cost of a good tree grows about linearly with the leaf count when the leaves spread over
+  // the same area (every level's nodes then cover about the same total area as the level above), so
+  // the reference is scaled by it; a count that halved or doubled makes the reference meaningless.
+  const bool stale_reference = reference_leaves_ == 0 || n > 2 * n_ref || 2 * n < n_ref;
+  if (stale_reference || tracked_sah_cost() > config_.rebuild_ratio * reference_cost_ * (n / n_ref))
+    rebuild();
+}
+
+namespace {
+constexpr int kRebuildBins = 16;
+int bin_of(float c, float lo, double scale) {
+  const int b = static_cast<int>((double(c) - double(lo)) * scale);
+  return b < 0 ? 0 : (b >= kRebuildBins ? kRebuildBins - 1 : b);
+}
+int ceil_log2(std::uint32_t n) {
+  int h = 0;
+  while ((std::uint64_t{1} << h) < n) ++h;
+  return h;
+}
+}  // namespace
+
+void DynamicTree::rebuild() {
+  CW_ASSERT(!dirty_, kNeedsRefit);
+  // Every internal node goes back to the free list (a new generation each); the leaves stay where they
+  // are.
+  build_.clear();
+  for (std::uint32_t n = 0; n < node_capacity(); ++n) {
+    if (meta_[n].height == 0) {
+      build_.push_back({boxes_[n], boxes_[n].centre(), n});
+    } else if (meta_[n].height > 0) {
+      free_node(n);
+    }
+  }
+  ++rebuilds_;
+  if (build_.empty()) {
+    root_ = kNullNode;
     return;
   }
+  root_ = build_range(0, static_cast<std::uint32_t>(build_.size()));
+  meta_[root_].parent = kNullNode;
+  reference_cost_ = tracked_sah_cost();
+  reference_leaves_ = proxies_;
+}
+
+std::uint32_t DynamicTree::build_range(std::uint32_t begin, std::uint32_t end) {
+  const std::uint32_t n = end - begin;
+  if (n == 1) return build_[begin].id;
+  // A subtree of n leaves built at its minimal height H = ceil(log2 n) is AVL-balanced when both
+  // children are, at their minimal heights, with heights H − 1 and H − 1 or H − 2: each side gets at
+  // most 2^(H−1) leaves and, from H = 3 on, more than 2^(H−3).
+  const int h = ceil_log2(n);
+  std::uint32_t min_side = n > (1u << (h - 1)) ? n - (1u << (h - 1)) : 1u;
+  if (h >= 3 && min_side < (1u << (h - 3)) + 1) min_side = (1u << (h - 3)) + 1;
+  if (min_side < 1) min_side = 1;
+  const std::uint32_t mid = split_range(begin, end, min_side);
+  const std::uint32_t left = build_range(begin, mid);
+  const std::uint32_t right = build_range(mid, end);
+  const std::uint32_t node = allocate_node();
+  set_children(node, left, right);
+  meta_[left].parent = node;
+  meta_[right].parent = node;
+  meta_[node].height =
+      1 + (meta_[left].height > meta_[right].height ? meta_[left].height : meta_[right].height);
+  nodes_[node].fat = merge(nodes_[left].fat, nodes_[right].fat);
+  boxes_[node] = merge(boxes_[left], boxes_[right]);
+  sah_[node] = node_area_sum(node);
+  return node;
+}
+
+std::uint32_t DynamicTree::split_range(std::uint32_t begin, std::uint32_t end, std::uint32_t min_side) {
+  // Binned SAH as in StaticBvh, over only the bin boundaries that leave at least min_side leaves on
+  // each side; the median of the longest centroid axis when none does.
+  const std::uint32_t n = end - begin;
+  BuildItem* first = build_.data() + begin;
+  BuildItem* last = build_.data() + end;
+  Aabb cb;
+  for (const BuildItem* it = first; it != last; ++it) cb.grow(it->centre);
+  // Only the longest centroid axis is binned (as in Wald 2007's fast builder): a third of the work of
+  // binning all three, which is what a rebuild spends its time on, at a small cost in quality
+  // (BM_rebuild_10k_cars reports the SAH ratio to StaticBvh, which bins all three).
+  const Vec3 cext = cb.extent();
+  int longest = 0;
+  if (cext.y > cext[longest]) longest = 1;
+  if (cext.z > cext[longest]) longest = 2;
+  double scale[3] = {0.0, 0.0, 0.0};
+  if (cext[longest] > 0) scale[longest] = kRebuildBins / double(cext[longest]);
+  std::uint32_t count[3][kRebuildBins] = {};
+  Aabb bin_box[3][kRebuildBins];
+  if (scale[longest] > 0) {
+    const float lo = cb.min[longest];
+    const double sc = scale[longest];
+    for (const BuildItem* it = first; it != last; ++it) {
+      const int b = bin_of(it->centre[longest], lo, sc);
+      ++count[longest][b];
+      bin_box[longest][b] = merge(bin_box[longest][b], it->box);
+    }
+  }
+  double best_cost = std::numeric_limits<double>::infinity();
+  int best_axis = -1, best_bin = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (scale[axis] == 0.0) continue;
+    double right_area[kRebuildBins];
+    Aabb acc;
+    for (int b = kRebuildBins - 1; b > 0; --b) {
+      acc = merge(acc, bin_box[axis][b]);
+      right_area[b] = acc.empty() ? 0.0 : double(half_area(acc));
+    }
+    acc = Aabb{};
+    std::uint32_t left_n = 0;
+    for (int b = 0; b < kRebuildBins - 1; ++b) {
+      acc = merge(acc, bin_box[axis][b]);
+      left_n += count[axis][b];
+      if (left_n < min_side || n - left_n < min_side) continue;
+      const double cost = double(half_area(acc)) * left_n + right_area[b + 1] * (n - left_n);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_axis = axis;
+        best_bin = b;
+      }
+    }
+  }
+  if (best_axis >= 0) {
+    const float lo = cb.min[best_axis];
+    const double sc = scale[best_axis];
+    BuildItem* m = std::partition(
+        first, last, [&](const BuildItem& it) { return bin_of(it.centre[best_axis], lo, sc) <= best_bin; });
+    return static_cast<std::uint32_t>(m - build_.data());
+  }
+  const int axis = longest;
+  std::nth_element(first, first + n / 2, last, [axis](const BuildItem& a, const BuildItem& b) {
+    return a.centre[axis] < b.centre[axis] || (a.centre[axis] == b.centre[axis] && a.id < b.id);
+  });
+  return begin + n / 2;
+}
+
+template <bool kAll>
+void DynamicTree::refit_subtree() {
   const bool rotate_now = config_.rotation_period > 0 && ++refits_ % config_.rotation_period == 0;
-  // Breadth-first order puts every parent before its children; walking it backwards refits children
-  // first.
+  // Depth first, children before parents, over every internal node (kAll) or the marked ones only: a
+  // subtree none of whose leaves moved keeps its boxes and is not entered. A node is pushed marked 1
+  // (kAll marks it on the way down), re-marked 2 once its children are pushed above it, and refitted
+  // when it surfaces again.
   scratch_.clear();
   scratch_.push_back(root_);
-  for (std::size_t i = 0; i < scratch_.size(); ++i) {
-    const Link& l = links_[scratch_[i]];
-    if (l.child[0] == kNullNode) continue;
-    scratch_.push_back(l.child[0]);
-    scratch_.push_back(l.child[1]);
-  }
-  for (std::size_t i = scratch_.size(); i-- > 0;) {
-    const std::uint32_t n = scratch_[i];
+  if (kAll) stale_[root_] = 1;
+  while (!scratch_.empty()) {
+    const std::uint32_t n = scratch_.back();
     const Link& l = links_[n];
-    if (l.child[0] == kNullNode) continue;
+    if (stale_[n] == 1) {
+      stale_[n] = 2;
+      for (const std::uint32_t c : l.child) {
+        if (kAll) {
+          if (links_[c].child[0] == kNullNode) continue;
+          stale_[c] = 1;
+        } else if (!stale_[c]) {
+          continue;
+        }
+        scratch_.push_back(c);
+      }
+      continue;
+    }
+    scratch_.pop_back();
     // Every node below n is refitted by now, so a rotation can be judged on the tight boxes, the ones
     // that traversal pays for (Kopta et al. 2012 rotate the whole tree each frame the same way). n's
     // leaves, height and box stay the same, so nothing above notices.
-    if (rotate_now && height_[n] >= 2) (void)rotate(n, boxes_.data(), config_.min_rotation_gain);
+    if (rotate_now && meta_[n].height >= 2) (void)rotate<true>(n, config_.min_rotation_gain);
     boxes_[n] = merge(boxes_[l.child[0]], boxes_[l.child[1]]);
+    sah_[n] = node_area_sum(n);
+    stale_[n] = 0;
   }
-  dirty_ = false;
 }
 
 void DynamicTree::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out) const {
@@ -416,9 +629,9 @@ SpatialStatus DynamicTree::validate() const {
   const std::uint32_t cap = node_capacity();
   // The free list: only free nodes, no cycle, and as long as the count says.
   std::uint32_t listed = 0;
-  for (std::uint32_t n = free_; n != kNullNode; n = parent_[n]) {
+  for (std::uint32_t n = free_; n != kNullNode; n = meta_[n].parent) {
     if (n >= cap) return broken("free list points outside the pool at " + node_name(n));
-    if (height_[n] != -1) return broken("free list holds " + node_name(n) + ", which is in use");
+    if (meta_[n].height != -1) return broken("free list holds " + node_name(n) + ", which is in use");
     if (++listed > cap) return broken("free list has a cycle");
   }
   if (listed != free_count_) {
@@ -426,7 +639,7 @@ SpatialStatus DynamicTree::validate() const {
                   std::to_string(free_count_));
   }
   std::uint32_t marked_free = 0;
-  for (std::uint32_t n = 0; n < cap; ++n) marked_free += height_[n] == -1 ? 1u : 0u;
+  for (std::uint32_t n = 0; n < cap; ++n) marked_free += meta_[n].height == -1 ? 1u : 0u;
   if (marked_free != listed) return broken("a node is marked free but not on the free list");
 
   if (root_ == kNullNode) {
@@ -434,8 +647,8 @@ SpatialStatus DynamicTree::validate() const {
     if (listed != cap) return broken("empty tree with nodes in use");
     return SpatialStatus::ok();
   }
-  if (root_ >= cap || height_[root_] < 0) return broken("root is not a node in use");
-  if (parent_[root_] != kNullNode) return broken("root has a parent");
+  if (root_ >= cap || meta_[root_].height < 0) return broken("root is not a node in use");
+  if (meta_[root_].parent != kNullNode) return broken("root has a parent");
 
   std::vector<std::uint8_t> seen(cap, 0);
   std::vector<std::uint32_t> stack{root_};
@@ -446,13 +659,22 @@ SpatialStatus DynamicTree::validate() const {
     if (seen[n]) return broken(node_name(n) + " is reached twice");
     seen[n] = 1;
     ++reached;
-    if (height_[n] < 0) return broken(node_name(n) + " is in the tree and on the free list");
+    if (meta_[n].height < 0) return broken(node_name(n) + " is in the tree and on the free list");
     const Link& l = links_[n];
+    if (nodes_[n].child[0] != l.child[0] || nodes_[n].child[1] != l.child[1]) {
+      return broken(node_name(n) + ": the update copy of its children differs from links_");
+    }
+    if (stale_[n] && meta_[n].parent != kNullNode && !stale_[meta_[n].parent]) {
+      return broken(node_name(n) + " is marked stale but its parent is not");
+    }
+    if (!dirty_ && stale_[n]) return broken(node_name(n) + " is marked stale in a refitted tree");
     if (l.child[0] == kNullNode) {
       if (l.child[1] != kNullNode) return broken(node_name(n) + " has one child");
-      if (height_[n] != 0)
-        return broken("leaf " + node_name(n) + " has height " + std::to_string(height_[n]));
-      if (!contains(fat_[n], boxes_[n])) return broken("leaf " + node_name(n) + ": box outside its fat box");
+      if (stale_[n]) return broken("leaf " + node_name(n) + " is marked stale");
+      if (meta_[n].height != 0)
+        return broken("leaf " + node_name(n) + " has height " + std::to_string(meta_[n].height));
+      if (!contains(nodes_[n].fat, boxes_[n]))
+        return broken("leaf " + node_name(n) + ": box outside its fat box");
       if (check_box(boxes_[n], "leaf", users_[n]).code() != SpatialErrc::ok) {
         return broken("leaf " + node_name(n) + " holds a bad box");
       }
@@ -463,18 +685,24 @@ SpatialStatus DynamicTree::validate() const {
     for (int i = 0; i < 2; ++i) {
       const std::uint32_t c = l.child[i];
       if (c >= cap) return broken(node_name(n) + " has a child outside the pool");
-      if (parent_[c] != n) return broken(node_name(c) + " does not name " + node_name(n) + " as its parent");
-      if (!contains(fat_[n], fat_[c])) return broken(node_name(c) + ": fat box outside its parent's");
+      if (meta_[c].parent != n)
+        return broken(node_name(c) + " does not name " + node_name(n) + " as its parent");
+      if (!contains(nodes_[n].fat, nodes_[c].fat))
+        return broken(node_name(c) + ": fat box outside its parent's");
       if (!dirty_) {
         if (!contains(boxes_[n], boxes_[c])) return broken(node_name(c) + ": box outside its parent's");
       }
-      h[i] = height_[c];
+      h[i] = meta_[c].height;
       stack.push_back(c);
     }
     if (!dirty_ && !(boxes_[n] == merge(boxes_[l.child[0]], boxes_[l.child[1]]))) {
       return broken(node_name(n) + ": box is not the union of its children's");
     }
-    if (height_[n] != 1 + (h[0] > h[1] ? h[0] : h[1])) return broken(node_name(n) + " has a wrong height");
+    if (!dirty_ && !(sah_[n] == node_area_sum(n))) {
+      return broken(node_name(n) + ": the SAH sum the quality guard reads is out of date");
+    }
+    if (meta_[n].height != 1 + (h[0] > h[1] ? h[0] : h[1]))
+      return broken(node_name(n) + " has a wrong height");
     if (std::abs(h[0] - h[1]) > 1) return broken(node_name(n) + " is out of balance");
   }
   if (reached + listed != cap) {
@@ -483,8 +711,8 @@ SpatialStatus DynamicTree::validate() const {
   if (leaves != proxies_) {
     return broken(std::to_string(leaves) + " leaves but " + std::to_string(proxies_) + " proxies");
   }
-  if (height_[root_] > height_bound(leaves)) {
-    return broken("height " + std::to_string(height_[root_]) + " exceeds the bound " +
+  if (meta_[root_].height > height_bound(leaves)) {
+    return broken("height " + std::to_string(meta_[root_].height) + " exceeds the bound " +
                   std::to_string(height_bound(leaves)) + " for " + std::to_string(leaves) + " leaves");
   }
   return SpatialStatus::ok();

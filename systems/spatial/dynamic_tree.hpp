@@ -15,11 +15,20 @@
 //   then offered one of the four child/grandchild swaps of Kopta et al. (2012) when it lowers the
 //   surface area without breaking the balance.
 // - Traversal and queries read tight boxes: a leaf's box is the object's current box, an internal box
-//   the union of its children's. refit() recomputes them in one bottom-up pass after a batch of moves
-//   (O(nodes), no allocation); the queries and box() require a refitted tree. Every second refit also
-//   offers each internal node the same balance-keeping rotations, judged on the tight boxes, which is
-//   what keeps the tree close to a rebuild as traffic reshuffles (spatial_bench: SAH within about
-//   1.1-1.3× of a full binned-SAH rebuild after 10 minutes of traffic).
+//   the union of its children's. refit() recomputes them after a batch of moves, children before
+//   parents, with no allocation once its scratch has grown; the queries and box() require a refitted
+//   tree. When few leaves moved it walks up from each to mark the ancestors whose boxes changed and
+//   refits only those; when many moved (every car driving) it refits every internal node without the
+//   marking walk. Every second refit also offers each internal node it refits the same balance-keeping
+//   rotations, judged on the tight boxes, which slows the drift away from a rebuild as traffic
+//   reshuffles.
+// - The quality guard (Config::rebuild_ratio): refit() keeps, per internal node, the sum of the half
+//   areas in its subtree, so the SAH cost is known after every refit at O(1) cost. When it exceeds
+//   1.3× the cost right after the last rebuild (scaled by the leaf count), the tree is rebuilt
+//   (rebuild(): AVL-balanced binned SAH, leaf ids kept). Measured in spatial_bench: with 1,000 cars the
+//   worst one-minute checkpoint over three seeds stays within 1.3× of StaticBvh's rebuild, at 6 to 9
+//   rebuilds per ten minutes; with 10,000 cars a rebuild costs about 4 ms and comes every 100 to 150
+//   frames.
 // - Re-insertion walks up only while something changes: once an ancestor keeps its place, height and
 //   fat box, nothing above it can change either.
 //
@@ -53,6 +62,13 @@ class DynamicTree {
     // threshold keeps nodes from flapping between two near-equal layouts).
     std::uint32_t rotation_period = 2;
     float min_rotation_gain = 0.05f;
+    // The quality guard (0: off). refit() keeps the tree's SAH cost up to date at no extra pass (see
+    // tracked_sah_cost()) and rebuilds the tree (rebuild()) when the cost exceeds rebuild_ratio times
+    // the cost right after the last rebuild, scaled by the leaf count since then; or when the leaf count
+    // has halved or doubled since then, or was never rebuilt at all (the reference is stale). Trees of
+    // fewer than rebuild_min_leaves leaves are left alone.
+    float rebuild_ratio = 1.3f;
+    std::uint32_t rebuild_min_leaves = 64;
   };
 
   DynamicTree() = default;
@@ -67,7 +83,7 @@ class DynamicTree {
   // large); `reinserted`, when given, says which. A stale id or a bad box changes nothing.
   SpatialStatus move_proxy(ProxyId id, const Aabb& box, bool* reinserted = nullptr);
   bool valid(ProxyId id) const {
-    return id.index < height_.size() && height_[id.index] == 0 && generation_[id.index] == id.generation;
+    return id.index < nodes_.size() && meta_[id.index].height == 0 && generation_[id.index] == id.generation;
   }
   std::uint32_t proxy_count() const { return proxies_; }
   ProxyId proxy_of(std::uint32_t leaf) const { return {leaf, generation_[leaf]}; }
@@ -80,15 +96,15 @@ class DynamicTree {
   std::uint32_t root() const { return root_; }
   bool is_leaf(std::uint32_t node) const { return links_[node].child[0] == kNullNode; }
   std::uint32_t child(std::uint32_t node, int i) const { return links_[node].child[i]; }
-  std::uint32_t parent(std::uint32_t node) const { return parent_[node]; }
+  std::uint32_t parent(std::uint32_t node) const { return meta_[node].parent; }
   const Aabb& box(std::uint32_t node) const { return boxes_[node]; }
-  const Aabb& fat_box(std::uint32_t node) const { return fat_[node]; }
+  const Aabb& fat_box(std::uint32_t node) const { return nodes_[node].fat; }
   std::uint32_t user(std::uint32_t node) const { return users_[node]; }
   std::uint32_t generation(std::uint32_t node) const { return generation_[node]; }
-  bool in_use(std::uint32_t node) const { return node < height_.size() && height_[node] >= 0; }
+  bool in_use(std::uint32_t node) const { return node < nodes_.size() && meta_[node].height >= 0; }
   // Node indices are < node_capacity(); size per-node arrays by it (it only grows).
-  std::uint32_t node_capacity() const { return static_cast<std::uint32_t>(height_.size()); }
-  int height() const { return root_ == kNullNode ? -1 : height_[root_]; }
+  std::uint32_t node_capacity() const { return static_cast<std::uint32_t>(nodes_.size()); }
+  int height() const { return root_ == kNullNode ? -1 : meta_[root_].height; }
   // The largest height validate() accepts for n leaves (the AVL bound above).
   static int height_bound(std::uint32_t leaves);
 
@@ -102,8 +118,21 @@ class DynamicTree {
   void raycast_all(const Ray& ray, std::vector<RayHit>& out) const;                 // sorted by (t, user)
   void nearest_k(const Vec3& p, std::uint32_t k, std::vector<Nearest>& out) const;  // by (d², user)
 
-  // SAH cost of the tight boxes (tree_queries.hpp).
+  // SAH cost of the tight boxes (tree_queries.hpp), by a full walk. O(nodes).
   double sah_cost() const;
+  // The same cost from the per-subtree sums that refit() keeps: O(1), float sums (relative error below
+  // about 1e-5 of sah_cost()). Requires a refitted tree.
+  double tracked_sah_cost() const;
+
+  // Rebuilds the whole tree by binned SAH over the leaves' tight boxes (Wald 2007; 16 centroid bins on
+  // each axis), with the split sizes held to what keeps the tree AVL-balanced at its minimal height
+  // ceil(log2 n). Leaves keep their node ids (and ProxyIds); every internal node is freed and
+  // allocated again, so its generation changes and visibility history sees new nodes. Requires a
+  // refitted tree; refitted afterwards. O(n log n) and no allocation once the scratch has grown:
+  // spatial_bench BM_rebuild_10k_cars measures it.
+  void rebuild();
+  // Rebuilds so far, by the quality guard or by rebuild().
+  std::uint32_t rebuilds() const { return rebuilds_; }
 
   // Checks every invariant: links and parents agree, every leaf reachable once, the free list holds
   // exactly the other nodes, heights are right and within height_bound(), balance ≤ 1, each fat box
@@ -112,6 +141,28 @@ class DynamicTree {
   SpatialStatus validate() const;
 
  private:
+  // What the insertion descent reads, in one 32-byte record: a node's fat box and its children (a copy
+  // of links_, which queries read next to the tight boxes). The descent is a chain of dependent loads,
+  // one per level (a node's record gives its children, whose records give their boxes and children),
+  // where separate arrays for links, fat boxes and heights cost two to three per level.
+  struct UpdateNode {
+    Aabb fat;  // m
+    std::uint32_t child[2] = {kNullNode, kNullNode};
+  };
+  static_assert(sizeof(UpdateNode) == 32, "UpdateNode is meant to fill half a cache line");
+  struct Meta {
+    std::uint32_t parent = kNullNode;  // the next free node for a free node
+    std::int32_t height = -1;          // 0 leaf, -1 free
+  };
+  void set_child(std::uint32_t n, int i, std::uint32_t c) {
+    links_[n].child[i] = c;
+    nodes_[n].child[i] = c;
+  }
+  void set_children(std::uint32_t n, std::uint32_t c0, std::uint32_t c1) {
+    set_child(n, 0, c0);
+    set_child(n, 1, c1);
+  }
+
   std::uint32_t allocate_node();
   void free_node(std::uint32_t node);
   void insert_leaf(std::uint32_t leaf);
@@ -119,19 +170,47 @@ class DynamicTree {
   std::uint32_t find_best_sibling(const Aabb& box) const;
   void fix_upwards(std::uint32_t node);
   std::uint32_t balance(std::uint32_t a);
-  bool rotate(std::uint32_t a, const Aabb* boxes, float min_gain);
+  // kTight: judged on tight boxes, inside refit(); otherwise on fat boxes, during re-insertion.
+  template <bool kTight>
+  bool rotate(std::uint32_t a, float min_gain);
   void replace_child(std::uint32_t parent, std::uint32_t old_child, std::uint32_t new_child);
   void update_node(std::uint32_t node);
+  // Marks `node` and its ancestors as needing a new tight box, stopping at the first one already marked
+  // (its ancestors are marked too: a marked node's parent is always marked).
+  void mark_up(std::uint32_t node) {
+    while (node != kNullNode && !stale_[node]) {
+      stale_[node] = 1;
+      node = meta_[node].parent;
+    }
+  }
   Aabb fatten(const Aabb& box, const Vec3& displacement, float extra) const;
+  template <bool kAll>
+  void refit_subtree();
+  // SAH weight of a subtree: its nodes' half areas summed, from the children's sums (a leaf's is its box's
+  // half area). One expression, so validate() can recompute it bit for bit.
+  float subtree_area(std::uint32_t c) const {
+    return links_[c].child[0] == kNullNode ? half_area(boxes_[c]) : sah_[c];
+  }
+  float node_area_sum(std::uint32_t n) const {
+    return half_area(boxes_[n]) + subtree_area(links_[n].child[0]) + subtree_area(links_[n].child[1]);
+  }
+  void guard_quality();
+  std::uint32_t build_range(std::uint32_t begin, std::uint32_t end);
+  std::uint32_t split_range(std::uint32_t begin, std::uint32_t end, std::uint32_t min_side);
+  std::int32_t height_of(std::uint32_t node) const { return meta_[node].height; }
 
   Config config_;
-  // Hot: what traversal reads.
+  // Hot for traversal: what queries and refit read.
   std::vector<Aabb> boxes_;  // tight
   std::vector<Link> links_;
-  // Cold: what only updates read.
-  std::vector<Aabb> fat_;
-  std::vector<std::uint32_t> parent_;  // the next free node for a free node
-  std::vector<std::int32_t> height_;   // 0 leaf, -1 free
+  // Hot for updates.
+  std::vector<UpdateNode> nodes_;
+  std::vector<Meta> meta_;
+  // Internal nodes whose tight box is out of date (1), or being refitted (2); always 0 for leaves.
+  std::vector<std::uint8_t> stale_;
+  // Per internal node: the sum of half areas over its subtree (m²), kept by refit().
+  std::vector<float> sah_;
+  // Cold.
   std::vector<std::uint32_t> generation_;
   std::vector<std::uint32_t> users_;
   std::uint32_t root_ = kNullNode;
@@ -140,7 +219,22 @@ class DynamicTree {
   std::uint32_t free_count_ = 0;
   bool dirty_ = false;
   std::uint32_t refits_ = 0;
-  std::vector<std::uint32_t> scratch_;  // refit order, kept to avoid allocation per frame
+  std::vector<std::uint32_t> scratch_;  // refit stack, kept to avoid allocation per frame
+  // Leaves moved inside their fat boxes since the last refit (not yet marked), or refit_all_ once
+  // there were more of them than nodes.
+  std::vector<std::uint32_t> moved_;
+  bool refit_all_ = false;
+  // The quality guard's reference: cost and leaf count right after the last rebuild (0: none yet).
+  double reference_cost_ = 0;
+  std::uint32_t reference_leaves_ = 0;
+  std::uint32_t rebuilds_ = 0;
+  // Rebuild scratch: the leaves with their tight boxes and centroids, reordered in place by the splits.
+  struct BuildItem {
+    Aabb box;
+    Vec3 centre;
+    std::uint32_t id;
+  };
+  std::vector<BuildItem> build_;
 };
 
 }  // namespace cw::spatial

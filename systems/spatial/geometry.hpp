@@ -42,6 +42,13 @@ Aabb outward_box(const double lo[3], const double hi[3]);
 // Checks that a box can enter a tree: finite, within ±kMaxCoordinate, min ≤ max. `what` names the
 // object in the message, e.g. "create_proxy(user 42)"; the field is named too ("min.y is NaN").
 SpatialStatus check_box(const Aabb& box, const char* what, std::uint32_t user);
+// The same test without the message: true when check_box() would pass. Inline, for the per-frame move;
+// NaN fails every comparison, so it is caught too.
+inline bool box_is_sound(const Aabb& b) {
+  const float m = kMaxCoordinate;
+  return b.min.x <= b.max.x && b.min.y <= b.max.y && b.min.z <= b.max.z && b.min.x >= -m && b.min.y >= -m &&
+         b.min.z >= -m && b.max.x <= m && b.max.y <= m && b.max.z <= m;
+}
 
 // Squared distance (m²) from p to the closest point of b; 0 inside. Evaluated in double.
 inline double distance2(const Aabb& b, const Vec3& p) {

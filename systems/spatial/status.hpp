@@ -25,7 +25,10 @@ const char* to_string(SpatialErrc code);
 // Converts to true on success. The message is only built on failure.
 class [[nodiscard]] SpatialStatus {
  public:
-  SpatialStatus() = default;
+  // User-provided, not defaulted: `return SpatialStatus::ok()` on the per-frame path then constructs
+  // only the code and an empty string, where value-initialising a defaulted one first zero-fills all
+  // 40 bytes (a `rep stos`, 10% of move_proxy in spatial_bench).
+  SpatialStatus() {}  // NOLINT(modernize-use-equals-default)
   SpatialStatus(SpatialErrc code, std::string message) : code_(code), message_(std::move(message)) {}
   static SpatialStatus ok() { return {}; }
 

@@ -9,6 +9,7 @@
 
 #include "brute_force.hpp"
 #include "query_check.hpp"
+#include "spatial/static_bvh.hpp"
 
 using namespace cw::spatial;
 using namespace cw::spatial::test;
@@ -208,4 +209,117 @@ TEST(DynamicTree, tight_boxes_are_current_and_fat_boxes_contain_them) {
   EXPECT_TRUE(reinserted);
   tree.refit();
   EXPECT_TRUE(tree.validate());
+}
+
+namespace {
+DynamicTree::Config guard_off() {
+  DynamicTree::Config c;
+  c.rebuild_ratio = 0;
+  return c;
+}
+double sah_ratio_to_static(const DynamicTree& tree, const std::vector<Object>& objs) {
+  std::vector<StaticObject> st;
+  for (const Object& o : objs) st.push_back({o.box, o.user});
+  StaticBvh full;
+  EXPECT_TRUE(full.build(st));
+  return tree.sah_cost() / full.sah_cost();
+}
+}  // namespace
+
+TEST(DynamicTree, rebuild_keeps_leaf_ids_and_gives_internal_nodes_new_generations) {
+  SceneGen gen(9);
+  Mirror m{DynamicTree(guard_off()), {}, {}};
+  for (std::uint32_t i = 0; i < 777; ++i) m.add(gen.box(), 5 * i);
+  for (int frame = 0; frame < 10; ++frame) m.move_all(gen);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> internal;  // node, generation
+  for (std::uint32_t n = 0; n < m.tree.node_capacity(); ++n) {
+    if (m.tree.in_use(n) && !m.tree.is_leaf(n)) internal.emplace_back(n, m.tree.generation(n));
+  }
+  const std::uint32_t capacity = m.tree.node_capacity();
+  m.tree.rebuild();
+  ASSERT_TRUE(m.tree.validate()) << m.tree.validate().message();
+  EXPECT_EQ(m.tree.rebuilds(), 1u);
+  EXPECT_EQ(m.tree.node_capacity(), capacity) << "a rebuild reuses the freed internal nodes";
+  EXPECT_EQ(m.tree.height(), 10) << "minimal height ceil(log2 777)";
+  for (std::size_t i = 0; i < m.ids.size(); ++i) {
+    ASSERT_TRUE(m.tree.valid(m.ids[i]));
+    EXPECT_EQ(m.tree.user(m.ids[i].index), m.objs[i].user);
+    EXPECT_EQ(m.tree.box(m.ids[i].index), m.objs[i].box);
+  }
+  for (const auto& [n, g] : internal) EXPECT_NE(m.tree.generation(n), g) << "node " << n;
+  EXPECT_NEAR(m.tree.tracked_sah_cost(), m.tree.sah_cost(), 1e-5 * m.tree.sah_cost());
+  for (Query q : {Query::frustum, Query::aabb, Query::nearest_k}) {
+    int nonempty = 0;
+    const std::string err = check_query(m.tree, m.objs, gen, q, 500, nonempty);
+    EXPECT_TRUE(err.empty()) << err;
+  }
+  // It stays an ordinary tree: moves, inserts and removals go on from it.
+  for (int frame = 0; frame < 20; ++frame) m.move_all(gen);
+  ASSERT_TRUE(m.tree.validate()) << m.tree.validate().message();
+}
+
+TEST(DynamicTree, quality_guard_rebuilds_a_tree_grown_in_a_bad_order) {
+  // A lane of cars inserted in order, then ten lanes that interleave with it: insertion alone leaves a
+  // tree far worse than a rebuild.
+  std::vector<Object> objs;
+  for (std::uint32_t lane = 0; lane < 10; ++lane) {
+    for (std::uint32_t i = 0; i < 300; ++i) {
+      const float x = 7.0f * static_cast<float>(i), y = 3.5f * static_cast<float>(lane);
+      objs.push_back({{{x, y, 0}, {x + 4.6f, y + 1.8f, 1.45f}}, lane * 1000 + i});
+    }
+  }
+  DynamicTree plain(guard_off()), guarded;
+  std::vector<ProxyId> ids;
+  for (const Object& o : objs) {
+    ProxyId a, b;
+    ASSERT_TRUE(plain.create_proxy(o.box, o.user, a));
+    ASSERT_TRUE(guarded.create_proxy(o.box, o.user, b));
+    ids.push_back(b);
+  }
+  plain.refit();
+  guarded.refit();
+  ASSERT_TRUE(guarded.validate()) << guarded.validate().message();
+  EXPECT_EQ(plain.rebuilds(), 0u);
+  EXPECT_EQ(guarded.rebuilds(), 1u) << "the first refit of a large tree sets the reference by a rebuild";
+  const double plain_ratio = sah_ratio_to_static(plain, objs),
+               guarded_ratio = sah_ratio_to_static(guarded, objs);
+  EXPECT_LT(guarded_ratio, 1.3);
+  EXPECT_LT(guarded_ratio, plain_ratio);
+  for (std::size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(guarded.user(ids[i].index), objs[i].user);
+
+  // Small moves of a good tree do not trigger another rebuild.
+  for (int frame = 0; frame < 30; ++frame) {
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      objs[i].box.min.x += 0.4f, objs[i].box.max.x += 0.4f;
+      ASSERT_TRUE(guarded.move_proxy(ids[i], objs[i].box));
+    }
+    guarded.refit();
+  }
+  EXPECT_EQ(guarded.rebuilds(), 1u);
+  EXPECT_NEAR(guarded.tracked_sah_cost(), guarded.sah_cost(), 1e-5 * guarded.sah_cost());
+  ASSERT_TRUE(guarded.validate()) << guarded.validate().message();
+}
+
+TEST(DynamicTree, refit_of_a_few_moved_leaves_matches_a_full_refit) {
+  // Most cars parked: refit() marks only the moved leaves' ancestors. The boxes must be exactly those
+  // a tree that refits everything computes (validate() checks every box against its children).
+  SceneGen gen(10);
+  Mirror m;
+  for (std::uint32_t i = 0; i < 1000; ++i) m.add(gen.box(), i);
+  m.tree.refit();
+  for (int frame = 0; frame < 50; ++frame) {
+    for (int k = 0; k < 20; ++k) {
+      const std::size_t i = static_cast<std::size_t>(gen.integer(0, 999));
+      Aabb b = m.objs[i].box;
+      const float d = gen.uniform(-3, 3);
+      b.min.y += d, b.max.y += d;
+      ASSERT_TRUE(m.tree.move_proxy(m.ids[i], b));
+      m.objs[i].box = b;
+    }
+    m.tree.refit();
+    ASSERT_TRUE(m.tree.validate()) << "frame " << frame << ": " << m.tree.validate().message();
+  }
+  int nonempty = 0;
+  const std::string err = check_query(m.tree, m.objs, gen, Query::aabb, 1000, nonempty);
+  EXPECT_TRUE(err.empty()) << err;
 }

@@ -75,6 +75,16 @@ struct Traffic {
   }
 };
 
+// The tree's SAH cost over a full binned-SAH rebuild (StaticBvh) of the same tight boxes.
+double sah_ratio_to_rebuild(const DynamicTree& tree, const Traffic& traffic) {
+  std::vector<StaticObject> boxes;
+  boxes.reserve(traffic.cars.size());
+  for (const Traffic::Car& c : traffic.cars) boxes.push_back({tree.box(c.id.index), 0});
+  StaticBvh full;
+  (void)full.build(boxes);
+  return tree.sah_cost() / full.sah_cost();
+}
+
 DynamicTree::Config config_for(const benchmark::State& state) {
   DynamicTree::Config c;
   c.prediction = static_cast<float>(state.range(0));
@@ -88,18 +98,28 @@ void BM_update_10k_moving_cars(benchmark::State& state) {
   traffic.spawn(tree);
   for (int i = 0; i < 120; ++i) traffic.frame(tree);  // reach the steady state of fat boxes
   std::uint64_t reinserts = 0;
+  const std::uint32_t rebuilds_before = tree.rebuilds();
   for (auto _ : state) {
     reinserts += traffic.frame(tree);
     benchmark::ClobberMemory();
   }
+  state.counters["guard_rebuilds_per_1000_frames"] =
+      1000.0 * (tree.rebuilds() - rebuilds_before) / static_cast<double>(state.iterations());
 
   state.counters["reinserts_per_frame"] =
       static_cast<double>(reinserts) / static_cast<double>(state.iterations());
   state.counters["height"] = tree.height();
+  state.counters["sah_ratio"] = sah_ratio_to_rebuild(tree, traffic);
 }
 // The argument is DynamicTree::Config::prediction (frames of motion a fat box reaches ahead); 12 is the
 // default, 4 and 16 show the trade-off between re-insertions and tree quality.
-BENCHMARK(BM_update_10k_moving_cars)->Unit(benchmark::kMicrosecond)->Arg(12)->Arg(4)->Arg(16);
+BENCHMARK(BM_update_10k_moving_cars)
+    ->Unit(benchmark::kMicrosecond)
+    ->Arg(12)
+    ->Arg(4)
+    ->Arg(16)
+    ->Arg(20)
+    ->Arg(24);
 
 // 100,000 objects: 90,000 static (terrain tiles on a 20 m grid, props beside the roads) and 10,000 cars;
 // the driver's frustum: eye 1.2 m above a road, 60° vertical field of view, 16:9, 0.1 m to 1,000 m.
@@ -139,37 +159,59 @@ void BM_frustum_query_100k_objects(benchmark::State& state) {
 BENCHMARK(BM_frustum_query_100k_objects)->Unit(benchmark::kMicrosecond);
 
 // Ten minutes of traffic with 1,000 cars, then the SAH cost of the maintained tree against a full
-// rebuild (binned SAH, StaticBvh) over the very same tight boxes. The worst ratio seen at the one-minute
-// checkpoints is reported too.
+// rebuild (binned SAH, StaticBvh) over the very same tight boxes, at every one-minute checkpoint; the
+// worst checkpoint is what the 1.5× bound is about. Arguments: prediction, traffic seed.
 void BM_tree_quality_after_10_minutes(benchmark::State& state) {
   cw::apply_malloc_tuning();
   double ratio = 0, worst = 0, incremental = 0, rebuilt = 0;
+  std::uint32_t rebuilds = 0;
   for (auto _ : state) {
-    Traffic traffic(1'000, 4);
+    Traffic traffic(1'000, static_cast<std::uint32_t>(state.range(1)));
     DynamicTree tree(config_for(state));
     traffic.spawn(tree);
     worst = 0;
+    const std::uint32_t rebuilds_at_spawn = tree.rebuilds();
     for (int frame = 1; frame <= 36'000; ++frame) {
       traffic.frame(tree);
       if (frame % 3600 == 0) {
-        std::vector<StaticObject> boxes;
-        boxes.reserve(traffic.cars.size());
-        for (const Traffic::Car& c : traffic.cars) boxes.push_back({tree.box(c.id.index), 0});
-        StaticBvh full;
-        (void)full.build(boxes);
+        ratio = sah_ratio_to_rebuild(tree, traffic);
         incremental = tree.sah_cost();
-        rebuilt = full.sah_cost();
-        ratio = incremental / rebuilt;
+        rebuilt = incremental / ratio;
         worst = ratio > worst ? ratio : worst;
       }
     }
+    rebuilds = tree.rebuilds() - rebuilds_at_spawn;
   }
   state.counters["sah_ratio"] = ratio;
   state.counters["sah_ratio_worst_minute"] = worst;
   state.counters["sah_incremental"] = incremental;
   state.counters["sah_rebuild"] = rebuilt;
+  state.counters["guard_rebuilds"] = rebuilds;  // in the 36,000 frames after the spawn
 }
-BENCHMARK(BM_tree_quality_after_10_minutes)->Unit(benchmark::kMillisecond)->Iterations(1)->Arg(12);
+BENCHMARK(BM_tree_quality_after_10_minutes)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->ArgNames({"prediction", "seed"})
+    ->Args({12, 4})
+    ->Args({12, 5})
+    ->Args({12, 6});
+
+// The quality guard's cost: DynamicTree::rebuild() of 10,000 cars in traffic, and the SAH cost of its
+// AVL-constrained binned-SAH tree against StaticBvh's unconstrained one over the same boxes.
+void BM_rebuild_10k_cars(benchmark::State& state) {
+  cw::apply_malloc_tuning();
+  Traffic traffic(10'000, 1);
+  DynamicTree tree;
+  traffic.spawn(tree);
+  for (int i = 0; i < 120; ++i) traffic.frame(tree);
+  for (auto _ : state) {
+    tree.rebuild();
+    benchmark::ClobberMemory();
+  }
+  state.counters["sah_ratio"] = sah_ratio_to_rebuild(tree, traffic);
+  state.counters["height"] = tree.height();
+}
+BENCHMARK(BM_rebuild_10k_cars)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
