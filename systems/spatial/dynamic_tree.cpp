@@ -7,6 +7,7 @@
 #include <string>
 
 #include "platform/assert.hpp"
+#include "spatial/debug_validate.hpp"
 
 namespace cw::spatial {
 
@@ -105,6 +106,7 @@ SpatialStatus DynamicTree::create_proxy(const Aabb& box, std::uint32_t user, Pro
   ++proxies_;
   dirty_ = true;
   out = ProxyId{leaf, generation_[leaf]};
+  CW_SPATIAL_VALIDATE(*this);
   return SpatialStatus::ok();
 }
 
@@ -114,6 +116,7 @@ SpatialStatus DynamicTree::destroy_proxy(ProxyId id) {
   free_node(id.index);
   --proxies_;
   dirty_ = true;
+  CW_SPATIAL_VALIDATE(*this);
   return SpatialStatus::ok();
 }
 
@@ -153,6 +156,7 @@ SpatialStatus DynamicTree::move_proxy(ProxyId id, const Aabb& box, bool* reinser
   nodes_[leaf].fat = fatten(box, d, 0.0f);
   insert_leaf(leaf);
   if (reinserted) *reinserted = true;
+  CW_SPATIAL_VALIDATE(*this);
   return SpatialStatus::ok();
 }
 
@@ -403,6 +407,7 @@ void DynamicTree::refit() {
     refit_subtree<false>();
   }
   guard_quality();
+  CW_SPATIAL_VALIDATE(*this);
 }
 
 double DynamicTree::tracked_sah_cost() const {
@@ -457,6 +462,7 @@ void DynamicTree::rebuild() {
   meta_[root_].parent = kNullNode;
   reference_cost_ = tracked_sah_cost();
   reference_leaves_ = proxies_;
+  CW_SPATIAL_VALIDATE(*this);
 }
 
 std::uint32_t DynamicTree::build_range(std::uint32_t begin, std::uint32_t end) {

@@ -137,7 +137,10 @@ class DynamicTree {
   // Checks every invariant: links and parents agree, every leaf reachable once, the free list holds
   // exactly the other nodes, heights are right and within height_bound(), balance ≤ 1, each fat box
   // contains its children's (and a leaf's fat box its tight box), and, when refitted, every tight box is
-  // exactly the union of its children's. Returns the first broken invariant. O(nodes).
+  // exactly the union of its children's and every subtree SAH sum current; nodes marked stale have
+  // marked parents, and none is marked in a refitted tree. Returns the first broken invariant.
+  // O(nodes).
+  // Debug and sanitizer builds also run it after every structural change (spatial/debug_validate.hpp).
   SpatialStatus validate() const;
 
  private:

@@ -3,12 +3,14 @@
 #include <string>
 
 #include "platform/assert.hpp"
+#include "spatial/debug_validate.hpp"
 
 namespace cw::spatial {
 
 SpatialStatus SceneHierarchy::build_static(std::span<const StaticObject> objects) {
   SpatialStatus s = static_.build(objects);
   if (s) refit_root();
+  CW_SPATIAL_VALIDATE(*this);
   return s;
 }
 
@@ -28,6 +30,7 @@ void SceneHierarchy::refit_root() {
 void SceneHierarchy::refit() {
   dynamic_.refit();
   refit_root();
+  CW_SPATIAL_VALIDATE(*this);
 }
 
 void SceneHierarchy::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out) const {

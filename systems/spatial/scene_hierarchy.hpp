@@ -112,6 +112,7 @@ class SceneHierarchy {
   void nearest_k(const Vec3& p, std::uint32_t k, std::vector<Nearest>& out) const;
 
   // Both parts' invariants, the root box as the union of theirs, and the id mapping.
+  // Debug and sanitizer builds also run it after every structural change (spatial/debug_validate.hpp).
   SpatialStatus validate() const;
 
  private:

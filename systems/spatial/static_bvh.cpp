@@ -5,6 +5,8 @@
 #include <limits>
 #include <string>
 
+#include "spatial/debug_validate.hpp"
+
 namespace cw::spatial {
 
 struct StaticBvh::Builder {
@@ -159,6 +161,7 @@ SpatialStatus StaticBvh::build(std::span<const StaticObject> objects) {
   users_ = std::move(b.users);
   objects_ = static_cast<std::uint32_t>(objects.size());
   height_ = b.height;
+  CW_SPATIAL_VALIDATE(*this);
   return SpatialStatus::ok();
 }
 

@@ -65,6 +65,7 @@ class StaticBvh {
 
   // Links consistent (every node reached once, 2n − 1 nodes, n leaves), every box exactly the union of
   // its children's, height within height_bound().
+  // Debug and sanitizer builds also run it after every structural change (spatial/debug_validate.hpp).
   SpatialStatus validate() const;
 
  private:
