@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "demo_scene.hpp"
+#include "road_scene.hpp"
 #include "visibility/culler.hpp"
 #include "ecs/world.hpp"
 #include "gfx/gl_context.hpp"
@@ -29,7 +30,10 @@ options:
   --frames N          frames to run; headless default 120 (2 s at 60 fps), window default: until closed
   --resolution WxH    frame size in pixels (default 1280x720)
   --seed N            traffic seed (default 1)
-  --cars N            number of traffic cars (default 24)
+  --scene NAME|FILE   drive a scene: highway, hills, town (assets/scenes/*.json) or a scene .json file
+  --road FILE.xodr    drive any OpenDRIVE road network with default terrain and traffic
+  --smoke             the smoke demo: boxes-free cars on an endless three-lane strip, no road network
+  --cars N            number of traffic cars in the smoke demo (default 24)
   --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default) or oracle
   --screenshot FILE   save the last frame as PNG (default headless: DIR/smoke.png; a window needs --frames)
   --screenshot-at K   also save frame K (0-based) as DIR/frame_K.png
@@ -48,6 +52,7 @@ struct Options {
   std::string screenshot;
   long screenshot_at = -1;
   bool print_schedule = false;
+  std::string scene = "highway";  // empty: the smoke demo
   cw::visibility::Algorithm algorithm = cw::visibility::Algorithm::chc;
 };
 
@@ -100,6 +105,14 @@ Options parse(int argc, char** argv) {
       o.seed = static_cast<unsigned long long>(parse_count("--seed", value("--seed"), 2'000'000'000));
     } else if (a == "--cars") {
       o.cars = parse_count("--cars", value("--cars"), 100'000);
+    } else if (a == "--scene") {
+      o.scene = value("--scene");
+    } else if (a == "--road") {
+      o.scene = value("--road");
+      if (std::filesystem::path(o.scene).extension() != ".xodr")
+        usage_error("--road: expected a .xodr file, got '" + o.scene + "'");
+    } else if (a == "--smoke") {
+      o.scene.clear();
     } else if (a == "--algorithm") {
       const char* v = value("--algorithm");
       if (!cw::visibility::parse_algorithm(v, o.algorithm)) {
@@ -150,15 +163,43 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  cw::game::DemoOptions demo;
-  demo.seed = opt.seed;
-  demo.cars = static_cast<std::uint32_t>(opt.cars);
-  demo.algorithm = opt.algorithm;
-  auto scene = cw::game::DemoScene::create(*gl, demo, error);
-  if (!scene) {
+  // Either a road scene or the smoke demo; both run one frame of their World per call.
+  std::unique_ptr<cw::game::DemoScene> demo_scene;
+  std::unique_ptr<cw::game::RoadScene> road_scene;
+  if (opt.scene.empty()) {
+    cw::game::DemoOptions demo;
+    demo.seed = opt.seed;
+    demo.cars = static_cast<std::uint32_t>(opt.cars);
+    demo.algorithm = opt.algorithm;
+    demo_scene = cw::game::DemoScene::create(*gl, demo, error);
+  } else {
+    cw::game::SceneDesc scene_desc;
+    if (cw::game::resolve_scene(opt.scene, scene_desc, error)) {
+      cw::game::RoadSceneOptions ro;
+      ro.algorithm = opt.algorithm;
+      const auto t0 = std::chrono::steady_clock::now();
+      road_scene = cw::game::RoadScene::create(*gl, scene_desc, ro, error);
+      if (road_scene) {
+        std::printf("clearway: scene '%s' (%s): %u tiles, %u props, %u cars, built in %.2f s\n",
+                    scene_desc.name.c_str(), scene_desc.road.c_str(), road_scene->tiles(),
+                    road_scene->props(), road_scene->cars(),
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+    }
+  }
+  if (!demo_scene && !road_scene) {
     std::fprintf(stderr, "clearway: %s\n", error.c_str());
     return 1;
   }
+  auto run_frame = [&](std::int64_t ns) {
+    if (demo_scene) {
+      demo_scene->frame(ns);
+    } else {
+      road_scene->frame(ns);
+    }
+  };
+  auto& world = demo_scene ? demo_scene->world() : road_scene->world();
+  const cw::visibility::CullStats& cs = demo_scene ? demo_scene->cull_stats() : road_scene->cull_stats();
 
   const long frames = opt.frames >= 0 ? opt.frames : (opt.headless ? 120 : -1);
   std::string png = opt.screenshot;
@@ -196,7 +237,7 @@ int main(int argc, char** argv) {
       dt_ns = k == 0 ? dt_ns : std::chrono::duration_cast<std::chrono::nanoseconds>(now - last).count();
       last = now;
     }
-    scene->frame(dt_ns);
+    run_frame(dt_ns);
     if (opt.screenshot_at == static_cast<long>(k) &&
         !save((std::filesystem::path(opt.out) / ("frame_" + std::to_string(k) + ".png")).string())) {
       return 1;
@@ -206,15 +247,13 @@ int main(int argc, char** argv) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::printf("clearway: ran %llu frames in %.2f s (%.1f ms/frame), %llu cars drawn in the last frame\n",
-              static_cast<unsigned long long>(k), wall, k ? 1000.0 * wall / static_cast<double>(k) : 0.0,
-              static_cast<unsigned long long>(scene->rendered_boxes()));
-  const cw::visibility::CullStats& cs = scene->cull_stats();
+  std::printf("clearway: ran %llu frames in %.2f s (%.1f ms/frame)\n", static_cast<unsigned long long>(k),
+              wall, k ? 1000.0 * wall / static_cast<double>(k) : 0.0);
   std::printf(
-      "clearway: visibility %s: %u of %u cars visible, %u queries, %u nodes, cull %.2f ms, wait %.2f ms\n",
+      "clearway: visibility %s: %u of %u objects visible, %u queries, %u nodes, cull %.2f ms, wait %.2f ms\n",
       cw::visibility::to_string(opt.algorithm), cs.rendered_objects, cs.candidates, cs.queries,
       cs.nodes_traversed, cs.cull_ms, cs.wait_ms);
   for (const std::string& path : written) std::printf("clearway: wrote %s\n", path.c_str());
-  if (opt.print_schedule) std::fputs(scene->world().schedule().describe().c_str(), stdout);
+  if (opt.print_schedule) std::fputs(world.schedule().describe().c_str(), stdout);
   return 0;
 }

@@ -42,10 +42,13 @@ add_test(NAME clearway_headless_demo
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_out
           -P ${CMAKE_CURRENT_SOURCE_DIR}/game/headless_demo_test.cmake)
 set_tests_properties(clearway_headless_demo PROPERTIES LABELS game)
-add_test(NAME clearway_algorithms_draw_the_same_frame
-  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/algorithms_out
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/game/algorithms_same_image.cmake)
-set_tests_properties(clearway_algorithms_draw_the_same_frame PROPERTIES LABELS game)
+foreach(scene highway hills town)
+  add_test(NAME clearway_algorithms_draw_the_same_frame_${scene}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DSCENE=${scene} -DFRAMES=30
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/algorithms_out/${scene}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/game/algorithms_same_image.cmake)
+  set_tests_properties(clearway_algorithms_draw_the_same_frame_${scene} PROPERTIES LABELS game)
+endforeach()
 add_test(NAME clearway_rejects_unknown_algorithm COMMAND clearway --headless --algorithm chc+)
 set_tests_properties(clearway_rejects_unknown_algorithm PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "--algorithm: expected none, vfc, stop-and-wait, chc or oracle")
@@ -72,6 +75,12 @@ foreach(system spatial render assets road visibility)
     add_subdirectory(${system})
   endif()
 endforeach()
+
+# Scenes: shipped scene files, validation, and every scene and esmini road rendered headless.
+cw_test(cw_test_scenes gfx game/scene_test.cpp)
+target_link_libraries(cw_test_scenes PRIVATE cw_game PkgConfig::EPOXY)
+target_compile_definitions(cw_test_scenes PRIVATE CW_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+                                                  CW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 
 # The game's default content (vehicles, props) and the .glb files the build generates from it.
 cw_test(cw_test_content unit game/content_test.cpp)

@@ -449,28 +449,35 @@ void add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer&
       });
 }
 
-void update_world_bounds(ecs::World& world, const render::Renderer& renderer) {
+math::Aabb world_bounds_of(const render::Renderer& renderer, const scene::Transform& t,
+                           const render::Renderable& r) {
+  const render::RenderModel* m = renderer.model(r.model);
+  if (!m || m->bounds.empty()) return math::Aabb{};
+  // The model box under rotation and scale (Arvo), offset in double and rounded outward to float so the
+  // float box still holds the object far from the origin (floats are 6 cm apart at 1e6 m).
+  const glm::mat4 rs = glm::scale(glm::mat4_cast(t.rotation), t.scale);
+  const math::Aabb local = math::transform(m->bounds, rs);
+  auto down = [](double v) {
+    const float f = static_cast<float>(v);
+    return static_cast<double>(f) > v ? std::nextafter(f, -INFINITY) : f;
+  };
+  auto up = [](double v) {
+    const float f = static_cast<float>(v);
+    return static_cast<double>(f) < v ? std::nextafter(f, INFINITY) : f;
+  };
+  math::Aabb b;
+  b.min = {down(t.position.x + local.min.x), down(t.position.y + local.min.y),
+           down(t.position.z + local.min.z)};
+  b.max = {up(t.position.x + local.max.x), up(t.position.y + local.max.y), up(t.position.z + local.max.z)};
+  return b;
+}
+
+void update_world_bounds(ecs::World& world, const render::Renderer& renderer, bool dynamic_only) {
   world.view<scene::Transform, render::Renderable, spatial::WorldBounds>().each(
-      [&renderer](const scene::Transform& t, const render::Renderable& r, spatial::WorldBounds& wb) {
-        const render::RenderModel* m = renderer.model(r.model);
-        if (!m || m->bounds.empty()) return;
-        // The model box under rotation and scale (Arvo), offset in double and rounded outward to float.
-        const glm::mat4 rs = glm::scale(glm::mat4_cast(t.rotation), t.scale);
-        const math::Aabb local = math::transform(m->bounds, rs);
-        // Rounded outward so the float box still holds the object far from the origin (floats are 6 cm
-        // apart at 1e6 m).
-        auto down = [](double v) {
-          const float f = static_cast<float>(v);
-          return static_cast<double>(f) > v ? std::nextafter(f, -INFINITY) : f;
-        };
-        auto up = [](double v) {
-          const float f = static_cast<float>(v);
-          return static_cast<double>(f) < v ? std::nextafter(f, INFINITY) : f;
-        };
-        wb.box.min = {down(t.position.x + local.min.x), down(t.position.y + local.min.y),
-                      down(t.position.z + local.min.z)};
-        wb.box.max = {up(t.position.x + local.max.x), up(t.position.y + local.max.y),
-                      up(t.position.z + local.max.z)};
+      [&](ecs::Entity e, const scene::Transform& t, const render::Renderable& r, spatial::WorldBounds& wb) {
+        if (dynamic_only && !world.has<spatial::Dynamic>(e)) return;
+        const math::Aabb b = world_bounds_of(renderer, t, r);
+        if (!b.empty()) wb.box = b;
       });
 }
 

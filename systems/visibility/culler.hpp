@@ -37,6 +37,12 @@
 namespace cw::ecs {
 class World;
 }
+namespace cw::scene {
+struct Transform;
+}
+namespace cw::render {
+struct Renderable;
+}
 
 namespace cw::visibility {
 
@@ -152,8 +158,14 @@ void add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer&
                             spatial::SceneHierarchy& hierarchy, spatial::SpatialUpdate& spatial_update,
                             int width, int height, std::function<void()> bind_target, CullStats& stats);
 
-// Writes spatial::WorldBounds for every entity with scene::Transform + render::Renderable +
-// spatial::WorldBounds: the model's bounds under the entity's pose, rounded outward to float.
-void update_world_bounds(ecs::World& world, const render::Renderer& renderer);
+// The world box of a renderable at its pose: the model's bounds under the entity's transform, rounded
+// outward to float. Empty when the model has no bounds.
+math::Aabb world_bounds_of(const render::Renderer& renderer, const scene::Transform& t,
+                           const render::Renderable& r);
+
+// Writes spatial::WorldBounds from world_bounds_of() for the entities with scene::Transform +
+// render::Renderable + spatial::WorldBounds, by default only the moving ones (spatial::Dynamic): static
+// boxes enter the static BVH once, in pre-processing, and must not change afterwards.
+void update_world_bounds(ecs::World& world, const render::Renderer& renderer, bool dynamic_only = true);
 
 }  // namespace cw::visibility

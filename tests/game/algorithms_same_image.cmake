@@ -1,11 +1,11 @@
-# Runs the headless demo once per visibility algorithm and checks that every final frame is the same
+# Runs scene SCENE headless for FRAMES frames once per visibility algorithm and checks that every final frame is the same
 # file, byte for byte, as the frame drawn with `none` (llvmpipe renders deterministically; the
 # conservative algorithms and the oracle draw every visible car, and only those are visible).
 foreach(algorithm none vfc stop-and-wait chc oracle)
   set(dir ${OUT}/${algorithm})
   file(REMOVE_RECURSE ${dir})
-  execute_process(COMMAND ${EXE} --headless --frames 40 --resolution 320x180 --cars 40 --algorithm ${algorithm}
-                          --out ${dir}
+  execute_process(COMMAND ${EXE} --headless --frames ${FRAMES} --resolution 320x180 --scene ${SCENE}
+                          --algorithm ${algorithm} --out ${dir}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message("${out}${err}")
   if(NOT rc EQUAL 0)

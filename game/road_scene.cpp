@@ -1,0 +1,562 @@
+#include "road_scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "content/vehicle_shapes.hpp"
+#include "ecs/world.hpp"
+#include "gfx/device.hpp"
+#include "gfx/gl_context.hpp"
+#include "render/components.hpp"
+#include "render/model_upload.hpp"
+#include "render/renderer.hpp"
+#include "road/lane_graph.hpp"
+#include "road/locator.hpp"
+#include "road/query.hpp"
+#include "road/scene_tiles.hpp"
+#include "road/xodr.hpp"
+#include "scene/components.hpp"
+#include "spatial/components.hpp"
+#include "spatial/spatial_update.hpp"
+#include "visibility/culler.hpp"
+
+#ifndef CW_SOURCE_ASSETS
+#define CW_SOURCE_ASSETS "assets"
+#endif
+
+namespace cw::game {
+namespace {
+
+using nlohmann::json;
+constexpr double kPi = 3.14159265358979323846;
+
+struct JsonReader {
+  std::string file, error;
+  bool fail(const std::string& path, const std::string& what) {
+    error = file + ": " + path + ": " + what;
+    return false;
+  }
+  bool number(const json& j, const std::string& path, const char* key, double lo, double hi, double& out) {
+    const auto it = j.find(key);
+    if (it == j.end()) return true;  // optional: keep the default
+    if (!it->is_number())
+      return fail(path + "/" + key, std::string("expected a number, got ") + it->type_name());
+    const double v = it->get<double>();
+    if (!(v >= lo && v <= hi)) {
+      return fail(path + "/" + key, "expected a number from " + std::to_string(lo) + " to " +
+                                        std::to_string(hi) + ", got " + std::to_string(v));
+    }
+    out = v;
+    return true;
+  }
+  bool string(const json& j, const std::string& path, const char* key, std::string& out, bool required) {
+    const auto it = j.find(key);
+    if (it == j.end()) return required ? fail(path + "/" + key, "missing; expected a string") : true;
+    if (!it->is_string())
+      return fail(path + "/" + key, std::string("expected a string, got ") + it->type_name());
+    out = it->get<std::string>();
+    return true;
+  }
+  bool boolean(const json& j, const std::string& path, const char* key, bool& out) {
+    const auto it = j.find(key);
+    if (it == j.end()) return true;
+    if (!it->is_boolean())
+      return fail(path + "/" + key, std::string("expected true or false, got ") + it->type_name());
+    out = it->get<bool>();
+    return true;
+  }
+  bool object(const json& j, const std::string& path, const char* key, const json*& out) {
+    const auto it = j.find(key);
+    out = nullptr;
+    if (it == j.end()) return true;
+    if (!it->is_object())
+      return fail(path + "/" + key, std::string("expected an object, got ") + it->type_name());
+    out = &*it;
+    return true;
+  }
+};
+
+// Lane-marking texture for road tiles: u runs across each lane (0 inner edge, 1 outer edge), v along s
+// with a 12 m period; a line at each lane's outer edge, dashed 4 m in 12 m. Markings live in the
+// texture, never as coplanar decals (DESIGN.md §4).
+std::vector<std::uint8_t> lane_texture(int w, int h) {
+  std::vector<std::uint8_t> px;
+  px.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const double u = (x + 0.5) / w, v = (y + 0.5) / h;
+      const bool line = u > 0.965 && v < 1.0 / 3.0;
+      const auto grey = static_cast<std::uint8_t>(60 + ((x * 7 + y * 13) % 5));
+      const std::uint8_t c = line ? 232 : grey;
+      px.insert(px.end(), {c, c, static_cast<std::uint8_t>(line ? 232 : grey + 3), 255});
+    }
+  }
+  return px;
+}
+
+struct TrafficCar {
+  ecs::Entity entity;
+  road::LanePosition lane;
+  double speed = 0;  // m/s
+};
+
+}  // namespace
+
+std::string assets_dir() {
+  if (const char* env = std::getenv("CLEARWAY_ASSETS"); env && *env) return env;
+  return CW_SOURCE_ASSETS;
+}
+
+bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error) {
+  std::ifstream f(path);
+  if (!f) {
+    error = path + ": cannot open the scene file";
+    return false;
+  }
+  const json j = json::parse(f, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    error = path + ": not a JSON object";
+    return false;
+  }
+  JsonReader r{path, {}};
+  SceneDesc d;
+  const json *terrain = nullptr, *traffic = nullptr, *spawn = nullptr;
+  double seed = 1, tseed = 1, lane = -1;
+  bool ok = r.string(j, "", "name", d.name, true) && r.string(j, "", "description", d.description, false) &&
+            r.string(j, "", "road", d.road, true) && r.object(j, "", "terrain", terrain) &&
+            r.object(j, "", "traffic", traffic) && r.object(j, "", "spawn", spawn) &&
+            r.number(j, "", "time_of_day_h", 0, 24, d.time_of_day_h) &&
+            r.number(j, "", "fog_m", 0, 1e5, d.fog_m);
+  if (ok && terrain) {
+    ok = r.boolean(*terrain, "/terrain", "enabled", d.terrain) &&
+         r.number(*terrain, "/terrain", "seed", 0, 4e9, seed) &&
+         r.number(*terrain, "/terrain", "amplitude_m", 0, 500, d.terrain_amplitude_m) &&
+         r.number(*terrain, "/terrain", "wavelength_m", 10, 1e5, d.terrain_wavelength_m);
+  }
+  if (ok && traffic) {
+    ok = r.number(*traffic, "/traffic", "cars_per_km_per_lane", 0, 200, d.cars_per_km_per_lane) &&
+         r.number(*traffic, "/traffic", "van_fraction", 0, 1, d.van_fraction) &&
+         r.number(*traffic, "/traffic", "radius_m", 0, 1e5, d.traffic_radius_m) &&
+         r.number(*traffic, "/traffic", "seed", 0, 4e9, tseed);
+  }
+  if (ok && spawn) {
+    ok = r.string(*spawn, "/spawn", "road", d.spawn_road, false) &&
+         r.number(*spawn, "/spawn", "s_m", 0, 1e7, d.spawn_s_m) &&
+         r.number(*spawn, "/spawn", "lane", -20, 20, lane) &&
+         r.number(*spawn, "/spawn", "speed_kmh", 0, 400, d.spawn_speed_kmh);
+  }
+  if (ok) {
+    if (const auto it = j.find("props"); it != j.end()) {
+      if (!it->is_array()) {
+        ok = r.fail("/props", "expected an array of prop rows");
+      } else {
+        for (std::size_t i = 0; ok && i < it->size(); ++i) {
+          const std::string p = "/props/" + std::to_string(i);
+          const json& e = (*it)[i];
+          if (!e.is_object()) {
+            ok = r.fail(p, "expected an object");
+            break;
+          }
+          SceneDesc::PropRow row;
+          ok = r.string(e, p, "kind", row.kind, true) && r.number(e, p, "spacing_m", 2, 1e4, row.spacing_m) &&
+               r.number(e, p, "setback_m", 0, 1e3, row.setback_m);
+          if (ok && row.kind != "building" && row.kind != "tree" && row.kind != "noise_barrier") {
+            ok = r.fail(p + "/kind",
+                        "expected \"building\", \"tree\" or \"noise_barrier\", got \"" + row.kind + "\"");
+          }
+          if (ok) d.props.push_back(row);
+        }
+      }
+    }
+  }
+  if (ok) {
+    if (const auto it = j.find("systems"); it != j.end()) {
+      if (!it->is_array()) {
+        ok = r.fail("/systems", "expected an array of system names");
+      } else {
+        for (std::size_t i = 0; ok && i < it->size(); ++i) {
+          if (!(*it)[i].is_string()) {
+            ok = r.fail("/systems/" + std::to_string(i), "expected a string");
+          } else {
+            d.systems.push_back((*it)[i].get<std::string>());
+          }
+        }
+      }
+    }
+  }
+  if (!ok) {
+    error = r.error;
+    return false;
+  }
+  if (lane == 0 || lane != std::floor(lane)) {
+    error = path + ": /spawn/lane: expected a non-zero whole lane id, got " + std::to_string(lane);
+    return false;
+  }
+  d.terrain_seed = static_cast<std::uint32_t>(seed);
+  d.traffic_seed = static_cast<std::uint32_t>(tseed);
+  d.spawn_lane = static_cast<int>(lane);
+  // A relative road path is relative to the assets folder (the scene file's parent's parent).
+  if (!std::filesystem::path(d.road).is_absolute()) {
+    d.road = (std::filesystem::path(path).parent_path().parent_path() / d.road).string();
+  }
+  out = std::move(d);
+  return true;
+}
+
+bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string& error) {
+  namespace fs = std::filesystem;
+  const fs::path p(scene_or_file);
+  if (p.extension() == ".xodr") {
+    out = SceneDesc{};
+    out.name = p.stem().string();
+    out.road = scene_or_file;
+    out.spawn_lane = -1;
+    out.spawn_speed_kmh = 50.0;
+    return true;
+  }
+  if (p.extension() == ".json") return load_scene_desc(scene_or_file, out, error);
+  const fs::path shipped = fs::path(assets_dir()) / "scenes" / (scene_or_file + ".json");
+  if (!fs::exists(shipped)) {
+    error = "no scene named '" + scene_or_file + "' (looked for " + shipped.string() +
+            "); expected highway, hills, town, a .json scene file or a .xodr road file";
+    return false;
+  }
+  return load_scene_desc(shipped.string(), out, error);
+}
+
+struct RoadScene::Impl {
+  gfx::GlContext* gl = nullptr;
+  gfx::Device device;
+  render::Renderer renderer{device};
+  visibility::Culler culler{device, renderer};
+  spatial::SceneHierarchy hierarchy;
+  spatial::SpatialUpdate spatial_update{hierarchy};
+  visibility::CullStats cull_stats;
+  ecs::World world;
+  road::RoadNetwork net;
+  std::unique_ptr<road::LaneGraph> graph;
+  std::vector<TrafficCar> traffic;
+  road::LanePosition ego;
+  double ego_speed = 0;
+  ecs::Entity camera;
+  std::uint32_t tiles = 0;
+  std::uint32_t props = 0;
+  std::mt19937 rng;
+
+  // World pose of a lane position, facing the direction of travel (right lanes run with s).
+  bool pose(const road::LanePosition& p, double height, glm::dvec3& pos, glm::quat& rot,
+            bool camera_rotation) const {
+    const road::Road& r = net.roads[static_cast<std::size_t>(p.road)];
+    double ti = 0, to = 0;
+    if (!road::lane_edges(r, static_cast<std::size_t>(p.section), p.lane, p.s, ti, to)) return false;
+    const road::Pose q = road::pose_at(r, p.s, 0.5 * (ti + to));
+    pos = road::to_engine(q.position) + glm::dvec3(0.0, height, 0.0);
+    // Inertial heading h (from +x towards +y) points the engine direction (cos h, 0, −sin h). A model's
+    // front (+z) turns onto it about +y by h + π/2; a camera's view (−z) by h − π/2.
+    double yaw = q.heading + (p.lane > 0 ? kPi : 0.0);
+    const double pitch = p.lane > 0 ? -q.pitch : q.pitch;
+    yaw += camera_rotation ? -0.5 * kPi : 0.5 * kPi;
+    const glm::quat turn = glm::angleAxis(static_cast<float>(yaw), glm::vec3(0, 1, 0));
+    // Climbing tilts the front up: about the local x axis, −pitch for a model (+z front), +pitch for a
+    // camera (−z view).
+    const float tilt = static_cast<float>(camera_rotation ? pitch : -pitch);
+    rot = turn * glm::angleAxis(tilt, glm::vec3(1, 0, 0));
+    return true;
+  }
+
+  bool place(ecs::Entity e, const road::LanePosition& p) {
+    glm::dvec3 pos;
+    glm::quat rot;
+    if (!pose(p, 0.0, pos, rot, false)) return false;
+    scene::Transform& t = world.get<scene::Transform>(e);
+    t.position = pos;
+    t.rotation = rot;
+    return true;
+  }
+
+  void step(const ecs::FrameTime& t) {
+    for (TrafficCar& c : traffic) {
+      road::WalkResult w =
+          road::walk(net, *graph, c.lane, c.speed * t.dt, static_cast<std::uint32_t>(c.entity.index()));
+      if (w.dead_end) {  // the lane ended: start again where the ego car is heading, far ahead
+        w = road::walk(net, *graph, ego, 600.0 + static_cast<double>(rng() % 800), rng());
+      }
+      c.lane = w.position;
+      place(c.entity, c.lane);
+    }
+    road::WalkResult w = road::walk(net, *graph, ego, ego_speed * t.dt, 0);
+    ego = w.position;
+  }
+
+  void follow_camera() {
+    glm::dvec3 pos;
+    glm::quat rot;
+    if (pose(ego, 1.2, pos, rot, true)) {  // driver's eye height, m
+      scene::Transform& c = world.get<scene::Transform>(camera);
+      c.position = pos;
+      c.rotation = rot * glm::angleAxis(-0.03f, glm::vec3(1, 0, 0));
+    }
+  }
+};
+
+std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc& desc,
+                                             const RoadSceneOptions& options, std::string& error) {
+  std::unique_ptr<RoadScene> scene(new RoadScene());
+  scene->impl_ = std::make_unique<Impl>();
+  Impl& s = *scene->impl_;
+  s.gl = &gl;
+  s.rng.seed(desc.traffic_seed);
+  if (!road::load_xodr(desc.road, s.net, error)) return nullptr;
+  s.graph = std::make_unique<road::LaneGraph>(s.net);
+  if (!s.renderer.init(error) || !s.culler.init(gl.width(), gl.height(), error)) return nullptr;
+  s.culler.params().algorithm = options.algorithm;
+  render::Lighting& light = s.renderer.lighting();
+  light.fog_distance_m = desc.fog_m;
+  // The sun climbs from 0° at 6 h to 60° at noon and sets at 18 h, from the south-east to the south-west.
+  const double day = std::clamp((desc.time_of_day_h - 6.0) / 12.0, 0.02, 0.98);
+  const double elevation = std::sin(day * kPi) * 60.0 * kPi / 180.0, azimuth = (day - 0.5) * kPi;
+  light.sun_direction = glm::vec3(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
+                                  std::cos(azimuth) * std::cos(elevation));
+
+  // Static tiles.
+  road::SceneOptions so;
+  so.terrain_enabled = desc.terrain;
+  so.terrain.seed = desc.terrain_seed;
+  so.terrain.amplitude = desc.terrain_amplitude_m;
+  so.terrain.wavelength = desc.terrain_wavelength_m;
+  const std::vector<road::Tile> tiles = road::build_scene_tiles(s.net, so);
+  const std::vector<std::uint8_t> lanes_px = lane_texture(64, 256);
+  gfx::TextureDesc td;
+  td.width = 64;
+  td.height = 256;
+  td.rgba = lanes_px.data();
+  const std::uint32_t mat_road =
+      s.renderer.add_material({glm::vec4(1.0f), s.device.create_texture(td), false});
+  const std::uint32_t mat_shoulder = s.renderer.add_material({{0.34f, 0.34f, 0.35f, 1.0f}, {}, false});
+  const std::uint32_t mat_junction = s.renderer.add_material({{0.27f, 0.27f, 0.28f, 1.0f}, {}, false});
+  const std::uint32_t mat_rail = s.renderer.add_material({{0.70f, 0.71f, 0.72f, 1.0f}, {}, false});
+  const std::uint32_t mat_terrain = s.renderer.add_material({{0.33f, 0.50f, 0.24f, 1.0f}, {}, false});
+  for (const road::Tile& tile : tiles) {
+    if (tile.mesh.indices.empty()) continue;
+    std::uint32_t material = mat_terrain;
+    switch (tile.kind) {
+      case road::TileKind::road:
+        material = mat_road;
+        break;
+      case road::TileKind::shoulder:
+        material = mat_shoulder;
+        break;
+      case road::TileKind::junction:
+        material = mat_junction;
+        break;
+      case road::TileKind::guardrail:
+        material = mat_rail;
+        break;
+      default:
+        break;
+    }
+    const gfx::MeshId mesh = s.device.create_mesh(tile.mesh.vertices, tile.mesh.indices);
+    if (!mesh.valid()) {
+      error = desc.road + ": " + s.device.last_error();
+      return nullptr;
+    }
+    const ecs::Entity e = s.world.create();
+    s.world.add<scene::Transform>(e, scene::Transform{tile.origin, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
+    s.world.add<render::Renderable>(e,
+                                    render::Renderable{s.renderer.add_mesh(mesh, material), glm::vec4(1.0f)});
+    s.world.add<scene::Visibility>(e);
+    s.world.add<spatial::WorldBounds>(e, spatial::WorldBounds{tile.bounds});
+    ++s.tiles;
+  }
+  // Props: static occluders beside the roads.
+  if (!desc.props.empty()) {
+    render::UploadOptions prop_upload;
+    prop_upload.lod = false;
+    const road::RoadLocator locator(s.net, 2.0, 3.0);
+    for (const SceneDesc::PropRow& row : desc.props) {
+      const assets::Model model = row.kind == "building" ? content::make_building()
+                                  : row.kind == "tree"   ? content::make_tree()
+                                                         : content::make_noise_barrier();
+      const std::uint32_t id = render::upload_model(s.device, s.renderer, model, prop_upload, error);
+      if (!id) return nullptr;
+      const glm::vec3 half = 0.5f * model.bounds.extent();
+      const double sink = row.kind == "building" ? 1.0 : 0.3;  // m into the ground, so slopes leave no gap
+      for (const road::Road& r : s.net.roads) {
+        if (r.junction >= 0) continue;
+        for (double at = 0.5 * row.spacing_m; at < r.length - 0.5 * row.spacing_m; at += row.spacing_m) {
+          double tmin = 0, tmax = 0;
+          road::road_extent(r, at, tmin, tmax);
+          for (int side : {-1, 1}) {
+            const double t = side > 0 ? tmax + row.setback_m + half.z : tmin - row.setback_m - half.z;
+            const road::Pose q = road::pose_at(r, at, t);
+            // Keep clear of every road: the prop's centre and corners must all be off the lanes.
+            bool clear = true;
+            const double c = std::cos(q.heading), sn = std::sin(q.heading);
+            for (const auto& [u, v] : {std::pair{0.0, 0.0},
+                                       {half.x, half.z},
+                                       {-half.x, half.z},
+                                       {half.x, -half.z},
+                                       {-half.x, -half.z}}) {
+              road::RoadCoord rc;
+              if (locator.project(q.position.x + c * u - sn * v, q.position.y + sn * u + c * v, rc))
+                clear = false;
+            }
+            if (!clear) continue;
+            const ecs::Entity e = s.world.create();
+            const glm::quat rot = glm::angleAxis(static_cast<float>(q.heading), glm::vec3(0, 1, 0));
+            scene::Transform tr{road::to_engine(q.position) - glm::dvec3(0.0, sink, 0.0), rot,
+                                glm::vec3(1.0f)};
+            const render::Renderable rend{id, glm::vec4(1.0f)};
+            s.world.add<scene::Transform>(e, tr);
+            s.world.add<render::Renderable>(e, rend);
+            s.world.add<scene::Visibility>(e);
+            s.world.add<spatial::WorldBounds>(
+                e, spatial::WorldBounds{visibility::world_bounds_of(s.renderer, tr, rend)});
+            ++s.props;
+          }
+        }
+      }
+    }
+  }
+  if (const spatial::SpatialStatus st = spatial::build_static_hierarchy(s.world, s.hierarchy); !st) {
+    error = desc.road + ": " + st.message();
+    return nullptr;
+  }
+
+  // Vehicles.
+  render::UploadOptions up;
+  up.cache_dir = options.lod_cache_dir;
+  up.tinted_materials = {"paint"};
+  const std::uint32_t sedan =
+      render::upload_model(s.device, s.renderer, content::make_vehicle(content::sedan()), up, error);
+  const std::uint32_t van =
+      sedan ? render::upload_model(s.device, s.renderer, content::make_vehicle(content::van()), up, error)
+            : 0;
+  if (!sedan || !van) return nullptr;
+
+  // The ego car's lane.
+  int spawn_road = desc.spawn_road.empty() ? -1 : s.net.road_index(desc.spawn_road);
+  if (!desc.spawn_road.empty() && spawn_road < 0) {
+    error = desc.road + ": the scene's spawn road '" + desc.spawn_road + "' is not in the network";
+    return nullptr;
+  }
+  auto driving_lane_of = [&](int road_index, int preferred) -> int {
+    const road::Road& r = s.net.roads[static_cast<std::size_t>(road_index)];
+    if (r.sections.empty()) return 0;
+    const road::Lane* l = r.sections[0].lane(preferred);
+    if (l && l->type == road::LaneType::driving) return preferred;
+    for (const road::Lane& x : r.sections[0].right) {
+      if (x.type == road::LaneType::driving) return x.id;
+    }
+    for (const road::Lane& x : r.sections[0].left) {
+      if (x.type == road::LaneType::driving) return x.id;
+    }
+    return 0;
+  };
+  if (spawn_road < 0) {
+    for (std::size_t i = 0; i < s.net.roads.size() && spawn_road < 0; ++i) {
+      if (s.net.roads[i].junction < 0 && driving_lane_of(static_cast<int>(i), desc.spawn_lane) != 0)
+        spawn_road = static_cast<int>(i);
+    }
+  }
+  const int spawn_lane = spawn_road >= 0 ? driving_lane_of(spawn_road, desc.spawn_lane) : 0;
+  if (spawn_road < 0 || spawn_lane == 0) {
+    error = desc.road + ": no road with a driving lane to start on";
+    return nullptr;
+  }
+  const road::Road& sr = s.net.roads[static_cast<std::size_t>(spawn_road)];
+  s.ego = road::LanePosition{spawn_road, 0, spawn_lane, std::clamp(desc.spawn_s_m, 0.0, sr.length)};
+  s.ego_speed = desc.spawn_speed_kmh / 3.6;
+
+  // Traffic: every driving lane near the spawn point, at the scene's density (cars per km per lane).
+  std::uniform_real_distribution<double> jitter(0.0, 1.0);
+  std::uniform_real_distribution<double> speed(0.75, 1.1);
+  glm::dvec3 ego_pos;
+  glm::quat ego_rot;
+  s.pose(s.ego, 0.0, ego_pos, ego_rot, false);
+  const glm::vec4 palette[] = {{0.75f, 0.10f, 0.10f, 1}, {0.10f, 0.25f, 0.70f, 1}, {0.85f, 0.85f, 0.80f, 1},
+                               {0.15f, 0.15f, 0.15f, 1}, {0.90f, 0.60f, 0.10f, 1}, {0.20f, 0.45f, 0.25f, 1}};
+  const double gap = desc.cars_per_km_per_lane > 0 ? 1000.0 / desc.cars_per_km_per_lane : 0.0;
+  for (std::size_t ri = 0; gap > 0 && ri < s.net.roads.size(); ++ri) {
+    const road::Road& r = s.net.roads[ri];
+    for (std::size_t si = 0; si < r.sections.size(); ++si) {
+      const road::LaneSection& sec = r.sections[si];
+      for (const auto* side : {&sec.left, &sec.right}) {
+        for (const road::Lane& lane : *side) {
+          if (lane.type != road::LaneType::driving) continue;
+          for (double at = sec.s0 + gap * jitter(s.rng); at < sec.s1;
+               at += gap * (0.6 + 0.8 * jitter(s.rng))) {
+            const road::LanePosition p{static_cast<int>(ri), static_cast<int>(si), lane.id, at};
+            glm::dvec3 pos;
+            glm::quat rot;
+            if (!s.pose(p, 0.0, pos, rot, false) || glm::length(pos - ego_pos) > desc.traffic_radius_m)
+              continue;
+            // Keep the ego car's own lane clear just ahead of and behind it.
+            if (p.road == s.ego.road && p.lane == s.ego.lane && std::abs(p.s - s.ego.s) < 40.0) continue;
+            const ecs::Entity e = s.world.create();
+            s.world.add<scene::Transform>(e, scene::Transform{pos, rot, glm::vec3(1.0f)});
+            const bool is_van = jitter(s.rng) < desc.van_fraction;
+            s.world.add<render::Renderable>(
+                e, render::Renderable{is_van ? van : sedan, palette[s.traffic.size() % 6]});
+            s.world.add<scene::Visibility>(e);
+            s.world.add<spatial::WorldBounds>(e);
+            s.world.add<spatial::Dynamic>(e);
+            s.traffic.push_back(TrafficCar{e, p, s.ego_speed * speed(s.rng)});
+          }
+        }
+      }
+    }
+  }
+  s.camera = s.world.create();
+  s.world.add<scene::Transform>(s.camera);
+  s.world.add<render::Camera>(
+      s.camera, render::Camera{60.0f, 0.1f, static_cast<float>(std::max(2000.0, desc.fog_m * 1.2))});
+  s.world.add<render::ActiveCamera>(s.camera);
+  s.follow_camera();
+
+  ecs::Schedule& sched = s.world.schedule();
+  Impl* impl = &s;
+  (void)sched.add("traffic", ecs::Phase::simulation,
+                  [impl](ecs::World&, const ecs::FrameTime& t) { impl->step(t); });
+  (void)sched.add<render::ActiveCamera>(
+      "driver_camera", ecs::Phase::late_update,
+      [impl](ecs::World&, const ecs::FrameTime&) { impl->follow_camera(); });
+  gfx::GlContext* context = &gl;
+  visibility::add_visibility_systems(
+      s.world, s.culler, s.renderer, s.hierarchy, s.spatial_update, gl.width(), gl.height(),
+      [context] { context->bind_target(); }, s.cull_stats);
+  render::add_render_system(s.world, s.renderer, gl.width(), gl.height(), /*clear=*/false);
+  return scene;
+}
+
+RoadScene::~RoadScene() = default;
+
+void RoadScene::frame(std::int64_t frame_ns) {
+  impl_->gl->bind_target();
+  impl_->world.run_frame_ns(frame_ns);
+}
+
+ecs::World& RoadScene::world() {
+  return impl_->world;
+}
+const visibility::CullStats& RoadScene::cull_stats() const {
+  return impl_->cull_stats;
+}
+std::uint32_t RoadScene::cars() const {
+  return static_cast<std::uint32_t>(impl_->traffic.size());
+}
+std::uint32_t RoadScene::tiles() const {
+  return impl_->tiles;
+}
+std::uint32_t RoadScene::props() const {
+  return impl_->props;
+}
+std::uint64_t RoadScene::drawn_triangles() const {
+  return impl_->renderer.last_stats().drawn_triangles;
+}
+
+}  // namespace cw::game

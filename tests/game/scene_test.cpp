@@ -1,0 +1,129 @@
+// Scenes: the shipped scene files, their validation, and every scene and esmini road network built and
+// rendered headless (screenshots land in build/tests/scenes/).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gfx/gl_test.hpp"
+#include "gfx/image_io.hpp"
+#include "road_scene.hpp"
+#include "visibility/culler.hpp"
+
+using namespace cw;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string write(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::path(CW_TEST_OUT_DIR) / "scene_files";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+class SceneRender : public test::GlTest {
+ protected:
+  SceneRender() : GlTest(320, 180) {}
+
+  // Builds the scene, runs `frames` 60 Hz frames, saves the last one, and returns the fraction of pixels
+  // that are not the sky colour.
+  double render(const game::SceneDesc& desc, const std::string& shot, int frames = 20) {
+    std::string error;
+    auto scene = game::RoadScene::create(*gl_, desc, game::RoadSceneOptions{}, error);
+    EXPECT_NE(scene, nullptr) << error;
+    if (!scene) return 0.0;
+    EXPECT_GT(scene->tiles(), 0u);
+    for (int k = 0; k < frames; ++k) scene->frame(1'000'000'000 / 60 + 1);
+    gl_->bind_target();
+    const std::vector<std::uint8_t> px = gl_->read_rgba();
+    const fs::path out = fs::path(CW_TEST_OUT_DIR) / "scenes";
+    fs::create_directories(out);
+    EXPECT_TRUE(gfx::write_png((out / (shot + ".png")).string(), gl_->width(), gl_->height(), px, error))
+        << error;
+    std::size_t ground = 0;
+    for (std::size_t i = 0; i < px.size(); i += 4)
+      ground += !(px[i] == 158 && px[i + 1] == 191 && px[i + 2] == 230);
+    last_stats_ = scene->cull_stats();
+    cars_ = scene->cars();
+    return static_cast<double>(ground) / static_cast<double>(px.size() / 4);
+  }
+  visibility::CullStats last_stats_;
+  std::uint32_t cars_ = 0;
+};
+
+}  // namespace
+
+TEST(SceneFiles, shipped_scenes_describe_the_thesis_scenes) {
+  game::SceneDesc hw, hills, town;
+  std::string error;
+  ASSERT_TRUE(game::resolve_scene("highway", hw, error)) << error;
+  ASSERT_TRUE(game::resolve_scene("hills", hills, error)) << error;
+  ASSERT_TRUE(game::resolve_scene("town", town, error)) << error;
+  EXPECT_GE(hw.cars_per_km_per_lane, 25.0);  // Scene 1: dense traffic
+  EXPECT_GE(hills.cars_per_km_per_lane, 15.0);
+  EXPECT_TRUE(fs::exists(hw.road)) << hw.road;
+  EXPECT_FALSE(town.props.empty());  // buildings
+  EXPECT_EQ(town.props[0].kind, "building");
+}
+
+TEST(SceneFiles, errors_name_the_file_and_the_json_path) {
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"road": "roads/highway.xodr"})", "/name: missing"},
+      {R"({"name": "x"})", "/road: missing"},
+      {R"({"name": "x", "road": "r.xodr", "fog_m": "far"})", "/fog_m: expected a number, got string"},
+      {R"({"name": "x", "road": "r.xodr", "traffic": {"van_fraction": 1.5}})",
+       "/traffic/van_fraction: expected a number from 0"},
+      {R"({"name": "x", "road": "r.xodr", "spawn": {"lane": 0}})",
+       "/spawn/lane: expected a non-zero whole lane id"},
+      {R"({"name": "x", "road": "r.xodr", "props": [{"kind": "castle"}]})",
+       "/props/0/kind: expected \"building\""},
+      {R"({"name": "x", "road": "r.xodr", "terrain": 5})", "/terrain: expected an object, got number"},
+      {R"({"name": "x", )", "not a JSON object"},
+  };
+  int i = 0;
+  for (const auto& [text, expected] : cases) {
+    const std::string path = write("bad" + std::to_string(i++) + ".json", text);
+    game::SceneDesc d;
+    std::string error;
+    EXPECT_FALSE(game::load_scene_desc(path, d, error)) << text;
+    EXPECT_NE(error.find(path), std::string::npos) << error;
+    EXPECT_NE(error.find(expected), std::string::npos) << error;
+  }
+}
+
+TEST(SceneFiles, unknown_scene_name_lists_what_exists) {
+  game::SceneDesc d;
+  std::string error;
+  EXPECT_FALSE(game::resolve_scene("motorway", d, error));
+  EXPECT_NE(error.find("expected highway, hills, town"), std::string::npos) << error;
+}
+
+TEST_F(SceneRender, shipped_scenes_load_render_and_cull) {
+  for (const char* name : {"highway", "hills", "town"}) {
+    game::SceneDesc desc;
+    std::string error;
+    ASSERT_TRUE(game::resolve_scene(name, desc, error)) << error;
+    const double covered = render(desc, name);
+    EXPECT_GT(covered, 0.3) << name << ": the road and terrain should fill much of the frame";
+    EXPECT_GT(cars_, 20u) << name;
+    EXPECT_GT(last_stats_.candidates, 0u) << name;
+    EXPECT_LT(last_stats_.rendered_objects, last_stats_.candidates) << name << ": nothing was culled";
+  }
+}
+
+TEST_F(SceneRender, every_esmini_road_loads_and_renders) {
+  const fs::path dir = fs::path(CW_SHARED_DATA) / "xodr";
+  if (!fs::exists(dir)) GTEST_SKIP() << dir << " is absent (../shared/data is not beside the repository)";
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".xodr") continue;
+    game::SceneDesc desc;
+    std::string error;
+    ASSERT_TRUE(game::resolve_scene(entry.path().string(), desc, error)) << error;
+    EXPECT_GT(render(desc, "esmini_" + entry.path().stem().string(), 5), 0.2) << entry.path();
+    ++n;
+  }
+  EXPECT_EQ(n, 5);
+}
