@@ -593,10 +593,15 @@ void DynamicTree::refit_subtree() {
   }
 }
 
-void DynamicTree::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out) const {
+void DynamicTree::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out,
+                                const FrustumOptions& options) const {
   CW_ASSERT(!dirty_, kNeedsRefit);
+  CW_ASSERT(options.last_plane.empty() || options.last_plane.size() >= node_capacity(),
+            "FrustumOptions::last_plane holds fewer entries than node_capacity()");
   out.clear();
-  detail::query_frustum(view(), f, out);
+  // A too-short array in a release build turns coherence off rather than write past its end.
+  std::uint8_t* last = options.last_plane.size() >= node_capacity() ? options.last_plane.data() : nullptr;
+  detail::query_frustum(view(), f, out, last, options.stats);
 }
 void DynamicTree::query_aabb(const Aabb& box, std::vector<std::uint32_t>& out) const {
   CW_ASSERT(!dirty_, kNeedsRefit);

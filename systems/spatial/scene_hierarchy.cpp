@@ -33,11 +33,17 @@ void SceneHierarchy::refit() {
   CW_SPATIAL_VALIDATE(*this);
 }
 
-void SceneHierarchy::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out) const {
+void SceneHierarchy::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out,
+                                   const FrustumOptions& options) const {
   CW_ASSERT(!needs_refit(), "call refit() before querying");
+  CW_ASSERT(options.last_plane.empty() || options.last_plane.size() >= node_capacity(),
+            "FrustumOptions::last_plane holds fewer entries than node_capacity()");
   out.clear();
-  detail::query_frustum(static_.view(), f, out);
-  detail::query_frustum(dynamic_.view(), f, out);
+  // One array over the hierarchy's id space: the static part's node i is id 1 + i, the dynamic part's
+  // node j is id dynamic_base() + j. A too-short array in a release build turns coherence off.
+  std::uint8_t* last = options.last_plane.size() >= node_capacity() ? options.last_plane.data() : nullptr;
+  detail::query_frustum(static_.view(), f, out, last ? last + 1 : nullptr, options.stats);
+  detail::query_frustum(dynamic_.view(), f, out, last ? last + dynamic_base() : nullptr, options.stats);
 }
 void SceneHierarchy::query_aabb(const Aabb& box, std::vector<std::uint32_t>& out) const {
   CW_ASSERT(!needs_refit(), "call refit() before querying");

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "platform/assert.hpp"
 #include "spatial/debug_validate.hpp"
 
 namespace cw::spatial {
@@ -165,9 +166,14 @@ SpatialStatus StaticBvh::build(std::span<const StaticObject> objects) {
   return SpatialStatus::ok();
 }
 
-void StaticBvh::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out) const {
+void StaticBvh::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out,
+                              const FrustumOptions& options) const {
+  CW_ASSERT(options.last_plane.empty() || options.last_plane.size() >= node_count(),
+            "FrustumOptions::last_plane holds fewer entries than node_count()");
   out.clear();
-  detail::query_frustum(view(), f, out);
+  // A too-short array in a release build turns coherence off rather than write past its end.
+  std::uint8_t* last = options.last_plane.size() >= node_count() ? options.last_plane.data() : nullptr;
+  detail::query_frustum(view(), f, out, last, options.stats);
 }
 void StaticBvh::query_aabb(const Aabb& box, std::vector<std::uint32_t>& out) const {
   out.clear();

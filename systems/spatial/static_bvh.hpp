@@ -54,7 +54,10 @@ class StaticBvh {
   TreeView view() const { return {boxes_.data(), links_.data(), users_.data(), root()}; }
 
   // Queries (exact; see tree_queries.hpp). Results are cleared first.
-  void query_frustum(const Frustum& f, std::vector<std::uint32_t>& out) const;
+  // options.last_plane, when not empty, must hold node_count() entries (by node id); see
+  // FrustumOptions in tree_queries.hpp. The answer is the same with or without it.
+  void query_frustum(const Frustum& f, std::vector<std::uint32_t>& out,
+                     const FrustumOptions& options = {}) const;
   void query_aabb(const Aabb& box, std::vector<std::uint32_t>& out) const;
   void query_sphere(const Sphere& s, std::vector<std::uint32_t>& out) const;
   RayHit raycast_closest(const Ray& ray) const;

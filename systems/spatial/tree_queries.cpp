@@ -37,26 +37,45 @@ class Stack {
 
 }  // namespace
 
-void query_frustum(const TreeView& t, const Frustum& f, std::vector<std::uint32_t>& out) {
+namespace {
+template <bool kCoherent>
+void frustum_walk(const TreeView& t, const Frustum& f, std::vector<std::uint32_t>& out,
+                  std::uint8_t* last_plane, FrustumStats& stats) {
   if (t.root == kNullNode) return;
   struct Item {
     std::uint32_t node;
     std::uint32_t mask;  // bit i set: plane i still has to be tested
   };
+  std::uint64_t tests = 0, visited = 0;
   Stack<Item> stack;
   stack.push({t.root, 0x3Fu});
   while (!stack.empty()) {
     const Item it = stack.pop();
+    ++visited;
     std::uint32_t mask = it.mask;
     if (mask != 0) {
       const Aabb& b = t.boxes[it.node];
       bool outside = false;
-      for (int i = 0; i < 6; ++i) {
+      std::uint32_t first = 6;
+      if constexpr (kCoherent) {
+        first = last_plane[it.node];
+        if (first < 6 && (mask & (1u << first))) {
+          ++tests;
+          const Plane& p = f.planes[first];
+          if (max_distance(p, b) < 0) continue;
+          if (min_distance(p, b) >= 0) mask &= ~(1u << first);
+        } else {
+          first = 6;
+        }
+      }
+      for (std::uint32_t i = 0; i < 6; ++i) {
         const std::uint32_t bit = 1u << i;
-        if (!(mask & bit)) continue;
+        if (!(mask & bit) || i == first) continue;
+        ++tests;
         const Plane& p = f.planes[i];
         if (max_distance(p, b) < 0) {
           outside = true;
+          if constexpr (kCoherent) last_plane[it.node] = static_cast<std::uint8_t>(i);
           break;
         }
         if (min_distance(p, b) >= 0) mask &= ~bit;
@@ -70,6 +89,25 @@ void query_frustum(const TreeView& t, const Frustum& f, std::vector<std::uint32_
     }
     stack.push({l.child[1], mask});
     stack.push({l.child[0], mask});
+  }
+  stats.plane_tests += tests;
+  stats.nodes_visited += visited;
+}
+}  // namespace
+
+void query_frustum(const TreeView& t, const Frustum& f, std::vector<std::uint32_t>& out) {
+  FrustumStats ignored;
+  frustum_walk<false>(t, f, out, nullptr, ignored);
+}
+
+void query_frustum(const TreeView& t, const Frustum& f, std::vector<std::uint32_t>& out,
+                   std::uint8_t* last_plane, FrustumStats* stats) {
+  FrustumStats local;
+  FrustumStats& s = stats ? *stats : local;
+  if (last_plane) {
+    frustum_walk<true>(t, f, out, last_plane, s);
+  } else {
+    frustum_walk<false>(t, f, out, nullptr, s);
   }
 }
 

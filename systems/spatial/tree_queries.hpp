@@ -7,13 +7,17 @@
 //
 // The frustum query uses plane masking (Assarsson & Möller 2000): a plane whose inside half-space holds a
 // node's whole box holds its children's boxes too, so it is not tested again below that node; a node
-// inside all six planes reports its subtree without a test.
+// inside all six planes reports its subtree without a test. With FrustumOptions::last_plane it also uses
+// their plane coherence: the plane that rejected a node last frame most likely rejects it again, so it
+// is tested first. Only the order of the tests changes, so the answer and the nodes visited are exactly
+// those without it.
 //
 // The set queries append in traversal order; the ray and nearest queries keep a running best, so
 // SceneHierarchy can run them over the static and the dynamic part in turn.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "spatial/geometry.hpp"
@@ -27,6 +31,20 @@ struct Link {
   std::uint32_t child[2] = {kNullNode, kNullNode};
 };
 
+// Plane-test counts of frustum queries (one test: one plane against one box).
+struct FrustumStats {
+  std::uint64_t plane_tests = 0;
+  std::uint64_t nodes_visited = 0;
+};
+
+struct FrustumOptions {
+  // Plane coherence state, owned by the caller and indexed by node id: the plane (0-5) that last rejected
+  // each node. Size it by the structure's node_capacity(); any contents are valid (a value above 5 means
+  // "none"), so it needs no clearing when nodes are recycled. Empty: no coherence.
+  std::span<std::uint8_t> last_plane;
+  FrustumStats* stats = nullptr;  // when given, the counts are added to it
+};
+
 struct TreeView {
   const Aabb* boxes = nullptr;           // tight box of every node
   const Link* links = nullptr;           // children of every node
@@ -36,6 +54,9 @@ struct TreeView {
 
 namespace detail {
 void query_frustum(const TreeView& t, const Frustum& f, std::vector<std::uint32_t>& out);
+// `last_plane` (may be null) is indexed by the view's node index.
+void query_frustum(const TreeView& t, const Frustum& f, std::vector<std::uint32_t>& out,
+                   std::uint8_t* last_plane, FrustumStats* stats);
 void query_aabb(const TreeView& t, const Aabb& box, std::vector<std::uint32_t>& out);
 void query_sphere(const TreeView& t, const Sphere& s, std::vector<std::uint32_t>& out);
 // Keeps the closest hit in `best` (by t, then user id).

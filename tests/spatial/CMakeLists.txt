@@ -6,6 +6,7 @@ cw_test(cw_test_spatial unit
   scene_hierarchy_test.cpp
   degenerate_test.cpp
   spatial_update_test.cpp
+  frustum_coherence_test.cpp
 )
 target_link_libraries(cw_test_spatial PRIVATE cw_spatial)
 

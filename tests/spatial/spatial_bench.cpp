@@ -158,6 +158,59 @@ void BM_frustum_query_100k_objects(benchmark::State& state) {
 }
 BENCHMARK(BM_frustum_query_100k_objects)->Unit(benchmark::kMicrosecond);
 
+// The same scene with the driver's camera moving along the road, 0.45 m (27 m/s at 60 Hz) and 0.1° of
+// yaw per query, without (0) and with (1) plane coherence; counters are per query.
+void BM_frustum_query_moving_camera(benchmark::State& state) {
+  cw::apply_malloc_tuning();
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(0, 1);
+  std::vector<StaticObject> statics;
+  std::uint32_t user = 0;
+  for (int gy = 0; gy < 200; ++gy) {
+    for (int gx = 0; gx < 200; ++gx) {
+      const float x = static_cast<float>(gx) * 20.0f, y = static_cast<float>(gy) * 20.0f;
+      statics.push_back({{{x, y, -1.0f - u(rng)}, {x + 20.0f, y + 20.0f, 0.5f * u(rng)}}, user++});
+    }
+  }
+  while (statics.size() < 90'000) {
+    const float x = u(rng) * 4000.0f, y = u(rng) * 4000.0f, s = 0.5f + 6.0f * u(rng) * u(rng);
+    statics.push_back({{{x, y, 0}, {x + s, y + s, 2.0f * s}}, user++});
+  }
+  SceneHierarchy h;
+  (void)h.build_static(statics);
+  Traffic traffic(10'000, 3);
+  traffic.spawn(h.dynamic());
+  for (int i = 0; i < 60; ++i) traffic.frame(h.dynamic());
+  h.refit();
+  std::vector<std::uint32_t> out;
+  out.reserve(100'000);
+  std::vector<std::uint8_t> last_plane(h.node_capacity(), 0xFF);
+  FrustumOptions options;
+  FrustumStats stats;
+  options.stats = &stats;
+  if (state.range(0) != 0) options.last_plane = last_plane;
+  std::uint64_t queries = 0, reported = 0;
+  for (auto _ : state) {
+    const float step = static_cast<float>(queries % 4000);
+    const float yaw = 0.15f + 0.0017453f * static_cast<float>(queries % 200);  // rad
+    const Frustum f = Frustum::perspective({200.0f + 0.45f * step, 1001, 1.2f}, {1, yaw, -0.02f}, {0, 0, 1},
+                                           1.0471976f, 16.0f / 9.0f, 0.1f, 1000.0f);
+    h.query_frustum(f, out, options);
+    benchmark::DoNotOptimize(out.data());
+    ++queries;
+    reported += out.size();
+  }
+  const double q = static_cast<double>(queries);
+  state.counters["plane_tests"] = static_cast<double>(stats.plane_tests) / q;
+  state.counters["nodes_visited"] = static_cast<double>(stats.nodes_visited) / q;
+  state.counters["reported"] = static_cast<double>(reported) / q;
+}
+BENCHMARK(BM_frustum_query_moving_camera)
+    ->Unit(benchmark::kMicrosecond)
+    ->ArgName("coherence")
+    ->Arg(0)
+    ->Arg(1);
+
 // Ten minutes of traffic with 1,000 cars, then the SAH cost of the maintained tree against a full
 // rebuild (binned SAH, StaticBvh) over the very same tight boxes, at every one-minute checkpoint; the
 // worst checkpoint is what the 1.5× bound is about. Arguments: prediction, traffic seed.
