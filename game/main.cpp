@@ -18,10 +18,15 @@
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: clearway [options]
+constexpr const char* kUsage = R"(usage: clearway [play|demo] [options]
 
-Runs the Clearway driving simulator. Until scenes, physics and traffic land, this is the smoke demo: a
-three-lane road with traffic boxes, moved by ECS systems and drawn by the renderer.
+Runs the Clearway driving simulator: a scene on an OpenDRIVE road network with lane-following traffic,
+culled by the chosen visibility algorithm and drawn by the renderer. The ego car drives its lane on
+autopilot until physics and input land.
+
+commands:
+  play                drive in a window (the default; needs a display)
+  demo                the same drive, meant for --headless runs that write frames
 
 options:
   --headless          render off-screen through EGL; needs no display (the default when DISPLAY is unset
@@ -74,7 +79,14 @@ long parse_count(const char* flag, const char* text, long max) {
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
+  int first = 1;
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string command = argv[1];
+    if (command != "play" && command != "demo")
+      usage_error("unknown command '" + command + "'; expected play or demo");
+    first = 2;
+  }
+  for (int i = first; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* flag) -> const char* {
       if (i + 1 >= argc) usage_error(std::string(flag) + " needs a value");

@@ -1,5 +1,6 @@
 #include "road_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -312,8 +313,20 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   s.rng.seed(desc.traffic_seed);
   if (!road::load_xodr(desc.road, s.net, error)) return nullptr;
   s.graph = std::make_unique<road::LaneGraph>(s.net);
+  // A scene declares the systems it needs; without a list it gets them all.
+  auto wants = [&desc](const char* system) {
+    return desc.systems.empty() ||
+           std::find(desc.systems.begin(), desc.systems.end(), system) != desc.systems.end();
+  };
+  for (const std::string& name : desc.systems) {
+    if (name != "traffic" && name != "spatial" && name != "visibility" && name != "render") {
+      error = desc.name + ": unknown system '" + name +
+              "' in /systems; expected traffic, spatial, visibility or render";
+      return nullptr;
+    }
+  }
   if (!s.renderer.init(error) || !s.culler.init(gl.width(), gl.height(), error)) return nullptr;
-  s.culler.params().algorithm = options.algorithm;
+  s.culler.params().algorithm = wants("visibility") ? options.algorithm : visibility::Algorithm::none;
   render::Lighting& light = s.renderer.lighting();
   light.fog_distance_m = desc.fog_m;
   // The sun climbs from 0° at 6 h to 60° at noon and sets at 18 h, from the south-east to the south-west.
@@ -480,7 +493,8 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   s.pose(s.ego, 0.0, ego_pos, ego_rot, false);
   const glm::vec4 palette[] = {{0.75f, 0.10f, 0.10f, 1}, {0.10f, 0.25f, 0.70f, 1}, {0.85f, 0.85f, 0.80f, 1},
                                {0.15f, 0.15f, 0.15f, 1}, {0.90f, 0.60f, 0.10f, 1}, {0.20f, 0.45f, 0.25f, 1}};
-  const double gap = desc.cars_per_km_per_lane > 0 ? 1000.0 / desc.cars_per_km_per_lane : 0.0;
+  const double gap =
+      desc.cars_per_km_per_lane > 0 && wants("traffic") ? 1000.0 / desc.cars_per_km_per_lane : 0.0;
   for (std::size_t ri = 0; gap > 0 && ri < s.net.roads.size(); ++ri) {
     const road::Road& r = s.net.roads[ri];
     for (std::size_t si = 0; si < r.sections.size(); ++si) {

@@ -55,6 +55,12 @@ set_tests_properties(clearway_rejects_unknown_algorithm PROPERTIES LABELS game
 add_test(NAME clearway_rejects_bad_resolution COMMAND clearway --headless --resolution 12by7)
 set_tests_properties(clearway_rejects_bad_resolution PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "--resolution: expected WIDTHxHEIGHT")
+add_test(NAME clearway_demo_command_runs_headless COMMAND clearway demo --headless --frames 3 --resolution 160x90
+  --road ${PROJECT_SOURCE_DIR}/assets/roads/hills.xodr --out ${CMAKE_CURRENT_BINARY_DIR}/demo_command)
+set_tests_properties(clearway_demo_command_runs_headless PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "wrote .*smoke.png")
+add_test(NAME clearway_rejects_unknown_command COMMAND clearway drive)
+set_tests_properties(clearway_rejects_unknown_command PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "unknown command 'drive'; expected play or demo")
 add_test(NAME clearway_help COMMAND clearway --help)
 set_tests_properties(clearway_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "usage: clearway")
 

@@ -93,6 +93,20 @@ TEST(SceneFiles, errors_name_the_file_and_the_json_path) {
   }
 }
 
+TEST_F(SceneRender, a_scene_without_traffic_or_visibility_gets_neither) {
+  game::SceneDesc desc;
+  std::string error;
+  ASSERT_TRUE(game::resolve_scene("hills", desc, error)) << error;
+  desc.systems = {"spatial", "render"};
+  render(desc, "hills_empty", 3);
+  EXPECT_EQ(cars_, 0u);
+  EXPECT_EQ(last_stats_.queries, 0u);                               // culling is off: algorithm none
+  EXPECT_EQ(last_stats_.rendered_objects, last_stats_.candidates);  // everything drawn
+  desc.systems = {"render", "weather"};
+  EXPECT_EQ(game::RoadScene::create(*gl_, desc, game::RoadSceneOptions{}, error), nullptr);
+  EXPECT_NE(error.find("unknown system 'weather'"), std::string::npos) << error;
+}
+
 TEST(SceneFiles, unknown_scene_name_lists_what_exists) {
   game::SceneDesc d;
   std::string error;
