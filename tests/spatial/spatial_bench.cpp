@@ -111,14 +111,15 @@ void BM_update_10k_moving_cars(benchmark::State& state) {
   state.counters["height"] = tree.height();
   state.counters["sah_ratio"] = sah_ratio_to_rebuild(tree, traffic);
 }
-// The argument is DynamicTree::Config::prediction (frames of motion a fat box reaches ahead); 12 is the
-// default, 4 and 16 show the trade-off between re-insertions and tree quality.
+// The argument is DynamicTree::Config::prediction (frames of motion a fat box reaches ahead); 20 is the
+// default, the others show the trade-off between re-insertions and tree quality (12 was the default
+// before the quality guard).
 BENCHMARK(BM_update_10k_moving_cars)
     ->Unit(benchmark::kMicrosecond)
+    ->Arg(20)
     ->Arg(12)
     ->Arg(4)
     ->Arg(16)
-    ->Arg(20)
     ->Arg(24);
 
 // 100,000 objects: 90,000 static (terrain tiles on a 20 m grid, props beside the roads) and 10,000 cars;
@@ -245,6 +246,9 @@ BENCHMARK(BM_tree_quality_after_10_minutes)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->ArgNames({"prediction", "seed"})
+    ->Args({20, 4})
+    ->Args({20, 5})
+    ->Args({20, 6})
     ->Args({12, 4})
     ->Args({12, 5})
     ->Args({12, 6});
