@@ -253,7 +253,7 @@ void Culler::flush_renders(ecs::World& world) {
   pending_.clear();
 }
 
-void Culler::run_none(ecs::World&) {
+void Culler::run_none() {
   for (std::size_t i = 0; i < culled_.size(); ++i) {
     if (culled_[i] && !visible_[i]) {
       visible_[i] = 1;

@@ -108,7 +108,7 @@ class Culler {
   void flush_renders(ecs::World& world);
   void mark_visible(ecs::Entity e);
 
-  void run_none(ecs::World& world);
+  void run_none();
   void run_vfc(const spatial::SceneHierarchy& h);
   void run_stop_and_wait(ecs::World& world, const spatial::SceneHierarchy& h);
   void run_chc(ecs::World& world, const spatial::SceneHierarchy& h);
@@ -138,7 +138,6 @@ class Culler {
   std::vector<std::uint8_t> visible_;      // by entity index: 1 if marked visible this frame
   std::vector<ecs::Entity> always_drawn_;  // renderables without Visibility
   std::vector<std::uint32_t> id_pixels_;
-  std::vector<QueueEntry> heap_storage_;
   std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>> heap_;
   struct Pending {
     spatial::NodeId node;
