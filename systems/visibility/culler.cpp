@@ -402,7 +402,7 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
     renderer_.draw_depth(world, view, always_drawn_);  // occluders first
   switch (params_.algorithm) {
     case Algorithm::none:
-      run_none(world);
+      run_none();
       break;
     case Algorithm::vfc:
       run_vfc(hierarchy);
