@@ -197,10 +197,4 @@ const visibility::CullStats& DemoScene::cull_stats() const {
   return gpu_->cull_stats;
 }
 
-std::uint64_t DemoScene::rendered_boxes() const {
-  // Everything the renderer drew last frame, less the ground and the road.
-  const std::uint32_t n = gpu_->renderer.last_stats().drawn_objects;
-  return n >= 2 ? n - 2 : 0;
-}
-
 }  // namespace cw::game

@@ -42,7 +42,6 @@ class DemoScene {
   // context's target.
   void frame(std::int64_t frame_ns);
   ecs::World& world() { return *world_; }
-  std::uint64_t rendered_boxes() const;
   const visibility::CullStats& cull_stats() const;
 
  private:

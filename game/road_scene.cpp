@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "content/json_fields.hpp"
 #include "content/vehicle_shapes.hpp"
 #include "ecs/world.hpp"
 #include "gfx/device.hpp"
@@ -34,52 +35,6 @@ namespace {
 
 using nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
-
-struct JsonReader {
-  std::string file, error;
-  bool fail(const std::string& path, const std::string& what) {
-    error = file + ": " + path + ": " + what;
-    return false;
-  }
-  bool number(const json& j, const std::string& path, const char* key, double lo, double hi, double& out) {
-    const auto it = j.find(key);
-    if (it == j.end()) return true;  // optional: keep the default
-    if (!it->is_number())
-      return fail(path + "/" + key, std::string("expected a number, got ") + it->type_name());
-    const double v = it->get<double>();
-    if (!(v >= lo && v <= hi)) {
-      return fail(path + "/" + key, "expected a number from " + std::to_string(lo) + " to " +
-                                        std::to_string(hi) + ", got " + std::to_string(v));
-    }
-    out = v;
-    return true;
-  }
-  bool string(const json& j, const std::string& path, const char* key, std::string& out, bool required) {
-    const auto it = j.find(key);
-    if (it == j.end()) return required ? fail(path + "/" + key, "missing; expected a string") : true;
-    if (!it->is_string())
-      return fail(path + "/" + key, std::string("expected a string, got ") + it->type_name());
-    out = it->get<std::string>();
-    return true;
-  }
-  bool boolean(const json& j, const std::string& path, const char* key, bool& out) {
-    const auto it = j.find(key);
-    if (it == j.end()) return true;
-    if (!it->is_boolean())
-      return fail(path + "/" + key, std::string("expected true or false, got ") + it->type_name());
-    out = it->get<bool>();
-    return true;
-  }
-  bool object(const json& j, const std::string& path, const char* key, const json*& out) {
-    const auto it = j.find(key);
-    out = nullptr;
-    if (it == j.end()) return true;
-    if (!it->is_object())
-      return fail(path + "/" + key, std::string("expected an object, got ") + it->type_name());
-    out = &*it;
-    return true;
-  }
-};
 
 // Lane-marking texture for road tiles: u runs across each lane (0 inner edge, 1 outer edge), v along s
 // with a 12 m period; a line at each lane's outer edge, dashed 4 m in 12 m. Markings live in the
@@ -123,7 +78,7 @@ bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error
     error = path + ": not a JSON object";
     return false;
   }
-  JsonReader r{path, {}};
+  content::JsonFields r(path);
   SceneDesc d;
   const json *terrain = nullptr, *traffic = nullptr, *spawn = nullptr;
   double seed = 1, tseed = 1, lane = -1;
@@ -190,7 +145,7 @@ bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error
     }
   }
   if (!ok) {
-    error = r.error;
+    error = r.error();
     return false;
   }
   if (lane == 0 || lane != std::floor(lane)) {

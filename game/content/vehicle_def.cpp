@@ -3,55 +3,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-namespace cw::content {
-namespace {
+#include "json_fields.hpp"
 
+namespace cw::content {
 using nlohmann::json;
 
-struct Ctx {
-  std::string file;
-  std::string error;
-  bool fail(const std::string& path, const std::string& what) {
-    error = file + ": " + path + ": " + what;
-    return false;
-  }
-};
-
-bool get_string(Ctx& c, const json& j, const std::string& path, const char* key, std::string& out,
-                bool required) {
-  const auto it = j.find(key);
-  if (it == j.end()) return required ? c.fail(path + "/" + key, "missing; expected a string") : true;
-  if (!it->is_string())
-    return c.fail(path + "/" + key, std::string("expected a string, got ") + it->type_name());
-  out = it->get<std::string>();
-  if (required && out.empty()) return c.fail(path + "/" + key, "expected a non-empty string");
-  return true;
-}
-
-bool get_bool(Ctx& c, const json& j, const std::string& path, const char* key, bool& out) {
-  const auto it = j.find(key);
-  if (it == j.end()) return true;
-  if (!it->is_boolean())
-    return c.fail(path + "/" + key, std::string("expected true or false, got ") + it->type_name());
-  out = it->get<bool>();
-  return true;
-}
-
-bool get_choice(Ctx& c, const json& j, const std::string& path, const char* key, const char* a, const char* b,
-                bool& is_a) {
-  std::string v;
-  if (!get_string(c, j, path, key, v, true)) return false;
-  if (v != a && v != b)
-    return c.fail(path + "/" + key,
-                  std::string("expected \"") + a + "\" or \"" + b + "\", got \"" + v + "\"");
-  is_a = v == a;
-  return true;
-}
-
-}  // namespace
-
 bool load_vehicle_def(const std::string& path, VehicleDef& out, std::string& error) {
-  Ctx c{path, {}};
+  JsonFields c(path);
   std::ifstream f(path);
   if (!f) {
     error = path + ": cannot open the vehicle definition";
@@ -67,10 +25,8 @@ bool load_vehicle_def(const std::string& path, VehicleDef& out, std::string& err
     return false;
   }
   VehicleDef d;
-  bool ok = get_string(c, j, "", "name", d.name, true) &&
-            get_string(c, j, "", "description", d.description, false) &&
-            get_string(c, j, "", "model", d.model, true) &&
-            get_string(c, j, "", "body_node", d.body_node, true);
+  bool ok = c.string(j, "", "name", d.name, true) && c.string(j, "", "description", d.description, false) &&
+            c.string(j, "", "model", d.model, true) && c.string(j, "", "body_node", d.body_node, true);
   if (ok) {
     const auto w = j.find("wheels");
     if (w == j.end() || !w->is_array()) {
@@ -86,16 +42,16 @@ bool load_vehicle_def(const std::string& path, VehicleDef& out, std::string& err
           break;
         }
         WheelDef wheel;
-        ok = get_string(c, e, p, "node", wheel.node, true) &&
-             get_choice(c, e, p, "axle", "front", "rear", wheel.front) &&
-             get_choice(c, e, p, "side", "left", "right", wheel.left) &&
-             get_bool(c, e, p, "steered", wheel.steered) && get_bool(c, e, p, "driven", wheel.driven);
+        ok = c.string(e, p, "node", wheel.node, true) &&
+             c.choice(e, p, "axle", "front", "rear", wheel.front) &&
+             c.choice(e, p, "side", "left", "right", wheel.left) &&
+             c.boolean(e, p, "steered", wheel.steered) && c.boolean(e, p, "driven", wheel.driven);
         if (ok) d.wheels.push_back(wheel);
       }
     }
   }
   if (!ok) {
-    error = c.error;
+    error = c.error();
     return false;
   }
   out = std::move(d);

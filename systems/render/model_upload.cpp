@@ -55,27 +55,27 @@ std::uint32_t upload_model(gfx::Device& device, Renderer& renderer, const assets
     for (const assets::ModelPrimitive& prim : model.meshes[static_cast<std::size_t>(node.mesh)].primitives) {
       const std::uint32_t material =
           prim.material >= 0 ? materials[static_cast<std::size_t>(prim.material)] : 0;
+      // Primitives too small to simplify are uploaded once and shared by every level.
       assets::LodChain chain;
-      if (options.lod && prim.mesh.triangles() >= 64) {
+      const bool simplify = options.lod && prim.mesh.triangles() >= 64;
+      if (simplify) {
         bool hit = false;
         if (!assets::lod_chain_cached(prim.mesh, options.lod_options, cache, chain, hit, error)) return 0;
         if (hit && lod_cache_hits) ++*lod_cache_hits;
-      } else {
-        chain.levels.assign(levels, prim.mesh);  // too small to simplify: the same mesh at every level
       }
-      gfx::MeshId previous;
+      gfx::MeshId shared;
       for (std::size_t l = 0; l < levels; ++l) {
-        const assets::MeshData& mesh = chain.levels[std::min(l, chain.levels.size() - 1)];
-        // Small primitives reuse one upload across levels.
-        const gfx::MeshId id =
-            (l > 0 && &mesh == &chain.levels[std::min(l - 1, chain.levels.size() - 1)] && previous.valid())
-                ? previous
-                : device.create_mesh(mesh.vertices, mesh.indices);
+        gfx::MeshId id = shared;
         if (!id.valid()) {
-          error = model.source + ": " + device.last_error();
-          return 0;
+          const assets::MeshData& mesh =
+              simplify ? chain.levels[std::min(l, chain.levels.size() - 1)] : prim.mesh;
+          id = device.create_mesh(mesh.vertices, mesh.indices);
+          if (!id.valid()) {
+            error = model.source + ": " + device.last_error();
+            return 0;
+          }
+          if (!simplify) shared = id;
         }
-        previous = id;
         out.lods[l].push_back(RenderPart{id, material, node.world});
       }
       out.bounds.grow(math::transform(prim.mesh.bounds(), node.world));

@@ -457,18 +457,9 @@ math::Aabb world_bounds_of(const render::Renderer& renderer, const scene::Transf
   // float box still holds the object far from the origin (floats are 6 cm apart at 1e6 m).
   const glm::mat4 rs = glm::scale(glm::mat4_cast(t.rotation), t.scale);
   const math::Aabb local = math::transform(m->bounds, rs);
-  auto down = [](double v) {
-    const float f = static_cast<float>(v);
-    return static_cast<double>(f) > v ? std::nextafter(f, -INFINITY) : f;
-  };
-  auto up = [](double v) {
-    const float f = static_cast<float>(v);
-    return static_cast<double>(f) < v ? std::nextafter(f, INFINITY) : f;
-  };
-  math::Aabb b;
-  b.min = {down(t.position.x + local.min.x), down(t.position.y + local.min.y),
-           down(t.position.z + local.min.z)};
-  b.max = {up(t.position.x + local.max.x), up(t.position.y + local.max.y), up(t.position.z + local.max.z)};
+  const double lo[3] = {t.position.x + local.min.x, t.position.y + local.min.y, t.position.z + local.min.z};
+  const double hi[3] = {t.position.x + local.max.x, t.position.y + local.max.y, t.position.z + local.max.z};
+  const math::Aabb b = spatial::outward_box(lo, hi);
   return b;
 }
 
