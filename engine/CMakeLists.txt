@@ -38,3 +38,8 @@ target_link_libraries(cw_engine INTERFACE cw_core cw_gfx cw_assets)
 # OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized inside its own headers when
 # optimising with sanitizers (a known false positive of value-initialised VectorT temporaries).
 set_source_files_properties(assets/lod.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+
+# input/: devices (keyboard, gamepad, steering wheels over hidapi) and force feedback, in its own folder.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/input/CMakeLists.txt)
+  add_subdirectory(input)
+endif()

@@ -76,7 +76,7 @@ endif()
 
 add_subdirectory(bench)
 # Test folders of the systems, mirroring systems/.
-foreach(system spatial render assets road visibility)
+foreach(system spatial render assets road visibility physics traffic input)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${system}/CMakeLists.txt)
     add_subdirectory(${system})
   endif()
