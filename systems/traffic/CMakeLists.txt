@@ -1,0 +1,11 @@
+# Traffic AI (issue 6): IDM car following and MOBIL lane changes on the road network's lane graph, spawning
+# around the player, the ECS system that writes the AI cars' transforms, and the traffic benchmark.
+add_library(cw_traffic STATIC
+  idm.cpp
+  mobil.cpp
+  vehicle.cpp
+  simulation.cpp
+  ring.cpp
+)
+target_include_directories(cw_traffic PUBLIC ${PROJECT_SOURCE_DIR}/systems)
+target_link_libraries(cw_traffic PUBLIC cw_core cw_road glm::glm)

@@ -1,0 +1,9 @@
+# Tests of systems/traffic (issue 6): IDM equilibrium, ring-road convergence, MOBIL decisions, lane-change
+# continuity, long runs without collisions, determinism, and spawning around a moving player.
+cw_test(cw_test_traffic unit
+  idm_test.cpp
+  ring_test.cpp
+  mobil_test.cpp
+)
+target_link_libraries(cw_test_traffic PRIVATE cw_traffic cw_road)
+target_compile_definitions(cw_test_traffic PRIVATE CW_ROAD_ASSETS="${PROJECT_SOURCE_DIR}/assets/roads")
