@@ -1,0 +1,53 @@
+// One car's dynamics: forces from suspensions, tyres, drivetrain, brakes and air, and the integrator.
+//
+// Integrator: semi-implicit (symplectic) Euler on the 6-DOF body, v ← v + h F/m, ω ← ω + h I⁻¹(τ − ω × Iω),
+// then x ← x + h v and q ← q + h/2 ω q (normalised), with sub-steps h ≤ max_substep (default 1/480 s) inside
+// each fixed step. Symplectic Euler keeps the energy of the spring/body oscillations bounded (no drift on the
+// frictionless incline), costs one force evaluation per sub-step, and is stable while ω_n h < 2 for the
+// stiffest mode: the wheel spin against the tyre carcass, ω_n = r √(k_carcass / I_wheel) ≈ 230 rad/s, which
+// is what the sub-steps are for (at 1/120 s without them ω_n h ≈ 1.9, too close).
+//
+// The tyres carry transient slip (Pacejka 2006, §7.2, single contact point): σ dκ'/dt + |Vx| κ' = −Vsx and
+// σ dα'/dt + |Vx| α' = −Vy, σ = (∂F/∂slip)/k_carcass, integrated exactly over a sub-step with frozen
+// coefficients (exponential), so they are stable at any speed. At standstill the slips integrate the contact
+// patch's displacement: the tyre becomes a spring (k_carcass) and a damper (carcass_damping, faded out from
+// 1 to 3 m/s), which is what lets a car rest on a slope with no creep. Brakes, handbrake and rolling
+// resistance are friction torques that can stop a wheel but never reverse it (exact stiction).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "physics/components.hpp"
+#include "physics/ground.hpp"
+#include "scene/components.hpp"
+
+namespace cw::physics {
+
+// Validates `params` and derives the model; null with `error` set when the params are invalid.
+std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std::string& error);
+
+// A car at rest with its model origin at `origin` (world, m), heading `yaw` (rad about +y; 0 faces +z),
+// not yet touching anything: call place_on_ground() to sit it on a surface.
+RigidCar make_car(std::shared_ptr<const CarModel> model, const glm::dvec3& origin = glm::dvec3(0.0),
+                  double yaw = 0.0);
+
+// Puts the car at rest on `ground` below (x, z) of `origin` with heading `yaw`, tilted to the surface
+// normal, springs at their static length. False (car unchanged) when no surface lies within 100 m below.
+bool place_on_ground(RigidCar& car, const Ground& ground, const glm::dvec3& origin, double yaw);
+
+// Sets the car rolling straight ahead at `speed` (m/s) with its wheels turning to match.
+void set_speed(RigidCar& car, double speed);
+
+// One sub-step of `h` seconds (h ≤ max_substep for stability; step_cars does the sub-stepping).
+void step_car(RigidCar& car, const CarControls& controls, const Ground& ground, double h);
+
+// The model origin's pose (what the renderer draws): position = centre of mass − R · centre_of_mass.
+scene::Transform car_transform(const RigidCar& car);
+glm::dvec3 model_origin(const RigidCar& car);
+// Speed along the body's forward axis (m/s).
+double forward_speed(const RigidCar& car);
+// Kinetic (body and wheels) plus gravitational (relative to y = 0) plus spring energy (J).
+double mechanical_energy(const RigidCar& car);
+
+}  // namespace cw::physics

@@ -1,0 +1,98 @@
+#include "physics/ground.hpp"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "road/locator.hpp"
+#include "road/network.hpp"
+#include "road/query.hpp"
+#include "road/terrain.hpp"
+
+namespace cw::physics {
+
+PlaneGround::PlaneGround(const glm::dvec3& point, const glm::dvec3& normal, double mu)
+    : point_(point), normal_(glm::normalize(normal)), mu_(mu) {}
+
+PlaneGround PlaneGround::incline(double grade, double mu, const glm::dvec3& point) {
+  // Height y = grade · z: the normal is (0, 1, −grade) normalised.
+  return PlaneGround(point, glm::dvec3(0.0, 1.0, -grade), mu);
+}
+
+double PlaneGround::height(double x, double z) const {
+  // n·(p − p0) = 0 solved for y.
+  return point_.y - (normal_.x * (x - point_.x) + normal_.z * (z - point_.z)) / normal_.y;
+}
+
+bool PlaneGround::raycast(const glm::dvec3& origin, const glm::dvec3& dir, double max_dist,
+                          GroundHit& hit) const {
+  const double denom = glm::dot(normal_, dir);
+  if (denom > -1e-9) return false;  // parallel or from below
+  const double t = glm::dot(normal_, point_ - origin) / denom;
+  if (t < 0 || t > max_dist) return false;
+  hit.distance = t;
+  hit.point = origin + t * dir;
+  hit.normal = normal_;
+  hit.mu = mu_;
+  return true;
+}
+
+RoadGround::RoadGround(const road::RoadNetwork& net, const road::RoadLocator& locator,
+                       const road::Heightfield* terrain, double road_mu, double terrain_mu)
+    : net_(&net), locator_(&locator), terrain_(terrain), road_mu_(road_mu), terrain_mu_(terrain_mu) {}
+
+bool RoadGround::surface(double x, double y, double z, glm::dvec3& point, glm::dvec3& normal,
+                         double& mu) const {
+  const glm::dvec3 in = road::from_engine({x, y, z});
+  road::RoadCoord rc;
+  if (locator_->project(in.x, in.y, in.z, rc) && rc.outside < 0.5) {
+    const road::Road& r = net_->roads[static_cast<std::size_t>(rc.road)];
+    const road::Pose q = road::pose_at(r, rc.s, rc.t);
+    // Tangent along s (heading, pitch) and across (superelevation φ tilts the lateral axis).
+    const double ch = std::cos(q.heading), sh = std::sin(q.heading);
+    const glm::dvec3 ts(ch * std::cos(q.pitch), sh * std::cos(q.pitch), std::sin(q.pitch));
+    const glm::dvec3 tt(-sh * std::cos(q.roll), ch * std::cos(q.roll), std::sin(q.roll));
+    glm::dvec3 n = glm::normalize(glm::cross(ts, tt));
+    if (n.z < 0) n = -n;
+    point = road::to_engine(q.position);
+    normal = road::to_engine(n);
+    mu = road_mu_;
+    return true;
+  }
+  if (!terrain_ || terrain_->nx < 2 || terrain_->ny < 2) return false;
+  const road::Heightfield& h = *terrain_;
+  const double fx = (in.x - h.x0) / h.spacing, fy = (in.y - h.y0) / h.spacing;
+  if (!(fx >= 0 && fy >= 0 && fx <= h.nx - 1 && fy <= h.ny - 1)) return false;
+  const int i = std::min(static_cast<int>(fx), h.nx - 2), j = std::min(static_cast<int>(fy), h.ny - 2);
+  const double u = fx - i, v = fy - j;
+  const double h00 = h.at(i, j), h10 = h.at(i + 1, j), h01 = h.at(i, j + 1), h11 = h.at(i + 1, j + 1);
+  const double zz = (1 - v) * ((1 - u) * h00 + u * h10) + v * ((1 - u) * h01 + u * h11);
+  const double dzdx = ((1 - v) * (h10 - h00) + v * (h11 - h01)) / h.spacing;
+  const double dzdy = ((1 - u) * (h01 - h00) + u * (h11 - h10)) / h.spacing;
+  point = road::to_engine({in.x, in.y, zz});
+  normal = road::to_engine(glm::normalize(glm::dvec3(-dzdx, -dzdy, 1.0)));
+  mu = terrain_mu_;
+  return true;
+}
+
+bool RoadGround::raycast(const glm::dvec3& origin, const glm::dvec3& dir, double max_dist,
+                         GroundHit& hit) const {
+  glm::dvec3 foot = origin;
+  glm::dvec3 p, n;
+  double mu = 1;
+  double t = 0;
+  for (int iter = 0; iter < 3; ++iter) {
+    if (!surface(foot.x, foot.y, foot.z, p, n, mu)) return false;
+    const double denom = glm::dot(n, dir);
+    if (denom > -1e-9) return false;
+    t = glm::dot(n, p - origin) / denom;
+    foot = origin + t * dir;
+  }
+  if (t < 0 || t > max_dist) return false;
+  hit.distance = t;
+  hit.point = foot;
+  hit.normal = n;
+  hit.mu = mu;
+  return true;
+}
+
+}  // namespace cw::physics

@@ -1,0 +1,55 @@
+// The "physics" system: every entity with a RigidCar and a scene::Transform (and optionally CarControls,
+// else all controls at rest) is advanced on the ECS fixed step (Phase::simulation, 120 Hz by default), and
+// its Transform is written from the car's state afterwards.
+//
+//   auto scene = std::make_shared<physics::PhysicsScene>();
+//   scene->ground = std::make_shared<physics::RoadGround>(net, locator, &terrain);
+//   physics::add_physics_system(world, scene);
+//
+// A frame hitch is bounded by the fixed-step driver's cap (8 steps per frame), never by a longer step.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "ecs/error.hpp"
+#include "physics/car.hpp"
+#include "physics/collision.hpp"
+
+namespace cw::ecs {
+class World;
+}
+
+namespace cw::physics {
+
+struct PhysicsSettings {
+  double max_substep = 1.0 / 480.0;  // s: the stiffest mode needs ω_n h < 2 (car.hpp); 1/480 keeps it < 0.5
+  double restitution = 0.2;          // of car–car and car–barrier impacts
+  double friction = 0.5;             // Coulomb coefficient of body-to-body sliding
+};
+
+struct PhysicsScene {
+  std::shared_ptr<const Ground> ground;
+  std::vector<Obb> barriers;  // static boxes (guardrails, walls)
+  PhysicsSettings settings;
+};
+
+struct CarRef {
+  RigidCar* car = nullptr;
+  const CarControls* controls = nullptr;  // null: all controls at rest
+};
+
+// Sub-steps needed for `dt`: ceil(dt / max_substep), or more so that the fastest closing pair of boxes (a
+// bound from the fastest car, doubled) moves at most a quarter of the thinnest half-extent per sub-step.
+int substeps_for(std::span<const CarRef> cars, const PhysicsSettings& settings, bool collisions, double dt);
+
+// Advances the cars by dt: each sub-step steps every car, then resolves car–car and car–barrier contacts.
+void step_cars(std::span<const CarRef> cars, const Ground& ground, std::span<const Obb> barriers,
+               const PhysicsSettings& settings, double dt);
+
+// Registers "physics" in Phase::simulation over RigidCar + scene::Transform. Fails (duplicate_system) when
+// already registered; throws std::invalid_argument for a null scene or ground.
+ecs::Status add_physics_system(ecs::World& world, std::shared_ptr<PhysicsScene> scene);
+
+}  // namespace cw::physics

@@ -1,0 +1,11 @@
+# Tests of systems/physics (issue 5): accuracy against closed forms (braking, coast-down, steady circle,
+# energy, rest on a slope), numerical stress (step sizes, speed, hitches, far from the origin, landings),
+# collisions, the ECS system, and the shipped vehicle definitions driven through content.
+cw_test(cw_test_physics unit
+  accuracy_test.cpp
+)
+target_link_libraries(cw_test_physics PRIVATE cw_physics)
+target_compile_definitions(cw_test_physics PRIVATE CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+                                                   CW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+                                                   CW_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+
