@@ -69,8 +69,12 @@ std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std
     }
     m->kappa_peak[static_cast<std::size_t>(i)] = magic_formula_peak(w.tyre.lon);
     m->alpha_peak[static_cast<std::size_t>(i)] = magic_formula_peak(w.tyre.lat);
-    if (w.driven) ++m->driven_count;
+    if (w.driven) {
+      ++m->driven_count;
+      m->driven_radius += w.tyre.radius;
+    }
   }
+  m->driven_radius /= std::max(1, m->driven_count);
   const glm::dvec3 d = p.dimensions;
   m->inertia = p.inertia;
   // A solid box of the car's dimensions when no inertia is given (I_x = m (h² + l²) / 12, ...).
@@ -137,10 +141,30 @@ void step_car(RigidCar& car, const CarControls& in, const Ground& ground, double
   const double target = steer * p.steering.max_wheel_angle;
   s.steer_angle += std::clamp(target - s.steer_angle, -p.steering.rate * h, p.steering.rate * h);
 
-  // Gearbox: the driver's selection, or the automatic's choice of forward gear.
+  // Mean spin of the driven wheels: with the clutch engaged the engine turns at G times it.
+  double mean_omega = 0;
+  for (int i = 0; i < m.wheel_count; ++i)
+    if (p.wheels[static_cast<std::size_t>(i)].driven)
+      mean_omega += s.wheels[static_cast<std::size_t>(i)].omega;
+  mean_omega /= std::max(1, m.driven_count);
+  const double rpm_per_rad_s = 60.0 / kTwoPi;
+
+  // Gearbox: the driver's selection, or the automatic's choice of forward gear from the road speed (the
+  // output shaft as a gearbox controller sees it, so wheelspin does not trigger upshifts), never during a
+  // shift, so one shift completes before the next is chosen.
   const int top = static_cast<int>(p.gearbox.ratios.size());
   int want = std::clamp(in.gear, -1, top);
-  if (in.automatic && want > 0) want = s.gear < 1 ? 1 : automatic_gear(p.gearbox, s.gear, s.engine_rpm);
+  if (in.automatic && want > 0) {
+    if (s.gear < 1) {
+      want = 1;
+    } else if (s.shift_timer > 0) {
+      want = s.gear;
+    } else {
+      const double road_omega = glm::dot(s.velocity, s.orientation * glm::dvec3(0, 0, 1)) / m.driven_radius;
+      const double rpm_now = road_omega * overall_ratio(p.gearbox, s.gear) * rpm_per_rad_s;
+      want = automatic_gear(p.gearbox, s.gear, rpm_now);
+    }
+  }
   if (want != s.gear) {
     s.gear = want;
     s.shift_timer = p.gearbox.shift_time;
@@ -149,17 +173,11 @@ void step_car(RigidCar& car, const CarControls& in, const Ground& ground, double
 
   // Engine and clutch (drivetrain.hpp): the engine follows the driven wheels above idle.
   const double ratio = overall_ratio(p.gearbox, s.gear);
-  double mean_omega = 0;
-  for (int i = 0; i < m.wheel_count; ++i)
-    if (p.wheels[static_cast<std::size_t>(i)].driven)
-      mean_omega += s.wheels[static_cast<std::size_t>(i)].omega;
-  mean_omega /= std::max(1, m.driven_count);
-  const double rpm_per_rad_s = 60.0 / kTwoPi;
   const double shaft_rpm = mean_omega * ratio * rpm_per_rad_s;  // negative: the engine would turn backwards
   double engine = 0;                                            // N·m at the crankshaft
   double reflected = 0;                                         // kg·m² of engine inertia per driven wheel
   if (ratio == 0 || s.shift_timer > 0) {
-    s.engine_rpm = p.engine.idle_rpm + throttle * (p.engine.redline_rpm - p.engine.idle_rpm);
+    s.engine_rpm = std::max(p.engine.idle_rpm, std::min(p.engine.redline_rpm, shaft_rpm));
   } else if (shaft_rpm < p.engine.idle_rpm) {
     s.engine_rpm = p.engine.idle_rpm;  // clutch slipping: a launch
     engine = throttle * engine_curve(p.engine, p.engine.idle_rpm);

@@ -34,7 +34,8 @@ struct CarModel {
   glm::dvec3 inertia{0.0};                       // kg·m², principal, body axes
   int wheel_count = 0;
   int driven_count = 0;
-  double max_reach = 0;  // m, farthest box corner from the centre of mass (broad phase)
+  double driven_radius = 0;  // m, mean tyre radius of the driven wheels
+  double max_reach = 0;      // m, farthest box corner from the centre of mass (broad phase)
 };
 
 struct WheelState {

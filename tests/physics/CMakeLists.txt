@@ -3,6 +3,8 @@
 # collisions, the ECS system, and the shipped vehicle definitions driven through content.
 cw_test(cw_test_physics unit
   accuracy_test.cpp
+  stress_test.cpp
+  collision_test.cpp
 )
 target_link_libraries(cw_test_physics PRIVATE cw_physics)
 target_compile_definitions(cw_test_physics PRIVATE CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"

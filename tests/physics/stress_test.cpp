@@ -1,0 +1,192 @@
+// Numerical stress: step sizes from 1/1000 to 1/30 s, 400 km/h, a 2 s frame hitch through the ECS
+// fixed-step driver, 100 km from the origin, stiff springs, a drop and landing, NaN controls. A state that
+// turns NaN or infinite fails the test at that step (test_car.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "ecs/world.hpp"
+#include "test_car.hpp"
+
+namespace cw::physics {
+namespace {
+using test::model_of;
+using test::run;
+
+// A manoeuvre that exercises everything: full throttle from rest, a slalom, then full braking.
+CarControls manoeuvre(double t) {
+  CarControls c;
+  c.throttle = t < 6 ? 1.0 : 0.0;
+  c.brake = t >= 8 ? 1.0 : 0.0;
+  c.steer = t > 2 ? 0.3 * std::sin(2.0 * (t - 2)) : 0.0;
+  return c;
+}
+
+TEST(Stress, every_step_from_1_over_1000_to_1_over_30_s_is_stable_and_agrees) {
+  const auto model = model_of(passenger_car());
+  const PlaneGround ground;
+  glm::dvec3 reference(0.0);
+  for (const double dt : {1.0 / 1000, 1.0 / 480, 1.0 / 240, 1.0 / 120, 1.0 / 60, 1.0 / 30}) {
+    RigidCar car = make_car(model);
+    ASSERT_TRUE(place_on_ground(car, ground, {0, 0, 0}, 0));
+    CarControls c = manoeuvre(0);
+    ASSERT_TRUE(run(car, c, ground, 12.0, dt, [&](double t) {
+      c = manoeuvre(t);
+      return true;
+    })) << dt;
+    const glm::dvec3 end = model_origin(car);
+    if (dt == 1.0 / 1000) reference = end;
+    std::printf("dt 1/%.0f s: end (%.3f, %.3f, %.3f), %.3f m from the 1/1000 s run\n", 1 / dt, end.x, end.y,
+                end.z, glm::length(end - reference));
+    EXPECT_GT(end.z, 50.0) << dt;                        // it drove
+    EXPECT_LT(glm::length(end - reference), 2.0) << dt;  // and the same way (12 s, ~100 m of slalom)
+    for (int i = 0; i < 4; ++i) EXPECT_TRUE(car.state.wheels[static_cast<std::size_t>(i)].contact) << dt;
+  }
+}
+
+TEST(Stress, at_400_kmh_the_car_stays_on_the_road_and_brakes_to_a_stop) {
+  VehicleParams p = passenger_car();
+  p.brakes.abs = true;
+  const auto model = model_of(p);
+  const PlaneGround ground;
+  for (const double dt : {1.0 / 120, 1.0 / 30}) {
+    RigidCar car = make_car(model);
+    ASSERT_TRUE(place_on_ground(car, ground, {0, 0, 0}, 0));
+    set_speed(car, 400 / 3.6);
+    CarControls c;
+    c.gear = 5;
+    c.throttle = 1;
+    double max_height = 0, min_load = 1e9;
+    ASSERT_TRUE(run(car, c, ground, 20.0, dt, [&](double t) {
+      c.steer = t < 5 ? 0.01 * std::sin(3 * t) : 0.0;
+      c.throttle = t < 5 ? 1.0 : 0.0;
+      c.brake = t >= 5 ? 1.0 : 0.0;
+      max_height = std::max(max_height, model_origin(car).y);
+      if (t < 5) min_load = std::min(min_load, car.state.wheels[0].load + car.state.wheels[1].load);
+      return true;
+    })) << dt;
+    EXPECT_LT(max_height, 0.05) << dt;  // never airborne
+    EXPECT_GT(min_load, 1000.0) << dt;
+    EXPECT_LT(glm::length(car.state.velocity), 0.05) << dt;  // stopped within 15 s from 400 km/h
+  }
+}
+
+TEST(Stress, a_2_s_frame_hitch_runs_the_capped_steps_and_nothing_jumps) {
+  ecs::World world;
+  auto scene = std::make_shared<PhysicsScene>();
+  scene->ground = std::make_shared<PlaneGround>();
+  ASSERT_TRUE(add_physics_system(world, scene));
+  const auto model = model_of(passenger_car());
+  const ecs::Entity e = world.create();
+  RigidCar car = make_car(model);
+  ASSERT_TRUE(place_on_ground(car, *scene->ground, {0, 0, 0}, 0));
+  set_speed(car, 30);
+  world.add<RigidCar>(e, car);
+  world.add<scene::Transform>(e);
+  CarControls c;
+  c.throttle = 0.5;
+  world.add<CarControls>(e, c);
+  for (int f = 0; f < 60; ++f) world.run_frame(1.0 / 60);
+  const glm::dvec3 before = world.get<scene::Transform>(e).position;
+  const std::uint64_t steps = world.schedule().fixed_step().steps();
+  world.run_frame(2.0);
+  const std::uint64_t ran = world.schedule().fixed_step().steps() - steps;
+  EXPECT_EQ(ran, ecs::FixedStep::kDefaultMaxSteps);
+  const glm::dvec3 after = world.get<scene::Transform>(e).position;
+  // 8 steps of 1/120 s at ~30 m/s: about 2 m, not 60 m.
+  EXPECT_NEAR(glm::length(after - before), 30.0 * ran / 120.0, 0.5);
+  for (int f = 0; f < 60; ++f) world.run_frame(1.0 / 60);
+  EXPECT_TRUE(test::finite(world.get<RigidCar>(e)));
+}
+
+TEST(Stress, a_car_100_km_from_the_origin_follows_the_same_trajectory_within_1_mm_over_10_s) {
+  const auto model = model_of(passenger_car());
+  const glm::dvec3 far(100e3, 0.0, -100e3 / std::sqrt(2.0));  // > 100 km in the plane: 122 km
+  glm::dvec3 path[2][11];
+  for (int run_i = 0; run_i < 2; ++run_i) {
+    const glm::dvec3 base = run_i == 0 ? glm::dvec3(0.0) : far;
+    const PlaneGround ground(base + glm::dvec3(0, 120.0 * run_i, 0));
+    RigidCar car = make_car(model);
+    ASSERT_TRUE(place_on_ground(car, ground, base + glm::dvec3(0, 120.0 * run_i, 0), 0.3));
+    CarControls c = manoeuvre(0);
+    int sample = 0;
+    path[run_i][sample++] = model_origin(car) - base;
+    ASSERT_TRUE(run(car, c, ground, 10.0, 1.0 / 120, [&](double t) {
+      c = manoeuvre(t);
+      if (std::abs(t - std::round(t)) < 1e-6) path[run_i][sample++] = model_origin(car) - base;
+      return true;
+    }));
+  }
+  double worst = 0;
+  for (int i = 0; i <= 10; ++i)
+    worst = std::max(worst, glm::length(path[1][i] - glm::dvec3(0, 120, 0) - path[0][i]));
+  std::printf("far from the origin: worst difference %.3e m over 10 s (%.1f m driven)\n", worst,
+              glm::length(path[0][10] - path[0][0]));
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_GT(glm::length(path[0][10] - path[0][0]), 50.0);
+}
+
+TEST(Stress, stiff_suspension_and_a_1_m_drop_land_and_settle) {
+  VehicleParams p = passenger_car();
+  for (WheelParams& w : p.wheels) {
+    w.suspension.stiffness = 250000;  // a race car's springs, 7x the default
+    w.suspension.damping = 12000;
+  }
+  const auto model = model_of(p);
+  for (const double dt : {1.0 / 1000, 1.0 / 120, 1.0 / 30}) {
+    const PlaneGround ground;
+    RigidCar car = make_car(model);
+    ASSERT_TRUE(place_on_ground(car, ground, {0, 0, 0}, 0));
+    const double rest_y = car.state.position.y;
+    car.state.position.y += 1.0;  // every wheel in the air
+    set_speed(car, 20);
+    CarControls c;
+    c.gear = 0;
+    bool airborne = false, landed = false;
+    ASSERT_TRUE(run(car, c, ground, 6.0, dt, [&](double) {
+      bool any = false;
+      for (int i = 0; i < 4; ++i) any = any || car.state.wheels[static_cast<std::size_t>(i)].contact;
+      airborne = airborne || !any;
+      landed = landed || (airborne && any);
+      return true;
+    })) << dt;
+    EXPECT_TRUE(airborne && landed) << dt;
+    EXPECT_NEAR(car.state.position.y, rest_y, 0.01) << dt;  // settled back at the static ride height
+    EXPECT_LT(std::abs(car.state.angular_velocity.x) + std::abs(car.state.angular_velocity.z), 0.01) << dt;
+  }
+}
+
+TEST(Stress, nan_and_out_of_range_controls_are_rejected_and_never_reach_the_state) {
+  const auto model = model_of(passenger_car());
+  const PlaneGround ground;
+  RigidCar car = make_car(model);
+  ASSERT_TRUE(place_on_ground(car, ground, {0, 0, 0}, 0));
+  CarControls c;
+  c.throttle = std::nan("");
+  c.steer = INFINITY;
+  c.brake = 7;  // clamped to 1
+  c.gear = 99;  // clamped to top
+  ASSERT_TRUE(run(car, c, ground, 2.0, 1.0 / 120, [](double) { return true; }));
+  EXPECT_GT(car.state.rejected_controls, 0u);
+  EXPECT_LT(glm::length(car.state.velocity), 0.01);
+}
+
+TEST(Stress, invalid_params_are_refused_with_the_field_named) {
+  std::string error;
+  VehicleParams p = passenger_car();
+  p.mass = 0;
+  EXPECT_FALSE(build_car_model(p, error));
+  EXPECT_NE(error.find("mass"), std::string::npos) << error;
+  p = passenger_car();
+  p.wheels[2].tyre.radius = std::nan("");
+  EXPECT_FALSE(build_car_model(p, error));
+  EXPECT_NE(error.find("wheels[2].tyre.radius"), std::string::npos) << error;
+  p = passenger_car();
+  p.centre_of_mass.z = 5;  // in front of the front axle
+  EXPECT_FALSE(build_car_model(p, error));
+  EXPECT_NE(error.find("centre of mass"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace cw::physics
