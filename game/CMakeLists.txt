@@ -1,7 +1,7 @@
 # The driving game, its content generators and its command line.
 add_library(cw_content STATIC content/vehicle_shapes.cpp content/vehicle_def.cpp)
 target_include_directories(cw_content PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cw_content PUBLIC cw_assets glm::glm PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(cw_content PUBLIC cw_assets cw_physics glm::glm PRIVATE nlohmann_json::nlohmann_json)
 
 # Default vehicles and props are generated at build time into build/assets/ (not committed).
 add_executable(clearway-assetgen tools/assetgen.cpp)
@@ -15,7 +15,7 @@ add_custom_command(OUTPUT ${generated_assets}
   COMMENT "Generating default vehicles and props")
 add_custom_target(default_assets ALL DEPENDS ${generated_assets})
 
-add_library(cw_game STATIC demo_scene.cpp road_scene.cpp)
+add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp)
 target_include_directories(cw_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road cw_content glm::glm
                       PRIVATE nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 // clearway: the driving simulator's command line. Until the game lands (scenes, physics, traffic,
 // culling), it runs the smoke demo in a window or headless.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "demo_scene.hpp"
+#include "bench_culling.hpp"
 #include "road_scene.hpp"
 #include "visibility/culler.hpp"
 #include "ecs/world.hpp"
@@ -27,6 +29,7 @@ autopilot until physics and input land.
 commands:
   play                drive in a window (the default; needs a display)
   demo                the same drive, meant for --headless runs that write frames
+  bench culling       run time against error of every visibility algorithm ('clearway bench culling --help')
 
 options:
   --headless          render off-screen through EGL; needs no display (the default when DISPLAY is unset
@@ -39,7 +42,7 @@ options:
   --road FILE.xodr    drive any OpenDRIVE road network with default terrain and traffic
   --smoke             the smoke demo: boxes-free cars on an endless three-lane strip, no road network
   --cars N            number of traffic cars in the smoke demo (default 24)
-  --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default) or oracle
+  --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default), chc++, adaptive or oracle
   --screenshot FILE   save the last frame as PNG (default headless: DIR/smoke.png; a window needs --frames)
   --screenshot-at K   also save frame K (0-based) as DIR/frame_K.png
   --print-schedule    print the system pipeline with per-system timings at exit
@@ -83,7 +86,7 @@ Options parse(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];
     if (command != "play" && command != "demo")
-      usage_error("unknown command '" + command + "'; expected play or demo");
+      usage_error("unknown command '" + command + "'; expected play, demo or bench");
     first = 2;
   }
   for (int i = first; i < argc; ++i) {
@@ -128,8 +131,8 @@ Options parse(int argc, char** argv) {
     } else if (a == "--algorithm") {
       const char* v = value("--algorithm");
       if (!cw::visibility::parse_algorithm(v, o.algorithm)) {
-        usage_error(std::string("--algorithm: expected none, vfc, stop-and-wait, chc or oracle, got '") + v +
-                    "'");
+        usage_error(std::string("--algorithm: expected ") + cw::visibility::algorithm_names() + ", got '" +
+                    v + "'");
       }
     } else if (a == "--screenshot") {
       o.screenshot = value("--screenshot");
@@ -155,6 +158,13 @@ std::int64_t frame_ns_60hz(std::uint64_t k) {
 
 int main(int argc, char** argv) {
   cw::apply_malloc_tuning();
+  if (argc > 1 && std::strcmp(argv[1], "bench") == 0) {
+    const std::string what = argc > 2 ? argv[2] : "";
+    const std::vector<std::string> rest(argv + std::min(argc, 3), argv + argc);
+    if (what == "culling") return cw::game::bench_culling_main(rest);
+    usage_error("bench: expected 'bench culling', got '" + (what.empty() ? std::string("nothing") : what) +
+                "'");
+  }
   const Options opt = parse(argc, argv);
 
   if (!opt.headless && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {

@@ -25,6 +25,7 @@
 #include "spatial/components.hpp"
 #include "spatial/spatial_update.hpp"
 #include "visibility/culler.hpp"
+#include "visibility/metrics.hpp"
 
 #ifndef CW_SOURCE_ASSETS
 #define CW_SOURCE_ASSETS "assets"
@@ -198,6 +199,9 @@ struct RoadScene::Impl {
   std::vector<TrafficCar> traffic;
   road::LanePosition ego;
   double ego_speed = 0;
+  bool have_heading = false;
+  double last_heading = 0;  // rad, of the camera, for the ego yaw rate
+  std::unique_ptr<visibility::GroundTruth> truth;
   ecs::Entity camera;
   std::uint32_t tiles = 0;
   std::uint32_t props = 0;
@@ -255,6 +259,20 @@ struct RoadScene::Impl {
       scene::Transform& c = world.get<scene::Transform>(camera);
       c.position = pos;
       c.rotation = rot * glm::angleAxis(-0.03f, glm::vec3(1, 0, 0));
+      // The ego car's motion for the adaptive culler: speed, and yaw rate from the heading change over
+      // one 60 Hz frame (the camera follows the car once per frame).
+      const glm::vec3 fwd = rot * glm::vec3(0, 0, -1);
+      const double heading = std::atan2(static_cast<double>(fwd.x), static_cast<double>(-fwd.z));
+      double yaw_rate = 0.0;
+      if (have_heading) {
+        double d = heading - last_heading;
+        while (d > kPi) d -= 2.0 * kPi;
+        while (d < -kPi) d += 2.0 * kPi;
+        yaw_rate = d * 60.0;
+      }
+      last_heading = heading;
+      have_heading = true;
+      culler.set_motion(visibility::EgoMotion{ego_speed, yaw_rate});
     }
   }
 };
@@ -265,7 +283,8 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   scene->impl_ = std::make_unique<Impl>();
   Impl& s = *scene->impl_;
   s.gl = &gl;
-  s.rng.seed(desc.traffic_seed);
+  s.rng.seed(options.traffic_seed >= 0 ? static_cast<std::uint32_t>(options.traffic_seed)
+                                       : desc.traffic_seed);
   if (!road::load_xodr(desc.road, s.net, error)) return nullptr;
   s.graph = std::make_unique<road::LaneGraph>(s.net);
   // A scene declares the systems it needs; without a list it gets them all.
@@ -284,6 +303,8 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   s.culler.params().algorithm = wants("visibility") ? options.algorithm : visibility::Algorithm::none;
   render::Lighting& light = s.renderer.lighting();
   light.fog_distance_m = desc.fog_m;
+  s.culler.set_scene_fog(desc.fog_m);
+  s.culler.params().lookahead.d_max_m = desc.fog_m;
   // The sun climbs from 0° at 6 h to 60° at noon and sets at 18 h, from the south-east to the south-west.
   const double day = std::clamp((desc.time_of_day_h - 6.0) / 12.0, 0.02, 0.98);
   const double elevation = std::sin(day * kPi) * 60.0 * kPi / 180.0, azimuth = (day - 0.5) * kPi;
@@ -438,7 +459,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   }
   const road::Road& sr = s.net.roads[static_cast<std::size_t>(spawn_road)];
   s.ego = road::LanePosition{spawn_road, 0, spawn_lane, std::clamp(desc.spawn_s_m, 0.0, sr.length)};
-  s.ego_speed = desc.spawn_speed_kmh / 3.6;
+  s.ego_speed = (options.ego_speed_kmh >= 0.0 ? options.ego_speed_kmh : desc.spawn_speed_kmh) / 3.6;
 
   // Traffic: every driving lane near the spawn point, at the scene's density (cars per km per lane).
   std::uniform_real_distribution<double> jitter(0.0, 1.0);
@@ -526,6 +547,51 @@ std::uint32_t RoadScene::props() const {
 }
 std::uint64_t RoadScene::drawn_triangles() const {
   return impl_->renderer.last_stats().drawn_triangles;
+}
+
+visibility::CullParams& RoadScene::cull_params() {
+  return impl_->culler.params();
+}
+void RoadScene::reset_coherence() {
+  impl_->culler.reset_coherence();
+}
+void RoadScene::report_frame_ms(double ms) {
+  impl_->culler.report_frame_ms(ms);
+}
+double RoadScene::ego_speed_kmh() const {
+  return impl_->ego_speed * 3.6;
+}
+
+visibility::FrameMetrics RoadScene::metrics() const {
+  visibility::FrameMetrics m;
+  visibility::add_cull_stats(impl_->cull_stats, m);
+  m.rendered_triangles = impl_->renderer.last_stats().drawn_triangles;
+  for (const TrafficCar& c : impl_->traffic) {
+    const scene::Visibility* v = impl_->world.try_get<scene::Visibility>(c.entity);
+    if (v && v->visible) ++m.rendered_cars;
+  }
+  return m;
+}
+
+bool RoadScene::measure_truth(visibility::FrameMetrics& m, std::string& error) {
+  Impl& s = *impl_;
+  if (!s.truth) {
+    s.truth = std::make_unique<visibility::GroundTruth>(s.device, s.renderer);
+    if (!s.truth->init(s.gl->width(), s.gl->height(), error)) {
+      s.truth.reset();
+      return false;
+    }
+  }
+  render::CameraView view;
+  if (!s.renderer.camera_view(s.world, s.gl->width(), s.gl->height(), view)) {
+    error = "ground truth: the scene has no active camera";
+    return false;
+  }
+  s.gl->bind_target();
+  const std::vector<std::uint8_t> frame = s.gl->read_rgba();
+  const bool ok = s.truth->measure(s.world, view, frame, m, error);
+  s.gl->bind_target();
+  return ok;
 }
 
 }  // namespace cw::game

@@ -20,7 +20,9 @@ class GlContext;
 }
 namespace cw::visibility {
 struct CullStats;
-}
+struct CullParams;
+struct FrameMetrics;
+}  // namespace cw::visibility
 
 namespace cw::game {
 
@@ -68,6 +70,8 @@ bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string
 struct RoadSceneOptions {
   visibility::Algorithm algorithm = visibility::Algorithm::chc;
   std::string lod_cache_dir;
+  double ego_speed_kmh = -1.0;  // the autopilot's speed; < 0: the scene's spawn speed
+  long long traffic_seed = -1;  // < 0: the scene's seed
 };
 
 class RoadScene {
@@ -83,6 +87,19 @@ class RoadScene {
   std::uint32_t tiles() const;
   std::uint32_t props() const;
   std::uint64_t drawn_triangles() const;
+
+  // The culler's parameters (algorithm, thresholds, adaptive parts); changes apply from the next frame.
+  visibility::CullParams& cull_params();
+  // Forgets the culler's temporal coherence (every node starts as visible again).
+  void reset_coherence();
+  // Tells the budget controller how long the previous frame took (ms).
+  void report_frame_ms(double ms);
+  // The latest frame's counts and culler timings (frame_ms and gpu_ms are the caller's to fill).
+  visibility::FrameMetrics metrics() const;
+  // Renders the `none` frame of the latest frame's state off the clock and fills the error fields of `m`
+  // (DESIGN.md §5). Call after frame() and before presenting; rebinds the default target afterwards.
+  bool measure_truth(visibility::FrameMetrics& m, std::string& error);
+  double ego_speed_kmh() const;
 
  private:
   RoadScene() = default;

@@ -11,6 +11,7 @@ packages=(
   libimgui-dev libstb-dev nlohmann-json3-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
+  gnuplot-nox
 )
 
 missing=()

@@ -49,9 +49,20 @@ foreach(scene highway hills town)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/game/algorithms_same_image.cmake)
   set_tests_properties(clearway_algorithms_draw_the_same_frame_${scene} PROPERTIES LABELS game)
 endforeach()
+# The culling benchmark, briefly: schema and sanity of results.json (issue 9), on both thesis scenes.
+foreach(scene highway hills)
+  add_test(NAME clearway_bench_culling_${scene}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DSCENE=${scene}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_culling/${scene}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/game/bench_culling_test.cmake)
+  set_tests_properties(clearway_bench_culling_${scene} PROPERTIES LABELS game)
+endforeach()
+add_test(NAME clearway_bench_rejects_unknown_algorithm COMMAND clearway bench culling --algorithms chc,chc+)
+set_tests_properties(clearway_bench_rejects_unknown_algorithm PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "--algorithms: expected none, vfc, .* or oracle, got 'chc\\+'")
 add_test(NAME clearway_rejects_unknown_algorithm COMMAND clearway --headless --algorithm chc+)
 set_tests_properties(clearway_rejects_unknown_algorithm PROPERTIES LABELS game
-  PASS_REGULAR_EXPRESSION "--algorithm: expected none, vfc, stop-and-wait, chc or oracle")
+  PASS_REGULAR_EXPRESSION "--algorithm: expected none, vfc, stop-and-wait, chc, chc\\+\\+, adaptive or oracle")
 add_test(NAME clearway_rejects_bad_resolution COMMAND clearway --headless --resolution 12by7)
 set_tests_properties(clearway_rejects_bad_resolution PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "--resolution: expected WIDTHxHEIGHT")
@@ -60,7 +71,7 @@ add_test(NAME clearway_demo_command_runs_headless COMMAND clearway demo --headle
 set_tests_properties(clearway_demo_command_runs_headless PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "wrote .*smoke.png")
 add_test(NAME clearway_rejects_unknown_command COMMAND clearway drive)
 set_tests_properties(clearway_rejects_unknown_command PROPERTIES LABELS game
-  PASS_REGULAR_EXPRESSION "unknown command 'drive'; expected play or demo")
+  PASS_REGULAR_EXPRESSION "unknown command 'drive'; expected play, demo or bench")
 add_test(NAME clearway_help COMMAND clearway --help)
 set_tests_properties(clearway_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "usage: clearway")
 

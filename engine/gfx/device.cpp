@@ -328,4 +328,21 @@ bool Device::read_ids(TargetId id, std::vector<std::uint32_t>& out) const {
   return true;
 }
 
+bool Device::read_rgba(TargetId id, std::vector<std::uint8_t>& out) const {
+  const Target* t = targets_.get(id);
+  if (!t || t->format != TargetFormat::rgba8) return false;
+  const std::size_t row = static_cast<std::size_t>(t->width) * 4, h = static_cast<std::size_t>(t->height);
+  out.resize(row * h);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, t->fbo);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, t->width, t->height, GL_RGBA, GL_UNSIGNED_BYTE, out.data());
+  for (std::size_t y = 0; y < h / 2; ++y) {
+    std::swap_ranges(out.begin() + static_cast<std::ptrdiff_t>(y * row),
+                     out.begin() + static_cast<std::ptrdiff_t>((y + 1) * row),
+                     out.begin() + static_cast<std::ptrdiff_t>((h - 1 - y) * row));
+  }
+  return true;
+}
+
 }  // namespace cw::gfx

@@ -88,6 +88,8 @@ class Device {
 
   // Reads an r32ui target back, top row first.
   bool read_ids(TargetId target, std::vector<std::uint32_t>& out) const;
+  // Reads an rgba8 target back as 8-bit RGBA, top row first.
+  bool read_rgba(TargetId target, std::vector<std::uint8_t>& out) const;
 
   // ---- counters -------------------------------------------------------------------------------------
   std::uint64_t draw_calls() const { return draw_calls_; }

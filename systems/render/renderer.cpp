@@ -98,7 +98,7 @@ std::uint32_t Renderer::lod_for(ecs::Entity e, const RenderModel& m, const glm::
   std::uint32_t level =
       lod_.select(lod_state_[i], assets::projected_diameter_px(radius, distance, fov, view.height));
   level = std::min<std::uint32_t>(level, static_cast<std::uint32_t>(m.lods.size() - 1));
-  lod_state_[i] = static_cast<std::uint8_t>(level);
+  if (!lod_frozen_) lod_state_[i] = static_cast<std::uint8_t>(level);
   return level;
 }
 

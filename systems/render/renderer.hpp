@@ -103,6 +103,9 @@ class Renderer {
   // LOD selection by projected size; `lod_enabled = false` always draws level 0.
   assets::LodSelector& lod_selector() { return lod_; }
   void set_lod_enabled(bool on) { lod_enabled_ = on; }
+  // While frozen, LOD levels are chosen but the per-entity hysteresis state is not updated, so an
+  // off-the-clock pass (a ground-truth frame) does not change what the next real frame draws.
+  void set_lod_frozen(bool frozen) { lod_frozen_ = frozen; }
   // What the latest render() drew.
   const RenderStats& last_stats() const { return last_stats_; }
   Lighting& lighting() { return lighting_; }
@@ -129,6 +132,8 @@ class Renderer {
   // render() would draw, unless `all` is set, in which case Visibility is ignored (the oracle's view).
   bool render_ids(ecs::World& world, const CameraView& view, gfx::TargetId target, bool all,
                   std::vector<std::uint32_t>& pixels_per_id);
+  // The id image of the latest render_ids(), top row first (entity index + 1 per pixel, 0 = none).
+  const std::vector<std::uint32_t>& last_id_image() const { return id_pixels_; }
 
  private:
   struct Item {
@@ -163,6 +168,7 @@ class Renderer {
   } loc_;
   int ids_view_proj_ = -1;
   std::vector<std::uint32_t> id_pixels_;
+  bool lod_frozen_ = false;
 };
 
 // Registers the render system (phase render) that draws the world through `renderer` into the bound

@@ -46,10 +46,18 @@ const char* to_string(Algorithm a) {
       return "stop-and-wait";
     case Algorithm::chc:
       return "chc";
+    case Algorithm::chcpp:
+      return "chc++";
+    case Algorithm::adaptive:
+      return "adaptive";
     case Algorithm::oracle:
       return "oracle";
   }
   return "?";
+}
+
+const char* algorithm_names() {
+  return "none, vfc, stop-and-wait, chc, chc++, adaptive or oracle";
 }
 
 bool parse_algorithm(std::string_view text, Algorithm& out) {
@@ -81,6 +89,7 @@ bool Culler::init(int width, int height, std::string& error) {
   box_capacity_ = 1024;
   box_instances_ = device_.create_buffer(box_capacity_ * sizeof(gfx::Instance), nullptr, true);
   id_target_ = device_.create_target(width, height, gfx::TargetFormat::r32ui);
+  scene_fog_m_ = renderer_.lighting().fog_distance_m;
   if (!box_mesh_.valid() || !id_target_.valid()) {
     error = device_.last_error();
     return false;
@@ -90,10 +99,20 @@ bool Culler::init(int width, int height, std::string& error) {
 
 void Culler::reset_coherence() {
   for (NodeState& s : nodes_) s = NodeState{};
+  stats_.coherence_reset = true;
 }
 
 Culler::NodeState& Culler::state(spatial::NodeId n) {
   return nodes_[n];
+}
+
+void Culler::refresh(spatial::NodeId n, const spatial::SceneHierarchy& h) {
+  NodeState& s = state(n);
+  if (s.generation != h.generation(n)) {  // first sight of this node (or a recycled one): visible
+    s = NodeState{};
+    s.generation = h.generation(n);
+    s.last_visited = frame_ - 1;
+  }
 }
 
 void Culler::prepare(ecs::World& world, const spatial::SceneHierarchy& h, const render::CameraView& view) {
@@ -111,12 +130,18 @@ void Culler::prepare(ecs::World& world, const spatial::SceneHierarchy& h, const 
   for (glm::vec4& p : planes_) p /= glm::length(glm::vec3(p));
   // Metres of proxy growth per metre of distance: two snaps of screen space. The focal length in pixels
   // is proj[1][1] · height / 2; the wider of the two axes is the stricter.
-  const float focal_px = 0.5f * view.proj[1][1] * static_cast<float>(std::max(1, view.height));
-  proxy_slope_ = 2.0f * kSnapPx / std::max(focal_px, 1.0f) + 1e-6f;  // + 1e-6: float rounding of corners
+  focal_px_ = std::max(0.5f * view.proj[1][1] * static_cast<float>(std::max(1, view.height)), 1.0f);
+  proxy_slope_ = 2.0f * kSnapPx / focal_px_ + 1e-6f;  // + 1e-6: float rounding of corners
+
+  // A teleported camera invalidates every node's history (DESIGN.md §4: temporal coherence).
+  if (have_last_eye_ && glm::length(view.eye - last_eye_) > params_.teleport_m) reset_coherence();
+  last_eye_ = view.eye;
+  have_last_eye_ = true;
 
   // Per-node history: nodes new to us, or recycled by the dynamic tree, start as visible (last visited
   // in the previous frame), so they are drawn and queried rather than skipped.
   if (nodes_.size() < h.node_capacity()) nodes_.resize(h.node_capacity());
+  if (parent_.size() < nodes_.size()) parent_.resize(nodes_.size(), spatial::kNullNode);
   threshold_samples_ = static_cast<std::uint64_t>(
       std::floor(params_.threshold_px * static_cast<float>(std::max(1, params_.msaa_samples))));
 
@@ -143,8 +168,53 @@ void Culler::prepare(ecs::World& world, const spatial::SceneHierarchy& h, const 
   pending_.clear();
   query_fifo_.clear();
   query_head_ = 0;
+  group_nodes_.clear();
+  i_queue_.clear();
+  v_queue_.clear();
   box_slot_ = 0;
   while (!heap_.empty()) heap_.pop();
+  prepare_adaptive();
+}
+
+void Culler::prepare_adaptive() {
+  adaptive_ = params_.algorithm == Algorithm::adaptive;
+  const bool chcpp = params_.algorithm == Algorithm::chcpp || (adaptive_ && params_.adaptive_on_chcpp);
+  n_av_ = std::max(1, params_.visible_interval);
+  if (adaptive_ && params_.speed_aware_interval)
+    n_av_ = speed_aware_interval(n_av_, motion_.speed_mps, motion_.yaw_rate_rps);
+  stats_.visible_interval = chcpp ? n_av_ : 0;
+
+  // The budget controller sees the previous frame's time and picks this frame's setting.
+  const auto now = Clock::now();
+  double frame_ms = reported_frame_ms_;
+  if (frame_ms < 0.0 && have_last_start_)
+    frame_ms = std::chrono::duration<double, std::milli>(now - last_start_).count();
+  last_start_ = now;
+  have_last_start_ = true;
+  reported_frame_ms_ = -1.0;
+  BudgetController::Setting setting{params_.cascade.level, 1.0};
+  if (adaptive_ && params_.budget) {
+    if (budget_.config().budget_ms != params_.budget_config.budget_ms ||
+        budget_.config().min_scale != params_.budget_config.min_scale)
+      budget_ = BudgetController(params_.budget_config);
+    setting = frame_ms >= 0.0 ? budget_.update(frame_ms) : budget_.setting();
+  }
+  active_cascade_ = params_.cascade;
+  active_cascade_.level = setting.level;
+
+  lookahead2_ = 0.0;
+  stats_.lookahead_m = 0.0;
+  stats_.threshold_level = adaptive_ && params_.cascade.enabled ? setting.level : 0;
+  double fog = scene_fog_m_;
+  if (adaptive_ && params_.lookahead.enabled) {
+    const double d = lookahead_distance(params_.lookahead, motion_.speed_mps) * setting.lookahead_scale;
+    lookahead2_ = d * d;
+    stats_.lookahead_m = d;
+    // Fog matched to d(v): the renderer's exp² fog leaves < 1/255 of an object's colour at its fog
+    // distance, so whatever lies wholly beyond d(v) fades out instead of popping.
+    fog = scene_fog_m_ > 0.0 ? std::min(scene_fog_m_, d) : d;
+  }
+  renderer_.lighting().fog_distance_m = fog;
 }
 
 bool Culler::in_frustum(spatial::NodeId n, const spatial::SceneHierarchy& h) const {
@@ -157,6 +227,12 @@ bool Culler::in_frustum(spatial::NodeId n, const spatial::SceneHierarchy& h) con
     if (glm::dot(glm::vec3(p), pv) + p.w < 0.0f) return false;
   }
   return true;
+}
+
+bool Culler::culled(spatial::NodeId n, const spatial::SceneHierarchy& h) const {
+  if (n == h.root()) return false;
+  if (lookahead2_ > 0.0 && static_cast<double>(distance2(n, h)) > lookahead2_) return true;
+  return !in_frustum(n, h);
 }
 
 bool Culler::camera_inside(spatial::NodeId n, const spatial::SceneHierarchy& h) const {
@@ -177,45 +253,121 @@ float Culler::distance2(spatial::NodeId n, const spatial::SceneHierarchy& h) con
   return glm::dot(d, d);
 }
 
-void Culler::push_children(spatial::NodeId n, const spatial::SceneHierarchy& h) {
-  for (spatial::NodeId c : h.children(n)) heap_.push(QueueEntry{distance2(c, h), c});
+std::uint64_t Culler::threshold_of(spatial::NodeId n, const spatial::SceneHierarchy& h) const {
+  if (!adaptive_ || !active_cascade_.enabled) return threshold_samples_;
+  const double d = std::sqrt(static_cast<double>(distance2(n, h)));
+  double projected_px = 0.0;
+  if (active_cascade_.screen_relative) {
+    // The box's bounding sphere projects to about π (f r / d)² pixels (f: focal length in px).
+    const auto& b = h.box(n);
+    const double r = 0.5 * glm::length(glm::dvec3(b.max.x - b.min.x, b.max.y - b.min.y, b.max.z - b.min.z));
+    const double k = static_cast<double>(focal_px_) * r / std::max(d, static_cast<double>(view_.near_m));
+    projected_px = 3.14159265358979 * k * k;
+  }
+  const float px = band_threshold_px(active_cascade_, d, projected_px);
+  return static_cast<std::uint64_t>(std::floor(px * static_cast<float>(std::max(1, params_.msaa_samples))));
 }
 
-gfx::QueryId Culler::issue_query(spatial::NodeId n, const spatial::SceneHierarchy& h) {
-  const auto& b = h.box(n);
-  glm::vec3 lo(glm::dvec3(b.min.x, b.min.y, b.min.z) - view_.eye);
-  glm::vec3 hi(glm::dvec3(b.max.x, b.max.y, b.max.z) - view_.eye);
-  // Grow the proxy: rasterisers snap vertices to a sub-pixel grid (llvmpipe: 1/256 px), so a box that
-  // matches an object's faces exactly (a box-shaped car), or lies within a snap of them, can lose the one
-  // pixel a distant object covers. Two snaps of screen space at the box's distance, plus 1 mm for the
-  // float rounding of camera-relative corners, keeps the proxy's coverage a superset of the object's.
-  // A larger proxy only ever makes the test more conservative.
-  const glm::vec3 far_corner = glm::max(glm::abs(lo), glm::abs(hi));
-  const float reach = std::max({far_corner.x, far_corner.y, far_corner.z});  // ≥ the distance along any axis
-  const glm::vec3 margin(kProxyMargin + proxy_slope_ * reach);
-  lo -= margin;
-  hi += margin;
-  const glm::vec3 extent = glm::max(hi - lo, glm::vec3(kMinExtent));
-  const glm::mat4 model = glm::scale(glm::translate(glm::mat4(1.0f), 0.5f * (lo + hi)), extent);
-  gfx::Instance inst{};
-  std::copy(&model[0][0], &model[0][0] + 16, inst.model);
-  if (box_slot_ >= box_capacity_) {
+void Culler::push_children(spatial::NodeId n, const spatial::SceneHierarchy& h) {
+  for (spatial::NodeId c : h.children(n)) {
+    parent_[c] = n;
+    heap_.push(QueueEntry{distance2(c, h), c});
+  }
+}
+
+void Culler::add_query_boxes(spatial::NodeId n, const spatial::SceneHierarchy& h, bool tight) {
+  // Tight bounds (Mattausch et al. 2008, §4.5): an interior node is queried with its children's boxes,
+  // and theirs, while their summed surface area stays within tight_bounds_ratio × the node's. Fewer
+  // empty corners reach the rasteriser, so fewer false "visible" answers; the union still covers every
+  // object below the node, so the test stays conservative.
+  tight_.clear();
+  tight_.push_back(n);
+  if (tight && !h.is_leaf(n)) {
+    constexpr std::size_t kMaxBoxes = 16;
+    auto area = [&](spatial::NodeId x) {
+      const auto& b = h.box(x);
+      const glm::vec3 e = b.max - b.min;
+      return e.x * e.y + e.y * e.z + e.z * e.x;
+    };
+    for (std::size_t i = 0; i < tight_.size();) {
+      const spatial::NodeId x = tight_[i];
+      if (h.is_leaf(x)) {
+        ++i;
+        continue;
+      }
+      float children_area = 0.0f;
+      std::size_t count = 0;
+      for (spatial::NodeId c : h.children(x)) {
+        children_area += area(c);
+        ++count;
+      }
+      if (count == 0 || children_area > params_.tight_bounds_ratio * area(x) ||
+          tight_.size() - 1 + count > kMaxBoxes) {
+        ++i;
+        continue;
+      }
+      tight_[i] = tight_.back();
+      tight_.pop_back();
+      for (spatial::NodeId c : h.children(x)) tight_.push_back(c);
+      // The children are examined in turn; tight_[i] is now a different box.
+    }
+  }
+  for (spatial::NodeId x : tight_) {
+    const auto& b = h.box(x);
+    glm::vec3 lo(glm::dvec3(b.min.x, b.min.y, b.min.z) - view_.eye);
+    glm::vec3 hi(glm::dvec3(b.max.x, b.max.y, b.max.z) - view_.eye);
+    // Grow the proxy: rasterisers snap vertices to a sub-pixel grid (llvmpipe: 1/256 px), so a box that
+    // matches an object's faces exactly (a box-shaped car), or lies within a snap of them, can lose the
+    // one pixel a distant object covers. Two snaps of screen space at the box's distance, plus 1 mm for
+    // the float rounding of camera-relative corners, keeps the proxy's coverage a superset of the
+    // object's. A larger proxy only ever makes the test more conservative.
+    const glm::vec3 far_corner = glm::max(glm::abs(lo), glm::abs(hi));
+    const float reach = std::max({far_corner.x, far_corner.y, far_corner.z});  // ≥ distance along any axis
+    const glm::vec3 margin(kProxyMargin + proxy_slope_ * reach);
+    lo -= margin;
+    hi += margin;
+    const glm::vec3 extent = glm::max(hi - lo, glm::vec3(kMinExtent));
+    const glm::mat4 model = glm::scale(glm::translate(glm::mat4(1.0f), 0.5f * (lo + hi)), extent);
+    gfx::Instance inst{};
+    std::copy(&model[0][0], &model[0][0] + 16, inst.model);
+    box_cpu_.push_back(inst);
+  }
+}
+
+std::uint32_t Culler::upload_query_boxes() {
+  const auto count = static_cast<std::uint32_t>(box_cpu_.size());
+  if (box_slot_ + count > box_capacity_) {
     // The buffer is orphaned and grown; boxes already drawn this frame have been consumed by then.
-    box_capacity_ *= 2;
+    while (box_capacity_ < count) box_capacity_ *= 2;
+    if (box_slot_ > 0) box_capacity_ *= 2;  // this frame needs more than one buffer's worth
     device_.reserve_buffer(box_instances_, box_capacity_ * sizeof(gfx::Instance));
     box_slot_ = 0;
   }
-  device_.update_buffer(box_instances_, box_slot_ * sizeof(gfx::Instance), sizeof inst, &inst);
+  const std::uint32_t first = box_slot_;
+  if (count > 0)
+    device_.update_buffer(box_instances_, first * sizeof(gfx::Instance), count * sizeof(gfx::Instance),
+                          box_cpu_.data());
+  box_slot_ += count;
   device_.set_state(false, false, true, true);
   device_.use_program(query_program_);
   device_.set_uniform(query_program_, loc_view_proj_, view_.view_proj);
+  return first;
+}
+
+gfx::QueryId Culler::submit_query(std::uint32_t first_slot, std::uint32_t boxes) {
   const gfx::QueryId q = queries_.acquire(gfx::QueryKind::samples_passed);
   queries_.begin(q);
-  device_.draw_instanced(box_mesh_, box_instances_, box_slot_, 1);
+  device_.draw_instanced(box_mesh_, box_instances_, first_slot, boxes);
   queries_.end(q);
-  ++box_slot_;
   ++stats_.queries;
   return q;
+}
+
+gfx::QueryId Culler::issue_query(spatial::NodeId n, const spatial::SceneHierarchy& h) {
+  box_cpu_.clear();
+  add_query_boxes(n, h, false);
+  const std::uint32_t first = upload_query_boxes();
+  return submit_query(first, static_cast<std::uint32_t>(box_cpu_.size()));
 }
 
 std::uint64_t Culler::wait_result(gfx::QueryId q) {
@@ -253,6 +405,23 @@ void Culler::flush_renders(ecs::World& world) {
   pending_.clear();
 }
 
+void Culler::pull_up(spatial::NodeId n) {
+  // Visibility propagates to the ancestors; the hierarchy has no parent links in its traversal API,
+  // so the parent chain is kept while descending (parent_).
+  while (n != spatial::kNullNode && !state(n).visible) {
+    state(n).visible = true;
+    n = parent_[n];
+  }
+}
+
+void Culler::traverse(spatial::NodeId n, const spatial::SceneHierarchy& h) {
+  if (h.is_leaf(n)) {
+    render_leaf(n, h);
+  } else {
+    push_children(n, h);
+  }
+}
+
 void Culler::run_none() {
   for (std::size_t i = 0; i < culled_.size(); ++i) {
     if (culled_[i] && !visible_[i]) {
@@ -270,7 +439,7 @@ void Culler::run_vfc(const spatial::SceneHierarchy& h) {
     const spatial::NodeId n = stack.back();
     stack.pop_back();
     ++stats_.nodes_traversed;
-    if (n != h.root() && !in_frustum(n, h)) continue;
+    if (culled(n, h)) continue;
     if (h.is_leaf(n)) {
       mark_visible(h.entity(n));
     } else {
@@ -284,19 +453,15 @@ void Culler::run_stop_and_wait(ecs::World& world, const spatial::SceneHierarchy&
   while (!heap_.empty()) {
     const spatial::NodeId n = heap_.top().node;
     heap_.pop();
-    if (n != h.root() && !in_frustum(n, h)) continue;
+    if (culled(n, h)) continue;
     ++stats_.nodes_traversed;
     bool visible = n == h.root() || camera_inside(n, h);
     if (!visible) {
       flush_renders(world);  // the query must see everything drawn before it
-      visible = wait_result(issue_query(n, h)) > threshold_samples_;
+      visible = wait_result(issue_query(n, h)) > threshold_of(n, h);
     }
     if (!visible) continue;
-    if (h.is_leaf(n)) {
-      render_leaf(n, h);
-    } else {
-      push_children(n, h);
-    }
+    traverse(n, h);
   }
   flush_renders(world);
 }
@@ -306,22 +471,6 @@ void Culler::run_chc(ecs::World& world, const spatial::SceneHierarchy& h) {
   // other node in the frustum is queried, and a query's result decides its node's traversal when it
   // arrives. Visible leaves are drawn at once (batched until the next query), so that later queries
   // test against their depth; their own queries tell the next frame whether they are still visible.
-  auto traverse = [&](spatial::NodeId n) {
-    if (h.is_leaf(n)) {
-      render_leaf(n, h);
-    } else {
-      push_children(n, h);
-    }
-  };
-  auto pull_up = [&](spatial::NodeId n) {
-    // Visibility propagates to the ancestors; the hierarchy has no parent links in its traversal API,
-    // so the parent chain is kept while descending (parent_ below).
-    while (n != spatial::kNullNode && !state(n).visible) {
-      state(n).visible = true;
-      n = parent_[n];
-    }
-  };
-  if (parent_.size() < nodes_.size()) parent_.resize(nodes_.size(), spatial::kNullNode);
   parent_[h.root()] = spatial::kNullNode;
   heap_.push(QueueEntry{0.0f, h.root()});
   while (!heap_.empty() || query_head_ < query_fifo_.size()) {
@@ -336,23 +485,19 @@ void Culler::run_chc(ecs::World& world, const spatial::SceneHierarchy& h) {
         queries_.release(p.query);
       }
       ++query_head_;
-      if (samples > threshold_samples_) {
-        pull_up(p.node);
-        traverse(p.node);
+      if (samples > p.threshold) {
+        const spatial::NodeId node = group_nodes_[p.first];
+        pull_up(node);
+        traverse(node, h);
       }
     }
     if (heap_.empty()) continue;
     const spatial::NodeId n = heap_.top().node;
     heap_.pop();
-    if (n != h.root() && !in_frustum(n, h)) continue;
+    if (culled(n, h)) continue;
     ++stats_.nodes_traversed;
-    for (spatial::NodeId c : h.children(n)) parent_[c] = n;
+    refresh(n, h);
     NodeState& s = state(n);
-    if (s.generation != h.generation(n)) {  // first sight of this node: it starts as visible
-      s = NodeState{};
-      s.generation = h.generation(n);
-      s.last_visited = frame_ - 1;
-    }
     const bool was_visible = s.visible && s.last_visited == frame_ - 1;
     const bool leaf_or_was_invisible = !was_visible || h.is_leaf(n);
     s.visible = false;
@@ -360,14 +505,204 @@ void Culler::run_chc(ecs::World& world, const spatial::SceneHierarchy& h) {
     if (n == h.root() || camera_inside(n, h)) {
       // No trustworthy query: treat as visible now (and for the next frame).
       pull_up(n);
-      traverse(n);
+      traverse(n, h);
       continue;
     }
     if (leaf_or_was_invisible) {
       flush_renders(world);
-      query_fifo_.push_back(Pending{n, issue_query(n, h)});
+      const auto first = static_cast<std::uint32_t>(group_nodes_.size());
+      group_nodes_.push_back(n);
+      query_fifo_.push_back(Pending{issue_query(n, h), first, 1, threshold_of(n, h), false});
     }
-    if (was_visible) traverse(n);
+    if (was_visible) traverse(n, h);
+  }
+  flush_renders(world);
+}
+
+namespace {
+
+// MinSG's keep-probability of a node that has been invisible for `age` frames (DESIGN.md §4):
+// pKeep = 0.99 − 0.7·e^(−age).
+float keep_probability(int age) {
+  return 0.99f - 0.7f * std::exp(-static_cast<float>(age));
+}
+
+}  // namespace
+
+void Culler::issue_invisible_batch(ecs::World& world, const spatial::SceneHierarchy& h) {
+  // Mattausch et al. 2008, §4.2–4.3. The batch of previously invisible nodes is queried at once, after
+  // the visible geometry gathered so far has been drawn. With multiqueries, nodes are ranked by how
+  // likely they are to stay invisible and grouped greedily: a group of k nodes that all stay invisible
+  // with probability P costs 1 + (1 − P)·k queries on average (one, plus k single re-queries when it
+  // fails), and a group grows while k / (1 + (1 − P)·k), the queries saved per query issued, grows.
+  if (i_queue_.empty()) return;
+  flush_renders(world);
+  if (params_.multiqueries) {
+    std::stable_sort(i_queue_.begin(), i_queue_.end(), [&](spatial::NodeId a, spatial::NodeId b) {
+      return state(a).invisible_for > state(b).invisible_for;
+    });
+  }
+  box_cpu_.clear();
+  std::vector<QueryGroup>& groups = groups_;
+  groups.clear();
+  std::size_t i = 0;
+  while (i < i_queue_.size()) {
+    QueryGroup g{static_cast<std::uint32_t>(group_nodes_.size()), 0,
+                 static_cast<std::uint32_t>(box_cpu_.size()), 0, ~std::uint64_t{0}};
+    double p_all = 1.0, best = 0.0;
+    while (i < i_queue_.size()) {
+      const spatial::NodeId n = i_queue_[i];
+      if (g.nodes > 0) {
+        if (!params_.multiqueries || static_cast<int>(g.nodes) >= params_.max_multiquery) break;
+        const double p = p_all * keep_probability(state(n).invisible_for);
+        const double k = g.nodes + 1.0;
+        if (k / (1.0 + (1.0 - p) * k) <= best) break;
+      }
+      p_all *= keep_probability(state(n).invisible_for);
+      const double k = g.nodes + 1.0;
+      best = k / (1.0 + (1.0 - p_all) * k);
+      group_nodes_.push_back(n);
+      add_query_boxes(n, h, params_.tight_bounds);
+      g.threshold = std::min(g.threshold, threshold_of(n, h));
+      ++g.nodes;
+      ++i;
+    }
+    g.boxes = static_cast<std::uint32_t>(box_cpu_.size()) - g.first_box;
+    groups.push_back(g);
+  }
+  i_queue_.clear();
+  const std::uint32_t base = upload_query_boxes();
+  for (const QueryGroup& g : groups) {
+    if (g.nodes > 1) ++stats_.multiqueries;
+    query_fifo_.push_back(
+        Pending{submit_query(base + g.first_box, g.boxes), g.first_node, g.nodes, g.threshold, false});
+  }
+}
+
+void Culler::issue_visible_batch(ecs::World& world, const spatial::SceneHierarchy& h) {
+  // Re-queries of visible leaves that are due (every n_av frames); they were drawn when traversed, so
+  // their answers only decide the next frame.
+  if (v_queue_.empty()) return;
+  flush_renders(world);
+  box_cpu_.clear();
+  const auto first_node = static_cast<std::uint32_t>(group_nodes_.size());
+  for (spatial::NodeId n : v_queue_) {
+    group_nodes_.push_back(n);
+    add_query_boxes(n, h, false);
+  }
+  const std::uint32_t base = upload_query_boxes();
+  for (std::size_t k = 0; k < v_queue_.size(); ++k) {
+    const spatial::NodeId n = v_queue_[k];
+    query_fifo_.push_back(Pending{submit_query(base + static_cast<std::uint32_t>(k), 1),
+                                  first_node + static_cast<std::uint32_t>(k), 1, threshold_of(n, h), true});
+  }
+  v_queue_.clear();
+}
+
+void Culler::handle_result(const Pending& p, std::uint64_t samples, ecs::World& world,
+                           const spatial::SceneHierarchy& h) {
+  (void)world;
+  const bool visible = samples > p.threshold;
+  if (p.count > 1) {
+    // A multiquery that saw something: its nodes are queried one by one (§4.3).
+    if (visible) {
+      for (std::uint32_t k = 0; k < p.count; ++k) i_queue_.push_back(group_nodes_[p.first + k]);
+      const bool multi = params_.multiqueries;
+      params_.multiqueries = false;
+      issue_invisible_batch(world, h);
+      params_.multiqueries = multi;
+    } else {
+      for (std::uint32_t k = 0; k < p.count; ++k) {
+        NodeState& s = state(group_nodes_[p.first + k]);
+        if (s.invisible_for < 0xFFFF) ++s.invisible_for;
+      }
+    }
+    return;
+  }
+  const spatial::NodeId n = group_nodes_[p.first];
+  NodeState& s = state(n);
+  if (!visible) {
+    if (s.invisible_for < 0xFFFF) ++s.invisible_for;
+    return;
+  }
+  s.invisible_for = 0;
+  if (h.is_leaf(n)) s.next_query = frame_ + static_cast<std::uint32_t>(n_av_);
+  pull_up(n);
+  if (!p.visible_check) traverse(n, h);
+}
+
+void Culler::run_chcpp(ecs::World& world, const spatial::SceneHierarchy& h) {
+  // Mattausch, Bittner & Wimmer 2008 (CHC++), Fig. 3: a front-to-back traversal that queues previously
+  // invisible nodes (i-queue, sent in batches of b with multiqueries) and visible leaves due for a
+  // re-query (v-queue, sent whenever the traversal would otherwise wait); visible leaves not due are
+  // assumed visible and drawn without a query.
+  parent_[h.root()] = spatial::kNullNode;
+  heap_.push(QueueEntry{0.0f, h.root()});
+  const std::size_t batch = static_cast<std::size_t>(std::max(1, params_.batch_size));
+  while (!heap_.empty() || query_head_ < query_fifo_.size() || !i_queue_.empty() || !v_queue_.empty()) {
+    while (query_head_ < query_fifo_.size()) {
+      const Pending p = query_fifo_[query_head_];
+      std::uint64_t samples = 0;
+      if (!queries_.poll(p.query, samples)) {
+        if (!heap_.empty()) break;
+        // Nothing to traverse: fill the wait with the queued queries before blocking (§4.4).
+        if (!i_queue_.empty()) {
+          issue_invisible_batch(world, h);
+          continue;
+        }
+        if (!v_queue_.empty()) {
+          issue_visible_batch(world, h);
+          continue;
+        }
+        samples = wait_result(p.query);
+      } else {
+        queries_.release(p.query);
+      }
+      ++query_head_;
+      handle_result(p, samples, world, h);
+    }
+    if (heap_.empty()) {
+      issue_invisible_batch(world, h);
+      issue_visible_batch(world, h);
+      continue;
+    }
+    const spatial::NodeId n = heap_.top().node;
+    heap_.pop();
+    if (culled(n, h)) continue;
+    ++stats_.nodes_traversed;
+    refresh(n, h);
+    NodeState& s = state(n);
+    const bool was_visible = s.visible && s.last_visited == frame_ - 1;
+    s.visible = false;
+    s.last_visited = frame_;
+    if (n == h.root() || camera_inside(n, h)) {
+      pull_up(n);
+      traverse(n, h);
+      continue;
+    }
+    if (!was_visible) {
+      i_queue_.push_back(n);
+      if (i_queue_.size() >= batch) issue_invisible_batch(world, h);
+      continue;
+    }
+    if (h.is_leaf(n)) {
+      if (s.next_query == 0) {
+        // First frame visible: a random first offset in [1, n_av] spreads the re-queries of nodes
+        // that became visible together over the next frames (§4.4). A hash keeps it deterministic.
+        const std::uint32_t hsh = (n * 2654435761u) ^ (s.generation * 40503u);
+        s.next_query = frame_ + 1 + hsh % static_cast<std::uint32_t>(n_av_);
+      }
+      if (frame_ >= s.next_query) {
+        s.next_query = frame_ + static_cast<std::uint32_t>(n_av_);
+        v_queue_.push_back(n);  // its answer decides the next frame; until then it is not visible
+        if (v_queue_.size() >= batch) issue_visible_batch(world, h);
+      } else {
+        pull_up(n);  // assumed visible for this and the next frame
+      }
+      render_leaf(n, h);
+    } else {
+      traverse(n, h);  // a previously visible interior node: opened without a query
+    }
   }
   flush_renders(world);
 }
@@ -388,16 +723,19 @@ void Culler::run_oracle(ecs::World& world, const std::function<void()>& bind_tar
 CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarchy,
                        const render::CameraView& view, const std::function<void()>& bind_target) {
   const auto t0 = Clock::now();
+  const bool was_reset = stats_.coherence_reset;
   stats_ = CullStats{};
+  stats_.coherence_reset = was_reset;
   prepare(world, hierarchy, view);
   double off_clock_ms = 0.0;
   if (params_.algorithm == Algorithm::oracle) {
     const auto t_id = Clock::now();
     run_oracle(world, bind_target);
     off_clock_ms = ms_since(t_id);
+    stats_.off_clock_ms = off_clock_ms;
   }
   renderer_.begin_frame(view);
-  const bool occlusion = params_.algorithm == Algorithm::stop_and_wait || params_.algorithm == Algorithm::chc;
+  const bool occlusion = uses_queries(params_.algorithm);
   if (occlusion && !always_drawn_.empty())
     renderer_.draw_depth(world, view, always_drawn_);  // occluders first
   switch (params_.algorithm) {
@@ -413,6 +751,16 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
     case Algorithm::chc:
       run_chc(world, hierarchy);
       break;
+    case Algorithm::chcpp:
+      run_chcpp(world, hierarchy);
+      break;
+    case Algorithm::adaptive:
+      if (params_.adaptive_on_chcpp) {
+        run_chcpp(world, hierarchy);
+      } else {
+        run_chc(world, hierarchy);
+      }
+      break;
     case Algorithm::oracle:
       break;
   }
@@ -425,7 +773,9 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
   device_.set_state(true, true, true, true);
   ++frame_;
   stats_.cull_ms = ms_since(t0) - stats_.wait_ms - off_clock_ms;
-  return stats_;
+  const CullStats out = stats_;
+  stats_.coherence_reset = false;
+  return out;
 }
 
 void add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer& renderer,

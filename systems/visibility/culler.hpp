@@ -20,6 +20,7 @@
 // are queried with this frame's box, since the hierarchy is refitted before cull().
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <queue>
@@ -32,6 +33,7 @@
 #include "render/renderer.hpp"
 #include "spatial/scene_hierarchy.hpp"
 #include "spatial/spatial_update.hpp"
+#include "visibility/adaptive.hpp"
 #include "visibility/algorithm.hpp"
 
 namespace cw::ecs {
@@ -49,7 +51,32 @@ namespace cw::visibility {
 struct CullParams {
   Algorithm algorithm = Algorithm::chc;
   float threshold_px = 0.0f;  // a node is visible when its query passes more than this many pixels
-  int msaa_samples = 1;       // GL_SAMPLES_PASSED counts samples: the threshold is scaled by this
+  int msaa_samples = 1;       // GL_SAMPLES_PASSED counts samples: every threshold is scaled by this
+
+  // CHC++ (Mattausch, Bittner & Wimmer 2008), also the base of `adaptive`. Defaults are the paper's.
+  int batch_size = 50;       // b: previously invisible nodes gathered before their queries go out
+  int visible_interval = 5;  // n_av: a visible leaf is assumed visible this many frames between queries
+  bool multiqueries = true;  // group invisible nodes into one query, ranked by keep-probability
+  int max_multiquery = 32;   // nodes in one multiquery at most
+  bool tight_bounds = true;  // query interior nodes with their children's boxes ...
+  float tight_bounds_ratio = 1.4f;  // ... while the children's surface area stays ≤ this × the parent's
+
+  // adaptive (Mokhtar 2013) and its extensions; each part switches on and off on its own.
+  bool adaptive_on_chcpp = true;  // false: adaptive runs on CHC instead
+  Lookahead lookahead;
+  Cascade cascade;
+  bool budget = false;  // the frame-budget controller (BudgetController) moves level and look-ahead
+  BudgetController::Config budget_config;
+  bool speed_aware_interval = true;  // n_av shrinks with the ego car's speed and yaw rate
+
+  // A camera that moves further than this in one frame has teleported: temporal coherence is reset.
+  double teleport_m = 100.0;
+};
+
+// What the ego car does this frame, for the adaptive parts: m/s and rad/s.
+struct EgoMotion {
+  double speed_mps = 0.0;
+  double yaw_rate_rps = 0.0;
 };
 
 // Per-frame metrics (DESIGN.md §5). Times are CPU milliseconds.
@@ -60,6 +87,13 @@ struct CullStats {
   std::uint32_t candidates = 0;        // culled entities in the hierarchy
   double cull_ms = 0.0;                // time in cull(), less wait_ms and the oracle's id pass
   double wait_ms = 0.0;                // time blocked on query results
+  double off_clock_ms = 0.0;           // the oracle's id pass: not part of its frame time (issue 8)
+  // The adaptive state this frame (0 when not adaptive).
+  double lookahead_m = 0.0;  // d(v) after the budget controller's scale; 0 = no distance culling
+  int threshold_level = 0;
+  int visible_interval = 0;        // n_av used this frame (CHC++ and adaptive)
+  std::uint32_t multiqueries = 0;  // queries that covered more than one node
+  bool coherence_reset = false;    // the camera teleported (or the caller reset) before this frame
 };
 
 class Culler {
@@ -73,6 +107,15 @@ class Culler {
   bool init(int width, int height, std::string& error);
 
   CullParams& params() { return params_; }
+  // The ego car's motion for this frame (look-ahead distance, speed-aware n_av).
+  void set_motion(const EgoMotion& m) { motion_ = m; }
+  // The measured time of the previous frame, for the budget controller. Without it, the controller
+  // uses the wall time between the starts of consecutive cull() calls.
+  void report_frame_ms(double ms) { reported_frame_ms_ = ms; }
+  // The renderer's fog distance of the scene (m, 0 = none); adaptive look-ahead lowers the fog to d(v)
+  // each frame and restores this otherwise. Read from the renderer at init().
+  void set_scene_fog(double m) { scene_fog_m_ = m; }
+  const BudgetController& budget() const { return budget_; }
 
   // Runs one frame. `bind_target` rebinds the frame's target (the oracle renders ids elsewhere first).
   CullStats cull(ecs::World& world, const spatial::SceneHierarchy& hierarchy, const render::CameraView& view,
@@ -86,6 +129,8 @@ class Culler {
     std::uint32_t generation = 0xFFFFFFFFu;  // of the hierarchy node this state belongs to
     std::uint32_t last_visited = 0;          // frame number
     std::uint32_t last_rendered = 0;         // frame number (a leaf is drawn once per frame)
+    std::uint32_t next_query = 0;            // CHC++: frame at which a visible leaf is queried again
+    std::uint16_t invisible_for = 0;         // CHC++: consecutive frames found invisible (the age)
     bool visible = true;
   };
   struct QueueEntry {
@@ -95,23 +140,50 @@ class Culler {
       return distance > o.distance || (distance == o.distance && node > o.node);
     }
   };
+  // A query in flight: `count` nodes starting at `first` in group_nodes_ (1 for a plain query).
+  struct Pending {
+    gfx::QueryId query;
+    std::uint32_t first;
+    std::uint32_t count;
+    std::uint64_t threshold;  // samples; the smallest over the group's nodes
+    bool visible_check;       // CHC++ re-query of a visible leaf (already drawn)
+  };
+
+  struct QueryGroup {  // one query of an invisible batch, before it is submitted
+    std::uint32_t first_node, nodes, first_box, boxes;
+    std::uint64_t threshold;
+  };
 
   void prepare(ecs::World& world, const spatial::SceneHierarchy& h, const render::CameraView& view);
+  void prepare_adaptive();
   NodeState& state(spatial::NodeId n);
+  void refresh(spatial::NodeId n, const spatial::SceneHierarchy& h);
   bool in_frustum(spatial::NodeId n, const spatial::SceneHierarchy& h) const;
+  bool culled(spatial::NodeId n, const spatial::SceneHierarchy& h) const;  // frustum and look-ahead
   bool camera_inside(spatial::NodeId n, const spatial::SceneHierarchy& h) const;
   float distance2(spatial::NodeId n, const spatial::SceneHierarchy& h) const;
+  std::uint64_t threshold_of(spatial::NodeId n, const spatial::SceneHierarchy& h) const;
   void push_children(spatial::NodeId n, const spatial::SceneHierarchy& h);
+  void add_query_boxes(spatial::NodeId n, const spatial::SceneHierarchy& h, bool tight);
+  std::uint32_t upload_query_boxes();  // box_cpu_ → GPU; returns the first slot; sets the query state
+  gfx::QueryId submit_query(std::uint32_t first_slot, std::uint32_t boxes);
   gfx::QueryId issue_query(spatial::NodeId n, const spatial::SceneHierarchy& h);
   std::uint64_t wait_result(gfx::QueryId q);
   void render_leaf(spatial::NodeId n, const spatial::SceneHierarchy& h);
   void flush_renders(ecs::World& world);
   void mark_visible(ecs::Entity e);
+  void pull_up(spatial::NodeId n);
+  void traverse(spatial::NodeId n, const spatial::SceneHierarchy& h);
+  void issue_invisible_batch(ecs::World& world, const spatial::SceneHierarchy& h);
+  void issue_visible_batch(ecs::World& world, const spatial::SceneHierarchy& h);
+  void handle_result(const Pending& p, std::uint64_t samples, ecs::World& world,
+                     const spatial::SceneHierarchy& h);
 
   void run_none();
   void run_vfc(const spatial::SceneHierarchy& h);
   void run_stop_and_wait(ecs::World& world, const spatial::SceneHierarchy& h);
   void run_chc(ecs::World& world, const spatial::SceneHierarchy& h);
+  void run_chcpp(ecs::World& world, const spatial::SceneHierarchy& h);
   void run_oracle(ecs::World& world, const std::function<void()>& bind_target);
 
   gfx::Device& device_;
@@ -124,13 +196,26 @@ class Culler {
   int loc_view_proj_ = -1;
   CullParams params_;
   CullStats stats_;
+  EgoMotion motion_;
+  BudgetController budget_;
+  double reported_frame_ms_ = -1.0;
+  double scene_fog_m_ = 0.0;
+  bool have_last_start_ = false;
+  std::chrono::steady_clock::time_point last_start_;
   render::CameraView view_;
+  glm::dvec3 last_eye_{0.0};
+  bool have_last_eye_ = false;
   glm::vec4 planes_[6];  // camera-relative, normals pointing inside
   std::uint32_t frame_ = 1;
   std::uint64_t threshold_samples_ = 0;
-  std::uint32_t box_slot_ = 0;  // next instance slot of box_instances_ this frame
+  bool adaptive_ = false;    // this frame runs the adaptive parts
+  double lookahead2_ = 0.0;  // m², 0 = no look-ahead culling
+  int n_av_ = 1;
+  Cascade active_cascade_;  // the cascade this frame (the budget controller may raise the level)
+  float focal_px_ = 1.0f;
   std::uint32_t box_capacity_ = 0;
-  float proxy_slope_ = 0.0f;  // m of query-proxy growth per m of distance
+  std::uint32_t box_slot_ = 0;  // next free instance slot of box_instances_ this frame
+  float proxy_slope_ = 0.0f;    // m of query-proxy growth per m of distance
 
   std::vector<NodeState> nodes_;
   std::vector<ecs::Entity> pending_;       // visible leaves not yet drawn into depth
@@ -139,14 +224,16 @@ class Culler {
   std::vector<ecs::Entity> always_drawn_;  // renderables without Visibility
   std::vector<std::uint32_t> id_pixels_;
   std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>> heap_;
-  struct Pending {
-    spatial::NodeId node;
-    gfx::QueryId query;
-  };
   std::vector<Pending> query_fifo_;
   std::size_t query_head_ = 0;
-  std::vector<spatial::NodeId> parent_;  // by node: the parent it was reached from this frame
+  std::vector<spatial::NodeId> group_nodes_;  // nodes of the queries in flight, by Pending::first
+  std::vector<QueryGroup> groups_;
+  std::vector<gfx::Instance> box_cpu_;    // query boxes of the current batch
+  std::vector<spatial::NodeId> i_queue_;  // CHC++: previously invisible nodes awaiting a query
+  std::vector<spatial::NodeId> v_queue_;  // CHC++: visible leaves due for a re-query
+  std::vector<spatial::NodeId> parent_;   // by node: the parent it was reached from this frame
   std::vector<spatial::NodeId> stack_;
+  std::vector<spatial::NodeId> tight_;  // scratch for tight bounds
 };
 
 // Registers, in order, the systems that keep the hierarchy current and cull: "world_bounds" and

@@ -1,7 +1,7 @@
 # Runs scene SCENE headless for FRAMES frames once per visibility algorithm and checks that every final frame is the same
 # file, byte for byte, as the frame drawn with `none` (llvmpipe renders deterministically; the
 # conservative algorithms and the oracle draw every visible car, and only those are visible).
-foreach(algorithm none vfc stop-and-wait chc oracle)
+foreach(algorithm none vfc stop-and-wait chc chc++ oracle)
   set(dir ${OUT}/${algorithm})
   file(REMOVE_RECURSE ${dir})
   execute_process(COMMAND ${EXE} --headless --frames ${FRAMES} --resolution 320x180 --scene ${SCENE}

@@ -1,2 +1,6 @@
 cw_test(cw_test_visibility gfx culling_test.cpp)
 target_link_libraries(cw_test_visibility PRIVATE cw_visibility cw_assets PkgConfig::EPOXY)
+
+# The adaptive parts as pure functions: look-ahead, threshold bands, n_av, the budget controller.
+cw_test(cw_test_adaptive unit adaptive_test.cpp)
+target_link_libraries(cw_test_adaptive PRIVATE cw_visibility)

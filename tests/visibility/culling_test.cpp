@@ -1,5 +1,5 @@
 // Exactness of the conservative culling algorithms against drawing everything (DESIGN.md §4): with
-// threshold 0 every object-id frame of vfc, stop-and-wait and chc equals the `none` frame, pixel for
+// threshold 0 every object-id frame of vfc, stop-and-wait, chc and chc++ equals the `none` frame, pixel for
 // pixel, over a scripted drive with occluders, moving cars, sharp turns, the camera inside a car's box,
 // and cars entering and leaving the view.
 #include <gtest/gtest.h>
@@ -169,8 +169,8 @@ class CullingTest : public test::GlTest {
 }  // namespace
 
 TEST_F(CullingTest, conservative_algorithms_match_drawing_everything_pixel_for_pixel) {
-  for (visibility::Algorithm a :
-       {visibility::Algorithm::vfc, visibility::Algorithm::stop_and_wait, visibility::Algorithm::chc}) {
+  for (visibility::Algorithm a : {visibility::Algorithm::vfc, visibility::Algorithm::stop_and_wait,
+                                  visibility::Algorithm::chc, visibility::Algorithm::chcpp}) {
     const DriveResult r = drive(a, 300);
     EXPECT_EQ(r.frames_checked, 300u) << visibility::to_string(a);
     EXPECT_GT(r.camera_inside_frames, 0u) << "the drive must pass through a car's box";
@@ -185,6 +185,15 @@ TEST_F(CullingTest, chc_issues_fewer_queries_than_stop_and_wait) {
   ASSERT_EQ(chc.frames_checked, 200u);
   EXPECT_GT(sw.queries, 0u);
   EXPECT_LT(chc.queries, sw.queries);
+}
+
+TEST_F(CullingTest, chcpp_issues_fewer_queries_than_chc) {
+  const DriveResult chc = drive(visibility::Algorithm::chc, 200);
+  const DriveResult chcpp = drive(visibility::Algorithm::chcpp, 200);
+  ASSERT_EQ(chc.frames_checked, 200u);
+  ASSERT_EQ(chcpp.frames_checked, 200u);
+  EXPECT_GT(chcpp.queries, 0u);
+  EXPECT_LT(chcpp.queries, chc.queries);
 }
 
 TEST_F(CullingTest, occlusion_culling_draws_fewer_objects_than_frustum_culling) {

@@ -1,0 +1,604 @@
+#include "bench_culling.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include "gfx/gl_context.hpp"
+#include "road_scene.hpp"
+#include "visibility/culler.hpp"
+#include "visibility/metrics.hpp"
+
+namespace cw::game {
+namespace {
+
+constexpr const char* kUsage = R"(usage: clearway bench culling [options]
+
+Runs every chosen visibility algorithm over the same deterministic drive and measures run time against
+error. Each run rebuilds the scene from the seed, drives --frames frames at one speed (after --warmup
+frames that every run drives too but are not counted) and renders the ground truth off the clock.
+
+options:
+  --scene NAME|FILE     highway (default), hills, town, or a scene .json file
+  --algorithms LIST     comma-separated (default: none,vfc,stop-and-wait,chc,chc++,adaptive,oracle)
+  --speeds LIST         ego speeds in km/h (default: 30,60,90,120,150)
+  --frames N            measured frames per run (default 120)
+  --warmup N            frames driven before measuring (default 10)
+  --resolution WxH      (default 1280x720)
+  --seed N              traffic seed (default: the scene's)
+  --levels LIST         threshold levels for adaptive runs, 1-4 (default: 2)
+  --lookahead on|off    adaptive look-ahead distance culling (default on)
+  --budget MS           adaptive: also hold this frame budget with the controller (default: off)
+  --truth-every K       ground truth on every K-th frame (default 4; 1 = every frame)
+  --replay FILE         replay a recorded input log instead of the autopilot
+  --out DIR             output folder (default: bench_out/culling)
+  --no-plots            do not run gnuplot
+  --help                show this text
+)";
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_sigint(int) {
+  g_interrupted.store(true);
+}
+
+struct Options {
+  std::string scene = "highway";
+  std::vector<visibility::Algorithm> algorithms{visibility::kAlgorithms.begin(),
+                                                visibility::kAlgorithms.end()};
+  std::vector<double> speeds{30, 60, 90, 120, 150};
+  int frames = 120;
+  int warmup = 10;
+  int width = 1280, height = 720;
+  long long seed = -1;
+  std::vector<int> levels{2};
+  bool lookahead = true;
+  double budget_ms = -1.0;
+  int truth_every = 4;
+  std::string replay;
+  std::string out = "bench_out/culling";
+  bool plots = true;
+};
+
+struct Run {
+  visibility::Algorithm algorithm;
+  int level = 0;  // adaptive only; 0 = not applicable
+  bool lookahead = false;
+  double budget_ms = -1.0;
+  double speed_kmh = 0.0;
+  std::vector<visibility::FrameMetrics> frames;
+  std::string label() const {
+    std::string s = visibility::to_string(algorithm);
+    if (algorithm == visibility::Algorithm::adaptive) {
+      s += " L" + std::to_string(level);
+      if (!lookahead) s += " no-la";
+      if (budget_ms > 0) {
+        char b[32];
+        std::snprintf(b, sizeof b, " %.1fms", budget_ms);
+        s += b;
+      }
+    }
+    return s;
+  }
+};
+
+[[noreturn]] void fail(const std::string& msg) {
+  std::fprintf(stderr, "clearway bench culling: %s\nTry 'clearway bench culling --help'.\n", msg.c_str());
+  std::exit(2);
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+double parse_number(const std::string& flag, const std::string& text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) {
+    char range[96];
+    std::snprintf(range, sizeof range, "a number from %g to %g", lo, hi);
+    fail(flag + ": expected " + range + ", got '" + text + "'");
+  }
+  return v;
+}
+
+Options parse(const std::vector<std::string>& args) {
+  Options o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) fail(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else if (a == "--scene") {
+      o.scene = value();
+    } else if (a == "--algorithms") {
+      o.algorithms.clear();
+      for (const std::string& name : split(value())) {
+        visibility::Algorithm alg{};
+        if (!visibility::parse_algorithm(name, alg))
+          fail("--algorithms: expected " + std::string(visibility::algorithm_names()) + ", got '" + name +
+               "'");
+        o.algorithms.push_back(alg);
+      }
+      if (o.algorithms.empty()) fail("--algorithms: expected at least one algorithm");
+    } else if (a == "--speeds") {
+      o.speeds.clear();
+      for (const std::string& v : split(value())) o.speeds.push_back(parse_number("--speeds", v, 0, 400));
+      if (o.speeds.empty()) fail("--speeds: expected at least one speed in km/h");
+    } else if (a == "--frames") {
+      o.frames = static_cast<int>(parse_number("--frames", value(), 1, 1e6));
+    } else if (a == "--warmup") {
+      o.warmup = static_cast<int>(parse_number("--warmup", value(), 0, 1e5));
+    } else if (a == "--resolution") {
+      const std::string v = value();
+      char tail = 0;
+      if (std::sscanf(v.c_str(), "%dx%d%c", &o.width, &o.height, &tail) != 2 || o.width <= 0 || o.height <= 0)
+        fail("--resolution: expected WIDTHxHEIGHT such as 1280x720, got '" + v + "'");
+    } else if (a == "--seed") {
+      o.seed = static_cast<long long>(parse_number("--seed", value(), 0, 4e9));
+    } else if (a == "--levels") {
+      o.levels.clear();
+      for (const std::string& v : split(value()))
+        o.levels.push_back(static_cast<int>(parse_number("--levels", v, 1, visibility::kThresholdLevels)));
+      if (o.levels.empty()) fail("--levels: expected levels from 1 to 4");
+    } else if (a == "--lookahead") {
+      const std::string v = value();
+      if (v != "on" && v != "off") fail("--lookahead: expected on or off, got '" + v + "'");
+      o.lookahead = v == "on";
+    } else if (a == "--budget") {
+      o.budget_ms = parse_number("--budget", value(), 1, 1000);
+    } else if (a == "--truth-every") {
+      o.truth_every = static_cast<int>(parse_number("--truth-every", value(), 1, 1e6));
+    } else if (a == "--replay") {
+      o.replay = value();
+    } else if (a == "--out") {
+      o.out = value();
+    } else if (a == "--no-plots") {
+      o.plots = false;
+    } else {
+      fail("unknown option '" + a + "'");
+    }
+  }
+  return o;
+}
+
+double mean_of(const std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+// The q-quantile by the nearest-rank method.
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
+}
+
+struct Summary {
+  double frame_mean = 0, frame_p50 = 0, frame_p95 = 0, frame_max = 0;
+  double cull = 0, wait = 0, gpu = -1, queries = 0, rendered = 0, triangles = 0, visible = 0;
+  double rendered_cars = 0, visible_cars = 0;
+  double pixel_mean = 0, pixel_max = 0, id_mean = 0, id_max = 0;
+  std::uint64_t popping_events = 0, popping_pixels = 0;
+  std::size_t truth_frames = 0;
+};
+
+Summary summarise(const Run& r) {
+  Summary s;
+  std::vector<double> ft, cull, wait, gpu, q, ren, tri, vis, rc, vc, pe, ie;
+  for (const visibility::FrameMetrics& m : r.frames) {
+    ft.push_back(m.frame_ms);
+    cull.push_back(m.cull_ms);
+    wait.push_back(m.wait_ms);
+    if (m.gpu_ms >= 0) gpu.push_back(m.gpu_ms);
+    q.push_back(m.queries);
+    ren.push_back(m.rendered_objects);
+    tri.push_back(static_cast<double>(m.rendered_triangles));
+    rc.push_back(m.rendered_cars);
+    if (m.has_truth) {
+      vis.push_back(m.visible_objects);
+      vc.push_back(m.visible_cars);
+      pe.push_back(m.pixel_error);
+      ie.push_back(m.id_error);
+      s.popping_events += m.popping_events;
+      s.popping_pixels += m.popping_pixels;
+    }
+  }
+  s.frame_mean = mean_of(ft);
+  s.frame_p50 = quantile(ft, 0.5);
+  s.frame_p95 = quantile(ft, 0.95);
+  s.frame_max = ft.empty() ? 0 : *std::max_element(ft.begin(), ft.end());
+  s.cull = mean_of(cull);
+  s.wait = mean_of(wait);
+  s.gpu = gpu.empty() ? -1.0 : mean_of(gpu);
+  s.queries = mean_of(q);
+  s.rendered = mean_of(ren);
+  s.triangles = mean_of(tri);
+  s.rendered_cars = mean_of(rc);
+  s.visible = mean_of(vis);
+  s.visible_cars = mean_of(vc);
+  s.pixel_mean = mean_of(pe);
+  s.pixel_max = pe.empty() ? 0 : *std::max_element(pe.begin(), pe.end());
+  s.id_mean = mean_of(ie);
+  s.id_max = ie.empty() ? 0 : *std::max_element(ie.begin(), ie.end());
+  s.truth_frames = pe.size();
+  return s;
+}
+
+void progress(std::size_t run, std::size_t runs, const std::string& label, double speed, int frame,
+              int frames) {
+  static const bool tty = isatty(2) != 0;
+  if (!tty) {  // a log file gets one line per finished run
+    if (frame == frames)
+      std::fprintf(stderr, "[%zu/%zu] %s %.0f km/h: %d frames\n", run, runs, label.c_str(), speed, frames);
+    return;
+  }
+  constexpr int kBar = 30;
+  const int filled = frames > 0 ? frame * kBar / frames : kBar;
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.resize(kBar, '.');
+  std::fprintf(stderr, "\r[%zu/%zu] %-18s %5.0f km/h [%s] %d/%d ", run, runs, label.c_str(), speed,
+               bar.c_str(), frame, frames);
+  std::fflush(stderr);
+}
+
+void write_outputs(const Options& o, const SceneDesc& desc, const std::string& gl_renderer,
+                   const std::vector<Run>& runs) {
+  namespace fs = std::filesystem;
+  nlohmann::json j;
+  j["scene"] = desc.name;
+  j["resolution"] = {o.width, o.height};
+  j["frames"] = o.frames;
+  j["warmup_frames"] = o.warmup;
+  j["truth_every"] = o.truth_every;
+  j["seed"] = o.seed >= 0 ? static_cast<std::int64_t>(o.seed) : static_cast<std::int64_t>(desc.traffic_seed);
+  j["gl_renderer"] = gl_renderer;
+  j["runs"] = nlohmann::json::array();
+  std::ofstream csv(fs::path(o.out) / "frames.csv");
+  csv << "run,algorithm,threshold_level,lookahead,budget_ms,speed_kmh,frame,frame_ms,cull_ms,wait_ms,gpu_ms,"
+         "queries,nodes_traversed,rendered_objects,rendered_cars,rendered_triangles,visible_objects,"
+         "visible_cars,id_error,pixel_error,popping_events,popping_pixels\n";
+  for (std::size_t ri = 0; ri < runs.size(); ++ri) {
+    const Run& r = runs[ri];
+    const Summary s = summarise(r);
+    nlohmann::json run;
+    run["algorithm"] = visibility::to_string(r.algorithm);
+    nlohmann::json params;
+    const bool adaptive = r.algorithm == visibility::Algorithm::adaptive;
+    params["threshold_level"] = adaptive ? nlohmann::json(r.level) : nlohmann::json(nullptr);
+    params["lookahead"] = adaptive && r.lookahead;
+    params["budget_ms"] = adaptive && r.budget_ms > 0 ? nlohmann::json(r.budget_ms) : nlohmann::json(nullptr);
+    run["params"] = params;
+    run["speed_kmh"] = r.speed_kmh;
+    run["measured_frames"] = r.frames.size();
+    run["frame_ms"] = {
+        {"mean", s.frame_mean}, {"p50", s.frame_p50}, {"p95", s.frame_p95}, {"max", s.frame_max}};
+    run["cull_ms"] = {{"mean", s.cull}};
+    run["wait_ms"] = {{"mean", s.wait}};
+    run["gpu_ms"] = {{"mean", s.gpu >= 0 ? nlohmann::json(s.gpu) : nlohmann::json(nullptr)}};
+    run["queries"] = {{"mean", s.queries}};
+    run["rendered_objects"] = {{"mean", s.rendered}};
+    run["rendered_cars"] = {{"mean", s.rendered_cars}};
+    run["rendered_triangles"] = {{"mean", s.triangles}};
+    run["visible_objects"] = {{"mean", s.visible}};
+    run["visible_cars"] = {{"mean", s.visible_cars}};
+    run["pixel_error"] = {{"mean", s.pixel_mean}, {"max", s.pixel_max}};
+    run["id_error"] = {{"mean", s.id_mean}, {"max", s.id_max}};
+    run["popping"] = {{"events", s.popping_events}, {"pixels", s.popping_pixels}};
+    run["truth_frames"] = s.truth_frames;
+    run["renderables"] = r.frames.empty() ? 0u : r.frames.front().candidates;
+    j["runs"].push_back(run);
+    for (std::size_t k = 0; k < r.frames.size(); ++k) {
+      const visibility::FrameMetrics& m = r.frames[k];
+      char line[512];
+      std::snprintf(line, sizeof line,
+                    "%zu,%s,%d,%d,%g,%g,%zu,%.4f,%.4f,%.4f,%.4f,%u,%u,%u,%u,%llu,%s,%s,%s,%s,%s,%s\n", ri,
+                    visibility::to_string(r.algorithm), adaptive ? r.level : 0,
+                    adaptive && r.lookahead ? 1 : 0, adaptive && r.budget_ms > 0 ? r.budget_ms : 0.0,
+                    r.speed_kmh, k, m.frame_ms, m.cull_ms, m.wait_ms, m.gpu_ms, m.queries, m.nodes_traversed,
+                    m.rendered_objects, m.rendered_cars,
+                    static_cast<unsigned long long>(m.rendered_triangles),
+                    m.has_truth ? std::to_string(m.visible_objects).c_str() : "",
+                    m.has_truth ? std::to_string(m.visible_cars).c_str() : "",
+                    m.has_truth ? std::to_string(m.id_error).c_str() : "",
+                    m.has_truth ? std::to_string(m.pixel_error).c_str() : "",
+                    m.has_truth ? std::to_string(m.popping_events).c_str() : "",
+                    m.has_truth ? std::to_string(m.popping_pixels).c_str() : "");
+      csv << line;
+    }
+  }
+  std::ofstream(fs::path(o.out) / "results.json") << j.dump(2) << "\n";
+}
+
+// The markdown table: one row per run, its frame time and its ratios (median frame times) to none,
+// vfc and oracle at the same speed; > 1 means faster than the reference.
+void print_table(const std::vector<Run>& runs) {
+  std::map<std::pair<double, visibility::Algorithm>, double> ref;
+  std::vector<Summary> sums;
+  for (const Run& r : runs) {
+    sums.push_back(summarise(r));
+    if (r.algorithm == visibility::Algorithm::none || r.algorithm == visibility::Algorithm::vfc ||
+        r.algorithm == visibility::Algorithm::oracle)
+      ref[{r.speed_kmh, r.algorithm}] = sums.back().frame_p50;
+  }
+  auto ratio = [&](double speed, visibility::Algorithm a, double p50) -> std::string {
+    const auto it = ref.find({speed, a});
+    if (it == ref.end() || p50 <= 0) return "–";
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f×", it->second / p50);
+    return b;
+  };
+  std::printf(
+      "\n| algorithm | km/h | frame ms p50 | fps (p50) | cull ms | queries | rendered | visible | pixel err "
+      "%% | popping | vs none | vs vfc | vs oracle "
+      "|\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+      "---:|\n");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Run& r = runs[i];
+    const Summary& s = sums[i];
+    std::printf("| %s | %.0f | %.2f | %.1f | %.3f | %.0f | %.0f | %.0f | %.4f | %llu | %s | %s | %s |\n",
+                r.label().c_str(), r.speed_kmh, s.frame_p50, s.frame_p50 > 0 ? 1000.0 / s.frame_p50 : 0.0,
+                s.cull, s.queries, s.rendered, s.visible, 100.0 * s.pixel_mean,
+                static_cast<unsigned long long>(s.popping_events),
+                ratio(r.speed_kmh, visibility::Algorithm::none, s.frame_p50).c_str(),
+                ratio(r.speed_kmh, visibility::Algorithm::vfc, s.frame_p50).c_str(),
+                ratio(r.speed_kmh, visibility::Algorithm::oracle, s.frame_p50).c_str());
+  }
+}
+
+// gnuplot script and data for the five plots of issue 9.
+void write_plots(const Options& o, const SceneDesc& desc, const std::vector<Run>& runs) {
+  namespace fs = std::filesystem;
+  const fs::path dir(o.out);
+  std::vector<Summary> sums;
+  for (const Run& r : runs) sums.push_back(summarise(r));
+  // Runs by label, one data block per label (gnuplot index), sorted by speed.
+  std::vector<std::string> labels;
+  for (const Run& r : runs) {
+    if (std::find(labels.begin(), labels.end(), r.label()) == labels.end()) labels.push_back(r.label());
+  }
+  {
+    std::ofstream f(dir / "by_speed.dat");
+    for (const std::string& l : labels) {
+      f << "\"" << l << "\"\n";
+      std::vector<std::size_t> idx;
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        if (runs[i].label() == l) idx.push_back(i);
+      }
+      std::sort(idx.begin(), idx.end(),
+                [&](std::size_t a, std::size_t b) { return runs[a].speed_kmh < runs[b].speed_kmh; });
+      for (std::size_t i : idx) {
+        const Summary& s = sums[i];
+        f << runs[i].speed_kmh << " " << s.rendered_cars << " "
+          << (s.frame_mean > 0 ? 1000.0 / s.frame_mean : 0) << " " << s.visible_cars << " " << s.frame_mean
+          << " " << 100.0 * s.pixel_mean << "\n";
+      }
+      f << "\n\n";
+    }
+  }
+  {
+    // Frame time against pixel error: every run, and the Pareto front (no other run is both faster and
+    // more accurate).
+    std::ofstream f(dir / "pareto.dat");
+    for (const std::string& l : labels) {
+      f << "\"" << l << "\"\n";
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        if (runs[i].label() == l) f << 100.0 * sums[i].pixel_mean << " " << sums[i].frame_mean << "\n";
+      }
+      f << "\n\n";
+    }
+    std::vector<std::size_t> idx(runs.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+      return sums[a].pixel_mean < sums[b].pixel_mean ||
+             (sums[a].pixel_mean == sums[b].pixel_mean && sums[a].frame_mean < sums[b].frame_mean);
+    });
+    std::ofstream front(dir / "front.dat");
+    double best = INFINITY;
+    for (std::size_t i : idx) {
+      if (sums[i].frame_mean < best) {
+        best = sums[i].frame_mean;
+        front << 100.0 * sums[i].pixel_mean << " " << sums[i].frame_mean << "\n";
+      }
+    }
+  }
+  // Per-frame plots at the middle speed.
+  const double mid = o.speeds[o.speeds.size() / 2];
+  {
+    std::ofstream f(dir / "per_frame.dat");
+    for (const std::string& l : labels) {
+      for (const Run& r : runs) {
+        if (r.label() != l || r.speed_kmh != mid) continue;
+        f << "\"" << l << "\"\n";
+        for (std::size_t k = 0; k < r.frames.size(); ++k) {
+          const visibility::FrameMetrics& m = r.frames[k];
+          f << k << " " << m.rendered_cars << " " << (m.frame_ms > 0 ? 1000.0 / m.frame_ms : 0) << " "
+            << m.queries << "\n";
+        }
+        f << "\n\n";
+      }
+    }
+  }
+  const std::string title = desc.name + ", " + std::to_string(o.width) + "x" + std::to_string(o.height);
+  std::ofstream gp(dir / "plots.gp");
+  gp << "set terminal pngcairo size 1100,700 font 'Sans,11'\nset key outside right\nset grid\n"
+     << "set datafile separator whitespace\n"
+     << "set output '" << (dir / "pareto.png").string() << "'\n"
+     << "set title 'Frame time against pixel error (" << title << ")'\n"
+     << "set xlabel 'pixel error (% of pixels differing > 8/255 from none)'\nset ylabel 'frame time (ms)'\n"
+     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "pareto.dat").string()
+     << "' index i using 1:2 with points pt 7 ps 1.5 title columnheader(1), '" << (dir / "front.dat").string()
+     << "' using 1:2 with lines lw 2 lc rgb 'black' title 'Pareto front'\n"
+     << "set output '" << (dir / "rendered_vs_speed.png").string() << "'\n"
+     << "set title 'Rendered cars against car speed (" << title << ")'\n"
+     << "set xlabel 'ego car speed (km/h)'\nset ylabel 'rendered cars per frame'\n"
+     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "by_speed.dat").string()
+     << "' index i using 1:2 with linespoints lw 2 title columnheader(1)\n"
+     << "set output '" << (dir / "fps_vs_speed.png").string() << "'\n"
+     << "set title 'Frame rate against car speed (" << title << ")'\n"
+     << "set xlabel 'ego car speed (km/h)'\nset ylabel 'frames per second (1000 / mean frame ms)'\n"
+     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "by_speed.dat").string()
+     << "' index i using 1:3 with linespoints lw 2 title columnheader(1)\n"
+     << "set output '" << (dir / "frames.png").string() << "'\n"
+     << "set multiplot layout 2,1 title 'Rendered cars and frame rate per frame at " << mid << " km/h ("
+     << title << ")'\nset xlabel 'frame'\nset ylabel 'rendered cars'\n"
+     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "per_frame.dat").string()
+     << "' index i using 1:2 with lines lw 1.5 title columnheader(1)\n"
+     << "set ylabel 'frames per second'\n"
+     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "per_frame.dat").string()
+     << "' index i using 1:3 with lines lw 1.5 title columnheader(1)\nunset multiplot\n"
+     << "set output '" << (dir / "queries.png").string() << "'\n"
+     << "set title 'Occlusion queries per frame at " << mid << " km/h (" << title << ")'\n"
+     << "set xlabel 'frame'\nset ylabel 'queries issued'\n"
+     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "per_frame.dat").string()
+     << "' index i using 1:4 with lines lw 1.5 title columnheader(1)\n";
+  gp.close();
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    std::printf(
+        "bench: gnuplot is not installed, so no plots were drawn (%s has the script; 'make setup' "
+        "installs gnuplot-nox)\n",
+        (dir / "plots.gp").string().c_str());
+    return;
+  }
+  const std::string cmd =
+      "gnuplot '" + (dir / "plots.gp").string() + "' 2>'" + (dir / "gnuplot.log").string() + "'";
+  if (std::system(cmd.c_str()) != 0) {
+    std::printf("bench: gnuplot failed; see %s\n", (dir / "gnuplot.log").string().c_str());
+  } else {
+    std::printf(
+        "bench: plots in %s: pareto.png rendered_vs_speed.png fps_vs_speed.png frames.png queries.png\n",
+        o.out.c_str());
+  }
+}
+
+}  // namespace
+
+int bench_culling_main(const std::vector<std::string>& args) {
+  const Options o = parse(args);
+  if (!o.replay.empty()) {
+    fail(
+        "--replay: replaying recorded input needs the player's car (the physics and input issues); "
+        "drives are the autopilot's until then");
+  }
+  SceneDesc desc;
+  std::string error;
+  if (!resolve_scene(o.scene, desc, error)) {
+    std::fprintf(stderr, "clearway bench culling: %s\n", error.c_str());
+    return 1;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) {
+    std::fprintf(stderr, "clearway bench culling: cannot create '%s': %s\n", o.out.c_str(),
+                 ec.message().c_str());
+    return 1;
+  }
+  gfx::ContextDesc cd;
+  cd.width = o.width;
+  cd.height = o.height;
+  cd.headless = true;
+  auto gl = gfx::GlContext::create(cd, error);
+  if (!gl) {
+    std::fprintf(stderr, "clearway bench culling: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("bench culling: scene %s, %dx%d, %d frames (+%d warm-up) per run, GL renderer: %s\n",
+              desc.name.c_str(), o.width, o.height, o.frames, o.warmup, gl->renderer().c_str());
+
+  std::vector<Run> plan;
+  for (double speed : o.speeds) {
+    for (visibility::Algorithm a : o.algorithms) {
+      if (a != visibility::Algorithm::adaptive) {
+        plan.push_back(Run{a, 0, false, -1.0, speed, {}});
+        continue;
+      }
+      for (int level : o.levels) plan.push_back(Run{a, level, o.lookahead, -1.0, speed, {}});
+      if (o.budget_ms > 0) plan.push_back(Run{a, o.levels.front(), o.lookahead, o.budget_ms, speed, {}});
+    }
+  }
+  std::signal(SIGINT, on_sigint);
+  std::vector<Run> done;
+  for (std::size_t ri = 0; ri < plan.size() && !g_interrupted.load(); ++ri) {
+    Run run = plan[ri];
+    RoadSceneOptions ro;
+    ro.algorithm = run.algorithm;
+    ro.ego_speed_kmh = run.speed_kmh;
+    ro.traffic_seed = o.seed;
+    std::unique_ptr<RoadScene> scene = RoadScene::create(*gl, desc, ro, error);
+    if (!scene) {
+      std::fprintf(stderr, "\nclearway bench culling: %s\n", error.c_str());
+      return 1;
+    }
+    visibility::CullParams& p = scene->cull_params();
+    p.algorithm = run.algorithm;
+    p.threshold_px = 0.0f;
+    if (run.algorithm == visibility::Algorithm::adaptive) {
+      p.cascade.level = run.level;
+      p.lookahead.enabled = run.lookahead;
+      p.budget = run.budget_ms > 0;
+      if (p.budget) p.budget_config.budget_ms = run.budget_ms;
+    }
+    visibility::GpuTimer gpu;
+    const std::int64_t frame_ns = 1'000'000'000 / 60;
+    for (int k = 0; k < o.warmup + o.frames && !g_interrupted.load(); ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      gpu.begin();
+      scene->frame(frame_ns);
+      gpu.end();
+      gl->present();  // headless: glFinish, so the frame's rasterisation is on the clock
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (k < o.warmup) {
+        scene->report_frame_ms(ms - scene->metrics().off_clock_ms);
+        continue;
+      }
+      // Off the clock from here.
+      visibility::FrameMetrics m = scene->metrics();
+      m.frame_ms = ms - m.off_clock_ms;  // the oracle's id pass is off the clock (issue 8)
+      scene->report_frame_ms(m.frame_ms);
+      m.gpu_ms = gpu.latest_ms(true);
+      const int measured = k - o.warmup;
+      if (measured % o.truth_every == 0 && !scene->measure_truth(m, error)) {
+        std::fprintf(stderr, "\nclearway bench culling: %s\n", error.c_str());
+        return 1;
+      }
+      run.frames.push_back(m);
+      if (measured % 10 == 0 || measured + 1 == o.frames)
+        progress(ri + 1, plan.size(), run.label(), run.speed_kmh, measured + 1, o.frames);
+    }
+    if (!run.frames.empty()) done.push_back(std::move(run));  // an interrupted run keeps its frames
+  }
+  std::fprintf(stderr, "\n");
+  if (g_interrupted.load())
+    std::printf("bench culling: interrupted; writing the %zu run(s) measured so far\n", done.size());
+  write_outputs(o, desc, gl->renderer(), done);
+  print_table(done);
+  if (o.plots && !done.empty()) write_plots(o, desc, done);
+  std::printf("bench culling: wrote %s/results.json and %s/frames.csv\n", o.out.c_str(), o.out.c_str());
+  return g_interrupted.load() ? 130 : 0;
+}
+
+}  // namespace cw::game
