@@ -74,8 +74,7 @@ void InputDeviceManager::drop_wheel(double now_s, const PolledDevices& polled) {
   next_scan_s_ = now_s + options_.rescan_interval_s;
 }
 
-void InputDeviceManager::scan_for_wheel(double now_s, const PolledDevices& polled) {
-  (void)polled;
+void InputDeviceManager::scan_for_wheel(double now_s) {
   next_scan_s_ = now_s + options_.rescan_interval_s;
   const std::vector<HidDeviceInfo> devices = hid_->enumerate();
   // Forget paths that are gone, so a replugged device is tried (and switched) again.
@@ -151,7 +150,7 @@ DriverInput InputDeviceManager::wheel_input() {
 
 DriverInput InputDeviceManager::update(const PolledDevices& polled, double now_s, float dt) {
   if (wheel_ && !wheel_->poll()) drop_wheel(now_s, polled);
-  if (!wheel_ && hid_ != nullptr && now_s >= next_scan_s_) scan_for_wheel(now_s, polled);
+  if (!wheel_ && hid_ != nullptr && now_s >= next_scan_s_) scan_for_wheel(now_s);
 
   // GLFW joysticks appear and vanish between frames; report the change when it matters to the driver.
   const bool has_gamepad = polled.gamepad.has_value(), has_joystick = polled.joystick.has_value();

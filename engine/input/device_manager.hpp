@@ -79,7 +79,7 @@ class InputDeviceManager {
 
  private:
   void raise(std::string message, double now_s);
-  void scan_for_wheel(double now_s, const PolledDevices& polled);
+  void scan_for_wheel(double now_s);
   void drop_wheel(double now_s, const PolledDevices& polled);
   DriverInput wheel_input();
   const char* fallback_name(const PolledDevices& polled) const;

@@ -16,7 +16,7 @@
 //                        "range_deg": 900},
 //     "keyboard": {"steer_rate": 2.5, "return_rate": 4.0, "pedal_rate": 6.0},
 //     "gamepad":  {"dead_zone": 0.1},
-//     "joystick": {"steer_axis": 0, "throttle_axis": 1, "brake_axis": 2, "clutch_axis": -1,
+//     "joystick": {"steer_axis": 0, "throttle_axis": 2, "brake_axis": 3, "clutch_axis": 1,
 //                  "pedals_inverted": true}
 //   }
 #pragma once
@@ -49,13 +49,15 @@ struct GamepadSettings {
   float dead_zone = 0.1f;  // of the left stick's X axis
 };
 
-// Generic joystick (GLFW joystick axes, -1..1). An axis index of -1 means "not present".
+// Generic joystick (GLFW joystick axes, -1..1). An axis index of -1 means "not present". The defaults fit
+// a wheel that hidapi cannot open (e.g. no permission on its hidraw node) but the kernel drives: GLFW lists
+// evdev axes in code order, X (wheel), Y (clutch), Z (throttle), Rz (brake), as hid-lg4ff's wheels do.
 struct JoystickSettings {
   int steer_axis = 0;
-  int throttle_axis = 1;
-  int brake_axis = 2;
-  int clutch_axis = -1;
-  bool pedals_inverted = true;  // most pedal sets read +1 released
+  int throttle_axis = 2;
+  int brake_axis = 3;
+  int clutch_axis = 1;
+  bool pedals_inverted = true;  // the pedal reads +1 released, -1 floored
 };
 
 struct InputConfig {

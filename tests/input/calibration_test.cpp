@@ -111,7 +111,7 @@ TEST(Joystick, Configured_axes_and_inverted_pedals) {
   InputConfig cfg;
   cfg.throttle.dead_zone = 0.0f;
   JoystickState j;
-  j.axes = {0.5f, -1.0f, 1.0f};  // steer, throttle floored (inverted: -1 pressed), brake released
+  j.axes = {0.5f, 1.0f, -1.0f, 1.0f};  // steer, clutch released, throttle floored (-1), brake released
   j.buttons = {false, true};
   const DriverInput in = map_joystick(j, cfg.joystick, cfg, edges);
   EXPECT_FLOAT_EQ(in.steer, 0.5f);
@@ -133,7 +133,7 @@ TEST(InputConfig, Round_trip_through_a_file) {
   c.force_feedback.range_deg = 540;
   c.keyboard.steer_rate = 3.0f;
   c.gamepad.dead_zone = 0.2f;
-  c.joystick.clutch_axis = 3;
+  c.joystick.clutch_axis = -1;
   const auto dir = std::filesystem::temp_directory_path() / "cw_input_config_test";
   std::filesystem::remove_all(dir);
   const std::string path = (dir / "clearway" / "input.json").string();
@@ -152,7 +152,7 @@ TEST(InputConfig, Round_trip_through_a_file) {
   EXPECT_EQ(back.config.force_feedback.range_deg, 540);
   EXPECT_EQ(back.config.keyboard.steer_rate, 3.0f);
   EXPECT_EQ(back.config.gamepad.dead_zone, 0.2f);
-  EXPECT_EQ(back.config.joystick.clutch_axis, 3);
+  EXPECT_EQ(back.config.joystick.clutch_axis, -1);
   std::filesystem::remove_all(dir);
 }
 

@@ -279,3 +279,15 @@ TEST(DeviceManager, H_shifter_gear_select_appears_only_once_a_gear_was_engaged) 
   hid.push_report(kG29Path, g29_report(0x8000, 0xff));
   EXPECT_EQ(m.update({}, 0.04, 0.016f).gear_select, 0);
 }
+
+TEST(HidapiBackend, Enumerates_without_hardware_and_refuses_a_bad_path) {
+  // The real backend on a machine with no wheel: no crash, an empty (or wheel-only) list, a clear error.
+  auto hid = make_hidapi_backend();
+  for (const HidDeviceInfo& d : hid->enumerate())
+    EXPECT_TRUE(d.vendor_id == kVendorLogitech || d.vendor_id == kVendorThrustmaster);
+  std::string error;
+  HidDeviceInfo missing;
+  missing.path = "/dev/hidraw-does-not-exist";
+  EXPECT_EQ(hid->open(missing, &error), nullptr);
+  EXPECT_NE(error.find("/dev/hidraw-does-not-exist: cannot open"), std::string::npos) << error;
+}
