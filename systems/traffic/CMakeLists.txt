@@ -7,6 +7,8 @@ add_library(cw_traffic STATIC
   simulation.cpp
   ring.cpp
   bench.cpp
+  spawner.cpp
+  traffic_system.cpp
 )
 target_include_directories(cw_traffic PUBLIC ${PROJECT_SOURCE_DIR}/systems)
 target_link_libraries(cw_traffic PUBLIC cw_core cw_road glm::glm)

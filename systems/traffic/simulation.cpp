@@ -314,8 +314,9 @@ bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
   const int n = lane[c];
   const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
   const VehicleParams& p = par(c);
-  // The move must end in this lane section, where the two lanes run side by side.
-  if (li.length - u[c] < v[c] * p.lane_change_s + 10.0) return false;
+  // The move must end in this lane section, where the two lanes run side by side, except off a lane
+  // that ends here: there the car leaves the ending lane behind as it crosses into the next section.
+  if (!li.next.empty() && li.length - u[c] < v[c] * p.lane_change_s + 10.0) return false;
   if (u[c] < len[c]) return false;  // the rear is still in the lane before
 
   const Leader old_leader = find_leader(c, n, j + 1, u[c]);
@@ -565,7 +566,8 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
         .append(") or a non-finite s");
     return {};
   }
-  if (!(std::isfinite(speed) && speed >= 0.0) || static_cast<int>(vtype) >= kVehicleTypes) {
+  if (!(std::isfinite(speed) && (speed >= 0.0 || speed == kMatchTraffic)) ||
+      static_cast<int>(vtype) >= kVehicleTypes) {
     error = "traffic: spawn: speed must be finite and not negative, the type car or van";
     return {};
   }
@@ -586,6 +588,23 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
     s.free_slot(c);
     error = "traffic: spawn: the place overlaps another car";
     return {};
+  }
+  if (speed == kMatchTraffic) {
+    // The steady IDM speed for the gap ahead, no faster than the leader plus what it can close
+    // comfortably, and no faster than desired.
+    // As fast as the car behind, so that it need not brake, when the gap ahead allows.
+    double v_new = std::max(s.v0[c], f.car != kNone ? s.v[f.car] : 0.0);
+    if (l.gap < kInf) {
+      v_new = std::min(v_new, idm_equilibrium_speed(p.idm, s.v0[c], l.gap));
+      v_new = std::min(v_new, l.speed + std::sqrt(2.0 * p.idm.b * std::max(0.0, l.gap - p.idm.s0)));
+    }
+    s.v[c] = std::max(0.0, v_new);
+    if (f.car != kNone && s.is_ai(f.car) &&
+        s.idm(f.car, {f.gap, s.v[c]}) < -p.mobil.b_safe) {  // the follower would brake too hard
+      s.free_slot(c);
+      error = "traffic: spawn: the car behind could not brake in time";
+      return {};
+    }
   }
   s.lists[static_cast<std::size_t>(n)].insert(
       s.lists[static_cast<std::size_t>(n)].begin() + static_cast<std::ptrdiff_t>(k), c);

@@ -57,6 +57,9 @@ struct TrafficConfig {
   double ego_length = 4.6;       // m, the player's car
 };
 
+// spawn(): choose the speed that fits the traffic at the place.
+inline constexpr double kMatchTraffic = -1.0;
+
 // A handle to a car: slot index plus generation.
 struct CarId {
   std::uint32_t index = 0xffffffffu;
@@ -93,9 +96,12 @@ class TrafficSim {
   TrafficSim& operator=(const TrafficSim&) = delete;
 
   // ---- cars --------------------------------------------------------------------------------------
-  // A new AI car with its front bumper at `at` (a driving lane) and speed (m/s). An invalid CarId, with
-  // `error` set, for an unknown or non-driving lane, a non-finite or negative speed, or a place that
-  // overlaps another car in that lane (a bumper gap below `min_gap` m).
+  // A new AI car with its front bumper at `at` (a driving lane) and speed (m/s), or with speed
+  // kMatchTraffic the larger of its desired speed and the follower's speed, capped by the IDM
+  // equilibrium speed for the gap ahead and by the leader's speed plus what braking at b closes; then a
+  // place where the car behind would brake harder than b_safe is refused.
+  // An invalid CarId, with `error` set, for an unknown or non-driving lane, a non-finite or negative
+  // speed, or a place that overlaps another car in that lane (a bumper gap below `min_gap` m).
   CarId spawn(const road::LanePosition& at, VehicleType type, double speed, std::string& error,
               double min_gap = 0.5);
   bool despawn(CarId id);

@@ -4,6 +4,8 @@ cw_test(cw_test_traffic unit
   idm_test.cpp
   ring_test.cpp
   mobil_test.cpp
+  lane_end_test.cpp
+  traffic_system_test.cpp
 )
 target_link_libraries(cw_test_traffic PRIVATE cw_traffic cw_road)
 target_compile_definitions(cw_test_traffic PRIVATE CW_ROAD_ASSETS="${PROJECT_SOURCE_DIR}/assets/roads")

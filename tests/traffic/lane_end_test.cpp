@@ -1,0 +1,111 @@
+// Lane ends, speed limits, the player's car and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "traffic/idm.hpp"
+#include "traffic_fixture.hpp"
+
+namespace cw::traffic {
+namespace {
+
+constexpr double kDt = 1.0 / 120;
+
+TEST(LaneEnd, Car_stops_before_a_dead_end) {
+  // A dead end is a stopped obstacle at the lane's end minus stop_margin: IDM brings the car to rest
+  // between stop_margin and stop_margin + s0 + a little before it.
+  test::World w(test::straight_xodr(1000, 1), test::exact_config());
+  ASSERT_TRUE(w.sim);
+  const CarId car = w.spawn(0, -1, 100, 30.0);
+  double max_s = 0;
+  for (int i = 0; i < 120 * 120; ++i) {
+    w.sim->step(kDt);
+    max_s = std::max(max_s, w.state(car).position.s);
+  }
+  EXPECT_NEAR(w.state(car).speed, 0.0, 1e-3);
+  EXPECT_LT(max_s, 1000.0 - 1.0);
+  EXPECT_GT(w.state(car).position.s, 1000.0 - 1.0 - 2.0 - 1.0);
+}
+
+TEST(LaneEnd, Car_on_an_ending_lane_merges_off_it_and_drives_on) {
+  test::World w(test::straight_xodr(3000, 2, 800), test::exact_config());
+  ASSERT_TRUE(w.sim);
+  const CarId car = w.spawn(0, -2, 100, 25.0);
+  for (int i = 0; i < 120 * 60; ++i) w.sim->step(kDt);
+  const CarState st = w.state(car);
+  EXPECT_EQ(st.position.lane, -1);
+  EXPECT_GT(st.position.s, 1200.0);
+}
+
+TEST(LaneEnd, Merging_car_waits_for_a_gap_in_a_queue_and_nobody_collides) {
+  TrafficConfig c = test::exact_config();
+  test::World w(test::straight_xodr(4000, 2, 800), c);
+  ASSERT_TRUE(w.sim);
+  for (int i = 0; i < 12; ++i) w.spawn(0, -1, 100 + 45.0 * i, 20.0);
+  for (int i = 0; i < 6; ++i) w.spawn(0, -2, 150 + 60.0 * i, 20.0);
+  for (int i = 0; i < 120 * 120; ++i) {
+    w.sim->step(kDt);
+    ASSERT_EQ(w.sim->count_collisions(), 0u) << "step " << i;
+  }
+  std::vector<CarId> ids;
+  w.sim->cars(ids);
+  int past = 0;
+  for (const CarId id : ids) {
+    const CarState st = w.state(id);
+    if (st.position.s > 810.0 || st.position.section == 1) ++past;
+  }
+  EXPECT_EQ(past, 18);  // every car got past the lane end
+}
+
+TEST(SpeedLimit, Free_car_settles_at_the_road_speed_limit) {
+  test::World w(test::straight_xodr(20000, 1), test::exact_config());
+  ASSERT_TRUE(w.sim);
+  ASSERT_TRUE(w.sim->set_speed_limit(0, 20.0));
+  EXPECT_FALSE(w.sim->set_speed_limit(0, std::nan("")));
+  EXPECT_FALSE(w.sim->set_speed_limit(5, 20.0));
+  const CarId car = w.spawn(0, -1, 100, 30.0);
+  for (int i = 0; i < 120 * 90; ++i) w.sim->step(kDt);
+  EXPECT_NEAR(w.state(car).speed, 20.0, 0.2);
+}
+
+TEST(Ego, Ai_car_stops_behind_the_stopped_player_and_keeps_its_distance) {
+  test::World w(test::straight_xodr(3000, 1), test::exact_config());
+  ASSERT_TRUE(w.sim);
+  const CarId car = w.spawn(0, -1, 100, 25.0);
+  for (int i = 0; i < 120 * 60; ++i) {
+    ASSERT_TRUE(w.sim->set_ego(road::LanePosition{0, 0, -1, 600.0}, 0.0));
+    w.sim->step(kDt);
+  }
+  const double gap = 600.0 - w.sim->config().ego_length - w.state(car).position.s;
+  EXPECT_GT(gap, 0.0);
+  EXPECT_LT(gap, 4.0);                // ≈ s0 = 2 m
+  EXPECT_EQ(w.sim->car_count(), 1u);  // the ego is not an AI car
+}
+
+TEST(BadInput, Unknown_lanes_nan_and_overlaps_are_refused_with_a_message) {
+  test::World w(test::straight_xodr(1000, 1));
+  ASSERT_TRUE(w.sim);
+  std::string error;
+  EXPECT_FALSE(w.sim->spawn(road::LanePosition{0, 0, -7, 10.0}, VehicleType::car, 10.0, error).valid());
+  EXPECT_NE(error.find("no driving lane"), std::string::npos) << error;
+  EXPECT_FALSE(w.sim->spawn(road::LanePosition{4, 0, -1, 10.0}, VehicleType::car, 10.0, error).valid());
+  EXPECT_FALSE(
+      w.sim->spawn(road::LanePosition{0, 0, -1, std::nan("")}, VehicleType::car, 10.0, error).valid());
+  EXPECT_FALSE(
+      w.sim->spawn(road::LanePosition{0, 0, -1, 10.0}, VehicleType::car, std::nan(""), error).valid());
+  const CarId a = w.spawn(0, -1, 100, 10.0);
+  EXPECT_FALSE(w.sim->spawn(road::LanePosition{0, 0, -1, 102.0}, VehicleType::car, 10.0, error).valid());
+  EXPECT_NE(error.find("overlaps"), std::string::npos) << error;
+  EXPECT_TRUE(w.sim->despawn(a));
+  EXPECT_FALSE(w.sim->despawn(a));  // stale id
+  CarState st;
+  EXPECT_FALSE(w.sim->state(a, st));
+  w.sim->step(std::nan(""));  // ignored
+  road::RoadNetwork empty;
+  const road::LaneGraph graph(empty);
+  EXPECT_EQ(TrafficSim::create(empty, graph, TrafficConfig{}, error), nullptr);
+  EXPECT_NE(error.find("no driving lane"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace cw::traffic
