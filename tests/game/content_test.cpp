@@ -150,6 +150,22 @@ TEST(VehicleDef, shipped_definitions_name_nodes_of_their_models) {
                                   model, error))
         << error;
     EXPECT_TRUE(content::check_vehicle_nodes(def, model, error)) << error;
+    // Each ships its physics: the model builds and its wheels follow the definition's wheels.
+    ASSERT_TRUE(def.has_physics) << name;
+    const auto sim = content::vehicle_model(def, error);
+    ASSERT_TRUE(sim) << error;
+    ASSERT_EQ(sim->params.wheels.size(), def.wheels.size());
+    for (std::size_t i = 0; i < def.wheels.size(); ++i) {
+      EXPECT_EQ(sim->params.wheels[i].steered, def.wheels[i].steered);
+      EXPECT_EQ(sim->params.wheels[i].driven, def.wheels[i].driven);
+      // The wheel position is the model's wheel node (the springs are preloaded to sit there).
+      const int node = model.find_node(def.wheels[i].node);
+      ASSERT_GE(node, 0);
+      const glm::vec3 t(model.nodes[static_cast<std::size_t>(node)].world[3]);
+      EXPECT_NEAR(sim->params.wheels[i].position.x, t.x, 1e-3) << name << " wheel " << i;
+      EXPECT_NEAR(sim->params.wheels[i].position.y, t.y, 1e-3) << name << " wheel " << i;
+      EXPECT_NEAR(sim->params.wheels[i].position.z, t.z, 1e-3) << name << " wheel " << i;
+    }
   }
 }
 
@@ -191,11 +207,45 @@ TEST(VehicleDef, bad_fields_name_the_file_and_the_json_path) {
           "steered": "yes"}, {"node": "w2", "axle": "rear", "side": "left"}]})",
        "/wheels/0/steered: expected true or false"},
       {R"({"name": "v", )", "not valid JSON"},
+      // The physics block: ranges, types, required fields and what only the whole car can tell.
+      {R"({"name": "v", "model": "x.glb", "body_node": "b", "wheels": [W0, W1, W2], "physics": {"mass": 0,
+          "dimensions": [1.8, 1.4, 4.5], "centre_of_mass": [0, 0.5, 0]}})",
+       "/physics/mass: expected a number from 1"},
+      {R"({"name": "v", "model": "x.glb", "body_node": "b", "wheels": [W0, W1, W2], "physics": {"mass": 1000,
+          "dimensions": [1.8, "tall", 4.5], "centre_of_mass": [0, 0.5, 0]}})",
+       "/physics/dimensions/1: expected a number, got string"},
+      {R"({"name": "v", "model": "x.glb", "body_node": "b", "wheels": [W0, W1, W2], "physics": {"mass": 1000,
+          "centre_of_mass": [0, 0.5, 0]}})",
+       "/physics/dimensions: missing"},
+      {R"({"name": "v", "model": "x.glb", "body_node": "b", "wheels": [W0, W1, {"node": "w", "axle": "rear", "side": "left"}],
+          "physics": {"mass": 1000, "dimensions": [1.8, 1.4, 4.5], "centre_of_mass": [0, 0.5, 0]}})",
+       "/wheels/2/position: missing"},
+      {R"({"name": "v", "model": "x.glb", "body_node": "b", "wheels": [W0, W1, W2], "physics": {"mass": 1000,
+          "dimensions": [1.8, 1.4, 4.5], "centre_of_mass": [0, 0.5, 0], "tyre": {"lateral": {"C": 3}}}})",
+       "/physics/tyre/lateral/C: expected a number from 1"},
+      {R"({"name": "v", "model": "x.glb", "body_node": "b", "wheels": [W0, W1, W2], "physics": {"mass": 1000,
+          "dimensions": [1.8, 1.4, 4.5], "centre_of_mass": [0, 0.5, 0],
+          "engine": {"torque_curve": [[1000, 100], [900, 120]]}}})",
+       "/physics/engine/torque_curve/1: expected rpm rising"},
+      {R"({"name": "v", "model": "x.glb", "body_node": "b", "wheels": [W0, W1, W2], "physics": {"mass": 1000,
+          "dimensions": [1.8, 1.4, 4.5], "centre_of_mass": [0, 0.5, 3]}})",
+       "/physics: wheels[2]: the centre of mass lies outside the wheels"},
+  };
+  // W0..W2 stand for three wheels with positions (a triangle: front pair and one rear wheel).
+  const std::pair<const char*, const char*> wheels[] = {
+      {"W0",
+       R"({"node": "a", "axle": "front", "side": "left", "driven": true, "position": [0.8, 0.3, 1.3]})"},
+      {"W1",
+       R"({"node": "b", "axle": "front", "side": "right", "driven": true, "position": [-0.8, 0.3, 1.3]})"},
+      {"W2", R"({"node": "c", "axle": "rear", "side": "left", "position": [0, 0.3, -1.3]})"},
   };
   for (const auto& [text, expected] : cases) {
     {
+      std::string t = text;
+      for (const auto& [key, value] : wheels)
+        for (std::size_t at = t.find(key); at != std::string::npos; at = t.find(key)) t.replace(at, 2, value);
       std::ofstream f(path);
-      f << text;
+      f << t;
     }
     content::VehicleDef def;
     std::string error;

@@ -5,8 +5,9 @@ cw_test(cw_test_physics unit
   accuracy_test.cpp
   stress_test.cpp
   collision_test.cpp
+  system_test.cpp
 )
-target_link_libraries(cw_test_physics PRIVATE cw_physics)
+target_link_libraries(cw_test_physics PRIVATE cw_physics cw_content)
 target_compile_definitions(cw_test_physics PRIVATE CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
                                                    CW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
                                                    CW_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
