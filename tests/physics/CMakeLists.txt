@@ -12,3 +12,7 @@ target_compile_definitions(cw_test_physics PRIVATE CW_ASSETS_DIR="${PROJECT_SOUR
                                                    CW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
                                                    CW_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 
+
+# Run time against error for each step size (make bench BENCH=physics).
+cw_bench(cw_bench_physics physics_bench.cpp)
+target_link_libraries(cw_bench_physics PRIVATE cw_physics)

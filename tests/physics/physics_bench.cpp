@@ -1,0 +1,175 @@
+// Run time against error, so a user can pick the step (make bench BENCH=physics).
+//
+// For each outer step dt (1/1000 … 1/30 s), with the default sub-stepping (h ≤ 1/480 s) and without it
+// (one sub-step of dt), it reports the time per car-step and the errors of three manoeuvres against their
+// closed forms (accuracy_test.cpp names the formulas): locked-wheel braking from 100 km/h (distance error,
+// %), a 60 s coast-down (worst speed error, %) and the steady circle at R = 50 m (yaw-rate error, %).
+// A run that turns non-finite or diverges reports error = 100.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "physics/car.hpp"
+#include "physics/physics_system.hpp"
+
+namespace {
+using namespace cw::physics;
+
+std::shared_ptr<const CarModel> model(bool losses) {
+  VehicleParams p = passenger_car();
+  if (!losses) {
+    p.drag_area = 0;
+    for (WheelParams& w : p.wheels) w.tyre.rolling_resistance = 0;
+  }
+  p.brakes.max_torque = 12000;
+  std::string error;
+  return build_car_model(p, error);
+}
+
+bool finite(const RigidCar& c) {
+  return std::isfinite(glm::dot(c.state.velocity, c.state.position));
+}
+
+double braking_error(double dt, const PhysicsSettings& s) {
+  const auto m = model(false);
+  RigidCar car = make_car(m);
+  const PlaneGround ground;
+  place_on_ground(car, ground, {0, 0, 0}, 0);
+  const double v0 = 100 / 3.6;
+  set_speed(car, v0);
+  CarControls c;
+  c.gear = 0;
+  c.brake = 1;
+  CarRef ref{&car, &c};
+  const double z0 = car.state.position.z;
+  for (int k = 0; k < static_cast<int>(20 / dt) && forward_speed(car) > 1e-3; ++k) {
+    step_cars(std::span<const CarRef>(&ref, 1), ground, {}, s, dt);
+    if (!finite(car)) return 100;
+  }
+  const MagicFormula& mf = m->params.wheels[0].tyre.lon;
+  const double mu = std::sin(mf.C * std::atan(mf.B - mf.E * (mf.B - std::atan(mf.B))));
+  const double d = v0 * v0 / (2 * mu * kGravity);
+  return std::min(100.0, 100 * std::abs(car.state.position.z - z0 - d) / d);
+}
+
+double coast_error(double dt, const PhysicsSettings& s) {
+  const auto m = model(true);
+  const VehicleParams& p = m->params;
+  RigidCar car = make_car(m);
+  const PlaneGround ground;
+  place_on_ground(car, ground, {0, 0, 0}, 0);
+  const double v0 = 30;
+  set_speed(car, v0);
+  double wi = 0;
+  for (const WheelParams& w : p.wheels) wi += w.tyre.inertia / (w.tyre.radius * w.tyre.radius);
+  const double A = p.wheels[0].tyre.rolling_resistance * p.mass * kGravity / (p.mass + wi);
+  const double B = 0.5 * p.air_density * p.drag_area / (p.mass + wi);
+  CarControls c;
+  c.gear = 0;
+  CarRef ref{&car, &c};
+  double worst = 0;
+  const long n = std::lround(60 / dt);
+  for (long k = 1; k <= n; ++k) {
+    step_cars(std::span<const CarRef>(&ref, 1), ground, {}, s, dt);
+    if (!finite(car)) return 100;
+    const double v =
+        std::sqrt(A / B) * std::tan(std::atan(v0 * std::sqrt(B / A)) - std::sqrt(A * B) * k * dt);
+    worst = std::max(worst, std::abs(glm::length(car.state.velocity) - v) / v);
+  }
+  return std::min(100.0, 100 * worst);
+}
+
+double circle_error(double dt, const PhysicsSettings& s) {
+  const auto m = model(false);
+  const VehicleParams& p = m->params;
+  const double a = p.wheels[0].position.z - p.centre_of_mass.z,
+               b = p.centre_of_mass.z - p.wheels[2].position.z;
+  const double L = a + b;
+  double cf = 0, cr = 0;
+  for (int i = 0; i < 4; ++i) {
+    const TyreParams& t = p.wheels[static_cast<std::size_t>(i)].tyre;
+    (i < 2 ? cf : cr) += t.lat.B * t.lat.C * t.mu * m->static_load[static_cast<std::size_t>(i)];
+  }
+  const double K = p.mass / L * (b / cf - a / cr);
+  const double R = 50, V = std::sqrt(R), delta = L / R + K * V * V / R;
+  RigidCar car = make_car(m);
+  const PlaneGround ground;
+  place_on_ground(car, ground, {0, 0, 0}, 0);
+  set_speed(car, V);
+  CarControls c;
+  c.gear = 0;
+  c.steer = delta / p.steering.max_wheel_angle;
+  CarRef ref{&car, &c};
+  for (long k = 0; k < std::lround(15 / dt); ++k) {
+    step_cars(std::span<const CarRef>(&ref, 1), ground, {}, s, dt);
+    if (!finite(car)) return 100;
+  }
+  const double v = glm::length(car.state.velocity);
+  const double r = v * delta / (L + K * v * v);
+  return std::min(100.0, 100 * std::abs(car.state.angular_velocity.y / r - 1));
+}
+
+const double kSteps[] = {1.0 / 1000, 1.0 / 480, 1.0 / 240, 1.0 / 120, 1.0 / 60, 1.0 / 30};
+
+// One car driving a slalom: time per outer step; errors as counters. range(0): step index; range(1): 1 =
+// default sub-steps, 0 = one sub-step per step.
+void BM_car_step(benchmark::State& state) {
+  const double dt = kSteps[state.range(0)];
+  PhysicsSettings s;
+  if (state.range(1) == 0) s.max_substep = dt;
+  const auto m = model(true);
+  RigidCar car = make_car(m);
+  const PlaneGround ground;
+  place_on_ground(car, ground, {0, 0, 0}, 0);
+  set_speed(car, 25);
+  CarControls c;
+  c.throttle = 0.3;
+  CarRef ref{&car, &c};
+  double t = 0;
+  for (auto _ : state) {
+    c.steer = 0.2 * std::sin(t);
+    step_cars(std::span<const CarRef>(&ref, 1), ground, {}, s, dt);
+    t += dt;
+    if (t > 20) {
+      place_on_ground(car, ground, {0, 0, 0}, 0);
+      set_speed(car, 25);
+      t = 0;
+    }
+  }
+  state.counters["dt_Hz"] = 1 / dt;
+  state.counters["substeps"] = std::ceil(dt / s.max_substep - 1e-9);
+  // Simulated seconds per CPU second, inverted: CPU seconds per simulated second.
+  state.counters["cpu_s_per_sim_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * dt,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["braking_err_pct"] = braking_error(dt, s);
+  state.counters["coast_err_pct"] = coast_error(dt, s);
+  state.counters["circle_err_pct"] = circle_error(dt, s);
+}
+BENCHMARK(BM_car_step)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {1, 0}})->Unit(benchmark::kMicrosecond);
+
+// 200 cars spread over a plane (10 m apart, so the broad phase rejects every pair) at 1/120 s: the time of
+// one simulated frame.
+void BM_200_cars_frame(benchmark::State& state) {
+  const auto m = model(true);
+  const PlaneGround ground;
+  std::vector<RigidCar> cars;
+  std::vector<CarControls> controls(200);
+  for (int i = 0; i < 200; ++i) {
+    cars.push_back(make_car(m));
+    place_on_ground(cars.back(), ground, {10.0 * (i % 20), 0, 30.0 * (i / 20)}, 0);
+    set_speed(cars.back(), 20);
+    controls[static_cast<std::size_t>(i)].throttle = 0.3;
+  }
+  std::vector<CarRef> refs;
+  for (int i = 0; i < 200; ++i)
+    refs.push_back({&cars[static_cast<std::size_t>(i)], &controls[static_cast<std::size_t>(i)]});
+  const PhysicsSettings s;
+  for (auto _ : state) step_cars(refs, ground, {}, s, 1.0 / 120);
+}
+BENCHMARK(BM_200_cars_frame)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
