@@ -1,6 +1,13 @@
-#Vehicle physics(issue 5) : 6 - DOF rigid - body cars on ray - cast spring / damper suspensions, Pacejka tyres
-#with transient slip, drivetrain, brakes, aerodynamics, box collisions and the ECS "physics" system.
-add_library(cw_physics STATIC vehicle_params.cpp pacejka.cpp ground.cpp drivetrain.cpp car.cpp collision
-                .cpp physics_system.cpp)
-    target_include_directories(cw_physics PUBLIC ${PROJECT_SOURCE_DIR} / systems)
-        target_link_libraries(cw_physics PUBLIC cw_core cw_road glm::glm)
+# Vehicle physics (issue 5): 6-DOF rigid-body cars on ray-cast spring/damper suspensions, Pacejka tyres
+# with transient slip, drivetrain, brakes, aerodynamics, box collisions and the ECS "physics" system.
+add_library(cw_physics STATIC
+  vehicle_params.cpp
+  pacejka.cpp
+  ground.cpp
+  drivetrain.cpp
+  car.cpp
+  collision.cpp
+  physics_system.cpp
+)
+target_include_directories(cw_physics PUBLIC ${PROJECT_SOURCE_DIR}/systems)
+target_link_libraries(cw_physics PUBLIC cw_core cw_road glm::glm)
