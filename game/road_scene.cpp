@@ -203,6 +203,7 @@ struct RoadScene::Impl {
   double last_heading = 0;  // rad, of the camera, for the ego yaw rate
   std::unique_ptr<visibility::GroundTruth> truth;
   ecs::Entity camera;
+  ecs::Entity ego_car;  // the player's car: in the driver's view only its body, seen from inside
   std::uint32_t tiles = 0;
   std::uint32_t props = 0;
   std::mt19937 rng;
@@ -250,6 +251,7 @@ struct RoadScene::Impl {
     }
     road::WalkResult w = road::walk(net, *graph, ego, ego_speed * t.dt, 0);
     ego = w.position;
+    place(ego_car, ego);
   }
 
   void follow_camera() {
@@ -501,6 +503,26 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
       }
     }
   }
+  // The player's car. The driver's eye sits inside its box, so every frame exercises the culler's
+  // camera-inside-box case; the cockpit model is the body without wheels (its closed shell faces away
+  // from the eye and is culled as back faces, and wheels would float at the bottom of the view).
+  {
+    assets::Model cockpit = content::make_vehicle(content::sedan());
+    for (assets::ModelNode& n : cockpit.nodes) {
+      if (n.name.rfind("wheel", 0) == 0) n.mesh = -1;
+    }
+    render::UploadOptions cu = up;
+    cu.lod = false;
+    const std::uint32_t cockpit_model = render::upload_model(s.device, s.renderer, cockpit, cu, error);
+    if (!cockpit_model) return nullptr;
+    s.ego_car = s.world.create();
+    s.world.add<scene::Transform>(s.ego_car);
+    s.world.add<render::Renderable>(s.ego_car, render::Renderable{cockpit_model, palette[0]});
+    s.world.add<scene::Visibility>(s.ego_car);
+    s.world.add<spatial::WorldBounds>(s.ego_car);
+    s.world.add<spatial::Dynamic>(s.ego_car);
+    s.place(s.ego_car, s.ego);
+  }
   s.camera = s.world.create();
   s.world.add<scene::Transform>(s.camera);
   s.world.add<render::Camera>(
@@ -573,7 +595,7 @@ visibility::FrameMetrics RoadScene::metrics() const {
   return m;
 }
 
-bool RoadScene::measure_truth(visibility::FrameMetrics& m, std::string& error) {
+bool RoadScene::measure_truth(visibility::FrameMetrics& m, std::string& error, bool colour) {
   Impl& s = *impl_;
   if (!s.truth) {
     s.truth = std::make_unique<visibility::GroundTruth>(s.device, s.renderer);
@@ -588,7 +610,8 @@ bool RoadScene::measure_truth(visibility::FrameMetrics& m, std::string& error) {
     return false;
   }
   s.gl->bind_target();
-  const std::vector<std::uint8_t> frame = s.gl->read_rgba();
+  s.truth->colour = colour;
+  const std::vector<std::uint8_t> frame = colour ? s.gl->read_rgba() : std::vector<std::uint8_t>{};
   const bool ok = s.truth->measure(s.world, view, frame, m, error);
   s.gl->bind_target();
   return ok;

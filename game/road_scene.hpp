@@ -98,7 +98,8 @@ class RoadScene {
   visibility::FrameMetrics metrics() const;
   // Renders the `none` frame of the latest frame's state off the clock and fills the error fields of `m`
   // (DESIGN.md §5). Call after frame() and before presenting; rebinds the default target afterwards.
-  bool measure_truth(visibility::FrameMetrics& m, std::string& error);
+  // With `colour` off only the object ids are compared (pixel_error stays 0), at about half the cost.
+  bool measure_truth(visibility::FrameMetrics& m, std::string& error, bool colour = true);
   double ego_speed_kmh() const;
 
  private:

@@ -107,3 +107,7 @@ target_compile_definitions(cw_test_content PRIVATE CW_TEST_OUT_DIR="${CMAKE_CURR
                                                    CW_GENERATED_ASSETS="${CMAKE_BINARY_DIR}/assets"
                                                    CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
                                                    CW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+
+# Conservative algorithms on the shipped scenes: 300 frames each, 0 pixels differing from `none`.
+cw_test(cw_test_exactness gfx game/exactness_test.cpp)
+target_link_libraries(cw_test_exactness PRIVATE cw_game PkgConfig::EPOXY)

@@ -401,7 +401,9 @@ void Culler::render_leaf(spatial::NodeId n, const spatial::SceneHierarchy& h) {
 
 void Culler::flush_renders(ecs::World& world) {
   if (pending_.empty()) return;
+  const auto t0 = Clock::now();
   renderer_.draw_depth(world, view_, pending_);
+  stats_.depth_pass_ms += ms_since(t0);
   pending_.clear();
 }
 
@@ -736,8 +738,11 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
   }
   renderer_.begin_frame(view);
   const bool occlusion = uses_queries(params_.algorithm);
-  if (occlusion && !always_drawn_.empty())
+  if (occlusion && !always_drawn_.empty()) {
+    const auto t_depth = Clock::now();
     renderer_.draw_depth(world, view, always_drawn_);  // occluders first
+    stats_.depth_pass_ms += ms_since(t_depth);
+  }
   switch (params_.algorithm) {
     case Algorithm::none:
       run_none();
@@ -772,7 +777,7 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
       });
   device_.set_state(true, true, true, true);
   ++frame_;
-  stats_.cull_ms = ms_since(t0) - stats_.wait_ms - off_clock_ms;
+  stats_.cull_ms = ms_since(t0) - stats_.wait_ms - off_clock_ms - stats_.depth_pass_ms;
   const CullStats out = stats_;
   stats_.coherence_reset = false;
   return out;

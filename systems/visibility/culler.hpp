@@ -88,6 +88,9 @@ struct CullStats {
   double cull_ms = 0.0;                // time in cull(), less wait_ms and the oracle's id pass
   double wait_ms = 0.0;                // time blocked on query results
   double off_clock_ms = 0.0;           // the oracle's id pass: not part of its frame time (issue 8)
+  double depth_pass_ms = 0.0;          // drawing the visible set into depth during the traversal: that
+                                       // is rendering (the GPU's vertex work, on llvmpipe done in the
+                                       // draw call), so it is not counted in cull_ms
   // The adaptive state this frame (0 when not adaptive).
   double lookahead_m = 0.0;  // d(v) after the budget controller's scale; 0 = no distance culling
   int threshold_level = 0;

@@ -16,6 +16,7 @@ void add_cull_stats(const CullStats& s, FrameMetrics& m) {
   m.cull_ms = s.cull_ms;
   m.wait_ms = s.wait_ms;
   m.off_clock_ms = s.off_clock_ms;
+  m.depth_pass_ms = s.depth_pass_ms;
   m.queries = s.queries;
   m.nodes_traversed = s.nodes_traversed;
   m.rendered_objects = s.rendered_objects;
@@ -42,7 +43,7 @@ bool GroundTruth::init(int width, int height, std::string& error) {
 bool GroundTruth::measure(ecs::World& world, const render::CameraView& view,
                           std::span<const std::uint8_t> frame_rgba, FrameMetrics& m, std::string& error) {
   const std::size_t pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
-  if (frame_rgba.size() != pixels * 4) {
+  if (colour && frame_rgba.size() != pixels * 4) {
     error = "ground truth: the frame is " + std::to_string(frame_rgba.size()) + " bytes, expected " +
             std::to_string(pixels * 4) + " (" + std::to_string(width_) + "x" + std::to_string(height_) +
             " RGBA)";
@@ -54,26 +55,30 @@ bool GroundTruth::measure(ecs::World& world, const render::CameraView& view,
   if (ok) alg_ids_ = renderer_.last_id_image();
   // 2. The `none` frame: every renderable, in ids and in colour.
   ok = ok && renderer_.render_ids(world, view, ids_, true, ref_counts_);
-  saved_.clear();
-  world.view<scene::Visibility>().each([&](scene::Visibility& v) {
-    saved_.push_back(v.visible ? 1 : 0);
-    v.visible = true;
-  });
-  if (ok) ok = device_.bind_target(colour_);
-  if (ok) renderer_.render(world, view, true);
-  std::size_t k = 0;
-  world.view<scene::Visibility>().each([&](scene::Visibility& v) { v.visible = saved_[k++] != 0; });
-  ok = ok && device_.read_rgba(colour_, ref_rgba_);
+  if (ok) ref_ids_ = renderer_.last_id_image();
+  if (colour) {
+    saved_.clear();
+    world.view<scene::Visibility>().each([&](scene::Visibility& v) {
+      saved_.push_back(v.visible ? 1 : 0);
+      v.visible = true;
+    });
+    if (ok) ok = device_.bind_target(colour_);
+    if (ok) renderer_.render(world, view, true);
+    std::size_t k = 0;
+    world.view<scene::Visibility>().each([&](scene::Visibility& v) { v.visible = saved_[k++] != 0; });
+    ok = ok && device_.read_rgba(colour_, ref_rgba_);
+  }
   renderer_.set_lod_frozen(false);
   if (!ok) {
     error = "ground truth: " + device_.last_error();
     return false;
   }
-  const std::vector<std::uint32_t>& ref_ids = renderer_.last_id_image();
+  const std::vector<std::uint32_t>& ref_ids = ref_ids_;
 
   std::size_t id_diff = 0, px_diff = 0;
   for (std::size_t i = 0; i < pixels; ++i) {
     id_diff += alg_ids_[i] != ref_ids[i];
+    if (!colour) continue;
     const std::uint8_t* a = &frame_rgba[i * 4];
     const std::uint8_t* b = &ref_rgba_[i * 4];
     const int d = std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});

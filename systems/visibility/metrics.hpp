@@ -39,7 +39,8 @@ struct FrameMetrics {
   double off_clock_ms = 0.0;  // what was subtracted: the oracle's id pass
   double cull_ms = 0.0;
   double wait_ms = 0.0;
-  double gpu_ms = -1.0;  // GL_TIME_ELAPSED of the frame; < 0 when not measured
+  double depth_pass_ms = 0.0;  // the visible set drawn into depth while the queries run
+  double gpu_ms = -1.0;        // GL_TIME_ELAPSED of the frame; < 0 when not measured
   std::uint32_t queries = 0;
   std::uint32_t nodes_traversed = 0;
   std::uint32_t rendered_objects = 0;
@@ -72,6 +73,8 @@ class GroundTruth {
   int popping_min_px = 4;
   // Colour difference (of 255) above which a pixel counts as an error.
   int pixel_tolerance = 8;
+  // Off: only the id images are compared (pixel_error is left 0), which halves the cost of a truth.
+  bool colour = true;
 
   // `frame_rgba` is the algorithm's finished frame (width × height, RGBA8, top row first), drawn from
   // `view` with the entities' current Visibility. Draws the algorithm's id image and the `none` frame
@@ -89,7 +92,7 @@ class GroundTruth {
   gfx::TargetId colour_;
   gfx::TargetId ids_;
   int width_ = 0, height_ = 0;
-  std::vector<std::uint32_t> counts_, alg_ids_, ref_counts_;
+  std::vector<std::uint32_t> counts_, alg_ids_, ref_ids_, ref_counts_;
   std::vector<std::uint8_t> ref_rgba_, saved_;
 };
 

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
+#include <algorithm>
+#include <functional>
 #include <random>
 
 #include "assets/mesh_data.hpp"
@@ -37,6 +39,7 @@ class Drive {
     auto mesh = [&](const assets::MeshData& m) { return device.create_mesh(m.vertices, m.indices); };
     const std::uint32_t grey = renderer.add_material({{0.6f, 0.6f, 0.6f, 1.0f}, {}});
     const std::uint32_t car_model = renderer.add_mesh(mesh(assets::make_box({0.9f, 0.72f, 2.3f})), grey);
+    car_model_ = car_model;
     const std::uint32_t van_model = renderer.add_mesh(mesh(assets::make_box({1.0f, 1.2f, 2.7f})), grey);
     const std::uint32_t wall_model = renderer.add_mesh(mesh(assets::make_box({0.15f, 2.0f, 15.0f})), grey);
     const std::uint32_t block_model = renderer.add_mesh(mesh(assets::make_box({8.0f, 6.0f, 8.0f})), grey);
@@ -89,12 +92,34 @@ class Drive {
     for (const Car& c : cars_) world_.get<scene::Transform>(c.e).position.z -= c.speed / 60.0;
     scene::Transform& cam = world_.get<scene::Transform>(camera_);
     // 60 m/s along −z, weaving ±3 m, with heading swings of up to ±35° (sharp turns).
-    cam.position = glm::dvec3(3.0 * std::sin(t * 1.3), 1.0, -60.0 * t);
+    cam.position = glm::dvec3(3.0 * std::sin(t * 1.3), 1.0, -60.0 * t + camera_offset_z_);
     cam.rotation = glm::angleAxis(static_cast<float>(0.6 * std::sin(t * 2.1)), glm::vec3(0, 1, 0)) *
                    glm::angleAxis(-0.03f, glm::vec3(1, 0, 0));
     visibility::update_world_bounds(world_, renderer_);
     update_(world_, ecs::FrameTime{});
   }
+
+  // Moves the camera `dz` m along z from now on (a teleport when large).
+  void teleport(double dz) { camera_offset_z_ += dz; }
+  // Adds a moving car `ahead_m` in front of the camera's track at frame k, in lane `lane` (0–3).
+  ecs::Entity spawn_car(int k, double ahead_m, int lane) {
+    const double z = -60.0 * (k / 60.0) + camera_offset_z_ - ahead_m;
+    const ecs::Entity e = world_.create();
+    world_.add<scene::Transform>(
+        e, scene::Transform{{-5.25 + 3.5 * lane, 0.72, z}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
+    world_.add<render::Renderable>(e, render::Renderable{car_model_, glm::vec4(1.0f)});
+    world_.add<scene::Visibility>(e);
+    world_.add<spatial::WorldBounds>(e);
+    world_.add<spatial::Dynamic>(e);
+    cars_.push_back(Car{e, 20.0});
+    return e;
+  }
+  void despawn(ecs::Entity e) {
+    cars_.erase(std::remove_if(cars_.begin(), cars_.end(), [&](const Car& c) { return c.e == e; }),
+                cars_.end());
+    EXPECT_TRUE(static_cast<bool>(world_.destroy(e)));
+  }
+  const std::vector<Car>& cars() const { return cars_; }
 
   ecs::World& world() { return world_; }
   spatial::SceneHierarchy& hierarchy() { return hierarchy_; }
@@ -108,6 +133,8 @@ class Drive {
   spatial::SpatialUpdate update_;
   std::vector<Car> cars_;
   ecs::Entity through_, camera_;
+  std::uint32_t car_model_ = 0;
+  double camera_offset_z_ = 0.0;
 };
 
 struct DriveResult {
@@ -115,13 +142,16 @@ struct DriveResult {
   std::uint32_t frames_checked = 0;
   std::uint32_t camera_inside_frames = 0;
   std::uint64_t rendered = 0, candidates = 0;
+  std::uint32_t resets = 0;
 };
 
 class CullingTest : public test::GlTest {
  protected:
   CullingTest() : GlTest(kW, kH) {}
 
-  DriveResult drive(visibility::Algorithm algorithm, int frames) {
+  // `before(k, drive, culler)` runs before frame k moves (spawns, teleports, parameter changes).
+  using Hook = std::function<void(int, Drive&, visibility::Culler&)>;
+  DriveResult drive(visibility::Algorithm algorithm, int frames, const Hook& before = {}) {
     DriveResult out;
     gfx::Device device;
     render::Renderer renderer(device);
@@ -137,6 +167,7 @@ class CullingTest : public test::GlTest {
     std::vector<std::uint32_t> counts;
     std::vector<std::uint32_t> reference, culled;
     for (int k = 0; k < frames; ++k) {
+      if (before) before(k, d, culler);
       d.step(k);
       render::CameraView view;
       EXPECT_TRUE(renderer.camera_view(d.world(), kW, kH, view));
@@ -144,6 +175,7 @@ class CullingTest : public test::GlTest {
       const visibility::CullStats s =
           culler.cull(d.world(), d.hierarchy(), view, [&] { gl_->bind_target(); });
       out.queries += s.queries;
+      out.resets += s.coherence_reset ? 1u : 0u;
       out.rendered += s.rendered_objects;
       out.candidates += s.candidates;
       const glm::dvec3 through = d.world().get<scene::Transform>(d.through()).position;
@@ -238,4 +270,139 @@ TEST_F(CullingTest, algorithm_names_round_trip) {
   }
   visibility::Algorithm x{};
   EXPECT_FALSE(visibility::parse_algorithm("chc+", x));
+}
+
+TEST_F(CullingTest, teleport_resets_coherence_and_spawns_and_despawns_stay_exact) {
+  for (visibility::Algorithm a : {visibility::Algorithm::chc, visibility::Algorithm::chcpp}) {
+    std::vector<ecs::Entity> spawned;
+    const DriveResult r = drive(a, 150, [&](int k, Drive& d, visibility::Culler&) {
+      if (k == 40) d.teleport(-400.0);  // 400 m in one frame: coherence must be reset
+      if (k % 9 == 0) spawned.push_back(d.spawn_car(k, 30.0 + (k % 4) * 25.0, k % 4));  // in view
+      if (k % 13 == 0 && !spawned.empty()) {
+        d.despawn(spawned.front());
+        spawned.erase(spawned.begin());
+      }
+    });
+    EXPECT_EQ(r.frames_checked, 150u) << visibility::to_string(a);
+    EXPECT_EQ(r.resets, 1u) << visibility::to_string(a) << ": one teleport, one reset";
+  }
+}
+
+TEST_F(CullingTest, adaptive_draws_nothing_beyond_the_lookahead_distance) {
+  gfx::Device device;
+  render::Renderer renderer(device);
+  std::string error;
+  ASSERT_TRUE(renderer.init(error)) << error;
+  renderer.set_lod_enabled(false);
+  visibility::Culler culler(device, renderer);
+  ASSERT_TRUE(culler.init(kW, kH, error)) << error;
+  culler.params().algorithm = visibility::Algorithm::adaptive;
+  culler.params().cascade.enabled = false;  // only the look-ahead
+  const double speed = 10.0;                // m/s: d(v) = 200 + 10·12 = 320 m
+  culler.set_motion(visibility::EgoMotion{speed, 0.0});
+  const double d = visibility::lookahead_distance(culler.params().lookahead, speed);
+  ASSERT_DOUBLE_EQ(d, 320.0);
+  Drive drive(device, renderer);
+  std::uint32_t beyond_in_frustum = 0;
+  for (int k = 0; k < 90; ++k) {
+    drive.step(k);
+    render::CameraView view;
+    ASSERT_TRUE(renderer.camera_view(drive.world(), kW, kH, view));
+    gl_->bind_target();
+    const visibility::CullStats s =
+        culler.cull(drive.world(), drive.hierarchy(), view, [&] { gl_->bind_target(); });
+    EXPECT_DOUBLE_EQ(s.lookahead_m, d);
+    EXPECT_DOUBLE_EQ(renderer.lighting().fog_distance_m, d) << "fog must end where the look-ahead does";
+    drive.world().view<scene::Transform, render::Renderable, scene::Visibility>().each(
+        [&](const scene::Transform& t, const render::Renderable& r, const scene::Visibility& v) {
+          const math::Aabb b = visibility::world_bounds_of(renderer, t, r);
+          const glm::dvec3 lo(b.min), hi(b.max);
+          const glm::dvec3 q = glm::clamp(view.eye, lo, hi);  // nearest point of the box
+          const double dist = glm::length(q - view.eye);
+          if (v.visible) {
+            EXPECT_LE(dist, d + 1e-3) << "frame " << k;
+          }
+          if (dist > d + 50.0 && std::abs(q.x - view.eye.x) < 0.5 * dist) ++beyond_in_frustum;
+        });
+  }
+  EXPECT_GT(beyond_in_frustum, 0u)
+      << "the drive must have objects beyond d(v) ahead, or the test proves nothing";
+}
+
+TEST_F(CullingTest, adaptive_applies_each_bands_threshold_to_the_nodes_in_that_band) {
+  // Level 4 bands: < 30 m: 2 px, < 100 m: 8 px, < 300 m: 16 px, beyond: 32 px. In each band one box
+  // covers about a third of the band's threshold (it must be culled) and one covers about five times
+  // it (it must be drawn). Coverage of an s × s face at distance z: (f s / z)² px, f = focal length.
+  gfx::Device device;
+  render::Renderer renderer(device);
+  std::string error;
+  ASSERT_TRUE(renderer.init(error)) << error;
+  renderer.set_lod_enabled(false);
+  visibility::Culler culler(device, renderer);
+  ASSERT_TRUE(culler.init(kW, kH, error)) << error;
+  culler.params().algorithm = visibility::Algorithm::adaptive;
+  culler.params().lookahead.enabled = false;
+  culler.params().speed_aware_interval = false;
+  culler.params().cascade.level = 4;
+  const std::uint32_t grey = renderer.add_material({{0.6f, 0.6f, 0.6f, 1.0f}, {}});
+  const float focal = 0.5f * kH / std::tan(0.5f * glm::radians(60.0f));
+  ecs::World world;
+  struct Probe {
+    ecs::Entity e;
+    bool expect_visible;
+    double z;
+  };
+  std::vector<Probe> probes;
+  const struct {
+    double z;
+    float threshold;
+  } bands[] = {{65.0, 8.0f}, {200.0, 16.0f}, {600.0, 32.0f}};
+  int slot = 0;
+  for (const auto& b : bands) {
+    for (const float factor : {0.33f, 5.0f}) {
+      const float side = std::sqrt(factor * b.threshold) * static_cast<float>(b.z) / focal;  // m
+      const gfx::MeshId mesh = [&] {
+        const assets::MeshData m = assets::make_box(glm::vec3(0.5f * side));
+        return device.create_mesh(m.vertices, m.indices);
+      }();
+      const ecs::Entity e = world.create();
+      // Spread across the view so that none hides another: x at ±(0.1..0.3) of the half-width.
+      const double x =
+          (slot % 2 ? 1.0 : -1.0) * (0.1 + 0.1 * (slot / 2)) * b.z * std::tan(glm::radians(30.0)) * kW / kH;
+      world.add<scene::Transform>(e,
+                                  scene::Transform{{x, 0.0, -b.z}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
+      world.add<render::Renderable>(e, render::Renderable{renderer.add_mesh(mesh, grey), glm::vec4(1.0f)});
+      world.add<scene::Visibility>(e);
+      world.add<spatial::WorldBounds>(e);
+      probes.push_back(Probe{e, factor > 1.0f, b.z});
+      ++slot;
+    }
+  }
+  const ecs::Entity cam = world.create();
+  world.add<scene::Transform>(cam);
+  world.add<render::Camera>(cam, render::Camera{60.0f, 0.1f, 3000.0f});
+  world.add<render::ActiveCamera>(cam);
+  visibility::update_world_bounds(world, renderer, false);
+  spatial::SceneHierarchy hierarchy;
+  ASSERT_TRUE(static_cast<bool>(spatial::build_static_hierarchy(world, hierarchy)));
+  for (int k = 0; k < 24; ++k) {  // the first frames treat everything as visible; then the bands decide
+    render::CameraView view;
+    ASSERT_TRUE(renderer.camera_view(world, kW, kH, view));
+    gl_->bind_target();
+    culler.cull(world, hierarchy, view, [&] { gl_->bind_target(); });
+  }
+  for (const Probe& p : probes) {
+    EXPECT_EQ(world.get<scene::Visibility>(p.e).visible, p.expect_visible)
+        << "box at " << p.z << " m, expected " << (p.expect_visible ? "drawn" : "culled");
+  }
+  // The control: without the cascade every box covers pixels, so every box is drawn.
+  culler.params().cascade.enabled = false;
+  for (int k = 0; k < 24; ++k) {
+    render::CameraView view;
+    ASSERT_TRUE(renderer.camera_view(world, kW, kH, view));
+    gl_->bind_target();
+    culler.cull(world, hierarchy, view, [&] { gl_->bind_target(); });
+  }
+  for (const Probe& p : probes)
+    EXPECT_TRUE(world.get<scene::Visibility>(p.e).visible) << "box at " << p.z << " m";
 }
