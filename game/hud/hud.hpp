@@ -1,0 +1,177 @@
+// The driving game's HUD and in-game menu, drawn with Dear ImGui (issue 10, "HUD").
+//
+// The game fills a HudModel each frame (plain data: nothing here reads the World) and keeps a HudControls
+// with the current toggles. Hud::frame() draws both into the bound framebuffer and writes the user's
+// changes back into the HudControls; the game compares with its own state and applies what changed.
+//
+//   - With a GLFW window, Hud::init(window) installs ImGui's GLFW back end (mouse, keyboard, scroll and
+//     char callbacks, chained to any callbacks the window had before init) and ImGui's OpenGL 3 renderer.
+//   - With a null window it runs headless (tests, the headless demo): no GLFW back end; frame() sets
+//     io.DisplaySize and io.DeltaTime from its arguments, and set_headless_mouse() stands in for a mouse.
+//
+// Panels: speedometer and gear (bottom right), fps and frame-time graph with the per-system timings
+// (top left, skipped systems greyed), culling stats (left), toggles (top right), lap and traffic (bottom
+// left), notices (top centre), and the pause menu (centre, only while paused). HudControls::show_hud =
+// false hides all but the notices and the pause menu; bind a key in the game to bring it back.
+// All text is ASCII: ImGui's default font has no glyph for '-' dashes or degree signs.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+struct GLFWwindow;
+
+namespace cw::hud {
+
+// Combo entries, in the order of HudControls::algorithm and ::camera. The algorithm names are those of
+// visibility::parse_algorithm; the camera names are the settings file's.
+inline constexpr std::array<const char*, 7> kAlgorithmNames = {"none",  "vfc",      "stop-and-wait", "chc",
+                                                               "chc++", "adaptive", "oracle"};
+inline constexpr std::array<const char*, 5> kCameraNames = {"driver", "chase", "bumper", "free", "culling"};
+// Index into kAlgorithmNames / kCameraNames, or -1 for a name not listed.
+int algorithm_index(std::string_view name);
+int camera_index(std::string_view name);
+
+// The last kFrameHistory frame times, oldest first once full.
+struct FrameTimes {
+  static constexpr int kFrameHistory = 240;
+  std::array<float, kFrameHistory> ms{};
+  int next = 0;   // where the next sample goes
+  int count = 0;  // samples held, up to kFrameHistory
+  void push(float frame_ms);
+  float latest() const;
+  float max() const;
+  float mean() const;
+};
+
+struct SystemTiming {
+  std::string name;
+  std::string phase;  // e.g. "input", "fixed", "update", "render"
+  double mean_ms = 0.0;
+  double max_ms = 0.0;
+  bool ran = true;  // false: skipped this frame (greyed out)
+};
+
+struct CullingStats {
+  std::string algorithm;  // e.g. "chc++"
+  long queries = 0;
+  long rendered_objects = 0;
+  long visible_objects = 0;
+  double pixel_error = -1.0;  // pixels differing from ground truth; < 0 when ground truth is off
+  float lookahead_m = 0.0f;
+  int threshold_level = 0;
+  double cull_ms = 0.0;
+  double wait_ms = 0.0;
+};
+
+// A message shown top centre until `expires_s` on HudModel::now_s's clock (it fades over its last 0.5 s).
+struct Notice {
+  std::string text;
+  double expires_s = 0.0;
+};
+
+struct LapTimes {
+  double current_s = 0.0;        // time on the running lap
+  double last_s = -1.0;          // < 0: none yet
+  double best_s = -1.0;          // < 0: none yet
+  int checkpoint = 0;            // checkpoints passed on this lap
+  int checkpoints = 0;           // on the whole lap
+  std::vector<double> splits_s;  // this lap's checkpoint times
+};
+
+struct HudModel {
+  // Driving.
+  float speed_kmh = 0.0f;
+  int gear = 0;  // 0 = N, -1 = R, 1.. forward
+  float rpm = 0.0f;
+  float redline_rpm = 7000.0f;  // the rpm bar's full scale
+  // Timing.
+  float fps = 0.0f;
+  FrameTimes frame_times;
+  std::vector<SystemTiming> systems;
+  // Culling.
+  CullingStats culling;
+  // Messages and state.
+  double now_s = 0.0;  // the clock Notice::expires_s counts on (e.g. wall time since start)
+  std::vector<Notice> notices;
+  std::string input_device;  // e.g. "Keyboard", "Logitech G29"
+  bool paused = false;
+  std::optional<LapTimes> lap;   // only on scenes with checkpoints (hills)
+  float traffic_density = 0.0f;  // the density in effect, cars/km/lane
+  // The pause menu's lists; HudControls::scene and ::vehicle index them.
+  std::vector<std::string> scenes;
+  std::vector<std::string> vehicles;
+
+  // Adds a notice shown for `seconds` from now_s.
+  void notify(std::string text, double seconds = 4.0);
+  // Drops the notices whose time is up.
+  void expire_notices();
+};
+
+// Current values shown as widgets. frame() writes the user's changes back and leaves everything else as
+// it was: a frame without input changes nothing. The *_requested flags are only ever set by frame(); the
+// game clears them once it has acted.
+struct HudControls {
+  int algorithm = 3;        // index into kAlgorithmNames (chc)
+  int threshold_level = 2;  // 1..4
+  bool lookahead = true;
+  bool budget = false;
+  float budget_ms = 4.0f;  // the frame budget for culling, when `budget`
+  bool lod = true;
+  bool ground_truth_overlay = false;
+  bool wireframe_boxes = false;
+  float traffic_density = 20.0f;  // cars/km/lane, 0..60
+  int camera = 1;                 // index into kCameraNames (chase)
+  bool vsync = true;
+  bool fullscreen = false;
+  bool show_hud = true;
+  // Pause menu.
+  int scene = 0;                   // index into HudModel::scenes
+  int vehicle = 0;                 // index into HudModel::vehicles
+  bool restart_requested = false;  // "Restart" pressed: restart with scene and vehicle
+  bool resume_requested = false;   // "Resume" pressed
+  bool quit_requested = false;     // "Quit" pressed
+
+  bool operator==(const HudControls&) const = default;
+};
+
+// A widget's screen rectangle in pixels, from the last frame (for tests that click through the HUD).
+struct WidgetRect {
+  float x = 0, y = 0, w = 0, h = 0;
+};
+
+class Hud {
+ public:
+  Hud();
+  ~Hud();
+  Hud(const Hud&) = delete;
+  Hud& operator=(const Hud&) = delete;
+
+  // Needs the GL 4.5 context current. False with `error` set when ImGui's GL renderer cannot start.
+  bool init(GLFWwindow* window_or_null, std::string& error);
+  // Builds the frame and renders it into the bound framebuffer over what is there (no clear). width and
+  // height are the framebuffer's, in pixels; with a window, ImGui's GLFW back end reads the window's size
+  // and time instead. dt_s is the time since the last frame.
+  void frame(const HudModel& model, HudControls& controls, int width, int height, double dt_s);
+
+  // After frame(): true when ImGui wants the keyboard (a widget has focus) or the mouse (the pointer is
+  // over a panel); the game should then ignore those for driving and camera control.
+  bool wants_keyboard() const;
+  bool wants_mouse() const;
+
+  // Headless only: the mouse for the next frame (pixels from the top left; down = left button).
+  void set_headless_mouse(float x, float y, bool down);
+  // The last frame's rectangle of a toggles or menu widget by its label ("Wireframe boxes", "Restart",
+  // ...); nullopt if it was not drawn.
+  std::optional<WidgetRect> widget_rect(std::string_view label) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cw::hud
