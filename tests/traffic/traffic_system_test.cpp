@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <glm/geometric.hpp>
 
 #include "road/lane_graph.hpp"
 #include "road/xodr.hpp"
@@ -22,10 +23,13 @@ struct Drive {
   ecs::World world;
   std::unique_ptr<TrafficSystem> traffic;
   int spawned = 0, despawned = 0;
+  int refills = 0, refills_near = 0, refills_in_band = 0;  // spawns after the first fill, by distance
+  bool filled = false;
   road::LanePosition ego{0, 0, -2, 200.0};
   double ego_speed = 100.0 / 3.6;
 
-  explicit Drive(std::uint64_t seed, const char* file = "highway.xodr") {
+  explicit Drive(std::uint64_t seed, const char* file = "highway.xodr", double density = 25.0, int lane = -2)
+      : ego{0, 0, lane, 200.0} {
     std::string error;
     std::string path = CW_ROAD_ASSETS;
     path.append("/").append(file);
@@ -37,7 +41,7 @@ struct Drive {
     TrafficConfig c;
     c.seed = seed;
     DensityOptions d;
-    d.cars_per_km_per_lane = 25.0;
+    d.cars_per_km_per_lane = density;
     d.radius = 2000.0;
     d.seed = seed;
     traffic = TrafficSystem::create(net, *graph, c, d, error);
@@ -48,6 +52,12 @@ struct Drive {
     traffic->on_spawn([this](ecs::World& w, ecs::Entity e, VehicleType) {
       EXPECT_TRUE(w.has<scene::Transform>(e));
       ++spawned;
+      if (!filled) return;
+      const double r = traffic->spawner().options().radius;
+      const double dist = glm::length(w.get<scene::Transform>(e).position - traffic->centre());
+      ++refills;
+      refills_near += dist < traffic->spawner().options().inner_spawn * r - 20.0 ? 1 : 0;
+      refills_in_band += dist >= traffic->spawner().options().spawn_band * r - 20.0 ? 1 : 0;
     });
     traffic->on_despawn([this](ecs::World&, ecs::Entity) { ++despawned; });
     (void)add_traffic_system(world, *traffic);
@@ -57,32 +67,55 @@ struct Drive {
       ego = road::walk(net, *graph, ego, ego_speed * kDt).position;
       traffic->set_ego(ego, ego_speed);
       world.run_frame(kDt);
+      filled = filled || spawned > 0;  // the first fill is done (the fixed step may not run at once)
     }
   }
 };
 
-// DISABLED: known failure, left visible rather than loosened. Within 10% for the first 70 s, then 11–13%
-// short at 80–90 s: targets are per lane node, and the downstream road's lanes lose cars ahead of the
-// player faster than spawns in their outer band (often refused as unsafe for the car behind) refill them.
-TEST(TrafficSystem, DISABLED_Spawning_keeps_density_within_ten_percent_around_a_moving_player) {
-  // Target: cars_per_km_per_lane × (length of driving lanes within the radius) / 1000.
-  Drive d(3);
+// Drives for `seconds` and checks every 10 s that the AI cars within the radius are the scene's density
+// × the length of driving lanes within it (straight-line 3-D radius: lanes behind hills and bends count)
+// within 10%, with no AI–AI collision.
+void expect_density_kept(Drive& d, double density, double seconds) {
   ASSERT_TRUE(d.traffic);
-  int checks = 0;
-  for (int k = 0; k < 12; ++k) {
+  for (int k = 1; k <= static_cast<int>(seconds / 10.0); ++k) {
     d.run(10.0);
     const glm::dvec3 c = d.traffic->centre();
-    const double target = 25.0 * d.traffic->spawner().lane_length_within(c) / 1000.0;
+    const double target = density * d.traffic->spawner().lane_length_within(c) / 1000.0;
     const double have = static_cast<double>(d.traffic->spawner().cars_within(d.traffic->sim(), c));
-    EXPECT_NEAR(have, target, 0.1 * target) << "after " << (k + 1) * 10 << " s";
-    ++checks;
+    EXPECT_NEAR(have, target, 0.1 * target) << "after " << k * 10 << " s";
+    EXPECT_EQ(d.traffic->sim().count_collisions(), 0u) << "after " << k * 10 << " s";
   }
-  EXPECT_EQ(checks, 12);
   EXPECT_GT(d.despawned, 0);  // the oncoming lanes and the cars left behind were recycled
   EXPECT_EQ(static_cast<std::size_t>(d.spawned - d.despawned), d.traffic->sim().car_count());
   EXPECT_EQ(d.world.count<TrafficCar>(), d.traffic->sim().car_count());
-  EXPECT_EQ(d.traffic->sim().count_collisions(), 0u);
   EXPECT_FALSE(d.traffic->sim().has_nan());
+  // Refills appear far from the player: never nearer than radius × inner_spawn, mostly in the outer band.
+  EXPECT_GT(d.refills, 0);
+  EXPECT_EQ(d.refills_near, 0);
+  EXPECT_GT(d.refills_in_band, d.refills / 2);
+}
+
+// The ahead/behind regions do not hold the density by themselves: at 25 cars/km/lane IDM traffic is
+// near capacity, and where it flows out of the radius into empty road it discharges to ~13–16 cars/km/lane.
+// Counts and targets are per corridor (lanes joined by links and same-direction neighbours), and refills
+// go into the widest safe gaps of the outer band, else beyond radius × inner_spawn, at the speed of the
+// traffic around them.
+TEST(TrafficSystem, Spawning_keeps_density_within_ten_percent_around_a_moving_player) {
+  Drive d(3);
+  expect_density_kept(d, 25.0, 120.0);
+}
+
+TEST(TrafficSystem, Spawning_keeps_density_within_ten_percent_at_130_kmh) {
+  Drive d(4);
+  d.ego_speed = 130.0 / 3.6;
+  expect_density_kept(d, 25.0, 120.0);
+}
+
+// The hills road winds and climbs: the straight-line 3-D radius takes in stretches of lane that are out of
+// sight behind crests and bends, and those keep the scene's density (15 cars/km/lane, 2 lanes) too.
+TEST(TrafficSystem, Spawning_keeps_density_within_ten_percent_behind_hills) {
+  Drive d(5, "hills.xodr", 15.0, -1);
+  expect_density_kept(d, 15.0, 120.0);
 }
 
 TEST(TrafficSystem, Transforms_lie_on_the_road_and_hash_the_same_for_the_same_seed) {
