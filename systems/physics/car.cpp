@@ -6,22 +6,16 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "physics/car_detail.hpp"
 #include "physics/drivetrain.hpp"
 
 namespace cw::physics {
 namespace {
 
-constexpr double kTwoPi = 6.28318530717958647692;
-constexpr double kMinRelaxation = 0.002;  // m: floor of σ past the force peak (slope ≤ 0)
-constexpr double kMaxSlip = 30.0;         // |κ'|, |tan α'| bound; forces are saturated long before
-
-double clean(double v, double lo, double hi, std::uint32_t& rejected) {
-  if (!std::isfinite(v)) {
-    ++rejected;
-    return 0.0;
-  }
-  return std::clamp(v, lo, hi);
-}
+using detail::clean;
+using detail::kMaxSlip;
+using detail::kTwoPi;
+using detail::relaxation_length;
 
 // The relaxation ODE σ dx/dt = −v − |Vx| x over h with frozen coefficients, solved exactly:
 // x(h) = x e^{−a h} − v (1 − e^{−a h}) / |Vx|, a = |Vx| / σ; the second term tends to −v h / σ as Vx → 0.
@@ -31,18 +25,37 @@ double relax(double x, double v, double vx_abs, double sigma, double h) {
   return std::clamp(x * std::exp(-ah) - v * gain, -kMaxSlip, kMaxSlip);
 }
 
-// σ = (∂F/∂slip) / k_carcass at the current slip, from the zero-slip value down to kMinRelaxation.
-double relaxation_length(const MagicFormula& mf, double slip, double d, double carcass) {
-  const double sigma0 = d * mf.B * mf.C / carcass;
-  const double sigma = d * magic_formula_slope(mf, std::abs(slip)) / carcass;
-  return std::clamp(sigma, std::min(kMinRelaxation, sigma0), std::max(sigma0, kMinRelaxation));
-}
-
 glm::dquat yaw_rotation(double yaw) {
   return glm::angleAxis(yaw, glm::dvec3(0, 1, 0));
 }
 
 }  // namespace
+
+// Gearbox: the driver's selection, or the automatic's choice of forward gear from the road speed (the
+// output shaft as a gearbox controller sees it, so wheelspin does not trigger upshifts), never during a
+// shift, so one shift completes before the next is chosen. Counts the shift timer down by h.
+void detail::update_gear(const CarModel& m, CarState& s, const CarControls& in, double h) {
+  const VehicleParams& p = m.params;
+  const double rpm_per_rad_s = 60.0 / kTwoPi;
+  const int top = static_cast<int>(p.gearbox.ratios.size());
+  int want = std::clamp(in.gear, -1, top);
+  if (in.automatic && want > 0) {
+    if (s.gear < 1) {
+      want = 1;
+    } else if (s.shift_timer > 0) {
+      want = s.gear;
+    } else {
+      const double road_omega = glm::dot(s.velocity, s.orientation * glm::dvec3(0, 0, 1)) / m.driven_radius;
+      const double rpm_now = road_omega * overall_ratio(p.gearbox, s.gear) * rpm_per_rad_s;
+      want = automatic_gear(p.gearbox, s.gear, rpm_now);
+    }
+  }
+  if (want != s.gear) {
+    s.gear = want;
+    s.shift_timer = p.gearbox.shift_time;
+  }
+  s.shift_timer = std::max(0.0, s.shift_timer - h);
+}
 
 std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std::string& error) {
   if (!validate(params, error)) return nullptr;
@@ -149,27 +162,7 @@ void step_car(RigidCar& car, const CarControls& in, const Ground& ground, double
   mean_omega /= std::max(1, m.driven_count);
   const double rpm_per_rad_s = 60.0 / kTwoPi;
 
-  // Gearbox: the driver's selection, or the automatic's choice of forward gear from the road speed (the
-  // output shaft as a gearbox controller sees it, so wheelspin does not trigger upshifts), never during a
-  // shift, so one shift completes before the next is chosen.
-  const int top = static_cast<int>(p.gearbox.ratios.size());
-  int want = std::clamp(in.gear, -1, top);
-  if (in.automatic && want > 0) {
-    if (s.gear < 1) {
-      want = 1;
-    } else if (s.shift_timer > 0) {
-      want = s.gear;
-    } else {
-      const double road_omega = glm::dot(s.velocity, s.orientation * glm::dvec3(0, 0, 1)) / m.driven_radius;
-      const double rpm_now = road_omega * overall_ratio(p.gearbox, s.gear) * rpm_per_rad_s;
-      want = automatic_gear(p.gearbox, s.gear, rpm_now);
-    }
-  }
-  if (want != s.gear) {
-    s.gear = want;
-    s.shift_timer = p.gearbox.shift_time;
-  }
-  s.shift_timer = std::max(0.0, s.shift_timer - h);
+  detail::update_gear(m, s, in, h);
 
   // Engine and clutch (drivetrain.hpp): the engine follows the driven wheels above idle.
   const double ratio = overall_ratio(p.gearbox, s.gear);
@@ -243,9 +236,7 @@ void step_car(RigidCar& car, const CarControls& in, const Ground& ground, double
             combined_slip(ty.lon, ty.lat, w.kappa, w.tan_alpha, d, d, m.kappa_peak[iu], m.alpha_peak[iu]);
         // Carcass damping where the relaxation gives none (low speed), faded out between 1 and 3 m/s.
         const double speed = std::abs(vx);
-        const double fade = speed < 1   ? 1.0
-                            : speed < 3 ? 0.5 * (1 + std::cos(1.5707963267948966 * (speed - 1)))
-                                        : 0.0;
+        const double fade = detail::carcass_damping_fade(speed);
         tf.fx -= fade * ty.carcass_damping * vsx;
         tf.fy -= fade * ty.carcass_damping * vy;
         const double mag = std::sqrt(tf.fx * tf.fx + tf.fy * tf.fy);

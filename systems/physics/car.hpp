@@ -42,6 +42,24 @@ void set_speed(RigidCar& car, double speed);
 // One sub-step of `h` seconds (h ≤ max_substep for stability; step_cars does the sub-stepping).
 void step_car(RigidCar& car, const CarControls& controls, const Ground& ground, double h);
 
+// The integrators step_cars can use (PhysicsSettings::integrator).
+enum class Integrator {
+  semi_implicit_euler,  // step_car: the default, one force evaluation per sub-step
+  rk4,                  // step_car_rk4: the reference, four force evaluations per sub-step
+};
+const char* integrator_name(Integrator i);  // "euler", "rk4"
+
+// One sub-step of `h` seconds by the classic fourth-order Runge–Kutta method on the same equations as
+// step_car, written as an ODE: body (x, q, v, ω), wheel spins and transient slips (σ dκ'/dt = −Vsx − |Vx|
+// κ'). The slips' stiff decay a = |Vx|/σ (up to 10⁴ s⁻¹ on a locked wheel, σ → 2 mm) is taken exactly by the
+// exponential form of RK4 (ETDRK4, Cox & Matthews 2002: the same four stages, with e^{−a h} weights; it
+// is classic RK4 as a → 0), and the step halves itself while a changes by more than 1/h within it (a
+// wheel crossing its force peak). Per step, as in step_car: the steering rate limit (inside the step the
+// angle ramps at the rate until it meets the target), the gearbox and the ABS state. Friction torques stop
+// a wheel but never reverse it: a wheel whose spin changes sign in a step is stopped, and a stopped wheel
+// stays stopped while friction holds it.
+void step_car_rk4(RigidCar& car, const CarControls& controls, const Ground& ground, double h);
+
 // The model origin's pose (what the renderer draws): position = centre of mass − R · centre_of_mass.
 scene::Transform car_transform(const RigidCar& car);
 glm::dvec3 model_origin(const RigidCar& car);

@@ -32,7 +32,11 @@ void step_cars(std::span<const CarRef> cars, const Ground& ground, std::span<con
   const double h = dt / n;
   const CarControls rest{};
   for (int k = 0; k < n; ++k) {
-    for (const CarRef& c : cars) step_car(*c.car, c.controls ? *c.controls : rest, ground, h);
+    if (settings.integrator == Integrator::rk4) {
+      for (const CarRef& c : cars) step_car_rk4(*c.car, c.controls ? *c.controls : rest, ground, h);
+    } else {
+      for (const CarRef& c : cars) step_car(*c.car, c.controls ? *c.controls : rest, ground, h);
+    }
     if (!collisions) continue;
     Contact contact;
     for (std::size_t i = 0; i < cars.size(); ++i) {

@@ -27,6 +27,7 @@ struct PhysicsSettings {
   double max_substep = 1.0 / 480.0;  // s: the stiffest mode needs ω_n h < 2 (car.hpp); 1/480 keeps it < 0.5
   double restitution = 0.2;          // of car–car and car–barrier impacts
   double friction = 0.5;             // Coulomb coefficient of body-to-body sliding
+  Integrator integrator = Integrator::semi_implicit_euler;  // rk4: the reference (4× the cost per sub-step)
 };
 
 struct PhysicsScene {
