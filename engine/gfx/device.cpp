@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 
 #include <cmath>
+#include <cstring>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "gfx/shader.hpp"
@@ -130,8 +131,15 @@ TextureId Device::create_texture(const TextureDesc& d) {
   if (d.mipmaps) glGenerateTextureMipmap(t.name);
   glTextureParameteri(t.name, GL_TEXTURE_MIN_FILTER, d.mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
   glTextureParameteri(t.name, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  // Roads are seen at grazing angles; without anisotropic filtering their markings blur to grey.
-  if (d.mipmaps && epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic")) {
+  // Roads are seen at grazing angles; without anisotropic filtering their markings blur to grey. Not on
+  // llvmpipe: Mesa 22.3's software anisotropic filter can take seconds for one road tile seen at a grazing
+  // angle (measured here: 11.6 s for a single 3-lane tile from a driver's eye 1.2 m above it), which
+  // froze the game; there the markings fall back to trilinear filtering.
+  static const bool software = [] {
+    const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    return r && (std::strstr(r, "llvmpipe") || std::strstr(r, "softpipe"));
+  }();
+  if (d.mipmaps && !software && epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic")) {
     glTextureParameterf(t.name, GL_TEXTURE_MAX_ANISOTROPY_EXT, 8.0f);
   }
   const GLint wrap = d.repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
