@@ -17,11 +17,12 @@ add_custom_target(default_assets ALL DEPENDS ${generated_assets})
 
 add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp)
 target_include_directories(cw_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road cw_content glm::glm
+target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road cw_traffic cw_content glm::glm
                       PRIVATE nlohmann_json::nlohmann_json)
 # Where shipped scenes and roads are found when CLEARWAY_ASSETS is not set.
 target_compile_definitions(cw_game PRIVATE CW_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 
-add_executable(clearway main.cpp)
-target_link_libraries(clearway PRIVATE cw_game cw_engine)
+add_executable(clearway main.cpp play_loop.cpp)
+target_link_libraries(clearway PRIVATE cw_game cw_engine cw_traffic cw_physics cw_input cw_hud)
 add_dependencies(clearway default_assets)
+add_subdirectory(hud)

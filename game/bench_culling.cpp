@@ -199,7 +199,7 @@ double quantile(std::vector<double> v, double q) {
 
 struct Summary {
   double frame_mean = 0, frame_p50 = 0, frame_p95 = 0, frame_max = 0;
-  double cull = 0, wait = 0, gpu = -1, queries = 0, rendered = 0, triangles = 0, visible = 0;
+  double cull = 0, wait = 0, depth = 0, gpu = -1, queries = 0, rendered = 0, triangles = 0, visible = 0;
   double rendered_cars = 0, visible_cars = 0;
   double pixel_mean = 0, pixel_max = 0, id_mean = 0, id_max = 0;
   std::uint64_t popping_events = 0, popping_pixels = 0;
@@ -208,11 +208,12 @@ struct Summary {
 
 Summary summarise(const Run& r) {
   Summary s;
-  std::vector<double> ft, cull, wait, gpu, q, ren, tri, vis, rc, vc, pe, ie;
+  std::vector<double> ft, cull, wait, depth, gpu, q, ren, tri, vis, rc, vc, pe, ie;
   for (const visibility::FrameMetrics& m : r.frames) {
     ft.push_back(m.frame_ms);
     cull.push_back(m.cull_ms);
     wait.push_back(m.wait_ms);
+    depth.push_back(m.depth_pass_ms);
     if (m.gpu_ms >= 0) gpu.push_back(m.gpu_ms);
     q.push_back(m.queries);
     ren.push_back(m.rendered_objects);
@@ -233,6 +234,7 @@ Summary summarise(const Run& r) {
   s.frame_max = ft.empty() ? 0 : *std::max_element(ft.begin(), ft.end());
   s.cull = mean_of(cull);
   s.wait = mean_of(wait);
+  s.depth = mean_of(depth);
   s.gpu = gpu.empty() ? -1.0 : mean_of(gpu);
   s.queries = mean_of(q);
   s.rendered = mean_of(ren);
@@ -278,7 +280,8 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
   j["gl_renderer"] = gl_renderer;
   j["runs"] = nlohmann::json::array();
   std::ofstream csv(fs::path(o.out) / "frames.csv");
-  csv << "run,algorithm,threshold_level,lookahead,budget_ms,speed_kmh,frame,frame_ms,cull_ms,wait_ms,gpu_ms,"
+  csv << "run,algorithm,threshold_level,lookahead,budget_ms,speed_kmh,frame,frame_ms,cull_ms,wait_ms,depth_"
+         "pass_ms,gpu_ms,"
          "queries,nodes_traversed,rendered_objects,rendered_cars,rendered_triangles,visible_objects,"
          "visible_cars,id_error,pixel_error,popping_events,popping_pixels\n";
   for (std::size_t ri = 0; ri < runs.size(); ++ri) {
@@ -298,6 +301,7 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
         {"mean", s.frame_mean}, {"p50", s.frame_p50}, {"p95", s.frame_p95}, {"max", s.frame_max}};
     run["cull_ms"] = {{"mean", s.cull}};
     run["wait_ms"] = {{"mean", s.wait}};
+    run["depth_pass_ms"] = {{"mean", s.depth}};
     run["gpu_ms"] = {{"mean", s.gpu >= 0 ? nlohmann::json(s.gpu) : nlohmann::json(nullptr)}};
     run["queries"] = {{"mean", s.queries}};
     run["rendered_objects"] = {{"mean", s.rendered}};
@@ -315,11 +319,11 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
       const visibility::FrameMetrics& m = r.frames[k];
       char line[512];
       std::snprintf(line, sizeof line,
-                    "%zu,%s,%d,%d,%g,%g,%zu,%.4f,%.4f,%.4f,%.4f,%u,%u,%u,%u,%llu,%s,%s,%s,%s,%s,%s\n", ri,
-                    visibility::to_string(r.algorithm), adaptive ? r.level : 0,
+                    "%zu,%s,%d,%d,%g,%g,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%u,%u,%u,%u,%llu,%s,%s,%s,%s,%s,%s\n",
+                    ri, visibility::to_string(r.algorithm), adaptive ? r.level : 0,
                     adaptive && r.lookahead ? 1 : 0, adaptive && r.budget_ms > 0 ? r.budget_ms : 0.0,
-                    r.speed_kmh, k, m.frame_ms, m.cull_ms, m.wait_ms, m.gpu_ms, m.queries, m.nodes_traversed,
-                    m.rendered_objects, m.rendered_cars,
+                    r.speed_kmh, k, m.frame_ms, m.cull_ms, m.wait_ms, m.depth_pass_ms, m.gpu_ms, m.queries,
+                    m.nodes_traversed, m.rendered_objects, m.rendered_cars,
                     static_cast<unsigned long long>(m.rendered_triangles),
                     m.has_truth ? std::to_string(m.visible_objects).c_str() : "",
                     m.has_truth ? std::to_string(m.visible_cars).c_str() : "",
@@ -546,6 +550,7 @@ int bench_culling_main(const std::vector<std::string>& args) {
     RoadSceneOptions ro;
     ro.algorithm = run.algorithm;
     ro.ego_speed_kmh = run.speed_kmh;
+    ro.autopilot_ghost = true;  // the drive holds the run's speed exactly (it passes through slower cars)
     ro.traffic_seed = o.seed;
     std::unique_ptr<RoadScene> scene = RoadScene::create(*gl, desc, ro, error);
     if (!scene) {

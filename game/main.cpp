@@ -6,11 +6,15 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <iostream>
 #include <string>
 #include <vector>
 
 #include "demo_scene.hpp"
 #include "bench_culling.hpp"
+#include "physics/bench.hpp"
+#include "traffic/bench.hpp"
+#include "play_loop.hpp"
 #include "road_scene.hpp"
 #include "visibility/culler.hpp"
 #include "ecs/world.hpp"
@@ -30,6 +34,8 @@ commands:
   play                drive in a window (the default; needs a display)
   demo                the same drive, meant for --headless runs that write frames
   bench culling       run time against error of every visibility algorithm ('clearway bench culling --help')
+  bench traffic       traffic AI step time at 1,000 to 50,000 cars ('clearway bench traffic --help')
+  bench physics       vehicle physics run time against error per integrator and step ('... --help')
 
 options:
   --headless          render off-screen through EGL; needs no display (the default when DISPLAY is unset
@@ -42,6 +48,9 @@ options:
   --road FILE.xodr    drive any OpenDRIVE road network with default terrain and traffic
   --smoke             the smoke demo: boxes-free cars on an endless three-lane strip, no road network
   --cars N            number of traffic cars in the smoke demo (default 24)
+  --vehicle NAME      play: the car you drive, assets/vehicles/NAME.json (default sedan)
+  --autopilot         play: let the autopilot drive instead of you
+  --no-hud            play: no heads-up display
   --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default), chc++, adaptive or oracle
   --screenshot FILE   save the last frame as PNG (default headless: DIR/smoke.png; a window needs --frames)
   --screenshot-at K   also save frame K (0-based) as DIR/frame_K.png
@@ -61,6 +70,10 @@ struct Options {
   long screenshot_at = -1;
   bool print_schedule = false;
   std::string scene = "highway";  // empty: the smoke demo
+  std::string command = "play";
+  std::string vehicle = "sedan";
+  bool autopilot = false;
+  bool hud = true;
   cw::visibility::Algorithm algorithm = cw::visibility::Algorithm::chc;
 };
 
@@ -87,6 +100,7 @@ Options parse(int argc, char** argv) {
     const std::string command = argv[1];
     if (command != "play" && command != "demo")
       usage_error("unknown command '" + command + "'; expected play, demo or bench");
+    o.command = command;
     first = 2;
   }
   for (int i = first; i < argc; ++i) {
@@ -134,6 +148,12 @@ Options parse(int argc, char** argv) {
         usage_error(std::string("--algorithm: expected ") + cw::visibility::algorithm_names() + ", got '" +
                     v + "'");
       }
+    } else if (a == "--vehicle") {
+      o.vehicle = value("--vehicle");
+    } else if (a == "--autopilot") {
+      o.autopilot = true;
+    } else if (a == "--no-hud") {
+      o.hud = false;
     } else if (a == "--screenshot") {
       o.screenshot = value("--screenshot");
     } else if (a == "--screenshot-at") {
@@ -199,6 +219,9 @@ int main(int argc, char** argv) {
     if (cw::game::resolve_scene(opt.scene, scene_desc, error)) {
       cw::game::RoadSceneOptions ro;
       ro.algorithm = opt.algorithm;
+      // In a window, `play` puts you at the wheel; headless runs and `demo` use the autopilot.
+      const bool drive = opt.command == "play" && !opt.headless && !opt.autopilot;
+      if (drive) ro.player_vehicle = opt.vehicle;
       const auto t0 = std::chrono::steady_clock::now();
       road_scene = cw::game::RoadScene::create(*gl, scene_desc, ro, error);
       if (road_scene) {
@@ -248,6 +271,15 @@ int main(int argc, char** argv) {
   };
   std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
               gl->renderer().c_str());
+  if (road_scene && road_scene->player_mode()) {
+    std::printf("clearway: driving the %s: arrows or WASD, Space handbrake, R reset, V camera, P pause\n",
+                opt.vehicle.c_str());
+    cw::game::PlayOptions po;
+    po.frames = frames;
+    po.screenshot = png;
+    po.hud = opt.hud;
+    return cw::game::run_play(*gl, *road_scene, po);
+  }
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   std::uint64_t k = 0;

@@ -9,6 +9,8 @@
 #include <random>
 
 #include "content/json_fields.hpp"
+#include "assets/gltf.hpp"
+#include "content/vehicle_def.hpp"
 #include "content/vehicle_shapes.hpp"
 #include "ecs/world.hpp"
 #include "gfx/device.hpp"
@@ -24,6 +26,15 @@
 #include "scene/components.hpp"
 #include "spatial/components.hpp"
 #include "spatial/spatial_update.hpp"
+#include "physics/collision.hpp"
+#include "physics/components.hpp"
+#include "physics/car.hpp"
+#include "physics/ground.hpp"
+#include "physics/physics_system.hpp"
+#include "road/terrain.hpp"
+#include "traffic/idm.hpp"
+#include "traffic/traffic_system.hpp"
+#include "traffic/vehicle.hpp"
 #include "visibility/culler.hpp"
 #include "visibility/metrics.hpp"
 
@@ -54,12 +65,6 @@ std::vector<std::uint8_t> lane_texture(int w, int h) {
   }
   return px;
 }
-
-struct TrafficCar {
-  ecs::Entity entity;
-  road::LanePosition lane;
-  double speed = 0;  // m/s
-};
 
 }  // namespace
 
@@ -196,9 +201,24 @@ struct RoadScene::Impl {
   ecs::World world;
   road::RoadNetwork net;
   std::unique_ptr<road::LaneGraph> graph;
-  std::vector<TrafficCar> traffic;
+  std::unique_ptr<traffic::TrafficSystem> traffic;  // null when the scene has no traffic
   road::LanePosition ego;
   double ego_speed = 0;
+  double ego_set_speed = 0;  // m/s, the autopilot's desired speed
+  std::vector<traffic::CarId> cars_scratch;
+  // Player mode: the car is a physics::RigidCar on the road and terrain surface.
+  bool player = false;
+  std::shared_ptr<physics::PhysicsScene> physics_scene;
+  road::Heightfield terrain_field;
+  std::unique_ptr<road::RoadLocator> locator;
+  PlayerControls controls;
+  std::uint32_t reset_count = 0;
+  int grace_steps = 0;
+  bool ghost = false;  // RoadSceneOptions::autopilot_ghost
+  std::uint32_t model_full = 0, model_cockpit = 0;
+  CameraMode camera_mode = CameraMode::driver;
+  glm::dvec3 free_position{0.0};
+  double free_yaw = 0.0, free_pitch = 0.0;
   bool have_heading = false;
   double last_heading = 0;  // rad, of the camera, for the ego yaw rate
   std::unique_ptr<visibility::GroundTruth> truth;
@@ -207,6 +227,7 @@ struct RoadScene::Impl {
   std::uint32_t tiles = 0;
   std::uint32_t props = 0;
   std::mt19937 rng;
+  std::uint32_t spawned = 0;  // AI cars spawned so far (their paint cycles through a palette)
 
   // World pose of a lane position, facing the direction of travel (right lanes run with s).
   bool pose(const road::LanePosition& p, double height, glm::dvec3& pos, glm::quat& rot,
@@ -239,43 +260,194 @@ struct RoadScene::Impl {
     return true;
   }
 
+  // The ego car on autopilot: it keeps its lane at its set speed, and tells traffic where it is (a
+  // leader or follower for the AI cars, and the centre of spawning).
   void step(const ecs::FrameTime& t) {
-    for (TrafficCar& c : traffic) {
-      road::WalkResult w =
-          road::walk(net, *graph, c.lane, c.speed * t.dt, static_cast<std::uint32_t>(c.entity.index()));
-      if (w.dead_end) {  // the lane ended: start again where the ego car is heading, far ahead
-        w = road::walk(net, *graph, ego, 600.0 + static_cast<double>(rng() % 800), rng());
+    if (traffic && !ghost) {
+      // Car following with IDM towards the set speed (Treiber et al. 2000), so the autopilot never
+      // drives into the car ahead in its lane; the set speed is the desired speed v0.
+      const traffic::IdmParams idm = traffic::default_params(traffic::VehicleType::car).idm;
+      double gap = 1e9, leader_speed = ego_set_speed;
+      cars_scratch.clear();
+      traffic->sim().cars(cars_scratch);
+      for (const traffic::CarId id : cars_scratch) {
+        traffic::CarState c;
+        if (!traffic->sim().state(id, c) || c.position.road != ego.road ||
+            (c.position.lane != ego.lane && c.changing_from != ego.lane))
+          continue;
+        // The car's s is its front bumper; the ego's is its centre. Right lanes (id < 0) run with s.
+        const double ahead = ego.lane < 0 ? c.position.s - ego.s : ego.s - c.position.s;
+        const ecs::Entity e = traffic->entity_of(id);
+        const traffic::TrafficCar* tc =
+            !e.is_null() && world.alive(e) ? world.try_get<traffic::TrafficCar>(e) : nullptr;
+        const double length = tc && tc->type == traffic::VehicleType::van ? 5.3 : 4.6;
+        const double g = ahead - length - 2.3;
+        // A leader is a car whose front bumper is ahead of ours, the rule traffic uses for the ego too,
+        // so two overlapping cars never both wait for each other.
+        if (ahead > 2.3 && g < gap) {
+          gap = g;
+          leader_speed = c.speed;
+        }
       }
-      c.lane = w.position;
-      place(c.entity, c.lane);
+      const double a = gap < 500.0 ? traffic::idm_acceleration(idm, ego_set_speed, ego_speed,
+                                                               std::max(gap, 0.1), ego_speed - leader_speed)
+                                   : traffic::idm_acceleration(idm, ego_set_speed, ego_speed, 1e9, 0.0);
+      ego_speed = std::max(0.0, ego_speed + a * t.dt);
     }
     road::WalkResult w = road::walk(net, *graph, ego, ego_speed * t.dt, 0);
     ego = w.position;
     place(ego_car, ego);
+    if (traffic) traffic->set_ego(front_bumper(ego), ego_speed);
+  }
+
+  // Traffic positions a car by its front bumper; the ego's lane position is its centre (the model
+  // origin), 2.3 m behind the bumper of a 4.6 m car. Right lanes (id < 0) run with increasing s.
+  road::LanePosition front_bumper(road::LanePosition p) const {
+    const double len = net.roads[static_cast<std::size_t>(p.road)].length;
+    p.s = std::clamp(p.s + (p.lane < 0 ? 2.3 : -2.3), 0.0, len);
+    return p;
+  }
+
+  // The lane position under a world point, or false off every driving lane.
+  bool lane_position_at(const glm::dvec3& p, road::LanePosition& out) const {
+    road::RoadCoord rc;
+    const glm::dvec3 q = road::from_engine(p);
+    if (!locator->project(q.x, q.y, rc) || rc.outside > 0.5) return false;
+    const road::Road& r = net.roads[static_cast<std::size_t>(rc.road)];
+    const road::LaneHit hit = road::lane_at(r, rc.s, rc.t);
+    if (hit.lane == 0) return false;
+    const road::Lane* lane = r.sections[hit.section].lane(hit.lane);
+    if (!lane || lane->type != road::LaneType::driving) return false;
+    out = road::LanePosition{rc.road, static_cast<int>(hit.section), hit.lane, rc.s};
+    return true;
+  }
+
+  // Puts the player's car back at rest-ish on the centre of `lane`, facing the direction of travel.
+  void reset_player(const road::LanePosition& lane) {
+    glm::dvec3 pos;
+    glm::quat rot;
+    if (!pose(lane, 0.0, pos, rot, false)) return;
+    physics::RigidCar& car = world.get<physics::RigidCar>(ego_car);
+    const glm::vec3 f = rot * glm::vec3(0, 0, 1);
+    const double yaw = std::atan2(static_cast<double>(f.x), static_cast<double>(f.z));
+    const double speed = std::clamp(physics::forward_speed(car), 0.0, 10.0);
+    if (physics::place_on_ground(car, *physics_scene->ground, pos + glm::dvec3(0, 0.3, 0), yaw)) {
+      physics::set_speed(car, speed);
+      car.state.steer_angle = 0.0;  // straight ahead, whatever the wheel was doing
+    }
+    world.get<scene::Transform>(ego_car) = physics::car_transform(car);
+    ++reset_count;
+    grace_steps = 120;
+  }
+
+  // Before physics: the player's controls onto the car (steer: input +1 is right, physics +1 is left).
+  void player_controls() {
+    physics::CarControls& c = world.get<physics::CarControls>(ego_car);
+    const physics::RigidCar& car = world.get<physics::RigidCar>(ego_car);
+    c.steer = -std::clamp(controls.steer, -1.0, 1.0);
+    c.throttle = std::clamp(controls.throttle, 0.0, 1.0);
+    c.brake = std::clamp(controls.brake, 0.0, 1.0);
+    c.handbrake = std::clamp(controls.handbrake, 0.0, 1.0);
+    c.automatic = true;
+    const double v = physics::forward_speed(car);
+    // Automatic gearbox: "down" at a standstill selects reverse, "up" selects drive again.
+    if (controls.gear_down && std::abs(v) < 1.0) c.gear = -1;
+    if (controls.gear_up && c.gear < 1) c.gear = 1;
+    controls.gear_up = controls.gear_down = false;  // edges act once
+  }
+
+  // After physics: traffic learns where the player is; a collision with an AI car, or the reset key,
+  // puts the player back in its lane (no damage model).
+  void player_lane() {
+    const physics::RigidCar& car = world.get<physics::RigidCar>(ego_car);
+    const glm::dvec3 origin = physics::model_origin(car);
+    road::LanePosition at;
+    if (lane_position_at(origin, at)) {
+      ego = at;
+      ego_speed = std::abs(physics::forward_speed(car));
+      if (traffic) traffic->set_ego(front_bumper(ego), ego_speed);
+    } else if (traffic) {
+      traffic->set_centre(origin);
+    }
+    bool hit = controls.reset;
+    controls.reset = false;
+    // After a reset the car gets 1 s (120 steps) of grace, so that a follower that was too close cannot
+    // trigger reset after reset.
+    if (grace_steps > 0) --grace_steps;
+    if (!hit && traffic && grace_steps == 0) {
+      const physics::Obb mine = physics::car_box(car);
+      world.view<traffic::TrafficCar, scene::Transform, render::Renderable>().each(
+          [&](const traffic::TrafficCar& tc, const scene::Transform& t, const render::Renderable&) {
+            if (hit || glm::length(t.position - origin) > 12.0) return;
+            physics::Obb other;
+            const bool van_type = tc.type == traffic::VehicleType::van;
+            other.half = van_type ? glm::dvec3(1.0, 1.15, 2.65) : glm::dvec3(0.9, 0.72, 2.3);
+            other.axes = glm::dmat3(glm::mat3_cast(t.rotation));
+            other.centre = t.position + other.axes * glm::dvec3(0.0, other.half.y, 0.0);
+            physics::Contact contact;
+            if (physics::obb_overlap(mine, other, contact)) {
+              hit = true;
+            }
+          });
+    }
+    if (hit) reset_player(ego);
   }
 
   void follow_camera() {
-    glm::dvec3 pos;
-    glm::quat rot;
-    if (pose(ego, 1.2, pos, rot, true)) {  // driver's eye height, m
-      scene::Transform& c = world.get<scene::Transform>(camera);
-      c.position = pos;
-      c.rotation = rot * glm::angleAxis(-0.03f, glm::vec3(1, 0, 0));
-      // The ego car's motion for the adaptive culler: speed, and yaw rate from the heading change over
-      // one 60 Hz frame (the camera follows the car once per frame).
-      const glm::vec3 fwd = rot * glm::vec3(0, 0, -1);
-      const double heading = std::atan2(static_cast<double>(fwd.x), static_cast<double>(-fwd.z));
-      double yaw_rate = 0.0;
-      if (have_heading) {
-        double d = heading - last_heading;
-        while (d > kPi) d -= 2.0 * kPi;
-        while (d < -kPi) d += 2.0 * kPi;
-        yaw_rate = d * 60.0;
+    const scene::Transform car = world.get<scene::Transform>(ego_car);
+    // A camera looks along its −z; the car's front is +z: turn by π about the car's up axis.
+    const glm::quat view_rot = car.rotation * glm::angleAxis(static_cast<float>(kPi), glm::vec3(0, 1, 0));
+    const glm::dvec3 up = glm::dvec3(car.rotation * glm::vec3(0, 1, 0));
+    const glm::dvec3 fwd = glm::dvec3(car.rotation * glm::vec3(0, 0, 1));
+    scene::Transform& c = world.get<scene::Transform>(camera);
+    std::uint32_t model = model_cockpit;
+    switch (camera_mode) {
+      case CameraMode::driver: {
+        c.position = car.position + up * 1.2;  // the driver's eye height, m
+        // Yaw and pitch of the body, without its roll: a driver's head stays level in a turn.
+        const double yaw = std::atan2(-fwd.x, -fwd.z);
+        const double pitch = std::asin(std::clamp(fwd.y, -1.0, 1.0));
+        c.rotation = glm::angleAxis(static_cast<float>(yaw), glm::vec3(0, 1, 0)) *
+                     glm::angleAxis(static_cast<float>(pitch) - 0.03f, glm::vec3(1, 0, 0));
+        break;
       }
-      last_heading = heading;
-      have_heading = true;
-      culler.set_motion(visibility::EgoMotion{ego_speed, yaw_rate});
+      case CameraMode::bumper:
+        c.position = car.position + up * 0.6 + fwd * 2.45;  // just ahead of the front bumper
+        c.rotation = view_rot;
+        model = model_full;
+        break;
+      case CameraMode::chase: {
+        // 7 m behind and 2.6 m above, looking slightly down at the car; the heading follows the car's
+        // yaw only, so the camera does not roll with the body.
+        const glm::dvec3 flat = glm::normalize(glm::dvec3(fwd.x, 0.0, fwd.z) + glm::dvec3(1e-9, 0, 0));
+        c.position = car.position - flat * 7.0 + glm::dvec3(0, 2.6, 0);
+        const double yaw = std::atan2(-flat.x, -flat.z);
+        c.rotation = glm::angleAxis(static_cast<float>(yaw), glm::vec3(0, 1, 0)) *
+                     glm::angleAxis(-0.2f, glm::vec3(1, 0, 0));
+        model = model_full;
+        break;
+      }
+      case CameraMode::free:
+        c.position = free_position;
+        c.rotation = glm::angleAxis(static_cast<float>(free_yaw), glm::vec3(0, 1, 0)) *
+                     glm::angleAxis(static_cast<float>(free_pitch), glm::vec3(1, 0, 0));
+        model = model_full;
+        break;
     }
+    world.get<render::Renderable>(ego_car).model = model;
+    // The ego car's motion for the adaptive culler: speed, and yaw rate from the heading change over
+    // one 60 Hz frame (the camera follows the car once per frame).
+    const double heading = std::atan2(fwd.x, fwd.z);
+    double yaw_rate = 0.0;
+    if (have_heading) {
+      double d = heading - last_heading;
+      while (d > kPi) d -= 2.0 * kPi;
+      while (d < -kPi) d += 2.0 * kPi;
+      yaw_rate = d * 60.0;
+    }
+    last_heading = heading;
+    have_heading = true;
+    culler.set_motion(visibility::EgoMotion{ego_speed, yaw_rate});
   }
 };
 
@@ -462,66 +634,104 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   const road::Road& sr = s.net.roads[static_cast<std::size_t>(spawn_road)];
   s.ego = road::LanePosition{spawn_road, 0, spawn_lane, std::clamp(desc.spawn_s_m, 0.0, sr.length)};
   s.ego_speed = (options.ego_speed_kmh >= 0.0 ? options.ego_speed_kmh : desc.spawn_speed_kmh) / 3.6;
+  s.ego_set_speed = s.ego_speed;
+  s.ghost = options.autopilot_ghost;
 
-  // Traffic: every driving lane near the spawn point, at the scene's density (cars per km per lane).
-  std::uniform_real_distribution<double> jitter(0.0, 1.0);
-  std::uniform_real_distribution<double> speed(0.75, 1.1);
-  glm::dvec3 ego_pos;
-  glm::quat ego_rot;
-  s.pose(s.ego, 0.0, ego_pos, ego_rot, false);
+  // Traffic: IDM and MOBIL on the lane graph (systems/traffic), kept at the scene's density around the
+  // player by spawning and despawning; each AI car is an entity with the sedan or van model.
   const glm::vec4 palette[] = {{0.75f, 0.10f, 0.10f, 1}, {0.10f, 0.25f, 0.70f, 1}, {0.85f, 0.85f, 0.80f, 1},
                                {0.15f, 0.15f, 0.15f, 1}, {0.90f, 0.60f, 0.10f, 1}, {0.20f, 0.45f, 0.25f, 1}};
-  const double gap =
-      desc.cars_per_km_per_lane > 0 && wants("traffic") ? 1000.0 / desc.cars_per_km_per_lane : 0.0;
-  for (std::size_t ri = 0; gap > 0 && ri < s.net.roads.size(); ++ri) {
-    const road::Road& r = s.net.roads[ri];
-    for (std::size_t si = 0; si < r.sections.size(); ++si) {
-      const road::LaneSection& sec = r.sections[si];
-      for (const auto* side : {&sec.left, &sec.right}) {
-        for (const road::Lane& lane : *side) {
-          if (lane.type != road::LaneType::driving) continue;
-          for (double at = sec.s0 + gap * jitter(s.rng); at < sec.s1;
-               at += gap * (0.6 + 0.8 * jitter(s.rng))) {
-            const road::LanePosition p{static_cast<int>(ri), static_cast<int>(si), lane.id, at};
-            glm::dvec3 pos;
-            glm::quat rot;
-            if (!s.pose(p, 0.0, pos, rot, false) || glm::length(pos - ego_pos) > desc.traffic_radius_m)
-              continue;
-            // Keep the ego car's own lane clear just ahead of and behind it.
-            if (p.road == s.ego.road && p.lane == s.ego.lane && std::abs(p.s - s.ego.s) < 40.0) continue;
-            const ecs::Entity e = s.world.create();
-            s.world.add<scene::Transform>(e, scene::Transform{pos, rot, glm::vec3(1.0f)});
-            const bool is_van = jitter(s.rng) < desc.van_fraction;
-            s.world.add<render::Renderable>(
-                e, render::Renderable{is_van ? van : sedan, palette[s.traffic.size() % 6]});
-            s.world.add<scene::Visibility>(e);
-            s.world.add<spatial::WorldBounds>(e);
-            s.world.add<spatial::Dynamic>(e);
-            s.traffic.push_back(TrafficCar{e, p, s.ego_speed * speed(s.rng)});
-          }
-        }
+  const std::uint32_t seed =
+      options.traffic_seed >= 0 ? static_cast<std::uint32_t>(options.traffic_seed) : desc.traffic_seed;
+  if (wants("traffic") && desc.cars_per_km_per_lane > 0) {
+    traffic::TrafficConfig tc;
+    tc.seed = seed;
+    traffic::DensityOptions density;
+    density.cars_per_km_per_lane = desc.cars_per_km_per_lane;
+    density.van_fraction = desc.van_fraction;
+    density.radius = desc.traffic_radius_m;
+    density.seed = seed;
+    s.traffic = traffic::TrafficSystem::create(s.net, *s.graph, tc, density, error);
+    if (!s.traffic) {
+      error = desc.name + ": traffic: " + error;
+      return nullptr;
+    }
+    Impl* owner = &s;
+    s.traffic->on_spawn([owner, sedan, van, palette](ecs::World& w, ecs::Entity e,
+                                                     traffic::VehicleType type) {
+      const glm::vec4 tint = palette[(owner->spawned++) % 6];
+      w.add<render::Renderable>(e, render::Renderable{type == traffic::VehicleType::van ? van : sedan, tint});
+      w.add<scene::Visibility>(e);
+      w.add<spatial::WorldBounds>(e);
+      w.add<spatial::Dynamic>(e);
+    });
+    s.traffic->set_ego(s.front_bumper(s.ego), s.ego_speed);
+  }
+
+  // The player's car. The driver's eye sits inside its box, so every frame exercises the culler's
+  // camera-inside-box case. In the driver's view it is drawn as a cockpit: the painted body without
+  // wheels, lamps or glass (those are closed parts whose inner faces would face the eye; the body's
+  // shell faces away from it and is culled as back faces, leaving the bonnet in view).
+  {
+    assets::Model full = content::make_vehicle(content::sedan());
+    content::VehicleDef def;
+    std::shared_ptr<const physics::CarModel> car_model;
+    if (!options.player_vehicle.empty()) {
+      s.player = true;
+      const std::string path =
+          (std::filesystem::path(assets_dir()) / "vehicles" / (options.player_vehicle + ".json")).string();
+      if (!content::load_vehicle_def(path, def, error)) return nullptr;
+      car_model = content::vehicle_model(def, error);
+      if (!car_model) return nullptr;
+      if (def.name == "van") {
+        full = content::make_vehicle(content::van());
+      } else if (def.name != "sedan") {
+        std::filesystem::path mp(def.model);
+        if (mp.is_relative()) mp = std::filesystem::path(assets_dir()) / mp;
+        if (!assets::load_gltf(mp.string(), assets::GltfOptions{}, full, error)) return nullptr;
+        if (!content::check_vehicle_nodes(def, full, error)) return nullptr;
       }
     }
-  }
-  // The player's car. The driver's eye sits inside its box, so every frame exercises the culler's
-  // camera-inside-box case; the cockpit model is the body without wheels (its closed shell faces away
-  // from the eye and is culled as back faces, and wheels would float at the bottom of the view).
-  {
-    assets::Model cockpit = content::make_vehicle(content::sedan());
+    assets::Model cockpit = full;
     for (assets::ModelNode& n : cockpit.nodes) {
-      if (n.name.rfind("wheel", 0) == 0) n.mesh = -1;
+      bool wheel = n.name.rfind("wheel", 0) == 0;
+      for (const content::WheelDef& w : def.wheels) wheel = wheel || n.name == w.node;
+      if (wheel) n.mesh = -1;
+    }
+    const bool has_paint = std::any_of(cockpit.materials.begin(), cockpit.materials.end(),
+                                       [](const assets::ModelMaterial& m) { return m.name == "paint"; });
+    for (assets::ModelMesh& m : cockpit.meshes) {
+      std::erase_if(m.primitives, [&](const assets::ModelPrimitive& p) {
+        return has_paint &&
+               (p.material < 0 || cockpit.materials[static_cast<std::size_t>(p.material)].name != "paint");
+      });
     }
     render::UploadOptions cu = up;
     cu.lod = false;
-    const std::uint32_t cockpit_model = render::upload_model(s.device, s.renderer, cockpit, cu, error);
-    if (!cockpit_model) return nullptr;
+    s.model_cockpit = render::upload_model(s.device, s.renderer, cockpit, cu, error);
+    s.model_full = s.model_cockpit ? render::upload_model(s.device, s.renderer, full, up, error) : 0;
+    if (!s.model_cockpit || !s.model_full) return nullptr;
     s.ego_car = s.world.create();
     s.world.add<scene::Transform>(s.ego_car);
-    s.world.add<render::Renderable>(s.ego_car, render::Renderable{cockpit_model, palette[0]});
+    s.world.add<render::Renderable>(s.ego_car, render::Renderable{s.model_cockpit, palette[0]});
     s.world.add<scene::Visibility>(s.ego_car);
     s.world.add<spatial::WorldBounds>(s.ego_car);
     s.world.add<spatial::Dynamic>(s.ego_car);
     s.place(s.ego_car, s.ego);
+    if (s.player) {
+      // The surface the tyres touch: the road network and the same terrain the tiles were meshed from.
+      s.locator = std::make_unique<road::RoadLocator>(s.net, 2.0, 3.0);
+      if (desc.terrain) s.terrain_field = road::build_heightfield(s.net, so.terrain);
+      s.physics_scene = std::make_shared<physics::PhysicsScene>();
+      s.physics_scene->ground =
+          std::make_shared<physics::RoadGround>(s.net, *s.locator, desc.terrain ? &s.terrain_field : nullptr);
+      s.world.add<physics::RigidCar>(s.ego_car, physics::make_car(car_model));
+      s.world.add<physics::CarControls>(s.ego_car);
+      s.reset_count = 0;
+      s.reset_player(s.ego);
+      s.reset_count = 0;
+      physics::set_speed(s.world.get<physics::RigidCar>(s.ego_car), s.ego_speed);
+    }
   }
   s.camera = s.world.create();
   s.world.add<scene::Transform>(s.camera);
@@ -532,8 +742,21 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
 
   ecs::Schedule& sched = s.world.schedule();
   Impl* impl = &s;
-  (void)sched.add("traffic", ecs::Phase::simulation,
-                  [impl](ecs::World&, const ecs::FrameTime& t) { impl->step(t); });
+  if (s.player) {
+    // Order within the fixed step: controls, physics, then traffic learns the player's lane.
+    (void)sched.add("player_controls", ecs::Phase::simulation,
+                    [impl](ecs::World&, const ecs::FrameTime&) { impl->player_controls(); });
+    (void)physics::add_physics_system(s.world, s.physics_scene);
+    (void)sched.add("player_lane", ecs::Phase::simulation,
+                    [impl](ecs::World&, const ecs::FrameTime&) { impl->player_lane(); });
+  } else {
+    (void)sched.add("ego_autopilot", ecs::Phase::simulation,
+                    [impl](ecs::World&, const ecs::FrameTime& t) { impl->step(t); });
+  }
+  if (s.traffic) {
+    (void)traffic::add_traffic_system(s.world, *s.traffic);
+    s.traffic->step(s.world, 0.0);  // the first fill, so that the scene starts with its traffic
+  }
   (void)sched.add<render::ActiveCamera>(
       "driver_camera", ecs::Phase::late_update,
       [impl](ecs::World&, const ecs::FrameTime&) { impl->follow_camera(); });
@@ -559,7 +782,7 @@ const visibility::CullStats& RoadScene::cull_stats() const {
   return impl_->cull_stats;
 }
 std::uint32_t RoadScene::cars() const {
-  return static_cast<std::uint32_t>(impl_->traffic.size());
+  return static_cast<std::uint32_t>(impl_->world.count<traffic::TrafficCar>());
 }
 std::uint32_t RoadScene::tiles() const {
   return impl_->tiles;
@@ -569,6 +792,66 @@ std::uint32_t RoadScene::props() const {
 }
 std::uint64_t RoadScene::drawn_triangles() const {
   return impl_->renderer.last_stats().drawn_triangles;
+}
+
+const char* to_string(CameraMode m) {
+  switch (m) {
+    case CameraMode::driver:
+      return "driver";
+    case CameraMode::chase:
+      return "chase";
+    case CameraMode::bumper:
+      return "bumper";
+    case CameraMode::free:
+      return "free";
+  }
+  return "?";
+}
+
+void RoadScene::set_player_controls(const PlayerControls& c) {
+  // Edges (gear, reset) are kept until a step has used them.
+  PlayerControls& mine = impl_->controls;
+  const bool up = mine.gear_up || c.gear_up, down = mine.gear_down || c.gear_down,
+             reset = mine.reset || c.reset;
+  mine = c;
+  mine.gear_up = up;
+  mine.gear_down = down;
+  mine.reset = reset;
+}
+void RoadScene::set_lod(bool on) {
+  impl_->renderer.set_lod_enabled(on);
+}
+std::uint64_t RoadScene::state_hash() const {
+  return impl_->world.state_hash<scene::Transform>();
+}
+bool RoadScene::player_mode() const {
+  return impl_->player;
+}
+int RoadScene::player_gear() const {
+  if (!impl_->player) return 1;
+  return impl_->world.get<physics::RigidCar>(impl_->ego_car).state.gear;
+}
+double RoadScene::player_rpm() const {
+  if (!impl_->player) return 0.0;
+  return impl_->world.get<physics::RigidCar>(impl_->ego_car).state.engine_rpm;
+}
+double RoadScene::steering_torque_nm() const {
+  if (!impl_->player) return 0.0;
+  return impl_->world.get<physics::RigidCar>(impl_->ego_car).state.steering_torque;
+}
+std::uint32_t RoadScene::resets() const {
+  return impl_->reset_count;
+}
+void RoadScene::set_camera(CameraMode m) {
+  impl_->camera_mode = m;
+}
+CameraMode RoadScene::camera() const {
+  return impl_->camera_mode;
+}
+void RoadScene::set_free_camera(const glm::dvec3& position, double yaw, double pitch) {
+  impl_->free_position = position;
+  impl_->free_yaw = yaw;
+  impl_->free_pitch = pitch;
 }
 
 visibility::CullParams& RoadScene::cull_params() {
@@ -588,10 +871,8 @@ visibility::FrameMetrics RoadScene::metrics() const {
   visibility::FrameMetrics m;
   visibility::add_cull_stats(impl_->cull_stats, m);
   m.rendered_triangles = impl_->renderer.last_stats().drawn_triangles;
-  for (const TrafficCar& c : impl_->traffic) {
-    const scene::Visibility* v = impl_->world.try_get<scene::Visibility>(c.entity);
-    if (v && v->visible) ++m.rendered_cars;
-  }
+  impl_->world.view<traffic::TrafficCar, scene::Visibility>().each(
+      [&](const traffic::TrafficCar&, const scene::Visibility& v) { m.rendered_cars += v.visible ? 1 : 0; });
   return m;
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "visibility/algorithm.hpp"
 
 namespace cw::ecs {
@@ -67,11 +69,29 @@ std::string assets_dir();
 // for a bare .xodr file.
 bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string& error);
 
+// Which camera draws the frame. The driver's view is the default (and the one the culling benchmark and
+// the thesis use); chase and bumper follow the player's car; free is a fly-through camera the game steers.
+enum class CameraMode : std::uint8_t { driver, chase, bumper, free };
+inline constexpr int kCameraModes = 4;
+const char* to_string(CameraMode m);
+
+// The player's controls for a step (from input::DriverInput): steer −1 left .. +1 right, pedals 0..1.
+struct PlayerControls {
+  double steer = 0, throttle = 0, brake = 0, handbrake = 0;
+  bool gear_up = false, gear_down = false, reset = false;
+};
+
 struct RoadSceneOptions {
   visibility::Algorithm algorithm = visibility::Algorithm::chc;
   std::string lod_cache_dir;
   double ego_speed_kmh = -1.0;  // the autopilot's speed; < 0: the scene's spawn speed
   long long traffic_seed = -1;  // < 0: the scene's seed
+  // Empty: the ego car drives on autopilot (kinematic, IDM towards ego_speed_kmh along its lane). Else the
+  // player drives this vehicle (assets/vehicles/<name>.json) with full physics (systems/physics).
+  std::string player_vehicle;
+  // The autopilot holds ego_speed_kmh exactly and drives through other cars instead of following them:
+  // for benchmarks and tests that need a drive of known speed and length (the thesis's camera paths).
+  bool autopilot_ghost = false;
 };
 
 class RoadScene {
@@ -101,6 +121,23 @@ class RoadScene {
   // With `colour` off only the object ids are compared (pixel_error stays 0), at about half the cost.
   bool measure_truth(visibility::FrameMetrics& m, std::string& error, bool colour = true);
   double ego_speed_kmh() const;
+
+  // Level of detail for vehicles (on by default).
+  void set_lod(bool on);
+  // A hash of every entity's pose (scene::Transform): equal for equal drives (replay compares it).
+  std::uint64_t state_hash() const;
+
+  // Player mode (options.player_vehicle): the controls for the next steps.
+  void set_player_controls(const PlayerControls& c);
+  bool player_mode() const;
+  int player_gear() const;  // −1 reverse, 0 neutral, 1.. forward
+  double player_rpm() const;
+  double steering_torque_nm() const;  // front tyres' aligning torque, for force feedback
+  std::uint32_t resets() const;       // collisions and reset requests so far (each puts the car back in lane)
+  void set_camera(CameraMode m);
+  CameraMode camera() const;
+  // The free camera's pose (used when camera() == free): world position and yaw/pitch in rad.
+  void set_free_camera(const glm::dvec3& position, double yaw, double pitch);
 
  private:
   RoadScene() = default;

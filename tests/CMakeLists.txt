@@ -87,7 +87,7 @@ endif()
 
 add_subdirectory(bench)
 # Test folders of the systems, mirroring systems/.
-foreach(system spatial render assets road visibility physics traffic input)
+foreach(system spatial render assets road visibility physics traffic input hud)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${system}/CMakeLists.txt)
     add_subdirectory(${system})
   endif()
@@ -111,3 +111,7 @@ target_compile_definitions(cw_test_content PRIVATE CW_TEST_OUT_DIR="${CMAKE_CURR
 # Conservative algorithms on the shipped scenes: 300 frames each, 0 pixels differing from `none`.
 cw_test(cw_test_exactness gfx game/exactness_test.cpp)
 target_link_libraries(cw_test_exactness PRIVATE cw_game PkgConfig::EPOXY)
+
+# The player's car in a scene with the real systems: scripted controls, reset, cameras.
+cw_test(cw_test_player gfx game/player_test.cpp)
+target_link_libraries(cw_test_player PRIVATE cw_game PkgConfig::EPOXY)

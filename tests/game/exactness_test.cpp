@@ -45,6 +45,7 @@ TEST_P(Exactness, every_frame_equals_the_none_frame) {
   game::RoadSceneOptions options;
   options.algorithm = c.algorithm;
   options.ego_speed_kmh = 120.0;
+  options.autopilot_ghost = true;  // a drive of known length, through other cars' boxes too
   auto scene = game::RoadScene::create(*gl_, desc, options, error);
   ASSERT_NE(scene, nullptr) << error;
   scene->cull_params().threshold_px = 0.0f;

@@ -1,0 +1,141 @@
+// The player's car in a scene, with the real systems (physics, traffic, visibility, render): scripted
+// controls drive it, steer it and brake it; the reset key and a collision put it back in its lane; the
+// cameras follow it. Headless, deterministic.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/gtc/quaternion.hpp>
+
+#include "ecs/world.hpp"
+#include "gfx/gl_test.hpp"
+#include "render/components.hpp"
+#include "road_scene.hpp"
+#include "scene/components.hpp"
+
+using namespace cw;
+
+namespace {
+
+constexpr std::int64_t kFrame = 1'000'000'000 / 60;
+constexpr std::int64_t kLongFrame = 50'000'000;  // 6 physics steps: long drives at a lower render rate
+
+class Player : public test::GlTest {
+ protected:
+  Player() : GlTest(160, 90) {}
+
+  std::unique_ptr<game::RoadScene> make(const char* scene_name, double speed_kmh = 0.0) {
+    game::SceneDesc desc;
+    std::string error;
+    EXPECT_TRUE(game::resolve_scene(scene_name, desc, error)) << error;
+    desc.cars_per_km_per_lane = 0.0;  // an empty road: the car's motion is its own
+    game::RoadSceneOptions o;
+    o.player_vehicle = "sedan";
+    o.ego_speed_kmh = speed_kmh;
+    auto s = game::RoadScene::create(*gl_, desc, o, error);
+    EXPECT_NE(s, nullptr) << error;
+    return s;
+  }
+  static glm::dvec3 camera_position(game::RoadScene& s) {
+    glm::dvec3 p(0.0);
+    s.world().view<scene::Transform, render::ActiveCamera>().each(
+        [&](const scene::Transform& t, render::ActiveCamera&) { p = t.position; });
+    return p;
+  }
+  static double heading(game::RoadScene& s) {
+    double h = 0;
+    s.world().view<scene::Transform, render::ActiveCamera>().each(
+        [&](const scene::Transform& t, render::ActiveCamera&) {
+          const glm::vec3 f = t.rotation * glm::vec3(0, 0, -1);
+          h = std::atan2(static_cast<double>(f.x), static_cast<double>(-f.z));
+        });
+    return h;
+  }
+};
+
+}  // namespace
+
+TEST_F(Player, throttle_drives_the_car_forward_and_brake_stops_it) {
+  auto s = make("highway");
+  ASSERT_NE(s, nullptr);
+  ASSERT_TRUE(s->player_mode());
+  const glm::dvec3 start = camera_position(*s);
+  game::PlayerControls c;
+  c.throttle = 1.0;
+  for (int k = 0; k < 100; ++k) {  // 5 s of full throttle
+    s->set_player_controls(c);
+    s->frame(kLongFrame);
+  }
+  const double v = s->ego_speed_kmh();
+  EXPECT_GT(v, 40.0) << "5 s of full throttle";
+  EXPECT_GT(glm::length(camera_position(*s) - start), 30.0);
+  EXPECT_GE(s->player_gear(), 1);
+  c = {};
+  c.brake = 1.0;
+  for (int k = 0; k < 120; ++k) {
+    s->set_player_controls(c);
+    s->frame(kLongFrame);
+  }
+  EXPECT_LT(s->ego_speed_kmh(), 1.0) << "6 s of full brake from " << v << " km/h";
+  EXPECT_EQ(s->resets(), 0u) << "an empty straight road: nothing to collide with";
+}
+
+TEST_F(Player, steering_turns_the_car_and_reset_puts_it_back_in_lane) {
+  auto s = make("highway", 60.0);
+  ASSERT_NE(s, nullptr);
+  for (int k = 0; k < 10; ++k) s->frame(kFrame);
+  const double h0 = heading(*s);
+  game::PlayerControls c;
+  c.throttle = 0.3;
+  c.steer = 0.5;  // to the right
+  for (int k = 0; k < 60; ++k) {
+    s->set_player_controls(c);
+    s->frame(kFrame);
+  }
+  double dh = heading(*s) - h0;
+  while (dh > M_PI) dh -= 2 * M_PI;
+  while (dh < -M_PI) dh += 2 * M_PI;
+  // Heading grows towards +x, the driver's right when facing −z (x right, y up).
+  EXPECT_GT(dh, 0.05) << "steering right turns the car to the right";
+  c = {};
+  c.reset = true;
+  s->set_player_controls(c);
+  s->frame(kFrame);
+  EXPECT_EQ(s->resets(), 1u);
+  c.reset = false;
+  c.throttle = 0.3;
+  for (int k = 0; k < 30; ++k) {
+    s->set_player_controls(c);
+    s->frame(kFrame);
+  }
+  double back = heading(*s) - h0;
+  while (back > M_PI) back -= 2 * M_PI;
+  while (back < -M_PI) back += 2 * M_PI;
+  EXPECT_LT(std::abs(back), 0.02) << "after the reset the car faces along its lane";
+}
+
+TEST_F(Player, cameras_follow_the_car) {
+  auto s = make("hills", 50.0);
+  ASSERT_NE(s, nullptr);
+  for (int m = 0; m < game::kCameraModes; ++m) {
+    const auto mode = static_cast<game::CameraMode>(m);
+    if (mode == game::CameraMode::free) s->set_free_camera({0.0, 100.0, 0.0}, 0.3, -0.4);
+    s->set_camera(mode);
+    s->frame(kFrame);
+    EXPECT_EQ(s->camera(), mode);
+    const glm::dvec3 p = camera_position(*s);
+    EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) << game::to_string(mode);
+    if (mode == game::CameraMode::free) {
+      EXPECT_DOUBLE_EQ(p.y, 100.0);
+    }
+  }
+}
+
+TEST_F(Player, unknown_vehicle_is_refused_with_the_file_named) {
+  game::SceneDesc desc;
+  std::string error;
+  ASSERT_TRUE(game::resolve_scene("highway", desc, error)) << error;
+  game::RoadSceneOptions o;
+  o.player_vehicle = "hovercraft";
+  EXPECT_EQ(game::RoadScene::create(*gl_, desc, o, error), nullptr);
+  EXPECT_NE(error.find("hovercraft.json"), std::string::npos) << error;
+}
