@@ -214,7 +214,14 @@ struct RoadScene::Impl {
   PlayerControls controls;
   std::uint32_t reset_count = 0;
   int grace_steps = 0;
-  bool ghost = false;  // RoadSceneOptions::autopilot_ghost
+  bool ghost = false;                                     // RoadSceneOptions::autopilot_ghost
+  std::shared_ptr<const physics::CarModel> ai_models[2];  // car, van: for AI cars handed to physics
+  struct Released {
+    ecs::Entity entity;
+    double age_s, still_s;
+  };
+  std::vector<Released> released;
+  std::uint32_t handovers = 0;
   std::uint32_t model_full = 0, model_cockpit = 0;
   CameraMode camera_mode = CameraMode::driver;
   glm::dvec3 free_position{0.0};
@@ -374,11 +381,13 @@ struct RoadScene::Impl {
     // After a reset the car gets 1 s (120 steps) of grace, so that a follower that was too close cannot
     // trigger reset after reset.
     if (grace_steps > 0) --grace_steps;
+    ecs::Entity struck;
     if (!hit && traffic && grace_steps == 0) {
       const physics::Obb mine = physics::car_box(car);
       world.view<traffic::TrafficCar, scene::Transform, render::Renderable>().each(
-          [&](const traffic::TrafficCar& tc, const scene::Transform& t, const render::Renderable&) {
-            if (hit || glm::length(t.position - origin) > 12.0) return;
+          [&](ecs::Entity e, const traffic::TrafficCar& tc, const scene::Transform& t,
+              const render::Renderable&) {
+            if (hit || tc.released || glm::length(t.position - origin) > 12.0) return;
             physics::Obb other;
             const bool van_type = tc.type == traffic::VehicleType::van;
             other.half = van_type ? glm::dvec3(1.0, 1.15, 2.65) : glm::dvec3(0.9, 0.72, 2.3);
@@ -387,10 +396,61 @@ struct RoadScene::Impl {
             physics::Contact contact;
             if (physics::obb_overlap(mine, other, contact)) {
               hit = true;
+              struck = e;
             }
           });
     }
+    if (!struck.is_null()) hand_to_physics(struck);
     if (hit) reset_player(ego);
+    settle_released();
+  }
+
+  // The switch from kinematic to full physics (issue 6): an AI car the player hits becomes a
+  // physics::RigidCar at its pose and speed, braking gently as a startled driver would; traffic keeps it
+  // as an obstacle in its lane meanwhile (TrafficSystem::release). Once it has stood still for 3 s, or
+  // after 20 s, it goes back to the AI where it is (TrafficSystem::reclaim).
+  void hand_to_physics(ecs::Entity e) {
+    const traffic::TrafficCar* tc = world.try_get<traffic::TrafficCar>(e);
+    if (!tc || !ai_models[0] || world.has<physics::RigidCar>(e)) return;
+    traffic::CarState st;
+    const double speed = traffic->sim().state(tc->id, st) ? st.speed : 0.0;
+    const scene::Transform t = world.get<scene::Transform>(e);
+    const glm::vec3 f = t.rotation * glm::vec3(0, 0, 1);
+    const double yaw = std::atan2(static_cast<double>(f.x), static_cast<double>(f.z));
+    physics::RigidCar car = physics::make_car(ai_models[tc->type == traffic::VehicleType::van ? 1 : 0]);
+    if (!physics::place_on_ground(car, *physics_scene->ground, t.position + glm::dvec3(0, 0.3, 0), yaw))
+      return;
+    if (!traffic->release(world, e)) return;
+    physics::set_speed(car, speed);
+    world.add<physics::RigidCar>(e, std::move(car));
+    physics::CarControls c;
+    c.brake = 0.3;
+    world.add<physics::CarControls>(e, c);
+    released.push_back(Released{e, 0.0, 0.0});
+    ++handovers;
+  }
+
+  void settle_released() {
+    constexpr double kStep = 1.0 / 120.0;
+    for (std::size_t i = 0; i < released.size();) {
+      Released& r = released[i];
+      const physics::RigidCar* car =
+          world.alive(r.entity) ? world.try_get<physics::RigidCar>(r.entity) : nullptr;
+      if (!car) {
+        released.erase(released.begin() + static_cast<std::ptrdiff_t>(i));
+        continue;
+      }
+      r.age_s += kStep;
+      r.still_s = glm::length(car->state.velocity) < 0.3 ? r.still_s + kStep : 0.0;
+      if (r.still_s > 3.0 || r.age_s > 20.0) {
+        (void)world.remove<physics::CarControls>(r.entity);
+        (void)world.remove<physics::RigidCar>(r.entity);
+        (void)traffic->reclaim(world, r.entity);
+        released.erase(released.begin() + static_cast<std::ptrdiff_t>(i));
+        continue;
+      }
+      ++i;
+    }
   }
 
   void follow_camera() {
@@ -726,6 +786,15 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
       s.physics_scene->ground =
           std::make_shared<physics::RoadGround>(s.net, *s.locator, desc.terrain ? &s.terrain_field : nullptr);
       s.world.add<physics::RigidCar>(s.ego_car, physics::make_car(car_model));
+      for (int i = 0; i < 2; ++i) {
+        content::VehicleDef ai;
+        const std::string ai_path =
+            (std::filesystem::path(assets_dir()) / "vehicles" / (i == 0 ? "sedan.json" : "van.json"))
+                .string();
+        if (!content::load_vehicle_def(ai_path, ai, error)) return nullptr;
+        s.ai_models[i] = content::vehicle_model(ai, error);
+        if (!s.ai_models[i]) return nullptr;
+      }
       s.world.add<physics::CarControls>(s.ego_car);
       s.reset_count = 0;
       s.reset_player(s.ego);
@@ -841,6 +910,12 @@ double RoadScene::steering_torque_nm() const {
 }
 std::uint32_t RoadScene::resets() const {
   return impl_->reset_count;
+}
+std::uint32_t RoadScene::handovers() const {
+  return impl_->handovers;
+}
+std::uint32_t RoadScene::cars_on_physics() const {
+  return static_cast<std::uint32_t>(impl_->released.size());
 }
 void RoadScene::set_camera(CameraMode m) {
   impl_->camera_mode = m;

@@ -134,6 +134,8 @@ class RoadScene {
   double player_rpm() const;
   double steering_torque_nm() const;  // front tyres' aligning torque, for force feedback
   std::uint32_t resets() const;       // collisions and reset requests so far (each puts the car back in lane)
+  std::uint32_t handovers() const;    // AI cars switched to full physics by a contact with the player
+  std::uint32_t cars_on_physics() const;  // of those, the ones not yet handed back to the AI
   void set_camera(CameraMode m);
   CameraMode camera() const;
   // The free camera's pose (used when camera() == free): world position and yaw/pitch in rad.

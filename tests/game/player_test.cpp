@@ -23,11 +23,12 @@ class Player : public test::GlTest {
  protected:
   Player() : GlTest(160, 90) {}
 
-  std::unique_ptr<game::RoadScene> make(const char* scene_name, double speed_kmh = 0.0) {
+  std::unique_ptr<game::RoadScene> make(const char* scene_name, double speed_kmh = 0.0,
+                                        double density = 0.0) {
     game::SceneDesc desc;
     std::string error;
     EXPECT_TRUE(game::resolve_scene(scene_name, desc, error)) << error;
-    desc.cars_per_km_per_lane = 0.0;  // an empty road: the car's motion is its own
+    desc.cars_per_km_per_lane = density;  // 0: an empty road, the car's motion is its own
     game::RoadSceneOptions o;
     o.player_vehicle = "sedan";
     o.ego_speed_kmh = speed_kmh;
@@ -138,4 +139,28 @@ TEST_F(Player, unknown_vehicle_is_refused_with_the_file_named) {
   o.player_vehicle = "hovercraft";
   EXPECT_EQ(game::RoadScene::create(*gl_, desc, o, error), nullptr);
   EXPECT_NE(error.find("hovercraft.json"), std::string::npos) << error;
+}
+
+TEST_F(Player, hitting_an_ai_car_hands_it_to_physics_and_back_and_resets_the_player) {
+  // Dense highway traffic at about 60–100 km/h; the player floors it at 160 km/h in its lane, so it
+  // runs into the car ahead within seconds.
+  auto s = make("highway", 160.0, 40.0);
+  ASSERT_NE(s, nullptr);
+  game::PlayerControls c;
+  c.throttle = 1.0;
+  int k = 0;
+  for (; k < 600 && s->handovers() == 0; ++k) {
+    s->set_player_controls(c);
+    s->frame(kFrame);
+  }
+  ASSERT_GT(s->handovers(), 0u) << "no contact in 10 s of driving into dense traffic";
+  EXPECT_GE(s->resets(), 1u) << "a collision puts the player back in its lane";
+  EXPECT_EQ(s->cars_on_physics(), 1u);
+  // The struck car is a physics body now; within 20 s it is back with the AI.
+  c = {};
+  for (int j = 0; j < 25 * 20 && s->cars_on_physics() > 0; ++j) {
+    s->set_player_controls(c);
+    s->frame(kLongFrame);
+  }
+  EXPECT_EQ(s->cars_on_physics(), 0u) << "the struck car must be handed back to the AI";
 }
