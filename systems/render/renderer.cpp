@@ -151,13 +151,15 @@ void Renderer::append(ecs::Entity e, const scene::Transform& t, const Renderable
   ++drawn_entities_;
 }
 
-void Renderer::gather(ecs::World& world, const CameraView& view, bool all) {
+void Renderer::gather(ecs::World& world, const CameraView& view, bool all, bool skip_shaded) {
   items_.clear();
   drawn_entities_ = 0;
   world.view<scene::Transform, Renderable>().each(
       [&](ecs::Entity e, const scene::Transform& t, const Renderable& r) {
         if (!all) {
           if (const scene::Visibility* v = world.try_get<scene::Visibility>(e); v && !v->visible) return;
+          // Already shaded this frame by draw_shaded (during a culling traversal).
+          if (skip_shaded && e.index() < shaded_.size() && shaded_[e.index()] == frame_) return;
         }
         append(e, t, r, view);
       });
@@ -171,6 +173,45 @@ void Renderer::sort_items() {
 
 void Renderer::begin_frame(const CameraView&) {
   device_.clear(glm::vec4(lighting_.sky, 1.0f), true, true);
+  ++frame_;
+  frame_stats_ = RenderStats{};
+}
+
+void Renderer::set_shading_uniforms(const CameraView& view) {
+  device_.set_state(true, true, true, true);
+  device_.use_program(shade_);
+  device_.set_uniform(shade_, loc_.view_proj, view.view_proj);
+  device_.set_uniform(shade_, loc_.sun_dir, glm::normalize(lighting_.sun_direction));
+  device_.set_uniform(shade_, loc_.sun_colour, lighting_.sun_colour);
+  device_.set_uniform(shade_, loc_.ambient, lighting_.ambient);
+  device_.set_uniform(shade_, loc_.sky, lighting_.sky);
+  // rho = sqrt(ln 255) / d puts the 1/255 point of exp(-(rho d)^2) at the fog distance.
+  const double d = lighting_.fog_distance_m;
+  device_.set_uniform(shade_, loc_.fog_density,
+                      d > 0.0 ? static_cast<float>(std::sqrt(std::log(255.0)) / d) : 0.0f);
+}
+
+RenderStats Renderer::draw_shaded(ecs::World& world, const CameraView& view,
+                                  std::span<const ecs::Entity> entities) {
+  items_.clear();
+  drawn_entities_ = 0;
+  for (ecs::Entity e : entities) {
+    const scene::Transform* t = world.try_get<scene::Transform>(e);
+    const Renderable* r = world.try_get<Renderable>(e);
+    if (!t || !r) continue;
+    if (e.index() >= shaded_.size()) shaded_.resize(e.index() + 1, 0);
+    if (shaded_[e.index()] == frame_) continue;
+    shaded_[e.index()] = frame_;
+    append(e, *t, *r, view);
+  }
+  sort_items();
+  set_shading_uniforms(view);
+  const RenderStats s = submit(false);
+  frame_stats_.drawn_objects += s.drawn_objects;
+  frame_stats_.drawn_parts += s.drawn_parts;
+  frame_stats_.drawn_triangles += s.drawn_triangles;
+  frame_stats_.draw_calls += s.draw_calls;
+  return s;
 }
 
 RenderStats Renderer::draw_depth(ecs::World& world, const CameraView& view,
@@ -225,20 +266,16 @@ RenderStats Renderer::submit(bool ids) {
 }
 
 RenderStats Renderer::render(ecs::World& world, const CameraView& view, bool clear) {
-  gather(world, view, false);
   if (clear) begin_frame(view);
-  device_.set_state(true, true, true, true);
-  device_.use_program(shade_);
-  device_.set_uniform(shade_, loc_.view_proj, view.view_proj);
-  device_.set_uniform(shade_, loc_.sun_dir, glm::normalize(lighting_.sun_direction));
-  device_.set_uniform(shade_, loc_.sun_colour, lighting_.sun_colour);
-  device_.set_uniform(shade_, loc_.ambient, lighting_.ambient);
-  device_.set_uniform(shade_, loc_.sky, lighting_.sky);
-  // rho = sqrt(ln 255) / d puts the 1/255 point of exp(-(rho d)^2) at the fog distance.
-  const double d = lighting_.fog_distance_m;
-  device_.set_uniform(shade_, loc_.fog_density,
-                      d > 0.0 ? static_cast<float>(std::sqrt(std::log(255.0)) / d) : 0.0f);
-  last_stats_ = submit(false);
+  gather(world, view, false, true);
+  set_shading_uniforms(view);
+  const RenderStats s = submit(false);
+  // What this frame drew: the traversal's shaded batches plus this pass.
+  last_stats_ = frame_stats_;
+  last_stats_.drawn_objects += s.drawn_objects;
+  last_stats_.drawn_parts += s.drawn_parts;
+  last_stats_.drawn_triangles += s.drawn_triangles;
+  last_stats_.draw_calls += s.draw_calls;
   return last_stats_;
 }
 

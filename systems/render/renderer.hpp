@@ -127,6 +127,11 @@ class Renderer {
   // shader's gl_Position is invariant, so the later shading pass lands on exactly the same depths.
   RenderStats draw_depth(ecs::World& world, const CameraView& view, std::span<const ecs::Entity> entities);
 
+  // Shades `entities` now (full lighting and fog) and marks them drawn for this frame, so that a later
+  // render() this frame skips them. A culling traversal uses it to draw the visible set front to back as
+  // it finds it: later occlusion queries test against its depth, and nothing is drawn twice.
+  RenderStats draw_shaded(ecs::World& world, const CameraView& view, std::span<const ecs::Entity> entities);
+
   // Object-id pass into an r32ui target: each drawn entity writes index + 1 (0 is background), then the
   // target is read back and `pixels_per_id[i + 1]` counts the pixels of entity index i. Draws what
   // render() would draw, unless `all` is set, in which case Visibility is ignored (the oracle's view).
@@ -144,7 +149,7 @@ class Renderer {
   };
   std::uint32_t lod_for(ecs::Entity e, const RenderModel& m, const glm::vec3& rel, float scale,
                         const CameraView& view);
-  void gather(ecs::World& world, const CameraView& view, bool all);
+  void gather(ecs::World& world, const CameraView& view, bool all, bool skip_shaded = false);
   void append(ecs::Entity e, const scene::Transform& t, const Renderable& r, const CameraView& view);
   void sort_items();
   RenderStats submit(bool ids);
@@ -169,6 +174,10 @@ class Renderer {
   int ids_view_proj_ = -1;
   std::vector<std::uint32_t> id_pixels_;
   bool lod_frozen_ = false;
+  std::uint32_t frame_ = 1;            // counts begin_frame() calls
+  std::vector<std::uint32_t> shaded_;  // by entity index: the frame draw_shaded last drew it in
+  RenderStats frame_stats_;            // draw_shaded batches since begin_frame()
+  void set_shading_uniforms(const CameraView& view);
 };
 
 // Registers the render system (phase render) that draws the world through `renderer` into the bound

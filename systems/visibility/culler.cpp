@@ -402,7 +402,11 @@ void Culler::render_leaf(spatial::NodeId n, const spatial::SceneHierarchy& h) {
 void Culler::flush_renders(ecs::World& world) {
   if (pending_.empty()) return;
   const auto t0 = Clock::now();
-  renderer_.draw_depth(world, view_, pending_);
+  if (params_.shade_in_traversal) {
+    renderer_.draw_shaded(world, view_, pending_);
+  } else {
+    renderer_.draw_depth(world, view_, pending_);
+  }
   stats_.depth_pass_ms += ms_since(t0);
   pending_.clear();
 }
@@ -740,7 +744,11 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
   const bool occlusion = uses_queries(params_.algorithm);
   if (occlusion && !always_drawn_.empty()) {
     const auto t_depth = Clock::now();
-    renderer_.draw_depth(world, view, always_drawn_);  // occluders first
+    if (params_.shade_in_traversal) {  // occluders first
+      renderer_.draw_shaded(world, view, always_drawn_);
+    } else {
+      renderer_.draw_depth(world, view, always_drawn_);
+    }
     stats_.depth_pass_ms += ms_since(t_depth);
   }
   switch (params_.algorithm) {

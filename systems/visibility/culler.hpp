@@ -69,6 +69,11 @@ struct CullParams {
   BudgetController::Config budget_config;
   bool speed_aware_interval = true;  // n_av shrinks with the ego car's speed and yaw rate
 
+  // The visible set found during an occlusion traversal is shaded at once, front to back (true), or
+  // only laid into depth and shaded by the render system afterwards (false: a depth pre-pass, which
+  // draws the visible geometry twice but shades each pixel once).
+  bool shade_in_traversal = true;
+
   // A camera that moves further than this in one frame has teleported: temporal coherence is reset.
   double teleport_m = 100.0;
 };
@@ -88,9 +93,9 @@ struct CullStats {
   double cull_ms = 0.0;                // time in cull(), less wait_ms and the oracle's id pass
   double wait_ms = 0.0;                // time blocked on query results
   double off_clock_ms = 0.0;           // the oracle's id pass: not part of its frame time (issue 8)
-  double depth_pass_ms = 0.0;          // drawing the visible set into depth during the traversal: that
-                                       // is rendering (the GPU's vertex work, on llvmpipe done in the
-                                       // draw call), so it is not counted in cull_ms
+  double depth_pass_ms = 0.0;          // drawing the visible set during the traversal (shaded, or into
+                                       // depth only): that is rendering (the GPU's vertex work, on
+                                       // llvmpipe done in the draw call), so it is not counted in cull_ms
   // The adaptive state this frame (0 when not adaptive).
   double lookahead_m = 0.0;  // d(v) after the budget controller's scale; 0 = no distance culling
   int threshold_level = 0;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <glm/gtc/quaternion.hpp>
 
 #include "ecs/world.hpp"
@@ -25,6 +26,11 @@ struct Case {
   const char* scene;
   visibility::Algorithm algorithm;
 };
+
+// Stable test names in ctest (the default printer shows the pointer bytes of `scene`).
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.scene << "/" << visibility::to_string(c.algorithm);
+}
 
 class Exactness : public test::GlTest, public ::testing::WithParamInterface<Case> {
  protected:
