@@ -430,7 +430,32 @@ struct RoadScene::Impl {
     ++handovers;
   }
 
+  // A released car is a dynamic body too: an AI car it runs into is handed to physics as well.
+  void spread_contacts() {
+    const std::size_t n = released.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const physics::RigidCar* car =
+          world.alive(released[i].entity) ? world.try_get<physics::RigidCar>(released[i].entity) : nullptr;
+      if (!car) continue;
+      const physics::Obb mine = physics::car_box(*car);
+      ecs::Entity struck;
+      world.view<traffic::TrafficCar, scene::Transform>().each(
+          [&](ecs::Entity e, const traffic::TrafficCar& tc, const scene::Transform& t) {
+            if (!struck.is_null() || tc.released || glm::length(t.position - mine.centre) > 12.0) return;
+            physics::Obb other;
+            other.half = tc.type == traffic::VehicleType::van ? glm::dvec3(1.0, 1.15, 2.65)
+                                                              : glm::dvec3(0.9, 0.72, 2.3);
+            other.axes = glm::dmat3(glm::mat3_cast(t.rotation));
+            other.centre = t.position + other.axes * glm::dvec3(0.0, other.half.y, 0.0);
+            physics::Contact contact;
+            if (physics::obb_overlap(mine, other, contact)) struck = e;
+          });
+      if (!struck.is_null()) hand_to_physics(struck);
+    }
+  }
+
   void settle_released() {
+    spread_contacts();
     constexpr double kStep = 1.0 / 120.0;
     for (std::size_t i = 0; i < released.size();) {
       Released& r = released[i];
