@@ -2,14 +2,20 @@
 //
 // Which entities it culls: those with render::Renderable and scene::Visibility that are leaves of the
 // spatial::SceneHierarchy. Renderables without a Visibility component (a sky, a ground plane) are always
-// drawn and, for the occlusion algorithms, laid into depth first as occluders.
+// drawn and, for the occlusion algorithms, drawn first as occluders.
+//
+// Algorithms (algorithm.hpp): none, vfc, stop-and-wait, chc (Bittner et al. 2004), chc++ (Mattausch et
+// al. 2008: queues, batches, multiqueries, n_av re-queries, tight bounds) and adaptive (Mokhtar 2013:
+// chc++ or chc with look-ahead distance culling, cascaded thresholds, a frame-budget controller and a
+// speed-aware n_av; adaptive.hpp), and the oracle.
 //
 // A frame, for the target that is bound:
-//   cull()    clears colour and depth, runs the chosen algorithm, writes every culled entity's
-//             Visibility, and for the occlusion-query algorithms leaves the depth of the visible set in
-//             the depth buffer (CHC renders visible nodes during its traversal, so later queries test
-//             against a filled depth buffer);
-//   Renderer::render(world, view, /*clear=*/false) then shades exactly the visible set.
+//   cull()    clears colour and depth, runs the chosen algorithm and writes every culled entity's
+//             Visibility. The occlusion-query algorithms draw the visible set as the traversal finds it
+//             (shaded, Renderer::draw_shaded; or depth only with shade_in_traversal = false), so later
+//             queries test against a filled depth buffer;
+//   Renderer::render(world, view, /*clear=*/false) then shades the rest of the visible set (everything,
+//             for the algorithms without queries) and skips what is already shaded.
 //
 // Pitfalls handled (DESIGN.md §4): a node whose box the camera is inside, or that the near plane cuts,
 // is treated as visible without a query (its query would return 0); queries run with colour and depth
@@ -90,7 +96,7 @@ struct CullStats {
   std::uint32_t nodes_traversed = 0;
   std::uint32_t rendered_objects = 0;  // culled entities marked visible this frame
   std::uint32_t candidates = 0;        // culled entities in the hierarchy
-  double cull_ms = 0.0;                // time in cull(), less wait_ms and the oracle's id pass
+  double cull_ms = 0.0;                // time in cull(), less wait_ms, depth_pass_ms and off_clock_ms
   double wait_ms = 0.0;                // time blocked on query results
   double off_clock_ms = 0.0;           // the oracle's id pass: not part of its frame time (issue 8)
   double depth_pass_ms = 0.0;          // drawing the visible set during the traversal (shaded, or into
