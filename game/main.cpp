@@ -51,6 +51,8 @@ options:
   --vehicle NAME      play: the car you drive, assets/vehicles/NAME.json (default sedan)
   --autopilot         play: let the autopilot drive instead of you
   --no-hud            play: no heads-up display
+  --seconds N         drive N seconds (60 frames each), writing DIR/second_NNNN.png every second and a
+                      summary (distance, fps, culling figures)
   --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default), chc++, adaptive or oracle
   --screenshot FILE   save the last frame as PNG (default headless: DIR/smoke.png; a window needs --frames)
   --screenshot-at K   also save frame K (0-based) as DIR/frame_K.png
@@ -74,6 +76,7 @@ struct Options {
   std::string vehicle = "sedan";
   bool autopilot = false;
   bool hud = true;
+  long seconds = -1;  // demo: drive this long, writing a frame every second
   cw::visibility::Algorithm algorithm = cw::visibility::Algorithm::chc;
 };
 
@@ -152,6 +155,8 @@ Options parse(int argc, char** argv) {
       o.vehicle = value("--vehicle");
     } else if (a == "--autopilot") {
       o.autopilot = true;
+    } else if (a == "--seconds") {
+      o.seconds = parse_count("--seconds", value("--seconds"), 100'000);
     } else if (a == "--no-hud") {
       o.hud = false;
     } else if (a == "--screenshot") {
@@ -246,9 +251,11 @@ int main(int argc, char** argv) {
   auto& world = demo_scene ? demo_scene->world() : road_scene->world();
   const cw::visibility::CullStats& cs = demo_scene ? demo_scene->cull_stats() : road_scene->cull_stats();
 
-  const long frames = opt.frames >= 0 ? opt.frames : (opt.headless ? 120 : -1);
+  const long frames = opt.frames >= 0    ? opt.frames
+                      : opt.seconds >= 0 ? opt.seconds * 60
+                                         : (opt.headless ? 120 : -1);
   std::string png = opt.screenshot;
-  if ((opt.headless && png.empty()) || opt.screenshot_at >= 0) {
+  if ((opt.headless && png.empty()) || opt.screenshot_at >= 0 || opt.seconds >= 0) {
     std::error_code ec;
     std::filesystem::create_directories(opt.out, ec);
     if (ec) {
@@ -258,7 +265,8 @@ int main(int argc, char** argv) {
     }
     if (opt.headless && png.empty()) png = (std::filesystem::path(opt.out) / "smoke.png").string();
   }
-  // Frames are read back after drawing and before presenting, while the back buffer still holds them.
+  // Frames are read back after drawing and before presenting, while the back buffer still
+  // holds them.
   std::vector<std::string> written;
   auto save = [&](const std::string& path) {
     gl->bind_target();
@@ -272,8 +280,10 @@ int main(int argc, char** argv) {
   std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
               gl->renderer().c_str());
   if (road_scene && road_scene->player_mode()) {
-    std::printf("clearway: driving the %s: arrows or WASD, Space handbrake, R reset, V camera, P pause\n",
-                opt.vehicle.c_str());
+    std::printf(
+        "clearway: driving the %s: arrows or WASD, Space handbrake, R reset, V camera, P "
+        "pause\n",
+        opt.vehicle.c_str());
     cw::game::PlayOptions po;
     po.frames = frames;
     po.screenshot = png;
@@ -292,6 +302,11 @@ int main(int argc, char** argv) {
       last = now;
     }
     run_frame(dt_ns);
+    if (opt.seconds >= 0 && k % 60 == 59) {
+      char name[32];
+      std::snprintf(name, sizeof name, "second_%04llu.png", static_cast<unsigned long long>(k / 60 + 1));
+      if (!save((std::filesystem::path(opt.out) / name).string())) return 1;
+    }
     if (opt.screenshot_at == static_cast<long>(k) &&
         !save((std::filesystem::path(opt.out) / ("frame_" + std::to_string(k) + ".png")).string())) {
       return 1;
@@ -304,9 +319,19 @@ int main(int argc, char** argv) {
   std::printf("clearway: ran %llu frames in %.2f s (%.1f ms/frame)\n", static_cast<unsigned long long>(k),
               wall, k ? 1000.0 * wall / static_cast<double>(k) : 0.0);
   std::printf(
-      "clearway: visibility %s: %u of %u objects visible, %u queries, %u nodes, cull %.2f ms, wait %.2f ms\n",
+      "clearway: visibility %s: %u of %u objects visible, %u queries, %u nodes, cull "
+      "%.2f ms, wait %.2f ms\n",
       cw::visibility::to_string(opt.algorithm), cs.rendered_objects, cs.candidates, cs.queries,
       cs.nodes_traversed, cs.cull_ms, cs.wait_ms);
+  if (opt.seconds >= 0 && road_scene) {
+    std::printf(
+        "clearway: demo summary: %.0f m driven in %.0f s of simulated time at %.0f km/h, "
+        "%.1f fps, "
+        "%u cars, visibility %s\n",
+        road_scene->distance_m(), static_cast<double>(k) / 60.0, road_scene->ego_speed_kmh(),
+        wall > 0 ? static_cast<double>(k) / wall : 0.0, road_scene->cars(),
+        cw::visibility::to_string(opt.algorithm));
+  }
   for (const std::string& path : written) std::printf("clearway: wrote %s\n", path.c_str());
   if (opt.print_schedule) std::fputs(world.schedule().describe().c_str(), stdout);
   return 0;

@@ -215,6 +215,7 @@ struct RoadScene::Impl {
   std::uint32_t reset_count = 0;
   int grace_steps = 0;
   bool ghost = false;                                     // RoadSceneOptions::autopilot_ghost
+  double distance = 0.0;                                  // m driven by the ego car
   std::shared_ptr<const physics::CarModel> ai_models[2];  // car, van: for AI cars handed to physics
   struct Released {
     ecs::Entity entity;
@@ -303,6 +304,7 @@ struct RoadScene::Impl {
     }
     road::WalkResult w = road::walk(net, *graph, ego, ego_speed * t.dt, 0);
     ego = w.position;
+    distance += w.travelled;
     place(ego_car, ego);
     if (traffic) traffic->set_ego(front_bumper(ego), ego_speed);
   }
@@ -372,6 +374,7 @@ struct RoadScene::Impl {
     if (lane_position_at(origin, at)) {
       ego = at;
       ego_speed = std::abs(physics::forward_speed(car));
+      distance += ego_speed / 120.0;  // one fixed step (ecs::FixedStep, 120 Hz)
       if (traffic) traffic->set_ego(front_bumper(ego), ego_speed);
     } else if (traffic) {
       traffic->set_centre(origin);
@@ -962,6 +965,9 @@ void RoadScene::reset_coherence() {
 }
 void RoadScene::report_frame_ms(double ms) {
   impl_->culler.report_frame_ms(ms);
+}
+double RoadScene::distance_m() const {
+  return impl_->distance;
 }
 double RoadScene::ego_speed_kmh() const {
   return impl_->ego_speed * 3.6;

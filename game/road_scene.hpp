@@ -121,6 +121,7 @@ class RoadScene {
   // With `colour` off only the object ids are compared (pixel_error stays 0), at about half the cost.
   bool measure_truth(visibility::FrameMetrics& m, std::string& error, bool colour = true);
   double ego_speed_kmh() const;
+  double distance_m() const;  // driven by the ego car since the start
 
   // Level of detail for vehicles (on by default).
   void set_lod(bool on);

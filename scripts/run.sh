@@ -7,4 +7,4 @@ if [[ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]]; then
 fi
 echo "run: no display (DISPLAY is unset): running the headless demo instead"
 mkdir -p out
-exec "$exe" --headless --out out "$@"
+exec "$exe" demo --headless --seconds 5 --out out "$@"

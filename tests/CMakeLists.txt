@@ -69,6 +69,10 @@ set_tests_properties(clearway_rejects_bad_resolution PROPERTIES LABELS game
 add_test(NAME clearway_demo_command_runs_headless COMMAND clearway demo --headless --frames 3 --resolution 160x90
   --road ${PROJECT_SOURCE_DIR}/assets/roads/hills.xodr --out ${CMAKE_CURRENT_BINARY_DIR}/demo_command)
 set_tests_properties(clearway_demo_command_runs_headless PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "wrote .*smoke.png")
+add_test(NAME clearway_demo_writes_a_frame_every_second COMMAND clearway demo --headless --seconds 2
+  --resolution 160x90 --scene hills --out ${CMAKE_CURRENT_BINARY_DIR}/demo_seconds)
+set_tests_properties(clearway_demo_writes_a_frame_every_second PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "demo summary: [0-9]+ m driven in 2 s.*wrote .*second_0001.png.*wrote .*second_0002.png")
 add_test(NAME clearway_rejects_unknown_command COMMAND clearway drive)
 set_tests_properties(clearway_rejects_unknown_command PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "unknown command 'drive'; expected play, demo or bench")
