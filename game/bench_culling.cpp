@@ -268,7 +268,7 @@ void progress(std::size_t run, std::size_t runs, const std::string& label, doubl
 }
 
 void write_outputs(const Options& o, const SceneDesc& desc, const std::string& gl_renderer,
-                   const std::vector<Run>& runs) {
+                   const std::vector<Run>& runs, const std::vector<Summary>& sums) {
   namespace fs = std::filesystem;
   nlohmann::json j;
   j["scene"] = desc.name;
@@ -286,7 +286,7 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
          "visible_cars,id_error,pixel_error,popping_events,popping_pixels\n";
   for (std::size_t ri = 0; ri < runs.size(); ++ri) {
     const Run& r = runs[ri];
-    const Summary s = summarise(r);
+    const Summary& s = sums[ri];
     nlohmann::json run;
     run["algorithm"] = visibility::to_string(r.algorithm);
     nlohmann::json params;
@@ -339,14 +339,13 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
 
 // The markdown table: one row per run, its frame time and its ratios (median frame times) to none,
 // vfc and oracle at the same speed; > 1 means faster than the reference.
-void print_table(const std::vector<Run>& runs) {
+void print_table(const std::vector<Run>& runs, const std::vector<Summary>& sums) {
   std::map<std::pair<double, visibility::Algorithm>, double> ref;
-  std::vector<Summary> sums;
-  for (const Run& r : runs) {
-    sums.push_back(summarise(r));
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Run& r = runs[i];
     if (r.algorithm == visibility::Algorithm::none || r.algorithm == visibility::Algorithm::vfc ||
         r.algorithm == visibility::Algorithm::oracle)
-      ref[{r.speed_kmh, r.algorithm}] = sums.back().frame_p50;
+      ref[{r.speed_kmh, r.algorithm}] = sums[i].frame_p50;
   }
   auto ratio = [&](double speed, visibility::Algorithm a, double p50) -> std::string {
     const auto it = ref.find({speed, a});
@@ -374,11 +373,10 @@ void print_table(const std::vector<Run>& runs) {
 }
 
 // gnuplot script and data for the five plots of issue 9.
-void write_plots(const Options& o, const SceneDesc& desc, const std::vector<Run>& runs) {
+void write_plots(const Options& o, const SceneDesc& desc, const std::vector<Run>& runs,
+                 const std::vector<Summary>& sums) {
   namespace fs = std::filesystem;
   const fs::path dir(o.out);
-  std::vector<Summary> sums;
-  for (const Run& r : runs) sums.push_back(summarise(r));
   // Runs by label, one data block per label (gnuplot index), sorted by speed.
   std::vector<std::string> labels;
   for (const Run& r : runs) {
@@ -599,9 +597,11 @@ int bench_culling_main(const std::vector<std::string>& args) {
   std::fprintf(stderr, "\n");
   if (g_interrupted.load())
     std::printf("bench culling: interrupted; writing the %zu run(s) measured so far\n", done.size());
-  write_outputs(o, desc, gl->renderer(), done);
-  print_table(done);
-  if (o.plots && !done.empty()) write_plots(o, desc, done);
+  std::vector<Summary> sums;
+  for (const Run& r : done) sums.push_back(summarise(r));
+  write_outputs(o, desc, gl->renderer(), done, sums);
+  print_table(done, sums);
+  if (o.plots && !done.empty()) write_plots(o, desc, done, sums);
   std::printf("bench culling: wrote %s/results.json and %s/frames.csv\n", o.out.c_str(), o.out.c_str());
   return g_interrupted.load() ? 130 : 0;
 }

@@ -101,10 +101,16 @@ int run_play(gfx::GlContext& gl, RoadScene& scene, const PlayOptions& options) {
       model.rpm = static_cast<float>(scene.player_rpm());
       model.frame_times.push(static_cast<float>(frame_ms));
       model.fps = dt > 0 ? static_cast<float>(1.0 / dt) : 0.0f;
-      model.systems.clear();
-      for (const ecs::SystemStats& st : scene.world().schedule().stats()) {
-        model.systems.push_back(hud::SystemTiming{st.name, ecs::to_string(st.phase), st.mean_ms, st.max_ms,
-                                                  st.last == ecs::RunState::ran});
+      // Rows are overwritten in place: their strings keep their capacity from frame to frame.
+      const std::vector<ecs::SystemStats> stats = scene.world().schedule().stats();
+      model.systems.resize(stats.size());
+      for (std::size_t i = 0; i < stats.size(); ++i) {
+        hud::SystemTiming& row = model.systems[i];
+        row.name = stats[i].name;
+        row.phase = ecs::to_string(stats[i].phase);
+        row.mean_ms = stats[i].mean_ms;
+        row.max_ms = stats[i].max_ms;
+        row.ran = stats[i].last == ecs::RunState::ran;
       }
       const visibility::FrameMetrics m = scene.metrics();
       model.culling.algorithm = visibility::to_string(p.algorithm);

@@ -274,7 +274,9 @@ struct RoadScene::Impl {
     if (traffic && !ghost) {
       // Car following with IDM towards the set speed (Treiber et al. 2000), so the autopilot never
       // drives into the car ahead in its lane; the set speed is the desired speed v0.
-      const traffic::IdmParams idm = traffic::default_params(traffic::VehicleType::car).idm;
+      const traffic::TrafficConfig& tcfg = traffic->sim().config();
+      const traffic::IdmParams& idm = tcfg.car.idm;
+      const double half = 0.5 * tcfg.ego_length;  // the ego's centre to its front bumper
       double gap = 1e9, leader_speed = ego_set_speed;
       cars_scratch.clear();
       traffic->sim().cars(cars_scratch);
@@ -288,11 +290,11 @@ struct RoadScene::Impl {
         const ecs::Entity e = traffic->entity_of(id);
         const traffic::TrafficCar* tc =
             !e.is_null() && world.alive(e) ? world.try_get<traffic::TrafficCar>(e) : nullptr;
-        const double length = tc && tc->type == traffic::VehicleType::van ? 5.3 : 4.6;
-        const double g = ahead - length - 2.3;
+        const double length = (tc && tc->type == traffic::VehicleType::van ? tcfg.van : tcfg.car).length;
+        const double g = ahead - length - half;
         // A leader is a car whose front bumper is ahead of ours, the rule traffic uses for the ego too,
         // so two overlapping cars never both wait for each other.
-        if (ahead > 2.3 && g < gap) {
+        if (ahead > half && g < gap) {
           gap = g;
           leader_speed = c.speed;
         }
@@ -310,24 +312,23 @@ struct RoadScene::Impl {
   }
 
   // Traffic positions a car by its front bumper; the ego's lane position is its centre (the model
-  // origin), 2.3 m behind the bumper of a 4.6 m car. Right lanes (id < 0) run with increasing s.
+  // origin), half the ego's length behind the bumper. Right lanes (id < 0) run with increasing s.
   road::LanePosition front_bumper(road::LanePosition p) const {
     const double len = net.roads[static_cast<std::size_t>(p.road)].length;
-    p.s = std::clamp(p.s + (p.lane < 0 ? 2.3 : -2.3), 0.0, len);
+    const double half = traffic ? 0.5 * traffic->sim().config().ego_length : 0.0;
+    p.s = std::clamp(p.s + (p.lane < 0 ? half : -half), 0.0, len);
     return p;
   }
 
-  // The lane position under a world point, or false off every driving lane.
+  // The driving lane under a world point (within 0.5 m of the lanes), or false.
   bool lane_position_at(const glm::dvec3& p, road::LanePosition& out) const {
-    road::RoadCoord rc;
-    const glm::dvec3 q = road::from_engine(p);
-    if (!locator->project(q.x, q.y, rc) || rc.outside > 0.5) return false;
-    const road::Road& r = net.roads[static_cast<std::size_t>(rc.road)];
-    const road::LaneHit hit = road::lane_at(r, rc.s, rc.t);
-    if (hit.lane == 0) return false;
-    const road::Lane* lane = r.sections[hit.section].lane(hit.lane);
+    road::LanePosition at;
+    if (!road::locate_lane(*locator, net, p, 0.5, at)) return false;
+    const road::Lane* lane =
+        net.roads[static_cast<std::size_t>(at.road)].sections[static_cast<std::size_t>(at.section)].lane(
+            at.lane);
     if (!lane || lane->type != road::LaneType::driving) return false;
-    out = road::LanePosition{rc.road, static_cast<int>(hit.section), hit.lane, rc.s};
+    out = at;
     return true;
   }
 
@@ -387,21 +388,8 @@ struct RoadScene::Impl {
     ecs::Entity struck;
     if (!hit && traffic && grace_steps == 0) {
       const physics::Obb mine = physics::car_box(car);
-      world.view<traffic::TrafficCar, scene::Transform, render::Renderable>().each(
-          [&](ecs::Entity e, const traffic::TrafficCar& tc, const scene::Transform& t,
-              const render::Renderable&) {
-            if (hit || tc.released || glm::length(t.position - origin) > 12.0) return;
-            physics::Obb other;
-            const bool van_type = tc.type == traffic::VehicleType::van;
-            other.half = van_type ? glm::dvec3(1.0, 1.15, 2.65) : glm::dvec3(0.9, 0.72, 2.3);
-            other.axes = glm::dmat3(glm::mat3_cast(t.rotation));
-            other.centre = t.position + other.axes * glm::dvec3(0.0, other.half.y, 0.0);
-            physics::Contact contact;
-            if (physics::obb_overlap(mine, other, contact)) {
-              hit = true;
-              struck = e;
-            }
-          });
+      struck = ai_car_touching(mine);
+      hit = !struck.is_null();
     }
     if (!struck.is_null()) hand_to_physics(struck);
     if (hit) reset_player(ego);
@@ -433,6 +421,26 @@ struct RoadScene::Impl {
     ++handovers;
   }
 
+  // The first AI car still driven by traffic whose box (its model's bounds at its pose) overlaps `box`,
+  // or null.
+  ecs::Entity ai_car_touching(const physics::Obb& box) {
+    ecs::Entity found;
+    world.view<traffic::TrafficCar, scene::Transform, render::Renderable>().each(
+        [&](ecs::Entity e, const traffic::TrafficCar& tc, const scene::Transform& t,
+            const render::Renderable& r) {
+          if (!found.is_null() || tc.released || glm::length(t.position - box.centre) > 12.0) return;
+          const render::RenderModel* m = renderer.model(r.model);
+          if (!m || m->bounds.empty()) return;
+          physics::Obb other;
+          other.half = glm::dvec3(0.5f * m->bounds.extent());
+          other.axes = glm::dmat3(glm::mat3_cast(t.rotation));
+          other.centre = t.position + other.axes * glm::dvec3(m->bounds.centre());
+          physics::Contact contact;
+          if (physics::obb_overlap(box, other, contact)) found = e;
+        });
+    return found;
+  }
+
   // A released car is a dynamic body too: an AI car it runs into is handed to physics as well.
   void spread_contacts() {
     const std::size_t n = released.size();
@@ -441,18 +449,7 @@ struct RoadScene::Impl {
           world.alive(released[i].entity) ? world.try_get<physics::RigidCar>(released[i].entity) : nullptr;
       if (!car) continue;
       const physics::Obb mine = physics::car_box(*car);
-      ecs::Entity struck;
-      world.view<traffic::TrafficCar, scene::Transform>().each(
-          [&](ecs::Entity e, const traffic::TrafficCar& tc, const scene::Transform& t) {
-            if (!struck.is_null() || tc.released || glm::length(t.position - mine.centre) > 12.0) return;
-            physics::Obb other;
-            other.half = tc.type == traffic::VehicleType::van ? glm::dvec3(1.0, 1.15, 2.65)
-                                                              : glm::dvec3(0.9, 0.72, 2.3);
-            other.axes = glm::dmat3(glm::mat3_cast(t.rotation));
-            other.centre = t.position + other.axes * glm::dvec3(0.0, other.half.y, 0.0);
-            physics::Contact contact;
-            if (physics::obb_overlap(mine, other, contact)) struck = e;
-          });
+      const ecs::Entity struck = ai_car_touching(mine);
       if (!struck.is_null()) hand_to_physics(struck);
     }
   }

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "platform/user_files.hpp"
+
 namespace cw::input {
 
 namespace {
@@ -162,11 +164,7 @@ json axis_json(const AxisCalibration& a, bool is_steer) {
 }  // namespace
 
 std::string default_config_path() {
-  const char* xdg = std::getenv("XDG_CONFIG_HOME");
-  if (xdg != nullptr && xdg[0] == '/') return std::string(xdg) + "/clearway/input.json";
-  const char* home = std::getenv("HOME");
-  if (home != nullptr && home[0] != '\0') return std::string(home) + "/.config/clearway/input.json";
-  return {};
+  return user_config_file("input.json");
 }
 
 InputConfigLoad parse_input_config(const std::string& text, const std::string& file_name) {
@@ -176,17 +174,8 @@ InputConfigLoad parse_input_config(const std::string& text, const std::string& f
   try {
     root = json::parse(text);
   } catch (const json::parse_error& e) {
-    // Byte offset to line:column, which is what an editor shows.
-    std::size_t line = 1, col = 1;
-    const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    for (std::size_t i = 0; i < end; ++i) {
-      if (text[i] == '\n')
-        ++line, col = 1;
-      else
-        ++col;
-    }
     out.error = file_name;
-    out.error.append(":").append(std::to_string(line)).append(":").append(std::to_string(col));
+    out.error.append(":").append(text_position(text, e.byte == 0 ? 0 : e.byte - 1));
     out.error.append(": expected valid JSON (").append(e.what()).append("); using default input settings");
     return out;
   }

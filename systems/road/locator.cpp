@@ -227,4 +227,16 @@ bool RoadLocator::project(double x, double y, double z, RoadCoord& out) const {
   return query(x, y, &z, out);
 }
 
+bool locate_lane(const RoadLocator& locator, const RoadNetwork& net, const glm::dvec3& engine_point,
+                 double max_outside, LanePosition& out) {
+  const glm::dvec3 q = from_engine(engine_point);
+  RoadCoord rc;
+  if (!locator.project(q.x, q.y, q.z, rc) || rc.outside > max_outside) return false;
+  const Road& r = net.roads[static_cast<std::size_t>(rc.road)];
+  const LaneHit hit = lane_at(r, rc.s, rc.t);
+  if (hit.lane == 0) return false;
+  out = LanePosition{rc.road, static_cast<int>(hit.section), hit.lane, rc.s};
+  return true;
+}
+
 }  // namespace cw::road

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "road/lane_graph.hpp"
 #include "road/network.hpp"
 
 namespace cw::road {
@@ -58,5 +59,11 @@ class RoadLocator {
   std::vector<std::uint32_t> cell_start_;  // CSR: chords of cell i are cell_chords_[cell_start_[i] .. [i+1])
   std::vector<std::uint32_t> cell_chords_;
 };
+
+// The lane under a point of the engine frame (y up): the lane of the road the locator projects it onto
+// (3-D, so the nearer deck wins at a crossing), if the point lies within `max_outside` m of that road's
+// lanes. False off every road, or on the centre line.
+bool locate_lane(const RoadLocator& locator, const RoadNetwork& net, const glm::dvec3& engine_point,
+                 double max_outside, LanePosition& out);
 
 }  // namespace cw::road

@@ -86,14 +86,8 @@ void TrafficSystem::step(ecs::World& world, double dt) {
       released_.pop_back();
       continue;
     }
-    const glm::dvec3 q = road::from_engine(tf->position);
-    road::RoadCoord rc;
     road::LanePosition at;  // road −1: off the road
-    if (locator_->project(q.x, q.y, q.z, rc) && rc.outside == 0.0) {
-      const road::Road& r = sim_->network().roads[static_cast<std::size_t>(rc.road)];
-      const road::LaneHit hit = road::lane_at(r, rc.s, rc.t);
-      if (hit.lane != 0) at = {rc.road, static_cast<int>(hit.section), hit.lane, rc.s};
-    }
+    if (!road::locate_lane(*locator_, sim_->network(), tf->position, 0.0, at)) at = road::LanePosition{};
     CarState st;
     (void)sim_->state(tc->id, st);
     (void)sim_->set_external(tc->id, at, st.speed);

@@ -535,7 +535,7 @@ float keep_probability(int age) {
 
 }  // namespace
 
-void Culler::issue_invisible_batch(ecs::World& world, const spatial::SceneHierarchy& h) {
+void Culler::issue_invisible_batch(ecs::World& world, const spatial::SceneHierarchy& h, bool multiqueries) {
   // Mattausch et al. 2008, §4.2–4.3. The batch of previously invisible nodes is queried at once, after
   // the visible geometry gathered so far has been drawn. With multiqueries, nodes are ranked by how
   // likely they are to stay invisible and grouped greedily: a group of k nodes that all stay invisible
@@ -543,7 +543,7 @@ void Culler::issue_invisible_batch(ecs::World& world, const spatial::SceneHierar
   // fails), and a group grows while k / (1 + (1 − P)·k), the queries saved per query issued, grows.
   if (i_queue_.empty()) return;
   flush_renders(world);
-  if (params_.multiqueries) {
+  if (multiqueries) {
     std::stable_sort(i_queue_.begin(), i_queue_.end(), [&](spatial::NodeId a, spatial::NodeId b) {
       return state(a).invisible_for > state(b).invisible_for;
     });
@@ -559,7 +559,7 @@ void Culler::issue_invisible_batch(ecs::World& world, const spatial::SceneHierar
     while (i < i_queue_.size()) {
       const spatial::NodeId n = i_queue_[i];
       if (g.nodes > 0) {
-        if (!params_.multiqueries || static_cast<int>(g.nodes) >= params_.max_multiquery) break;
+        if (!multiqueries || static_cast<int>(g.nodes) >= params_.max_multiquery) break;
         const double p = p_all * keep_probability(state(n).invisible_for);
         const double k = g.nodes + 1.0;
         if (k / (1.0 + (1.0 - p) * k) <= best) break;
@@ -613,10 +613,7 @@ void Culler::handle_result(const Pending& p, std::uint64_t samples, ecs::World& 
     // A multiquery that saw something: its nodes are queried one by one (§4.3).
     if (visible) {
       for (std::uint32_t k = 0; k < p.count; ++k) i_queue_.push_back(group_nodes_[p.first + k]);
-      const bool multi = params_.multiqueries;
-      params_.multiqueries = false;
-      issue_invisible_batch(world, h);
-      params_.multiqueries = multi;
+      issue_invisible_batch(world, h, false);
     } else {
       for (std::uint32_t k = 0; k < p.count; ++k) {
         NodeState& s = state(group_nodes_[p.first + k]);
@@ -653,7 +650,7 @@ void Culler::run_chcpp(ecs::World& world, const spatial::SceneHierarchy& h) {
         if (!heap_.empty()) break;
         // Nothing to traverse: fill the wait with the queued queries before blocking (§4.4).
         if (!i_queue_.empty()) {
-          issue_invisible_batch(world, h);
+          issue_invisible_batch(world, h, params_.multiqueries);
           continue;
         }
         if (!v_queue_.empty()) {
@@ -668,7 +665,7 @@ void Culler::run_chcpp(ecs::World& world, const spatial::SceneHierarchy& h) {
       handle_result(p, samples, world, h);
     }
     if (heap_.empty()) {
-      issue_invisible_batch(world, h);
+      issue_invisible_batch(world, h, params_.multiqueries);
       issue_visible_batch(world, h);
       continue;
     }
@@ -688,7 +685,7 @@ void Culler::run_chcpp(ecs::World& world, const spatial::SceneHierarchy& h) {
     }
     if (!was_visible) {
       i_queue_.push_back(n);
-      if (i_queue_.size() >= batch) issue_invisible_batch(world, h);
+      if (i_queue_.size() >= batch) issue_invisible_batch(world, h, params_.multiqueries);
       continue;
     }
     if (h.is_leaf(n)) {

@@ -188,7 +188,8 @@ class Culler {
   void mark_visible(ecs::Entity e);
   void pull_up(spatial::NodeId n);
   void traverse(spatial::NodeId n, const spatial::SceneHierarchy& h);
-  void issue_invisible_batch(ecs::World& world, const spatial::SceneHierarchy& h);
+  // Queries the i-queue; `multiqueries` off sends one query per node (a failed multiquery's re-queries).
+  void issue_invisible_batch(ecs::World& world, const spatial::SceneHierarchy& h, bool multiqueries);
   void issue_visible_batch(ecs::World& world, const spatial::SceneHierarchy& h);
   void handle_result(const Pending& p, std::uint64_t samples, ecs::World& world,
                      const spatial::SceneHierarchy& h);

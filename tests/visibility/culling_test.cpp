@@ -137,6 +137,19 @@ class Drive {
   double camera_offset_z_ = 0.0;
 };
 
+// A device, a renderer with LOD off and a culler at kW × kH, for the tests that drive the culler by hand.
+struct Rig {
+  gfx::Device device;
+  render::Renderer renderer{device};
+  visibility::Culler culler{device, renderer};
+  std::string error;
+  bool ok = false;
+  Rig() {
+    ok = renderer.init(error) && culler.init(kW, kH, error);
+    renderer.set_lod_enabled(false);
+  }
+};
+
 struct DriveResult {
   std::uint64_t queries = 0;
   std::uint32_t frames_checked = 0;
@@ -153,13 +166,11 @@ class CullingTest : public test::GlTest {
   using Hook = std::function<void(int, Drive&, visibility::Culler&)>;
   DriveResult drive(visibility::Algorithm algorithm, int frames, const Hook& before = {}) {
     DriveResult out;
-    gfx::Device device;
-    render::Renderer renderer(device);
-    std::string error;
-    EXPECT_TRUE(renderer.init(error)) << error;
-    renderer.set_lod_enabled(false);
-    visibility::Culler culler(device, renderer);
-    EXPECT_TRUE(culler.init(kW, kH, error)) << error;
+    Rig rig;
+    EXPECT_TRUE(rig.ok) << rig.error;
+    gfx::Device& device = rig.device;
+    render::Renderer& renderer = rig.renderer;
+    visibility::Culler& culler = rig.culler;
     culler.params().algorithm = algorithm;
     culler.params().threshold_px = 0.0f;
     const gfx::TargetId ids = device.create_target(kW, kH, gfx::TargetFormat::r32ui);
@@ -235,13 +246,11 @@ TEST_F(CullingTest, occlusion_culling_draws_fewer_objects_than_frustum_culling) 
 }
 
 TEST_F(CullingTest, oracle_marks_exactly_the_objects_that_cover_pixels) {
-  gfx::Device device;
-  render::Renderer renderer(device);
-  std::string error;
-  ASSERT_TRUE(renderer.init(error)) << error;
-  renderer.set_lod_enabled(false);
-  visibility::Culler culler(device, renderer);
-  ASSERT_TRUE(culler.init(kW, kH, error)) << error;
+  Rig rig;
+  ASSERT_TRUE(rig.ok) << rig.error;
+  gfx::Device& device = rig.device;
+  render::Renderer& renderer = rig.renderer;
+  visibility::Culler& culler = rig.culler;
   culler.params().algorithm = visibility::Algorithm::oracle;
   const gfx::TargetId ids = device.create_target(kW, kH, gfx::TargetFormat::r32ui);
   Drive d(device, renderer);
@@ -289,13 +298,11 @@ TEST_F(CullingTest, teleport_resets_coherence_and_spawns_and_despawns_stay_exact
 }
 
 TEST_F(CullingTest, adaptive_draws_nothing_beyond_the_lookahead_distance) {
-  gfx::Device device;
-  render::Renderer renderer(device);
-  std::string error;
-  ASSERT_TRUE(renderer.init(error)) << error;
-  renderer.set_lod_enabled(false);
-  visibility::Culler culler(device, renderer);
-  ASSERT_TRUE(culler.init(kW, kH, error)) << error;
+  Rig rig;
+  ASSERT_TRUE(rig.ok) << rig.error;
+  gfx::Device& device = rig.device;
+  render::Renderer& renderer = rig.renderer;
+  visibility::Culler& culler = rig.culler;
   culler.params().algorithm = visibility::Algorithm::adaptive;
   culler.params().cascade.enabled = false;  // only the look-ahead
   const double speed = 10.0;                // m/s: d(v) = 200 + 10·12 = 320 m
@@ -333,13 +340,11 @@ TEST_F(CullingTest, adaptive_applies_each_bands_threshold_to_the_nodes_in_that_b
   // Level 4 bands: < 30 m: 2 px, < 100 m: 8 px, < 300 m: 16 px, beyond: 32 px. In each band one box
   // covers about a third of the band's threshold (it must be culled) and one covers about five times
   // it (it must be drawn). Coverage of an s × s face at distance z: (f s / z)² px, f = focal length.
-  gfx::Device device;
-  render::Renderer renderer(device);
-  std::string error;
-  ASSERT_TRUE(renderer.init(error)) << error;
-  renderer.set_lod_enabled(false);
-  visibility::Culler culler(device, renderer);
-  ASSERT_TRUE(culler.init(kW, kH, error)) << error;
+  Rig rig;
+  ASSERT_TRUE(rig.ok) << rig.error;
+  gfx::Device& device = rig.device;
+  render::Renderer& renderer = rig.renderer;
+  visibility::Culler& culler = rig.culler;
   culler.params().algorithm = visibility::Algorithm::adaptive;
   culler.params().lookahead.enabled = false;
   culler.params().speed_aware_interval = false;
@@ -385,24 +390,23 @@ TEST_F(CullingTest, adaptive_applies_each_bands_threshold_to_the_nodes_in_that_b
   visibility::update_world_bounds(world, renderer, false);
   spatial::SceneHierarchy hierarchy;
   ASSERT_TRUE(static_cast<bool>(spatial::build_static_hierarchy(world, hierarchy)));
-  for (int k = 0; k < 24; ++k) {  // the first frames treat everything as visible; then the bands decide
-    render::CameraView view;
-    ASSERT_TRUE(renderer.camera_view(world, kW, kH, view));
-    gl_->bind_target();
-    culler.cull(world, hierarchy, view, [&] { gl_->bind_target(); });
-  }
+  // 24 frames from the fixed camera: the first treat everything as visible; then the bands decide.
+  auto settle = [&] {
+    for (int k = 0; k < 24; ++k) {
+      render::CameraView view;
+      ASSERT_TRUE(renderer.camera_view(world, kW, kH, view));
+      gl_->bind_target();
+      culler.cull(world, hierarchy, view, [&] { gl_->bind_target(); });
+    }
+  };
+  settle();
   for (const Probe& p : probes) {
     EXPECT_EQ(world.get<scene::Visibility>(p.e).visible, p.expect_visible)
         << "box at " << p.z << " m, expected " << (p.expect_visible ? "drawn" : "culled");
   }
   // The control: without the cascade every box covers pixels, so every box is drawn.
   culler.params().cascade.enabled = false;
-  for (int k = 0; k < 24; ++k) {
-    render::CameraView view;
-    ASSERT_TRUE(renderer.camera_view(world, kW, kH, view));
-    gl_->bind_target();
-    culler.cull(world, hierarchy, view, [&] { gl_->bind_target(); });
-  }
+  settle();
   for (const Probe& p : probes)
     EXPECT_TRUE(world.get<scene::Visibility>(p.e).visible) << "box at " << p.z << " m";
 }
