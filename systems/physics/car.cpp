@@ -236,14 +236,7 @@ void step_car(RigidCar& car, const CarControls& in, const Ground& ground, double
             combined_slip(ty.lon, ty.lat, w.kappa, w.tan_alpha, d, d, m.kappa_peak[iu], m.alpha_peak[iu]);
         // Carcass damping where the relaxation gives none (low speed), faded out between 1 and 3 m/s.
         const double speed = std::abs(vx);
-        const double fade = detail::carcass_damping_fade(speed);
-        tf.fx -= fade * ty.carcass_damping * vsx;
-        tf.fy -= fade * ty.carcass_damping * vy;
-        const double mag = std::sqrt(tf.fx * tf.fx + tf.fy * tf.fy);
-        if (mag > d) {
-          tf.fx *= d / mag;
-          tf.fy *= d / mag;
-        }
+        detail::damp_and_limit(tf, speed, ty.carcass_damping, vsx, vy, d);
         w.fx = tf.fx;
         w.fy = tf.fy;
         // Pneumatic trail shrinks as the tyre slides (Pacejka 2006, §4.3.2, simplified).

@@ -36,6 +36,19 @@ inline double carcass_damping_fade(double speed) {
   return speed < 1 ? 1.0 : speed < 3 ? 0.5 * (1 + std::cos(1.5707963267948966 * (speed - 1))) : 0.0;
 }
 
+// Adds the tyre carcass's damping of the contact patch's sliding velocity (vsx, vy in m/s; damping in
+// N·s/m), faded out with speed, then limits the force to the friction circle of radius d (N).
+inline void damp_and_limit(TyreForces& f, double speed, double damping, double vsx, double vy, double d) {
+  const double fade = carcass_damping_fade(speed);
+  f.fx -= fade * damping * vsx;
+  f.fy -= fade * damping * vy;
+  const double mag = std::sqrt(f.fx * f.fx + f.fy * f.fy);
+  if (mag > d) {
+    f.fx *= d / mag;
+    f.fy *= d / mag;
+  }
+}
+
 // The gearbox step at the start of a (sub-)step of h seconds: the driver's gear or the automatic's choice,
 // starting a shift when it changes, and the shift timer counted down by h (defined in car.cpp).
 void update_gear(const CarModel& m, CarState& s, const CarControls& in, double h);

@@ -143,14 +143,7 @@ Rates rates(const CarModel& m, const Body& b, const Frozen& f, double steer, con
         r.a_alpha[iu] = speed / sy;
         TyreForces tf =
             combined_slip(ty.lon, ty.lat, b.kappa[iu], b.alpha[iu], d, d, m.kappa_peak[iu], m.alpha_peak[iu]);
-        const double fade = detail::carcass_damping_fade(speed);
-        tf.fx -= fade * ty.carcass_damping * vsx;
-        tf.fy -= fade * ty.carcass_damping * vy;
-        const double mag = std::sqrt(tf.fx * tf.fx + tf.fy * tf.fy);
-        if (mag > d) {
-          tf.fx *= d / mag;
-          tf.fy *= d / mag;
-        }
+        detail::damp_and_limit(tf, speed, ty.carcass_damping, vsx, vy, d);
         fx = tf.fx;
         fy = tf.fy;
         const double sa = b.alpha[iu] / m.alpha_peak[iu];
