@@ -15,12 +15,13 @@ add_custom_command(OUTPUT ${generated_assets}
   COMMENT "Generating default vehicles and props")
 add_custom_target(default_assets ALL DEPENDS ${generated_assets})
 
-add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp)
+add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp replay.cpp)
 target_include_directories(cw_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road cw_traffic cw_content glm::glm
-                      PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road cw_traffic cw_content cw_input
+                      glm::glm PRIVATE nlohmann_json::nlohmann_json)
 # Where shipped scenes and roads are found when CLEARWAY_ASSETS is not set.
-target_compile_definitions(cw_game PRIVATE CW_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(cw_game PRIVATE CW_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+                           CW_VERSION="${PROJECT_VERSION}")
 
 add_executable(clearway main.cpp play_loop.cpp)
 target_link_libraries(clearway PRIVATE cw_game cw_engine cw_traffic cw_physics cw_input cw_hud)

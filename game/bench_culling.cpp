@@ -15,6 +15,8 @@
 #include <unistd.h>
 
 #include "gfx/gl_context.hpp"
+#include "input/recording.hpp"
+#include "replay.hpp"
 #include "road_scene.hpp"
 #include "visibility/culler.hpp"
 #include "visibility/metrics.hpp"
@@ -40,7 +42,9 @@ options:
   --lookahead on|off    adaptive look-ahead distance culling (default on)
   --budget MS           adaptive: also hold this frame budget with the controller (default: off)
   --truth-every K       ground truth on every K-th frame (default 4; 1 = every frame)
-  --replay FILE         replay a recorded input log instead of the autopilot
+  --replay FILE         drive a recording ('clearway play --record FILE') instead of the autopilot: its
+                        scene, vehicle, seed and inputs; --speeds does not apply, each run reports the
+                        drive's mean speed, and --frames is capped at the recording's length
   --out DIR             output folder (default: bench_out/culling)
   --no-plots            do not run gnuplot
   --help                show this text
@@ -253,17 +257,19 @@ Summary summarise(const Run& r) {
 void progress(std::size_t run, std::size_t runs, const std::string& label, double speed, int frame,
               int frames) {
   static const bool tty = isatty(2) != 0;
+  char at[32] = "replay";  // a replayed drive's speed is known once it has run
+  if (speed >= 0.0) std::snprintf(at, sizeof at, "%.0f km/h", speed);
   if (!tty) {  // a log file gets one line per finished run
     if (frame == frames)
-      std::fprintf(stderr, "[%zu/%zu] %s %.0f km/h: %d frames\n", run, runs, label.c_str(), speed, frames);
+      std::fprintf(stderr, "[%zu/%zu] %s %s: %d frames\n", run, runs, label.c_str(), at, frames);
     return;
   }
   constexpr int kBar = 30;
   const int filled = frames > 0 ? frame * kBar / frames : kBar;
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.resize(kBar, '.');
-  std::fprintf(stderr, "\r[%zu/%zu] %-18s %5.0f km/h [%s] %d/%d ", run, runs, label.c_str(), speed,
-               bar.c_str(), frame, frames);
+  std::fprintf(stderr, "\r[%zu/%zu] %-18s %8s [%s] %d/%d ", run, runs, label.c_str(), at, bar.c_str(), frame,
+               frames);
   std::fflush(stderr);
 }
 
@@ -427,8 +433,8 @@ void write_plots(const Options& o, const SceneDesc& desc, const std::vector<Run>
       }
     }
   }
-  // Per-frame plots at the middle speed.
-  const double mid = o.speeds[o.speeds.size() / 2];
+  // Per-frame plots at the middle speed (a replayed drive has one speed, its mean).
+  const double mid = o.replay.empty() ? o.speeds[o.speeds.size() / 2] : runs.front().speed_kmh;
   {
     std::ofstream f(dir / "per_frame.dat");
     for (const std::string& l : labels) {
@@ -499,14 +505,39 @@ void write_plots(const Options& o, const SceneDesc& desc, const std::vector<Run>
 }  // namespace
 
 int bench_culling_main(const std::vector<std::string>& args) {
-  const Options o = parse(args);
+  Options o = parse(args);
+  std::string error;
+  // --replay: every run drives the recorded drive (its scene, vehicle, seed and inputs) instead of the
+  // autopilot; the speeds list does not apply, and each run reports the drive's mean speed.
+  input::Recording recording;
+  DriveSetup setup;
   if (!o.replay.empty()) {
-    fail(
-        "--replay: replaying recorded input needs the player's car (the physics and input issues); "
-        "drives are the autopilot's until then");
+    input::RecordingReadOptions ro;
+    ro.expected_program = program_version();
+    input::RecordingRead read = input::read_recording(o.replay, ro);
+    if (!read.ok() || !drive_setup_from(read.recording.header, o.replay, setup, error)) {
+      std::fprintf(stderr, "clearway bench culling: --replay: %s\n",
+                   read.ok() ? error.c_str() : read.error.c_str());
+      return 1;
+    }
+    recording = std::move(read.recording);
+    const int recorded_frames = static_cast<int>(recording.steps.size() / 2);  // two 120 Hz steps per frame
+    if (recorded_frames <= o.warmup) {
+      std::fprintf(
+          stderr,
+          "clearway bench culling: --replay: %s holds %d frames, not more than the %d warm-up frames\n",
+          o.replay.c_str(), recorded_frames, o.warmup);
+      return 1;
+    }
+    if (o.frames > recorded_frames - o.warmup) {
+      std::printf("bench culling: %s holds %d frames: measuring %d per run\n", o.replay.c_str(),
+                  recorded_frames, recorded_frames - o.warmup);
+      o.frames = recorded_frames - o.warmup;
+    }
+    o.scene = setup.scene;
+    o.speeds = {-1.0};
   }
   SceneDesc desc;
-  std::string error;
   if (!resolve_scene(o.scene, desc, error)) {
     std::fprintf(stderr, "clearway bench culling: %s\n", error.c_str());
     return 1;
@@ -546,15 +577,22 @@ int bench_culling_main(const std::vector<std::string>& args) {
   for (std::size_t ri = 0; ri < plan.size() && !g_interrupted.load(); ++ri) {
     Run run = plan[ri];
     RoadSceneOptions ro;
+    if (recording.steps.empty()) {
+      ro.ego_speed_kmh = run.speed_kmh;
+      ro.autopilot_ghost = true;  // the drive holds the run's speed exactly (it passes through slower cars)
+      ro.traffic_seed = o.seed;
+    } else {
+      ro = setup.scene_options();
+    }
     ro.algorithm = run.algorithm;
-    ro.ego_speed_kmh = run.speed_kmh;
-    ro.autopilot_ghost = true;  // the drive holds the run's speed exactly (it passes through slower cars)
-    ro.traffic_seed = o.seed;
     std::unique_ptr<RoadScene> scene = RoadScene::create(*gl, desc, ro, error);
     if (!scene) {
       std::fprintf(stderr, "\nclearway bench culling: %s\n", error.c_str());
       return 1;
     }
+    DriveReplayer replayer;
+    if (!recording.steps.empty()) replayer.attach(*scene, recording);
+    double speed_sum = 0.0;
     visibility::CullParams& p = scene->cull_params();
     p.algorithm = run.algorithm;
     p.threshold_px = 0.0f;
@@ -589,9 +627,20 @@ int bench_culling_main(const std::vector<std::string>& args) {
         return 1;
       }
       run.frames.push_back(m);
+      speed_sum += scene->ego_speed_kmh();
       if (measured % 10 == 0 || measured + 1 == o.frames)
         progress(ri + 1, plan.size(), run.label(), run.speed_kmh, measured + 1, o.frames);
     }
+    if (replayer.diverged()) {
+      std::fprintf(stderr,
+                   "\nclearway bench culling: --replay: %s: the drive diverged from the recording at %s\n",
+                   o.replay.c_str(), replayer.divergence().c_str());
+      return 1;
+    }
+    replayer.detach();
+    // A replayed drive is reported at its mean speed, the same for every run of the one drive.
+    if (!recording.steps.empty() && !run.frames.empty())
+      run.speed_kmh = std::round(10.0 * speed_sum / static_cast<double>(run.frames.size())) / 10.0;
     if (!run.frames.empty()) done.push_back(std::move(run));  // an interrupted run keeps its frames
   }
   std::fprintf(stderr, "\n");

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "demo_scene.hpp"
@@ -15,6 +16,7 @@
 #include "physics/bench.hpp"
 #include "traffic/bench.hpp"
 #include "play_loop.hpp"
+#include "replay.hpp"
 #include "road_scene.hpp"
 #include "visibility/culler.hpp"
 #include "ecs/world.hpp"
@@ -25,6 +27,7 @@
 namespace {
 
 constexpr const char* kUsage = R"(usage: clearway [play|demo] [options]
+       clearway replay FILE [options]
 
 Runs the Clearway driving simulator: a scene on an OpenDRIVE road network with lane-following traffic,
 culled by the chosen visibility algorithm and drawn by the renderer. The ego car drives its lane on
@@ -33,6 +36,8 @@ autopilot until physics and input land.
 commands:
   play                drive in a window (the default; needs a display)
   demo                the same drive, meant for --headless runs that write frames
+  replay FILE         replay a drive recorded with 'play --record FILE' and check that it reproduces
+                      it bit for bit (the state hash, second by second); exit status 1 if it does not
   bench culling       run time against error of every visibility algorithm ('clearway bench culling --help')
   bench traffic       traffic AI step time at 1,000 to 50,000 cars ('clearway bench traffic --help')
   bench physics       vehicle physics run time against error per integrator and step ('... --help')
@@ -51,6 +56,7 @@ options:
   --vehicle NAME      play: the car you drive, assets/vehicles/NAME.json (default sedan)
   --autopilot         play: let the autopilot drive instead of you
   --no-hud            play: no heads-up display
+  --record FILE       play: record the drive (inputs, scene, vehicle, seed, version) for 'clearway replay'
   --seconds N         drive N seconds (60 frames each), writing DIR/second_NNNN.png every second and a
                       summary (distance, fps, culling figures)
   --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default), chc++, adaptive or oracle
@@ -67,11 +73,15 @@ struct Options {
   long frames = -1;
   int width = 1280, height = 720;
   unsigned long long seed = 1;
+  bool seed_given = false;
+  bool algorithm_given = false;
   long cars = 24;
   std::string screenshot;
   long screenshot_at = -1;
   bool print_schedule = false;
   std::string scene = "highway";  // empty: the smoke demo
+  std::string record;             // play: record the drive here
+  std::string replay;             // replay: the recording
   std::string command = "play";
   std::string vehicle = "sedan";
   bool autopilot = false;
@@ -101,10 +111,16 @@ Options parse(int argc, char** argv) {
   int first = 1;
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];
-    if (command != "play" && command != "demo")
-      usage_error("unknown command '" + command + "'; expected play, demo or bench");
+    if (command != "play" && command != "demo" && command != "replay")
+      usage_error("unknown command '" + command + "'; expected play, demo, replay or bench");
     o.command = command;
     first = 2;
+    if (command == "replay") {
+      if (argc < 3 || argv[2][0] == '-')
+        usage_error("replay: expected the recording to replay, e.g. 'clearway replay drive.cwrec'");
+      o.replay = argv[2];
+      first = 3;
+    }
   }
   for (int i = first; i < argc; ++i) {
     const std::string a = argv[i];
@@ -116,7 +132,7 @@ Options parse(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       std::exit(0);
     } else if (a == "--version") {
-      std::puts("clearway 0.1.0");
+      std::printf("clearway %s\n", cw::game::program_version());
       std::exit(0);
     } else if (a == "--headless") {
       o.headless = true;
@@ -135,6 +151,7 @@ Options parse(int argc, char** argv) {
       o.height = h;
     } else if (a == "--seed") {
       o.seed = static_cast<unsigned long long>(parse_count("--seed", value("--seed"), 2'000'000'000));
+      o.seed_given = true;
     } else if (a == "--cars") {
       o.cars = parse_count("--cars", value("--cars"), 100'000);
     } else if (a == "--scene") {
@@ -151,12 +168,15 @@ Options parse(int argc, char** argv) {
         usage_error(std::string("--algorithm: expected ") + cw::visibility::algorithm_names() + ", got '" +
                     v + "'");
       }
+      o.algorithm_given = true;
     } else if (a == "--vehicle") {
       o.vehicle = value("--vehicle");
     } else if (a == "--autopilot") {
       o.autopilot = true;
     } else if (a == "--seconds") {
       o.seconds = parse_count("--seconds", value("--seconds"), 100'000);
+    } else if (a == "--record") {
+      o.record = value("--record");
     } else if (a == "--no-hud") {
       o.hud = false;
     } else if (a == "--screenshot") {
@@ -179,6 +199,54 @@ std::int64_t frame_ns_60hz(std::uint64_t k) {
   return at(k + 1) - at(k);
 }
 
+// `clearway replay FILE`: drives the scene with the recording's inputs at exactly two fixed steps per
+// 60 Hz frame (paced to real time in a window) and compares the state hash wherever the recording holds
+// one. Exit status 0 when every hash matches, 1 at the first that does not.
+int replay(cw::gfx::GlContext& gl, cw::game::RoadScene& scene, const cw::input::Recording& rec,
+           const std::string& file, const std::string& png) {
+  cw::game::DriveReplayer replayer;
+  replayer.attach(scene, rec);
+  const auto start = std::chrono::steady_clock::now();
+  std::uint64_t k = 0;
+  std::string error;
+  while (!replayer.finished() && !replayer.diverged() && !gl.should_close()) {
+    scene.frame(frame_ns_60hz(k));
+    ++k;
+    if (replayer.finished() && !png.empty()) {
+      gl.bind_target();
+      if (!cw::gfx::write_png(png, gl.width(), gl.height(), gl.read_rgba(), error)) {
+        std::fprintf(stderr, "clearway replay: %s\n", error.c_str());
+        return 1;
+      }
+      std::printf("clearway replay: wrote %s\n", png.c_str());
+    }
+    gl.present();
+    if (!gl.headless())
+      std::this_thread::sleep_until(
+          start + std::chrono::nanoseconds(static_cast<std::int64_t>(k * 1'000'000'000ull / 60)));
+  }
+  replayer.detach();
+  const double sim_s = static_cast<double>(replayer.steps_fed()) / cw::game::kHashEverySteps;
+  if (replayer.diverged()) {
+    std::fprintf(stderr,
+                 "clearway replay: %s: the drive diverged from the recording at %s (%u of %u state hashes "
+                 "matched before it)\n",
+                 file.c_str(), replayer.divergence().c_str(), replayer.hashes_matched(),
+                 replayer.hashes_checked() - 1);
+    return 1;
+  }
+  if (!replayer.finished()) {
+    std::printf("clearway replay: stopped after %.1f s of %.1f s; %u state hashes matched so far\n", sim_s,
+                static_cast<double>(rec.steps.size()) / cw::game::kHashEverySteps, replayer.hashes_matched());
+    return 0;
+  }
+  std::printf(
+      "clearway replay: %s: %zu steps (%.1f s) replayed, %u of %u state hashes match, %.0f m driven\n",
+      file.c_str(), rec.steps.size(), sim_s, replayer.hashes_matched(),
+      static_cast<unsigned>(rec.hashes.size()), scene.distance_m());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -190,7 +258,32 @@ int main(int argc, char** argv) {
     usage_error("bench: expected 'bench culling', got '" + (what.empty() ? std::string("nothing") : what) +
                 "'");
   }
-  const Options opt = parse(argc, argv);
+  Options opt = parse(argc, argv);
+  // A replay rebuilds the recorded drive: its scene, vehicle, seed and density come from the recording.
+  cw::input::Recording recording;
+  cw::game::DriveSetup setup;
+  setup.scene = opt.scene;
+  setup.vehicle = opt.autopilot ? "" : opt.vehicle;
+  setup.seed = opt.seed_given ? static_cast<long long>(opt.seed) : -1;
+  setup.algorithm = cw::visibility::to_string(opt.algorithm);
+  if (opt.command == "replay") {
+    cw::input::RecordingReadOptions ro;
+    ro.expected_program = cw::game::program_version();
+    cw::input::RecordingRead read = cw::input::read_recording(opt.replay, ro);
+    std::string error;
+    if (!read.ok() || !cw::game::drive_setup_from(read.recording.header, opt.replay, setup, error)) {
+      std::fprintf(stderr, "clearway replay: %s\n", read.ok() ? error.c_str() : read.error.c_str());
+      return 1;
+    }
+    recording = std::move(read.recording);
+    opt.scene = setup.scene;
+    if (!opt.algorithm_given) (void)cw::visibility::parse_algorithm(setup.algorithm, opt.algorithm);
+  }
+  if (!opt.record.empty() && (opt.command != "play" || opt.autopilot || opt.headless || opt.scene.empty())) {
+    usage_error(
+        "--record: records a drive at the wheel: 'clearway play --record FILE' in a window, without "
+        "--autopilot, --headless or --smoke");
+  }
 
   if (!opt.headless && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
     std::fprintf(stderr,
@@ -222,11 +315,12 @@ int main(int argc, char** argv) {
   } else {
     cw::game::SceneDesc scene_desc;
     if (cw::game::resolve_scene(opt.scene, scene_desc, error)) {
-      cw::game::RoadSceneOptions ro;
-      ro.algorithm = opt.algorithm;
-      // In a window, `play` puts you at the wheel; headless runs and `demo` use the autopilot.
+      // In a window, `play` puts you at the wheel; headless runs and `demo` use the autopilot; a replay
+      // drives what was recorded.
       const bool drive = opt.command == "play" && !opt.headless && !opt.autopilot;
-      if (drive) ro.player_vehicle = opt.vehicle;
+      if (opt.command != "replay" && !drive) setup.vehicle.clear();
+      cw::game::RoadSceneOptions ro = setup.scene_options();
+      ro.algorithm = opt.algorithm;
       const auto t0 = std::chrono::steady_clock::now();
       road_scene = cw::game::RoadScene::create(*gl, scene_desc, ro, error);
       if (road_scene) {
@@ -279,6 +373,7 @@ int main(int argc, char** argv) {
   };
   std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
               gl->renderer().c_str());
+  if (opt.command == "replay") return replay(*gl, *road_scene, recording, opt.replay, png);
   if (road_scene && road_scene->player_mode()) {
     std::printf(
         "clearway: driving the %s: arrows or WASD, Space handbrake, R reset, V camera, P "
@@ -288,6 +383,8 @@ int main(int argc, char** argv) {
     po.frames = frames;
     po.screenshot = png;
     po.hud = opt.hud;
+    po.record = opt.record;
+    po.record_header = setup.header();
     return cw::game::run_play(*gl, *road_scene, po);
   }
   const auto start = std::chrono::steady_clock::now();

@@ -13,6 +13,7 @@
 #include "input/glfw_input.hpp"
 #include "input/hid_backend.hpp"
 #include "input/input_config.hpp"
+#include "replay.hpp"
 #include "road_scene.hpp"
 #include "visibility/culler.hpp"
 #include "visibility/metrics.hpp"
@@ -44,6 +45,18 @@ int run_play(gfx::GlContext& gl, RoadScene& scene, const PlayOptions& options) {
   controls.budget_ms = static_cast<float>(p0.budget_config.budget_ms);
   controls.camera = static_cast<int>(scene.camera());
 
+  // The driver's input reaches the car one fixed step at a time through the recorder, recording or not,
+  // so that a replay hands every step exactly what it had here.
+  DriveRecorder recorder;
+  recorder.attach(scene);
+  if (!options.record.empty()) {
+    if (!recorder.open(options.record, options.record_header, error)) {
+      std::fprintf(stderr, "clearway: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("clearway: recording the drive to %s\n", options.record.c_str());
+  }
+
   const auto start = Clock::now();
   auto last = start;
   bool paused = false;
@@ -63,15 +76,7 @@ int run_play(gfx::GlContext& gl, RoadScene& scene, const PlayOptions& options) {
     if (in.camera_next || in.camera_prev) {
       controls.camera = (controls.camera + (in.camera_next ? 1 : kCameraModes - 1)) % kCameraModes;
     }
-    PlayerControls pc;
-    pc.steer = in.steer;
-    pc.throttle = in.throttle;
-    pc.brake = in.brake;
-    pc.handbrake = in.handbrake ? 1.0 : 0.0;
-    pc.gear_up = in.gear_up;
-    pc.gear_down = in.gear_down;
-    pc.reset = in.reset;
-    scene.set_player_controls(pc);
+    recorder.set_frame_input(in);
     // Force feedback: the front tyres' aligning torque (physics: + turns left) as a rim torque (+ clockwise).
     devices.send_aligning_torque(-scene.steering_torque_nm());
 
@@ -148,6 +153,15 @@ int run_play(gfx::GlContext& gl, RoadScene& scene, const PlayOptions& options) {
     gl.present();
   }
   devices.release_force();
+  if (recorder.recording()) {
+    const std::uint32_t n = recorder.recorded_steps();
+    if (const std::string e = recorder.close(); !e.empty()) {
+      std::fprintf(stderr, "clearway: %s\n", e.c_str());
+      return 1;
+    }
+    std::printf("clearway: recorded %u steps (%.1f s) to %s\n", n, n / 120.0, options.record.c_str());
+  }
+  recorder.detach();
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   std::printf("clearway: played %ld frames in %.1f s, %u resets\n", k, wall, scene.resets());
   return 0;

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "input/recording.hpp"
+
 namespace cw::gfx {
 class GlContext;
 }
@@ -17,6 +19,9 @@ struct PlayOptions {
   long frames = -1;        // < 0: until the window closes
   std::string screenshot;  // written after the last frame when frames >= 0
   bool hud = true;
+  // Record the drive to this file (input/recording.hpp) with this header; empty: no recording.
+  std::string record;
+  input::RecordingHeader record_header;
 };
 
 // Runs until the window closes (or `frames` frames). Returns the process exit status.

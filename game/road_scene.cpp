@@ -236,6 +236,8 @@ struct RoadScene::Impl {
   std::uint32_t props = 0;
   std::mt19937 rng;
   std::uint32_t spawned = 0;  // AI cars spawned so far (their paint cycles through a palette)
+  StepHooks hooks;
+  std::uint64_t step_index = 0;  // fixed steps run so far
 
   // World pose of a lane position, facing the direction of travel (right lanes run with s).
   bool pose(const road::LanePosition& p, double height, glm::dvec3& pos, glm::quat& rot,
@@ -728,11 +730,13 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
                                {0.15f, 0.15f, 0.15f, 1}, {0.90f, 0.60f, 0.10f, 1}, {0.20f, 0.45f, 0.25f, 1}};
   const std::uint32_t seed =
       options.traffic_seed >= 0 ? static_cast<std::uint32_t>(options.traffic_seed) : desc.traffic_seed;
-  if (wants("traffic") && desc.cars_per_km_per_lane > 0) {
+  if (wants("traffic") &&
+      (options.cars_per_km_per_lane >= 0.0 ? options.cars_per_km_per_lane : desc.cars_per_km_per_lane) > 0) {
     traffic::TrafficConfig tc;
     tc.seed = seed;
     traffic::DensityOptions density;
-    density.cars_per_km_per_lane = desc.cars_per_km_per_lane;
+    density.cars_per_km_per_lane =
+        options.cars_per_km_per_lane >= 0.0 ? options.cars_per_km_per_lane : desc.cars_per_km_per_lane;
     density.van_fraction = desc.van_fraction;
     density.radius = desc.traffic_radius_m;
     density.seed = seed;
@@ -836,6 +840,10 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
 
   ecs::Schedule& sched = s.world.schedule();
   Impl* impl = &s;
+  // The step hooks frame every fixed step: step_begin runs first, step_end last (after traffic).
+  (void)sched.add("step_begin", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime&) {
+    if (impl->hooks.before) impl->hooks.before(impl->step_index);
+  });
   if (s.player) {
     // Order within the fixed step: controls, physics, then traffic learns the player's lane.
     (void)sched.add("player_controls", ecs::Phase::simulation,
@@ -851,6 +859,10 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     (void)traffic::add_traffic_system(s.world, *s.traffic);
     s.traffic->step(s.world, 0.0);  // the first fill, so that the scene starts with its traffic
   }
+  (void)sched.add("step_end", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime&) {
+    const std::uint64_t step = impl->step_index++;
+    if (impl->hooks.after) impl->hooks.after(step);
+  });
   (void)sched.add<render::ActiveCamera>(
       "driver_camera", ecs::Phase::late_update,
       [impl](ecs::World&, const ecs::FrameTime&) { impl->follow_camera(); });
@@ -916,7 +928,14 @@ void RoadScene::set_lod(bool on) {
   impl_->renderer.set_lod_enabled(on);
 }
 std::uint64_t RoadScene::state_hash() const {
-  return impl_->world.state_hash<scene::Transform>();
+  const ecs::World& w = impl_->world;
+  return w.state_hash<scene::Transform>() - w.state_hash_term<scene::Transform>(impl_->camera);
+}
+void RoadScene::set_step_hooks(StepHooks hooks) {
+  impl_->hooks = std::move(hooks);
+}
+std::uint64_t RoadScene::steps() const {
+  return impl_->step_index;
 }
 bool RoadScene::player_mode() const {
   return impl_->player;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -92,6 +93,14 @@ struct RoadSceneOptions {
   // The autopilot holds ego_speed_kmh exactly and drives through other cars instead of following them:
   // for benchmarks and tests that need a drive of known speed and length (the thesis's camera paths).
   bool autopilot_ghost = false;
+  double cars_per_km_per_lane = -1.0;  // traffic density; < 0: the scene's
+};
+
+// Called around every fixed simulation step with its 0-based index: `before` first of all (a replay sets
+// the player's controls here), `after` last, once traffic has moved (a recorder hashes the state here).
+struct StepHooks {
+  std::function<void(std::uint64_t step)> before;
+  std::function<void(std::uint64_t step)> after;
 };
 
 class RoadScene {
@@ -125,8 +134,12 @@ class RoadScene {
 
   // Level of detail for vehicles (on by default).
   void set_lod(bool on);
-  // A hash of every entity's pose (scene::Transform): equal for equal drives (replay compares it).
+  // A hash of the simulation's state: every entity's pose (scene::Transform) but the camera's, which
+  // follows frames rather than steps. Equal drives give equal hashes after equal steps, however their
+  // frames were sliced (record and replay compare it).
   std::uint64_t state_hash() const;
+  void set_step_hooks(StepHooks hooks);
+  std::uint64_t steps() const;  // fixed steps run so far
 
   // Player mode (options.player_vehicle): the controls for the next steps.
   void set_player_controls(const PlayerControls& c);

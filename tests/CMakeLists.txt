@@ -87,7 +87,26 @@ if(XVFB_RUN)
             --screenshot ${CMAKE_CURRENT_BINARY_DIR}/window.png)
   set_tests_properties(clearway_window_under_xvfb PROPERTIES LABELS game
     PASS_REGULAR_EXPRESSION "GLFW window.*wrote")
+  # Record a drive in a window, then replay it headless: every state hash must match.
+  add_test(NAME clearway_play_records_a_drive
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:clearway> play --scene hills --frames 300
+            --resolution 320x180 --no-hud --record ${CMAKE_CURRENT_BINARY_DIR}/drive.cwrec)
+  set_tests_properties(clearway_play_records_a_drive PROPERTIES LABELS game FIXTURES_SETUP recorded_drive
+    PASS_REGULAR_EXPRESSION "recorded [0-9]+ steps")
+  add_test(NAME clearway_replay_reproduces_the_recorded_drive
+    COMMAND clearway replay ${CMAKE_CURRENT_BINARY_DIR}/drive.cwrec --headless --resolution 160x90
+            --out ${CMAKE_CURRENT_BINARY_DIR}/replay_out)
+  set_tests_properties(clearway_replay_reproduces_the_recorded_drive PROPERTIES LABELS game
+    FIXTURES_REQUIRED recorded_drive PASS_REGULAR_EXPRESSION "replayed, [1-9][0-9]* of [1-9][0-9]* state hashes match"
+    FAIL_REGULAR_EXPRESSION "diverged")
+  add_test(NAME clearway_bench_culling_replays_a_recording
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DRECORDING=${CMAKE_CURRENT_BINARY_DIR}/drive.cwrec
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_culling/replay -P ${CMAKE_CURRENT_SOURCE_DIR}/game/bench_replay_test.cmake)
+  set_tests_properties(clearway_bench_culling_replays_a_recording PROPERTIES LABELS game
+    FIXTURES_REQUIRED recorded_drive)
 endif()
+add_test(NAME clearway_replay_refuses_a_missing_recording COMMAND clearway replay no_such_file.cwrec --headless)
+set_tests_properties(clearway_replay_refuses_a_missing_recording PROPERTIES LABELS game WILL_FAIL TRUE)
 
 add_subdirectory(bench)
 # Test folders of the systems, mirroring systems/.
@@ -119,3 +138,8 @@ target_link_libraries(cw_test_exactness PRIVATE cw_game PkgConfig::EPOXY)
 # The player's car in a scene with the real systems: scripted controls, reset, cameras.
 cw_test(cw_test_player gfx game/player_test.cpp)
 target_link_libraries(cw_test_player PRIVATE cw_game PkgConfig::EPOXY)
+
+# Record and replay: a recorded drive with traffic replays bit-exactly; changed inputs and other versions
+# are caught.
+cw_test(cw_test_replay gfx game/replay_test.cpp)
+target_link_libraries(cw_test_replay PRIVATE cw_game PkgConfig::EPOXY)

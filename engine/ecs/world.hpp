@@ -181,6 +181,14 @@ class World {
     ((h += hash_pool<Ts>()), ...);
     return h;
   }
+  // The term one entity's T adds to state_hash<..., T, ...>() (0 when it has none), so that a caller can
+  // leave out an entity whose value does not belong to the state, e.g. a camera that follows frames.
+  template <class T>
+  std::uint64_t state_hash_term(Entity e) const {
+    const Pool<T>* p = find_pool<T>();
+    const std::uint32_t i = p ? p->entities().find(e) : SparseSet::kNoPosition;
+    return i == SparseSet::kNoPosition ? 0 : hash_entry(*p, i, StateHasher::of_string(type_name<T>()));
+  }
 
   // Message of the most recent failed operation, empty if none failed yet.
   const std::string& last_error() const { return last_status_.message(); }
@@ -212,14 +220,16 @@ class World {
     if (!p) return 0;
     const std::uint64_t salt = StateHasher::of_string(type_name<T>());
     std::uint64_t sum = 0;
-    for (std::uint32_t i = 0; i < p->size(); ++i) {
-      StateHasher h;
-      h.value(salt);
-      h.value(p->entities().at(i).id);
-      detail::hash_component(h, p->data()[i]);
-      sum += StateHasher::mix(h.state());
-    }
+    for (std::uint32_t i = 0; i < p->size(); ++i) sum += hash_entry(*p, i, salt);
     return sum;
+  }
+  template <class T>
+  static std::uint64_t hash_entry(const Pool<T>& p, std::uint32_t i, std::uint64_t salt) {
+    StateHasher h;
+    h.value(salt);
+    h.value(p.entities().at(i).id);
+    detail::hash_component(h, p.data()[i]);
+    return StateHasher::mix(h.state());
   }
 
   bool check_alive(Entity e, const char* op, std::string_view type) {

@@ -1,0 +1,33 @@
+# `clearway bench culling --replay FILE`: every algorithm drives the one recorded drive. Checks that each
+# run reports the same (the drive's mean) speed, and that the exact algorithms make no error on it.
+#   -DEXE=clearway -DOUT=folder -DRECORDING=file.cwrec
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${EXE} bench culling --replay ${RECORDING} --algorithms none,chc,oracle --frames 8
+                        --warmup 3 --resolution 192x108 --truth-every 1 --no-plots --out ${OUT}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "bench culling --replay exited with ${rc}: ${err}")
+endif()
+file(READ ${OUT}/results.json j)
+string(JSON runs LENGTH "${j}" runs)
+if(NOT runs EQUAL 3)
+  message(FATAL_ERROR "results.json: ${runs} runs, expected 3 (none, chc, oracle on one drive)")
+endif()
+string(JSON speed0 GET "${j}" runs 0 speed_kmh)
+string(JSON scene GET "${j}" scene)
+if(NOT scene STREQUAL "hills")
+  message(FATAL_ERROR "results.json: scene '${scene}', expected the recording's, hills")
+endif()
+foreach(i 0 1 2)
+  string(JSON alg GET "${j}" runs ${i} algorithm)
+  string(JSON speed GET "${j}" runs ${i} speed_kmh)
+  if(NOT speed EQUAL speed0 OR speed LESS 0)
+    message(FATAL_ERROR "run ${i} (${alg}): speed ${speed} km/h, expected the drive's mean speed ${speed0} for every run")
+  endif()
+  string(JSON px_max GET "${j}" runs ${i} pixel_error max)
+  string(JSON id_max GET "${j}" runs ${i} id_error max)
+  if(NOT px_max EQUAL 0 OR NOT id_max EQUAL 0)
+    message(FATAL_ERROR "run ${i} (${alg}): pixel error ${px_max}, id error ${id_max}; expected 0 for an exact algorithm")
+  endif()
+endforeach()

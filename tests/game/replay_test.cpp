@@ -1,0 +1,192 @@
+// Record and replay (issue 10): a scripted drive with traffic is recorded at irregular frame lengths,
+// replayed at steady 60 Hz frames in a fresh scene, and must match the recorded state hash at every
+// second; a changed input is caught; recordings from another version, or with bad settings, are refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "gfx/gl_test.hpp"
+#include "input/recording.hpp"
+#include "replay.hpp"
+#include "road_scene.hpp"
+
+using namespace cw;
+
+namespace {
+
+class Replay : public test::GlTest {
+ protected:
+  Replay() : GlTest(160, 90) {}
+
+  std::unique_ptr<game::RoadScene> make(const game::DriveSetup& setup) {
+    game::SceneDesc desc;
+    std::string error;
+    EXPECT_TRUE(game::resolve_scene(setup.scene, desc, error)) << error;
+    auto s = game::RoadScene::create(*gl_, desc, setup.scene_options(), error);
+    EXPECT_NE(s, nullptr) << error;
+    return s;
+  }
+
+  static std::string temp_file(const char* name) {
+    return (std::filesystem::temp_directory_path() / (std::string("cw_replay_test_") + name)).string();
+  }
+
+  // The scripted driver at time t (s): full throttle, a slow weave, a shift up at 1.5 s, the reset key at
+  // 4 s and braking from 5 s.
+  static input::DriverInput script(double t, double prev_t) {
+    input::DriverInput in;
+    in.throttle = t < 5.0 ? 1.0f : 0.0f;
+    in.brake = t < 5.0 ? 0.0f : 0.6f;
+    in.steer = static_cast<float>(0.25 * std::sin(1.3 * t));
+    in.gear_up = prev_t < 1.5 && t >= 1.5;
+    in.reset = prev_t < 4.0 && t >= 4.0;
+    in.camera_next = prev_t < 2.0 && t >= 2.0;
+    return in;
+  }
+
+  // Drives `seconds` of the script in frames of 3 to 40 ms (and a few paused, zero-length frames) and
+  // records it; switches the camera on the way, which must not change the state hash.
+  input::Recording record(const game::DriveSetup& setup, double seconds, const std::string& path) {
+    auto scene = make(setup);
+    input::Recording out;
+    if (!scene) return out;
+    game::DriveRecorder rec;
+    rec.attach(*scene);
+    std::string error;
+    EXPECT_TRUE(rec.open(path, setup.header(), error)) << error;
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> ms(3, 40);
+    double t = 0.0, prev = -1.0;
+    int frame = 0;
+    while (t < seconds) {
+      const std::int64_t ns = frame % 17 == 5 ? 0 : static_cast<std::int64_t>(ms(rng)) * 1'000'000;
+      rec.set_frame_input(script(t, prev));
+      if (frame == 90) scene->set_camera(game::CameraMode::chase);
+      scene->frame(ns);
+      prev = t;
+      t = static_cast<double>(scene->steps()) / 120.0;
+      ++frame;
+    }
+    EXPECT_EQ(rec.close(), "");
+    rec.detach();
+    const input::RecordingRead read = input::read_recording(path);
+    EXPECT_TRUE(read.ok()) << read.error;
+    return read.recording;
+  }
+
+  struct Outcome {
+    bool finished = false;
+    std::string divergence;
+    std::uint32_t checked = 0, matched = 0;
+  };
+  Outcome replay(const input::Recording& rec) {
+    game::DriveSetup setup;
+    std::string error;
+    EXPECT_TRUE(game::drive_setup_from(rec.header, "recording", setup, error)) << error;
+    auto scene = make(setup);
+    Outcome o;
+    if (!scene) return o;
+    game::DriveReplayer rp;
+    rp.attach(*scene, rec);
+    for (int k = 0; !rp.finished() && !rp.diverged() && k < 100000; ++k) scene->frame(1'000'000'000 / 60);
+    o.finished = rp.finished();
+    o.divergence = rp.divergence();
+    o.checked = rp.hashes_checked();
+    o.matched = rp.hashes_matched();
+    rp.detach();
+    return o;
+  }
+};
+
+}  // namespace
+
+TEST_F(Replay, a_recorded_drive_with_traffic_replays_bit_exactly_second_by_second) {
+  game::DriveSetup setup;
+  setup.scene = "hills";
+  setup.vehicle = "sedan";
+  setup.seed = 5;
+  const std::string path = temp_file("drive.cwrec");
+  const input::Recording rec = record(setup, 6.0, path);
+  ASSERT_GE(rec.steps.size(), 720u);
+  ASSERT_EQ(rec.hashes.size(), rec.steps.size() / 120) << "a state hash every 120 steps";
+  // The script's edges reach exactly one step each, however the frames were sliced.
+  int gear_edges = 0, reset_edges = 0;
+  for (const input::DriverInput& in : rec.steps) {
+    gear_edges += in.gear_up ? 1 : 0;
+    reset_edges += in.reset ? 1 : 0;
+  }
+  EXPECT_EQ(gear_edges, 1);
+  EXPECT_EQ(reset_edges, 1);
+
+  const Outcome o = replay(rec);
+  EXPECT_TRUE(o.finished);
+  EXPECT_EQ(o.divergence, "");
+  EXPECT_EQ(o.checked, rec.hashes.size());
+  EXPECT_EQ(o.matched, rec.hashes.size());
+  std::filesystem::remove(path);
+}
+
+TEST_F(Replay, a_changed_input_or_seed_is_caught_at_the_next_state_hash) {
+  game::DriveSetup setup;
+  setup.scene = "hills";
+  setup.vehicle = "sedan";
+  setup.seed = 5;
+  const std::string path = temp_file("changed.cwrec");
+  const input::Recording rec = record(setup, 3.0, path);
+  ASSERT_GE(rec.hashes.size(), 2u);
+
+  input::Recording steered = rec;
+  for (std::size_t k = 130; k < 160; ++k) steered.steps[k].steer = 1.0f;  // a quarter second of full lock
+  const Outcome a = replay(steered);
+  EXPECT_NE(a.divergence, "");
+  EXPECT_EQ(a.matched, 1u) << "the first second is unchanged; the second one is not";
+  EXPECT_NE(a.divergence.find("step 239"), std::string::npos) << a.divergence;
+
+  input::Recording reseeded = rec;
+  reseeded.header.seed = 6;
+  const Outcome b = replay(reseeded);
+  EXPECT_NE(b.divergence, "") << "other traffic";
+  EXPECT_EQ(b.matched, 0u);
+  std::filesystem::remove(path);
+}
+
+TEST(ReplaySetup, recordings_from_another_version_or_with_bad_settings_are_refused) {
+  game::DriveSetup setup;
+  setup.scene = "highway";
+  setup.cars_per_km_per_lane = 12.5;
+  input::Recording rec;
+  rec.header = setup.header();
+  EXPECT_EQ(rec.header.program, game::program_version());
+
+  game::DriveSetup back;
+  std::string error;
+  ASSERT_TRUE(game::drive_setup_from(rec.header, "f.cwrec", back, error)) << error;
+  EXPECT_EQ(back.scene, "highway");
+  EXPECT_EQ(back.vehicle, "sedan");
+  EXPECT_EQ(back.seed, -1) << "the scene's own seed";
+  EXPECT_EQ(back.cars_per_km_per_lane, 12.5);
+
+  input::Recording old = rec;
+  old.header.program = "0.0.1";
+  input::RecordingReadOptions ro;
+  ro.expected_program = game::program_version();
+  const input::RecordingRead r = input::parse_recording(input::recording_to_text(old), "old.cwrec", ro);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error.find("old.cwrec"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("0.0.1"), std::string::npos) << r.error;
+
+  input::RecordingHeader h = rec.header;
+  h.step_hz = 60;
+  EXPECT_FALSE(game::drive_setup_from(h, "f.cwrec", back, error));
+  EXPECT_NE(error.find("step_hz"), std::string::npos) << error;
+  h = rec.header;
+  h.settings["cars_per_km_per_lane"] = "lots";
+  EXPECT_FALSE(game::drive_setup_from(h, "f.cwrec", back, error));
+  EXPECT_NE(error.find("settings/cars_per_km_per_lane"), std::string::npos) << error;
+  h = rec.header;
+  h.scene.clear();
+  EXPECT_FALSE(game::drive_setup_from(h, "f.cwrec", back, error));
+  EXPECT_NE(error.find("scene"), std::string::npos) << error;
+}
