@@ -117,7 +117,11 @@ const glm::dvec3& Spawner::sample_at(int node, double u) const {
 }
 
 double Spawner::lane_length_within(const glm::dvec3& centre) const {
-  const double r2 = options_.radius * options_.radius;
+  return lane_length_within_radius(centre, options_.radius);
+}
+
+double Spawner::lane_length_within_radius(const glm::dvec3& centre, double radius) const {
+  const double r2 = radius * radius;
   double total = 0;
   for (std::size_t n = 0; n + 1 < first_.size(); ++n) {
     const std::uint32_t b = first_[n], e = first_[n + 1];
@@ -130,9 +134,14 @@ double Spawner::lane_length_within(const glm::dvec3& centre) const {
 }
 
 std::size_t Spawner::cars_within(const TrafficSim& sim, const glm::dvec3& centre) const {
+  return cars_within_radius(sim, centre, options_.radius);
+}
+
+std::size_t Spawner::cars_within_radius(const TrafficSim& sim, const glm::dvec3& centre,
+                                        double radius) const {
   std::vector<CarId> ids;
   sim.cars(ids);
-  const double r2 = options_.radius * options_.radius;
+  const double r2 = radius * radius;
   std::size_t k = 0;
   CarState st;
   for (const CarId id : ids) {
@@ -234,6 +243,9 @@ void Spawner::update(TrafficSim& sim, const glm::dvec3& centre, std::vector<CarI
   const double r2 = options_.radius * options_.radius;
   const double keep = options_.radius * options_.despawn_factor;
   const double band2 = options_.spawn_band * options_.spawn_band * r2;
+  // After the density was lowered, the surplus goes from beyond radius × inner_spawn too, not only from
+  // the spawn band: cars that far are in or near the fog, and the nearer ones drive out in time.
+  const double thin2 = options_.inner_spawn * options_.inner_spawn * r2;
   const double spacing = options_.cars_per_km_per_lane > 0.0 ? 1000.0 / options_.cars_per_km_per_lane : 0.0;
   const std::size_t nodes = first_.size() - 1;
   // Each corridor's target: its lanes' length inside the radius over the spacing.
@@ -266,7 +278,8 @@ void Spawner::update(TrafficSim& sim, const glm::dvec3& centre, std::vector<CarI
     if (st.external || d2 > r2) continue;
     const auto g = static_cast<std::size_t>(group_[static_cast<std::size_t>(node)]);
     ++group_count_[g];
-    if (d2 >= band2) surplus_[g].push_back({0.0, node, {u, st.length, st.speed, id, st.type}});
+    if (d2 >= (thinning_ ? thin2 : band2))
+      surplus_[g].push_back({0.0, node, {u, st.length, st.speed, id, st.type}});
   }
   for (auto& cars : on_)
     std::sort(cars.begin(), cars.end(), [](const Entry& a, const Entry& b) { return a.u < b.u; });
@@ -275,10 +288,12 @@ void Spawner::update(TrafficSim& sim, const glm::dvec3& centre, std::vector<CarI
   };
   // Corridors fed by traffic from outside the radius (or queueing at a lane end) gather more than their
   // share: the most crowded cars of the spawn band go while a corridor has more than one car too many.
+  bool any_excess = false;
   if (filled_)
     for (std::size_t g = 0; g < surplus_.size(); ++g) {
       const int excess = group_count_[g] - target_of(g) - 1;
       if (excess <= 0) continue;
+      any_excess = true;
       std::vector<Far>& far = surplus_[g];
       for (Far& f : far) f.room = room(f.node, f.car.u, f.car.len);
       std::sort(far.begin(), far.end(), [](const Far& a, const Far& b) { return a.room < b.room; });
@@ -292,6 +307,7 @@ void Spawner::update(TrafficSim& sim, const glm::dvec3& centre, std::vector<CarI
         cars.erase(std::find_if(cars.begin(), cars.end(), [gone](const Entry& e) { return e.id == gone; }));
       }
     }
+  if (!any_excess) thinning_ = false;
   if (options_.cars_per_km_per_lane <= 0.0) return;
   if (!filled_) {
     // The first fill: each lane evenly over its samples inside the radius, with a little jitter, front
@@ -391,6 +407,12 @@ void Spawner::update(TrafficSim& sim, const glm::dvec3& centre, std::vector<CarI
       }
     }
   }
+}
+
+void Spawner::set_cars_per_km_per_lane(double density) {
+  const double d = std::isfinite(density) ? std::clamp(density, 0.0, 200.0) : 0.0;
+  thinning_ = thinning_ || d < options_.cars_per_km_per_lane;
+  options_.cars_per_km_per_lane = d;
 }
 
 }  // namespace cw::traffic

@@ -67,7 +67,14 @@ class Spawner {
   // Length of driving lanes within the radius of `centre` (m), and the AI cars there (from lane samples).
   double lane_length_within(const glm::dvec3& centre) const;
   std::size_t cars_within(const TrafficSim& sim, const glm::dvec3& centre) const;
+  // The same within any radius (m).
+  double lane_length_within_radius(const glm::dvec3& centre, double radius) const;
+  std::size_t cars_within_radius(const TrafficSim& sim, const glm::dvec3& centre, double radius) const;
   const DensityOptions& options() const { return options_; }
+  // Changes the density from the next update (clamped to validate()'s 0..200 cars/km/lane): a higher one
+  // spawns in the band around the player; a lower one despawns the surplus beyond radius × inner_spawn,
+  // and the nearer cars keep driving until they leave the radius.
+  void set_cars_per_km_per_lane(double density);
   const SpawnStats& stats() const { return stats_; }
 
  private:
@@ -130,6 +137,7 @@ class Spawner {
   std::uint64_t rng_;
   const TrafficSim* sim_;
   bool filled_ = false;
+  bool thinning_ = false;  // the density was lowered and some corridor still has a surplus
   SpawnStats stats_;
 };
 

@@ -71,6 +71,7 @@ class TrafficSystem {
   TrafficSim& sim() { return *sim_; }
   const TrafficSim& sim() const { return *sim_; }
   const Spawner& spawner() const { return *spawner_; }
+  void set_density(double cars_per_km_per_lane) { spawner_->set_cars_per_km_per_lane(cars_per_km_per_lane); }
   ecs::Entity entity_of(CarId id) const;
   double spawn_interval = 0.5;  // s between two spawner updates
 

@@ -118,6 +118,42 @@ TEST(TrafficSystem, Spawning_keeps_density_within_ten_percent_behind_hills) {
   expect_density_kept(d, 15.0, 120.0);
 }
 
+// The game's traffic slider. Raised, the density is reached within 10% (the tolerance of the tests
+// above) over the whole radius 40 s later: the spawner fills the band. Lowered, the surplus beyond
+// radius × inner_spawn goes at once, so that far ring is within 10% of the new density after 40 s, while
+// cars nearer the player are left to drive out (despawning them would pop in view): the count over the
+// whole radius then lies between the new target and the old one.
+TEST(TrafficSystem, A_density_changed_mid_drive_is_reached_in_both_directions) {
+  Drive d(6, "highway.xodr", 10.0);
+  ASSERT_TRUE(d.traffic);
+  d.run(20.0);
+  d.traffic->set_density(20.0);
+  d.run(40.0);
+  const Spawner& sp = d.traffic->spawner();
+  glm::dvec3 c = d.traffic->centre();
+  double target = 20.0 * sp.lane_length_within(c) / 1000.0;
+  const double before = static_cast<double>(sp.cars_within(d.traffic->sim(), c));
+  EXPECT_NEAR(before, target, 0.1 * target) << "40 s after the density was raised to 20";
+
+  d.traffic->set_density(6.0);
+  d.run(40.0);
+  c = d.traffic->centre();
+  // Cars per lane length in the ring between radius × inner_spawn and the radius: the difference of two
+  // discs of the spawner's own counts.
+  DensityOptions o = sp.options();
+  const double inner = o.inner_spawn * o.radius;
+  const double ring_length = sp.lane_length_within(c) - sp.lane_length_within_radius(c, inner);
+  const double ring_cars = static_cast<double>(sp.cars_within(d.traffic->sim(), c)) -
+                           static_cast<double>(sp.cars_within_radius(d.traffic->sim(), c, inner));
+  target = 6.0 * ring_length / 1000.0;
+  EXPECT_NEAR(ring_cars, target, 0.1 * target) << "the far ring, 40 s after the density was lowered to 6";
+  const double all = static_cast<double>(sp.cars_within(d.traffic->sim(), c));
+  EXPECT_LT(all, 20.0 * sp.lane_length_within(c) / 1000.0);
+  EXPECT_GT(all, 6.0 * sp.lane_length_within(c) / 1000.0 * 0.9);
+  EXPECT_EQ(d.traffic->sim().count_collisions(), 0u);
+  EXPECT_FALSE(d.traffic->sim().has_nan());
+}
+
 TEST(TrafficSystem, Transforms_lie_on_the_road_and_hash_the_same_for_the_same_seed) {
   Drive a(9), b(9), c(10);
   ASSERT_TRUE(a.traffic && b.traffic && c.traffic);
