@@ -3,6 +3,8 @@ add_library(cw_content STATIC content/vehicle_shapes.cpp content/vehicle_def.cpp
 target_include_directories(cw_content PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cw_content PUBLIC cw_assets cw_physics glm::glm PRIVATE nlohmann_json::nlohmann_json)
 
+add_subdirectory(hud)
+
 # Default vehicles and props are generated at build time into build/assets/ (not committed).
 add_executable(clearway-assetgen tools/assetgen.cpp)
 target_link_libraries(clearway-assetgen PRIVATE cw_content)
@@ -15,15 +17,14 @@ add_custom_command(OUTPUT ${generated_assets}
   COMMENT "Generating default vehicles and props")
 add_custom_target(default_assets ALL DEPENDS ${generated_assets})
 
-add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp replay.cpp)
+add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp replay.cpp play_loop.cpp)
 target_include_directories(cw_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road cw_traffic cw_content cw_input
-                      glm::glm PRIVATE nlohmann_json::nlohmann_json)
+                      cw_hud glm::glm PRIVATE nlohmann_json::nlohmann_json glfw)
 # Where shipped scenes and roads are found when CLEARWAY_ASSETS is not set.
 target_compile_definitions(cw_game PRIVATE CW_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets"
                            CW_VERSION="${PROJECT_VERSION}")
 
-add_executable(clearway main.cpp play_loop.cpp)
+add_executable(clearway main.cpp)
 target_link_libraries(clearway PRIVATE cw_game cw_engine cw_traffic cw_physics cw_input cw_hud)
 add_dependencies(clearway default_assets)
-add_subdirectory(hud)

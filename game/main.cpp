@@ -18,6 +18,7 @@
 #include "play_loop.hpp"
 #include "replay.hpp"
 #include "road_scene.hpp"
+#include "hud/settings.hpp"
 #include "visibility/culler.hpp"
 #include "ecs/world.hpp"
 #include "gfx/gl_context.hpp"
@@ -75,6 +76,7 @@ struct Options {
   unsigned long long seed = 1;
   bool seed_given = false;
   bool algorithm_given = false;
+  bool resolution_given = false, scene_given = false, vehicle_given = false;
   long cars = 24;
   std::string screenshot;
   long screenshot_at = -1;
@@ -149,6 +151,7 @@ Options parse(int argc, char** argv) {
       }
       o.width = w;
       o.height = h;
+      o.resolution_given = true;
     } else if (a == "--seed") {
       o.seed = static_cast<unsigned long long>(parse_count("--seed", value("--seed"), 2'000'000'000));
       o.seed_given = true;
@@ -156,12 +159,15 @@ Options parse(int argc, char** argv) {
       o.cars = parse_count("--cars", value("--cars"), 100'000);
     } else if (a == "--scene") {
       o.scene = value("--scene");
+      o.scene_given = true;
     } else if (a == "--road") {
       o.scene = value("--road");
       if (std::filesystem::path(o.scene).extension() != ".xodr")
         usage_error("--road: expected a .xodr file, got '" + o.scene + "'");
+      o.scene_given = true;
     } else if (a == "--smoke") {
       o.scene.clear();
+      o.scene_given = true;
     } else if (a == "--algorithm") {
       const char* v = value("--algorithm");
       if (!cw::visibility::parse_algorithm(v, o.algorithm)) {
@@ -171,6 +177,7 @@ Options parse(int argc, char** argv) {
       o.algorithm_given = true;
     } else if (a == "--vehicle") {
       o.vehicle = value("--vehicle");
+      o.vehicle_given = true;
     } else if (a == "--autopilot") {
       o.autopilot = true;
     } else if (a == "--seconds") {
@@ -292,15 +299,67 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // At the wheel in a window, the settings file gives what the command line does not: the window, the
+  // scene, the vehicle, the algorithm and the traffic density. A malformed file is reported, its
+  // defaults are used, and it is left as it is (not saved over).
+  const bool drive = opt.command == "play" && !opt.headless && !opt.autopilot && !opt.scene.empty();
+  cw::hud::Settings settings;
+  std::string settings_path;
+  if (drive) {
+    settings_path = cw::hud::default_settings_path();
+    const cw::hud::SettingsLoad sl = cw::hud::load_settings(settings_path);
+    settings = sl.settings;
+    if (!sl.error.empty()) {
+      std::fprintf(stderr, "clearway: %s\n", sl.error.c_str());
+      settings_path.clear();
+    }
+    auto shipped = [](const std::vector<std::string>& names, const std::string& name) {
+      return std::find(names.begin(), names.end(), name) != names.end();
+    };
+    if (!opt.resolution_given) {
+      opt.width = settings.width;
+      opt.height = settings.height;
+    }
+    if (!opt.scene_given && shipped(cw::game::shipped_scenes(), settings.scene)) opt.scene = settings.scene;
+    if (!opt.vehicle_given && shipped(cw::game::shipped_vehicles(), settings.vehicle))
+      opt.vehicle = settings.vehicle;
+    if (!opt.algorithm_given) (void)cw::visibility::parse_algorithm(settings.algorithm, opt.algorithm);
+    settings.width = opt.width;
+    settings.height = opt.height;
+    setup.scene = opt.scene;
+    setup.vehicle = opt.vehicle;
+    setup.algorithm = cw::visibility::to_string(opt.algorithm);
+    if (settings.traffic_density && !opt.scene_given) setup.cars_per_km_per_lane = *settings.traffic_density;
+  }
+
   cw::gfx::ContextDesc desc;
   desc.width = opt.width;
   desc.height = opt.height;
   desc.headless = opt.headless;
+  desc.vsync = settings.vsync;
+  desc.fullscreen = drive && settings.fullscreen;
   std::string error;
   auto gl = cw::gfx::GlContext::create(desc, error);
   if (!gl) {
     std::fprintf(stderr, "clearway: %s\n", error.c_str());
     return 1;
+  }
+
+  if (drive) {
+    std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
+                gl->renderer().c_str());
+    std::printf("clearway: driving the %s: arrows or WASD, Space handbrake, R reset, V camera, P pause\n",
+                opt.vehicle.c_str());
+    cw::game::PlayOptions po;
+    po.frames = opt.frames;
+    po.screenshot = opt.screenshot;
+    po.hud = opt.hud;
+    po.record = opt.record;
+    po.setup = setup;
+    po.algorithm = opt.algorithm;
+    po.settings = settings;
+    po.settings_path = settings_path;
+    return cw::game::run_play(*gl, po);
   }
 
   // Either a road scene or the smoke demo; both run one frame of their World per call.
@@ -315,10 +374,8 @@ int main(int argc, char** argv) {
   } else {
     cw::game::SceneDesc scene_desc;
     if (cw::game::resolve_scene(opt.scene, scene_desc, error)) {
-      // In a window, `play` puts you at the wheel; headless runs and `demo` use the autopilot; a replay
-      // drives what was recorded.
-      const bool drive = opt.command == "play" && !opt.headless && !opt.autopilot;
-      if (opt.command != "replay" && !drive) setup.vehicle.clear();
+      // Headless runs and `demo` use the autopilot; a replay drives what was recorded.
+      if (opt.command != "replay") setup.vehicle.clear();
       cw::game::RoadSceneOptions ro = setup.scene_options();
       ro.algorithm = opt.algorithm;
       const auto t0 = std::chrono::steady_clock::now();
@@ -374,19 +431,6 @@ int main(int argc, char** argv) {
   std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
               gl->renderer().c_str());
   if (opt.command == "replay") return replay(*gl, *road_scene, recording, opt.replay, png);
-  if (road_scene && road_scene->player_mode()) {
-    std::printf(
-        "clearway: driving the %s: arrows or WASD, Space handbrake, R reset, V camera, P "
-        "pause\n",
-        opt.vehicle.c_str());
-    cw::game::PlayOptions po;
-    po.frames = frames;
-    po.screenshot = png;
-    po.hud = opt.hud;
-    po.record = opt.record;
-    po.record_header = setup.header();
-    return cw::game::run_play(*gl, *road_scene, po);
-  }
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   std::uint64_t k = 0;

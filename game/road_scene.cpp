@@ -238,6 +238,7 @@ struct RoadScene::Impl {
   std::uint32_t spawned = 0;  // AI cars spawned so far (their paint cycles through a palette)
   StepHooks hooks;
   std::uint64_t step_index = 0;  // fixed steps run so far
+  std::string scene_name;
 
   // World pose of a lane position, facing the direction of travel (right lanes run with s).
   bool pose(const road::LanePosition& p, double height, glm::dvec3& pos, glm::quat& rot,
@@ -544,6 +545,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   scene->impl_ = std::make_unique<Impl>();
   Impl& s = *scene->impl_;
   s.gl = &gl;
+  s.scene_name = desc.name;
   s.rng.seed(options.traffic_seed >= 0 ? static_cast<std::uint32_t>(options.traffic_seed)
                                        : desc.traffic_seed);
   if (!road::load_xodr(desc.road, s.net, error)) return nullptr;
@@ -930,6 +932,17 @@ void RoadScene::set_lod(bool on) {
 std::uint64_t RoadScene::state_hash() const {
   const ecs::World& w = impl_->world;
   return w.state_hash<scene::Transform>() - w.state_hash_term<scene::Transform>(impl_->camera);
+}
+bool RoadScene::set_traffic_density(double cars_per_km_per_lane) {
+  if (!impl_->traffic) return false;
+  impl_->traffic->set_density(cars_per_km_per_lane);
+  return true;
+}
+double RoadScene::traffic_density() const {
+  return impl_->traffic ? impl_->traffic->spawner().options().cars_per_km_per_lane : 0.0;
+}
+const std::string& RoadScene::scene_name() const {
+  return impl_->scene_name;
 }
 void RoadScene::set_step_hooks(StepHooks hooks) {
   impl_->hooks = std::move(hooks);

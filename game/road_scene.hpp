@@ -139,6 +139,11 @@ class RoadScene {
   // frames were sliced (record and replay compare it).
   std::uint64_t state_hash() const;
   void set_step_hooks(StepHooks hooks);
+  // The traffic density from the next step (cars/km/lane). False when the scene has no traffic system
+  // (it started with none): a restart with the density is needed then.
+  bool set_traffic_density(double cars_per_km_per_lane);
+  double traffic_density() const;  // cars/km/lane in effect (0 without traffic)
+  const std::string& scene_name() const;
   std::uint64_t steps() const;  // fixed steps run so far
 
   // Player mode (options.player_vehicle): the controls for the next steps.

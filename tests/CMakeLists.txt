@@ -86,13 +86,13 @@ if(XVFB_RUN)
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:clearway> --frames 5 --resolution 640x360
             --screenshot ${CMAKE_CURRENT_BINARY_DIR}/window.png)
   set_tests_properties(clearway_window_under_xvfb PROPERTIES LABELS game
-    PASS_REGULAR_EXPRESSION "GLFW window.*wrote")
+    PASS_REGULAR_EXPRESSION "GLFW window.*wrote" ENVIRONMENT "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
   # Record a drive in a window, then replay it headless: every state hash must match.
   add_test(NAME clearway_play_records_a_drive
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:clearway> play --scene hills --frames 300
             --resolution 320x180 --no-hud --record ${CMAKE_CURRENT_BINARY_DIR}/drive.cwrec)
   set_tests_properties(clearway_play_records_a_drive PROPERTIES LABELS game FIXTURES_SETUP recorded_drive
-    PASS_REGULAR_EXPRESSION "recorded [0-9]+ steps")
+    PASS_REGULAR_EXPRESSION "recorded [0-9]+ steps" ENVIRONMENT "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
   add_test(NAME clearway_replay_reproduces_the_recorded_drive
     COMMAND clearway replay ${CMAKE_CURRENT_BINARY_DIR}/drive.cwrec --headless --resolution 160x90
             --out ${CMAKE_CURRENT_BINARY_DIR}/replay_out)
@@ -143,3 +143,7 @@ target_link_libraries(cw_test_player PRIVATE cw_game PkgConfig::EPOXY)
 # are caught.
 cw_test(cw_test_replay gfx game/replay_test.cpp)
 target_link_libraries(cw_test_replay PRIVATE cw_game PkgConfig::EPOXY)
+
+# The play loop headless with scripted HUD actions: the traffic slider, the menu's restart, settings.
+cw_test(cw_test_play gfx game/play_test.cpp)
+target_link_libraries(cw_test_play PRIVATE cw_game PkgConfig::EPOXY)

@@ -5,6 +5,8 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -142,7 +144,7 @@ bool GlContext::init_window(const ContextDesc& desc, std::string& error) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
+  glfwWindowHint(GLFW_RESIZABLE, desc.resizable ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, desc.debug ? GLFW_TRUE : GLFW_FALSE);
   window_ = glfwCreateWindow(desc.width, desc.height, desc.title, nullptr, nullptr);
   if (!window_) {
@@ -154,6 +156,7 @@ bool GlContext::init_window(const ContextDesc& desc, std::string& error) {
   }
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(desc.vsync ? 1 : 0);
+  if (desc.fullscreen) set_fullscreen(true);
   origin_ = "GLFW window";
   return true;
 }
@@ -171,7 +174,7 @@ bool GlContext::init_common(std::string& error) {
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   renderer_ = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   version_ = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-  if (headless()) {
+  {
     glCreateRenderbuffers(1, &color_rb_);
     glNamedRenderbufferStorage(color_rb_, GL_RGBA8, width_, height_);
     glCreateRenderbuffers(1, &depth_rb_);
@@ -212,6 +215,8 @@ void GlContext::bind_target() const {
 
 void GlContext::present() {
   if (window_) {
+    if (!shown_) show_frame();
+    shown_ = false;
     glfwSwapBuffers(window_);
     glfwPollEvents();
   } else {
@@ -223,19 +228,90 @@ bool GlContext::should_close() const {
   return window_ && glfwWindowShouldClose(window_);
 }
 
-std::vector<std::uint8_t> GlContext::read_rgba() const {
-  const std::size_t row = static_cast<std::size_t>(width_) * 4;
-  std::vector<std::uint8_t> pixels(row * static_cast<std::size_t>(height_));
+namespace {
+// Reads `framebuffer`'s colour (GL_COLOR_ATTACHMENT0, or the back buffer of the default framebuffer) as
+// RGBA8, top row first (GL's origin is the bottom-left corner).
+std::vector<std::uint8_t> read_framebuffer(unsigned framebuffer, int width, int height) {
+  const std::size_t row = static_cast<std::size_t>(width) * 4;
+  std::vector<std::uint8_t> pixels(row * static_cast<std::size_t>(height));
+  GLint previous = 0;
+  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &previous);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(fbo_ ? GL_COLOR_ATTACHMENT0 : GL_BACK);
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
-  // GL's origin is the bottom-left corner; images are stored top row first.
+  glReadBuffer(framebuffer ? GL_COLOR_ATTACHMENT0 : GL_BACK);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(previous));
   std::vector<std::uint8_t> flipped(pixels.size());
-  for (int y = 0; y < height_; ++y) {
+  for (int y = 0; y < height; ++y) {
     std::memcpy(flipped.data() + static_cast<std::size_t>(y) * row,
-                pixels.data() + static_cast<std::size_t>(height_ - 1 - y) * row, row);
+                pixels.data() + static_cast<std::size_t>(height - 1 - y) * row, row);
   }
   return flipped;
+}
+}  // namespace
+
+std::vector<std::uint8_t> GlContext::read_rgba() const {
+  return read_framebuffer(fbo_, width_, height_);
+}
+
+std::vector<std::uint8_t> GlContext::read_shown_rgba(int& width, int& height) const {
+  if (!window_) {
+    width = width_;
+    height = height_;
+    return read_rgba();
+  }
+  framebuffer_size(width, height);
+  return read_framebuffer(0, width, height);
+}
+
+void GlContext::framebuffer_size(int& width, int& height) const {
+  width = width_;
+  height = height_;
+  if (window_) glfwGetFramebufferSize(window_, &width, &height);
+}
+
+void GlContext::show_frame() {
+  if (!window_) {
+    bind_target();
+    return;
+  }
+  int w = 0, h = 0;
+  framebuffer_size(w, h);
+  // The largest rectangle of the frame's aspect ratio that fits the window, centred; bars are black.
+  const double scale = std::min(static_cast<double>(w) / width_, static_cast<double>(h) / height_);
+  const int dw = std::max(1, static_cast<int>(std::lround(width_ * scale)));
+  const int dh = std::max(1, static_cast<int>(std::lround(height_ * scale)));
+  const int dx = (w - dw) / 2, dy = (h - dh) / 2;
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, w, h);
+  if (dw != w || dh != h) {
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+  }
+  const bool same = dw == width_ && dh == height_;
+  glBlitNamedFramebuffer(fbo_, 0, 0, 0, width_, height_, dx, dy, dx + dw, dy + dh, GL_COLOR_BUFFER_BIT,
+                         same ? GL_NEAREST : GL_LINEAR);
+  shown_ = true;
+}
+
+void GlContext::set_vsync(bool on) {
+  if (window_) glfwSwapInterval(on ? 1 : 0);
+}
+
+void GlContext::set_fullscreen(bool on) {
+  if (!window_ || on == fullscreen_) return;
+  if (on) {
+    GLFWmonitor* monitor = glfwGetPrimaryMonitor();
+    const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
+    if (!mode) return;  // no monitor to fill: stay windowed
+    glfwGetWindowPos(window_, &windowed_x_, &windowed_y_);
+    glfwGetWindowSize(window_, &windowed_w_, &windowed_h_);
+    glfwSetWindowMonitor(window_, monitor, 0, 0, mode->width, mode->height, mode->refreshRate);
+  } else {
+    glfwSetWindowMonitor(window_, nullptr, windowed_x_, windowed_y_, std::max(windowed_w_, 160),
+                         std::max(windowed_h_, 90), GLFW_DONT_CARE);
+  }
+  fullscreen_ = on;
 }
 
 }  // namespace cw::gfx

@@ -26,7 +26,9 @@ struct ContextDesc {
   int height = 720;  // px
   bool headless = true;
   const char* title = "Clearway";
-  bool vsync = true;  // window only
+  bool vsync = true;        // window only
+  bool resizable = true;    // window only: the frame is scaled to the window, letterboxed
+  bool fullscreen = false;  // window only: on the primary monitor, at its current video mode
   // A debug context with KHR_debug output routed to the log (debug_output.hpp). On by default in builds
   // with contract asserts, and in tests.
   bool debug = kDebugDefault;
@@ -56,16 +58,31 @@ class GlContext {
   // How the headless context was obtained: "EGL surfaceless", "EGL device", or "GLFW window".
   const std::string& origin() const { return origin_; }
 
-  // Binds the frame's target: the off-screen framebuffer when headless, the window's otherwise.
+  // Binds the frame's target: an off-screen framebuffer of width() × height(), in a window too. A window
+  // shows it scaled to its own size (letterboxed to keep the aspect ratio), so it can be resized or go
+  // fullscreen while the renderer and the culler keep their resolution.
   void bind_target() const;
-  // Window: shows the frame and polls events. Headless: waits for the frame to finish.
+  // Window: copies the frame into the window's framebuffer and binds that at the window's size, for
+  // overlays drawn at the window's resolution (the HUD). Headless: binds the frame's target.
+  void show_frame();
+  // Window: shows the frame (show_frame() first if it was not called) and polls events. Headless: waits
+  // for the frame to finish.
   void present();
+  // The window's framebuffer size in pixels (headless: the frame's).
+  void framebuffer_size(int& width, int& height) const;
+  // Window only; no effect headless.
+  void set_vsync(bool on);
+  void set_fullscreen(bool on);
+  bool fullscreen() const { return fullscreen_; }
   // Window: true once the user asked to close it. Headless: always false.
   bool should_close() const;
   GLFWwindow* window() const { return window_; }
 
-  // Reads the bound target's colour back as tightly packed RGBA8, top row first.
+  // Reads the frame's colour back as tightly packed RGBA8, top row first.
   std::vector<std::uint8_t> read_rgba() const;
+  // Window: the window's framebuffer as shown (after show_frame() and any overlay), with its size.
+  // Headless: the frame, as read_rgba().
+  std::vector<std::uint8_t> read_shown_rgba(int& width, int& height) const;
 
  private:
   GlContext() = default;
@@ -79,6 +96,9 @@ class GlContext {
   void* egl_display_ = nullptr;
   void* egl_context_ = nullptr;
   unsigned fbo_ = 0, color_rb_ = 0, depth_rb_ = 0;
+  bool shown_ = false;  // show_frame() ran for the current frame
+  bool fullscreen_ = false;
+  int windowed_x_ = 0, windowed_y_ = 0, windowed_w_ = 0, windowed_h_ = 0;  // to return from fullscreen
 };
 
 }  // namespace cw::gfx

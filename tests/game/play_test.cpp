@@ -1,0 +1,88 @@
+// The play loop with the real systems and the HUD, headless, driven by scripted HUD actions as a user
+// would click them: the traffic slider changes the density at once; the pause menu restarts with another
+// scene and vehicle; a restart ends a recording; the settings are saved at exit and read back the same.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "gfx/gl_test.hpp"
+#include "hud/settings.hpp"
+#include "play_loop.hpp"
+#include "road_scene.hpp"
+
+using namespace cw;
+
+namespace {
+
+class Play : public test::GlTest {
+ protected:
+  Play() : GlTest(160, 90) {}
+  static std::string temp(const char* name) {
+    return (std::filesystem::temp_directory_path() / (std::string("cw_play_test_") + name)).string();
+  }
+};
+
+int index_of(const std::vector<std::string>& v, const std::string& name) {
+  return static_cast<int>(std::find(v.begin(), v.end(), name) - v.begin());
+}
+
+}  // namespace
+
+TEST_F(Play, slider_and_menu_act_on_the_drive_and_settings_persist) {
+  const std::string settings_file = temp("settings.json");
+  const std::string recording = temp("drive.cwrec");
+  std::filesystem::remove(settings_file);
+  std::filesystem::remove(recording);
+
+  game::PlayOptions o;
+  o.frames = 12;
+  o.setup.scene = "highway";
+  o.setup.vehicle = "sedan";
+  o.settings_path = settings_file;
+  o.record = recording;
+  std::vector<std::string> names;  // scene per frame
+  double density_at_4 = -1, density_at_11 = -1;
+  std::uint64_t steps_before_restart = 0, steps_after_restart = 0;
+  o.on_frame = [&](long k, hud::HudControls& c, game::RoadScene& scene) {
+    names.push_back(scene.scene_name());
+    if (k == 2) c.traffic_density = 7.5f;  // while recording: refused until the restart
+    if (k == 4) density_at_4 = scene.traffic_density();
+    if (k == 5) {
+      steps_before_restart = scene.steps();
+      c.scene = index_of(game::shipped_scenes(), "hills");
+      c.vehicle = index_of(game::shipped_vehicles(), "van");
+      c.algorithm = 5;  // adaptive
+      c.restart_requested = true;
+    }
+    if (k == 6) steps_after_restart = scene.steps();
+    if (k == 8) c.traffic_density = 3.0f;  // no recording now: at once
+    if (k == 11) density_at_11 = scene.traffic_density();
+  };
+  ASSERT_EQ(game::run_play(*gl_, o), 0);
+
+  ASSERT_EQ(names.size(), 12u);
+  EXPECT_EQ(names[5], "highway");
+  EXPECT_EQ(names[6], "hills") << "the restart builds the menu's scene";
+  EXPECT_LT(steps_after_restart, steps_before_restart) << "a fresh drive: one frame old";
+  game::SceneDesc highway;
+  std::string error;
+  ASSERT_TRUE(game::resolve_scene("highway", highway, error)) << error;
+  EXPECT_EQ(density_at_4, highway.cars_per_km_per_lane) << "the scene's own: the slider waits while recording";
+  EXPECT_EQ(density_at_11, 3.0) << "the slider acts at once when not recording";
+
+  // The recording ended at the restart and is whole.
+  const input::RecordingRead rec = input::read_recording(recording);
+  ASSERT_TRUE(rec.ok()) << rec.error;
+  EXPECT_EQ(rec.recording.header.scene, "highway");
+
+  const hud::SettingsLoad sl = hud::load_settings(settings_file);
+  ASSERT_TRUE(sl.found);
+  ASSERT_EQ(sl.error, "");
+  EXPECT_EQ(sl.settings.scene, "hills");
+  EXPECT_EQ(sl.settings.vehicle, "van");
+  EXPECT_EQ(sl.settings.algorithm, "adaptive");
+  ASSERT_TRUE(sl.settings.traffic_density.has_value());
+  EXPECT_EQ(*sl.settings.traffic_density, 3.0f);
+  std::filesystem::remove(settings_file);
+  std::filesystem::remove(recording);
+}
