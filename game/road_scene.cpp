@@ -816,6 +816,8 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
       s.physics_scene = std::make_shared<physics::PhysicsScene>();
       s.physics_scene->ground =
           std::make_shared<physics::RoadGround>(s.net, *s.locator, desc.terrain ? &s.terrain_field : nullptr);
+      // The guardrails the tiles draw, as boxes the car cannot pass (physics/guardrails.hpp).
+      s.physics_scene->barriers = physics::BarrierSet(physics::guardrail_barriers(s.net, so.surface));
       s.world.add<physics::RigidCar>(s.ego_car, physics::make_car(car_model));
       for (int i = 0; i < 2; ++i) {
         content::VehicleDef ai;

@@ -8,6 +8,8 @@ add_library(cw_physics STATIC
   car.cpp
   rk4.cpp
   collision.cpp
+  barriers.cpp
+  guardrails.cpp
   physics_system.cpp
   manoeuvres.cpp
   bench.cpp

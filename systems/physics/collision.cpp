@@ -80,6 +80,16 @@ bool obb_overlap(const Obb& a, const Obb& b, Contact& c) {
   return true;
 }
 
+bool obb_overlap_across(const Obb& a, const Obb& b, int b_axis, Contact& c) {
+  if (!obb_overlap(a, b, c)) return false;
+  glm::dvec3 n = b.axes[b_axis];
+  const double along = glm::dot(b.centre - a.centre, n);
+  if (along < 0) n = -n;
+  c.normal = n;
+  c.depth = radius_along(a, n) + b.half[b_axis] - std::abs(along);
+  return true;
+}
+
 Obb car_box(const RigidCar& car) {
   const VehicleParams& p = car.model->params;
   Obb b;

@@ -31,6 +31,11 @@ struct Contact {
 // of the vertices of each box inside the other, else the midpoint of the two supporting points).
 bool obb_overlap(const Obb& a, const Obb& b, Contact& c);
 
+// As obb_overlap, but the contact normal is b's axis `b_axis` (0–2), signed from a's centre towards b's,
+// and the depth is the overlap along it. For boxes chained end to end (guardrail segments, barriers.hpp),
+// where the least-penetration axis at a joint could be the next box's end face.
+bool obb_overlap_across(const Obb& a, const Obb& b, int b_axis, Contact& c);
+
 // The car's collision box in the world.
 Obb car_box(const RigidCar& car);
 

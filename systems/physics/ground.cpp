@@ -85,7 +85,13 @@ bool RoadGround::raycast(const glm::dvec3& origin, const glm::dvec3& dir, double
     const double denom = glm::dot(n, dir);
     if (denom > -1e-9) return false;
     t = glm::dot(n, p - origin) / denom;
-    foot = origin + t * dir;
+    const glm::dvec3 next = origin + t * dir;
+    // Converged when the foot stays within 0.1 mm across: the tangent plane there is then the surface's
+    // to within curvature × (0.1 mm)², and another query would change nothing (a level ray stops here
+    // after one query instead of three).
+    const double dx = next.x - foot.x, dz = next.z - foot.z;
+    foot = next;
+    if (dx * dx + dz * dz < 1e-8) break;
   }
   if (t < 0 || t > max_dist) return false;
   hit.distance = t;

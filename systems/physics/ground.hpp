@@ -51,7 +51,8 @@ class PlaneGround final : public Ground {
 
 // The road network's surface where a lane (or its shoulder margin) lies under the ray, else the terrain
 // heightfield (bilinear), else nothing. The hit is found by intersecting the ray with the surface's tangent
-// plane at the ray's foot, refined twice (exact for planar patches, sub-millimetre on road curvature).
+// plane at the ray's foot, refined up to twice until the foot moves less than 0.1 mm across (exact for
+// planar patches, sub-millimetre on road curvature).
 // Keeps references: the network, locator and heightfield must outlive it.
 class RoadGround final : public Ground {
  public:

@@ -24,7 +24,7 @@ int substeps_for(std::span<const CarRef> cars, const PhysicsSettings& settings, 
   return std::clamp(n, 1, 4096);
 }
 
-void step_cars(std::span<const CarRef> cars, const Ground& ground, std::span<const Obb> barriers,
+void step_cars(std::span<const CarRef> cars, const Ground& ground, const BarrierSet& barriers,
                const PhysicsSettings& settings, double dt) {
   const bool collisions = cars.size() > 1 || !barriers.empty();
   const int n = substeps_for(cars, settings, collisions, dt);
@@ -50,14 +50,15 @@ void step_cars(std::span<const CarRef> cars, const Ground& ground, std::span<con
         if (obb_overlap(box_a, car_box(b), contact))
           resolve_contact(a, &b, contact, settings.restitution, settings.friction);
       }
-      for (const Obb& wall : barriers) {
-        const double reach = a.model->max_reach + glm::length(wall.half);
-        const glm::dvec3 d = wall.centre - a.state.position;
-        if (glm::dot(d, d) > reach * reach) continue;
-        // The normal from the car to the wall: resolve with the wall as the immovable second body.
-        if (obb_overlap(car_box(a), wall, contact))
+      // The barriers within the car's reach; the normal points from the car to the wall, which is the
+      // immovable second body.
+      barriers.for_each_near(a.state.position, a.model->max_reach, [&](std::uint32_t w) {
+        const Barrier& wall = barriers[w];
+        const Obb box = car_box(a);  // again: an earlier contact may have moved the car
+        if (wall.across_only ? obb_overlap_across(box, wall.box, 0, contact)
+                             : obb_overlap(box, wall.box, contact))
           resolve_contact(a, nullptr, contact, settings.restitution, settings.friction);
-      }
+      });
     }
   }
 }

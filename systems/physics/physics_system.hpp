@@ -4,6 +4,7 @@
 //
 //   auto scene = std::make_shared<physics::PhysicsScene>();
 //   scene->ground = std::make_shared<physics::RoadGround>(net, locator, &terrain);
+//   scene->barriers = physics::BarrierSet(physics::guardrail_barriers(net, surface_options));
 //   physics::add_physics_system(world, scene);
 //
 // A frame hitch is bounded by the fixed-step driver's cap (8 steps per frame), never by a longer step.
@@ -14,8 +15,10 @@
 #include <vector>
 
 #include "ecs/error.hpp"
+#include "physics/barriers.hpp"
 #include "physics/car.hpp"
 #include "physics/collision.hpp"
+#include "physics/guardrails.hpp"
 
 namespace cw::ecs {
 class World;
@@ -32,7 +35,7 @@ struct PhysicsSettings {
 
 struct PhysicsScene {
   std::shared_ptr<const Ground> ground;
-  std::vector<Obb> barriers;  // static boxes (guardrails, walls)
+  BarrierSet barriers;  // static boxes (guardrails: guardrail_barriers(), walls) and their broad phase
   PhysicsSettings settings;
 };
 
@@ -46,7 +49,8 @@ struct CarRef {
 int substeps_for(std::span<const CarRef> cars, const PhysicsSettings& settings, bool collisions, double dt);
 
 // Advances the cars by dt: each sub-step steps every car, then resolves car–car and car–barrier contacts.
-void step_cars(std::span<const CarRef> cars, const Ground& ground, std::span<const Obb> barriers,
+// A car is tested only against the barriers the broad phase finds within its reach (barriers.hpp).
+void step_cars(std::span<const CarRef> cars, const Ground& ground, const BarrierSet& barriers,
                const PhysicsSettings& settings, double dt);
 
 // Registers "physics" in Phase::simulation over RigidCar + scene::Transform. Fails (duplicate_system) when

@@ -7,6 +7,7 @@ cw_test(cw_test_physics unit
   collision_test.cpp
   system_test.cpp
   manoeuvre_test.cpp
+  barrier_test.cpp
 )
 target_link_libraries(cw_test_physics PRIVATE cw_physics cw_content)
 target_compile_definitions(cw_test_physics PRIVATE CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
@@ -17,3 +18,4 @@ target_compile_definitions(cw_test_physics PRIVATE CW_ASSETS_DIR="${PROJECT_SOUR
 # Run time against error for each step size (make bench BENCH=physics).
 cw_bench(cw_bench_physics physics_bench.cpp)
 target_link_libraries(cw_bench_physics PRIVATE cw_physics)
+target_compile_definitions(cw_bench_physics PRIVATE CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

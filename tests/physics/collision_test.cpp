@@ -53,8 +53,11 @@ void run_cars(std::vector<RigidCar*> cars, const std::vector<Obb>& walls, double
   const PlaneGround ground;
   std::vector<CarRef> refs;
   for (RigidCar* c : cars) refs.push_back({c, nullptr});
+  std::vector<Barrier> boxes;
+  for (const Obb& w : walls) boxes.push_back({w, false});
+  const BarrierSet barriers(std::move(boxes));
   for (long k = 0; k < std::lround(seconds / dt); ++k) {
-    step_cars(refs, ground, walls, {}, dt);
+    step_cars(refs, ground, barriers, {}, dt);
     for (RigidCar* c : cars) ASSERT_TRUE(test::finite(*c));
   }
 }

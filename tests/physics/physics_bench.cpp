@@ -11,7 +11,11 @@
 #include <glm/geometric.hpp>
 
 #include "physics/car.hpp"
+#include "physics/guardrails.hpp"
 #include "physics/physics_system.hpp"
+#include "road/locator.hpp"
+#include "road/query.hpp"
+#include "road/xodr.hpp"
 
 namespace {
 using namespace cw::physics;
@@ -169,6 +173,74 @@ void BM_200_cars_frame(benchmark::State& state) {
   for (auto _ : state) step_cars(refs, ground, {}, s, 1.0 / 120);
 }
 BENCHMARK(BM_200_cars_frame)->Unit(benchmark::kMillisecond);
+
+// 200 cars on a shipped scene's road among its guardrail barriers at 1/120 s: the time of one simulated
+// frame (road surface under the tyres, car–car and car–barrier contacts). Cars start every ~40 m in the
+// outermost lanes, each turned 3° towards the rail, so that many are scraping along a rail; every 240
+// frames (2 s) they are put back (untimed). Args: scene (0 highway, 1 hills), broad-phase cell size (m;
+// 1e7 puts every box in one cell, i.e. a test of every box by its bounds: the cost without the grid; 0:
+// no barriers at all).
+void BM_200_cars_frame_among_guardrails(benchmark::State& state) {
+  const char* file = state.range(0) == 0 ? "highway.xodr" : "hills.xodr";
+  cw::road::RoadNetwork net;
+  std::string error;
+  if (!cw::road::load_xodr(std::string(CW_ASSETS_DIR) + "/roads/" + file, net, error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  const cw::road::RoadLocator locator(net, 2.0, 3.0);
+  const RoadGround ground(net, locator, nullptr);
+  const BarrierSet barriers = state.range(1) > 0
+                                  ? BarrierSet(guardrail_barriers(net), static_cast<double>(state.range(1)))
+                                  : BarrierSet();
+  const auto m = model(true);
+  std::vector<RigidCar> start;
+  for (const cw::road::Road& r : net.roads) {
+    if (r.junction >= 0) continue;
+    for (double s = 20; s < r.length - 20 && start.size() < 200; s += 40) {
+      const std::size_t si = cw::road::section_at(r, s);
+      const cw::road::LaneSection& sec = r.sections[si];
+      const bool right = start.size() % 2 == 0;
+      const std::vector<cw::road::Lane>& lanes = right ? sec.right : sec.left;
+      int id = 0;
+      for (const cw::road::Lane& l : lanes)
+        if (l.type == cw::road::LaneType::driving) id = l.id;
+      double ti = 0, to = 0;
+      if (id == 0 || !cw::road::lane_edges(r, si, id, s, ti, to)) continue;
+      const cw::road::Pose q = cw::road::pose_at(r, s, 0.5 * (ti + to));
+      const double heading = (right ? q.heading : q.heading + 3.14159265358979) - 0.05;
+      RigidCar car = make_car(m);
+      if (!place_on_ground(car, ground, cw::road::to_engine(q.position), heading + 1.5707963267948966))
+        continue;
+      set_speed(car, 25);
+      start.push_back(car);
+    }
+  }
+  if (start.size() < 200) {
+    state.SkipWithError("fewer than 200 places for cars");
+    return;
+  }
+  std::vector<RigidCar> cars = start;
+  std::vector<CarControls> controls(cars.size());
+  for (CarControls& c : controls) c.throttle = 0.3;
+  std::vector<CarRef> refs;
+  for (std::size_t i = 0; i < cars.size(); ++i) refs.push_back({&cars[i], &controls[i]});
+  const PhysicsSettings s;
+  long frame = 0;
+  for (auto _ : state) {
+    if (++frame % 240 == 0) {
+      state.PauseTiming();
+      cars = start;
+      state.ResumeTiming();
+    }
+    step_cars(refs, ground, barriers, s, 1.0 / 120);
+  }
+  state.counters["barriers"] = static_cast<double>(barriers.size());
+  state.counters["cells"] = static_cast<double>(barriers.cell_count());
+}
+BENCHMARK(BM_200_cars_frame_among_guardrails)
+    ->ArgsProduct({{0, 1}, {0, 8, 10000000}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
