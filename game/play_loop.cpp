@@ -14,6 +14,7 @@
 #include "input/glfw_input.hpp"
 #include "input/hid_backend.hpp"
 #include "input/input_config.hpp"
+#include "lap_timer.hpp"
 #include "replay.hpp"
 #include "road_scene.hpp"
 #include "visibility/culler.hpp"
@@ -112,6 +113,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
   gl.set_vsync(controls.vsync);
   gl.set_fullscreen(controls.fullscreen);
   bool density_notice_shown = false;
+  int laps_seen = 0;
 
   // The driver's input reaches the car one fixed step at a time through the recorder, recording or not,
   // so that a replay hands every step exactly what it had here.
@@ -196,6 +198,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
         if (!overridden) controls.traffic_density = static_cast<float>(density);
         applied_density = controls.traffic_density;
         paused = false;
+        laps_seen = 0;
         last = Clock::now();  // the time spent building is not driving time
         model.notify("Restarted: " + setup.scene + ", " + setup.vehicle, 4.0);
         save();
@@ -250,6 +253,24 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       model.gear = scene->player_gear();
       model.rpm = static_cast<float>(scene->player_rpm());
       model.traffic_density = applied_density;
+      model.lap.reset();
+      if (const LapTimer* lap = scene->laps()) {
+        hud::LapTimes& t = model.lap.emplace();
+        const double sim = scene->sim_time_s();
+        t.current_s = lap->current_s(sim);
+        t.last_s = lap->last_s();
+        t.best_s = lap->best_s();
+        t.checkpoint = lap->checkpoint();
+        t.checkpoints = lap->checkpoints();
+        t.splits_s = lap->splits_s();
+        if (lap->laps() != laps_seen) {
+          laps_seen = lap->laps();
+          char b[96];
+          std::snprintf(b, sizeof b, "Lap %d: %.2f s%s - back to the start", laps_seen, lap->last_s(),
+                        lap->last_s() <= lap->best_s() ? " (best)" : "");
+          model.notify(b, 6.0);
+        }
+      }
       model.frame_times.push(static_cast<float>(frame_ms));
       model.fps = dt > 0 ? static_cast<float>(1.0 / dt) : 0.0f;
       // Rows are overwritten in place: their strings keep their capacity from frame to frame.

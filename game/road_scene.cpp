@@ -9,6 +9,7 @@
 #include <random>
 
 #include "content/json_fields.hpp"
+#include "lap_timer.hpp"
 #include "assets/gltf.hpp"
 #include "content/vehicle_def.hpp"
 #include "content/vehicle_shapes.hpp"
@@ -136,6 +137,32 @@ bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error
     }
   }
   if (ok) {
+    const json* laps = nullptr;
+    double lap_lane = -1, gates = 0;
+    ok = r.object(j, "", "laps", laps);
+    if (ok && laps) {
+      d.laps.enabled = true;
+      ok = r.string(*laps, "/laps", "road", d.laps.road, true) &&
+           r.number(*laps, "/laps", "lane", -20, 20, lap_lane) &&
+           r.number(*laps, "/laps", "start_s_m", 0, 1e7, d.laps.start_s_m) &&
+           r.number(*laps, "/laps", "finish_s_m", 0, 1e7, d.laps.finish_s_m) &&
+           r.number(*laps, "/laps", "checkpoints", 0, 100, gates);
+      if (ok && (lap_lane == 0 || lap_lane != std::floor(lap_lane)))
+        ok = r.fail("/laps/lane", "expected a non-zero whole lane id, got " + std::to_string(lap_lane));
+      if (ok && gates != std::floor(gates))
+        ok = r.fail("/laps/checkpoints", "expected a whole number, got " + std::to_string(gates));
+      // The finish lies ahead of the start in the lane's direction of travel (lanes < 0 drive with s).
+      if (ok &&
+          (lap_lane < 0 ? d.laps.finish_s_m <= d.laps.start_s_m : d.laps.finish_s_m >= d.laps.start_s_m))
+        ok = r.fail("/laps/finish_s_m", std::string("expected the finish ") +
+                                            (lap_lane < 0 ? "beyond" : "before") + " start_s_m in lane " +
+                                            std::to_string(static_cast<int>(lap_lane)) +
+                                            "'s direction of travel");
+      d.laps.lane = static_cast<int>(lap_lane);
+      d.laps.checkpoints = static_cast<int>(gates);
+    }
+  }
+  if (ok) {
     if (const auto it = j.find("systems"); it != j.end()) {
       if (!it->is_array()) {
         ok = r.fail("/systems", "expected an array of system names");
@@ -239,6 +266,26 @@ struct RoadScene::Impl {
   StepHooks hooks;
   std::uint64_t step_index = 0;  // fixed steps run so far
   std::string scene_name;
+  std::unique_ptr<LapTimer> laps;  // null: the scene has no course
+  road::LanePosition spawn;        // where a lap starts again after the finish
+
+  // After the ego's step: the lap timer learns where the car is; at the finish the car goes back to the
+  // spawn point for the next lap.
+  void time_lap() {
+    if (!laps) return;
+    const LapTimer::Event e = laps->update(ego.road, ego.s, static_cast<double>(step_index + 1) / 120.0);
+    if (e != LapTimer::Event::finished) return;
+    if (player) {
+      const std::uint32_t resets = reset_count;
+      reset_player(spawn);
+      reset_count = resets;  // not a collision or a reset request
+    } else {
+      ego = spawn;
+      place(ego_car, ego);
+    }
+    ego = spawn;
+    laps->forget_position();
+  }
 
   // World pose of a lane position, facing the direction of travel (right lanes run with s).
   bool pose(const road::LanePosition& p, double height, glm::dvec3& pos, glm::quat& rot,
@@ -311,6 +358,7 @@ struct RoadScene::Impl {
     ego = w.position;
     distance += w.travelled;
     place(ego_car, ego);
+    time_lap();
     if (traffic) traffic->set_ego(front_bumper(ego), ego_speed);
   }
 
@@ -396,6 +444,7 @@ struct RoadScene::Impl {
     }
     if (!struck.is_null()) hand_to_physics(struck);
     if (hit) reset_player(ego);
+    time_lap();
     settle_released();
   }
 
@@ -725,6 +774,22 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   s.ego_speed = (options.ego_speed_kmh >= 0.0 ? options.ego_speed_kmh : desc.spawn_speed_kmh) / 3.6;
   s.ego_set_speed = s.ego_speed;
   s.ghost = options.autopilot_ghost;
+  s.spawn = s.ego;
+  if (desc.laps.enabled) {
+    const int lap_road = s.net.road_index(desc.laps.road);
+    if (lap_road < 0) {
+      error = desc.name + ": /laps/road: no road '" + desc.laps.road + "' in " + desc.road;
+      return nullptr;
+    }
+    const double len = s.net.roads[static_cast<std::size_t>(lap_road)].length;
+    if (std::max(desc.laps.start_s_m, desc.laps.finish_s_m) > len) {
+      error = desc.name + ": /laps: start_s_m and finish_s_m must lie on road '" + desc.laps.road +
+              "' (0 to " + std::to_string(len) + " m)";
+      return nullptr;
+    }
+    s.laps = std::make_unique<LapTimer>(make_course(lap_road, desc.laps.lane, desc.laps.start_s_m,
+                                                    desc.laps.finish_s_m, desc.laps.checkpoints));
+  }
 
   // Traffic: IDM and MOBIL on the lane graph (systems/traffic), kept at the scene's density around the
   // player by spawning and despawning; each AI car is an entity with the sedan or van model.
@@ -942,6 +1007,12 @@ bool RoadScene::set_traffic_density(double cars_per_km_per_lane) {
 }
 double RoadScene::traffic_density() const {
   return impl_->traffic ? impl_->traffic->spawner().options().cars_per_km_per_lane : 0.0;
+}
+const LapTimer* RoadScene::laps() const {
+  return impl_->laps.get();
+}
+double RoadScene::sim_time_s() const {
+  return static_cast<double>(impl_->step_index) / 120.0;
 }
 const std::string& RoadScene::scene_name() const {
   return impl_->scene_name;

@@ -29,6 +29,8 @@ struct FrameMetrics;
 
 namespace cw::game {
 
+class LapTimer;
+
 // What a scene file says (assets/scenes/<name>.json). Units: m, km/h, hours.
 struct SceneDesc {
   std::string name;
@@ -58,6 +60,17 @@ struct SceneDesc {
     double setback_m = 12.0;
   };
   std::vector<PropRow> props;
+  // A timed course along one road ("laps" in the scene file): from start_s_m to finish_s_m in the
+  // direction of travel of `lane`, with `checkpoints` gates evenly between. After the finish the car is
+  // put back at the spawn point for the next lap.
+  struct Laps {
+    bool enabled = false;
+    std::string road;
+    int lane = -1;
+    double start_s_m = 0.0, finish_s_m = 0.0;
+    int checkpoints = 0;
+  };
+  Laps laps;
 };
 
 // Reads and validates a scene file. Errors name the file, the JSON path and what was expected.
@@ -144,6 +157,9 @@ class RoadScene {
   bool set_traffic_density(double cars_per_km_per_lane);
   double traffic_density() const;  // cars/km/lane in effect (0 without traffic)
   const std::string& scene_name() const;
+  // The scene's lap timer, or null when the scene has no course.
+  const LapTimer* laps() const;
+  double sim_time_s() const;    // steps() / 120
   std::uint64_t steps() const;  // fixed steps run so far
 
   // Player mode (options.player_vehicle): the controls for the next steps.

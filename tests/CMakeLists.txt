@@ -147,3 +147,7 @@ target_link_libraries(cw_test_replay PRIVATE cw_game PkgConfig::EPOXY)
 # The play loop headless with scripted HUD actions: the traffic slider, the menu's restart, settings.
 cw_test(cw_test_play gfx game/play_test.cpp)
 target_link_libraries(cw_test_play PRIVATE cw_game PkgConfig::EPOXY)
+
+# Checkpoints and lap times: the timer's rules, and the hills course timed at a known speed.
+cw_test(cw_test_laps gfx game/lap_timer_test.cpp)
+target_link_libraries(cw_test_laps PRIVATE cw_game PkgConfig::EPOXY)
