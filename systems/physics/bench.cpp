@@ -1,6 +1,7 @@
 #include "physics/bench.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,14 +51,21 @@ struct Result {
   double cone_clearance = 0;
   bool diverged = false;
   double time = 0, err = 0;  // combined: mean ms per simulated s, worst max position error
+  double time_iqr = 0;       // interquartile range of `time` over the repeats, relative to it
+  double h = 0;              // s, the sub-step: dt / substeps
   bool pareto = false, is_default = false;
 };
 
-double median(std::vector<double> v) {
+// The q-quantile (0 ≤ q ≤ 1) of v, linear between order statistics; median: q = 0.5.
+double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  const double x = q * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(x);
+  return i + 1 < v.size() ? v[i] + (x - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
+}
+double median(std::vector<double> v) {
+  return quantile(std::move(v), 0.5);
 }
 
 PhysicsSettings settings_for(const Variant& v, double dt) {
@@ -113,7 +121,7 @@ double two_hundred_cars_ms(const std::shared_ptr<const CarModel>& model, int fra
 }
 
 void usage(std::ostream& out) {
-  out << "usage: clearway bench physics [--out DIR] [--quick] [--help]\n"
+  out << "usage: clearway bench physics [--out DIR] [--quick] [--repeats N] [--help]\n"
          "  Every integrator (semi-implicit Euler and RK4, with and without sub-steps) at steps 1/1000 ... "
          "1/30 s\n"
          "  on an ISO 3888-1 double lane change and braking in a turn at 80 km/h: run time per simulated "
@@ -122,7 +130,8 @@ void usage(std::ostream& out) {
          "frame.\n"
          "  --out DIR   where physics.csv, physics_targets.csv and physics_pareto.png go "
          "(bench_out/physics)\n"
-         "  --quick     one timed repeat per run instead of 5, fewer frames for the 200 cars\n";
+         "  --quick     one timed repeat per run instead of 5, fewer frames for the 200 cars\n"
+         "  --repeats N timed repeats per run (default 5); each repeat times every run once, in turn\n";
 }
 
 bool write_plot(const std::string& dir, const std::vector<Result>& results, std::ostream& out) {
@@ -209,6 +218,7 @@ bool write_plot(const std::string& dir, const std::vector<Result>& results, std:
 int bench_main(const std::vector<std::string>& args, std::ostream& out) {
   std::string dir = "bench_out/physics";
   bool quick = false;
+  int repeats = 0;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (i == 0 && a == "physics") continue;  // tolerate the subcommand's own name
@@ -216,6 +226,12 @@ int bench_main(const std::vector<std::string>& args, std::ostream& out) {
       dir = args[++i];
     } else if (a == "--quick") {
       quick = true;
+    } else if (a == "--repeats" && i + 1 < args.size()) {
+      repeats = std::atoi(args[++i].c_str());
+      if (repeats < 1 || repeats > 1000) {
+        out << "bench physics: --repeats wants 1 to 1000, not '" << args[i] << "'\n";
+        return 2;
+      }
     } else if (a == "--help" || a == "-h") {
       usage(out);
       return 0;
@@ -233,7 +249,7 @@ int bench_main(const std::vector<std::string>& args, std::ostream& out) {
     out << "bench physics: cannot write " << csv_path << "\n";
     return 1;
   }
-  const int repeats = quick ? 1 : 5;
+  if (repeats == 0) repeats = quick ? 1 : 5;
   const auto model = manoeuvre_car_model();
 
   // The driver, once per manoeuvre, and the reference runs.
@@ -248,12 +264,15 @@ int bench_main(const std::vector<std::string>& args, std::ostream& out) {
   out << "physics: passenger_car() on a plane; inputs recorded once (closed loop) and replayed by every "
          "run;\n"
          "  error against RK4 at 1/4000 s (centre of mass every 0.1 s); time: median of "
-      << repeats << " run(s), one thread\n"
+      << repeats << " interleaved repeat(s), one thread\n"
       << "  reference: double lane change " << fmt('f', 1, tracks[0].duration) << " s, end speed "
       << fmt('f', 2, refs[0].final_speed) << " m/s, least cone clearance "
       << fmt('f', 3, refs[0].cone_clearance) << " m; braking in a turn " << fmt('f', 1, tracks[1].duration)
       << " s, end speed " << fmt('f', 2, refs[1].final_speed) << " m/s\n";
 
+  // Errors first (untimed runs), then the timings: each repeat times every run once, in turn, so that a
+  // slow spell of the machine (another process, a frequency change) falls on all runs alike rather than
+  // on the few timed back to back while it lasted.
   std::vector<Result> results;
   for (int v = 0; v < 4; ++v) {
     for (int k = 0; k < 6; ++k) {
@@ -263,6 +282,7 @@ int bench_main(const std::vector<std::string>& args, std::ostream& out) {
       const double dt = kSteps[k].dt;
       const PhysicsSettings s = settings_for(kVariants[v], dt);
       r.substeps = static_cast<int>(std::ceil(dt / s.max_substep - 1e-9));
+      r.h = dt / r.substeps;
       r.is_default = kVariants[v].integrator == Integrator::semi_implicit_euler && kVariants[v].substeps &&
                      std::abs(dt - kDefaultDt) < 1e-12;
       for (int m = 0; m < 2; ++m) {
@@ -270,21 +290,42 @@ int bench_main(const std::vector<std::string>& args, std::ostream& out) {
         r.error[m] = trajectory_error(run, refs[m]);
         if (m == 0) r.cone_clearance = run.cone_clearance;
         r.diverged = r.diverged || r.error[m].diverged;
-        std::vector<double> times;
-        for (int rep = 0; rep < repeats; ++rep) {
-          const auto t0 = std::chrono::steady_clock::now();
-          const ManoeuvreRun timed = replay_manoeuvre(kManoeuvres[m], model, tracks[m], s, dt, false);
-          const auto t1 = std::chrono::steady_clock::now();
-          times.push_back(std::chrono::duration<double>(t1 - t0).count() / std::max(1L, timed.steps));
-        }
-        const double per_step = median(times);  // s per outer step
-        r.us_per_step[m] = per_step * 1e6;
-        r.ms_per_sim_s[m] = per_step / dt * 1e3;
       }
-      r.time = 0.5 * (r.ms_per_sim_s[0] + r.ms_per_sim_s[1]);
       r.err = std::max(r.error[0].max_position, r.error[1].max_position);
       results.push_back(r);
     }
+  }
+  // times[run][m]: s per outer step, one entry per repeat.
+  std::vector<std::array<std::vector<double>, 2>> times(results.size());
+  for (int rep = 0; rep < repeats; ++rep) {
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const Result& r = results[i];
+      const double dt = kSteps[r.step].dt;
+      const PhysicsSettings s = settings_for(kVariants[r.variant], dt);
+      for (int m = 0; m < 2; ++m) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const ManoeuvreRun timed = replay_manoeuvre(kManoeuvres[m], model, tracks[m], s, dt, false);
+        const auto t1 = std::chrono::steady_clock::now();
+        times[i][static_cast<std::size_t>(m)].push_back(std::chrono::duration<double>(t1 - t0).count() /
+                                                        std::max(1L, timed.steps));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    Result& r = results[i];
+    const double dt = kSteps[r.step].dt;
+    std::vector<double> combined;  // ms per simulated s, per repeat
+    for (int rep = 0; rep < repeats; ++rep)
+      combined.push_back(
+          0.5 * (times[i][0][static_cast<std::size_t>(rep)] + times[i][1][static_cast<std::size_t>(rep)]) /
+          dt * 1e3);
+    for (int m = 0; m < 2; ++m) {
+      const double per_step = median(times[i][static_cast<std::size_t>(m)]);  // s per outer step
+      r.us_per_step[m] = per_step * 1e6;
+      r.ms_per_sim_s[m] = per_step / dt * 1e3;
+    }
+    r.time = 0.5 * (r.ms_per_sim_s[0] + r.ms_per_sim_s[1]);
+    r.time_iqr = (quantile(combined, 0.75) - quantile(combined, 0.25)) / std::max(1e-12, median(combined));
   }
   for (Result& a : results) {
     if (a.diverged) continue;
@@ -293,19 +334,21 @@ int bench_main(const std::vector<std::string>& args, std::ostream& out) {
       if (&a != &b && !b.diverged && dominates(b, a)) a.pareto = false;
   }
 
-  out << "\n integrator  sub-steps  dt      | ms/sim-s | us/step |  DLC max err   rms    v_end | BIT max err "
-         "  rms "
-         "   v_end | cones m | Pareto\n";
-  out << "-------------------------------+----------+---------+--------------------------------+----------"
-         "----------------------+---------+-------\n";
+  out << "\n integrator  sub-steps  dt      | ms/sim-s | iqr % | us/step |  DLC max err   rms    v_end | BIT "
+         "max err   rms    v_end | cones m | Pareto\n";
+  out << "-------------------------------+----------+-------+---------+--------------------------------+-----"
+         "-"
+         "--------------------------+---------+-------\n";
   csv << "integrator,substeps_option,substeps,dt_s,step,manoeuvre,ms_per_sim_s,us_per_step,max_pos_err_m,"
-         "rms_pos_err_m,final_speed_err_mps,cone_clearance_m,diverged,pareto,default\n";
+         "rms_pos_err_m,final_speed_err_mps,cone_clearance_m,diverged,pareto,default,ms_per_sim_s_iqr_rel,"
+         "substep_s\n";
   for (const Result& r : results) {
     const Variant& v = kVariants[r.variant];
     char line[512];
-    std::snprintf(line, sizeof line, "%s %-6s %-4s x%-3d  %-7s | %8.3f | %7.2f |", r.is_default ? "*" : " ",
-                  integrator_name(v.integrator), v.substeps ? "sub" : "none", r.substeps, kSteps[r.step].name,
-                  r.time, 0.5 * (r.us_per_step[0] + r.us_per_step[1]));
+    std::snprintf(line, sizeof line, "%s %-6s %-4s x%-3d  %-7s | %8.3f | %5.1f | %7.2f |",
+                  r.is_default ? "*" : " ", integrator_name(v.integrator), v.substeps ? "sub" : "none",
+                  r.substeps, kSteps[r.step].name, r.time, 100 * r.time_iqr,
+                  0.5 * (r.us_per_step[0] + r.us_per_step[1]));
     out << line;
     for (int m = 0; m < 2; ++m) {
       const TrajectoryError& e = r.error[m];
@@ -348,10 +391,17 @@ int bench_main(const std::vector<std::string>& args, std::ostream& out) {
               << ',' << fmt('g', 6, std::max(r.error[0].final_speed, r.error[1].final_speed)) << ',';
         csv << ',' << (r.diverged ? 1 : 0);
       }
-      csv << ',' << (r.pareto ? 1 : 0) << ',' << (r.is_default ? 1 : 0) << '\n';
+      csv << ',' << (r.pareto ? 1 : 0) << ',' << (r.is_default ? 1 : 0) << ',' << fmt('g', 4, r.time_iqr)
+          << ',' << fmt('g', 9, r.h) << '\n';
     }
   }
-  out << "  ms/sim-s: CPU ms per simulated second (mean of the two manoeuvres); us/step: per outer step;\n"
+  std::vector<double> iqrs;
+  for (const Result& r : results) iqrs.push_back(r.time_iqr);
+  out << "  ms/sim-s: CPU ms per simulated second (mean of the two manoeuvres' medians over " << repeats
+      << " repeats);\n"
+         "  iqr %: interquartile range of the run time over the repeats (median over runs "
+      << fmt('f', 1, 100 * median(iqrs)) << "%, largest " << fmt('f', 1, 100 * quantile(iqrs, 1.0))
+      << "%); us/step: per outer step;\n"
          "  max/rms err: m, centre of mass; v_end: |final speed error| m/s; cones: least clearance of a body "
          "corner\n"
          "  in the ISO 3888-1 lanes (m, < 0: a cone hit); Pareto over (ms/sim-s, worse max err), "
@@ -373,6 +423,20 @@ int bench_main(const std::vector<std::string>& args, std::ostream& out) {
           out << "    " << integrator_name(kVariants[b.variant].integrator) << ' '
               << (kVariants[b.variant].substeps ? "sub" : "none") << ' ' << kSteps[b.step].name << ": "
               << fmt('f', 3, b.time) << " ms/sim-s, " << fmt('e', 3, b.err) << " m\n";
+    }
+    // Runs that integrate with the same sub-step h (the same force evaluations per simulated second):
+    // they differ from the default only in how often the controls are read (once per outer step).
+    out << "  same integrator and sub-step h = 1/" << fmt('f', 0, 1 / r.h) << " s as the default:\n";
+    for (const Result& b : results) {
+      if (&b == &r || b.diverged || kVariants[b.variant].integrator != kVariants[r.variant].integrator ||
+          std::abs(b.h - r.h) > 1e-12)
+        continue;
+      out << "    " << (kVariants[b.variant].substeps ? "sub " : "none") << ' ' << kSteps[b.step].name << " x"
+          << b.substeps << ": time " << (b.time >= r.time ? "+" : "")
+          << fmt('f', 1, 100 * (b.time / r.time - 1)) << "% (iqr " << fmt('f', 1, 100 * b.time_iqr) << "% vs "
+          << fmt('f', 1, 100 * r.time_iqr) << "%), error " << (b.err >= r.err ? "+" : "")
+          << fmt('f', 1, 100 * (b.err / r.err - 1)) << "%"
+          << (dominates(b, r) ? "  DOMINATES the default" : "") << "\n";
     }
   }
 

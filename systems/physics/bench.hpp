@@ -1,13 +1,18 @@
-// `clearway bench physics [--out DIR] [--quick] [--help]`: the physics benchmark of issue 5 (not a test).
+// `clearway bench physics [--out DIR] [--quick] [--repeats N] [--help]`: the physics benchmark of issue 5
+// (not a test).
 //
 // Runs every integrator (semi-implicit Euler with the default sub-steps h ≤ 1/480 s and without them, RK4
 // likewise) at every step 1/1000, 1/480, 1/240, 1/120, 1/60 and 1/30 s on two manoeuvres (manoeuvres.hpp):
 // an ISO 3888-1 double lane change at 80 km/h and braking in a turn (R = 100 m, 80 km/h, then full brake).
 // The driver's inputs are recorded once (closed loop, RK4 at 1/4000 s) and replayed by every run, so runs
 // differ only by their integration. Measures, per run: the run time per simulated second (median of 5
-// repeats, one thread; 1 with --quick) and the error against the reference (RK4 at 1/4000 s): max and RMS
+// repeats, one thread; 1 with --quick, N with --repeats N; each repeat times every run once in turn, so
+// that a slow spell of the machine falls on all runs alike, and the interquartile range over the repeats
+// is reported as the timing noise) and the error against the reference (RK4 at 1/4000 s): max and RMS
 // distance of the centre of mass every 0.1 s, and the final speed error. Then the targets: one player
 // vehicle step at the default setting (µs, target ≤ 20) and one 120 Hz frame of 200 cars (ms, target ≤ 4).
+// The verdict on the default also lists the runs with the same sub-step h (dt / sub-steps): they do the
+// same work per simulated second and differ from it only in how often the controls are read.
 //
 // Prints a table, writes DIR/physics.csv, DIR/physics_targets.csv and, with gnuplot, DIR/physics_pareto.png
 // (max position error against run time, log-log, the Pareto front and the default marked); DIR defaults to
