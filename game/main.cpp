@@ -60,6 +60,8 @@ options:
   --record FILE       play: record the drive (inputs, scene, vehicle, seed, version) for 'clearway replay'
   --seconds N         drive N seconds (60 frames each), writing DIR/second_NNNN.png every second and a
                       summary (distance, fps, culling figures)
+  --camera NAME       driver (the default headless), chase (play's default), bumper, free or culling (the
+                      top-down culling view: frustum, look-ahead, hierarchy nodes by state, culled cars)
   --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default), chc++, adaptive or oracle
   --screenshot FILE   save the last frame as PNG (default headless: DIR/smoke.png; a window needs --frames)
   --screenshot-at K   also save frame K (0-based) as DIR/frame_K.png
@@ -77,6 +79,7 @@ struct Options {
   bool seed_given = false;
   bool algorithm_given = false;
   bool resolution_given = false, scene_given = false, vehicle_given = false;
+  std::string camera;  // empty: the default
   long cars = 24;
   std::string screenshot;
   long screenshot_at = -1;
@@ -175,6 +178,11 @@ Options parse(int argc, char** argv) {
                     v + "'");
       }
       o.algorithm_given = true;
+    } else if (a == "--camera") {
+      o.camera = value("--camera");
+      if (o.camera != "driver" && o.camera != "chase" && o.camera != "bumper" && o.camera != "free" &&
+          o.camera != "culling")
+        usage_error("--camera: expected driver, chase, bumper, free or culling, got '" + o.camera + "'");
     } else if (a == "--vehicle") {
       o.vehicle = value("--vehicle");
       o.vehicle_given = true;
@@ -326,6 +334,7 @@ int main(int argc, char** argv) {
     if (!opt.algorithm_given) (void)cw::visibility::parse_algorithm(settings.algorithm, opt.algorithm);
     settings.width = opt.width;
     settings.height = opt.height;
+    if (!opt.camera.empty()) settings.camera = opt.camera;
     setup.scene = opt.scene;
     setup.vehicle = opt.vehicle;
     setup.algorithm = cw::visibility::to_string(opt.algorithm);
@@ -391,6 +400,12 @@ int main(int argc, char** argv) {
   if (!demo_scene && !road_scene) {
     std::fprintf(stderr, "clearway: %s\n", error.c_str());
     return 1;
+  }
+  if (road_scene && !opt.camera.empty()) {
+    for (int m = 0; m < cw::game::kCameraModes; ++m) {
+      const auto mode = static_cast<cw::game::CameraMode>(m);
+      if (opt.camera == cw::game::to_string(mode)) road_scene->set_camera(mode);
+    }
   }
   auto run_frame = [&](std::int64_t ns) {
     if (demo_scene) {

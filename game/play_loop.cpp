@@ -237,6 +237,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
     p.budget = controls.budget;
     p.budget_config.budget_ms = controls.budget_ms;
     scene->set_lod(controls.lod);
+    scene->set_wireframe_boxes(controls.wireframe_boxes);
     scene->set_camera(static_cast<CameraMode>(std::clamp(controls.camera, 0, kCameraModes - 1)));
     if (controls.resume_requested) paused = false;
     controls.resume_requested = false;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -17,6 +18,7 @@
 #include "gfx/device.hpp"
 #include "gfx/gl_context.hpp"
 #include "render/components.hpp"
+#include "render/lines.hpp"
 #include "render/model_upload.hpp"
 #include "render/renderer.hpp"
 #include "road/lane_graph.hpp"
@@ -267,7 +269,145 @@ struct RoadScene::Impl {
   std::uint64_t step_index = 0;  // fixed steps run so far
   std::string scene_name;
   std::unique_ptr<LapTimer> laps;  // null: the scene has no course
-  road::LanePosition spawn;        // where a lap starts again after the finish
+  std::unique_ptr<render::Lines> lines;
+  bool lines_failed = false;
+  bool wireframe = false;
+  double fog_m = 0.0;
+  RoadScene::OverlayCounts overlay;
+
+  // The traversal front of the latest cull: nodes are walked from the root and not descended below a
+  // culled or occluded one; visible leaves are the objects drawn.
+  void collect_front(bool with_culled) {
+    overlay = {};
+    std::vector<spatial::NodeId> stack{hierarchy.root()};
+    if (hierarchy.empty()) return;
+    while (!stack.empty()) {
+      const spatial::NodeId n = stack.back();
+      stack.pop_back();
+      const visibility::Culler::NodeLook look = culler.node_look(n, hierarchy);
+      const auto& b = hierarchy.box(n);
+      const glm::dvec3 lo(b.min.x, b.min.y, b.min.z), hi(b.max.x, b.max.y, b.max.z);
+      if (look == visibility::Culler::NodeLook::culled) {
+        if (with_culled) lines->add_box(lo, hi, {0.55f, 0.55f, 0.55f, 0.8f});
+        ++overlay.culled;
+        continue;
+      }
+      if (look == visibility::Culler::NodeLook::occluded) {
+        lines->add_box(lo, hi, {0.95f, 0.15f, 0.10f, 1.0f});
+        ++overlay.occluded;
+        continue;
+      }
+      if (hierarchy.is_leaf(n)) {
+        if (look == visibility::Culler::NodeLook::visible) {
+          lines->add_box(lo, hi, {0.20f, 0.90f, 0.25f, 1.0f});
+          ++overlay.visible;
+        }
+        continue;
+      }
+      for (const spatial::NodeId c : hierarchy.children(n)) stack.push_back(c);
+    }
+  }
+
+  // The footprint of an entity's model at its pose, as four segments `lift` m above it.
+  void add_footprint(ecs::Entity e, const glm::vec4& colour, double lift) {
+    const scene::Transform* t = world.try_get<scene::Transform>(e);
+    const render::Renderable* r = world.try_get<render::Renderable>(e);
+    const render::RenderModel* m = r ? renderer.model(r->model) : nullptr;
+    if (!t || !m || m->bounds.empty()) return;
+    const glm::dmat3 axes(glm::mat3_cast(t->rotation));
+    const glm::dvec3 c = t->position + axes * glm::dvec3(m->bounds.centre());
+    // At least 1.5 m across, so a car far away still shows as a mark.
+    const glm::dvec3 half = glm::max(glm::dvec3(0.5f * m->bounds.extent()), glm::dvec3(1.5));
+    glm::dvec3 q[4];
+    const double sx[4] = {-1, 1, 1, -1}, sz[4] = {-1, -1, 1, 1};
+    for (int i = 0; i < 4; ++i)
+      q[i] = c + axes * glm::dvec3(sx[i] * half.x, 0.0, sz[i] * half.z) + glm::dvec3(0.0, lift, 0.0);
+    for (int i = 0; i < 4; ++i) lines->add(q[i], q[(i + 1) % 4], colour);
+  }
+
+  // The culling view and the wireframe boxes, after the frame was rendered from the driver's eye.
+  void draw_overlays() {
+    const bool top = camera_mode == CameraMode::culling;
+    if ((!top && !wireframe) || lines_failed) return;
+    if (!lines) {
+      lines = std::make_unique<render::Lines>(device);
+      std::string error;
+      if (!lines->init(error)) {
+        std::fprintf(stderr, "clearway: the culling view is off: %s\n", error.c_str());
+        lines.reset();
+        lines_failed = true;
+        return;
+      }
+    }
+    render::CameraView driver;
+    if (!renderer.camera_view(world, gl->width(), gl->height(), driver)) return;
+    lines->clear();
+    gl->bind_target();
+    if (!top) {
+      collect_front(false);
+      lines->draw(driver, false);
+      return;
+    }
+    // From above: centred ahead of the driver so that the look-ahead distance d fits the height.
+    const double d = cull_stats.lookahead_m > 0.0 ? cull_stats.lookahead_m : fog_m > 0.0 ? fog_m : 500.0;
+    const glm::dmat3 to_world = glm::transpose(glm::dmat3(glm::mat3(driver.view_rot)));
+    glm::dvec3 fwd = to_world * glm::dvec3(0, 0, -1);
+    fwd.y = 0.0;
+    fwd = glm::length(fwd) > 1e-6 ? glm::normalize(fwd) : glm::dvec3(0, 0, -1);
+    const double half_h = std::max(60.0, 0.55 * d);
+    const double half_w = half_h * gl->width() / std::max(1, gl->height());
+    render::CameraView view = driver;
+    view.eye = driver.eye + fwd * (0.45 * d) + glm::dvec3(0.0, 2000.0, 0.0);
+    view.view_rot = glm::mat4(glm::mat3(glm::lookAt(glm::vec3(0.0f), glm::vec3(0, -1, 0), glm::vec3(fwd))));
+    // Orthographic, reversed-Z (gl_context.hpp): depth 1 at the near plane, 0 at the far one.
+    glm::mat4 flip(1.0f);
+    flip[2][2] = -1.0f;
+    flip[3][2] = 1.0f;
+    view.proj =
+        flip * glm::orthoRH_ZO(static_cast<float>(-half_w), static_cast<float>(half_w),
+                               static_cast<float>(-half_h), static_cast<float>(half_h), 1.0f, 4000.0f);
+    view.view_proj = view.proj * view.view_rot;
+    view.near_m = 1.0f;
+    view.far_m = 4000.0f;
+    // What the culler let through, unfogged and with LOD state untouched (an off-the-record pass).
+    render::Lighting& light = renderer.lighting();
+    const double fog = light.fog_distance_m;
+    light.fog_distance_m = 0.0;
+    renderer.set_lod_frozen(true);
+    renderer.begin_frame(view);
+    (void)renderer.render(world, view, false);
+    renderer.set_lod_frozen(false);
+    light.fog_distance_m = fog;
+
+    collect_front(true);
+    world.view<traffic::TrafficCar, scene::Visibility>().each(
+        [&](ecs::Entity e, const traffic::TrafficCar&, const scene::Visibility& v) {
+          if (v.visible) return;
+          add_footprint(e, {1.0f, 0.55f, 0.05f, 1.0f}, 3.0);
+          ++overlay.culled_cars;
+        });
+    add_footprint(ego_car, {1.0f, 1.0f, 1.0f, 1.0f}, 3.0);
+    // The driver's frustum out to d: its two side edges and the arc at d.
+    const float fov_y = world.get<render::Camera>(camera).fov_y_deg * static_cast<float>(kPi) / 180.0f;
+    const double half_fov = std::atan(std::tan(0.5 * fov_y) * gl->width() / std::max(1, gl->height()));
+    const glm::vec4 yellow{1.0f, 0.92f, 0.15f, 1.0f};
+    const glm::dvec3 eye = driver.eye + glm::dvec3(0.0, 3.0, 0.0);
+    auto dir = [&](double a) {  // fwd turned by a about +y
+      return glm::dvec3(fwd.x * std::cos(a) + fwd.z * std::sin(a), 0.0,
+                        -fwd.x * std::sin(a) + fwd.z * std::cos(a));
+    };
+    lines->add(eye, eye + dir(half_fov) * d, yellow);
+    lines->add(eye, eye + dir(-half_fov) * d, yellow);
+    constexpr int kArc = 32;
+    for (int i = 0; i < kArc; ++i) {
+      const double a0 = -half_fov + 2.0 * half_fov * i / kArc,
+                   a1 = -half_fov + 2.0 * half_fov * (i + 1) / kArc;
+      lines->add(eye + dir(a0) * d, eye + dir(a1) * d, yellow);
+    }
+    overlay.frustum = 2 + kArc;
+    lines->draw(view, false);
+  }
+  road::LanePosition spawn;  // where a lap starts again after the finish
 
   // After the ego's step: the lap timer learns where the car is; at the finish the car goes back to the
   // spawn point for the next lap.
@@ -539,6 +679,8 @@ struct RoadScene::Impl {
     scene::Transform& c = world.get<scene::Transform>(camera);
     std::uint32_t model = model_cockpit;
     switch (camera_mode) {
+      case CameraMode::culling:  // the culler works from the driver's eye; draw_overlays() shows it from
+                                 // above
       case CameraMode::driver: {
         c.position = car.position + up * 1.2;  // the driver's eye height, m
         // Yaw and pitch of the body, without its roll: a driver's head stays level in a turn.
@@ -616,6 +758,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   render::Lighting& light = s.renderer.lighting();
   light.fog_distance_m = desc.fog_m;
   s.culler.set_scene_fog(desc.fog_m);
+  s.fog_m = desc.fog_m;
   s.culler.params().lookahead.d_max_m = desc.fog_m;
   // The sun climbs from 0° at 6 h to 60° at noon and sets at 18 h, from the south-east to the south-west.
   const double day = std::clamp((desc.time_of_day_h - 6.0) / 12.0, 0.02, 0.98);
@@ -940,6 +1083,8 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
       s.world, s.culler, s.renderer, s.hierarchy, s.spatial_update, gl.width(), gl.height(),
       [context] { context->bind_target(); }, s.cull_stats);
   render::add_render_system(s.world, s.renderer, gl.width(), gl.height(), /*clear=*/false);
+  (void)sched.add("overlays", ecs::Phase::render,
+                  [impl](ecs::World&, const ecs::FrameTime&) { impl->draw_overlays(); });
   return scene;
 }
 
@@ -979,6 +1124,8 @@ const char* to_string(CameraMode m) {
       return "bumper";
     case CameraMode::free:
       return "free";
+    case CameraMode::culling:
+      return "culling";
   }
   return "?";
 }
@@ -1049,6 +1196,12 @@ std::uint32_t RoadScene::cars_on_physics() const {
 }
 void RoadScene::set_camera(CameraMode m) {
   impl_->camera_mode = m;
+}
+void RoadScene::set_wireframe_boxes(bool on) {
+  impl_->wireframe = on;
+}
+RoadScene::OverlayCounts RoadScene::overlay_counts() const {
+  return impl_->overlay;
 }
 CameraMode RoadScene::camera() const {
   return impl_->camera_mode;

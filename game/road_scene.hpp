@@ -85,8 +85,12 @@ bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string
 
 // Which camera draws the frame. The driver's view is the default (and the one the culling benchmark and
 // the thesis use); chase and bumper follow the player's car; free is a fly-through camera the game steers.
-enum class CameraMode : std::uint8_t { driver, chase, bumper, free };
-inline constexpr int kCameraModes = 4;
+// culling is the top-down culling view: the culler works from the driver's eye as always, and the frame
+// shows from above what it let through, the driver's frustum out to the look-ahead distance, the
+// hierarchy's traversal front coloured by state (green visible, red occluded, grey culled by the
+// frustum or the look-ahead) and the culled cars outlined in orange.
+enum class CameraMode : std::uint8_t { driver, chase, bumper, free, culling };
+inline constexpr int kCameraModes = 5;
 const char* to_string(CameraMode m);
 
 // The player's controls for a step (from input::DriverInput): steer −1 left .. +1 right, pedals 0..1.
@@ -172,6 +176,13 @@ class RoadScene {
   std::uint32_t handovers() const;    // AI cars switched to full physics by a contact with the player
   std::uint32_t cars_on_physics() const;  // of those, the ones not yet handed back to the AI
   void set_camera(CameraMode m);
+  // The HUD's "wireframe boxes": the hierarchy's traversal front drawn over the driver's view.
+  void set_wireframe_boxes(bool on);
+  // The culling view's last picture: segments drawn by kind (for tests).
+  struct OverlayCounts {
+    std::uint32_t visible = 0, occluded = 0, culled = 0, culled_cars = 0, frustum = 0;
+  };
+  OverlayCounts overlay_counts() const;
   CameraMode camera() const;
   // The free camera's pose (used when camera() == free): world position and yaw/pitch in rad.
   void set_free_camera(const glm::dvec3& position, double yaw, double pitch);

@@ -151,3 +151,7 @@ target_link_libraries(cw_test_play PRIVATE cw_game PkgConfig::EPOXY)
 # Checkpoints and lap times: the timer's rules, and the hills course timed at a known speed.
 cw_test(cw_test_laps gfx game/lap_timer_test.cpp)
 target_link_libraries(cw_test_laps PRIVATE cw_game PkgConfig::EPOXY)
+
+# The top-down culling view and the wireframe boxes.
+cw_test(cw_test_culling_view gfx game/culling_view_test.cpp)
+target_link_libraries(cw_test_culling_view PRIVATE cw_game PkgConfig::EPOXY)

@@ -7,6 +7,6 @@ add_custom_command(OUTPUT ${embedded}
   COMMAND ${CMAKE_COMMAND} "-DFILES=${shader_files}" -DOUT=${embedded} -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   DEPENDS ${shader_dir}/scene.vert ${shader_dir}/scene.frag ${shader_dir}/ids.frag ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   COMMENT "Embedding shaders" VERBATIM)
-add_library(cw_render STATIC renderer.cpp model_upload.cpp ${embedded})
+add_library(cw_render STATIC renderer.cpp model_upload.cpp lines.cpp ${embedded})
 target_include_directories(cw_render PUBLIC ${PROJECT_SOURCE_DIR}/systems)
-target_link_libraries(cw_render PUBLIC cw_gfx cw_assets glm::glm)
+target_link_libraries(cw_render PUBLIC cw_gfx cw_assets glm::glm PRIVATE PkgConfig::EPOXY)

@@ -235,6 +235,14 @@ bool Culler::culled(spatial::NodeId n, const spatial::SceneHierarchy& h) const {
   return !in_frustum(n, h);
 }
 
+Culler::NodeLook Culler::node_look(spatial::NodeId n, const spatial::SceneHierarchy& h) const {
+  if (n >= nodes_.size() || nodes_[n].generation != h.generation(n)) return NodeLook::not_reached;
+  if (culled(n, h)) return NodeLook::culled;
+  const NodeState& s = nodes_[n];
+  if (s.last_visited != frame_ - 1) return NodeLook::not_reached;  // frame_ counts on after each cull()
+  return s.visible ? NodeLook::visible : NodeLook::occluded;
+}
+
 bool Culler::camera_inside(spatial::NodeId n, const spatial::SceneHierarchy& h) const {
   const auto& b = h.box(n);
   math::Aabb rel;

@@ -138,6 +138,12 @@ class Culler {
   // Forgets all temporal coherence (after a camera teleport): every node starts as visible again.
   void reset_coherence();
 
+  // How the latest cull() left node n, for the culling view: outside the frustum or beyond the
+  // look-ahead distance (culled), visited and found occluded, visited and visible, or not reached
+  // (below a culled or occluded node, or not traversed by this algorithm).
+  enum class NodeLook : std::uint8_t { not_reached, culled, occluded, visible };
+  NodeLook node_look(spatial::NodeId n, const spatial::SceneHierarchy& h) const;
+
  private:
   struct NodeState {
     std::uint32_t generation = 0xFFFFFFFFu;  // of the hierarchy node this state belongs to
