@@ -74,6 +74,10 @@ struct Lane {
   int id = 0;
   LaneType type = LaneType::none;
   CubicProfile width;  // s0 = section start + sOffset
+  // <border> records as read (t of the lane's outer edge, s0 as for width). When a lane has borders and
+  // no widths, the reader turns them into `width` (differences of neighbouring borders), so every query
+  // uses widths.
+  CubicProfile border;
   // <link>: the lanes of the neighbouring section or road this lane continues into (§9.4).
   std::vector<int> predecessors, successors;
 };

@@ -222,8 +222,14 @@ class Parser {
     }
     std::stable_sort(l.width.pieces.begin(), l.width.pieces.end(),
                      [](const Cubic& a, const Cubic& b) { return a.s0 < b.s0; });
-    if (l.width.pieces.empty() && node.child("border") && l.id != 0)
-      return fail(node.child("border"), el, "lane <border> records are not supported (use <width>)");
+    for (pugi::xml_node w = node.child("border"); w; w = w.next_sibling("border")) {
+      Cubic c;
+      if (!cubic(w, "sOffset", "<border> of " + el, c, sec_s0)) return false;
+      l.border.pieces.push_back(c);
+    }
+    std::stable_sort(l.border.pieces.begin(), l.border.pieces.end(),
+                     [](const Cubic& a, const Cubic& b) { return a.s0 < b.s0; });
+    if (l.id == 0) l.border.pieces.clear();  // the centre lane has no extent
     if (const pugi::xml_node link = node.child("link")) {
       for (pugi::xml_node p = link.child("predecessor"); p; p = p.next_sibling("predecessor")) {
         int id = 0;
@@ -260,6 +266,57 @@ class Parser {
     return true;
   }
 
+  // Lane borders (OpenDRIVE 1.6 §9.5.2): a lane's outer edge as t(ds) = a + b·ds + c·ds² + d·ds³ measured
+  // from the centre lane (so the lane offset applies to it as to widths), instead of a width. Width and
+  // border are exclusive in a lane group, and a file with both must be read by its widths. A lane with
+  // borders and no widths gets width pieces: the difference between its border and the inner
+  // neighbour's (0 for lanes ±1), expanded about every s where either of them starts a record, signed so
+  // that width is positive on both sides (left: outer − inner, right: inner − outer).
+  bool borders_to_widths(const pugi::xml_node& sec_node, const std::string& desc, double sec_s0, int sign,
+                         std::vector<Lane>& lanes) {
+    const CubicProfile* inner = nullptr;  // the previous lane's border; null: the centre lane, t = 0
+    bool widths_inside = false;           // a lane nearer the centre is measured by widths
+    for (Lane& l : lanes) {
+      if (!l.border.pieces.empty() && l.width.pieces.empty() && widths_inside)
+        return fail(sec_node, "<lane> " + std::to_string(l.id) + " in " + desc,
+                    "a lane measured by <border> outside a lane measured by <width>: mixing the two on one "
+                    "side is not supported");
+      if (!l.width.pieces.empty() || l.border.pieces.empty()) {
+        widths_inside = widths_inside || !l.width.pieces.empty();
+        // Widths win where a lane has both; outside a border lane the inner edge would be unknown.
+        if (inner)
+          return fail(sec_node, "<lane> " + std::to_string(l.id) + " in " + desc,
+                      "a lane measured by <width> outside a lane measured by <border>: mixing the two on one "
+                      "side is not supported");
+        continue;
+      }
+      std::vector<double> starts{sec_s0};
+      for (const Cubic& c : l.border.pieces) starts.push_back(c.s0);
+      if (inner)
+        for (const Cubic& c : inner->pieces) starts.push_back(c.s0);
+      std::sort(starts.begin(), starts.end());
+      starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
+      for (const double s1 : starts) {
+        if (s1 < sec_s0) continue;
+        const Cubic outer = expand_about(l.border, s1);
+        const Cubic in = inner ? expand_about(*inner, s1) : Cubic{s1, 0, 0, 0, 0};
+        const double k = sign > 0 ? 1.0 : -1.0;
+        l.width.pieces.push_back(Cubic{s1, k * (outer.a - in.a), k * (outer.b - in.b), k * (outer.c - in.c),
+                                       k * (outer.d - in.d)});
+      }
+      inner = &l.border;
+    }
+    return true;
+  }
+
+  // The piece of `p` that applies at s1, rewritten about s1: p(s1 + h) = a' + b'h + c'h² + d'h³.
+  static Cubic expand_about(const CubicProfile& p, double s1) {
+    const Cubic* c = p.at(s1);
+    if (!c) return Cubic{s1, 0, 0, 0, 0};
+    const double h = s1 - c->s0;
+    return Cubic{s1, c->eval(s1), c->slope(s1), c->c + 3.0 * c->d * h, c->d};
+  }
+
   bool lanes(const pugi::xml_node& road_node, const std::string& road_desc, Road& r) {
     const pugi::xml_node lanes_node = road_node.child("lanes");
     if (!lanes_node) return fail(road_node, road_desc, "missing lanes: no <lanes> element");
@@ -285,6 +342,9 @@ class Parser {
       if (const pugi::xml_node right = n.child("right")) {
         if (!side(right, desc, sec.s0, -1, sec.right)) return false;
       }
+      if (!borders_to_widths(n, desc, sec.s0, 1, sec.left) ||
+          !borders_to_widths(n, desc, sec.s0, -1, sec.right))
+        return false;
       r.sections.push_back(std::move(sec));
     }
     if (r.sections.empty()) return fail(lanes_node, road_desc, "missing lanes: no <laneSection>");
