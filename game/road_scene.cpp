@@ -25,6 +25,7 @@
 #include "road/locator.hpp"
 #include "road/query.hpp"
 #include "road/scene_tiles.hpp"
+#include "road/surface.hpp"
 #include "road/xodr.hpp"
 #include "scene/components.hpp"
 #include "spatial/components.hpp"
@@ -50,24 +51,6 @@ namespace {
 
 using nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
-
-// Lane-marking texture for road tiles: u runs across each lane (0 inner edge, 1 outer edge), v along s
-// with a 12 m period; a line at each lane's outer edge, dashed 4 m in 12 m. Markings live in the
-// texture, never as coplanar decals (DESIGN.md §4).
-std::vector<std::uint8_t> lane_texture(int w, int h) {
-  std::vector<std::uint8_t> px;
-  px.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const double u = (x + 0.5) / w, v = (y + 0.5) / h;
-      const bool line = u > 0.965 && v < 1.0 / 3.0;
-      const auto grey = static_cast<std::uint8_t>(60 + ((x * 7 + y * 13) % 5));
-      const std::uint8_t c = line ? 232 : grey;
-      px.insert(px.end(), {c, c, static_cast<std::uint8_t>(line ? 232 : grey + 3), 255});
-    }
-  }
-  return px;
-}
 
 }  // namespace
 
@@ -773,9 +756,10 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   so.terrain.amplitude = desc.terrain_amplitude_m;
   so.terrain.wavelength = desc.terrain_wavelength_m;
   const std::vector<road::Tile> tiles = road::build_scene_tiles(s.net, so);
-  const std::vector<std::uint8_t> lanes_px = lane_texture(64, 256);
+  // The lane-marking atlas (road/surface.hpp): one 64-texel column per (inner, outer) marking pair.
+  const std::vector<std::uint8_t> lanes_px = road::lane_marking_texture(64, 256);
   gfx::TextureDesc td;
-  td.width = 64;
+  td.width = 64 * road::kMarkColumns;
   td.height = 256;
   td.rgba = lanes_px.data();
   const std::uint32_t mat_road =

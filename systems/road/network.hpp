@@ -70,8 +70,19 @@ enum class LaneType : std::uint8_t {
 const char* to_string(LaneType type);
 LaneType lane_type_from_string(const std::string& name);  // unknown names give LaneType::other
 
+// A lane's marking line (<roadMark>, OpenDRIVE 1.6 §9.6), on its outer edge (the centre lane's: on t = 0
+// between the two sides), simplified to what the road texture draws: "solid solid", "solid broken" and
+// "broken solid" draw solid, "botts dots" broken, "grass", "curb" and "edge" nothing.
+enum class MarkType : std::uint8_t { none, solid, broken };
+struct RoadMark {
+  double s0 = 0;  // section start + sOffset
+  MarkType type = MarkType::none;
+};
+MarkType mark_type_from_string(const std::string& name);
+
 struct Lane {
   int id = 0;
+  std::vector<RoadMark> marks;  // sorted by s0; empty: no <roadMark> (see Road::has_marks)
   LaneType type = LaneType::none;
   CubicProfile width;  // s0 = section start + sOffset
   // <border> records as read (t of the lane's outer edge, s0 as for width). When a lane has borders and
@@ -111,6 +122,7 @@ struct Road {
   CubicProfile elevation;          // z(s) (m), §8.2
   CubicProfile superelevation;     // roll(s) (rad), positive falls to the right, §8.4.1
   CubicProfile lane_offset;        // t of the centre lane (m), §9.3
+  bool has_marks = false;          // some lane of the road has a <roadMark>
   std::vector<LaneSection> sections;
 
   double geometry_length() const;  // sum of the geometries' lengths

@@ -133,6 +133,67 @@ std::vector<double> surface_samples(const Road& r, double s0, double s1, const S
   return out;
 }
 
+float mark_atlas_u(MarkType inner, MarkType outer, float u) {
+  const int column = static_cast<int>(inner) * 3 + static_cast<int>(outer);
+  return (static_cast<float>(column) + kMarkMargin +
+          std::clamp(u, 0.0f, 1.0f) * (1.0f - 2.0f * kMarkMargin)) /
+         static_cast<float>(kMarkColumns);
+}
+
+namespace {
+MarkType mark_at(const std::vector<RoadMark>& marks, double s) {
+  MarkType t = MarkType::none;
+  for (const RoadMark& m : marks) {
+    if (m.s0 > s + 1e-9) break;
+    t = m.type;
+  }
+  return t;
+}
+// The lane one step further out on the same side, or null.
+const Lane* outer_neighbour(const LaneSection& sec, const Lane& lane) {
+  return sec.lane(lane.id > 0 ? lane.id + 1 : lane.id - 1);
+}
+}  // namespace
+
+std::vector<std::uint8_t> lane_marking_texture(int column_width, int height) {
+  const int w = column_width * kMarkColumns;
+  std::vector<std::uint8_t> px;
+  px.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(height) * 4);
+  constexpr double kLine = 0.12 / 3.5;  // a 12 cm line across a 3.5 m lane
+  auto painted = [](MarkType t, double v) {
+    return t == MarkType::solid || (t == MarkType::broken && v < 1.0 / 3.0);  // broken: 4 m in 12 m
+  };
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int column = x / column_width;
+      const auto inner = static_cast<MarkType>(column / 3), outer = static_cast<MarkType>(column % 3);
+      const double cu = (x % column_width + 0.5) / column_width, v = (y + 0.5) / height;
+      const double u = std::clamp((cu - kMarkMargin) / (1.0 - 2.0 * kMarkMargin), 0.0, 1.0);
+      const bool line = (u > 1.0 - kLine && painted(outer, v)) || (u < 0.5 * kLine && painted(inner, v));
+      const auto grey = static_cast<std::uint8_t>(60 + ((x * 7 + y * 13) % 5));
+      const std::uint8_t c = line ? 232 : grey;
+      px.insert(px.end(), {c, c, static_cast<std::uint8_t>(line ? 232 : grey + 3), 255});
+    }
+  }
+  return px;
+}
+
+void lane_marks_at(const Road& road, const LaneSection& sec, const Lane& lane, double s, MarkType& inner,
+                   MarkType& outer) {
+  const bool inner_most = lane.id == 1 || lane.id == -1;
+  if (road.has_marks) {
+    outer = mark_at(lane.marks, s);
+    inner = inner_most ? mark_at(sec.center.marks, s) : MarkType::none;
+    return;
+  }
+  // The usual markings, for roads whose file has none.
+  const bool driving = lane.type == LaneType::driving;
+  const Lane* next = outer_neighbour(sec, lane);
+  const bool next_driving = next && next->type == LaneType::driving;
+  outer = !driving ? MarkType::none : next_driving ? MarkType::broken : MarkType::solid;
+  inner = inner_most && driving ? MarkType::solid : MarkType::none;
+}
+
 RoadSurface build_road_surface(const RoadNetwork& net, const SurfaceOptions& o) {
   RoadSurface out;
   std::vector<std::vector<glm::dvec3>> floor_points(net.junctions.size());
@@ -153,8 +214,23 @@ RoadSurface build_road_surface(const RoadNetwork& net, const SurfaceOptions& o) 
     }
     for (std::size_t si = 0; si < r.sections.size(); ++si) {
       const LaneSection& sec = r.sections[si];
-      const std::vector<double> ss = surface_samples(r, sec.s0, sec.s1, o);
+      std::vector<double> ss = surface_samples(r, sec.s0, sec.s1, o);
       if (ss.size() < 2) continue;
+      // A cross-section wherever a marking changes, so the change falls on it.
+      const std::size_t n_samples = ss.size();
+      for (const Lane* l : {&sec.center}) {
+        for (const RoadMark& mk : l->marks)
+          if (mk.s0 > sec.s0 + 1e-6 && mk.s0 < sec.s1 - 1e-6) ss.push_back(mk.s0);
+      }
+      for (const std::vector<Lane>* side : {&sec.left, &sec.right})
+        for (const Lane& l : *side)
+          for (const RoadMark& mk : l.marks)
+            if (mk.s0 > sec.s0 + 1e-6 && mk.s0 < sec.s1 - 1e-6) ss.push_back(mk.s0);
+      if (ss.size() != n_samples) {
+        std::sort(ss.begin(), ss.end());
+        ss.erase(std::unique(ss.begin(), ss.end(), [](double a, double b) { return b - a < 1e-6; }),
+                 ss.end());
+      }
       std::vector<Section> frames;
       frames.reserve(ss.size());
       for (double s : ss) frames.push_back(section_frame(r, s));
@@ -164,23 +240,43 @@ RoadSurface build_road_surface(const RoadNetwork& net, const SurfaceOptions& o) 
           TileKind kind;
           if (!lane_tile_kind(lane.type, kind)) continue;
           WorldMesh& m = kind == TileKind::road ? out.road : out.shoulder;
-          const auto base = static_cast<std::uint32_t>(m.positions.size());
           std::vector<char> empty(ss.size());
+          std::vector<glm::dvec3> in_pts(ss.size()), out_pts(ss.size());
           for (std::size_t i = 0; i < ss.size(); ++i) {
             double ti = 0, to = 0;
             lane_edges(r, si, lane.id, ss[i], ti, to);
             empty[i] = std::abs(to - ti) < 1e-4;
-            const glm::vec3 n = engine_normal(normal_at(frames[i]));
-            const float v = static_cast<float>(ss[i] / o.texture_period);
-            m.add_vertex(to_engine(point_at(frames[i], ti)), n, 0.0f, v);
-            m.add_vertex(to_engine(point_at(frames[i], to)), n, 1.0f, v);
+            in_pts[i] = point_at(frames[i], ti);
+            out_pts[i] = point_at(frames[i], to);
           }
-          for (std::size_t i = 0; i + 1 < ss.size(); ++i) {
-            if (empty[i] && empty[i + 1]) continue;
-            const auto a = base + static_cast<std::uint32_t>(2 * i);
-            // Right lanes: outer edge to the right of travel in +s, so (inner_i, outer_i, inner_i+1) is
-            // counter-clockwise seen from above; left lanes mirror it.
-            quad(m, a, a + 1, a + 2, a + 3, left);
+          // Runs of segments with the same marks share vertices; where the marks change (a <roadMark>
+          // sOffset) the run ends and the next starts on the same cross-section in its own column.
+          std::size_t i0 = 0;
+          while (i0 + 1 < ss.size()) {
+            MarkType mi{}, mo{};
+            lane_marks_at(r, sec, lane, 0.5 * (ss[i0] + ss[i0 + 1]), mi, mo);
+            std::size_t i1 = i0 + 1;
+            for (; i1 + 1 < ss.size(); ++i1) {
+              MarkType ni{}, no{};
+              lane_marks_at(r, sec, lane, 0.5 * (ss[i1] + ss[i1 + 1]), ni, no);
+              if (ni != mi || no != mo) break;
+            }
+            const float u0 = mark_atlas_u(mi, mo, 0.0f), u1 = mark_atlas_u(mi, mo, 1.0f);
+            const auto base = static_cast<std::uint32_t>(m.positions.size());
+            for (std::size_t i = i0; i <= i1; ++i) {
+              const glm::vec3 n = engine_normal(normal_at(frames[i]));
+              const float v = static_cast<float>(ss[i] / o.texture_period);
+              m.add_vertex(to_engine(in_pts[i]), n, u0, v);
+              m.add_vertex(to_engine(out_pts[i]), n, u1, v);
+            }
+            for (std::size_t i = i0; i < i1; ++i) {
+              if (empty[i] && empty[i + 1]) continue;
+              const auto a = base + static_cast<std::uint32_t>(2 * (i - i0));
+              // Right lanes: outer edge to the right of travel in +s, so (inner_i, outer_i, inner_i+1) is
+              // counter-clockwise seen from above; left lanes mirror it.
+              quad(m, a, a + 1, a + 2, a + 3, left);
+            }
+            i0 = i1;
           }
         }
       }

@@ -230,6 +230,16 @@ class Parser {
     std::stable_sort(l.border.pieces.begin(), l.border.pieces.end(),
                      [](const Cubic& a, const Cubic& b) { return a.s0 < b.s0; });
     if (l.id == 0) l.border.pieces.clear();  // the centre lane has no extent
+    for (pugi::xml_node m = node.child("roadMark"); m; m = m.next_sibling("roadMark")) {
+      RoadMark mark;
+      double offset = 0.0;
+      if (m.attribute("sOffset") && !number(m, "sOffset", "<roadMark> of " + el, offset)) return false;
+      mark.s0 = sec_s0 + offset;
+      mark.type = mark_type_from_string(m.attribute("type").value());
+      l.marks.push_back(mark);
+    }
+    std::stable_sort(l.marks.begin(), l.marks.end(),
+                     [](const RoadMark& a, const RoadMark& b) { return a.s0 < b.s0; });
     if (const pugi::xml_node link = node.child("link")) {
       for (pugi::xml_node p = link.child("predecessor"); p; p = p.next_sibling("predecessor")) {
         int id = 0;
@@ -345,6 +355,9 @@ class Parser {
       if (!borders_to_widths(n, desc, sec.s0, 1, sec.left) ||
           !borders_to_widths(n, desc, sec.s0, -1, sec.right))
         return false;
+      r.has_marks = r.has_marks || !sec.center.marks.empty();
+      for (const std::vector<Lane>* side : {&sec.left, &sec.right})
+        for (const Lane& l : *side) r.has_marks = r.has_marks || !l.marks.empty();
       r.sections.push_back(std::move(sec));
     }
     if (r.sections.empty()) return fail(lanes_node, road_desc, "missing lanes: no <laneSection>");
@@ -557,6 +570,13 @@ const char* to_string(LaneType type) {
       return "other";
   }
   return "other";
+}
+
+MarkType mark_type_from_string(const std::string& name) {
+  if (name == "solid" || name == "solid solid" || name == "solid broken" || name == "broken solid")
+    return MarkType::solid;
+  if (name == "broken" || name == "broken broken" || name == "botts dots") return MarkType::broken;
+  return MarkType::none;  // none, grass, curb, custom, edge, or unknown
 }
 
 LaneType lane_type_from_string(const std::string& name) {

@@ -7,6 +7,7 @@ cw_test(cw_test_road unit
   mesh_test.cpp
   generator_test.cpp
   border_test.cpp
+  marking_test.cpp
 )
 target_link_libraries(cw_test_road PRIVATE cw_road)
 # Shared test data lives beside the repository (../shared/data); tests skip with a message without it.

@@ -71,8 +71,10 @@ TEST(Surface, vertices_follow_elevation_and_superelevation_and_v_is_s_over_12m) 
     ASSERT_TRUE(loc.project(p.x, p.y, p.z, c));
     EXPECT_NEAR(c.dz, 0.0, 1e-6) << "vertex " << i;
     EXPECT_NEAR(s.road.vertices[i].uv[1] * 12.0, c.s, 2e-3) << "vertex " << i;
-    const float u = s.road.vertices[i].uv[0];
-    EXPECT_TRUE(u == 0.0f || u == 1.0f);
+    // u lies on its marking column's inner or outer lane edge (surface.hpp: mark_atlas_u).
+    const double cu = s.road.vertices[i].uv[0] * kMarkColumns;
+    const double frac = cu - std::floor(cu);
+    EXPECT_TRUE(std::abs(frac - kMarkMargin) < 1e-5 || std::abs(frac - (1.0 - kMarkMargin)) < 1e-5) << frac;
   }
   // Lanes are not drawn through each other: the driving lanes of a two-lane road give two strips.
   EXPECT_GT(s.shoulder.triangles(), 0u);
