@@ -2,11 +2,16 @@
 // rendered headless (screenshots land in build/tests/scenes/).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "gfx/gl_test.hpp"
 #include "gfx/image_io.hpp"
+#include "road/query.hpp"
+#include "road/terrain.hpp"
+#include "road/xodr.hpp"
 #include "road_scene.hpp"
 #include "visibility/culler.hpp"
 
@@ -140,4 +145,49 @@ TEST_F(SceneRender, every_esmini_road_loads_and_renders) {
     ++n;
   }
   EXPECT_EQ(n, 5);
+}
+
+// Scene 2 has cuttings: stretches where the terrain beyond the flattened verge stands well above the road
+// on both sides, so the banks hide what lies around the bend. Measured on the scene's own heightfield
+// (bilinear between grid points) 40 m out from each outer lane edge, past the verge's 35 m blend; a
+// cutting is ≥ 60 m of road with both banks ≥ 5 m above the road's centre line.
+TEST(SceneFiles, the_hills_terrain_cuts_through_hills_on_both_sides_of_the_road) {
+  game::SceneDesc d;
+  std::string error;
+  ASSERT_TRUE(game::resolve_scene("hills", d, error)) << error;
+  road::RoadNetwork net;
+  ASSERT_TRUE(road::load_xodr(d.road, net, error)) << error;
+  road::TerrainOptions o;
+  o.seed = d.terrain_seed;
+  o.amplitude = d.terrain_amplitude_m;
+  o.wavelength = d.terrain_wavelength_m;
+  const road::Heightfield f = road::build_heightfield(net, o);
+  auto height = [&](double x, double y) {
+    const double gx = (x - f.x0) / f.spacing, gy = (y - f.y0) / f.spacing;
+    const int i = std::clamp(static_cast<int>(gx), 0, f.nx - 2),
+              j = std::clamp(static_cast<int>(gy), 0, f.ny - 2);
+    const double fx = std::clamp(gx - i, 0.0, 1.0), fy = std::clamp(gy - j, 0.0, 1.0);
+    return (1 - fy) * ((1 - fx) * f.at(i, j) + fx * f.at(i + 1, j)) +
+           fy * ((1 - fx) * f.at(i, j + 1) + fx * f.at(i + 1, j + 1));
+  };
+  int cuttings = 0;
+  double run = 0.0, longest = 0.0;
+  const road::Road& r = net.roads[0];
+  for (double s = 0.0; s < r.length; s += 5.0) {
+    double tmin = 0, tmax = 0;
+    road::road_extent(r, s, tmin, tmax);
+    const road::Pose c = road::pose_at(r, s, 0.0);
+    const road::Pose a = road::pose_at(r, s, tmin - 40.0), b = road::pose_at(r, s, tmax + 40.0);
+    const bool cut = height(a.position.x, a.position.y) > c.position.z + 5.0 &&
+                     height(b.position.x, b.position.y) > c.position.z + 5.0;
+    if (cut) {
+      run += 5.0;
+    } else {
+      if (run >= 60.0) ++cuttings;
+      longest = std::max(longest, run);
+      run = 0.0;
+    }
+  }
+  std::printf("hills: %d cuttings of >= 60 m, the longest %.0f m\n", cuttings, longest);
+  EXPECT_GE(cuttings, 2);
 }
