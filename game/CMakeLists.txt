@@ -9,6 +9,7 @@ add_subdirectory(hud)
 add_executable(clearway-assetgen tools/assetgen.cpp)
 target_link_libraries(clearway-assetgen PRIVATE cw_content)
 set(generated_assets ${CMAKE_BINARY_DIR}/assets/vehicles/sedan.glb ${CMAKE_BINARY_DIR}/assets/vehicles/van.glb
+    ${CMAKE_BINARY_DIR}/assets/vehicles/truck.glb
     ${CMAKE_BINARY_DIR}/assets/props/tree.glb ${CMAKE_BINARY_DIR}/assets/props/noise_barrier.glb
     ${CMAKE_BINARY_DIR}/assets/props/building.glb)
 add_custom_command(OUTPUT ${generated_assets}

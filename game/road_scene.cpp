@@ -88,9 +88,12 @@ bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error
   if (ok && traffic) {
     ok = r.number(*traffic, "/traffic", "cars_per_km_per_lane", 0, 200, d.cars_per_km_per_lane) &&
          r.number(*traffic, "/traffic", "van_fraction", 0, 1, d.van_fraction) &&
+         r.number(*traffic, "/traffic", "truck_fraction", 0, 1, d.truck_fraction) &&
          r.number(*traffic, "/traffic", "radius_m", 0, 1e5, d.traffic_radius_m) &&
          r.number(*traffic, "/traffic", "seed", 0, 4e9, tseed);
   }
+  if (ok && traffic && d.van_fraction + d.truck_fraction > 1.0)
+    ok = r.fail("/traffic/truck_fraction", "expected van_fraction + truck_fraction <= 1");
   if (ok && spawn) {
     ok = r.string(*spawn, "/spawn", "road", d.spawn_road, false) &&
          r.number(*spawn, "/spawn", "s_m", 0, 1e7, d.spawn_s_m) &&
@@ -226,9 +229,11 @@ struct RoadScene::Impl {
   PlayerControls controls;
   std::uint32_t reset_count = 0;
   int grace_steps = 0;
-  bool ghost = false;                                     // RoadSceneOptions::autopilot_ghost
-  double distance = 0.0;                                  // m driven by the ego car
-  std::shared_ptr<const physics::CarModel> ai_models[2];  // car, van: for AI cars handed to physics
+  bool ghost = false;     // RoadSceneOptions::autopilot_ghost
+  double distance = 0.0;  // m driven by the ego car
+  // For AI cars handed to physics, by traffic::VehicleType (car, van, truck; the truck only when the scene
+  // has trucks).
+  std::shared_ptr<const physics::CarModel> ai_models[traffic::kVehicleTypes];
   struct Released {
     ecs::Entity entity;
     double age_s, still_s;
@@ -463,7 +468,7 @@ struct RoadScene::Impl {
         const ecs::Entity e = traffic->entity_of(id);
         const traffic::TrafficCar* tc =
             !e.is_null() && world.alive(e) ? world.try_get<traffic::TrafficCar>(e) : nullptr;
-        const double length = (tc && tc->type == traffic::VehicleType::van ? tcfg.van : tcfg.car).length;
+        const double length = tcfg.params(tc ? tc->type : traffic::VehicleType::car).length;
         const double g = ahead - length - half;
         // A leader is a car whose front bumper is ahead of ours, the rule traffic uses for the ego too,
         // so two overlapping cars never both wait for each other.
@@ -583,7 +588,9 @@ struct RoadScene::Impl {
     const scene::Transform t = world.get<scene::Transform>(e);
     const glm::vec3 f = t.rotation * glm::vec3(0, 0, 1);
     const double yaw = std::atan2(static_cast<double>(f.x), static_cast<double>(f.z));
-    physics::RigidCar car = physics::make_car(ai_models[tc->type == traffic::VehicleType::van ? 1 : 0]);
+    const std::shared_ptr<const physics::CarModel>& model = ai_models[static_cast<int>(tc->type)];
+    if (!model) return;
+    physics::RigidCar car = physics::make_car(model);
     if (!physics::place_on_ground(car, *physics_scene->ground, t.position + glm::dvec3(0, 0.3, 0), yaw))
       return;
     if (!traffic->release(world, e)) return;
@@ -865,6 +872,11 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
       sedan ? render::upload_model(s.device, s.renderer, content::make_vehicle(content::van()), up, error)
             : 0;
   if (!sedan || !van) return nullptr;
+  const std::uint32_t truck =
+      desc.truck_fraction > 0.0
+          ? render::upload_model(s.device, s.renderer, content::make_vehicle(content::truck()), up, error)
+          : 0;
+  if (desc.truck_fraction > 0.0 && !truck) return nullptr;
 
   // The ego car's lane.
   int spawn_road = desc.spawn_road.empty() ? -1 : s.net.road_index(desc.spawn_road);
@@ -932,6 +944,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     density.cars_per_km_per_lane =
         options.cars_per_km_per_lane >= 0.0 ? options.cars_per_km_per_lane : desc.cars_per_km_per_lane;
     density.van_fraction = desc.van_fraction;
+    density.truck_fraction = desc.truck_fraction;
     density.radius = desc.traffic_radius_m;
     density.seed = seed;
     s.traffic = traffic::TrafficSystem::create(s.net, *s.graph, tc, density, error);
@@ -940,14 +953,17 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
       return nullptr;
     }
     Impl* owner = &s;
-    s.traffic->on_spawn([owner, sedan, van, palette](ecs::World& w, ecs::Entity e,
-                                                     traffic::VehicleType type) {
-      const glm::vec4 tint = palette[(owner->spawned++) % 6];
-      w.add<render::Renderable>(e, render::Renderable{type == traffic::VehicleType::van ? van : sedan, tint});
-      w.add<scene::Visibility>(e);
-      w.add<spatial::WorldBounds>(e);
-      w.add<spatial::Dynamic>(e);
-    });
+    s.traffic->on_spawn(
+        [owner, sedan, van, truck, palette](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
+          const glm::vec4 tint = palette[(owner->spawned++) % 6];
+          const std::uint32_t model = type == traffic::VehicleType::truck ? truck
+                                      : type == traffic::VehicleType::van ? van
+                                                                          : sedan;
+          w.add<render::Renderable>(e, render::Renderable{model, tint});
+          w.add<scene::Visibility>(e);
+          w.add<spatial::WorldBounds>(e);
+          w.add<spatial::Dynamic>(e);
+        });
     s.traffic->set_ego(s.front_bumper(s.ego), s.ego_speed);
   }
 
@@ -966,8 +982,11 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
       if (!content::load_vehicle_def(path, def, error)) return nullptr;
       car_model = content::vehicle_model(def, error);
       if (!car_model) return nullptr;
+      // The default vehicles are generated (their .glb files are build outputs, not in assets/).
       if (def.name == "van") {
         full = content::make_vehicle(content::van());
+      } else if (def.name == "truck") {
+        full = content::make_vehicle(content::truck());
       } else if (def.name != "sedan") {
         std::filesystem::path mp(def.model);
         if (mp.is_relative()) mp = std::filesystem::path(assets_dir()) / mp;
@@ -1011,11 +1030,13 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
       // The guardrails the tiles draw, as boxes the car cannot pass (physics/guardrails.hpp).
       s.physics_scene->barriers = physics::BarrierSet(physics::guardrail_barriers(s.net, so.surface));
       s.world.add<physics::RigidCar>(s.ego_car, physics::make_car(car_model));
-      for (int i = 0; i < 2; ++i) {
+      for (int i = 0; i < traffic::kVehicleTypes; ++i) {
+        if (static_cast<traffic::VehicleType>(i) == traffic::VehicleType::truck &&
+            !(desc.truck_fraction > 0.0))
+          continue;
         content::VehicleDef ai;
-        const std::string ai_path =
-            (std::filesystem::path(assets_dir()) / "vehicles" / (i == 0 ? "sedan.json" : "van.json"))
-                .string();
+        constexpr const char* kFiles[traffic::kVehicleTypes] = {"sedan.json", "van.json", "truck.json"};
+        const std::string ai_path = (std::filesystem::path(assets_dir()) / "vehicles" / kFiles[i]).string();
         if (!content::load_vehicle_def(ai_path, ai, error)) return nullptr;
         s.ai_models[i] = content::vehicle_model(ai, error);
         if (!s.ai_models[i]) return nullptr;

@@ -42,6 +42,7 @@ struct SceneDesc {
   double terrain_wavelength_m = 300.0;
   double cars_per_km_per_lane = 20.0;
   double van_fraction = 0.3;
+  double truck_fraction = 0.0;  // van_fraction + truck_fraction ≤ 1
   double traffic_radius_m = 2000.0;
   std::uint32_t traffic_seed = 1;
   std::string spawn_road;  // road id; empty: the first road with a driving lane

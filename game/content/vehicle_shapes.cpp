@@ -252,6 +252,29 @@ VehicleShape van() {
   return v;
 }
 
+VehicleShape truck() {
+  VehicleShape v;
+  v.name = "truck";
+  v.length = 9.5f;
+  v.width = 2.5f;
+  v.height = 3.6f;
+  v.wheelbase = 5.6f;
+  v.track = 2.0f;
+  v.wheel_radius = 0.5f;
+  v.wheel_width = 0.3f;
+  v.ground_clearance = 0.35f;
+  v.beltline = 1.7f;
+  v.squareness = 10.0f;
+  // The cargo box (rear 78 %) at full height, a step down to the cab roof, the windscreen and the nose.
+  v.profile = {{0.00f, 3.55f}, {0.02f, 3.60f}, {0.76f, 3.60f}, {0.79f, 2.95f},
+               {0.90f, 2.90f}, {0.96f, 2.10f}, {1.00f, 1.60f}};
+  v.glass_from = 0.85f;
+  v.glass_to = 0.97f;
+  v.sections = 150;
+  v.ring = 88;
+  return v;
+}
+
 assets::Model make_vehicle(const VehicleShape& v) {
   assets::Model model;
   model.source = v.name;

@@ -35,6 +35,7 @@ struct VehicleShape {
 
 VehicleShape sedan();  // about 20k triangles
 VehicleShape van();    // about 30k triangles
+VehicleShape truck();  // a rigid box truck, 9.5 × 2.5 × 3.6 m: a low cab ahead of a tall cargo box
 
 assets::Model make_vehicle(const VehicleShape& shape);
 assets::Model make_tree();           // a 7 m broadleaf tree: trunk and crown

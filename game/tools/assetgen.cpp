@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       std::puts(
-          "usage: clearway-assetgen [--out DIR]\n\nWrites DIR/vehicles/{sedan,van}.glb and "
+          "usage: clearway-assetgen [--out DIR]\n\nWrites DIR/vehicles/{sedan,van,truck}.glb and "
           "DIR/props/{tree,noise_barrier,building}.glb (default DIR: assets).");
       return 0;
     }
@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   };
   const Item items[] = {{"vehicles/sedan.glb", cw::content::make_vehicle(cw::content::sedan())},
                         {"vehicles/van.glb", cw::content::make_vehicle(cw::content::van())},
+                        {"vehicles/truck.glb", cw::content::make_vehicle(cw::content::truck())},
                         {"props/tree.glb", cw::content::make_tree()},
                         {"props/noise_barrier.glb", cw::content::make_noise_barrier()},
                         {"props/building.glb", cw::content::make_building()}};

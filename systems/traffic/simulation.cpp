@@ -466,6 +466,10 @@ std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, con
     error = "traffic: van: " + why;
     return nullptr;
   }
+  if (!validate(config.truck, why)) {
+    error = "traffic: truck: " + why;
+    return nullptr;
+  }
   if (!(std::isfinite(config.default_speed_limit) && config.default_speed_limit > 0.0) ||
       !(std::isfinite(config.mobil_interval) && config.mobil_interval > 0.0) ||
       !(std::isfinite(config.lookahead) && config.lookahead > 0.0) ||
@@ -483,6 +487,7 @@ std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, con
   s.config = config;
   s.params[0] = config.car;
   s.params[1] = config.van;
+  s.params[2] = config.truck;
   s.rng_state = splitmix(config.seed ^ 0x7472616666696364ull);
   s.road_limit.assign(net.roads.size(), config.default_speed_limit);
   s.lanes.resize(graph.size());

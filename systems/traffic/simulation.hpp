@@ -51,6 +51,10 @@ struct TrafficConfig {
                                              // records are not read by road/xodr.hpp)
   VehicleParams car = default_params(VehicleType::car);
   VehicleParams van = default_params(VehicleType::van);
+  VehicleParams truck = default_params(VehicleType::truck);
+  const VehicleParams& params(VehicleType t) const {
+    return t == VehicleType::truck ? truck : t == VehicleType::van ? van : car;
+  }
   double mobil_interval = 0.25;  // s between two MOBIL decisions of one car (staggered over the cars)
   double lookahead = 300.0;      // m: how far past its lane's end a car searches for a leader
   double stop_margin = 1.0;      // m: where a car stops before a dead end

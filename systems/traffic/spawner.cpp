@@ -29,14 +29,16 @@ double dist2(const glm::dvec3& a, const glm::dvec3& b) {
 bool validate(const DensityOptions& o, std::string& error) {
   const bool ok = std::isfinite(o.cars_per_km_per_lane) && o.cars_per_km_per_lane >= 0.0 &&
                   o.cars_per_km_per_lane <= 200.0 && std::isfinite(o.van_fraction) && o.van_fraction >= 0.0 &&
-                  o.van_fraction <= 1.0 && std::isfinite(o.radius) && o.radius > 0.0 &&
+                  o.van_fraction <= 1.0 && std::isfinite(o.truck_fraction) && o.truck_fraction >= 0.0 &&
+                  o.van_fraction + o.truck_fraction <= 1.0 && std::isfinite(o.radius) && o.radius > 0.0 &&
                   std::isfinite(o.despawn_factor) && o.despawn_factor >= 1.0 && std::isfinite(o.spawn_band) &&
                   o.spawn_band >= 0.0 && o.spawn_band < 1.0 && std::isfinite(o.inner_spawn) &&
                   o.inner_spawn >= 0.0 && o.inner_spawn <= o.spawn_band && o.max_spawns_per_lane > 0 &&
                   std::isfinite(o.sample_step) && o.sample_step > 0.0;
   if (!ok)
     error =
-        "traffic density: expected 0 <= cars_per_km_per_lane <= 200, 0 <= van_fraction <= 1, radius > 0, "
+        "traffic density: expected 0 <= cars_per_km_per_lane <= 200, 0 <= van_fraction, 0 <= truck_fraction, "
+        "van_fraction + truck_fraction <= 1, radius > 0, "
         "despawn_factor >= 1, 0 <= spawn_band < 1, 0 <= inner_spawn <= spawn_band, max_spawns_per_lane > 0, "
         "sample_step > 0 (all finite)";
   return ok;
@@ -156,7 +158,7 @@ std::size_t Spawner::cars_within_radius(const TrafficSim& sim, const glm::dvec3&
 
 bool Spawner::try_spawn(TrafficSim& sim, int node, double u, VehicleType type, double speed,
                         std::vector<CarId>& spawned) {
-  const VehicleParams& p = type == VehicleType::van ? sim.config().van : sim.config().car;
+  const VehicleParams& p = sim.config().params(type);
   // A gap of s0 + 1 m to either car is enough: the speed fits the traffic around.
   std::string error;
   const CarId id = sim.spawn(sim.position_of(node, u), type, speed, error, p.idm.s0 + 1.0);
@@ -207,11 +209,11 @@ Spawner::Near Spawner::behind(int node, double u, double len) const {
 }
 
 double Spawner::spawn_speed(const TrafficSim& sim, int node, double u, VehicleType type) const {
-  const VehicleParams& p = type == VehicleType::van ? sim.config().van : sim.config().car;
+  const VehicleParams& p = sim.config().params(type);
   const double limit = sim.speed_limit(sim.position_of(node, u).road);
   const double v0 = std::min(p.idm.v0, limit);
   const Near l = ahead(node, u), f = behind(node, u, p.length);
-  const VehicleParams& pf = f.type == VehicleType::van ? sim.config().van : sim.config().car;
+  const VehicleParams& pf = sim.config().params(f.type);
   // The speed of the traffic around: the leader's, the follower's, between them, or free; whichever asks
   // least braking of the new car and of the car behind.
   double options[4] = {v0, l.car ? l.v : v0, f.car ? f.v : v0, 0.0};
@@ -328,7 +330,7 @@ void Spawner::update(TrafficSim& sim, const glm::dvec3& centre, std::vector<CarI
             inside[std::min(inside.size() - 1, static_cast<std::size_t>((k + 0.5) * per))];
         const double u =
             std::clamp(sample_u_[i] + (next_random() - 0.5) * 0.25 * spacing, 0.0, sim.lane_length(node));
-        const VehicleType type = next_random() < options_.van_fraction ? VehicleType::van : VehicleType::car;
+        const VehicleType type = pick_type(next_random());
         try_spawn(sim, node, u, type, kMatchTraffic, spawned);
       }
     }
@@ -337,7 +339,8 @@ void Spawner::update(TrafficSim& sim, const glm::dvec3& centre, std::vector<CarI
   }
   // Refills: per corridor short of its target, into the widest gaps of the spawn band (the outer ring of
   // the radius, ahead and behind), so that new cars appear far away and the car behind need not brake.
-  const double len_max = std::max(sim.config().car.length, sim.config().van.length);
+  const double len_max = std::max({sim.config().car.length, sim.config().van.length,
+                                   options_.truck_fraction > 0.0 ? sim.config().truck.length : 0.0});
   const double min_room = 0.5 * (spacing - len_max);
   const double inner2 = options_.inner_spawn * options_.inner_spawn * r2;
   for (std::size_t g = 0; g < candidates_.size(); ++g) candidates_[g].clear();
@@ -384,8 +387,8 @@ void Spawner::update(TrafficSim& sim, const glm::dvec3& centre, std::vector<CarI
         if (!best || better(c, *best)) best = &c;
       if (!best || best->room < min_room) break;
       // Towards the middle of the gap, within the sample's stretch of lane.
-      const VehicleType type = next_random() < options_.van_fraction ? VehicleType::van : VehicleType::car;
-      const VehicleParams& p = type == VehicleType::van ? sim.config().van : sim.config().car;
+      const VehicleType type = pick_type(next_random());
+      const VehicleParams& p = sim.config().params(type);
       const int node = best->node;
       const double step = sample_u_[first_[static_cast<std::size_t>(node)]] * 2.0;
       const double shift = 0.5 * (ahead(node, best->u).gap - behind(node, best->u, p.length).gap);

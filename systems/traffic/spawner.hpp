@@ -33,8 +33,9 @@ namespace cw::traffic {
 
 struct DensityOptions {
   double cars_per_km_per_lane = 25.0;
-  double van_fraction = 0.3;  // share of spawned vehicles that are vans, [0, 1]
-  double radius = 2500.0;     // m around the player
+  double van_fraction = 0.3;    // share of spawned vehicles that are vans, [0, 1]
+  double truck_fraction = 0.0;  // share that are trucks; van_fraction + truck_fraction ≤ 1
+  double radius = 2500.0;       // m around the player
   std::uint64_t seed = 1;
   double despawn_factor = 1.1;  // despawn beyond radius × this (hysteresis against spawn/despawn flicker)
   double spawn_band = 0.8;      // spawn beyond radius × this, once the first fill is done
@@ -95,6 +96,13 @@ class Spawner {
   // The engine-space sample of lane `node` nearest to u.
   const glm::dvec3& sample_at(int node, double u) const;
   double next_random();
+  // The type for a uniform draw r in [0, 1): van below van_fraction, then truck, else car (one draw per
+  // spawn whatever the mix, so a scene without trucks spawns exactly as before they existed).
+  VehicleType pick_type(double r) const {
+    return r < options_.van_fraction                             ? VehicleType::van
+           : r < options_.van_fraction + options_.truck_fraction ? VehicleType::truck
+                                                                 : VehicleType::car;
+  }
   bool try_spawn(TrafficSim& sim, int node, double u, VehicleType type, double speed,
                  std::vector<CarId>& spawned);
   // The car ahead of and behind a car of length `len` with its front bumper at u on `node`, from the cars

@@ -5,7 +5,7 @@
 namespace cw::traffic {
 
 const char* to_string(VehicleType type) {
-  return type == VehicleType::van ? "van" : "car";
+  return type == VehicleType::truck ? "truck" : type == VehicleType::van ? "van" : "car";
 }
 
 VehicleParams default_params(VehicleType type) {
@@ -16,6 +16,14 @@ VehicleParams default_params(VehicleType type) {
     p.length = 5.3;
     p.width = 2.0;
     p.lane_change_s = 4.0;
+  } else if (type == VehicleType::truck) {
+    p.idm = IdmParams{85.0 / 3.6, 2.0, 3.0, 0.5, 1.5, 4.0};
+    p.mobil.politeness = 0.5;
+    p.length = 9.5;
+    p.width = 2.5;
+    p.lane_change_s = 5.0;
+    p.speed_factor_min = 0.95;
+    p.speed_factor_max = 1.0;  // speed-limited trucks
   } else {
     p.idm = IdmParams{120.0 / 3.6, 1.5, 2.0, 1.0, 2.5, 4.0};
   }

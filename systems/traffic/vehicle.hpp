@@ -9,10 +9,10 @@
 
 namespace cw::traffic {
 
-// Two types, as in the thesis (two car models): a passenger car and a van, which stands for the slower,
-// longer vehicles (vans and trucks).
-enum class VehicleType : std::uint8_t { car, van };
-inline constexpr int kVehicleTypes = 2;
+// The thesis drove with two models, a passenger car and a van; a rigid box truck joins them, the tall and
+// long vehicle that hides most of the traffic behind it on a highway (issue 4, Scene 1).
+enum class VehicleType : std::uint8_t { car, van, truck };
+inline constexpr int kVehicleTypes = 3;
 const char* to_string(VehicleType type);
 
 struct VehicleParams {
@@ -29,6 +29,8 @@ struct VehicleParams {
 // Car: v0 = 120 km/h, T = 1.5 s, s0 = 2 m, a = 1 m/s², b = 2.5 m/s², δ = 4, p = 0.2; 4.6 × 1.8 m.
 // Van: v0 = 100 km/h, T = 1.8 s, s0 = 2 m, a = 0.8 m/s², b = 2 m/s², δ = 4, p = 0.3; 5.3 × 2.0 m, and
 // slower lane changes (4 s).
+// Truck: v0 = 85 km/h, T = 2 s, s0 = 3 m, a = 0.5 m/s², b = 1.5 m/s², δ = 4, p = 0.5; 9.5 × 2.5 m, and
+// lane changes over 5 s (Treiber and Kesting's truck values, scaled to a rigid truck).
 VehicleParams default_params(VehicleType type);
 
 bool validate(const VehicleParams& p, std::string& error);

@@ -62,6 +62,29 @@ TEST(DefaultVehicles, van_is_about_30k_triangles_and_larger) {
   EXPECT_GT(van.bounds.extent().z, car.bounds.extent().z);
 }
 
+// The truck is the tall occluder of the highway (issue 4): taller and longer than the van, a closed
+// shell, and a cab lower than its cargo box.
+TEST(DefaultVehicles, truck_is_taller_and_longer_than_the_van_with_a_lower_cab) {
+  const content::VehicleShape s = content::truck();
+  const assets::Model truck = content::make_vehicle(s);
+  const assets::Model van = content::make_vehicle(content::van());
+  EXPECT_NEAR(truck.bounds.extent().y, s.height, 0.05f);
+  EXPECT_NEAR(truck.bounds.extent().z, s.length, 0.05f);
+  EXPECT_GT(truck.bounds.extent().y, van.bounds.extent().y + 1.0f);
+  EXPECT_GT(truck.bounds.extent().z, van.bounds.extent().z + 3.0f);
+  const assets::MeshData& paint = truck.meshes[0].primitives[0].mesh;
+  float cab = 0.0f, box = 0.0f;
+  for (const gfx::Vertex& v : paint.vertices) {
+    const float z = v.position[2];
+    if (z > 0.38f * s.length && z < 0.42f * s.length) cab = std::max(cab, v.position[1]);
+    if (std::abs(z) < 0.5f) box = std::max(box, v.position[1]);
+  }
+  EXPECT_GT(box - cab, 0.5f);
+  assets::MeshData shell = paint;
+  shell.append(truck.meshes[0].primitives[1].mesh);
+  EXPECT_EQ(open_edges(shell), 0u);
+}
+
 TEST(DefaultVehicles, wheels_are_separate_nodes_at_the_wheel_centres) {
   const content::VehicleShape s = content::sedan();
   const assets::Model car = content::make_vehicle(s);
@@ -121,8 +144,8 @@ TEST(DefaultVehicles, glb_round_trip_keeps_nodes_and_geometry) {
 
 TEST(DefaultVehicles, build_generated_files_load) {
   const std::filesystem::path dir(CW_GENERATED_ASSETS);
-  for (const char* f : {"vehicles/sedan.glb", "vehicles/van.glb", "props/tree.glb", "props/noise_barrier.glb",
-                        "props/building.glb"}) {
+  for (const char* f : {"vehicles/sedan.glb", "vehicles/van.glb", "vehicles/truck.glb", "props/tree.glb",
+                        "props/noise_barrier.glb", "props/building.glb"}) {
     assets::Model m;
     std::string error;
     EXPECT_TRUE(assets::load_gltf((dir / f).string(), assets::GltfOptions{}, m, error)) << error;
@@ -137,7 +160,7 @@ TEST(DefaultProps, occluders_have_their_sizes) {
 }
 
 TEST(VehicleDef, shipped_definitions_name_nodes_of_their_models) {
-  for (const char* name : {"sedan", "van"}) {
+  for (const char* name : {"sedan", "van", "truck"}) {
     content::VehicleDef def;
     std::string error;
     ASSERT_TRUE(

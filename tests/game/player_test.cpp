@@ -164,3 +164,34 @@ TEST_F(Player, hitting_an_ai_car_hands_it_to_physics_and_back_and_resets_the_pla
   }
   EXPECT_EQ(s->cars_on_physics(), 0u) << "the struck car must be handed back to the AI";
 }
+
+// The truck is a shipped vehicle too (assets/vehicles/truck.json): 7.5 t, so it accelerates more slowly
+// than the sedan, and it stops under full brake.
+TEST_F(Player, the_truck_drives_and_stops) {
+  game::SceneDesc desc;
+  std::string error;
+  ASSERT_TRUE(game::resolve_scene("highway", desc, error)) << error;
+  desc.cars_per_km_per_lane = 0.0;
+  game::RoadSceneOptions o;
+  o.player_vehicle = "truck";
+  o.ego_speed_kmh = 0.0;
+  auto s = game::RoadScene::create(*gl_, desc, o, error);
+  ASSERT_NE(s, nullptr) << error;
+  game::PlayerControls c;
+  c.throttle = 1.0;
+  for (int k = 0; k < 200; ++k) {  // 10 s
+    s->set_player_controls(c);
+    s->frame(kLongFrame);
+  }
+  const double v = s->ego_speed_kmh();
+  EXPECT_GT(v, 25.0) << "10 s of full throttle";
+  EXPECT_LT(v, 110.0);
+  c = {};
+  c.brake = 1.0;
+  for (int k = 0; k < 200; ++k) {
+    s->set_player_controls(c);
+    s->frame(kLongFrame);
+  }
+  EXPECT_LT(s->ego_speed_kmh(), 1.0) << "from " << v << " km/h";
+  EXPECT_EQ(s->resets(), 0u);
+}

@@ -28,7 +28,8 @@ struct Drive {
   road::LanePosition ego{0, 0, -2, 200.0};
   double ego_speed = 100.0 / 3.6;
 
-  explicit Drive(std::uint64_t seed, const char* file = "highway.xodr", double density = 25.0, int lane = -2)
+  explicit Drive(std::uint64_t seed, const char* file = "highway.xodr", double density = 25.0, int lane = -2,
+                 double van_fraction = 0.3, double truck_fraction = 0.0)
       : ego{0, 0, lane, 200.0} {
     std::string error;
     std::string path = CW_ROAD_ASSETS;
@@ -42,6 +43,8 @@ struct Drive {
     c.seed = seed;
     DensityOptions d;
     d.cars_per_km_per_lane = density;
+    d.van_fraction = van_fraction;
+    d.truck_fraction = truck_fraction;
     d.radius = 2000.0;
     d.seed = seed;
     traffic = TrafficSystem::create(net, *graph, c, d, error);
@@ -152,6 +155,30 @@ TEST(TrafficSystem, A_density_changed_mid_drive_is_reached_in_both_directions) {
   EXPECT_GT(all, 6.0 * sp.lane_length_within(c) / 1000.0 * 0.9);
   EXPECT_EQ(d.traffic->sim().count_collisions(), 0u);
   EXPECT_FALSE(d.traffic->sim().has_nan());
+}
+
+// The vehicle mix: with 20% vans and 12% trucks (the highway scene's), the shares of spawned vehicles
+// match within 4 percentage points (about 500 spawns in 40 s: binomial standard deviations of 1.5–1.8
+// points),
+// trucks keep their own length, and the density and the no-collision rule hold as for cars and vans.
+TEST(TrafficSystem, Trucks_and_vans_spawn_in_the_scene_mix_and_keep_the_density) {
+  Drive d(8, "highway.xodr", 25.0, -2, 0.2, 0.12);
+  ASSERT_TRUE(d.traffic);
+  int counts[kVehicleTypes] = {};
+  d.traffic->on_spawn([&](ecs::World&, ecs::Entity, VehicleType t) { ++counts[static_cast<int>(t)]; });
+  d.run(40.0);
+  const double total = counts[0] + counts[1] + counts[2];
+  ASSERT_GT(total, 400.0);
+  EXPECT_NEAR(counts[1] / total, 0.20, 0.04);
+  EXPECT_NEAR(counts[2] / total, 0.12, 0.04);
+  const glm::dvec3 c = d.traffic->centre();
+  const double target = 25.0 * d.traffic->spawner().lane_length_within(c) / 1000.0;
+  const double have = static_cast<double>(d.traffic->spawner().cars_within(d.traffic->sim(), c));
+  EXPECT_NEAR(have, target, 0.1 * target);
+  EXPECT_EQ(d.traffic->sim().count_collisions(), 0u);
+  EXPECT_FALSE(d.traffic->sim().has_nan());
+  EXPECT_DOUBLE_EQ(d.traffic->sim().config().params(VehicleType::truck).length, 9.5);
+  EXPECT_STREQ(to_string(VehicleType::truck), "truck");
 }
 
 TEST(TrafficSystem, Transforms_lie_on_the_road_and_hash_the_same_for_the_same_seed) {
