@@ -668,6 +668,13 @@ struct RoadScene::Impl {
     const glm::dvec3 fwd = glm::dvec3(car.rotation * glm::vec3(0, 0, 1));
     scene::Transform& c = world.get<scene::Transform>(camera);
     std::uint32_t model = model_cockpit;
+    // The player's car's extent from its model (m from its origin): front and rear bumper, roof.
+    double front_m = 2.3, rear_m = 2.3, roof_m = 1.45;
+    if (const render::RenderModel* m = renderer.model(model_full); m && !m->bounds.empty()) {
+      front_m = m->bounds.max.z;
+      rear_m = -m->bounds.min.z;
+      roof_m = m->bounds.max.y;
+    }
     switch (camera_mode) {
       case CameraMode::culling:  // the culler works from the driver's eye; draw_overlays() shows it from
                                  // above
@@ -681,15 +688,15 @@ struct RoadScene::Impl {
         break;
       }
       case CameraMode::bumper:
-        c.position = car.position + up * 0.6 + fwd * 2.45;  // just ahead of the front bumper
+        c.position = car.position + up * 0.6 + fwd * (front_m + 0.15);  // just ahead of the front bumper
         c.rotation = view_rot;
         model = model_full;
         break;
       case CameraMode::chase: {
-        // 7 m behind and 2.6 m above, looking slightly down at the car; the heading follows the car's
-        // yaw only, so the camera does not roll with the body.
+        // 4.7 m behind the rear bumper and 1.15 m above the roof (7 m and 2.6 m for the sedan), looking
+        // slightly down at the car; the heading follows the car's yaw only, so the camera does not roll.
         const glm::dvec3 flat = glm::normalize(glm::dvec3(fwd.x, 0.0, fwd.z) + glm::dvec3(1e-9, 0, 0));
-        c.position = car.position - flat * 7.0 + glm::dvec3(0, 2.6, 0);
+        c.position = car.position - flat * (rear_m + 4.7) + glm::dvec3(0, roof_m + 1.15, 0);
         const double yaw = std::atan2(-flat.x, -flat.z);
         c.rotation = glm::angleAxis(static_cast<float>(yaw), glm::vec3(0, 1, 0)) *
                      glm::angleAxis(-0.2f, glm::vec3(1, 0, 0));
