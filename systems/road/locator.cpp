@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
+#include "road/fresnel.hpp"
 #include "road/query.hpp"
 
 namespace cw::road {
@@ -33,6 +35,32 @@ RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double marg
   struct Box {
     double x0, y0, x1, y1;
   };
+  geometry_start_.reserve(net.roads.size() + 1);
+  for (const Road& r : net.roads) {
+    geometry_start_.push_back(geometry_const_.size());
+    for (const Geometry& g : r.geometry) {
+      GeometryConst k;
+      k.cos_hdg = std::cos(g.hdg);
+      k.sin_hdg = std::sin(g.hdg);
+      // As eval_spiral: c = (k1 − k0)/length, σ0 = k0/c, a = √(π/|c|), u0 = σ0/a, θ* = hdg − k0²/(2c).
+      k.c = g.length > 0 ? (g.k1 - g.k0) / g.length : 0.0;
+      if (g.kind == GeometryKind::spiral && k.c != 0) {
+        k.sigma0 = g.k0 / k.c;
+        k.a = std::sqrt(std::numbers::pi / std::abs(k.c));
+        k.u0 = k.sigma0 / k.a;
+        const double theta_star = g.hdg - g.k0 * g.k0 / (2.0 * k.c);
+        k.sign = k.c > 0 ? 1.0 : -1.0;
+        k.ct = std::cos(theta_star);
+        k.st = std::sin(theta_star);
+        const Fresnel f0 = fresnel(k.u0);
+        k.f0c = f0.c;
+        k.f0s = f0.s;
+        k.spiral = std::isfinite(k.u0) && std::isfinite(k.a);
+      }
+      geometry_const_.push_back(k);
+    }
+  }
+  geometry_start_.push_back(geometry_const_.size());
   std::vector<Box> boxes;
   double bx0 = std::numeric_limits<double>::max(), by0 = bx0, bx1 = -bx0, by1 = -bx0;
   for (std::size_t ri = 0; ri < net.roads.size(); ++ri) {
@@ -55,9 +83,26 @@ RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double marg
         const RefPoint p = g.eval(ds);
         const double reach = reach_at(r, g.s + ds);
         const double grow = std::max(prev_reach, reach) + margin_ + 0.05;
-        Chord c{prev.x, prev.y, p.x, p.y, g.s + g.length * (i - 1) / n, g.s + ds, grow, static_cast<int>(ri)};
-        boxes.push_back({std::min(c.x0, c.x1) - grow, std::min(c.y0, c.y1) - grow,
-                         std::max(c.x0, c.x1) + grow, std::max(c.y0, c.y1) + grow});
+        const double s0 = g.s + g.length * (i - 1) / n, s1 = g.s + ds;
+        const double ex = p.x - prev.x, ey = p.y - prev.y;
+        boxes.push_back({std::min(prev.x, p.x) - grow, std::min(prev.y, p.y) - grow,
+                         std::max(prev.x, p.x) + grow, std::max(prev.y, p.y) + grow});
+        const Box& b = boxes.back();
+        constexpr double kSlack = 1e-6;  // the reject box must not cut a point that d² ≤ reach² keeps
+        const Chord c{b.x0 - kSlack,
+                      b.y0 - kSlack,
+                      b.x1 + kSlack,
+                      b.y1 + kSlack,
+                      prev.x,
+                      prev.y,
+                      ex,
+                      ey,
+                      ex * ex + ey * ey,
+                      s0,
+                      s1 - s0,
+                      grow,
+                      grow * grow,
+                      static_cast<int>(ri)};
         bx0 = std::min(bx0, boxes.back().x0);
         by0 = std::min(by0, boxes.back().y0);
         bx1 = std::max(bx1, boxes.back().x1);
@@ -69,8 +114,12 @@ RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double marg
     }
   }
   if (chords_.empty()) return;
+  // Cells about a third of a chord's box on a side: a query then reads the chords within about the reach
+  // of the point, not of its whole cell (the answer does not depend on the cell size, only the cost).
   const double area = (bx1 - bx0) * (by1 - by0);
-  cell_ = std::max(cell_, std::sqrt(area / kMaxCells));
+  double side = 0;
+  for (const Box& b : boxes) side += 0.5 * ((b.x1 - b.x0) + (b.y1 - b.y0));
+  cell_ = std::max({cell_, side / static_cast<double>(boxes.size()) / 3.0, std::sqrt(area / kMaxCells)});
   for (;;) {
     double entries = 0;
     for (const Box& b : boxes)
@@ -110,12 +159,37 @@ RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double marg
   }
 }
 
-void RoadLocator::refine(int road, double s, double x, double y, const double* z, RoadCoord& c) const {
+RefPoint RoadLocator::reference(int road, double s) const {
+  const Road& r = net_->roads[static_cast<std::size_t>(road)];
+  if (r.geometry.empty()) return {};
+  const std::size_t gi = geometry_at(r, s);
+  const Geometry& g = r.geometry[gi];
+  const GeometryConst& k = geometry_const_[geometry_start_[static_cast<std::size_t>(road)] + gi];
+  // Geometry::eval and eval_spiral with the constants looked up; every other case is Geometry::eval.
+  const double ds = std::clamp(s - g.s, 0.0, g.length);
+  if (g.kind == GeometryKind::line) return {g.x + ds * k.cos_hdg, g.y + ds * k.sin_hdg, g.hdg, 0.0};
+  if (g.kind == GeometryKind::spiral && k.spiral) {
+    const double c = k.c;
+    const double hdg_end = g.hdg + g.k0 * ds + 0.5 * c * ds * ds;
+    const double kk = g.k0 + c * ds;
+    const double u1 = (k.sigma0 + ds) / k.a;
+    if (!(std::abs(c) * ds * ds * ds < 1e-12) && !(std::max(std::abs(k.u0), std::abs(u1)) > 100.0)) {
+      const Fresnel f1 = fresnel(u1);
+      const double dc = f1.c - k.f0c, dsn = f1.s - k.f0s;
+      return {g.x + k.a * (k.ct * dc - k.sign * k.st * dsn), g.y + k.a * (k.st * dc + k.sign * k.ct * dsn),
+              hdg_end, kk};
+    }
+  }
+  return g.eval(s - g.s);
+}
+
+void RoadLocator::refine(int road, double s, double x, double y, const double* z, RoadCoord& c,
+                         RoadFrame* frame) const {
   const Road& r = net_->roads[static_cast<std::size_t>(road)];
   RefPoint p{};
   double along = 0, across = 0;
   for (int iter = 0; iter < 12; ++iter) {
-    p = reference_at(r, s);
+    p = reference(road, s);
     const double tx = std::cos(p.hdg), ty = std::sin(p.hdg);
     const double dx = x - p.x, dy = y - p.y;
     along = dx * tx + dy * ty;
@@ -127,7 +201,7 @@ void RoadLocator::refine(int road, double s, double x, double y, const double* z
     s = next;
     if (std::abs(step) < 1e-10) break;
   }
-  p = reference_at(r, s);
+  p = reference(road, s);
   const double tx = std::cos(p.hdg), ty = std::sin(p.hdg);
   const double dx = x - p.x, dy = y - p.y;
   along = dx * tx + dy * ty;
@@ -141,10 +215,27 @@ void RoadLocator::refine(int road, double s, double x, double y, const double* z
   road_extent(r, s, t_min, t_max);
   const double lateral = std::max({0.0, t_min - c.t, c.t - t_max}) * std::abs(cphi);
   c.outside = lateral + (std::abs(along) > 1e-6 ? std::abs(along) : 0.0);
-  c.dz = z ? *z - (r.elevation.eval(s) + c.t * std::sin(phi)) : 0.0;
+  if (!z && !frame) {
+    c.dz = 0.0;
+    return;
+  }
+  // The surface height, as pose_at(r, s, t) computes it (s lies in [0, length] already).
+  const double sphi = std::sin(phi);
+  const double height = r.elevation.eval(s) + c.t * sphi;
+  c.dz = z ? *z - height : 0.0;
+  if (frame) {
+    const double lat = c.t * cphi;
+    frame->position = {p.x - ty * lat, p.y + tx * lat, height};
+    frame->cos_heading = tx;
+    frame->sin_heading = ty;
+    frame->cos_roll = cphi;
+    frame->sin_roll = sphi;
+  }
 }
 
-bool RoadLocator::query(double x, double y, const double* z, RoadCoord& out) const {
+bool RoadLocator::query(double x, double y, const double* z, RoadCoord& out, RoadFrame* frame,
+                        double* clear) const {
+  if (clear) *clear = 0;
   if (chords_.empty() || !std::isfinite(x) || !std::isfinite(y)) return false;
   const double fi = (x - min_x_) / cell_, fj = (y - min_y_) / cell_;
   if (fi < 0 || fj < 0 || fi >= nx_ || fj >= ny_) return false;
@@ -154,16 +245,27 @@ bool RoadLocator::query(double x, double y, const double* z, RoadCoord& out) con
   int roads[kMaxRoads];
   double best_d2[kMaxRoads], best_s[kMaxRoads];
   int found = 0;
+  // For `clear`: the least distance a chord is out of reach (a lower bound), and the most one of the
+  // first road's chords is within it.
+  double far = std::numeric_limits<double>::max(), within = 0;
   for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
     const Chord& c = chords_[cell_chords_[k]];
-    const double ex = c.x1 - c.x0, ey = c.y1 - c.y0;
-    const double len2 = ex * ex + ey * ey;
+    if (x < c.bx0 || x > c.bx1 || y < c.by0 || y > c.by1) {
+      if (clear) far = std::min(far, std::max({c.bx0 - x, x - c.bx1, c.by0 - y, y - c.by1}));
+      continue;
+    }
+    const double ex = c.ex, ey = c.ey;
+    const double len2 = c.len2;
     double u = len2 > 0 ? ((x - c.x0) * ex + (y - c.y0) * ey) / len2 : 0.0;
     u = std::clamp(u, 0.0, 1.0);
     const double px = c.x0 + u * ex - x, py = c.y0 + u * ey - y;
     const double d2 = px * px + py * py;
-    if (d2 > c.reach * c.reach) continue;  // outside this chord's lanes plus margin: cannot be the answer
-    const double s = c.s0 + u * (c.s1 - c.s0);
+    if (d2 > c.reach2) {  // outside this chord's lanes plus margin: cannot be the answer
+      if (clear) far = std::min(far, std::sqrt(d2) - c.reach);
+      continue;
+    }
+    if (clear && (found == 0 || c.road == roads[0])) within = std::max(within, c.reach - std::sqrt(d2));
+    const double s = c.s0 + u * c.ds;
     int slot = -1;
     for (int i = 0; i < found; ++i) {
       if (roads[i] == c.road) slot = i;
@@ -204,7 +306,8 @@ bool RoadLocator::query(double x, double y, const double* z, RoadCoord& out) con
     const int i = order[oi];
     if (have && out.outside == 0 && std::abs(out.dz) <= 0.5) break;
     RoadCoord c;
-    refine(roads[i], best_s[i], x, y, z, c);
+    RoadFrame f;
+    refine(roads[i], best_s[i], x, y, z, c, frame ? &f : nullptr);
     if (c.outside > margin_ + 1e-6) continue;
     const bool better =
         !have || c.outside < out.outside - 1e-9 ||
@@ -213,18 +316,48 @@ bool RoadLocator::query(double x, double y, const double* z, RoadCoord& out) con
           (std::abs(std::abs(c.dz) - std::abs(out.dz)) <= 1e-6 && std::abs(c.t) < std::abs(out.t))));
     if (better) {
       out = c;
+      if (frame) *frame = f;
       have = true;
     }
+  }
+  if (clear && have && found == 1) {
+    // Leaving the cell brings in chords that were never looked at. The µm covers rounding.
+    const double border = cell_ * std::min({fi - std::floor(fi), std::floor(fi) + 1 - fi, fj - std::floor(fj),
+                                            std::floor(fj) + 1 - fj});
+    *clear = std::max(0.0, std::min({far, within, border}) - 1e-6);
   }
   return have;
 }
 
 bool RoadLocator::project(double x, double y, RoadCoord& out) const {
-  return query(x, y, nullptr, out);
+  return query(x, y, nullptr, out, nullptr, nullptr);
 }
 
 bool RoadLocator::project(double x, double y, double z, RoadCoord& out) const {
-  return query(x, y, &z, out);
+  return query(x, y, &z, out, nullptr, nullptr);
+}
+
+bool RoadLocator::project(double x, double y, double z, RoadCoord& out, RoadFrame& frame) const {
+  return query(x, y, &z, out, &frame, nullptr);
+}
+
+bool RoadLocator::project(double x, double y, double z, RoadCoord& out, RoadFrame& frame,
+                          double& clear) const {
+  return query(x, y, &z, out, &frame, &clear);
+}
+
+bool RoadLocator::reproject(const RoadCoord& near, double x, double y, double z, RoadCoord& out,
+                            RoadFrame& frame) const {
+  if (near.road < 0 || static_cast<std::size_t>(near.road) >= net_->roads.size() || !std::isfinite(x) ||
+      !std::isfinite(y))
+    return false;
+  RoadCoord c;
+  RoadFrame f;
+  refine(near.road, near.s, x, y, &z, c, &f);
+  if (c.outside > margin_ + 1e-6) return false;
+  out = c;
+  frame = f;
+  return true;
 }
 
 bool locate_lane(const RoadLocator& locator, const RoadNetwork& net, const glm::dvec3& engine_point,

@@ -181,3 +181,142 @@ TEST(LaneGraph, fabriksgatan_junction_connects_incoming_roads_through_connecting
   // Reference: the file's 12 connections, each with its lane links, lead on to an outgoing road.
   EXPECT_GE(through, 12);
 }
+
+namespace {
+
+// Every network the projection tests use: the generated scenes and, when present, the esmini files.
+std::vector<std::pair<std::string, RoadNetwork>> all_networks() {
+  std::vector<std::pair<std::string, RoadNetwork>> out;
+  out.emplace_back("highway", parse(make_highway_xodr(), "highway.xodr"));
+  out.emplace_back("hills", parse(make_hills_xodr(), "hills.xodr"));
+  out.emplace_back("town", parse(make_town_xodr(), "town.xodr"));
+  if (fs::exists(kXodrDir)) {
+    for (const auto& e : fs::directory_iterator(kXodrDir)) {
+      if (e.path().extension() != ".xodr") continue;
+      RoadNetwork net;
+      std::string error;
+      EXPECT_TRUE(load_xodr(e.path().string(), net, error)) << error;
+      out.emplace_back(e.path().filename().string(), std::move(net));
+    }
+  }
+  return out;
+}
+
+// A point near a random road point: s anywhere, t up to 3 m beyond the lanes, z up to 1 m off the surface.
+glm::dvec3 near_road(const RoadNetwork& net, std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Road& r = net.roads[rng() % net.roads.size()];
+  const double s = unit(rng) * r.length;
+  double t_min = 0, t_max = 0;
+  road_extent(r, s, t_min, t_max);
+  const double t = t_min - 3 + (t_max - t_min + 6) * unit(rng);
+  glm::dvec3 p = pose_at(r, s, t).position;
+  p.z += 2 * unit(rng) - 1;
+  return p;
+}
+
+}  // namespace
+
+// The locator's own reference-line evaluation (constants per geometry) is reference_at's, bit for bit, on
+// every geometry kind the files hold (line, arc, spiral, poly3, paramPoly3), ends included.
+TEST(Projection, the_locators_reference_line_is_reference_at_bit_for_bit) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const auto& [name, net] : all_networks()) {
+    const RoadLocator loc(net);
+    for (std::size_t ri = 0; ri < net.roads.size(); ++ri) {
+      const Road& r = net.roads[ri];
+      std::vector<double> ss = {0.0, r.length};
+      for (const Geometry& g : r.geometry) {
+        ss.push_back(g.s);
+        ss.push_back(g.s + g.length);
+      }
+      for (int i = 0; i < 200; ++i) ss.push_back(unit(rng) * r.length);
+      for (const double s : ss) {
+        const RefPoint a = reference_at(r, s), b = loc.reference(static_cast<int>(ri), s);
+        ASSERT_EQ(a.x, b.x) << name << " road " << r.id << " s=" << s;
+        ASSERT_EQ(a.y, b.y) << name << " road " << r.id << " s=" << s;
+        ASSERT_EQ(a.hdg, b.hdg) << name << " road " << r.id << " s=" << s;
+        ASSERT_EQ(a.curvature, b.curvature) << name << " road " << r.id << " s=" << s;
+      }
+    }
+  }
+}
+
+// project() with a frame answers what project() without one does, and the frame is pose_at's: the same
+// bits, so a caller gains nothing but time.
+TEST(Projection, the_frame_is_pose_at_bit_for_bit_and_changes_no_answer) {
+  std::mt19937 rng(22);
+  for (const auto& [name, net] : all_networks()) {
+    const RoadLocator loc(net, 2.0, 3.0);
+    int found = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const glm::dvec3 p = near_road(net, rng);
+      RoadCoord a, b;
+      RoadFrame f;
+      const bool ha = loc.project(p.x, p.y, p.z, a);
+      ASSERT_EQ(ha, loc.project(p.x, p.y, p.z, b, f)) << name;
+      if (!ha) continue;
+      ++found;
+      ASSERT_EQ(a.road, b.road) << name;
+      ASSERT_EQ(a.s, b.s) << name;
+      ASSERT_EQ(a.t, b.t) << name;
+      ASSERT_EQ(a.outside, b.outside) << name;
+      ASSERT_EQ(a.dz, b.dz) << name;
+      const Pose q = pose_at(net.roads[static_cast<std::size_t>(b.road)], b.s, b.t);
+      ASSERT_EQ(q.position.x, f.position.x) << name;
+      ASSERT_EQ(q.position.y, f.position.y) << name;
+      ASSERT_EQ(q.position.z, f.position.z) << name;
+      ASSERT_EQ(std::cos(q.heading), f.cos_heading) << name;
+      ASSERT_EQ(std::sin(q.heading), f.sin_heading) << name;
+      ASSERT_EQ(std::cos(q.roll), f.cos_roll) << name;
+      ASSERT_EQ(std::sin(q.roll), f.sin_roll) << name;
+    }
+    EXPECT_GT(found, 1500) << name;
+  }
+}
+
+// Reference: project() at the moved point. reproject() from an answer, for a point moved less than the
+// answer's `clear`, finds the same road and, since only Newton's starting s differs, the same (s, t, dz,
+// outside) to within Newton's stopping step (1e-10 m) — asserted at 1e-9 m. Moves from 0 to the whole of
+// `clear`, in random directions.
+TEST(Projection, reprojecting_within_the_clearance_answers_what_project_does) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const auto& [name, net] : all_networks()) {
+    const RoadLocator loc(net, 2.0, 3.0);
+    int warm = 0, tried = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const glm::dvec3 p = near_road(net, rng);
+      RoadCoord a;
+      RoadFrame fa;
+      double clear = -1;
+      if (!loc.project(p.x, p.y, p.z, a, fa, clear)) continue;
+      ++tried;
+      ASSERT_GE(clear, 0.0) << name;
+      if (clear == 0) continue;
+      ++warm;
+      for (int k = 0; k < 4; ++k) {
+        // Mostly small moves (a tyre's foot moves centimetres), some out to the clearance.
+        const double d = clear * (k == 3 ? 0.999 : std::pow(unit(rng), 3.0)),
+                     ang = 6.283185307179586 * unit(rng);
+        const double x = p.x + d * std::cos(ang), y = p.y + d * std::sin(ang),
+                     z = p.z + 0.05 * (unit(rng) - 0.5);
+        RoadCoord full, near;
+        RoadFrame ff, fn;
+        const bool hf = loc.project(x, y, z, full, ff);
+        ASSERT_EQ(hf, loc.reproject(a, x, y, z, near, fn)) << name << " d=" << d << " clear=" << clear;
+        if (!hf) continue;
+        ASSERT_EQ(full.road, near.road) << name;
+        EXPECT_NEAR(full.s, near.s, 1e-9) << name;
+        EXPECT_NEAR(full.t, near.t, 1e-9) << name;
+        EXPECT_NEAR(full.dz, near.dz, 1e-9) << name;
+        EXPECT_NEAR(full.outside, near.outside, 1e-9) << name;
+        EXPECT_NEAR(ff.position.z, fn.position.z, 1e-9) << name;
+      }
+    }
+    // Points near a road mostly have one road within reach (on highway and hills); on the junction-dense
+    // town and fabriksgatan about a fifth do.
+    EXPECT_GT(warm, tried / 8) << name;
+  }
+}
