@@ -40,20 +40,35 @@ RoadGround::RoadGround(const road::RoadNetwork& net, const road::RoadLocator& lo
                        const road::Heightfield* terrain, double road_mu, double terrain_mu)
     : net_(&net), locator_(&locator), terrain_(terrain), road_mu_(road_mu), terrain_mu_(terrain_mu) {}
 
-bool RoadGround::surface(double x, double y, double z, glm::dvec3& point, glm::dvec3& normal,
-                         double& mu) const {
+bool RoadGround::surface(double x, double y, double z, glm::dvec3& point, glm::dvec3& normal, double& mu,
+                         Near& near) const {
   const glm::dvec3 in = road::from_engine({x, y, z});
   road::RoadCoord rc;
-  if (locator_->project(in.x, in.y, in.z, rc) && rc.outside < 0.5) {
+  road::RoadFrame f;
+  bool on = false;
+  const double mx = in.x - near.x, my = in.y - near.y;
+  if (near.road && mx * mx + my * my < near.clear * near.clear) {
+    on = locator_->reproject(near.at, in.x, in.y, in.z, rc, f);
+  } else {
+    double clear = 0;
+    on = locator_->project(in.x, in.y, in.z, rc, f, clear);
+    near.road = on && clear > 0;
+    near.x = in.x;
+    near.y = in.y;
+    near.clear = clear;
+    near.at = rc;
+  }
+  if (on && rc.outside < 0.5) {
     const road::Road& r = net_->roads[static_cast<std::size_t>(rc.road)];
-    const road::Pose q = road::pose_at(r, rc.s, rc.t);
+    // pose_at(r, s, t) without evaluating the road again: the locator's frame is the same point and angles.
+    const double pitch = std::atan(r.elevation.slope(rc.s));
     // Tangent along s (heading, pitch) and across (superelevation φ tilts the lateral axis).
-    const double ch = std::cos(q.heading), sh = std::sin(q.heading);
-    const glm::dvec3 ts(ch * std::cos(q.pitch), sh * std::cos(q.pitch), std::sin(q.pitch));
-    const glm::dvec3 tt(-sh * std::cos(q.roll), ch * std::cos(q.roll), std::sin(q.roll));
+    const double ch = f.cos_heading, sh = f.sin_heading;
+    const glm::dvec3 ts(ch * std::cos(pitch), sh * std::cos(pitch), std::sin(pitch));
+    const glm::dvec3 tt(-sh * f.cos_roll, ch * f.cos_roll, f.sin_roll);
     glm::dvec3 n = glm::normalize(glm::cross(ts, tt));
     if (n.z < 0) n = -n;
-    point = road::to_engine(q.position);
+    point = road::to_engine(f.position);
     normal = road::to_engine(n);
     mu = road_mu_;
     return true;
@@ -80,8 +95,9 @@ bool RoadGround::raycast(const glm::dvec3& origin, const glm::dvec3& dir, double
   glm::dvec3 p, n;
   double mu = 1;
   double t = 0;
+  Near near;
   for (int iter = 0; iter < 3; ++iter) {
-    if (!surface(foot.x, foot.y, foot.z, p, n, mu)) return false;
+    if (!surface(foot.x, foot.y, foot.z, p, n, mu, near)) return false;
     const double denom = glm::dot(n, dir);
     if (denom > -1e-9) return false;
     t = glm::dot(n, p - origin) / denom;

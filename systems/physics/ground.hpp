@@ -9,10 +9,10 @@
 #include <glm/vec3.hpp>
 #include <memory>
 
+#include "road/locator.hpp"
+
 namespace cw::road {
-struct RoadNetwork;
 struct Heightfield;
-class RoadLocator;
 }  // namespace cw::road
 
 namespace cw::physics {
@@ -52,7 +52,9 @@ class PlaneGround final : public Ground {
 // The road network's surface where a lane (or its shoulder margin) lies under the ray, else the terrain
 // heightfield (bilinear), else nothing. The hit is found by intersecting the ray with the surface's tangent
 // plane at the ray's foot, refined up to twice until the foot moves less than 0.1 mm across (exact for
-// planar patches, sub-millimetre on road curvature).
+// planar patches, sub-millimetre on road curvature). The refinements re-project from the first query's road
+// point while the foot stays where the locator says no other road can come within reach (the same answer to
+// Newton's tolerance, without the broad phase); nothing is kept between calls.
 // Keeps references: the network, locator and heightfield must outlive it.
 class RoadGround final : public Ground {
  public:
@@ -62,8 +64,16 @@ class RoadGround final : public Ground {
                GroundHit& hit) const override;
 
  private:
+  // Where the first of a ray's queries landed on a road, for the next ones.
+  struct Near {
+    bool road = false;
+    double x = 0, y = 0;  // the query's inertial point
+    double clear = 0;     // how far it may move with the same candidate road (RoadLocator::project)
+    road::RoadCoord at;
+  };
   // Surface point, normal and μ under engine (x, z) near height y; false off every surface.
-  bool surface(double x, double y, double z, glm::dvec3& point, glm::dvec3& normal, double& mu) const;
+  bool surface(double x, double y, double z, glm::dvec3& point, glm::dvec3& normal, double& mu,
+               Near& near) const;
   const road::RoadNetwork* net_;
   const road::RoadLocator* locator_;
   const road::Heightfield* terrain_;

@@ -8,6 +8,7 @@ cw_test(cw_test_physics unit
   system_test.cpp
   manoeuvre_test.cpp
   barrier_test.cpp
+  ground_test.cpp
 )
 target_link_libraries(cw_test_physics PRIVATE cw_physics cw_content)
 target_compile_definitions(cw_test_physics PRIVATE CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
