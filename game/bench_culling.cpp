@@ -512,15 +512,10 @@ int bench_culling_main(const std::vector<std::string>& args) {
   input::Recording recording;
   DriveSetup setup;
   if (!o.replay.empty()) {
-    input::RecordingReadOptions ro;
-    ro.expected_program = program_version();
-    input::RecordingRead read = input::read_recording(o.replay, ro);
-    if (!read.ok() || !drive_setup_from(read.recording.header, o.replay, setup, error)) {
-      std::fprintf(stderr, "clearway bench culling: --replay: %s\n",
-                   read.ok() ? error.c_str() : read.error.c_str());
+    if (!load_drive(o.replay, recording, setup, error)) {
+      std::fprintf(stderr, "clearway bench culling: --replay: %s\n", error.c_str());
       return 1;
     }
-    recording = std::move(read.recording);
     const int recorded_frames = static_cast<int>(recording.steps.size() / 2);  // two 120 Hz steps per frame
     if (recorded_frames <= o.warmup) {
       std::fprintf(

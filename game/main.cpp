@@ -180,8 +180,8 @@ Options parse(int argc, char** argv) {
       o.algorithm_given = true;
     } else if (a == "--camera") {
       o.camera = value("--camera");
-      if (o.camera != "driver" && o.camera != "chase" && o.camera != "bumper" && o.camera != "free" &&
-          o.camera != "culling")
+      cw::game::CameraMode mode{};
+      if (!cw::game::parse_camera_mode(o.camera, mode))
         usage_error("--camera: expected driver, chase, bumper, free or culling, got '" + o.camera + "'");
     } else if (a == "--vehicle") {
       o.vehicle = value("--vehicle");
@@ -282,15 +282,11 @@ int main(int argc, char** argv) {
   setup.seed = opt.seed_given ? static_cast<long long>(opt.seed) : -1;
   setup.algorithm = cw::visibility::to_string(opt.algorithm);
   if (opt.command == "replay") {
-    cw::input::RecordingReadOptions ro;
-    ro.expected_program = cw::game::program_version();
-    cw::input::RecordingRead read = cw::input::read_recording(opt.replay, ro);
     std::string error;
-    if (!read.ok() || !cw::game::drive_setup_from(read.recording.header, opt.replay, setup, error)) {
-      std::fprintf(stderr, "clearway replay: %s\n", read.ok() ? error.c_str() : read.error.c_str());
+    if (!cw::game::load_drive(opt.replay, recording, setup, error)) {
+      std::fprintf(stderr, "clearway replay: %s\n", error.c_str());
       return 1;
     }
-    recording = std::move(read.recording);
     opt.scene = setup.scene;
     if (!opt.algorithm_given) (void)cw::visibility::parse_algorithm(setup.algorithm, opt.algorithm);
   }
@@ -401,12 +397,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "clearway: %s\n", error.c_str());
     return 1;
   }
-  if (road_scene && !opt.camera.empty()) {
-    for (int m = 0; m < cw::game::kCameraModes; ++m) {
-      const auto mode = static_cast<cw::game::CameraMode>(m);
-      if (opt.camera == cw::game::to_string(mode)) road_scene->set_camera(mode);
-    }
-  }
+  if (cw::game::CameraMode mode{}; road_scene && cw::game::parse_camera_mode(opt.camera, mode))
+    road_scene->set_camera(mode);
   auto run_frame = [&](std::int64_t ns) {
     if (demo_scene) {
       demo_scene->frame(ns);

@@ -254,9 +254,11 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       model.gear = scene->player_gear();
       model.rpm = static_cast<float>(scene->player_rpm());
       model.traffic_density = applied_density;
-      model.lap.reset();
-      if (const LapTimer* lap = scene->laps()) {
-        hud::LapTimes& t = model.lap.emplace();
+      if (const LapTimer* lap = scene->laps(); !lap) {
+        model.lap.reset();
+      } else {
+        // Filled in place: the splits keep their capacity from frame to frame.
+        hud::LapTimes& t = model.lap ? *model.lap : model.lap.emplace();
         const double sim = scene->sim_time_s();
         t.current_s = lap->current_s(sim);
         t.last_s = lap->last_s();

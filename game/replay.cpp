@@ -85,6 +85,19 @@ bool drive_setup_from(const input::RecordingHeader& h, const std::string& file, 
   return true;
 }
 
+bool load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup, std::string& error) {
+  input::RecordingReadOptions ro;
+  ro.expected_program = program_version();
+  input::RecordingRead read = input::read_recording(file, ro);
+  if (!read.ok()) {
+    error = read.error;
+    return false;
+  }
+  if (!drive_setup_from(read.recording.header, file, setup, error)) return false;
+  recording = std::move(read.recording);
+  return true;
+}
+
 void DriveRecorder::attach(RoadScene& scene) {
   scene_ = &scene;
   StepHooks hooks;

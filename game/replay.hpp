@@ -40,6 +40,9 @@ struct DriveSetup {
 // Reads a header back into a setup. Errors name the file and the setting.
 bool drive_setup_from(const input::RecordingHeader& header, const std::string& file, DriveSetup& out,
                       std::string& error);
+// Reads a recording made by this program version and the setup to rebuild its drive. Errors name the
+// file: another version, a corrupt or truncated log, a bad setting.
+bool load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup, std::string& error);
 
 inline constexpr std::uint64_t kHashEverySteps = 120;  // one second at the fixed 120 Hz step
 

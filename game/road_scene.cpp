@@ -254,7 +254,7 @@ struct RoadScene::Impl {
   std::mt19937 rng;
   std::uint32_t spawned = 0;  // AI cars spawned so far (their paint cycles through a palette)
   StepHooks hooks;
-  std::uint64_t step_index = 0;  // fixed steps run so far
+  std::uint64_t step_index = 0;  // the fixed step running now (ecs::FrameTime::step), for the lap timer
   std::string scene_name;
   std::unique_ptr<LapTimer> laps;  // null: the scene has no course
   std::unique_ptr<render::Lines> lines;
@@ -262,13 +262,15 @@ struct RoadScene::Impl {
   bool wireframe = false;
   double fog_m = 0.0;
   RoadScene::OverlayCounts overlay;
+  std::vector<spatial::NodeId> front_stack;
 
   // The traversal front of the latest cull: nodes are walked from the root and not descended below a
   // culled or occluded one; visible leaves are the objects drawn.
   void collect_front(bool with_culled) {
     overlay = {};
-    std::vector<spatial::NodeId> stack{hierarchy.root()};
     if (hierarchy.empty()) return;
+    std::vector<spatial::NodeId>& stack = front_stack;  // kept between frames: no allocation per frame
+    stack.assign(1, hierarchy.root());
     while (!stack.empty()) {
       const spatial::NodeId n = stack.back();
       stack.pop_back();
@@ -401,15 +403,13 @@ struct RoadScene::Impl {
   // spawn point for the next lap.
   void time_lap() {
     if (!laps) return;
-    const LapTimer::Event e = laps->update(ego.road, ego.s, static_cast<double>(step_index + 1) / 120.0);
+    const LapTimer::Event e = laps->update(
+        ego.road, ego.s, static_cast<double>(step_index + 1) * world.schedule().fixed_step().dt());
     if (e != LapTimer::Event::finished) return;
     if (player) {
-      const std::uint32_t resets = reset_count;
-      reset_player(spawn);
-      reset_count = resets;  // not a collision or a reset request
+      reset_player(spawn, false);
     } else {
-      ego = spawn;
-      place(ego_car, ego);
+      place(ego_car, spawn);
     }
     ego = spawn;
     laps->forget_position();
@@ -512,7 +512,8 @@ struct RoadScene::Impl {
   }
 
   // Puts the player's car back at rest-ish on the centre of `lane`, facing the direction of travel.
-  void reset_player(const road::LanePosition& lane) {
+  // `counted`: a collision or a reset request (resets()), not the start or a new lap.
+  void reset_player(const road::LanePosition& lane, bool counted) {
     glm::dvec3 pos;
     glm::quat rot;
     if (!pose(lane, 0.0, pos, rot, false)) return;
@@ -525,7 +526,7 @@ struct RoadScene::Impl {
       car.state.steer_angle = 0.0;  // straight ahead, whatever the wheel was doing
     }
     world.get<scene::Transform>(ego_car) = physics::car_transform(car);
-    ++reset_count;
+    if (counted) ++reset_count;
     grace_steps = 120;
   }
 
@@ -571,7 +572,7 @@ struct RoadScene::Impl {
       hit = !struck.is_null();
     }
     if (!struck.is_null()) hand_to_physics(struck);
-    if (hit) reset_player(ego);
+    if (hit) reset_player(ego, true);
     time_lap();
     settle_released();
   }
@@ -963,10 +964,8 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     s.traffic->on_spawn(
         [owner, sedan, van, truck, palette](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
           const glm::vec4 tint = palette[(owner->spawned++) % 6];
-          const std::uint32_t model = type == traffic::VehicleType::truck ? truck
-                                      : type == traffic::VehicleType::van ? van
-                                                                          : sedan;
-          w.add<render::Renderable>(e, render::Renderable{model, tint});
+          const std::uint32_t models[traffic::kVehicleTypes] = {sedan, van, truck};  // by VehicleType
+          w.add<render::Renderable>(e, render::Renderable{models[static_cast<int>(type)], tint});
           w.add<scene::Visibility>(e);
           w.add<spatial::WorldBounds>(e);
           w.add<spatial::Dynamic>(e);
@@ -1049,9 +1048,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
         if (!s.ai_models[i]) return nullptr;
       }
       s.world.add<physics::CarControls>(s.ego_car);
-      s.reset_count = 0;
-      s.reset_player(s.ego);
-      s.reset_count = 0;
+      s.reset_player(s.ego, false);
       physics::set_speed(s.world.get<physics::RigidCar>(s.ego_car), s.ego_speed);
     }
   }
@@ -1065,8 +1062,9 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   ecs::Schedule& sched = s.world.schedule();
   Impl* impl = &s;
   // The step hooks frame every fixed step: step_begin runs first, step_end last (after traffic).
-  (void)sched.add("step_begin", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime&) {
-    if (impl->hooks.before) impl->hooks.before(impl->step_index);
+  (void)sched.add("step_begin", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime& t) {
+    impl->step_index = t.step;
+    if (impl->hooks.before) impl->hooks.before(t.step);
   });
   if (s.player) {
     // Order within the fixed step: controls, physics, then traffic learns the player's lane.
@@ -1083,9 +1081,8 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     (void)traffic::add_traffic_system(s.world, *s.traffic);
     s.traffic->step(s.world, 0.0);  // the first fill, so that the scene starts with its traffic
   }
-  (void)sched.add("step_end", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime&) {
-    const std::uint64_t step = impl->step_index++;
-    if (impl->hooks.after) impl->hooks.after(step);
+  (void)sched.add("step_end", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime& t) {
+    if (impl->hooks.after) impl->hooks.after(t.step);
   });
   (void)sched.add<render::ActiveCamera>(
       "driver_camera", ecs::Phase::late_update,
@@ -1124,6 +1121,16 @@ std::uint32_t RoadScene::props() const {
 }
 std::uint64_t RoadScene::drawn_triangles() const {
   return impl_->renderer.last_stats().drawn_triangles;
+}
+
+bool parse_camera_mode(std::string_view name, CameraMode& out) {
+  for (int m = 0; m < kCameraModes; ++m) {
+    if (name == to_string(static_cast<CameraMode>(m))) {
+      out = static_cast<CameraMode>(m);
+      return true;
+    }
+  }
+  return false;
 }
 
 const char* to_string(CameraMode m) {
@@ -1171,7 +1178,7 @@ const LapTimer* RoadScene::laps() const {
   return impl_->laps.get();
 }
 double RoadScene::sim_time_s() const {
-  return static_cast<double>(impl_->step_index) / 120.0;
+  return impl_->world.schedule().fixed_step().sim_time();
 }
 const std::string& RoadScene::scene_name() const {
   return impl_->scene_name;
@@ -1180,7 +1187,7 @@ void RoadScene::set_step_hooks(StepHooks hooks) {
   impl_->hooks = std::move(hooks);
 }
 std::uint64_t RoadScene::steps() const {
-  return impl_->step_index;
+  return impl_->world.schedule().fixed_step().steps();
 }
 bool RoadScene::player_mode() const {
   return impl_->player;

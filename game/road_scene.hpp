@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -93,6 +94,8 @@ bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string
 enum class CameraMode : std::uint8_t { driver, chase, bumper, free, culling };
 inline constexpr int kCameraModes = 5;
 const char* to_string(CameraMode m);
+// The mode named by to_string(); false for any other name.
+bool parse_camera_mode(std::string_view name, CameraMode& out);
 
 // The player's controls for a step (from input::DriverInput): steer −1 left .. +1 right, pedals 0..1.
 struct PlayerControls {

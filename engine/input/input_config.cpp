@@ -2,11 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <initializer_list>
-#include <sstream>
-#include <system_error>
 
 #include <nlohmann/json.hpp>
 
@@ -192,19 +188,21 @@ InputConfigLoad parse_input_config(const std::string& text, const std::string& f
 }
 
 InputConfigLoad load_input_config(const std::string& path) {
-  std::error_code ec;
-  if (path.empty() || !std::filesystem::exists(path, ec)) return {};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    InputConfigLoad out;
-    out.found = true;
-    out.error = path;
-    out.error.append(": cannot be read; using default input settings");
-    return out;
+  std::string text;
+  switch (read_text_file(path, text)) {
+    case FileRead::missing:
+      return {};
+    case FileRead::unreadable: {
+      InputConfigLoad out;
+      out.found = true;
+      out.error = path;
+      out.error.append(": cannot be read; using default input settings");
+      return out;
+    }
+    case FileRead::ok:
+      break;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_input_config(ss.str(), path);
+  return parse_input_config(text, path);
 }
 
 std::string input_config_to_json(const InputConfig& c) {
@@ -239,20 +237,7 @@ std::string input_config_to_json(const InputConfig& c) {
 }
 
 std::string save_input_config(const std::string& path, const InputConfig& config) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path p(path);
-  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  if (ec) return path + ": cannot create folder: " + ec.message();
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << input_config_to_json(config);
-    if (!out) return tmp + ": cannot be written";
-  }
-  fs::rename(tmp, p, ec);
-  if (ec) return path + ": cannot be replaced: " + ec.message();
-  return {};
+  return write_file_atomically(path, input_config_to_json(config));
 }
 
 }  // namespace cw::input

@@ -1,7 +1,12 @@
 #include "platform/user_files.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace cw {
 
@@ -16,6 +21,42 @@ std::string user_config_file(std::string_view file) {
     return {};
   }
   return path.append(file);
+}
+
+FileRead read_text_file(const std::string& path, std::string& text) {
+  std::error_code ec;
+  if (path.empty() || !std::filesystem::exists(path, ec)) return FileRead::missing;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return FileRead::unreadable;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  text = ss.str();
+  return FileRead::ok;
+}
+
+std::string write_file_atomically(const std::string& path, std::string_view contents) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(path);
+  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+  if (ec) return path + ": cannot create folder: " + ec.message();
+  const std::string tmp = path + "." + std::to_string(::getpid()) + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    out.flush();
+    if (!out) {
+      fs::remove(tmp, ec);
+      return tmp + ": cannot be written";
+    }
+  }
+  fs::rename(tmp, p, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    return path + ": cannot be replaced: " + ec.message();
+  }
+  return {};
 }
 
 std::string text_position(std::string_view text, std::size_t offset) {

@@ -11,6 +11,15 @@ namespace cw {
 // else $HOME/.config/clearway/<file>; empty when neither is set.
 std::string user_config_file(std::string_view file);
 
+// Reads a whole file into `text`: missing (or `path` empty), unreadable, or read.
+enum class FileRead { missing, unreadable, ok };
+FileRead read_text_file(const std::string& path, std::string& text);
+
+// Replaces `path` with `contents`, creating its folder: written to a temporary in the same folder (named
+// with the pid, so two running games do not collide) and renamed over the old file, so a reader never
+// sees half a file. Returns an error naming the file, or "".
+std::string write_file_atomically(const std::string& path, std::string_view contents);
+
 // "LINE:COLUMN", 1-based, of the byte at `offset` in `text` (clamped to its end): what an editor shows.
 std::string text_position(std::string_view text, std::size_t offset);
 

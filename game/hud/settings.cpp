@@ -3,13 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <initializer_list>
-#include <sstream>
-#include <system_error>
-
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -163,19 +157,21 @@ SettingsLoad parse_settings(const std::string& text, const std::string& file_nam
 }
 
 SettingsLoad load_settings(const std::string& path) {
-  std::error_code ec;
-  if (path.empty() || !std::filesystem::exists(path, ec)) return {};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    SettingsLoad out;
-    out.found = true;
-    out.error = path;
-    out.error.append(": cannot be read").append(kUsingDefaults);
-    return out;
+  std::string text;
+  switch (read_text_file(path, text)) {
+    case FileRead::missing:
+      return {};
+    case FileRead::unreadable: {
+      SettingsLoad out;
+      out.found = true;
+      out.error = path;
+      out.error.append(": cannot be read").append(kUsingDefaults);
+      return out;
+    }
+    case FileRead::ok:
+      break;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_settings(ss.str(), path);
+  return parse_settings(text, path);
 }
 
 std::string settings_to_json(const Settings& s) {
@@ -192,30 +188,8 @@ std::string settings_to_json(const Settings& s) {
 }
 
 std::string save_settings(const std::string& path, const Settings& settings) {
-  namespace fs = std::filesystem;
   if (path.empty()) return "settings: no path (neither XDG_CONFIG_HOME nor HOME is set)";
-  std::error_code ec;
-  const fs::path p(path);
-  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  if (ec) return path + ": cannot create folder: " + ec.message();
-  // In the same folder, so that the rename is atomic; the pid keeps two running games apart.
-  const std::string tmp = path + "." + std::to_string(::getpid()) + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << settings_to_json(settings);
-    out.flush();
-    if (!out) {
-      fs::remove(tmp, ec);
-      return tmp + ": cannot be written";
-    }
-  }
-  fs::rename(tmp, p, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    return path + ": cannot be replaced: " + ec.message();
-  }
-  return {};
+  return write_file_atomically(path, settings_to_json(settings));
 }
 
 void apply_settings(const Settings& s, HudControls& c) {

@@ -116,11 +116,13 @@ class Parser {
            number(node, "c", element, c.c) && number(node, "d", element, c.d);
   }
 
-  bool profile(const pugi::xml_node& parent, const char* child, const std::string& element,
-               CubicProfile& out) {
+  // The `child` records of `parent` as a profile sorted by s: s from `s_attr` (road s, or a lane record's
+  // sOffset from its section's start `s_base`).
+  bool profile(const pugi::xml_node& parent, const char* child, const std::string& element, CubicProfile& out,
+               const char* s_attr = "s", double s_base = 0.0) {
     for (pugi::xml_node n = parent.child(child); n; n = n.next_sibling(child)) {
       Cubic c;
-      if (!cubic(n, "s", element, c)) return false;
+      if (!cubic(n, s_attr, element, c, s_base)) return false;
       out.pieces.push_back(c);
     }
     std::stable_sort(out.pieces.begin(), out.pieces.end(),
@@ -215,20 +217,9 @@ class Parser {
     if (!integer(node, "id", el0, l.id)) return false;
     const std::string el = "<lane> " + std::to_string(l.id) + " in " + sec_desc;
     l.type = lane_type_from_string(node.attribute("type").value());
-    for (pugi::xml_node w = node.child("width"); w; w = w.next_sibling("width")) {
-      Cubic c;
-      if (!cubic(w, "sOffset", "<width> of " + el, c, sec_s0)) return false;
-      l.width.pieces.push_back(c);
-    }
-    std::stable_sort(l.width.pieces.begin(), l.width.pieces.end(),
-                     [](const Cubic& a, const Cubic& b) { return a.s0 < b.s0; });
-    for (pugi::xml_node w = node.child("border"); w; w = w.next_sibling("border")) {
-      Cubic c;
-      if (!cubic(w, "sOffset", "<border> of " + el, c, sec_s0)) return false;
-      l.border.pieces.push_back(c);
-    }
-    std::stable_sort(l.border.pieces.begin(), l.border.pieces.end(),
-                     [](const Cubic& a, const Cubic& b) { return a.s0 < b.s0; });
+    if (!profile(node, "width", "<width> of " + el, l.width, "sOffset", sec_s0) ||
+        !profile(node, "border", "<border> of " + el, l.border, "sOffset", sec_s0))
+      return false;
     if (l.id == 0) l.border.pieces.clear();  // the centre lane has no extent
     for (pugi::xml_node m = node.child("roadMark"); m; m = m.next_sibling("roadMark")) {
       RoadMark mark;
