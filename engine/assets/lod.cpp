@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <glm/geometric.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <unordered_map>
@@ -31,7 +32,7 @@ struct QuantHash {
   }
 };
 
-constexpr char kMagic[8] = {'C', 'W', 'L', 'O', 'D', '0', '0', '1'};
+constexpr char kMagic[8] = {'C', 'W', 'L', 'O', 'D', '0', '0', '2'};  // 2: with each level's error
 
 std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
   const auto* p = static_cast<const unsigned char*>(data);
@@ -48,7 +49,7 @@ std::uint64_t cache_key(const MeshData& m, const LodOptions& o) {
   h = fnv1a(o.ratios.data(), o.ratios.size() * sizeof(float), h);
   h = fnv1a(&o.weld_epsilon, sizeof o.weld_epsilon, h);
   h = fnv1a(&o.crease_deg, sizeof o.crease_deg, h);
-  const std::uint32_t version = 1;  // bump when the decimation itself changes
+  const std::uint32_t version = 2;  // bump when the decimation or the error measure changes
   return fnv1a(&version, sizeof version, h);
 }
 
@@ -64,6 +65,9 @@ bool read_cache(const std::filesystem::path& file, LodChain& out) {
     std::uint32_t nv = 0, ni = 0;
     if (!f.read(reinterpret_cast<char*>(&nv), 4) || !f.read(reinterpret_cast<char*>(&ni), 4)) return false;
     if (nv == 0 || ni == 0 || ni % 3 || nv > (1u << 26) || ni > (1u << 28)) return false;
+    float error_m = 0.0f;
+    if (!f.read(reinterpret_cast<char*>(&error_m), 4) || !(error_m >= 0.0f && error_m < 1e6f)) return false;
+    chain.error_m.push_back(error_m);
     MeshData m;
     m.vertices.resize(nv);
     m.indices.resize(ni);
@@ -91,11 +95,14 @@ bool write_cache(const std::filesystem::path& file, const LodChain& chain) {
     f.write(kMagic, 8);
     const auto levels = static_cast<std::uint32_t>(chain.levels.size());
     f.write(reinterpret_cast<const char*>(&levels), 4);
-    for (const MeshData& m : chain.levels) {
+    for (std::size_t l = 0; l < chain.levels.size(); ++l) {
+      const MeshData& m = chain.levels[l];
       const auto nv = static_cast<std::uint32_t>(m.vertices.size()),
                  ni = static_cast<std::uint32_t>(m.indices.size());
+      const float error_m = l < chain.error_m.size() ? chain.error_m[l] : 0.0f;
       f.write(reinterpret_cast<const char*>(&nv), 4);
       f.write(reinterpret_cast<const char*>(&ni), 4);
+      f.write(reinterpret_cast<const char*>(&error_m), 4);
       f.write(reinterpret_cast<const char*>(m.vertices.data()),
               static_cast<std::streamsize>(nv * sizeof(gfx::Vertex)));
       f.write(reinterpret_cast<const char*>(m.indices.data()), static_cast<std::streamsize>(ni * 4u));
@@ -180,6 +187,153 @@ MeshData with_crease_normals(const MeshData& mesh, float crease_deg) {
   return out;
 }
 
+glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                                     const glm::dvec3& c) {
+  // Voronoi regions of the vertices, then of the edges, else the face (barycentric projection).
+  const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const glm::dvec3 bp = p - b;
+  const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + ab * (d1 / (d1 - d3));
+  const glm::dvec3 cp = p - c;
+  const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = va + vb + vc;
+  if (!(std::abs(denom) > 0.0)) return a;  // a degenerate triangle: its corners and edges decided above
+  return a + ab * (vb / denom) + ac * (vc / denom);
+}
+
+SurfaceDistance::SurfaceDistance(const MeshData& to) {
+  const std::size_t nt = to.triangles();
+  corners_.reserve(3 * nt);
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  double extent_sum = 0.0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    glm::dvec3 tlo(std::numeric_limits<double>::max()), thi(-std::numeric_limits<double>::max());
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 v(
+          glm::make_vec3(to.vertices[to.indices[3 * t + static_cast<std::size_t>(k)]].position));
+      corners_.push_back(v);
+      tlo = glm::min(tlo, v);
+      thi = glm::max(thi, v);
+    }
+    lo = glm::min(lo, tlo);
+    hi = glm::max(hi, thi);
+    const glm::dvec3 e = thi - tlo;
+    extent_sum += std::max({e.x, e.y, e.z});
+  }
+  stamp_.assign(nt, 0);
+  if (nt == 0) return;
+  // Cells about the size of a typical triangle, at most 128 a side: a few triangles per cell.
+  const glm::dvec3 size = hi - lo;
+  const double largest = std::max({size.x, size.y, size.z, 1e-9});
+  cell_ = std::max({extent_sum / static_cast<double>(nt), largest / 128.0, 1e-9});
+  origin_ = lo;
+  for (int a = 0; a < 3; ++a) n_[a] = std::max(1, static_cast<int>(std::ceil(size[a] / cell_)));
+  const auto cell_of = [&](double x, int a) {
+    return std::clamp(static_cast<int>(std::floor((x - origin_[a]) / cell_)), 0, n_[a] - 1);
+  };
+  const std::size_t cells =
+      static_cast<std::size_t>(n_[0]) * static_cast<std::size_t>(n_[1]) * static_cast<std::size_t>(n_[2]);
+  // Two passes (count, then fill) into one array, counting-sort style.
+  start_.assign(cells + 1, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<std::uint32_t> fill;
+    if (pass == 1) {
+      for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+      items_.resize(start_[cells]);
+      fill.assign(start_.begin(), start_.end() - 1);
+    }
+    for (std::size_t t = 0; t < nt; ++t) {
+      const glm::dvec3 tlo = glm::min(glm::min(corners_[3 * t], corners_[3 * t + 1]), corners_[3 * t + 2]);
+      const glm::dvec3 thi = glm::max(glm::max(corners_[3 * t], corners_[3 * t + 1]), corners_[3 * t + 2]);
+      for (int k = cell_of(tlo.z, 2); k <= cell_of(thi.z, 2); ++k)
+        for (int j = cell_of(tlo.y, 1); j <= cell_of(thi.y, 1); ++j)
+          for (int i = cell_of(tlo.x, 0); i <= cell_of(thi.x, 0); ++i) {
+            const std::size_t c = (static_cast<std::size_t>(k) * static_cast<std::size_t>(n_[1]) +
+                                   static_cast<std::size_t>(j)) *
+                                      static_cast<std::size_t>(n_[0]) +
+                                  static_cast<std::size_t>(i);
+            if (pass == 0) {
+              ++start_[c + 1];
+            } else {
+              items_[fill[c]++] = static_cast<std::uint32_t>(t);
+            }
+          }
+    }
+  }
+}
+
+double SurfaceDistance::distance(const glm::dvec3& p) const {
+  if (corners_.empty()) return std::numeric_limits<double>::infinity();
+  if (++query_ == 0) {  // the stamp wrapped: forget every old one
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    query_ = 1;
+  }
+  int home[3];
+  for (int a = 0; a < 3; ++a)
+    home[a] = std::clamp(static_cast<int>(std::floor((p[a] - origin_[a]) / cell_)), 0, n_[a] - 1);
+  double best2 = std::numeric_limits<double>::infinity();
+  const int max_ring = std::max({n_[0], n_[1], n_[2]});
+  for (int r = 0; r <= max_ring; ++r) {
+    // The cells at Chebyshev distance r from home; every cell farther out is at least r·cell away.
+    for (int k = home[2] - r; k <= home[2] + r; ++k) {
+      if (k < 0 || k >= n_[2]) continue;
+      for (int j = home[1] - r; j <= home[1] + r; ++j) {
+        if (j < 0 || j >= n_[1]) continue;
+        const bool shell = std::abs(k - home[2]) == r || std::abs(j - home[1]) == r;
+        for (int i = home[0] - r; i <= home[0] + r; i += (shell || r == 0) ? 1 : 2 * r) {
+          if (i < 0 || i >= n_[0]) continue;
+          const std::size_t c =
+              (static_cast<std::size_t>(k) * static_cast<std::size_t>(n_[1]) + static_cast<std::size_t>(j)) *
+                  static_cast<std::size_t>(n_[0]) +
+              static_cast<std::size_t>(i);
+          for (std::uint32_t q = start_[c]; q < start_[c + 1]; ++q) {
+            const std::uint32_t t = items_[q];
+            if (stamp_[t] == query_) continue;
+            stamp_[t] = query_;
+            const glm::dvec3 d =
+                p - closest_point_on_triangle(p, corners_[3 * t], corners_[3 * t + 1], corners_[3 * t + 2]);
+            best2 = std::min(best2, glm::dot(d, d));
+          }
+        }
+      }
+    }
+    const double reach = static_cast<double>(r) * cell_;
+    if (best2 <= reach * reach) break;
+  }
+  return std::sqrt(best2);
+}
+
+namespace {
+double one_sided_deviation(const MeshData& from, const SurfaceDistance& to) {
+  double worst = 0.0;
+  for (const gfx::Vertex& v : from.vertices)
+    worst = std::max(worst, to.distance(glm::dvec3(glm::make_vec3(v.position))));
+  for (std::size_t t = 0; t + 2 < from.indices.size(); t += 3) {
+    const glm::dvec3 a(glm::make_vec3(from.vertices[from.indices[t]].position));
+    const glm::dvec3 b(glm::make_vec3(from.vertices[from.indices[t + 1]].position));
+    const glm::dvec3 c(glm::make_vec3(from.vertices[from.indices[t + 2]].position));
+    for (const glm::dvec3& q : {0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a), (a + b + c) / 3.0})
+      worst = std::max(worst, to.distance(q));
+  }
+  return worst;
+}
+}  // namespace
+
+double surface_deviation(const MeshData& a, const MeshData& b) {
+  if (a.triangles() == 0 || b.triangles() == 0) return std::numeric_limits<double>::infinity();
+  return std::max(one_sided_deviation(a, SurfaceDistance(b)), one_sided_deviation(b, SurfaceDistance(a)));
+}
+
 bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain& out, std::string& error) {
   out.levels.clear();
   if (source.indices.empty() || source.indices.size() % 3 != 0) {
@@ -187,6 +341,7 @@ bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain
     return false;
   }
   out.levels.push_back(source);
+  out.error_m.assign(1, 0.0f);
   const MeshData welded = weld(source, options.weld_epsilon);
   for (float ratio : options.ratios) {
     if (!(ratio > 0.0f && ratio < 1.0f)) {
@@ -208,6 +363,11 @@ bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain
     om.request_vertex_status();
     om.request_edge_status();
     om.request_face_status();
+    // Boundary vertices stay where they are: a model's parts (paint, glass, tyre, rim) meet along their
+    // boundaries, and each part is decimated alone, so a boundary that moved would open a crack.
+    for (const auto v : om.vertices()) {
+      if (om.is_boundary(v)) om.status(v).set_locked(true);
+    }
     OpenMesh::Decimater::DecimaterT<OmMesh> decimater(om);
     OpenMesh::Decimater::ModQuadricT<OmMesh>::Handle quadric;
     decimater.add(quadric);
@@ -234,6 +394,8 @@ bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain
       error = "build_lod_chain: decimation to " + std::to_string(ratio) + " left no triangles";
       return false;
     }
+    const auto deviation = static_cast<float>(surface_deviation(source, level));
+    out.error_m.push_back(std::max(out.error_m.back(), deviation));
     out.levels.push_back(with_crease_normals(level, options.crease_deg));
   }
   return true;
@@ -246,7 +408,8 @@ bool lod_chain_cached(const MeshData& source, const LodOptions& options,
   std::snprintf(name, sizeof name, "%016llx.lod",
                 static_cast<unsigned long long>(cache_key(source, options)));
   const std::filesystem::path file = cache_dir / name;
-  if (read_cache(file, out) && out.levels.size() == options.ratios.size() + 1) {
+  if (read_cache(file, out) && out.levels.size() == options.ratios.size() + 1 &&
+      out.error_m.size() == out.levels.size()) {
     from_cache = true;
     return true;
   }
@@ -263,6 +426,17 @@ std::uint32_t LodSelector::select(std::uint32_t current, float diameter_px) cons
   while (l + 1 < levels && diameter_px < thresholds_px[l] * (1.0f - hysteresis)) ++l;
   // Finer while larger than the next finer level's threshold (plus the band).
   while (l > 0 && diameter_px > thresholds_px[l - 1] * (1.0f + hysteresis)) --l;
+  return l;
+}
+
+std::uint32_t LodSelector::select_by_error(std::uint32_t current, std::span<const float> error_px) const {
+  if (error_px.empty()) return 0;
+  const auto levels = static_cast<std::uint32_t>(error_px.size());
+  std::uint32_t l = std::min(current, levels - 1);
+  // Finer while the current level's error is above the tolerance (plus the band)...
+  while (l > 0 && error_px[l] > tolerance_px * (1.0f + hysteresis)) --l;
+  // ...and coarser while the next level's error is below it (less the band).
+  while (l + 1 < levels && error_px[l + 1] < tolerance_px * (1.0f - hysteresis)) ++l;
   return l;
 }
 

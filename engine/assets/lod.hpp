@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <glm/vec3.hpp>
+#include <span>
 #include <vector>
 
 #include "assets/mesh_data.hpp"
@@ -20,7 +22,37 @@ struct LodOptions {
 
 struct LodChain {
   std::vector<MeshData> levels;  // levels[0] is the source mesh; each later one has fewer triangles
+  // error_m[l]: surface_deviation(levels[0], levels[l]) in m, non-decreasing (a level is charged at
+  // least its finer neighbour's error); error_m[0] = 0.
+  std::vector<float> error_m;
 };
+
+// The point of triangle (a, b, c) closest to p (Ericson, "Real-Time Collision Detection", 2005, §5.1.5).
+glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                                     const glm::dvec3& c);
+
+// Distance from points to the surface of a triangle mesh, through a uniform grid of its triangles.
+class SurfaceDistance {
+ public:
+  explicit SurfaceDistance(const MeshData& to);
+  // Exact distance (m) from p to the nearest point of any triangle; +inf for a mesh with no triangles.
+  double distance(const glm::dvec3& p) const;
+
+ private:
+  std::vector<glm::dvec3> corners_;  // three per triangle
+  glm::dvec3 origin_{0.0};
+  double cell_ = 1.0;
+  int n_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start_, items_;  // cell c holds items_[start_[c] .. start_[c + 1])
+  mutable std::vector<std::uint32_t> stamp_;
+  mutable std::uint32_t query_ = 0;
+};
+
+// The symmetric, sampled surface deviation (m) between two meshes: the largest distance from a vertex,
+// edge midpoint or triangle centroid of either mesh to the surface of the other, a two-sided Hausdorff
+// distance over those samples (Cignoni, Rocchini and Scopigno, "Metro: measuring error on simplified
+// surfaces", 1998). The distances are exact; only deviations between the samples can be missed.
+double surface_deviation(const MeshData& a, const MeshData& b);
 
 // Merges vertices whose positions agree within `epsilon` (m), keeping the first one's UV. Degenerate
 // triangles (two corners welded together) are dropped.
@@ -44,12 +76,19 @@ bool lod_chain_cached(const MeshData& source, const LodOptions& options,
 // Chooses a level from the projected size of an object, with hysteresis so that an object at a threshold
 // does not flicker between levels.
 struct LodSelector {
-  // Projected diameters (px) below which level i + 1 takes over from level i, decreasing.
+  // Projected diameters (px) below which level i + 1 takes over from level i, decreasing: for models
+  // whose levels' errors are unknown.
   std::vector<float> thresholds_px{160.0f, 70.0f, 28.0f};
+  // Models with known errors (LodChain::error_m) get the coarsest level whose deviation from level 0
+  // projects to at most this many pixels: screen-space error, as in Luebke et al., "Level of Detail for
+  // 3D Graphics" (2003), §4.3. One pixel leaves at most a pixel's shift at any silhouette.
+  float tolerance_px = 1.0f;
   float hysteresis = 0.15f;  // fraction: switch coarser below t·(1−h), finer above t·(1+h)
 
   // Level for an object of `diameter_px` that was drawn at level `current` last frame.
   std::uint32_t select(std::uint32_t current, float diameter_px) const;
+  // Level from the projected error (px) of every level, non-decreasing, error_px[0] = 0.
+  std::uint32_t select_by_error(std::uint32_t current, std::span<const float> error_px) const;
 };
 
 // Projected diameter (px) of a sphere of radius `radius_m` at `distance_m` for a perspective camera with

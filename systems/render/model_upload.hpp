@@ -1,7 +1,9 @@
 // Turns an assets::Model (loaded from glTF or generated) into a renderer model: every primitive of every
 // node under a root becomes a part with that node's model-space transform; materials and base-colour
 // textures are registered with the renderer. With LOD on, each primitive's quadric LOD chain (cached on
-// disk, assets/lod.hpp) supplies the coarser levels, so all parts switch level together.
+// disk, assets/lod.hpp) supplies the coarser levels. The model's level l allows the deviation its
+// largest part has at its own level l, and every part draws the coarsest of its levels within that
+// deviation; RenderModel::lod_error_m records what each level deviates, for selection by projected error.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,8 @@
 #include "render/renderer.hpp"
 
 #include <algorithm>
+#include <array>
+#include <span>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -47,8 +49,8 @@ bool Renderer::init(std::string& error) {
   ids_view_proj_ = device_.uniform(ids_, "u_view_proj");
   device_.set_uniform(shade_, loc_.texture, 0);
   instances_ = device_.create_buffer(64 * sizeof(gfx::Instance), nullptr, true);
-  materials_.push_back(Material{});                         // material 0: plain white
-  models_.push_back(RenderModel{{{}}, math::Aabb{}, {0}});  // model 0: nothing
+  materials_.push_back(Material{});                             // material 0: plain white
+  models_.push_back(RenderModel{{{}}, math::Aabb{}, {0}, {}});  // model 0: nothing
   return true;
 }
 
@@ -94,9 +96,21 @@ std::uint32_t Renderer::lod_for(ecs::Entity e, const RenderModel& m, const glm::
   if (i >= lod_state_.size()) lod_state_.resize(i + 1, 0);
   const float radius = 0.5f * glm::length(m.bounds.extent()) * scale;
   const float distance = glm::length(rel + m.bounds.centre() * scale);
-  const float fov = 2.0f * std::atan(1.0f / view.proj[1][1]);
-  std::uint32_t level =
-      lod_.select(lod_state_[i], assets::projected_diameter_px(radius, distance, fov, view.height));
+  std::uint32_t level = 0;
+  if (m.lod_error_m.size() == m.lods.size()) {
+    // A deviation of e m at distance d projects to e·f/d px, f = (h/2)/tan(fov/2) = proj[1][1]·h/2 the
+    // focal length in pixels; d is taken to the nearest point of the bounding sphere, so no part of the
+    // object is charged less than its worst case.
+    const float focal_px = 0.5f * view.proj[1][1] * static_cast<float>(view.height);
+    const float nearest = std::max(distance - radius, std::max(view.near_m, 1e-3f));
+    std::array<float, 16> error_px{};
+    const std::size_t n = std::min(m.lod_error_m.size(), error_px.size());
+    for (std::size_t l = 0; l < n; ++l) error_px[l] = m.lod_error_m[l] * scale * focal_px / nearest;
+    level = lod_.select_by_error(lod_state_[i], std::span<const float>(error_px.data(), n));
+  } else {
+    const float fov = 2.0f * std::atan(1.0f / view.proj[1][1]);
+    level = lod_.select(lod_state_[i], assets::projected_diameter_px(radius, distance, fov, view.height));
+  }
   level = std::min<std::uint32_t>(level, static_cast<std::uint32_t>(m.lods.size() - 1));
   if (!lod_frozen_) lod_state_[i] = static_cast<std::uint8_t>(level);
   return level;

@@ -54,6 +54,9 @@ struct RenderModel {
   std::vector<std::vector<RenderPart>> lods;  // lods[0] is the full-detail level; at least one
   math::Aabb bounds;                          // entity space, over all parts of level 0 (derived if empty)
   std::vector<std::uint32_t> lod_triangles;   // per level, filled by add_model
+  // Per level, the largest deviation (m, entity space) of any part from its level 0, non-decreasing
+  // (assets::LodChain::error_m). Empty when unknown: the level is then chosen by projected size.
+  std::vector<float> lod_error_m;
 };
 
 struct Lighting {
@@ -100,7 +103,8 @@ class Renderer {
   // A one-part, one-level model.
   std::uint32_t add_mesh(gfx::MeshId mesh, std::uint32_t material);
   const RenderModel* model(std::uint32_t id) const { return id < models_.size() ? &models_[id] : nullptr; }
-  // LOD selection by projected size; `lod_enabled = false` always draws level 0.
+  // LOD selection by projected error (models with RenderModel::lod_error_m) or else by projected size;
+  // `lod_enabled = false` always draws level 0.
   assets::LodSelector& lod_selector() { return lod_; }
   void set_lod_enabled(bool on) { lod_enabled_ = on; }
   // While frozen, LOD levels are chosen but the per-entity hysteresis state is not updated, so an

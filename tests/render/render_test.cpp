@@ -259,14 +259,34 @@ TEST_F(RenderTest, distant_objects_are_drawn_at_coarser_lod_levels) {
     gl_->bind_target();
     return renderer.render(w, view).drawn_triangles;
   };
-  // Thresholds suited to this 90 px tall frame. The bounding sphere has radius √3 m (the box's half
-  // diagonal), so at 4 m it projects to 2·√3/4 · 45 / tan 30° ≈ 67 px: level 0.
-  renderer.lod_selector().thresholds_px = {40.0f, 15.0f, 5.0f};
-  EXPECT_EQ(draw(), rm->lod_triangles[0]);
-  w.get<scene::Transform>(e).position.z = -10.0;  // ≈ 27 px: level 1
-  EXPECT_EQ(draw(), rm->lod_triangles[1]);
-  w.get<scene::Transform>(e).position.z = -300.0;  // ≈ 0.9 px: level 3
-  EXPECT_EQ(draw(), rm->lod_triangles[3]);
+  // Each level is drawn where its deviation from level 0 projects to under the tolerance: e·f/(d − r) px,
+  // f = (h/2)/tan(fov/2) the focal length in pixels and d − r the distance to the bounding sphere.
+  ASSERT_EQ(rm->lod_error_m.size(), 4u);
+  EXPECT_EQ(rm->lod_error_m[0], 0.0f);
+  const float focal_px = 0.5f * static_cast<float>(gl_->height()) / std::tan(glm::radians(30.0f));
+  const float radius = 0.5f * glm::length(rm->bounds.extent());
+  const float tolerance = renderer.lod_selector().tolerance_px, band = renderer.lod_selector().hysteresis;
+  std::vector<bool> seen(4, false);
+  // Outwards, the errors only shrink: the coarsest level under tolerance·(1 − band) is drawn.
+  for (double z = 2.0; z < 450.0; z *= 1.15) {
+    w.get<scene::Transform>(e).position.z = -z;
+    std::size_t expected = 0;
+    for (std::size_t l = 1; l < 4; ++l) {
+      if (rm->lod_error_m[l] * focal_px / static_cast<float>(z - radius) < tolerance * (1.0f - band))
+        expected = l;
+    }
+    EXPECT_EQ(draw(), rm->lod_triangles[expected]) << "at " << z << " m";
+    seen[expected] = true;
+  }
+  EXPECT_EQ(seen, std::vector<bool>(4, true));  // the sweep crossed every level
+  // Back at 2 m, a level whose error is above tolerance·(1 + band) gives way to a finer one.
+  w.get<scene::Transform>(e).position.z = -2.0;
+  std::size_t back = 3;
+  while (back > 0 &&
+         rm->lod_error_m[back] * focal_px / static_cast<float>(2.0 - radius) > tolerance * (1.0f + band))
+    --back;
+  EXPECT_LT(back, 3u);
+  EXPECT_EQ(draw(), rm->lod_triangles[back]);
   renderer.set_lod_enabled(false);
   EXPECT_EQ(draw(), rm->lod_triangles[0]);
 }
