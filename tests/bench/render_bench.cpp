@@ -3,7 +3,7 @@
 //   raw       the same LOD0 parts with the same shaders, from a static instance buffer, one instanced
 //             draw per part: the floor the GL itself sets;
 //   lod0      the renderer (gather, sort, upload, draw) with LOD selection off;
-//   lod       the renderer with LOD selection by projected size.
+//   lod       the renderer with LOD selection by projected error (at most 1 px, assets/lod.hpp).
 // Each mode renders `--frames` frames (glFinish after each) `--reps` times; the table gives medians.
 // Usage: cw_bench_render [--cars N] [--frames N] [--reps N]
 #include <algorithm>
