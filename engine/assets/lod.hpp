@@ -31,7 +31,8 @@ struct LodChain {
 glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
                                      const glm::dvec3& c);
 
-// Distance from points to the surface of a triangle mesh, through a uniform grid of its triangles.
+// Distance from points to the surface of a triangle mesh, through a uniform grid of its triangles. One
+// object serves one thread: a query marks the triangles it has tested (a per-query stamp).
 class SurfaceDistance {
  public:
   explicit SurfaceDistance(const MeshData& to);
