@@ -280,7 +280,6 @@ int main(int argc, char** argv) {
   setup.scene = opt.scene;
   setup.vehicle = opt.autopilot ? "" : opt.vehicle;
   setup.seed = opt.seed_given ? static_cast<long long>(opt.seed) : -1;
-  setup.algorithm = cw::visibility::to_string(opt.algorithm);
   if (opt.command == "replay") {
     std::string error;
     if (!cw::game::load_drive(opt.replay, recording, setup, error)) {
@@ -290,7 +289,9 @@ int main(int argc, char** argv) {
     opt.scene = setup.scene;
     if (!opt.algorithm_given) (void)cw::visibility::parse_algorithm(setup.algorithm, opt.algorithm);
   }
-  if (!opt.record.empty() && (opt.command != "play" || opt.autopilot || opt.headless || opt.scene.empty())) {
+  // At the wheel in a window: the only place a drive can be recorded, and where the settings file applies.
+  const bool drive = opt.command == "play" && !opt.headless && !opt.autopilot && !opt.scene.empty();
+  if (!opt.record.empty() && !drive) {
     usage_error(
         "--record: records a drive at the wheel: 'clearway play --record FILE' in a window, without "
         "--autopilot, --headless or --smoke");
@@ -306,7 +307,6 @@ int main(int argc, char** argv) {
   // At the wheel in a window, the settings file gives what the command line does not: the window, the
   // scene, the vehicle, the algorithm and the traffic density. A malformed file is reported, its
   // defaults are used, and it is left as it is (not saved over).
-  const bool drive = opt.command == "play" && !opt.headless && !opt.autopilot && !opt.scene.empty();
   cw::hud::Settings settings;
   std::string settings_path;
   if (drive) {
@@ -377,21 +377,9 @@ int main(int argc, char** argv) {
     demo.algorithm = opt.algorithm;
     demo_scene = cw::game::DemoScene::create(*gl, demo, error);
   } else {
-    cw::game::SceneDesc scene_desc;
-    if (cw::game::resolve_scene(opt.scene, scene_desc, error)) {
-      // Headless runs and `demo` use the autopilot; a replay drives what was recorded.
-      if (opt.command != "replay") setup.vehicle.clear();
-      cw::game::RoadSceneOptions ro = setup.scene_options();
-      ro.algorithm = opt.algorithm;
-      const auto t0 = std::chrono::steady_clock::now();
-      road_scene = cw::game::RoadScene::create(*gl, scene_desc, ro, error);
-      if (road_scene) {
-        std::printf("clearway: scene '%s' (%s): %u tiles, %u props, %u cars, built in %.2f s\n",
-                    scene_desc.name.c_str(), scene_desc.road.c_str(), road_scene->tiles(),
-                    road_scene->props(), road_scene->cars(),
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      }
-    }
+    // Headless runs and `demo` use the autopilot; a replay drives what was recorded.
+    if (opt.command != "replay") setup.vehicle.clear();
+    road_scene = cw::game::build_scene(*gl, setup, opt.algorithm, error);
   }
   if (!demo_scene && !road_scene) {
     std::fprintf(stderr, "clearway: %s\n", error.c_str());

@@ -41,12 +41,20 @@ int index_in(std::vector<std::string>& list, const std::string& name) {
   return static_cast<int>(list.size()) - 1;
 }
 
+// The HUD's algorithm choice (an index into visibility::kAlgorithms), kept in range.
+visibility::Algorithm chosen_algorithm(const hud::HudControls& controls) {
+  return visibility::kAlgorithms[static_cast<std::size_t>(
+      std::clamp(controls.algorithm, 0, static_cast<int>(visibility::kAlgorithms.size()) - 1))];
+}
+
+}  // namespace
+
 std::unique_ptr<RoadScene> build_scene(gfx::GlContext& gl, const DriveSetup& setup,
-                                       visibility::Algorithm algorithm, double& scene_density,
-                                       std::string& error) {
+                                       visibility::Algorithm algorithm, std::string& error,
+                                       double* scene_density) {
   SceneDesc desc;
   if (!resolve_scene(setup.scene, desc, error)) return nullptr;
-  scene_density = desc.cars_per_km_per_lane;
+  if (scene_density) *scene_density = desc.cars_per_km_per_lane;
   RoadSceneOptions ro = setup.scene_options();
   ro.algorithm = algorithm;
   const auto t0 = std::chrono::steady_clock::now();
@@ -58,8 +66,6 @@ std::unique_ptr<RoadScene> build_scene(gfx::GlContext& gl, const DriveSetup& set
   }
   return scene;
 }
-
-}  // namespace
 
 std::vector<std::string> shipped_scenes() {
   return json_stems_in(std::filesystem::path(assets_dir()) / "scenes");
@@ -77,6 +83,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
 
   hud::Hud hud;
   hud::HudModel model;
+  std::vector<ecs::SystemStats> stats;  // the schedule's timings, refilled in place every frame
   hud::HudControls controls;
   std::string error;
   const bool have_hud = options.hud && hud.init(gl.window(), error);
@@ -93,7 +100,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
   controls.scene = index_in(model.scenes, setup.scene);
   controls.vehicle = index_in(model.vehicles, setup.vehicle);
   double scene_density = 0.0;
-  std::unique_ptr<RoadScene> scene_owner = build_scene(gl, setup, options.algorithm, scene_density, error);
+  std::unique_ptr<RoadScene> scene_owner = build_scene(gl, setup, options.algorithm, error, &scene_density);
   if (!scene_owner) {
     std::fprintf(stderr, "clearway: %s\n", error.c_str());
     return 1;
@@ -188,8 +195,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       if (was_recording) model.notify("Recording ended at the restart: " + options.record, 6.0);
       recorder.detach();
       double density = 0.0;
-      std::unique_ptr<RoadScene> fresh = build_scene(
-          gl, next, static_cast<visibility::Algorithm>(std::clamp(controls.algorithm, 0, 6)), density, error);
+      std::unique_ptr<RoadScene> fresh = build_scene(gl, next, chosen_algorithm(controls), error, &density);
       if (fresh) {
         scene_owner = std::move(fresh);
         scene = scene_owner.get();
@@ -231,7 +237,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
     }
 
     visibility::CullParams& p = scene->cull_params();
-    p.algorithm = static_cast<visibility::Algorithm>(std::clamp(controls.algorithm, 0, 6));
+    p.algorithm = chosen_algorithm(controls);
     p.cascade.level = std::clamp(controls.threshold_level, 1, 4);
     p.lookahead.enabled = controls.lookahead;
     p.budget = controls.budget;
@@ -277,7 +283,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       model.frame_times.push(static_cast<float>(frame_ms));
       model.fps = dt > 0 ? static_cast<float>(1.0 / dt) : 0.0f;
       // Rows are overwritten in place: their strings keep their capacity from frame to frame.
-      const std::vector<ecs::SystemStats> stats = scene->world().schedule().stats();
+      scene->world().schedule().stats(stats);
       model.systems.resize(stats.size());
       for (std::size_t i = 0; i < stats.size(); ++i) {
         hud::SystemTiming& row = model.systems[i];

@@ -349,13 +349,8 @@ struct RoadScene::Impl {
     render::CameraView view = driver;
     view.eye = driver.eye + fwd * (0.45 * d) + glm::dvec3(0.0, 2000.0, 0.0);
     view.view_rot = glm::mat4(glm::mat3(glm::lookAt(glm::vec3(0.0f), glm::vec3(0, -1, 0), glm::vec3(fwd))));
-    // Orthographic, reversed-Z (gl_context.hpp): depth 1 at the near plane, 0 at the far one.
-    glm::mat4 flip(1.0f);
-    flip[2][2] = -1.0f;
-    flip[3][2] = 1.0f;
     view.proj =
-        flip * glm::orthoRH_ZO(static_cast<float>(-half_w), static_cast<float>(half_w),
-                               static_cast<float>(-half_h), static_cast<float>(half_h), 1.0f, 4000.0f);
+        render::reversed_z_ortho(static_cast<float>(half_w), static_cast<float>(half_h), 1.0f, 4000.0f);
     view.view_proj = view.proj * view.view_rot;
     view.near_m = 1.0f;
     view.far_m = 4000.0f;
@@ -944,13 +939,13 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
                                {0.15f, 0.15f, 0.15f, 1}, {0.90f, 0.60f, 0.10f, 1}, {0.20f, 0.45f, 0.25f, 1}};
   const std::uint32_t seed =
       options.traffic_seed >= 0 ? static_cast<std::uint32_t>(options.traffic_seed) : desc.traffic_seed;
-  if (wants("traffic") &&
-      (options.cars_per_km_per_lane >= 0.0 ? options.cars_per_km_per_lane : desc.cars_per_km_per_lane) > 0) {
+  const double cars_per_km_per_lane =
+      options.cars_per_km_per_lane >= 0.0 ? options.cars_per_km_per_lane : desc.cars_per_km_per_lane;
+  if (wants("traffic") && cars_per_km_per_lane > 0) {
     traffic::TrafficConfig tc;
     tc.seed = seed;
     traffic::DensityOptions density;
-    density.cars_per_km_per_lane =
-        options.cars_per_km_per_lane >= 0.0 ? options.cars_per_km_per_lane : desc.cars_per_km_per_lane;
+    density.cars_per_km_per_lane = cars_per_km_per_lane;
     density.van_fraction = desc.van_fraction;
     density.truck_fraction = desc.truck_fraction;
     density.radius = desc.traffic_radius_m;
@@ -978,7 +973,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   // wheels, lamps or glass (those are closed parts whose inner faces would face the eye; the body's
   // shell faces away from it and is culled as back faces, leaving the bonnet in view).
   {
-    assets::Model full = content::make_vehicle(content::sedan());
+    assets::Model full;
     content::VehicleDef def;
     std::shared_ptr<const physics::CarModel> car_model;
     if (!options.player_vehicle.empty()) {
@@ -989,16 +984,16 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
       car_model = content::vehicle_model(def, error);
       if (!car_model) return nullptr;
       // The default vehicles are generated (their .glb files are build outputs, not in assets/).
-      if (def.name == "van") {
-        full = content::make_vehicle(content::van());
-      } else if (def.name == "truck") {
-        full = content::make_vehicle(content::truck());
-      } else if (def.name != "sedan") {
+      if (content::VehicleShape shape; content::default_vehicle_shape(def.name, shape)) {
+        full = content::make_vehicle(shape);
+      } else {
         std::filesystem::path mp(def.model);
         if (mp.is_relative()) mp = std::filesystem::path(assets_dir()) / mp;
         if (!assets::load_gltf(mp.string(), assets::GltfOptions{}, full, error)) return nullptr;
         if (!content::check_vehicle_nodes(def, full, error)) return nullptr;
       }
+    } else {
+      full = content::make_vehicle(content::sedan());  // the autopilot drives a sedan
     }
     assets::Model cockpit = full;
     for (assets::ModelNode& n : cockpit.nodes) {

@@ -102,9 +102,8 @@ std::vector<std::string> Schedule::order() const {
   return out;
 }
 
-SystemStats Schedule::stats_of(const System& s) const {
-  SystemStats st;
-  st.name = s.name;
+void Schedule::stats_of(const System& s, SystemStats& st) const {
+  st.name = s.name;  // assigned in place: a reused row keeps its string's capacity
   st.phase = s.phase;
   st.enabled = s.enabled;
   st.last = s.last;
@@ -117,13 +116,16 @@ SystemStats Schedule::stats_of(const System& s) const {
   }
   st.mean_ms = s.window_count ? sum / s.window_count : 0.0;
   st.max_ms = mx;
-  return st;
+}
+
+void Schedule::stats(std::vector<SystemStats>& out) const {
+  out.resize(systems_.size());
+  for (std::size_t i = 0; i < systems_.size(); ++i) stats_of(systems_[i], out[i]);
 }
 
 std::vector<SystemStats> Schedule::stats() const {
   std::vector<SystemStats> out;
-  out.reserve(systems_.size());
-  for (const System& s : systems_) out.push_back(stats_of(s));
+  stats(out);
   return out;
 }
 
@@ -131,7 +133,8 @@ std::string Schedule::describe() const {
   std::string out;
   char line[160];
   for (const System& s : systems_) {
-    const SystemStats st = stats_of(s);
+    SystemStats st;
+    stats_of(s, st);
     std::snprintf(line, sizeof line, "%-12s %-24s %-8s mean %8.3f ms  max %8.3f ms\n", to_string(s.phase),
                   s.name.c_str(), to_string(s.enabled ? s.last : RunState::disabled), st.mean_ms, st.max_ms);
     out += line;

@@ -90,6 +90,8 @@ class Schedule {
   // A table of the pipeline with per-system state and timing, one line per system.
   std::string describe() const;
   std::vector<SystemStats> stats() const;
+  // The same into `out`, resized to one row per system and overwritten in place (for per-frame use).
+  void stats(std::vector<SystemStats>& out) const;
 
   // Runs one frame of `frame_ns` wall time: input, the due simulation steps, then the per-frame phases.
   void run_frame(World& world, std::int64_t frame_ns);
@@ -115,7 +117,7 @@ class Schedule {
 
   void run_system(World& world, System& s, const FrameTime& t);
   void run_phase(World& world, Phase phase, const FrameTime& t);
-  SystemStats stats_of(const System& s) const;
+  void stats_of(const System& s, SystemStats& out) const;
 
   FixedStep fixed_;
   std::vector<System> systems_;  // kept sorted by phase, registration order within a phase

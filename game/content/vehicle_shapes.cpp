@@ -275,6 +275,19 @@ VehicleShape truck() {
   return v;
 }
 
+bool default_vehicle_shape(std::string_view name, VehicleShape& out) {
+  if (name == "sedan") {
+    out = sedan();
+  } else if (name == "van") {
+    out = van();
+  } else if (name == "truck") {
+    out = truck();
+  } else {
+    return false;
+  }
+  return true;
+}
+
 assets::Model make_vehicle(const VehicleShape& v) {
   assets::Model model;
   model.source = v.name;

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "assets/gltf.hpp"
 
@@ -36,6 +37,8 @@ struct VehicleShape {
 VehicleShape sedan();  // about 20k triangles
 VehicleShape van();    // about 30k triangles
 VehicleShape truck();  // a rigid box truck, 9.5 × 2.5 × 3.6 m: a low cab ahead of a tall cargo box
+// The generated vehicle called `name` ("sedan", "van" or "truck"); false for any other name.
+bool default_vehicle_shape(std::string_view name, VehicleShape& out);
 
 assets::Model make_vehicle(const VehicleShape& shape);
 assets::Model make_tree();           // a 7 m broadleaf tree: trunk and crown

@@ -67,6 +67,14 @@ glm::mat4 reversed_z_perspective(float fov_y_rad, float aspect, float near_m, fl
   return p;
 }
 
+glm::mat4 reversed_z_ortho(float half_w, float half_h, float near_m, float far_m) {
+  // glm's zero-to-one orthographic box maps z_eye = −n → 0 and −f → 1; z' = 1 − z reverses it.
+  glm::mat4 flip(1.0f);
+  flip[2][2] = -1.0f;
+  flip[3][2] = 1.0f;
+  return flip * glm::orthoRH_ZO(-half_w, half_w, -half_h, half_h, near_m, far_m);
+}
+
 std::uint32_t Renderer::add_model(RenderModel model) {
   if (model.lods.empty()) model.lods.emplace_back();
   model.lod_triangles.clear();

@@ -79,6 +79,9 @@ struct CameraView {
 
 // The projection of every camera: reversed-Z with clip depth in [0, 1] (gl_context.hpp).
 glm::mat4 reversed_z_perspective(float fov_y_rad, float aspect, float near_m, float far_m);
+// The orthographic projection of a centred half_w × half_h (m) window with the same depth convention:
+// clip depth 1 at the near plane, 0 at the far one.
+glm::mat4 reversed_z_ortho(float half_w, float half_h, float near_m, float far_m);
 
 struct RenderStats {
   std::uint32_t drawn_objects = 0;  // entities
