@@ -241,7 +241,7 @@ int replay(cw::gfx::GlContext& gl, cw::game::RoadScene& scene, const cw::input::
           start + std::chrono::nanoseconds(static_cast<std::int64_t>(k * 1'000'000'000ull / 60)));
   }
   replayer.detach();
-  const double sim_s = static_cast<double>(replayer.steps_fed()) / cw::game::kHashEverySteps;
+  const double sim_s = static_cast<double>(replayer.steps_fed()) / cw::game::kStepHz;
   if (replayer.diverged()) {
     std::fprintf(stderr,
                  "clearway replay: %s: the drive diverged from the recording at %s (%u of %u state hashes "
@@ -252,7 +252,7 @@ int replay(cw::gfx::GlContext& gl, cw::game::RoadScene& scene, const cw::input::
   }
   if (!replayer.finished()) {
     std::printf("clearway replay: stopped after %.1f s of %.1f s; %u state hashes matched so far\n", sim_s,
-                static_cast<double>(rec.steps.size()) / cw::game::kHashEverySteps, replayer.hashes_matched());
+                static_cast<double>(rec.steps.size()) / cw::game::kStepHz, replayer.hashes_matched());
     return 0;
   }
   std::printf(

@@ -141,7 +141,8 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       model.notify(e, 8.0);
       return false;
     }
-    std::printf("clearway: recorded %u steps (%.1f s) to %s\n", n, n / 120.0, options.record.c_str());
+    std::printf("clearway: recorded %u steps (%.1f s) to %s\n", n, static_cast<double>(n) / kStepHz,
+                options.record.c_str());
     return true;
   };
   auto save = [&] {

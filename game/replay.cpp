@@ -33,7 +33,7 @@ input::RecordingHeader DriveSetup::header() const {
   h.scene = scene;
   h.vehicle = vehicle;
   h.seed = seed < 0 ? 0 : static_cast<std::uint64_t>(seed);
-  h.step_hz = static_cast<int>(kHashEverySteps);
+  h.step_hz = static_cast<int>(kStepHz);
   h.settings["algorithm"] = algorithm;
   h.settings["seed"] = seed < 0 ? "scene" : std::to_string(seed);
   if (cars_per_km_per_lane >= 0.0) {
@@ -54,8 +54,8 @@ RoadSceneOptions DriveSetup::scene_options() const {
 
 bool drive_setup_from(const input::RecordingHeader& h, const std::string& file, DriveSetup& out,
                       std::string& error) {
-  if (h.step_hz != static_cast<int>(kHashEverySteps)) {
-    error = file + ": header field \"step_hz\": expected " + std::to_string(kHashEverySteps) + ", got " +
+  if (h.step_hz != static_cast<int>(kStepHz)) {
+    error = file + ": header field \"step_hz\": expected " + std::to_string(kStepHz) + ", got " +
             std::to_string(h.step_hz);
     return false;
   }
@@ -171,7 +171,7 @@ void DriveReplayer::attach(RoadScene& scene, const input::Recording& recording) 
       char b[160];
       std::snprintf(b, sizeof b,
                     "step %" PRIu64 " (t = %.3f s): state hash %016" PRIx64 ", recorded %016" PRIx64, k,
-                    static_cast<double>(k + 1) / static_cast<double>(kHashEverySteps), h, want);
+                    static_cast<double>(k + 1) / static_cast<double>(kStepHz), h, want);
       divergence_ = b;
     }
   };

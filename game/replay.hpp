@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <string>
 
+#include "ecs/fixed_step.hpp"
 #include "input/driver_input.hpp"
 #include "input/recording.hpp"
 #include "road_scene.hpp"
@@ -44,7 +45,9 @@ bool drive_setup_from(const input::RecordingHeader& header, const std::string& f
 // file: another version, a corrupt or truncated log, a bad setting.
 bool load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup, std::string& error);
 
-inline constexpr std::uint64_t kHashEverySteps = 120;  // one second at the fixed 120 Hz step
+// The fixed step a recording is made at (its header's step_hz), and how often a state hash is logged.
+inline constexpr std::uint32_t kStepHz = ecs::FixedStep::kDefaultRateHz;
+inline constexpr std::uint64_t kHashEverySteps = kStepHz;  // one second
 
 // Feeds the driver's input to the scene, one step at a time, and optionally records it. Each frame the
 // game calls set_frame_input(); the first step that runs gets the frame's edges (gear, reset), the

@@ -34,6 +34,7 @@
 #include "physics/components.hpp"
 #include "physics/car.hpp"
 #include "physics/ground.hpp"
+#include "physics/guardrails.hpp"
 #include "physics/physics_system.hpp"
 #include "road/terrain.hpp"
 #include "traffic/idm.hpp"
@@ -254,7 +255,6 @@ struct RoadScene::Impl {
   std::mt19937 rng;
   std::uint32_t spawned = 0;  // AI cars spawned so far (their paint cycles through a palette)
   StepHooks hooks;
-  std::uint64_t step_index = 0;  // the fixed step running now (ecs::FrameTime::step), for the lap timer
   std::string scene_name;
   std::unique_ptr<LapTimer> laps;  // null: the scene has no course
   std::unique_ptr<render::Lines> lines;
@@ -396,10 +396,10 @@ struct RoadScene::Impl {
 
   // After the ego's step: the lap timer learns where the car is; at the finish the car goes back to the
   // spawn point for the next lap.
-  void time_lap() {
+  void time_lap(const ecs::FrameTime& t) {
     if (!laps) return;
-    const LapTimer::Event e = laps->update(
-        ego.road, ego.s, static_cast<double>(step_index + 1) * world.schedule().fixed_step().dt());
+    // The time at the end of this step: steps completed before it, plus this one.
+    const LapTimer::Event e = laps->update(ego.road, ego.s, static_cast<double>(t.step + 1) * t.dt);
     if (e != LapTimer::Event::finished) return;
     if (player) {
       reset_player(spawn, false);
@@ -481,7 +481,7 @@ struct RoadScene::Impl {
     ego = w.position;
     distance += w.travelled;
     place(ego_car, ego);
-    time_lap();
+    time_lap(t);
     if (traffic) traffic->set_ego(front_bumper(ego), ego_speed);
   }
 
@@ -543,14 +543,14 @@ struct RoadScene::Impl {
 
   // After physics: traffic learns where the player is; a collision with an AI car, or the reset key,
   // puts the player back in its lane (no damage model).
-  void player_lane() {
+  void player_lane(const ecs::FrameTime& t) {
     const physics::RigidCar& car = world.get<physics::RigidCar>(ego_car);
     const glm::dvec3 origin = physics::model_origin(car);
     road::LanePosition at;
     if (lane_position_at(origin, at)) {
       ego = at;
       ego_speed = std::abs(physics::forward_speed(car));
-      distance += ego_speed / 120.0;  // one fixed step (ecs::FixedStep, 120 Hz)
+      distance += ego_speed * t.dt;  // over one fixed step
       if (traffic) traffic->set_ego(front_bumper(ego), ego_speed);
     } else if (traffic) {
       traffic->set_centre(origin);
@@ -568,8 +568,8 @@ struct RoadScene::Impl {
     }
     if (!struck.is_null()) hand_to_physics(struck);
     if (hit) reset_player(ego, true);
-    time_lap();
-    settle_released();
+    time_lap(t);
+    settle_released(t.dt);
   }
 
   // The switch from kinematic to full physics (issue 6): an AI car the player hits becomes a
@@ -632,9 +632,8 @@ struct RoadScene::Impl {
     }
   }
 
-  void settle_released() {
+  void settle_released(double step_s) {
     spread_contacts();
-    constexpr double kStep = 1.0 / 120.0;
     for (std::size_t i = 0; i < released.size();) {
       Released& r = released[i];
       const physics::RigidCar* car =
@@ -643,8 +642,8 @@ struct RoadScene::Impl {
         released.erase(released.begin() + static_cast<std::ptrdiff_t>(i));
         continue;
       }
-      r.age_s += kStep;
-      r.still_s = glm::length(car->state.velocity) < 0.3 ? r.still_s + kStep : 0.0;
+      r.age_s += step_s;
+      r.still_s = glm::length(car->state.velocity) < 0.3 ? r.still_s + step_s : 0.0;
       if (r.still_s > 3.0 || r.age_s > 20.0) {
         (void)world.remove<physics::CarControls>(r.entity);
         (void)world.remove<physics::RigidCar>(r.entity);
@@ -1058,7 +1057,6 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   Impl* impl = &s;
   // The step hooks frame every fixed step: step_begin runs first, step_end last (after traffic).
   (void)sched.add("step_begin", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime& t) {
-    impl->step_index = t.step;
     if (impl->hooks.before) impl->hooks.before(t.step);
   });
   if (s.player) {
@@ -1067,7 +1065,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
                     [impl](ecs::World&, const ecs::FrameTime&) { impl->player_controls(); });
     (void)physics::add_physics_system(s.world, s.physics_scene);
     (void)sched.add("player_lane", ecs::Phase::simulation,
-                    [impl](ecs::World&, const ecs::FrameTime&) { impl->player_lane(); });
+                    [impl](ecs::World&, const ecs::FrameTime& t) { impl->player_lane(t); });
   } else {
     (void)sched.add("ego_autopilot", ecs::Phase::simulation,
                     [impl](ecs::World&, const ecs::FrameTime& t) { impl->step(t); });

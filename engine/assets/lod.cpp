@@ -238,9 +238,6 @@ SurfaceDistance::SurfaceDistance(const MeshData& to) {
   cell_ = std::max({extent_sum / static_cast<double>(nt), largest / 128.0, 1e-9});
   origin_ = lo;
   for (int a = 0; a < 3; ++a) n_[a] = std::max(1, static_cast<int>(std::ceil(size[a] / cell_)));
-  const auto cell_of = [&](double x, int a) {
-    return std::clamp(static_cast<int>(std::floor((x - origin_[a]) / cell_)), 0, n_[a] - 1);
-  };
   const std::size_t cells =
       static_cast<std::size_t>(n_[0]) * static_cast<std::size_t>(n_[1]) * static_cast<std::size_t>(n_[2]);
   // Two passes (count, then fill) into one array, counting-sort style.
@@ -255,13 +252,10 @@ SurfaceDistance::SurfaceDistance(const MeshData& to) {
     for (std::size_t t = 0; t < nt; ++t) {
       const glm::dvec3 tlo = glm::min(glm::min(corners_[3 * t], corners_[3 * t + 1]), corners_[3 * t + 2]);
       const glm::dvec3 thi = glm::max(glm::max(corners_[3 * t], corners_[3 * t + 1]), corners_[3 * t + 2]);
-      for (int k = cell_of(tlo.z, 2); k <= cell_of(thi.z, 2); ++k)
-        for (int j = cell_of(tlo.y, 1); j <= cell_of(thi.y, 1); ++j)
-          for (int i = cell_of(tlo.x, 0); i <= cell_of(thi.x, 0); ++i) {
-            const std::size_t c = (static_cast<std::size_t>(k) * static_cast<std::size_t>(n_[1]) +
-                                   static_cast<std::size_t>(j)) *
-                                      static_cast<std::size_t>(n_[0]) +
-                                  static_cast<std::size_t>(i);
+      for (int k = cell_coord(tlo.z, 2); k <= cell_coord(thi.z, 2); ++k)
+        for (int j = cell_coord(tlo.y, 1); j <= cell_coord(thi.y, 1); ++j)
+          for (int i = cell_coord(tlo.x, 0); i <= cell_coord(thi.x, 0); ++i) {
+            const std::size_t c = cell_index(i, j, k);
             if (pass == 0) {
               ++start_[c + 1];
             } else {
@@ -272,15 +266,17 @@ SurfaceDistance::SurfaceDistance(const MeshData& to) {
   }
 }
 
+int SurfaceDistance::cell_coord(double x, int axis) const {
+  return std::clamp(static_cast<int>(std::floor((x - origin_[axis]) / cell_)), 0, n_[axis] - 1);
+}
+
 double SurfaceDistance::distance(const glm::dvec3& p) const {
   if (corners_.empty()) return std::numeric_limits<double>::infinity();
   if (++query_ == 0) {  // the stamp wrapped: forget every old one
     std::fill(stamp_.begin(), stamp_.end(), 0);
     query_ = 1;
   }
-  int home[3];
-  for (int a = 0; a < 3; ++a)
-    home[a] = std::clamp(static_cast<int>(std::floor((p[a] - origin_[a]) / cell_)), 0, n_[a] - 1);
+  const int home[3] = {cell_coord(p.x, 0), cell_coord(p.y, 1), cell_coord(p.z, 2)};
   double best2 = std::numeric_limits<double>::infinity();
   const int max_ring = std::max({n_[0], n_[1], n_[2]});
   for (int r = 0; r <= max_ring; ++r) {
@@ -292,10 +288,7 @@ double SurfaceDistance::distance(const glm::dvec3& p) const {
         const bool shell = std::abs(k - home[2]) == r || std::abs(j - home[1]) == r;
         for (int i = home[0] - r; i <= home[0] + r; i += (shell || r == 0) ? 1 : 2 * r) {
           if (i < 0 || i >= n_[0]) continue;
-          const std::size_t c =
-              (static_cast<std::size_t>(k) * static_cast<std::size_t>(n_[1]) + static_cast<std::size_t>(j)) *
-                  static_cast<std::size_t>(n_[0]) +
-              static_cast<std::size_t>(i);
+          const std::size_t c = cell_index(i, j, k);
           for (std::uint32_t q = start_[c]; q < start_[c + 1]; ++q) {
             const std::uint32_t t = items_[q];
             if (stamp_[t] == query_) continue;

@@ -40,6 +40,12 @@ class SurfaceDistance {
   double distance(const glm::dvec3& p) const;
 
  private:
+  int cell_coord(double x, int axis) const;  // clamped to the grid
+  std::size_t cell_index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k) * static_cast<std::size_t>(n_[1]) + static_cast<std::size_t>(j)) *
+               static_cast<std::size_t>(n_[0]) +
+           static_cast<std::size_t>(i);
+  }
   std::vector<glm::dvec3> corners_;  // three per triangle
   glm::dvec3 origin_{0.0};
   double cell_ = 1.0;

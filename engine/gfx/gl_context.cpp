@@ -174,18 +174,16 @@ bool GlContext::init_common(std::string& error) {
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   renderer_ = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   version_ = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-  {
-    glCreateRenderbuffers(1, &color_rb_);
-    glNamedRenderbufferStorage(color_rb_, GL_RGBA8, width_, height_);
-    glCreateRenderbuffers(1, &depth_rb_);
-    glNamedRenderbufferStorage(depth_rb_, GL_DEPTH_COMPONENT32F, width_, height_);
-    glCreateFramebuffers(1, &fbo_);
-    glNamedFramebufferRenderbuffer(fbo_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb_);
-    glNamedFramebufferRenderbuffer(fbo_, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
-    if (glCheckNamedFramebufferStatus(fbo_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      error = "the off-screen framebuffer is incomplete";
-      return false;
-    }
+  glCreateRenderbuffers(1, &color_rb_);
+  glNamedRenderbufferStorage(color_rb_, GL_RGBA8, width_, height_);
+  glCreateRenderbuffers(1, &depth_rb_);
+  glNamedRenderbufferStorage(depth_rb_, GL_DEPTH_COMPONENT32F, width_, height_);
+  glCreateFramebuffers(1, &fbo_);
+  glNamedFramebufferRenderbuffer(fbo_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb_);
+  glNamedFramebufferRenderbuffer(fbo_, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
+  if (glCheckNamedFramebufferStatus(fbo_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    error = "the off-screen framebuffer is incomplete";
+    return false;
   }
   bind_target();
   return true;

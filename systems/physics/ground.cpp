@@ -47,12 +47,11 @@ bool RoadGround::surface(double x, double y, double z, glm::dvec3& point, glm::d
   road::RoadFrame f;
   bool on = false;
   const double mx = in.x - near.x, my = in.y - near.y;
-  if (near.road && mx * mx + my * my < near.clear * near.clear) {
+  if (mx * mx + my * my < near.clear * near.clear) {
     on = locator_->reproject(near.at, in.x, in.y, in.z, rc, f);
   } else {
     double clear = 0;
     on = locator_->project(in.x, in.y, in.z, rc, f, clear);
-    near.road = on && clear > 0;
     near.x = in.x;
     near.y = in.y;
     near.clear = clear;

@@ -66,9 +66,10 @@ class RoadGround final : public Ground {
  private:
   // Where the first of a ray's queries landed on a road, for the next ones.
   struct Near {
-    bool road = false;
     double x = 0, y = 0;  // the query's inertial point
-    double clear = 0;     // how far it may move with the same candidate road (RoadLocator::project)
+    // How far it may move with the same candidate road (RoadLocator::project): positive only when that
+    // query found a road, so 0 also means "no road to re-project from".
+    double clear = 0;
     road::RoadCoord at;
   };
   // Surface point, normal and μ under engine (x, z) near height y; false off every surface.

@@ -18,7 +18,6 @@
 #include "physics/barriers.hpp"
 #include "physics/car.hpp"
 #include "physics/collision.hpp"
-#include "physics/guardrails.hpp"
 
 namespace cw::ecs {
 class World;

@@ -156,6 +156,25 @@ RefPoint eval_spiral(double x, double y, double hdg, double k0, double k1, doubl
 }
 
 void Geometry::prepare() {
+  prepared = true;
+  cos_hdg = std::cos(hdg);
+  sin_hdg = std::sin(hdg);
+  // As eval_spiral: c = (k1 − k0)/length, σ0 = k0/c, a = √(π/|c|), u0 = σ0/a, θ* = hdg − k0²/(2c).
+  sp_c = length > 0 ? (k1 - k0) / length : 0.0;
+  spiral_ready = false;
+  if (kind == GeometryKind::spiral && sp_c != 0) {
+    sp_sigma0 = k0 / sp_c;
+    sp_a = std::sqrt(std::numbers::pi / std::abs(sp_c));
+    sp_u0 = sp_sigma0 / sp_a;
+    const double theta_star = hdg - k0 * k0 / (2.0 * sp_c);
+    sp_sign = sp_c > 0 ? 1.0 : -1.0;
+    sp_ct = std::cos(theta_star);
+    sp_st = std::sin(theta_star);
+    const Fresnel f0 = fresnel(sp_u0);
+    sp_f0c = f0.c;
+    sp_f0s = f0.s;
+    spiral_ready = std::isfinite(sp_u0) && std::isfinite(sp_a);
+  }
   table_p.clear();
   table_len.clear();
   if (kind != GeometryKind::poly3 && kind != GeometryKind::param_poly3) return;
@@ -174,10 +193,22 @@ RefPoint Geometry::eval(double ds) const {
   ds = std::clamp(ds, 0.0, length);
   switch (kind) {
     case GeometryKind::line:
+      if (prepared) return {x + ds * cos_hdg, y + ds * sin_hdg, hdg, 0.0};
       return {x + ds * std::cos(hdg), y + ds * std::sin(hdg), hdg, 0.0};
     case GeometryKind::arc:
       return eval_arc(x, y, hdg, k0, ds);
     case GeometryKind::spiral:
+      if (spiral_ready) {
+        // eval_spiral's Fresnel branch with the constants from prepare(); its other branches as they are.
+        const double u1 = (sp_sigma0 + ds) / sp_a;
+        if (!(std::abs(sp_c) * ds * ds * ds < 1e-12) && !(std::max(std::abs(sp_u0), std::abs(u1)) > 100.0)) {
+          const Fresnel f1 = fresnel(u1);
+          const double dc = f1.c - sp_f0c, dsn = f1.s - sp_f0s;
+          return {x + sp_a * (sp_ct * dc - sp_sign * sp_st * dsn),
+                  y + sp_a * (sp_st * dc + sp_sign * sp_ct * dsn), hdg + k0 * ds + 0.5 * sp_c * ds * ds,
+                  k0 + sp_c * ds};
+        }
+      }
       return eval_spiral(x, y, hdg, k0, k1, length, ds);
     case GeometryKind::poly3:
     case GeometryKind::param_poly3: {

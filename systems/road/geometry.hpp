@@ -42,6 +42,15 @@ struct Geometry {
   // Filled by prepare() for poly3 and paramPoly3: p at the panel boundaries and the cumulative arc length.
   double p_end = 0;
   std::vector<double> table_p, table_len;
+  // Filled by prepare(), what eval() needs that does not depend on ds: the start direction, and for a
+  // spiral with a nonzero curvature rate eval_spiral's constants (c, σ0, a, u0, the sign of c, cos and
+  // sin of θ* and the start Fresnel integrals), so eval() gives eval_spiral's result bit for bit.
+  // A Geometry that was never prepared computes them on every call.
+  bool prepared = false;
+  double cos_hdg = 1, sin_hdg = 0;
+  bool spiral_ready = false;
+  double sp_c = 0, sp_sigma0 = 0, sp_a = 0, sp_u0 = 0, sp_sign = 1, sp_ct = 1, sp_st = 0, sp_f0c = 0,
+         sp_f0s = 0;
 
   // Must be called once after the fields above are set (the parser and the generator do).
   void prepare();

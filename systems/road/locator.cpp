@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
-#include "road/fresnel.hpp"
 #include "road/query.hpp"
 
 namespace cw::road {
@@ -35,32 +33,6 @@ RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double marg
   struct Box {
     double x0, y0, x1, y1;
   };
-  geometry_start_.reserve(net.roads.size() + 1);
-  for (const Road& r : net.roads) {
-    geometry_start_.push_back(geometry_const_.size());
-    for (const Geometry& g : r.geometry) {
-      GeometryConst k;
-      k.cos_hdg = std::cos(g.hdg);
-      k.sin_hdg = std::sin(g.hdg);
-      // As eval_spiral: c = (k1 − k0)/length, σ0 = k0/c, a = √(π/|c|), u0 = σ0/a, θ* = hdg − k0²/(2c).
-      k.c = g.length > 0 ? (g.k1 - g.k0) / g.length : 0.0;
-      if (g.kind == GeometryKind::spiral && k.c != 0) {
-        k.sigma0 = g.k0 / k.c;
-        k.a = std::sqrt(std::numbers::pi / std::abs(k.c));
-        k.u0 = k.sigma0 / k.a;
-        const double theta_star = g.hdg - g.k0 * g.k0 / (2.0 * k.c);
-        k.sign = k.c > 0 ? 1.0 : -1.0;
-        k.ct = std::cos(theta_star);
-        k.st = std::sin(theta_star);
-        const Fresnel f0 = fresnel(k.u0);
-        k.f0c = f0.c;
-        k.f0s = f0.s;
-        k.spiral = std::isfinite(k.u0) && std::isfinite(k.a);
-      }
-      geometry_const_.push_back(k);
-    }
-  }
-  geometry_start_.push_back(geometry_const_.size());
   std::vector<Box> boxes;
   double bx0 = std::numeric_limits<double>::max(), by0 = bx0, bx1 = -bx0, by1 = -bx0;
   for (std::size_t ri = 0; ri < net.roads.size(); ++ri) {
@@ -160,27 +132,7 @@ RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double marg
 }
 
 RefPoint RoadLocator::reference(int road, double s) const {
-  const Road& r = net_->roads[static_cast<std::size_t>(road)];
-  if (r.geometry.empty()) return {};
-  const std::size_t gi = geometry_at(r, s);
-  const Geometry& g = r.geometry[gi];
-  const GeometryConst& k = geometry_const_[geometry_start_[static_cast<std::size_t>(road)] + gi];
-  // Geometry::eval and eval_spiral with the constants looked up; every other case is Geometry::eval.
-  const double ds = std::clamp(s - g.s, 0.0, g.length);
-  if (g.kind == GeometryKind::line) return {g.x + ds * k.cos_hdg, g.y + ds * k.sin_hdg, g.hdg, 0.0};
-  if (g.kind == GeometryKind::spiral && k.spiral) {
-    const double c = k.c;
-    const double hdg_end = g.hdg + g.k0 * ds + 0.5 * c * ds * ds;
-    const double kk = g.k0 + c * ds;
-    const double u1 = (k.sigma0 + ds) / k.a;
-    if (!(std::abs(c) * ds * ds * ds < 1e-12) && !(std::max(std::abs(k.u0), std::abs(u1)) > 100.0)) {
-      const Fresnel f1 = fresnel(u1);
-      const double dc = f1.c - k.f0c, dsn = f1.s - k.f0s;
-      return {g.x + k.a * (k.ct * dc - k.sign * k.st * dsn), g.y + k.a * (k.st * dc + k.sign * k.ct * dsn),
-              hdg_end, kk};
-    }
-  }
-  return g.eval(s - g.s);
+  return reference_at(net_->roads[static_cast<std::size_t>(road)], s);
 }
 
 void RoadLocator::refine(int road, double s, double x, double y, const double* z, RoadCoord& c,

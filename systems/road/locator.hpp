@@ -57,8 +57,8 @@ class RoadLocator {
   // Newton on road `near.road` from `near.s` for (x, y, z), accepted on the same terms as project().
   bool reproject(const RoadCoord& near, double x, double y, double z, RoadCoord& out, RoadFrame& frame) const;
 
-  // reference_at(road, s) bit for bit, with each geometry's constants (a spiral's start Fresnel integrals,
-  // a line's direction) computed once at construction.
+  // reference_at(road, s): each geometry's constants (a spiral's start Fresnel integrals, a line's
+  // direction) come from Geometry::prepare().
   RefPoint reference(int road, double s) const;
 
   double cell_size() const { return cell_; }
@@ -73,12 +73,6 @@ class RoadLocator {
     double reach, reach2;  // the road's lateral extent over the chord plus the margin (m), and its square
     int road;
   };
-  // Per geometry, what does not depend on ds (geometry.cpp's eval_spiral, term for term).
-  struct GeometryConst {
-    double cos_hdg = 1, sin_hdg = 0;  // line
-    bool spiral = false;              // a spiral with a nonzero curvature rate
-    double c = 0, sigma0 = 0, a = 0, u0 = 0, sign = 1, ct = 1, st = 0, f0c = 0, f0s = 0;
-  };
   bool query(double x, double y, const double* z, RoadCoord& out, RoadFrame* frame, double* clear) const;
   void refine(int road, double s_start, double x, double y, const double* z, RoadCoord& c,
               RoadFrame* frame) const;
@@ -91,8 +85,6 @@ class RoadLocator {
   std::vector<Chord> chords_;
   std::vector<std::uint32_t> cell_start_;  // CSR: chords of cell i are cell_chords_[cell_start_[i] .. [i+1])
   std::vector<std::uint32_t> cell_chords_;
-  std::vector<std::size_t> geometry_start_;  // road i's geometries are geometry_const_[geometry_start_[i] ..]
-  std::vector<GeometryConst> geometry_const_;
 };
 
 // The lane under a point of the engine frame (y up): the lane of the road the locator projects it onto

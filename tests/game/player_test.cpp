@@ -23,14 +23,14 @@ class Player : public test::GlTest {
  protected:
   Player() : GlTest(160, 90) {}
 
-  std::unique_ptr<game::RoadScene> make(const char* scene_name, double speed_kmh = 0.0,
-                                        double density = 0.0) {
+  std::unique_ptr<game::RoadScene> make(const char* scene_name, double speed_kmh = 0.0, double density = 0.0,
+                                        const char* vehicle = "sedan") {
     game::SceneDesc desc;
     std::string error;
     EXPECT_TRUE(game::resolve_scene(scene_name, desc, error)) << error;
     desc.cars_per_km_per_lane = density;  // 0: an empty road, the car's motion is its own
     game::RoadSceneOptions o;
-    o.player_vehicle = "sedan";
+    o.player_vehicle = vehicle;
     o.ego_speed_kmh = speed_kmh;
     auto s = game::RoadScene::create(*gl_, desc, o, error);
     EXPECT_NE(s, nullptr) << error;
@@ -168,15 +168,8 @@ TEST_F(Player, hitting_an_ai_car_hands_it_to_physics_and_back_and_resets_the_pla
 // The truck is a shipped vehicle too (assets/vehicles/truck.json): 7.5 t, so it accelerates more slowly
 // than the sedan, and it stops under full brake.
 TEST_F(Player, the_truck_drives_and_stops) {
-  game::SceneDesc desc;
-  std::string error;
-  ASSERT_TRUE(game::resolve_scene("highway", desc, error)) << error;
-  desc.cars_per_km_per_lane = 0.0;
-  game::RoadSceneOptions o;
-  o.player_vehicle = "truck";
-  o.ego_speed_kmh = 0.0;
-  auto s = game::RoadScene::create(*gl_, desc, o, error);
-  ASSERT_NE(s, nullptr) << error;
+  auto s = make("highway", 0.0, 0.0, "truck");
+  ASSERT_NE(s, nullptr);
   game::PlayerControls c;
   c.throttle = 1.0;
   for (int k = 0; k < 200; ++k) {  // 10 s

@@ -217,6 +217,35 @@ glm::dvec3 near_road(const RoadNetwork& net, std::mt19937& rng) {
 
 }  // namespace
 
+// Geometry::prepare()'s constants (a line's direction, a spiral's Fresnel start values) change no bit of
+// eval(): a prepared geometry matches a copy that computes everything per call, on every geometry the
+// files hold, ends included.
+TEST(Projection, prepared_geometry_constants_change_no_bit_of_eval) {
+  std::mt19937 rng(22);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int spirals = 0;
+  for (const auto& [name, net] : all_networks()) {
+    for (const Road& r : net.roads) {
+      for (const Geometry& g : r.geometry) {
+        ASSERT_TRUE(g.prepared) << name << " road " << r.id;
+        Geometry plain = g;
+        plain.prepared = false;
+        plain.spiral_ready = false;
+        spirals += g.kind == GeometryKind::spiral;
+        for (int i = 0; i < 60; ++i) {
+          const double ds = i == 0 ? 0.0 : i == 1 ? g.length : unit(rng) * g.length;
+          const RefPoint a = g.eval(ds), b = plain.eval(ds);
+          ASSERT_EQ(a.x, b.x) << name << " road " << r.id << " ds=" << ds;
+          ASSERT_EQ(a.y, b.y) << name << " road " << r.id << " ds=" << ds;
+          ASSERT_EQ(a.hdg, b.hdg) << name << " road " << r.id << " ds=" << ds;
+          ASSERT_EQ(a.curvature, b.curvature) << name << " road " << r.id << " ds=" << ds;
+        }
+      }
+    }
+  }
+  EXPECT_GT(spirals, 0);  // the files do hold spirals
+}
+
 // The locator's own reference-line evaluation (constants per geometry) is reference_at's, bit for bit, on
 // every geometry kind the files hold (line, arc, spiral, poly3, paramPoly3), ends included.
 TEST(Projection, the_locators_reference_line_is_reference_at_bit_for_bit) {
