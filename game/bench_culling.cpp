@@ -16,6 +16,7 @@
 
 #include "gfx/gl_context.hpp"
 #include "input/recording.hpp"
+#include "render/renderer.hpp"
 #include "replay.hpp"
 #include "road_scene.hpp"
 #include "visibility/culler.hpp"
@@ -42,6 +43,7 @@ options:
   --lookahead on|off    adaptive look-ahead distance culling (default on)
   --budget MS           adaptive: also hold this frame budget with the controller (default: off)
   --truth-every K       ground truth on every K-th frame (default 4; 1 = every frame)
+  --shading MODE        vertex (default) or pixel: where lighting is evaluated ('clearway --help')
   --replay FILE         drive a recording ('clearway play --record FILE') instead of the autopilot: its
                         scene, vehicle, seed and inputs; --speeds does not apply, each run reports the
                         drive's mean speed, and --frames is capped at the recording's length
@@ -72,6 +74,7 @@ struct Options {
   std::string replay;
   std::string out = "bench_out/culling";
   bool plots = true;
+  render::Shading shading = render::Shading::per_vertex;
 };
 
 struct Run {
@@ -177,6 +180,9 @@ Options parse(const std::vector<std::string>& args) {
       o.replay = value();
     } else if (a == "--out") {
       o.out = value();
+    } else if (a == "--shading") {
+      const std::string v = value();
+      if (!render::parse_shading(v, o.shading)) fail("--shading: expected vertex or pixel, got '" + v + "'");
     } else if (a == "--no-plots") {
       o.plots = false;
     } else {
@@ -284,6 +290,7 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
   j["truth_every"] = o.truth_every;
   j["seed"] = o.seed >= 0 ? static_cast<std::int64_t>(o.seed) : static_cast<std::int64_t>(desc.traffic_seed);
   j["gl_renderer"] = gl_renderer;
+  j["shading"] = render::to_string(o.shading);
   j["runs"] = nlohmann::json::array();
   std::ofstream csv(fs::path(o.out) / "frames.csv");
   csv << "run,algorithm,threshold_level,lookahead,budget_ms,speed_kmh,frame,frame_ms,cull_ms,wait_ms,depth_"
@@ -553,8 +560,10 @@ int bench_culling_main(const std::vector<std::string>& args) {
     std::fprintf(stderr, "clearway bench culling: %s\n", error.c_str());
     return 1;
   }
-  std::printf("bench culling: scene %s, %dx%d, %d frames (+%d warm-up) per run, GL renderer: %s\n",
-              desc.name.c_str(), o.width, o.height, o.frames, o.warmup, gl->renderer().c_str());
+  std::printf(
+      "bench culling: scene %s, %dx%d, %d frames (+%d warm-up) per run, %s lighting, GL renderer: %s\n",
+      desc.name.c_str(), o.width, o.height, o.frames, o.warmup, render::to_string(o.shading),
+      gl->renderer().c_str());
 
   std::vector<Run> plan;
   for (double speed : o.speeds) {
@@ -585,6 +594,7 @@ int bench_culling_main(const std::vector<std::string>& args) {
       std::fprintf(stderr, "\nclearway bench culling: %s\n", error.c_str());
       return 1;
     }
+    scene->set_shading(o.shading);
     DriveReplayer replayer;
     if (!recording.steps.empty()) replayer.attach(*scene, recording);
     double speed_sum = 0.0;

@@ -24,6 +24,7 @@
 #include "gfx/gl_context.hpp"
 #include "gfx/image_io.hpp"
 #include "platform/malloc_tuning.hpp"
+#include "render/renderer.hpp"
 
 namespace {
 
@@ -63,6 +64,8 @@ options:
   --camera NAME       driver (the default headless), chase (play's default), bumper, free or culling (the
                       top-down culling view: frustum, look-ahead, hierarchy nodes by state, culled cars)
   --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default), chc++, adaptive or oracle
+  --shading MODE      vertex (default) or pixel: where the sun's Lambert term is evaluated; per vertex is
+                      exact on flat faces and about 20 % faster on llvmpipe, per pixel is the reference
   --screenshot FILE   save the last frame as PNG (default headless: DIR/smoke.png; a window needs --frames)
   --screenshot-at K   also save frame K (0-based) as DIR/frame_K.png
   --print-schedule    print the system pipeline with per-system timings at exit
@@ -93,6 +96,7 @@ struct Options {
   bool hud = true;
   long seconds = -1;  // demo: drive this long, writing a frame every second
   cw::visibility::Algorithm algorithm = cw::visibility::Algorithm::chc;
+  cw::render::Shading shading = cw::render::Shading::per_vertex;
 };
 
 [[noreturn]] void usage_error(const std::string& msg) {
@@ -178,6 +182,10 @@ Options parse(int argc, char** argv) {
                     v + "'");
       }
       o.algorithm_given = true;
+    } else if (a == "--shading") {
+      const char* v = value("--shading");
+      if (!cw::render::parse_shading(v, o.shading))
+        usage_error(std::string("--shading: expected vertex or pixel, got '") + v + "'");
     } else if (a == "--camera") {
       o.camera = value("--camera");
       cw::game::CameraMode mode{};
@@ -362,6 +370,7 @@ int main(int argc, char** argv) {
     po.record = opt.record;
     po.setup = setup;
     po.algorithm = opt.algorithm;
+    po.pixel_lighting = opt.shading == cw::render::Shading::per_pixel;
     po.settings = settings;
     po.settings_path = settings_path;
     return cw::game::run_play(*gl, po);
@@ -375,11 +384,13 @@ int main(int argc, char** argv) {
     demo.seed = opt.seed;
     demo.cars = static_cast<std::uint32_t>(opt.cars);
     demo.algorithm = opt.algorithm;
+    demo.pixel_lighting = opt.shading == cw::render::Shading::per_pixel;
     demo_scene = cw::game::DemoScene::create(*gl, demo, error);
   } else {
     // Headless runs and `demo` use the autopilot; a replay drives what was recorded.
     if (opt.command != "replay") setup.vehicle.clear();
     road_scene = cw::game::build_scene(*gl, setup, opt.algorithm, error);
+    if (road_scene) road_scene->set_shading(opt.shading);
   }
   if (!demo_scene && !road_scene) {
     std::fprintf(stderr, "clearway: %s\n", error.c_str());

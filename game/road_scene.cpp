@@ -1155,6 +1155,9 @@ void RoadScene::set_player_controls(const PlayerControls& c) {
 void RoadScene::set_lod(bool on) {
   impl_->renderer.set_lod_enabled(on);
 }
+void RoadScene::set_shading(render::Shading s) {
+  impl_->renderer.set_shading(s);
+}
 std::uint64_t RoadScene::state_hash() const {
   const ecs::World& w = impl_->world;
   return w.state_hash<scene::Transform>() - w.state_hash_term<scene::Transform>(impl_->camera);

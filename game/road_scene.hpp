@@ -22,6 +22,9 @@ class World;
 namespace cw::gfx {
 class GlContext;
 }
+namespace cw::render {
+enum class Shading : std::uint8_t;  // render/renderer.hpp
+}
 namespace cw::visibility {
 struct CullStats;
 struct CullParams;
@@ -155,6 +158,8 @@ class RoadScene {
 
   // Level of detail for vehicles (on by default).
   void set_lod(bool on);
+  // Where lighting is evaluated (render::Shading; per vertex by default).
+  void set_shading(render::Shading s);
   // A hash of the simulation's state: every entity's pose (scene::Transform) but the camera's, which
   // follows frames rather than steps. Equal drives give equal hashes after equal steps, however their
   // frames were sliced (record and replay compare it).

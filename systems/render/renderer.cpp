@@ -20,34 +20,68 @@ extern const char* const ids_frag;
 namespace cw::render {
 
 Renderer::~Renderer() {
-  device_.destroy(shade_);
+  for (ShadeProgram& p : shade_) device_.destroy(p.program);
   device_.destroy(ids_);
   device_.destroy(instances_);
 }
 
-bool Renderer::init(std::string& error) {
-  shade_ = device_.create_program("scene", embedded::scene_vert, embedded::scene_frag);
-  if (!shade_.valid()) {
-    error = device_.last_error();
+const char* to_string(Shading s) {
+  return s == Shading::per_pixel ? "pixel" : "vertex";
+}
+
+bool parse_shading(const std::string& text, Shading& out) {
+  if (text == "vertex") {
+    out = Shading::per_vertex;
+  } else if (text == "pixel") {
+    out = Shading::per_pixel;
+  } else {
     return false;
+  }
+  return true;
+}
+
+namespace {
+
+// `src` with `#define name` after its #version line (GLSL requires #version first).
+std::string with_define(const char* src, const char* name) {
+  std::string s(src);
+  const std::size_t eol = s.find('\n');
+  const std::size_t at = eol == std::string::npos ? s.size() : eol + 1;
+  return s.insert(at, std::string("#define ") + name + "\n");
+}
+
+}  // namespace
+
+bool Renderer::init(std::string& error) {
+  const std::string pixel_vert = with_define(embedded::scene_vert, "CW_PIXEL_LIGHTING");
+  const std::string pixel_frag = with_define(embedded::scene_frag, "CW_PIXEL_LIGHTING");
+  shade_[static_cast<int>(Shading::per_vertex)].program =
+      device_.create_program("scene", embedded::scene_vert, embedded::scene_frag);
+  shade_[static_cast<int>(Shading::per_pixel)].program =
+      device_.create_program("scene (per-pixel lighting)", pixel_vert.c_str(), pixel_frag.c_str());
+  for (ShadeProgram& p : shade_) {
+    if (!p.program.valid()) {
+      error = device_.last_error();
+      return false;
+    }
+    p.loc.view_proj = device_.uniform(p.program, "u_view_proj");
+    p.loc.base_colour = device_.uniform(p.program, "u_base_colour");
+    p.loc.has_texture = device_.uniform(p.program, "u_has_texture");
+    p.loc.texture = device_.uniform(p.program, "u_texture");
+    p.loc.sun_dir = device_.uniform(p.program, "u_sun_dir");
+    p.loc.sun_colour = device_.uniform(p.program, "u_sun_colour");
+    p.loc.ambient = device_.uniform(p.program, "u_ambient");
+    p.loc.sky = device_.uniform(p.program, "u_sky");
+    p.loc.fog_density = device_.uniform(p.program, "u_fog_density");
+    p.loc.tinted = device_.uniform(p.program, "u_tinted");
+    device_.set_uniform(p.program, p.loc.texture, 0);
   }
   ids_ = device_.create_program("ids", embedded::scene_vert, embedded::ids_frag);
   if (!ids_.valid()) {
     error = device_.last_error();
     return false;
   }
-  loc_.view_proj = device_.uniform(shade_, "u_view_proj");
-  loc_.base_colour = device_.uniform(shade_, "u_base_colour");
-  loc_.has_texture = device_.uniform(shade_, "u_has_texture");
-  loc_.texture = device_.uniform(shade_, "u_texture");
-  loc_.sun_dir = device_.uniform(shade_, "u_sun_dir");
-  loc_.sun_colour = device_.uniform(shade_, "u_sun_colour");
-  loc_.ambient = device_.uniform(shade_, "u_ambient");
-  loc_.sky = device_.uniform(shade_, "u_sky");
-  loc_.fog_density = device_.uniform(shade_, "u_fog_density");
-  loc_.tinted = device_.uniform(shade_, "u_tinted");
   ids_view_proj_ = device_.uniform(ids_, "u_view_proj");
-  device_.set_uniform(shade_, loc_.texture, 0);
   instances_ = device_.create_buffer(64 * sizeof(gfx::Instance), nullptr, true);
   materials_.push_back(Material{});                             // material 0: plain white
   models_.push_back(RenderModel{{{}}, math::Aabb{}, {0}, {}});  // model 0: nothing
@@ -200,16 +234,17 @@ void Renderer::begin_frame(const CameraView&) {
 }
 
 void Renderer::set_shading_uniforms(const CameraView& view) {
+  const ShadeProgram& p = shade();
   device_.set_state(true, true, true, true);
-  device_.use_program(shade_);
-  device_.set_uniform(shade_, loc_.view_proj, view.view_proj);
-  device_.set_uniform(shade_, loc_.sun_dir, glm::normalize(lighting_.sun_direction));
-  device_.set_uniform(shade_, loc_.sun_colour, lighting_.sun_colour);
-  device_.set_uniform(shade_, loc_.ambient, lighting_.ambient);
-  device_.set_uniform(shade_, loc_.sky, lighting_.sky);
+  device_.use_program(p.program);
+  device_.set_uniform(p.program, p.loc.view_proj, view.view_proj);
+  device_.set_uniform(p.program, p.loc.sun_dir, glm::normalize(lighting_.sun_direction));
+  device_.set_uniform(p.program, p.loc.sun_colour, lighting_.sun_colour);
+  device_.set_uniform(p.program, p.loc.ambient, lighting_.ambient);
+  device_.set_uniform(p.program, p.loc.sky, lighting_.sky);
   // rho = sqrt(ln 255) / d puts the 1/255 point of exp(-(rho d)^2) at the fog distance.
   const double d = lighting_.fog_distance_m;
-  device_.set_uniform(shade_, loc_.fog_density,
+  device_.set_uniform(p.program, p.loc.fog_density,
                       d > 0.0 ? static_cast<float>(std::sqrt(std::log(255.0)) / d) : 0.0f);
 }
 
@@ -269,10 +304,11 @@ RenderStats Renderer::submit(bool ids) {
     const Item& first = items_[begin];
     if (!ids && first.material != bound_material) {
       const Material& m = materials_[first.material];
-      device_.set_uniform(shade_, loc_.base_colour, m.base_colour);
+      const ShadeProgram& p = shade();
+      device_.set_uniform(p.program, p.loc.base_colour, m.base_colour);
       const bool textured = device_.bind_texture(0, m.texture);
-      device_.set_uniform(shade_, loc_.has_texture, textured ? 1 : 0);
-      device_.set_uniform(shade_, loc_.tinted, m.tinted ? 1.0f : 0.0f);
+      device_.set_uniform(p.program, p.loc.has_texture, textured ? 1 : 0);
+      device_.set_uniform(p.program, p.loc.tinted, m.tinted ? 1.0f : 0.0f);
       bound_material = first.material;
     }
     const auto count = static_cast<std::uint32_t>(end - begin);

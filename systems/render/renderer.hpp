@@ -59,6 +59,15 @@ struct RenderModel {
   std::vector<float> lod_error_m;
 };
 
+// Where the Lambert term is evaluated (assets/shaders/scene.vert). Fog is per fragment in both.
+enum class Shading : std::uint8_t {
+  per_vertex,  // Gouraud: exact on flat faces; the default, and about 20 % faster on llvmpipe
+  per_pixel,   // the reference: lighting from the interpolated normal at every fragment
+};
+const char* to_string(Shading s);
+// Parses "vertex" or "pixel"; false for anything else.
+bool parse_shading(const std::string& text, Shading& out);
+
 struct Lighting {
   glm::vec3 sky{0.62f, 0.75f, 0.90f};            // clear colour and fog colour
   glm::vec3 sun_direction{0.35f, 0.85f, 0.40f};  // towards the sun; normalised on use
@@ -116,6 +125,9 @@ class Renderer {
   // What the latest render() drew.
   const RenderStats& last_stats() const { return last_stats_; }
   Lighting& lighting() { return lighting_; }
+  // Both variants are built by init(); switching costs nothing.
+  void set_shading(Shading s) { shading_ = s; }
+  Shading shading() const { return shading_; }
 
   // The view of the world's active camera (Camera + ActiveCamera + scene::Transform) for a target of
   // width × height px. False when the world has no active camera.
@@ -162,7 +174,19 @@ class Renderer {
   RenderStats submit(bool ids);
 
   gfx::Device& device_;
-  gfx::ProgramId shade_, ids_;
+  struct ShadeLocations {
+    int view_proj = -1, base_colour = -1, has_texture = -1, texture = -1, sun_dir = -1, sun_colour = -1,
+        ambient = -1, sky = -1, fog_density = -1, tinted = -1;
+  };
+  struct ShadeProgram {
+    gfx::ProgramId program;
+    ShadeLocations loc;
+  };
+  const ShadeProgram& shade() const { return shade_[static_cast<int>(shading_)]; }
+
+  gfx::ProgramId ids_;
+  ShadeProgram shade_[2];  // by Shading
+  Shading shading_ = Shading::per_vertex;
   gfx::BufferId instances_;
   std::vector<Material> materials_;
   std::vector<RenderModel> models_;
@@ -174,10 +198,6 @@ class Renderer {
   std::vector<gfx::Instance> upload_;
   Lighting lighting_;
   RenderStats last_stats_;
-  struct {
-    int view_proj = -1, base_colour = -1, has_texture = -1, texture = -1, sun_dir = -1, sun_colour = -1,
-        ambient = -1, sky = -1, fog_density = -1, tinted = -1;
-  } loc_;
   int ids_view_proj_ = -1;
   std::vector<std::uint32_t> id_pixels_;
   bool lod_frozen_ = false;

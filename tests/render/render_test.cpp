@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <glm/gtc/quaternion.hpp>
 
@@ -74,11 +76,13 @@ void build_scene(ecs::World& w, gfx::Device& d, render::Renderer& r, glm::dvec3 
 
 class RenderTest : public test::GlTest {
  protected:
-  std::vector<std::uint8_t> render_scene(glm::dvec3 offset) {
+  std::vector<std::uint8_t> render_scene(glm::dvec3 offset,
+                                         render::Shading shading = render::Shading::per_vertex) {
     gfx::Device device;
     render::Renderer renderer(device);
     std::string error;
     EXPECT_TRUE(renderer.init(error)) << error;
+    renderer.set_shading(shading);
     g_renderer = &renderer;
     ecs::World w;
     build_scene(w, device, renderer, offset);
@@ -132,6 +136,78 @@ TEST_F(RenderTest, scene_100_km_from_the_origin_renders_the_same_image) {
   }
   // Camera-relative rendering subtracts in double: the float inputs to the GPU are identical.
   EXPECT_EQ(differing, 0u);
+}
+
+namespace {
+
+// The largest difference of any channel between two RGBA images, in 1/255 steps.
+int max_channel_difference(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  int worst = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  return worst;
+}
+
+}  // namespace
+
+TEST_F(RenderTest, per_vertex_lighting_equals_per_pixel_lighting_on_flat_faces) {
+  // Every face of the fixed scene is flat, so its normal is the same at all three vertices: the Lambert
+  // term is constant across each triangle and interpolating it (Gouraud) loses nothing. Only the float
+  // rounding of the interpolated normal may differ, which moves a channel by at most one step.
+  const std::vector<std::uint8_t> vertex = render_scene(glm::dvec3(0.0), render::Shading::per_vertex);
+  const std::vector<std::uint8_t> pixel = render_scene(glm::dvec3(0.0), render::Shading::per_pixel);
+  ASSERT_EQ(vertex.size(), pixel.size());
+  EXPECT_LE(max_channel_difference(vertex, pixel), 1);
+}
+
+TEST_F(RenderTest, per_vertex_lighting_of_a_sphere_stays_within_the_gouraud_bound) {
+  // On a curved surface the two differ. With unit vertex normals n_i, c_i = n_i·l and the fragment's
+  // perspective-correct barycentrics b_i, per-pixel lighting is max(Σ b_i c_i / |Σ b_i n_i|, 0) and
+  // Gouraud is Σ b_i max(c_i, 0). If every pair of a triangle's normals is at most h apart,
+  // |Σ b_i n_i| ≥ cos h, so normalising changes the term by at most 1/cos h − 1; and the clamp changes
+  // it by min(Σ⁺, Σ⁻) ≤ (c_max − c_min)/4 ≤ h/4 (only where the triangle straddles the terminator).
+  // The colour is white × (ambient + sun · term), so the bound is sun · (1/cos h − 1 + h/4) plus one step
+  // of rounding in each image.
+  const assets::MeshData sphere = assets::make_uv_sphere(1.0f, 64, 32);
+  double h = 0.0;
+  for (std::size_t t = 0; t + 2 < sphere.indices.size(); t += 3) {
+    for (int a = 0; a < 3; ++a) {
+      const float* na = sphere.vertices[sphere.indices[t + a]].normal;
+      const float* nb = sphere.vertices[sphere.indices[t + (a + 1) % 3]].normal;
+      const double dot = static_cast<double>(na[0]) * nb[0] + static_cast<double>(na[1]) * nb[1] +
+                         static_cast<double>(na[2]) * nb[2];
+      h = std::max(h, std::acos(std::clamp(dot, -1.0, 1.0)));
+    }
+  }
+  ASSERT_GT(h, 0.05);  // a smooth-normal mesh
+  ASSERT_LT(h, 0.3);
+  std::vector<std::uint8_t> image[2];
+  float sun = 0.0f;
+  for (int k = 0; k < 2; ++k) {
+    gfx::Device device;
+    render::Renderer renderer(device);
+    std::string error;
+    ASSERT_TRUE(renderer.init(error)) << error;
+    renderer.set_shading(k == 0 ? render::Shading::per_vertex : render::Shading::per_pixel);
+    g_renderer = &renderer;
+    // The sun from the side, so the terminator crosses the visible half of the sphere.
+    renderer.lighting().sun_direction = glm::vec3(1.0f, 0.3f, 0.2f);
+    renderer.lighting().fog_distance_m = 0.0;
+    sun = std::max({renderer.lighting().sun_colour.r, renderer.lighting().sun_colour.g,
+                    renderer.lighting().sun_colour.b});
+    ecs::World w;
+    add_object(w, upload(device, sphere), 0, glm::dvec3(0.0, 0.0, -3.0));
+    add_camera(w, glm::dvec3(0.0), glm::quat(1, 0, 0, 0));
+    render::CameraView view;
+    ASSERT_TRUE(renderer.camera_view(w, gl_->width(), gl_->height(), view));
+    gl_->bind_target();
+    renderer.render(w, view);
+    image[k] = gl_->read_rgba();
+  }
+  const double bound = sun * (1.0 / std::cos(h) - 1.0 + h / 4.0);
+  const int allowed = static_cast<int>(std::floor(bound * 255.0)) + 1;
+  const int worst = max_channel_difference(image[0], image[1]);
+  EXPECT_LE(worst, allowed) << "h = " << h << " rad";
+  EXPECT_GT(worst, 0) << "the two shadings gave the same image: set_shading did not take effect";
 }
 
 TEST_F(RenderTest, instances_of_one_mesh_and_material_are_one_draw_call) {
