@@ -2,10 +2,9 @@
 // Daylight shading: a directional sun (Lambert), a sky-tinted ambient term, and exp² distance fog whose
 // density puts the fog distance where an object's contribution falls below 1/255 (so anything culled
 // beyond it cannot be seen: exp(-(rho d)^2) = 1/255  =>  rho = sqrt(ln 255) / d). The Lambert term is
-// per vertex unless CW_PIXEL_LIGHTING is defined (scene.vert says why).
+// per vertex unless CW_PIXEL_LIGHTING is defined (scene.vert says why); CW_TEXTURED multiplies in the
+// material's texture.
 in vec3 v_rel;
-in vec2 v_uv;
-flat in uint v_id;
 #ifdef CW_PIXEL_LIGHTING
 in vec3 v_normal;
 in vec4 v_colour;
@@ -18,8 +17,10 @@ uniform vec3 u_ambient;
 in vec3 v_lit;
 #endif
 
-uniform int u_has_texture;
+#ifdef CW_TEXTURED
+in vec2 v_uv;
 uniform sampler2D u_texture;
+#endif
 uniform vec3 u_sky;
 uniform float u_fog_density; // 1/m; 0 disables fog
 
@@ -28,13 +29,17 @@ out vec4 o_colour;
 void main() {
 #ifdef CW_PIXEL_LIGHTING
   vec4 base = u_base_colour * mix(vec4(1.0), v_colour, u_tinted);
-  if (u_has_texture != 0) base *= texture(u_texture, v_uv);
+#ifdef CW_TEXTURED
+  base *= texture(u_texture, v_uv);
+#endif
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 lit = base.rgb * (u_ambient + u_sun_colour * max(dot(n, u_sun_dir), 0.0));
 #else
   vec3 lit = v_lit;
-  if (u_has_texture != 0) lit *= texture(u_texture, v_uv).rgb;
+#ifdef CW_TEXTURED
+  lit *= texture(u_texture, v_uv).rgb;
+#endif
 #endif
   float d = length(v_rel);
   float fog = exp(-(u_fog_density * d) * (u_fog_density * d));

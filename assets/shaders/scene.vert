@@ -2,12 +2,13 @@
 // Camera-relative vertex transform: u_view_proj holds the camera's rotation and projection only, and the
 // instance matrix already has the camera position subtracted (in double, on the CPU).
 //
-// Two shading variants share this source (the renderer prepends the define): by default the Lambert
+// Four shading variants share this source (the renderer prepends the defines). By default the Lambert
 // term is evaluated here, per vertex (Gouraud), and only the lit colour reaches the rasteriser; with
 // CW_PIXEL_LIGHTING the normal and tint are interpolated and lighting runs per fragment. On a flat face
 // the normal is constant, so both give the same colour; they differ only across curved, smooth-normal
-// surfaces. Fewer interpolated values make every triangle's setup and every fragment cheaper on a
-// software rasteriser (llvmpipe: about 20 % of an oracle frame on the shipped scenes).
+// surfaces. CW_TEXTURED adds the texture coordinates, for textured materials only. Fewer interpolated
+// values make every triangle's setup and every fragment cheaper on a software rasteriser (llvmpipe:
+// about 20 % of an oracle frame on the shipped scenes).
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
@@ -26,8 +27,10 @@ uniform mat4 u_view_proj;
 invariant gl_Position;
 
 out vec3 v_rel;  // camera-relative position, m (fog is always per fragment: exp² is far from linear)
-out vec2 v_uv;
 flat out uint v_id;
+#ifdef CW_TEXTURED
+out vec2 v_uv;
+#endif
 #ifdef CW_PIXEL_LIGHTING
 out vec3 v_normal;
 out vec4 v_colour;
@@ -44,8 +47,10 @@ void main() {
   mat4 model = mat4(i_model0, i_model1, i_model2, i_model3);
   vec4 rel = model * vec4(a_position, 1.0);
   v_rel = rel.xyz;
-  v_uv = a_uv;
   v_id = i_id;
+#ifdef CW_TEXTURED
+  v_uv = a_uv;
+#endif
   vec3 normal = mat3(model) * a_normal;  // uniform scale only (scene::Transform)
 #ifdef CW_PIXEL_LIGHTING
   v_normal = normal;

@@ -20,7 +20,8 @@ extern const char* const ids_frag;
 namespace cw::render {
 
 Renderer::~Renderer() {
-  for (ShadeProgram& p : shade_) device_.destroy(p.program);
+  for (auto& by_texture : shade_)
+    for (ShadeProgram& p : by_texture) device_.destroy(p.program);
   device_.destroy(ids_);
   device_.destroy(instances_);
 }
@@ -42,31 +43,38 @@ bool parse_shading(const std::string& text, Shading& out) {
 
 namespace {
 
-// `src` with `#define name` after its #version line (GLSL requires #version first).
-std::string with_define(const char* src, const char* name) {
+// `src` with `defines` (lines of #define) after its #version line (GLSL requires #version first).
+std::string with_defines(const char* src, const std::string& defines) {
   std::string s(src);
   const std::size_t eol = s.find('\n');
   const std::size_t at = eol == std::string::npos ? s.size() : eol + 1;
-  return s.insert(at, std::string("#define ") + name + "\n");
+  return s.insert(at, defines);
 }
 
 }  // namespace
 
 bool Renderer::init(std::string& error) {
-  const std::string pixel_vert = with_define(embedded::scene_vert, "CW_PIXEL_LIGHTING");
-  const std::string pixel_frag = with_define(embedded::scene_frag, "CW_PIXEL_LIGHTING");
-  shade_[static_cast<int>(Shading::per_vertex)].program =
-      device_.create_program("scene", embedded::scene_vert, embedded::scene_frag);
-  shade_[static_cast<int>(Shading::per_pixel)].program =
-      device_.create_program("scene (per-pixel lighting)", pixel_vert.c_str(), pixel_frag.c_str());
-  for (ShadeProgram& p : shade_) {
-    if (!p.program.valid()) {
-      error = device_.last_error();
-      return false;
+  for (int lighting = 0; lighting < 2; ++lighting) {
+    for (int textured = 0; textured < 2; ++textured) {
+      const bool per_pixel = lighting == static_cast<int>(Shading::per_pixel);
+      const std::string defines = std::string(per_pixel ? "#define CW_PIXEL_LIGHTING\n" : "") +
+                                  (textured ? "#define CW_TEXTURED\n" : "");
+      const std::string name = std::string("scene (") + (per_pixel ? "per-pixel" : "per-vertex") +
+                               " lighting" + (textured ? ", textured)" : ")");
+      const std::string vert = with_defines(embedded::scene_vert, defines);
+      const std::string frag = with_defines(embedded::scene_frag, defines);
+      ShadeProgram& p = shade_[lighting][textured];
+      p.program = device_.create_program(name.c_str(), vert.c_str(), frag.c_str());
+      if (!p.program.valid()) {
+        error = device_.last_error();
+        return false;
+      }
     }
+  }
+  for (auto& by_texture : shade_) {
+    for (ShadeProgram& p : by_texture) {
     p.loc.view_proj = device_.uniform(p.program, "u_view_proj");
     p.loc.base_colour = device_.uniform(p.program, "u_base_colour");
-    p.loc.has_texture = device_.uniform(p.program, "u_has_texture");
     p.loc.texture = device_.uniform(p.program, "u_texture");
     p.loc.sun_dir = device_.uniform(p.program, "u_sun_dir");
     p.loc.sun_colour = device_.uniform(p.program, "u_sun_colour");
@@ -74,7 +82,8 @@ bool Renderer::init(std::string& error) {
     p.loc.sky = device_.uniform(p.program, "u_sky");
     p.loc.fog_density = device_.uniform(p.program, "u_fog_density");
     p.loc.tinted = device_.uniform(p.program, "u_tinted");
-    device_.set_uniform(p.program, p.loc.texture, 0);
+    if (p.loc.texture >= 0) device_.set_uniform(p.program, p.loc.texture, 0);
+    }
   }
   ids_ = device_.create_program("ids", embedded::scene_vert, embedded::ids_frag);
   if (!ids_.valid()) {
@@ -234,18 +243,20 @@ void Renderer::begin_frame(const CameraView&) {
 }
 
 void Renderer::set_shading_uniforms(const CameraView& view) {
-  const ShadeProgram& p = shade();
   device_.set_state(true, true, true, true);
-  device_.use_program(p.program);
-  device_.set_uniform(p.program, p.loc.view_proj, view.view_proj);
-  device_.set_uniform(p.program, p.loc.sun_dir, glm::normalize(lighting_.sun_direction));
-  device_.set_uniform(p.program, p.loc.sun_colour, lighting_.sun_colour);
-  device_.set_uniform(p.program, p.loc.ambient, lighting_.ambient);
-  device_.set_uniform(p.program, p.loc.sky, lighting_.sky);
   // rho = sqrt(ln 255) / d puts the 1/255 point of exp(-(rho d)^2) at the fog distance.
   const double d = lighting_.fog_distance_m;
-  device_.set_uniform(p.program, p.loc.fog_density,
-                      d > 0.0 ? static_cast<float>(std::sqrt(std::log(255.0)) / d) : 0.0f);
+  const float rho = d > 0.0 ? static_cast<float>(std::sqrt(std::log(255.0)) / d) : 0.0f;
+  for (const bool textured : {false, true}) {
+    const ShadeProgram& p = shade(textured);
+    device_.set_uniform(p.program, p.loc.view_proj, view.view_proj);
+    device_.set_uniform(p.program, p.loc.sun_dir, glm::normalize(lighting_.sun_direction));
+    device_.set_uniform(p.program, p.loc.sun_colour, lighting_.sun_colour);
+    device_.set_uniform(p.program, p.loc.ambient, lighting_.ambient);
+    device_.set_uniform(p.program, p.loc.sky, lighting_.sky);
+    device_.set_uniform(p.program, p.loc.fog_density, rho);
+  }
+  device_.use_program(shade(false).program);  // submit() switches per material
 }
 
 RenderStats Renderer::draw_shaded(ecs::World& world, const CameraView& view,
@@ -304,10 +315,10 @@ RenderStats Renderer::submit(bool ids) {
     const Item& first = items_[begin];
     if (!ids && first.material != bound_material) {
       const Material& m = materials_[first.material];
-      const ShadeProgram& p = shade();
-      device_.set_uniform(p.program, p.loc.base_colour, m.base_colour);
       const bool textured = device_.bind_texture(0, m.texture);
-      device_.set_uniform(p.program, p.loc.has_texture, textured ? 1 : 0);
+      const ShadeProgram& p = shade(textured);
+      device_.use_program(p.program);
+      device_.set_uniform(p.program, p.loc.base_colour, m.base_colour);
       device_.set_uniform(p.program, p.loc.tinted, m.tinted ? 1.0f : 0.0f);
       bound_material = first.material;
     }

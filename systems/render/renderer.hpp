@@ -125,7 +125,7 @@ class Renderer {
   // What the latest render() drew.
   const RenderStats& last_stats() const { return last_stats_; }
   Lighting& lighting() { return lighting_; }
-  // Both variants are built by init(); switching costs nothing.
+  // Every variant is built by init(); switching costs nothing.
   void set_shading(Shading s) { shading_ = s; }
   Shading shading() const { return shading_; }
 
@@ -175,17 +175,19 @@ class Renderer {
 
   gfx::Device& device_;
   struct ShadeLocations {
-    int view_proj = -1, base_colour = -1, has_texture = -1, texture = -1, sun_dir = -1, sun_colour = -1,
-        ambient = -1, sky = -1, fog_density = -1, tinted = -1;
+    int view_proj = -1, base_colour = -1, texture = -1, sun_dir = -1, sun_colour = -1, ambient = -1, sky = -1,
+        fog_density = -1, tinted = -1;
   };
   struct ShadeProgram {
     gfx::ProgramId program;
     ShadeLocations loc;
   };
-  const ShadeProgram& shade() const { return shade_[static_cast<int>(shading_)]; }
+  const ShadeProgram& shade(bool textured) const {
+    return shade_[static_cast<int>(shading_)][textured ? 1 : 0];
+  }
 
   gfx::ProgramId ids_;
-  ShadeProgram shade_[2];  // by Shading
+  ShadeProgram shade_[2][2];  // by Shading, then untextured / textured
   Shading shading_ = Shading::per_vertex;
   gfx::BufferId instances_;
   std::vector<Material> materials_;
