@@ -363,10 +363,12 @@ std::uint32_t Culler::upload_query_boxes() {
 }
 
 gfx::QueryId Culler::submit_query(std::uint32_t first_slot, std::uint32_t boxes) {
+  const auto t0 = Clock::now();
   const gfx::QueryId q = queries_.acquire(gfx::QueryKind::samples_passed);
   queries_.begin(q);
   device_.draw_instanced(box_mesh_, box_instances_, first_slot, boxes);
   queries_.end(q);
+  stats_.query_submit_ms += ms_since(t0);
   ++stats_.queries;
   return q;
 }

@@ -98,10 +98,14 @@ struct CullStats {
   std::uint32_t candidates = 0;        // culled entities in the hierarchy
   double cull_ms = 0.0;                // time in cull(), less wait_ms, depth_pass_ms and off_clock_ms
   double wait_ms = 0.0;                // time blocked on query results
-  double off_clock_ms = 0.0;           // the oracle's id pass: not part of its frame time (issue 8)
-  double depth_pass_ms = 0.0;          // drawing the visible set during the traversal (shaded, or into
-                                       // depth only): that is rendering (the GPU's vertex work, on
-                                       // llvmpipe done in the draw call), so it is not counted in cull_ms
+  // The part of cull_ms spent inside the GL calls that issue the queries (begin, draw the proxy boxes,
+  // end). On llvmpipe the proxy's vertex and binning work runs inside the draw call on this thread, so
+  // this is most of cull_ms there; on a GPU it is the driver's few µs per query.
+  double query_submit_ms = 0.0;
+  double off_clock_ms = 0.0;   // the oracle's id pass: not part of its frame time (issue 8)
+  double depth_pass_ms = 0.0;  // drawing the visible set during the traversal (shaded, or into
+                               // depth only): that is rendering (the GPU's vertex work, on
+                               // llvmpipe done in the draw call), so it is not counted in cull_ms
   // The adaptive state this frame (0 when not adaptive).
   double lookahead_m = 0.0;  // d(v) after the budget controller's scale; 0 = no distance culling
   int threshold_level = 0;
