@@ -73,16 +73,16 @@ bool Renderer::init(std::string& error) {
   }
   for (auto& by_texture : shade_) {
     for (ShadeProgram& p : by_texture) {
-    p.loc.view_proj = device_.uniform(p.program, "u_view_proj");
-    p.loc.base_colour = device_.uniform(p.program, "u_base_colour");
-    p.loc.texture = device_.uniform(p.program, "u_texture");
-    p.loc.sun_dir = device_.uniform(p.program, "u_sun_dir");
-    p.loc.sun_colour = device_.uniform(p.program, "u_sun_colour");
-    p.loc.ambient = device_.uniform(p.program, "u_ambient");
-    p.loc.sky = device_.uniform(p.program, "u_sky");
-    p.loc.fog_density = device_.uniform(p.program, "u_fog_density");
-    p.loc.tinted = device_.uniform(p.program, "u_tinted");
-    if (p.loc.texture >= 0) device_.set_uniform(p.program, p.loc.texture, 0);
+      p.loc.view_proj = device_.uniform(p.program, "u_view_proj");
+      p.loc.base_colour = device_.uniform(p.program, "u_base_colour");
+      p.loc.texture = device_.uniform(p.program, "u_texture");
+      p.loc.sun_dir = device_.uniform(p.program, "u_sun_dir");
+      p.loc.sun_colour = device_.uniform(p.program, "u_sun_colour");
+      p.loc.ambient = device_.uniform(p.program, "u_ambient");
+      p.loc.sky = device_.uniform(p.program, "u_sky");
+      p.loc.fog_density = device_.uniform(p.program, "u_fog_density");
+      p.loc.tinted = device_.uniform(p.program, "u_tinted");
+      if (p.loc.texture >= 0) device_.set_uniform(p.program, p.loc.texture, 0);
     }
   }
   ids_ = device_.create_program("ids", embedded::scene_vert, embedded::ids_frag);

@@ -55,9 +55,8 @@ int main(int argc, char** argv) {
   std::printf("culling bench: %d objects, %d frames, 1280x720, GL renderer: %s\n", objects, frames,
               gl->renderer().c_str());
   std::printf(
-      "| algorithm | cull ms (median) | cull ms (p95) | of which GL query calls | the rest | wait ms | "
-      "queries "
-      "| rendered | nodes |\n"
+      "| algorithm | cull ms (median) | cull ms (p95) | of which GL query calls | the rest | wait ms "
+      "| queries | rendered | nodes |\n"
       "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (visibility::Algorithm alg :
        {visibility::Algorithm::vfc, visibility::Algorithm::stop_and_wait, visibility::Algorithm::chc,

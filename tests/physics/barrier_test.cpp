@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <random>
@@ -287,6 +288,13 @@ TEST(Guardrails, a_car_at_100_kmh_and_20_degrees_stays_on_the_road_side_and_gain
       {"esmini curve_r100, left rail", xodr + "curve_r100.xodr", 0, 40, 1},
   };
   for (const Case& k : cases) {
+    if (k.file.rfind(xodr, 0) == 0 && !std::filesystem::exists(k.file)) {
+      // Like the other shared-data tests: without ../shared/data beside the repository the case is
+      // skipped with a note, and the shipped roads are still checked.
+      std::printf("%s: skipped, %s is absent (../shared/data is not beside the repository)\n", k.what,
+                  k.file.c_str());
+      continue;
+    }
     const road::RoadNetwork net = load(k.file);
     ASSERT_FALSE(net.roads.empty()) << k.what;
     const RailRun run = throw_at_rail(net, k.road, k.s, k.side, 100 / 3.6, 20 * kPi / 180, 3.0);
