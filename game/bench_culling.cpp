@@ -16,7 +16,7 @@
 
 #include "gfx/gl_context.hpp"
 #include "input/recording.hpp"
-#include "render/renderer.hpp"
+#include "render/shading.hpp"
 #include "replay.hpp"
 #include "road_scene.hpp"
 #include "visibility/culler.hpp"

@@ -71,7 +71,7 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   gfx::Device& device = scene->gpu_->device;
   render::Renderer& renderer = scene->gpu_->renderer;
   if (!renderer.init(error)) return nullptr;
-  renderer.set_shading(options.pixel_lighting ? render::Shading::per_pixel : render::Shading::per_vertex);
+  renderer.set_shading(options.shading);
   renderer.lighting().fog_distance_m = 450.0;
 
   const std::vector<std::uint8_t> road_px = road_texture(256, 512);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "render/shading.hpp"
 #include "visibility/algorithm.hpp"
 
 namespace cw::ecs {
@@ -27,8 +28,8 @@ struct DemoOptions {
   std::uint64_t seed = 1;   // car placement and speeds
   double ego_speed = 25.0;  // m/s of the camera car
   visibility::Algorithm algorithm = visibility::Algorithm::chc;
-  bool pixel_lighting = false;  // render::Shading::per_pixel instead of the per-vertex default
-  std::string lod_cache_dir;    // empty: the user's cache folder (render::default_lod_cache_dir)
+  render::Shading shading = render::Shading::per_vertex;
+  std::string lod_cache_dir;  // empty: the user's cache folder (render::default_lod_cache_dir)
 };
 
 // Owns the demo's World (entities and systems) and its GL resources. Needs a current GL context.

@@ -24,7 +24,7 @@
 #include "gfx/gl_context.hpp"
 #include "gfx/image_io.hpp"
 #include "platform/malloc_tuning.hpp"
-#include "render/renderer.hpp"
+#include "render/shading.hpp"
 
 namespace {
 
@@ -370,7 +370,7 @@ int main(int argc, char** argv) {
     po.record = opt.record;
     po.setup = setup;
     po.algorithm = opt.algorithm;
-    po.pixel_lighting = opt.shading == cw::render::Shading::per_pixel;
+    po.shading = opt.shading;
     po.settings = settings;
     po.settings_path = settings_path;
     return cw::game::run_play(*gl, po);
@@ -384,7 +384,7 @@ int main(int argc, char** argv) {
     demo.seed = opt.seed;
     demo.cars = static_cast<std::uint32_t>(opt.cars);
     demo.algorithm = opt.algorithm;
-    demo.pixel_lighting = opt.shading == cw::render::Shading::per_pixel;
+    demo.shading = opt.shading;
     demo_scene = cw::game::DemoScene::create(*gl, demo, error);
   } else {
     // Headless runs and `demo` use the autopilot; a replay drives what was recorded.

@@ -16,7 +16,7 @@
 #include "input/input_config.hpp"
 #include "lap_timer.hpp"
 #include "replay.hpp"
-#include "render/renderer.hpp"
+#include "render/shading.hpp"
 #include "road_scene.hpp"
 #include "visibility/culler.hpp"
 #include "visibility/metrics.hpp"
@@ -107,9 +107,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
     return 1;
   }
   RoadScene* scene = scene_owner.get();
-  const render::Shading shading =
-      options.pixel_lighting ? render::Shading::per_pixel : render::Shading::per_vertex;
-  scene->set_shading(shading);
+  scene->set_shading(options.shading);
   const visibility::CullParams& p0 = scene->cull_params();
   controls.algorithm = static_cast<int>(p0.algorithm);
   controls.threshold_level = p0.cascade.level;
@@ -204,7 +202,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       if (fresh) {
         scene_owner = std::move(fresh);
         scene = scene_owner.get();
-        scene->set_shading(shading);
+        scene->set_shading(options.shading);
         setup = next;
         scene_density = density;
         if (!overridden) controls.traffic_density = static_cast<float>(density);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hud/settings.hpp"
+#include "render/shading.hpp"
 #include "replay.hpp"
 #include "visibility/algorithm.hpp"
 
@@ -26,7 +27,7 @@ struct PlayOptions {
   bool hud = true;
   DriveSetup setup;  // the first drive: scene, vehicle, seed, density
   visibility::Algorithm algorithm = visibility::Algorithm::chc;
-  bool pixel_lighting = false;  // render::Shading::per_pixel instead of the per-vertex default
+  render::Shading shading = render::Shading::per_vertex;
   // Record the drive to this file (input/recording.hpp); empty: no recording. A restart ends it.
   std::string record;
   // The settings file to keep the game's settings in (read by the caller, written at exit and on

@@ -14,6 +14,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "render/shading.hpp"
 #include "visibility/algorithm.hpp"
 
 namespace cw::ecs {
@@ -21,9 +22,6 @@ class World;
 }
 namespace cw::gfx {
 class GlContext;
-}
-namespace cw::render {
-enum class Shading : std::uint8_t;  // render/renderer.hpp
 }
 namespace cw::visibility {
 struct CullStats;

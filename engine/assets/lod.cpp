@@ -322,9 +322,13 @@ double one_sided_deviation(const MeshData& from, const SurfaceDistance& to) {
 }
 }  // namespace
 
-double surface_deviation(const MeshData& a, const MeshData& b) {
+double surface_deviation(const MeshData& a, const SurfaceDistance& to_a, const MeshData& b) {
   if (a.triangles() == 0 || b.triangles() == 0) return std::numeric_limits<double>::infinity();
-  return std::max(one_sided_deviation(a, SurfaceDistance(b)), one_sided_deviation(b, SurfaceDistance(a)));
+  return std::max(one_sided_deviation(a, SurfaceDistance(b)), one_sided_deviation(b, to_a));
+}
+
+double surface_deviation(const MeshData& a, const MeshData& b) {
+  return surface_deviation(a, SurfaceDistance(a), b);
 }
 
 bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain& out, std::string& error) {
@@ -335,6 +339,7 @@ bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain
   }
   out.levels.push_back(source);
   out.error_m.assign(1, 0.0f);
+  const SurfaceDistance to_source(source);  // every level is measured against it
   const MeshData welded = weld(source, options.weld_epsilon);
   for (float ratio : options.ratios) {
     if (!(ratio > 0.0f && ratio < 1.0f)) {
@@ -387,7 +392,7 @@ bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain
       error = "build_lod_chain: decimation to " + std::to_string(ratio) + " left no triangles";
       return false;
     }
-    const auto deviation = static_cast<float>(surface_deviation(source, level));
+    const auto deviation = static_cast<float>(surface_deviation(source, to_source, level));
     out.error_m.push_back(std::max(out.error_m.back(), deviation));
     out.levels.push_back(with_crease_normals(level, options.crease_deg));
   }

@@ -60,6 +60,8 @@ class SurfaceDistance {
 // distance over those samples (Cignoni, Rocchini and Scopigno, "Metro: measuring error on simplified
 // surfaces", 1998). The distances are exact; only deviations between the samples can be missed.
 double surface_deviation(const MeshData& a, const MeshData& b);
+// The same with a's grid built by the caller, for measuring several meshes against one.
+double surface_deviation(const MeshData& a, const SurfaceDistance& to_a, const MeshData& b);
 
 // Merges vertices whose positions agree within `epsilon` (m), keeping the first one's UV. Degenerate
 // triangles (two corners welded together) are dropped.

@@ -69,10 +69,6 @@ bool Renderer::init(std::string& error) {
         error = device_.last_error();
         return false;
       }
-    }
-  }
-  for (auto& by_texture : shade_) {
-    for (ShadeProgram& p : by_texture) {
       p.loc.view_proj = device_.uniform(p.program, "u_view_proj");
       p.loc.base_colour = device_.uniform(p.program, "u_base_colour");
       p.loc.texture = device_.uniform(p.program, "u_texture");
@@ -236,14 +232,15 @@ void Renderer::sort_items() {
   std::stable_sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) { return a.key < b.key; });
 }
 
-void Renderer::begin_frame(const CameraView&) {
+void Renderer::begin_frame(const CameraView& view) {
   device_.clear(glm::vec4(lighting_.sky, 1.0f), true, true);
   ++frame_;
   frame_stats_ = RenderStats{};
+  set_frame_uniforms(view);
 }
 
-void Renderer::set_shading_uniforms(const CameraView& view) {
-  device_.set_state(true, true, true, true);
+void Renderer::set_frame_uniforms(const CameraView& view) {
+  // Once per frame rather than per shading batch: a culling traversal shades many batches per frame.
   // rho = sqrt(ln 255) / d puts the 1/255 point of exp(-(rho d)^2) at the fog distance.
   const double d = lighting_.fog_distance_m;
   const float rho = d > 0.0 ? static_cast<float>(std::sqrt(std::log(255.0)) / d) : 0.0f;
@@ -256,7 +253,6 @@ void Renderer::set_shading_uniforms(const CameraView& view) {
     device_.set_uniform(p.program, p.loc.sky, lighting_.sky);
     device_.set_uniform(p.program, p.loc.fog_density, rho);
   }
-  device_.use_program(shade(false).program);  // submit() switches per material
 }
 
 RenderStats Renderer::draw_shaded(ecs::World& world, const CameraView& view,
@@ -273,7 +269,7 @@ RenderStats Renderer::draw_shaded(ecs::World& world, const CameraView& view,
     append(e, *t, *r, view);
   }
   sort_items();
-  set_shading_uniforms(view);
+  device_.set_state(true, true, true, true);  // submit() binds each material's program
   const RenderStats s = submit(false);
   frame_stats_.drawn_objects += s.drawn_objects;
   frame_stats_.drawn_parts += s.drawn_parts;
@@ -337,7 +333,7 @@ RenderStats Renderer::submit(bool ids) {
 RenderStats Renderer::render(ecs::World& world, const CameraView& view, bool clear) {
   if (clear) begin_frame(view);
   gather(world, view, false, true);
-  set_shading_uniforms(view);
+  device_.set_state(true, true, true, true);  // submit() binds each material's program
   const RenderStats s = submit(false);
   // What this frame drew: the traversal's shaded batches plus this pass.
   last_stats_ = frame_stats_;

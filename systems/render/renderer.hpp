@@ -26,6 +26,7 @@
 #include "gfx/device.hpp"
 #include "gfx/handle.hpp"
 #include "math/aabb.hpp"
+#include "render/shading.hpp"
 
 namespace cw::ecs {
 class World;
@@ -58,15 +59,6 @@ struct RenderModel {
   // (assets::LodChain::error_m). Empty when unknown: the level is then chosen by projected size.
   std::vector<float> lod_error_m;
 };
-
-// Where the Lambert term is evaluated (assets/shaders/scene.vert). Fog is per fragment in both.
-enum class Shading : std::uint8_t {
-  per_vertex,  // Gouraud: exact on flat faces; the default, and about 20 % faster on llvmpipe
-  per_pixel,   // the reference: lighting from the interpolated normal at every fragment
-};
-const char* to_string(Shading s);
-// Parses "vertex" or "pixel"; false for anything else.
-bool parse_shading(const std::string& text, Shading& out);
 
 struct Lighting {
   glm::vec3 sky{0.62f, 0.75f, 0.90f};            // clear colour and fog colour
@@ -133,12 +125,14 @@ class Renderer {
   // width × height px. False when the world has no active camera.
   bool camera_view(ecs::World& world, int width, int height, CameraView& out) const;
 
-  // Draws the visible renderables into the bound target. With `clear` (the default) the target is cleared
-  // to the sky first; without it, depth laid down by draw_depth() this frame is kept, and the shading
-  // pass (depth test GEQUAL, reversed-Z) only shades what survives it.
+  // Draws the visible renderables into the bound target. With `clear` (the default) the frame begins here
+  // (begin_frame); without it, the frame begun earlier goes on: depth laid down by draw_depth() is kept,
+  // and the shading pass (depth test GEQUAL, reversed-Z) only shades what survives it.
   RenderStats render(ecs::World& world, const CameraView& view, bool clear = true);
 
-  // Clears colour (to the sky) and depth of the bound target: the start of a frame drawn in passes.
+  // Clears colour (to the sky) and depth of the bound target: the start of a frame drawn in passes. It
+  // also fixes the frame's camera and lighting for every shading pass until the next begin_frame, so
+  // change lighting() before it.
   void begin_frame(const CameraView& view);
 
   // Depth-only draw of `entities` (colour writes off), for occlusion culling: visible objects fill the
@@ -203,10 +197,10 @@ class Renderer {
   int ids_view_proj_ = -1;
   std::vector<std::uint32_t> id_pixels_;
   bool lod_frozen_ = false;
-  std::uint32_t frame_ = 1;            // counts begin_frame() calls
-  std::vector<std::uint32_t> shaded_;  // by entity index: the frame draw_shaded last drew it in
-  RenderStats frame_stats_;            // draw_shaded batches since begin_frame()
-  void set_shading_uniforms(const CameraView& view);
+  std::uint32_t frame_ = 1;                         // counts begin_frame() calls
+  std::vector<std::uint32_t> shaded_;               // by entity index: the frame draw_shaded last drew it in
+  RenderStats frame_stats_;                         // draw_shaded batches since begin_frame()
+  void set_frame_uniforms(const CameraView& view);  // camera and lighting of the shading programs
 };
 
 // Registers the render system (phase render) that draws the world through `renderer` into the bound
