@@ -11,7 +11,7 @@ std::vector<Tile> build_scene_tiles(const RoadNetwork& net, const SceneOptions& 
   split_into_tiles(surface.guardrail, TileKind::guardrail, o.tile_size, tiles);
   if (o.terrain_enabled) {
     const Heightfield field = build_heightfield(net, o.terrain);
-    split_into_tiles(terrain_mesh(field, o.terrain), TileKind::terrain, o.tile_size, tiles);
+    terrain_tiles(field, o.terrain, o.tile_size, o.terrain_levels, tiles);
   }
   return tiles;
 }

@@ -16,6 +16,9 @@ struct SceneOptions {
   TerrainOptions terrain;
   bool terrain_enabled = true;
   double tile_size = 128.0;  // m
+  // Coarser levels per terrain tile (terrain_tiles): 3 gives steps of 2, 4 and 8 grid spacings, 8–32 m at
+  // the default 4 m, which a far tile's screen-space error allows and a near one's does not.
+  int terrain_levels = 3;
 };
 
 std::vector<Tile> build_scene_tiles(const RoadNetwork& net, const SceneOptions& options = {});

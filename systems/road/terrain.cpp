@@ -151,6 +151,24 @@ Heightfield build_heightfield(const RoadNetwork& net, const TerrainOptions& o) {
   return hf;
 }
 
+namespace {
+
+// Grid point (i, j): its engine-frame position, and its normal from central differences (one-sided at
+// the field's edge).
+glm::dvec3 grid_position(const Heightfield& f, int i, int j) {
+  return to_engine({f.x0 + i * f.spacing, f.y0 + j * f.spacing, f.at(i, j)});
+}
+
+glm::vec3 grid_normal(const Heightfield& f, int i, int j) {
+  const double dzdx = (f.at(std::min(i + 1, f.nx - 1), j) - f.at(std::max(i - 1, 0), j)) /
+                      (f.spacing * (std::min(i + 1, f.nx - 1) - std::max(i - 1, 0)));
+  const double dzdy = (f.at(i, std::min(j + 1, f.ny - 1)) - f.at(i, std::max(j - 1, 0))) /
+                      (f.spacing * (std::min(j + 1, f.ny - 1) - std::max(j - 1, 0)));
+  return glm::vec3(to_engine(glm::normalize(glm::dvec3(-dzdx, -dzdy, 1.0))));
+}
+
+}  // namespace
+
 WorldMesh terrain_mesh(const Heightfield& f, const TerrainOptions& o) {
   WorldMesh m;
   if (f.nx < 2 || f.ny < 2) return m;
@@ -159,13 +177,8 @@ WorldMesh terrain_mesh(const Heightfield& f, const TerrainOptions& o) {
   for (int j = 0; j < f.ny; ++j) {
     for (int i = 0; i < f.nx; ++i) {
       const double x = f.x0 + i * f.spacing, y = f.y0 + j * f.spacing;
-      const double dzdx = (f.at(std::min(i + 1, f.nx - 1), j) - f.at(std::max(i - 1, 0), j)) /
-                          (f.spacing * (std::min(i + 1, f.nx - 1) - std::max(i - 1, 0)));
-      const double dzdy = (f.at(i, std::min(j + 1, f.ny - 1)) - f.at(i, std::max(j - 1, 0))) /
-                          (f.spacing * (std::min(j + 1, f.ny - 1) - std::max(j - 1, 0)));
-      const glm::dvec3 n = glm::normalize(glm::dvec3(-dzdx, -dzdy, 1.0));
-      m.add_vertex(to_engine({x, y, f.at(i, j)}), glm::vec3(to_engine(n)),
-                   static_cast<float>(x / o.texture_scale), static_cast<float>(y / o.texture_scale));
+      m.add_vertex(grid_position(f, i, j), grid_normal(f, i, j), static_cast<float>(x / o.texture_scale),
+                   static_cast<float>(y / o.texture_scale));
     }
   }
   for (int j = 0; j + 1 < f.ny; ++j) {
@@ -177,6 +190,153 @@ WorldMesh terrain_mesh(const Heightfield& f, const TerrainOptions& o) {
     }
   }
   return m;
+}
+
+namespace {
+
+// One tile's block of the grid: points i0..i1 by j0..j1 (inclusive).
+struct Block {
+  int i0, i1, j0, j1;
+};
+
+// The largest |fine − coarse| height over the block's grid points, for the level that keeps every k-th
+// point. The coarse cell (a, b, c, d) = (i, j), (i + k, j), (i, j + k), (i + k, j + k) is split along
+// a–d like the fine cells, so on the triangle a–b–d (u ≥ v) the coarse height is
+// h_a + u (h_b − h_a) + v (h_d − h_b), and on a–d–c it is h_a + v (h_c − h_a) + u (h_d − h_c).
+double level_deviation(const Heightfield& f, const Block& b, int k) {
+  double worst = 0.0;
+  for (int j = b.j0; j <= b.j1; ++j) {
+    const int cj = std::min((j - b.j0) / k, (b.j1 - b.j0) / k - 1);
+    const int ja = b.j0 + cj * k;
+    const double v = static_cast<double>(j - ja) / k;
+    for (int i = b.i0; i <= b.i1; ++i) {
+      const int ci = std::min((i - b.i0) / k, (b.i1 - b.i0) / k - 1);
+      const int ia = b.i0 + ci * k;
+      const double u = static_cast<double>(i - ia) / k;
+      const double ha = f.at(ia, ja), hb = f.at(ia + k, ja), hc = f.at(ia, ja + k), hd = f.at(ia + k, ja + k);
+      const double coarse = u >= v ? ha + u * (hb - ha) + v * (hd - hb) : ha + v * (hc - ha) + u * (hd - hc);
+      worst = std::max(worst, std::abs(f.at(i, j) - coarse));
+    }
+  }
+  return worst;
+}
+
+// The block at step k as a mesh relative to `origin`, with skirts on the sides in `skirt` (west, east,
+// south, north in grid terms: i = i0, i = i1, j = j0, j = j1).
+assets::MeshData level_mesh(const Heightfield& f, const TerrainOptions& o, const Block& b, int k,
+                            const glm::dvec3& origin, const bool skirt[4], math::Aabb& bounds) {
+  assets::MeshData m;
+  const int ni = (b.i1 - b.i0) / k + 1, nj = (b.j1 - b.j0) / k + 1;
+  auto add = [&](const glm::dvec3& p, const glm::vec3& n, int i, int j) {
+    const glm::dvec3 local = p - origin;
+    const double x = f.x0 + i * f.spacing, y = f.y0 + j * f.spacing;
+    m.vertices.push_back(
+        gfx::Vertex{{static_cast<float>(local.x), static_cast<float>(local.y), static_cast<float>(local.z)},
+                    {n.x, n.y, n.z},
+                    {static_cast<float>(x / o.texture_scale), static_cast<float>(y / o.texture_scale)}});
+    bounds.grow(glm::vec3(p));
+    return static_cast<std::uint32_t>(m.vertices.size() - 1);
+  };
+  for (int bj = 0; bj < nj; ++bj) {
+    for (int bi = 0; bi < ni; ++bi) {
+      const int i = b.i0 + bi * k, j = b.j0 + bj * k;
+      add(grid_position(f, i, j), grid_normal(f, i, j), i, j);
+    }
+  }
+  for (int bj = 0; bj + 1 < nj; ++bj) {
+    for (int bi = 0; bi + 1 < ni; ++bi) {
+      const auto a = static_cast<std::uint32_t>(bj * ni + bi);
+      const auto bb = a + 1, c = a + static_cast<std::uint32_t>(ni), d = c + 1;
+      m.indices.insert(m.indices.end(), {a, bb, d, a, d, c});  // as in terrain_mesh
+    }
+  }
+  // Skirts. A side's top is its row of level vertices; its bottom is two vertices below the side's ends,
+  // 5 cm under the lowest fine grid point of the side, joined to the top by two fans and one middle
+  // triangle. Every level of this tile and of its neighbour draws the shared side as a polyline through
+  // some of those fine points, so no edge dips below that bottom, and the skirt of whichever edge is
+  // higher closes the gap. Triangles are wound so that their front faces the outside of the tile.
+  for (int side = 0; side < 4; ++side) {
+    if (!skirt[side]) continue;
+    std::vector<std::uint32_t> top;
+    const bool along_i = side >= 2;  // south and north run along i
+    const int n = along_i ? ni : nj;
+    for (int t = 0; t < n; ++t) {
+      const int bi = along_i ? t : (side == 0 ? 0 : ni - 1);
+      const int bj = along_i ? (side == 2 ? 0 : nj - 1) : t;
+      top.push_back(static_cast<std::uint32_t>(bj * ni + bi));
+    }
+    double lowest = 1e30;
+    for (int t = along_i ? b.i0 : b.j0; t <= (along_i ? b.i1 : b.j1); ++t) {
+      const int i = along_i ? t : (side == 0 ? b.i0 : b.i1), j = along_i ? (side == 2 ? b.j0 : b.j1) : t;
+      lowest = std::min(lowest, grid_position(f, i, j).y - origin.y);
+    }
+    const glm::dvec3 outward = side == 0   ? to_engine({-1, 0, 0})
+                               : side == 1 ? to_engine({1, 0, 0})
+                               : side == 2 ? to_engine({0, -1, 0})
+                                           : to_engine({0, 1, 0});
+    auto below = [&](std::uint32_t t) {
+      gfx::Vertex v = m.vertices[t];
+      v.position[1] = static_cast<float>(lowest - 0.05);
+      m.vertices.push_back(v);
+      bounds.grow(glm::vec3(origin) + glm::vec3(v.position[0], v.position[1], v.position[2]));
+      return static_cast<std::uint32_t>(m.vertices.size() - 1);
+    };
+    const std::uint32_t b0 = below(top.front()), b1 = below(top.back());
+    auto tri = [&](std::uint32_t p, std::uint32_t q, std::uint32_t r) {
+      const auto pos = [&](std::uint32_t v) {
+        return glm::dvec3(m.vertices[v].position[0], m.vertices[v].position[1], m.vertices[v].position[2]);
+      };
+      const glm::dvec3 normal = glm::cross(pos(q) - pos(p), pos(r) - pos(p));
+      if (glm::dot(normal, outward) >= 0.0) {
+        m.indices.insert(m.indices.end(), {p, q, r});
+      } else {
+        m.indices.insert(m.indices.end(), {p, r, q});
+      }
+    };
+    const std::size_t mid = (top.size() - 1) / 2;
+    for (std::size_t t = 0; t + 1 < top.size(); ++t) tri(top[t], top[t + 1], t < mid ? b0 : b1);
+    tri(top[mid], b1, b0);
+  }
+  return m;
+}
+
+}  // namespace
+
+void terrain_tiles(const Heightfield& f, const TerrainOptions& o, double tile_size, int levels,
+                   std::vector<Tile>& out) {
+  if (f.nx < 2 || f.ny < 2 || !(tile_size > 0)) return;
+  const int cells = std::max(1, static_cast<int>(std::lround(tile_size / f.spacing)));
+  const int bx = (f.nx - 2) / cells + 1, by = (f.ny - 2) / cells + 1;  // blocks along i and j
+  auto block = [&](int p, int q) {
+    return Block{p * cells, std::min((p + 1) * cells, f.nx - 1), q * cells,
+                 std::min((q + 1) * cells, f.ny - 1)};
+  };
+  for (int q = 0; q < by; ++q) {
+    for (int p = 0; p < bx; ++p) {
+      const Block b = block(p, q);
+      // Steps 2^l that divide both of the block's cell counts, up to `levels`, and their deviations.
+      std::vector<double> d{0.0};
+      for (int l = 1, k = 2; l <= levels && (b.i1 - b.i0) % k == 0 && (b.j1 - b.j0) % k == 0; ++l, k *= 2)
+        d.push_back(std::max(d.back(), level_deviation(f, b, k)));
+      Tile tile;
+      tile.kind = TileKind::terrain;
+      const glm::dvec3 lo = grid_position(f, b.i0, b.j0), hi = grid_position(f, b.i1, b.j1);
+      tile.origin = {0.5 * (lo.x + hi.x), 0.0, 0.5 * (lo.z + hi.z)};
+      tile.ix = static_cast<int>(std::floor(tile.origin.x / tile_size));
+      tile.iz = static_cast<int>(std::floor(tile.origin.z / tile_size));
+      const bool skirt[4] = {p > 0, p + 1 < bx, q > 0, q + 1 < by};
+      for (std::size_t l = 0; l < d.size(); ++l) {
+        assets::MeshData m = level_mesh(f, o, b, 1 << l, tile.origin, skirt, tile.bounds);
+        if (l == 0) {
+          tile.mesh = std::move(m);
+        } else {
+          tile.coarser.push_back(std::move(m));
+          tile.coarser_error_m.push_back(static_cast<float>(d[l]));
+        }
+      }
+      out.push_back(std::move(tile));
+    }
+  }
 }
 
 }  // namespace cw::road

@@ -46,4 +46,16 @@ Heightfield build_heightfield(const RoadNetwork& net, const TerrainOptions& opti
 // The heightfield as a triangle mesh (engine frame), normals from central differences.
 WorldMesh terrain_mesh(const Heightfield& field, const TerrainOptions& options = {});
 
+// The heightfield cut along its grid into tiles of round(tile_size / spacing) cells a side (from grid
+// point (0, 0); the last row and column of tiles may be narrower), each with up to `levels` coarser
+// levels of detail in the manner of geomipmapping (de Boer, "Fast Terrain Rendering Using Geometrical
+// MipMapping", 2000): level l keeps every 2^l-th grid point, while 2^l divides the tile's cells in both
+// directions. Every level uses the fine grid's diagonal direction, so the fine triangles refine the
+// coarse ones and the largest vertical deviation, taken at the fine grid points, is exact. Each level
+// has skirts (Ulrich, "Rendering Massive Terrains using Chunked Level of Detail Control", 2002) on its
+// sides that face another tile: walls hanging from its edge, facing out, down to below the side's lowest
+// fine grid point, which closes the crack to a neighbour drawn at any of its levels.
+void terrain_tiles(const Heightfield& field, const TerrainOptions& options, double tile_size, int levels,
+                   std::vector<Tile>& out);
+
 }  // namespace cw::road
