@@ -52,6 +52,7 @@ namespace {
 
 using nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kDriverEyeM = 1.2;  // the driver's eye above the car's origin, m
 
 }  // namespace
 
@@ -674,7 +675,7 @@ struct RoadScene::Impl {
       case CameraMode::culling:  // the culler works from the driver's eye; draw_overlays() shows it from
                                  // above
       case CameraMode::driver: {
-        c.position = car.position + up * 1.2;  // the driver's eye height, m
+        c.position = car.position + up * kDriverEyeM;
         // Yaw and pitch of the body, without its roll: a driver's head stays level in a turn.
         const double yaw = std::atan2(-fwd.x, -fwd.z);
         const double pitch = std::asin(std::clamp(fwd.y, -1.0, 1.0));
@@ -877,6 +878,11 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   render::UploadOptions up;
   up.cache_dir = options.lod_cache_dir;
   up.tinted_materials = {"paint"};
+  // Two levels beyond the default three: on the highway most visible cars are 50–300 m away, where a
+  // 1 px deviation is 8–50 cm, and the 10 % level (4 cm on the sedan's body) still cost 3.7k triangles
+  // a car. At 4 % and 2 % the bodies deviate 3–12 cm and 6–18 cm (sedan, van, truck); each level is
+  // still chosen only where its deviation projects to at most 1 px (assets::LodSelector).
+  up.lod_options.ratios = {0.5f, 0.25f, 0.10f, 0.04f, 0.02f};
   const std::uint32_t sedan =
       render::upload_model(s.device, s.renderer, content::make_vehicle(content::sedan()), up, error);
   const std::uint32_t van =
