@@ -54,40 +54,6 @@ using nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDriverEyeM = 1.2;  // the driver's eye above the car's origin, m
 
-// Drops the triangles of `model` that face away from `eye` (model space). From a fixed eye, GL's
-// back-face culling (the sign of a triangle's projected area, which is the sign of n·(eye − p) for the
-// triangle's winding normal n) always discards them, so a frame from that eye is unchanged; they are only
-// no longer transformed and clipped every frame. Triangles within a rounding margin of edge-on are kept,
-// as are meshes drawn by several nodes, and a primitive that would lose every triangle.
-void keep_faces_towards(assets::Model& model, const glm::vec3& eye) {
-  std::vector<int> users(model.meshes.size(), 0);
-  for (const assets::ModelNode& n : model.nodes) {
-    if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < users.size())
-      ++users[static_cast<std::size_t>(n.mesh)];
-  }
-  for (const assets::ModelNode& n : model.nodes) {
-    if (n.mesh < 0 || static_cast<std::size_t>(n.mesh) >= users.size() ||
-        users[static_cast<std::size_t>(n.mesh)] != 1)
-      continue;
-    for (assets::ModelPrimitive& prim : model.meshes[static_cast<std::size_t>(n.mesh)].primitives) {
-      const std::vector<gfx::Vertex>& v = prim.mesh.vertices;
-      auto at = [&](std::uint32_t i) {
-        return glm::vec3(n.world * glm::vec4(v[i].position[0], v[i].position[1], v[i].position[2], 1.0f));
-      };
-      std::vector<std::uint32_t> kept;
-      for (std::size_t t = 0; t + 2 < prim.mesh.indices.size(); t += 3) {
-        const std::uint32_t a = prim.mesh.indices[t], b = prim.mesh.indices[t + 1],
-                            c = prim.mesh.indices[t + 2];
-        if (a >= v.size() || b >= v.size() || c >= v.size()) continue;
-        const glm::vec3 p = at(a), normal = glm::cross(at(b) - p, at(c) - p), to_eye = eye - p;
-        if (glm::dot(normal, to_eye) >= -1e-4f * glm::length(normal) * glm::length(to_eye))
-          kept.insert(kept.end(), {a, b, c});
-      }
-      if (!kept.empty()) prim.mesh.indices = std::move(kept);
-    }
-  }
-}
-
 }  // namespace
 
 std::string assets_dir() {
@@ -1059,7 +1025,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     }
     // The cockpit is only drawn from the driver's eye (follow_camera), so only the faces towards it stay:
     // about a third of the sedan's body.
-    keep_faces_towards(cockpit, glm::vec3(0.0f, static_cast<float>(kDriverEyeM), 0.0f));
+    assets::keep_faces_towards(cockpit, glm::vec3(0.0f, static_cast<float>(kDriverEyeM), 0.0f));
     render::UploadOptions cu = up;
     cu.lod = false;
     s.model_cockpit = render::upload_model(s.device, s.renderer, cockpit, cu, error);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -613,6 +614,35 @@ bool write_glb(const std::string& path, const Model& model, std::string& error) 
     return false;
   }
   return true;
+}
+
+void keep_faces_towards(Model& model, const glm::vec3& eye) {
+  std::vector<int> users(model.meshes.size(), 0);
+  for (const ModelNode& n : model.nodes) {
+    if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < users.size())
+      ++users[static_cast<std::size_t>(n.mesh)];
+  }
+  for (const ModelNode& n : model.nodes) {
+    if (n.mesh < 0 || static_cast<std::size_t>(n.mesh) >= users.size() ||
+        users[static_cast<std::size_t>(n.mesh)] != 1)
+      continue;
+    for (ModelPrimitive& prim : model.meshes[static_cast<std::size_t>(n.mesh)].primitives) {
+      const std::vector<gfx::Vertex>& v = prim.mesh.vertices;
+      auto at = [&](std::uint32_t i) {
+        return glm::vec3(n.world * glm::vec4(v[i].position[0], v[i].position[1], v[i].position[2], 1.0f));
+      };
+      std::vector<std::uint32_t> kept;
+      for (std::size_t t = 0; t + 2 < prim.mesh.indices.size(); t += 3) {
+        const std::uint32_t a = prim.mesh.indices[t], b = prim.mesh.indices[t + 1],
+                            c = prim.mesh.indices[t + 2];
+        if (a >= v.size() || b >= v.size() || c >= v.size()) continue;
+        const glm::vec3 p = at(a), normal = glm::cross(at(b) - p, at(c) - p), to_eye = eye - p;
+        if (glm::dot(normal, to_eye) >= -1e-4f * glm::length(normal) * glm::length(to_eye))
+          kept.insert(kept.end(), {a, b, c});
+      }
+      if (!kept.empty()) prim.mesh.indices = std::move(kept);
+    }
+  }
 }
 
 }  // namespace cw::assets

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 #include <string>
 #include <string_view>
@@ -87,5 +88,12 @@ bool write_glb(const std::string& path, const Model& model, std::string& error);
 // Loads `path` (.gltf or .glb by extension). On failure returns false, leaves `out` empty and sets
 // `error` to a message that begins with the file name.
 bool load_gltf(const std::string& path, const GltfOptions& options, Model& out, std::string& error);
+
+// Drops the triangles of `model` that face away from `eye` (model space). From a fixed eye, GL's
+// back-face culling (the sign of a triangle's projected area, which is the sign of n·(eye − p) for the
+// triangle's winding normal n) always discards them, so a frame drawn from that eye is unchanged; they are
+// only no longer transformed and clipped every frame. Kept: triangles within a rounding margin of
+// edge-on, meshes drawn by several nodes, and a primitive that would lose every triangle.
+void keep_faces_towards(Model& model, const glm::vec3& eye);
 
 }  // namespace cw::assets

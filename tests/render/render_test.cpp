@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "assets/mesh_data.hpp"
@@ -365,4 +366,72 @@ TEST_F(RenderTest, distant_objects_are_drawn_at_coarser_lod_levels) {
   EXPECT_EQ(draw(), rm->lod_triangles[back]);
   renderer.set_lod_enabled(false);
   EXPECT_EQ(draw(), rm->lod_triangles[0]);
+}
+
+// The cockpit's pruning (assets::keep_faces_towards): from the eye it was pruned for, the frame is
+// bit-identical to the unpruned model's in every direction, because the faces it drops are exactly those
+// GL's back-face culling rejects from that eye. A sphere seen from outside keeps the faces of the cap
+// visible from the eye; a box around the eye, all of whose faces point away from it, is kept whole by the rule for a
+// primitive that would lose every triangle (and is invisible either way).
+TEST_F(RenderTest, faces_dropped_for_a_fixed_eye_leave_its_frame_bit_identical) {
+  assets::Model model = sphere_model();
+  model.nodes[0].world = glm::translate(glm::mat4(1.0f), glm::vec3(0.4f, 0.9f, -4.0f)) *
+                         glm::mat4_cast(glm::angleAxis(0.7f, glm::normalize(glm::vec3(1, 2, 0.5f)))) *
+                         glm::scale(glm::mat4(1.0f), glm::vec3(1.6f));
+  assets::ModelMesh cage;
+  cage.primitives.push_back({assets::make_box({1.0f, 1.0f, 1.0f}), -1});
+  model.meshes.push_back(cage);
+  assets::ModelNode around;
+  around.mesh = 1;
+  around.world = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 1.2f, 0.0f));
+  model.nodes.push_back(around);
+  model.roots.push_back(1);
+  const glm::vec3 eye(0.0f, 1.2f, 0.0f);
+  assets::Model pruned = model;
+  assets::keep_faces_towards(pruned, eye);
+  const std::size_t before = model.meshes[0].primitives[0].mesh.triangles();
+  const std::size_t after = pruned.meshes[0].primitives[0].mesh.triangles();
+  // From distance d a sphere of radius r shows the cap (1 − r/d)/2 of its surface: 0.30 here (d = 4.03 m,
+  // r = 1.6 m); the UV sphere's triangles are not of equal area, hence the band.
+  EXPECT_GT(after, before * 2 / 10);
+  EXPECT_LT(after, before * 4 / 10);
+  EXPECT_EQ(pruned.meshes[1].primitives[0].mesh.triangles(), 12u);
+
+  auto frame = [&](const assets::Model& m, const glm::quat& look) {
+    gfx::Device device;
+    render::Renderer renderer(device);
+    std::string error;
+    EXPECT_TRUE(renderer.init(error)) << error;
+    render::UploadOptions opt;
+    opt.lod = false;
+    const std::uint32_t id = render::upload_model(device, renderer, m, opt, error);
+    EXPECT_NE(id, 0u) << error;
+    ecs::World w;
+    const ecs::Entity e = w.create();
+    w.add<scene::Transform>(e,
+                            scene::Transform{glm::dvec3(10, 0, 3), glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
+    w.add<render::Renderable>(e, render::Renderable{id, glm::vec4(1.0f)});
+    add_camera(w, glm::dvec3(10, 0, 3) + glm::dvec3(eye), look, 90.0f);
+    render::CameraView view;
+    EXPECT_TRUE(renderer.camera_view(w, gl_->width(), gl_->height(), view));
+    gl_->bind_target();
+    renderer.render(w, view);
+    return gl_->read_rgba();
+  };
+  int with_sphere = 0;  // frames in which the sphere covers pixels, so the comparison has content
+  for (float yaw : {0.0f, 0.6f, -0.7f, 1.6f, 3.1f}) {
+    for (float pitch : {-0.4f, 0.0f, 0.3f}) {
+      const glm::quat look =
+          glm::angleAxis(yaw, glm::vec3(0, 1, 0)) * glm::angleAxis(pitch, glm::vec3(1, 0, 0));
+      const std::vector<std::uint8_t> a = frame(model, look), b = frame(pruned, look);
+      ASSERT_EQ(a.size(), b.size());
+      EXPECT_TRUE(a == b) << "yaw " << yaw << ", pitch " << pitch;
+      bool content = false;
+      for (std::size_t i = 4; i < a.size() && !content; i += 4)
+        content =
+            !std::equal(a.begin() + static_cast<long>(i), a.begin() + static_cast<long>(i) + 4, a.begin());
+      with_sphere += content;
+    }
+  }
+  EXPECT_GE(with_sphere, 3);
 }
