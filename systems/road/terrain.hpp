@@ -51,7 +51,8 @@ WorldMesh terrain_mesh(const Heightfield& field, const TerrainOptions& options =
 // levels of detail in the manner of geomipmapping (de Boer, "Fast Terrain Rendering Using Geometrical
 // MipMapping", 2000): level l keeps every 2^l-th grid point, while 2^l divides the tile's cells in both
 // directions. Every level uses the fine grid's diagonal direction, so the fine triangles refine the
-// coarse ones and the largest vertical deviation, taken at the fine grid points, is exact. Each level
+// coarse ones and the largest vertical deviation, taken at the fine grid points, is exact (and bounds the
+// distance between the two surfaces from above, so a screen-space test on it is conservative). Each level
 // has skirts (Ulrich, "Rendering Massive Terrains using Chunked Level of Detail Control", 2002) on its
 // sides that face another tile: walls hanging from its edge, facing out, down to below the side's lowest
 // fine grid point, which closes the crack to a neighbour drawn at any of its levels.

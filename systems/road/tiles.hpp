@@ -42,7 +42,7 @@ struct Tile {
   math::Aabb bounds;      // world (engine frame)
   TileKind kind = TileKind::road;
   glm::dvec3 origin{0.0};  // world (engine frame): the tile's centre on the x–z grid, y = 0
-  int ix = 0, iz = 0;      // the tile's cell: x ∈ [ix·size, (ix+1)·size), likewise z
+  int ix = 0, iz = 0;  // the tile's cell: x ∈ [ix·size, (ix+1)·size), likewise z (terrain: its centre's)
   // Coarser levels of detail, terrain only (terrain.hpp, terrain_tiles): coarser[l − 1] samples the
   // heightfield at every 2^l-th grid point, and coarser_error_m[l − 1] is its largest vertical deviation
   // from `mesh`, in m, non-decreasing. Empty for the other kinds.
