@@ -13,6 +13,7 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <tuple>
 #include <glm/geometric.hpp>
 
 #include "road/terrain.hpp"
@@ -246,4 +247,27 @@ TEST(TerrainLod, tiles_cover_the_field_once_and_its_outer_edge_has_no_skirt) {
     EXPECT_FALSE(t.bounds.empty());
   }
   EXPECT_EQ(surface, 2u * (f.nx - 1) * (f.ny - 1));
+}
+
+TEST(TerrainLod, degenerate_fields_and_tile_sizes_still_cover_the_field) {
+  for (const auto& [nx, ny, tile] :
+       {std::tuple{2, 2, 64.0}, std::tuple{2, 5, 64.0}, std::tuple{9, 3, 1.0}, std::tuple{17, 17, 1000.0}}) {
+    const Heightfield f = random_field(3, nx, ny, 4.0, 0.5);
+    const std::vector<Tile> tiles = tiles_of(f, tile);
+    std::size_t surface = 0;
+    for (const Tile& t : tiles) {
+      for (std::size_t k = 0; k + 2 < t.mesh.indices.size(); k += 3) {
+        const glm::dvec3 p = world(t, t.mesh.vertices[t.mesh.indices[k]]),
+                         q = world(t, t.mesh.vertices[t.mesh.indices[k + 1]]),
+                         r = world(t, t.mesh.vertices[t.mesh.indices[k + 2]]);
+        if (std::abs(glm::cross(q - p, r - p).y) > 1e-9) ++surface;
+      }
+      for (std::uint32_t i : t.mesh.indices) ASSERT_LT(i, t.mesh.vertices.size());
+    }
+    EXPECT_EQ(surface, 2u * static_cast<std::size_t>(nx - 1) * static_cast<std::size_t>(ny - 1))
+        << nx << " × " << ny << " points, " << tile << " m tiles";
+  }
+  std::vector<Tile> none;
+  terrain_tiles(Heightfield{}, TerrainOptions{}, 128.0, 3, none);  // an empty field makes no tiles
+  EXPECT_TRUE(none.empty());
 }
