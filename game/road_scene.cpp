@@ -799,7 +799,6 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     }
     // Level 0 and the terrain's coarser levels, chosen by the renderer from their projected deviation.
     render::RenderModel model;
-    model.lod_error_m.push_back(0.0f);
     for (std::size_t l = 0; l <= tile.coarser.size(); ++l) {
       const assets::MeshData& m = l == 0 ? tile.mesh : tile.coarser[l - 1];
       const gfx::MeshId mesh = s.device.create_mesh(m.vertices, m.indices);
@@ -808,9 +807,12 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
         return nullptr;
       }
       model.lods.push_back({render::RenderPart{mesh, material, glm::mat4(1.0f)}});
-      if (l > 0) model.lod_error_m.push_back(tile.coarser_error_m[l - 1]);
     }
-    if (tile.coarser.empty()) model.lod_error_m.clear();
+    if (!tile.coarser.empty()) {
+      model.lod_error_m.assign(1, 0.0f);  // level 0
+      model.lod_error_m.insert(model.lod_error_m.end(), tile.coarser_error_m.begin(),
+                               tile.coarser_error_m.end());
+    }
     const ecs::Entity e = s.world.create();
     s.world.add<scene::Transform>(e, scene::Transform{tile.origin, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
     s.world.add<render::Renderable>(

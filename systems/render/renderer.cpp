@@ -244,14 +244,17 @@ void Renderer::set_frame_uniforms(const CameraView& view) {
   // rho = sqrt(ln 255) / d puts the 1/255 point of exp(-(rho d)^2) at the fog distance.
   const double d = lighting_.fog_distance_m;
   const float rho = d > 0.0 ? static_cast<float>(std::sqrt(std::log(255.0)) / d) : 0.0f;
-  for (const bool textured : {false, true}) {
-    const ShadeProgram& p = shade(textured);
-    device_.set_uniform(p.program, p.loc.view_proj, view.view_proj);
-    device_.set_uniform(p.program, p.loc.sun_dir, glm::normalize(lighting_.sun_direction));
-    device_.set_uniform(p.program, p.loc.sun_colour, lighting_.sun_colour);
-    device_.set_uniform(p.program, p.loc.ambient, lighting_.ambient);
-    device_.set_uniform(p.program, p.loc.sky, lighting_.sky);
-    device_.set_uniform(p.program, p.loc.fog_density, rho);
+  // Every variant, not only the current shading's, so set_shading() may change it at any time.
+  const glm::vec3 sun = glm::normalize(lighting_.sun_direction);
+  for (const auto& by_texture : shade_) {
+    for (const ShadeProgram& p : by_texture) {
+      device_.set_uniform(p.program, p.loc.view_proj, view.view_proj);
+      device_.set_uniform(p.program, p.loc.sun_dir, sun);
+      device_.set_uniform(p.program, p.loc.sun_colour, lighting_.sun_colour);
+      device_.set_uniform(p.program, p.loc.ambient, lighting_.ambient);
+      device_.set_uniform(p.program, p.loc.sky, lighting_.sky);
+      device_.set_uniform(p.program, p.loc.fog_density, rho);
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <limits>
 
 #include "road/locator.hpp"
@@ -167,6 +168,12 @@ glm::vec3 grid_normal(const Heightfield& f, int i, int j) {
   return glm::vec3(to_engine(glm::normalize(glm::dvec3(-dzdx, -dzdy, 1.0))));
 }
 
+// Texture coordinates: one repeat per `texture_scale` m of inertial x and y.
+glm::vec2 grid_uv(const Heightfield& f, const TerrainOptions& o, int i, int j) {
+  return {static_cast<float>((f.x0 + i * f.spacing) / o.texture_scale),
+          static_cast<float>((f.y0 + j * f.spacing) / o.texture_scale)};
+}
+
 }  // namespace
 
 WorldMesh terrain_mesh(const Heightfield& f, const TerrainOptions& o) {
@@ -176,9 +183,8 @@ WorldMesh terrain_mesh(const Heightfield& f, const TerrainOptions& o) {
   m.vertices.reserve(static_cast<std::size_t>(f.nx) * f.ny);
   for (int j = 0; j < f.ny; ++j) {
     for (int i = 0; i < f.nx; ++i) {
-      const double x = f.x0 + i * f.spacing, y = f.y0 + j * f.spacing;
-      m.add_vertex(grid_position(f, i, j), grid_normal(f, i, j), static_cast<float>(x / o.texture_scale),
-                   static_cast<float>(y / o.texture_scale));
+      const glm::vec2 uv = grid_uv(f, o, i, j);
+      m.add_vertex(grid_position(f, i, j), grid_normal(f, i, j), uv.x, uv.y);
     }
   }
   for (int j = 0; j + 1 < f.ny; ++j) {
@@ -227,20 +233,17 @@ assets::MeshData level_mesh(const Heightfield& f, const TerrainOptions& o, const
                             const glm::dvec3& origin, const bool skirt[4], math::Aabb& bounds) {
   assets::MeshData m;
   const int ni = (b.i1 - b.i0) / k + 1, nj = (b.j1 - b.j0) / k + 1;
-  auto add = [&](const glm::dvec3& p, const glm::vec3& n, int i, int j) {
-    const glm::dvec3 local = p - origin;
-    const double x = f.x0 + i * f.spacing, y = f.y0 + j * f.spacing;
-    m.vertices.push_back(
-        gfx::Vertex{{static_cast<float>(local.x), static_cast<float>(local.y), static_cast<float>(local.z)},
-                    {n.x, n.y, n.z},
-                    {static_cast<float>(x / o.texture_scale), static_cast<float>(y / o.texture_scale)}});
-    bounds.grow(glm::vec3(p));
-    return static_cast<std::uint32_t>(m.vertices.size() - 1);
-  };
   for (int bj = 0; bj < nj; ++bj) {
     for (int bi = 0; bi < ni; ++bi) {
       const int i = b.i0 + bi * k, j = b.j0 + bj * k;
-      add(grid_position(f, i, j), grid_normal(f, i, j), i, j);
+      const glm::dvec3 p = grid_position(f, i, j), local = p - origin;
+      const glm::vec3 n = grid_normal(f, i, j);
+      const glm::vec2 uv = grid_uv(f, o, i, j);
+      m.vertices.push_back(
+          gfx::Vertex{{static_cast<float>(local.x), static_cast<float>(local.y), static_cast<float>(local.z)},
+                      {n.x, n.y, n.z},
+                      {uv.x, uv.y}});
+      bounds.grow(glm::vec3(p));
     }
   }
   for (int bj = 0; bj + 1 < nj; ++bj) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <random>
@@ -46,11 +47,26 @@ glm::dvec3 world(const Tile& t, const cw::gfx::Vertex& v) {
   return t.origin + glm::dvec3(v.position[0], v.position[1], v.position[2]);
 }
 
+// The world-space corners of triangle `k` (its first index at m.indices[k]).
+std::array<glm::dvec3, 3> corners(const Tile& t, const cw::assets::MeshData& m, std::size_t k) {
+  return {world(t, m.vertices[m.indices[k]]), world(t, m.vertices[m.indices[k + 1]]),
+          world(t, m.vertices[m.indices[k + 2]])};
+}
+
+// Level 0's triangles that are not vertical, i.e. not skirts.
+std::size_t surface_triangles(const Tile& t) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k + 2 < t.mesh.indices.size(); k += 3) {
+    const auto [p, q, r] = corners(t, t.mesh, k);
+    if (std::abs(glm::cross(q - p, r - p).y) > 1e-9) ++n;
+  }
+  return n;
+}
+
 // Height of the mesh's surface above (x, z), by a vertical ray against every non-vertical triangle.
 std::optional<double> height_at(const Tile& t, const cw::assets::MeshData& m, double x, double z) {
   for (std::size_t k = 0; k + 2 < m.indices.size(); k += 3) {
-    const glm::dvec3 a = world(t, m.vertices[m.indices[k]]), b = world(t, m.vertices[m.indices[k + 1]]),
-                     c = world(t, m.vertices[m.indices[k + 2]]);
+    const auto [a, b, c] = corners(t, m, k);
     const double det = (b.x - a.x) * (c.z - a.z) - (c.x - a.x) * (b.z - a.z);
     if (std::abs(det) < 1e-9) continue;  // vertical: a skirt
     const double s = ((x - a.x) * (c.z - a.z) - (c.x - a.x) * (z - a.z)) / det;
@@ -169,9 +185,7 @@ TEST(TerrainLod, skirts_close_the_gap_between_neighbours_at_any_two_levels_and_f
             for (double y : {bottom + 1e-3, 0.5 * (top + bottom), top - 1e-3}) {
               bool covered = false;
               for (std::size_t k = 0; k + 2 < mh.indices.size() && !covered; k += 3) {
-                const glm::dvec3 p = world(hi, mh.vertices[mh.indices[k]]),
-                                 q = world(hi, mh.vertices[mh.indices[k + 1]]),
-                                 r = world(hi, mh.vertices[mh.indices[k + 2]]);
+                const auto [p, q, r] = corners(hi, mh, k);
                 auto on_line = [&](const glm::dvec3& v) {
                   return std::abs((east ? v.x : v.z) - line) < 1e-3;
                 };
@@ -203,8 +217,7 @@ TEST(TerrainLod, skirts_close_the_gap_between_neighbours_at_any_two_levels_and_f
       const cw::assets::MeshData& m = level(t, l);
       int skirts = 0;
       for (std::size_t k = 0; k + 2 < m.indices.size(); k += 3) {
-        const glm::dvec3 p = world(t, m.vertices[m.indices[k]]), q = world(t, m.vertices[m.indices[k + 1]]),
-                         r = world(t, m.vertices[m.indices[k + 2]]);
+        const auto [p, q, r] = corners(t, m, k);
         const glm::dvec3 n = glm::cross(q - p, r - p);
         if (std::abs(n.y) > 1e-9 * glm::length(n) || glm::length(n) < 1e-12) continue;  // not vertical
         ++skirts;
@@ -224,19 +237,13 @@ TEST(TerrainLod, tiles_cover_the_field_once_and_its_outer_edge_has_no_skirt) {
   const double lo_x = f.x0, hi_x = f.x0 + (f.nx - 1) * f.spacing;
   const double hi_z = -f.y0, lo_z = -(f.y0 + (f.ny - 1) * f.spacing);  // engine z = −inertial y
   for (const Tile& t : tiles) {
-    for (std::size_t k = 0; k + 2 < t.mesh.indices.size(); k += 3) {
-      const glm::dvec3 p = world(t, t.mesh.vertices[t.mesh.indices[k]]),
-                       q = world(t, t.mesh.vertices[t.mesh.indices[k + 1]]),
-                       r = world(t, t.mesh.vertices[t.mesh.indices[k + 2]]);
-      if (std::abs(glm::cross(q - p, r - p).y) > 1e-9) ++surface;
-    }
+    surface += surface_triangles(t);
     // No level has a skirt on the field's outer edge: no triangle lies on one of its four lines.
     // (The skirts of inner sides end on it, so single vertices below the field there are expected.)
     for (std::size_t l = 0; l <= t.coarser.size(); ++l) {
       const cw::assets::MeshData& m = level(t, l);
       for (std::size_t k = 0; k + 2 < m.indices.size(); k += 3) {
-        const glm::dvec3 p = world(t, m.vertices[m.indices[k]]), q = world(t, m.vertices[m.indices[k + 1]]),
-                         r = world(t, m.vertices[m.indices[k + 2]]);
+        const auto [p, q, r] = corners(t, m, k);
         for (const auto& [axis, at] : {std::pair{0, lo_x}, {0, hi_x}, {2, lo_z}, {2, hi_z}}) {
           const bool on =
               std::abs(p[axis] - at) < 1e-3 && std::abs(q[axis] - at) < 1e-3 && std::abs(r[axis] - at) < 1e-3;
@@ -256,12 +263,7 @@ TEST(TerrainLod, degenerate_fields_and_tile_sizes_still_cover_the_field) {
     const std::vector<Tile> tiles = tiles_of(f, tile);
     std::size_t surface = 0;
     for (const Tile& t : tiles) {
-      for (std::size_t k = 0; k + 2 < t.mesh.indices.size(); k += 3) {
-        const glm::dvec3 p = world(t, t.mesh.vertices[t.mesh.indices[k]]),
-                         q = world(t, t.mesh.vertices[t.mesh.indices[k + 1]]),
-                         r = world(t, t.mesh.vertices[t.mesh.indices[k + 2]]);
-        if (std::abs(glm::cross(q - p, r - p).y) > 1e-9) ++surface;
-      }
+      surface += surface_triangles(t);
       for (std::uint32_t i : t.mesh.indices) ASSERT_LT(i, t.mesh.vertices.size());
     }
     EXPECT_EQ(surface, 2u * static_cast<std::size_t>(nx - 1) * static_cast<std::size_t>(ny - 1))
