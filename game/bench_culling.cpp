@@ -10,10 +10,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <tuple>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <unistd.h>
 
+#include "bench_targets.hpp"
 #include "gfx/gl_context.hpp"
 #include "input/recording.hpp"
 #include "render/shading.hpp"
@@ -43,6 +45,8 @@ options:
   --lookahead on|off    adaptive look-ahead distance culling (default on)
   --budget MS           adaptive: also hold this frame budget with the controller (default: off)
   --truth-every K       ground truth on every K-th frame (default 4; 1 = every frame)
+  --repeat N            run the whole plan N times over, one round after another (default 1): the
+                        targets table gives each round's figure and judges their median
   --shading MODE        vertex (default) or pixel: where lighting is evaluated ('clearway --help')
   --replay FILE         drive a recording ('clearway play --record FILE') instead of the autopilot: its
                         scene, vehicle, seed and inputs; --speeds does not apply, each run reports the
@@ -71,6 +75,7 @@ struct Options {
   bool lookahead = true;
   double budget_ms = -1.0;
   int truth_every = 4;
+  int repeat = 1;
   std::string replay;
   std::string out = "bench_out/culling";
   bool plots = true;
@@ -83,6 +88,8 @@ struct Run {
   bool lookahead = false;
   double budget_ms = -1.0;
   double speed_kmh = 0.0;
+  int round = 0;        // 0-based; --repeat runs the plan once per round
+  bool primary = true;  // stands for its algorithm in the targets (adaptive: the first level, no budget)
   std::vector<visibility::FrameMetrics> frames;
   std::string label() const {
     std::string s = visibility::to_string(algorithm);
@@ -176,6 +183,8 @@ Options parse(const std::vector<std::string>& args) {
       o.budget_ms = parse_number("--budget", value(), 1, 1000);
     } else if (a == "--truth-every") {
       o.truth_every = static_cast<int>(parse_number("--truth-every", value(), 1, 1e6));
+    } else if (a == "--repeat") {
+      o.repeat = static_cast<int>(parse_number("--repeat", value(), 1, 100));
     } else if (a == "--replay") {
       o.replay = value();
     } else if (a == "--out") {
@@ -280,7 +289,8 @@ void progress(std::size_t run, std::size_t runs, const std::string& label, doubl
 }
 
 void write_outputs(const Options& o, const SceneDesc& desc, const std::string& gl_renderer,
-                   const std::vector<Run>& runs, const std::vector<Summary>& sums) {
+                   const std::vector<Run>& runs, const std::vector<Summary>& sums,
+                   const std::vector<TargetRow>& targets) {
   namespace fs = std::filesystem;
   nlohmann::json j;
   j["scene"] = desc.name;
@@ -291,9 +301,11 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
   j["seed"] = o.seed >= 0 ? static_cast<std::int64_t>(o.seed) : static_cast<std::int64_t>(desc.traffic_seed);
   j["gl_renderer"] = gl_renderer;
   j["shading"] = render::to_string(o.shading);
+  j["rounds"] = o.repeat;
   j["runs"] = nlohmann::json::array();
   std::ofstream csv(fs::path(o.out) / "frames.csv");
-  csv << "run,algorithm,threshold_level,lookahead,budget_ms,speed_kmh,frame,frame_ms,cull_ms,wait_ms,depth_"
+  csv << "run,round,algorithm,threshold_level,lookahead,budget_ms,speed_kmh,frame,frame_ms,cull_ms,wait_ms,"
+         "depth_"
          "pass_ms,gpu_ms,"
          "queries,nodes_traversed,rendered_objects,rendered_cars,rendered_triangles,visible_objects,"
          "visible_cars,id_error,pixel_error,popping_events,popping_pixels\n";
@@ -309,6 +321,7 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
     params["budget_ms"] = adaptive && r.budget_ms > 0 ? nlohmann::json(r.budget_ms) : nlohmann::json(nullptr);
     run["params"] = params;
     run["speed_kmh"] = r.speed_kmh;
+    run["round"] = r.round + 1;
     run["measured_frames"] = r.frames.size();
     run["frame_ms"] = {
         {"mean", s.frame_mean}, {"p50", s.frame_p50}, {"p95", s.frame_p95}, {"max", s.frame_max}};
@@ -332,8 +345,8 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
       const visibility::FrameMetrics& m = r.frames[k];
       char line[512];
       std::snprintf(line, sizeof line,
-                    "%zu,%s,%d,%d,%g,%g,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%u,%u,%u,%u,%llu,%s,%s,%s,%s,%s,%s\n",
-                    ri, visibility::to_string(r.algorithm), adaptive ? r.level : 0,
+                    "%zu,%d,%s,%d,%d,%g,%g,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%u,%u,%u,%u,%llu,%s,%s,%s,%s,%s,%s\n",
+                    ri, r.round + 1, visibility::to_string(r.algorithm), adaptive ? r.level : 0,
                     adaptive && r.lookahead ? 1 : 0, adaptive && r.budget_ms > 0 ? r.budget_ms : 0.0,
                     r.speed_kmh, k, m.frame_ms, m.cull_ms, m.wait_ms, m.depth_pass_ms, m.gpu_ms, m.queries,
                     m.nodes_traversed, m.rendered_objects, m.rendered_cars,
@@ -347,21 +360,39 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
       csv << line;
     }
   }
+  // NaN (a figure whose runs are missing) is written as null.
+  auto figure = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  j["targets"] = nlohmann::json::array();
+  for (const TargetRow& t : targets) {
+    nlohmann::json row;
+    row["target"] = t.target;
+    row["algorithm"] = t.algorithm;
+    row["unit"] = t.unit;
+    row["goal"] = t.informative ? nlohmann::json(nullptr) : nlohmann::json(t.goal);
+    row["at_least"] = t.at_least;
+    row["applies"] = t.applies;
+    row["informative"] = t.informative;
+    row["rounds"] = nlohmann::json::array();
+    for (double v : t.rounds) row["rounds"].push_back(figure(v));
+    row["median"] = figure(t.median);
+    row["met"] = t.informative ? nlohmann::json(nullptr) : nlohmann::json(t.met());
+    j["targets"].push_back(row);
+  }
   std::ofstream(fs::path(o.out) / "results.json") << j.dump(2) << "\n";
 }
 
 // The markdown table: one row per run, its frame time and its ratios (median frame times) to none,
 // vfc and oracle at the same speed; > 1 means faster than the reference.
-void print_table(const std::vector<Run>& runs, const std::vector<Summary>& sums) {
-  std::map<std::pair<double, visibility::Algorithm>, double> ref;
+void print_table(const std::vector<Run>& runs, const std::vector<Summary>& sums, int rounds) {
+  std::map<std::tuple<int, double, visibility::Algorithm>, double> ref;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Run& r = runs[i];
     if (r.algorithm == visibility::Algorithm::none || r.algorithm == visibility::Algorithm::vfc ||
         r.algorithm == visibility::Algorithm::oracle)
-      ref[{r.speed_kmh, r.algorithm}] = sums[i].frame_p50;
+      ref[{r.round, r.speed_kmh, r.algorithm}] = sums[i].frame_p50;
   }
-  auto ratio = [&](double speed, visibility::Algorithm a, double p50) -> std::string {
-    const auto it = ref.find({speed, a});
+  auto ratio = [&](int round, double speed, visibility::Algorithm a, double p50) -> std::string {
+    const auto it = ref.find({round, speed, a});
     if (it == ref.end() || p50 <= 0) return "–";
     char b[32];
     std::snprintf(b, sizeof b, "%.2f×", it->second / p50);
@@ -375,20 +406,31 @@ void print_table(const std::vector<Run>& runs, const std::vector<Summary>& sums)
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Run& r = runs[i];
     const Summary& s = sums[i];
+    std::string label = r.label();
+    if (rounds > 1) label += " (round " + std::to_string(r.round + 1) + ")";
     std::printf("| %s | %.0f | %.2f | %.1f | %.3f | %.0f | %.0f | %.0f | %.4f | %llu | %s | %s | %s |\n",
-                r.label().c_str(), r.speed_kmh, s.frame_p50, s.frame_p50 > 0 ? 1000.0 / s.frame_p50 : 0.0,
-                s.cull, s.queries, s.rendered, s.visible, 100.0 * s.pixel_mean,
+                label.c_str(), r.speed_kmh, s.frame_p50, s.frame_p50 > 0 ? 1000.0 / s.frame_p50 : 0.0, s.cull,
+                s.queries, s.rendered, s.visible, 100.0 * s.pixel_mean,
                 static_cast<unsigned long long>(s.popping_events),
-                ratio(r.speed_kmh, visibility::Algorithm::none, s.frame_p50).c_str(),
-                ratio(r.speed_kmh, visibility::Algorithm::vfc, s.frame_p50).c_str(),
-                ratio(r.speed_kmh, visibility::Algorithm::oracle, s.frame_p50).c_str());
+                ratio(r.round, r.speed_kmh, visibility::Algorithm::none, s.frame_p50).c_str(),
+                ratio(r.round, r.speed_kmh, visibility::Algorithm::vfc, s.frame_p50).c_str(),
+                ratio(r.round, r.speed_kmh, visibility::Algorithm::oracle, s.frame_p50).c_str());
   }
 }
 
 // gnuplot script and data for the five plots of issue 9.
-void write_plots(const Options& o, const SceneDesc& desc, const std::vector<Run>& runs,
-                 const std::vector<Summary>& sums) {
+void write_plots(const Options& o, const SceneDesc& desc, const std::vector<Run>& all_runs,
+                 const std::vector<Summary>& all_sums) {
   namespace fs = std::filesystem;
+  // The first round only: the plots show one measurement per run (the tables give every round).
+  std::vector<Run> runs;
+  std::vector<Summary> sums;
+  for (std::size_t i = 0; i < all_runs.size(); ++i) {
+    if (all_runs[i].round != 0) continue;
+    runs.push_back(all_runs[i]);
+    sums.push_back(all_sums[i]);
+  }
+  if (runs.empty()) return;
   const fs::path dir(o.out);
   // Runs by label, one data block per label (gnuplot index), sorted by speed.
   std::vector<std::string> labels;
@@ -565,15 +607,21 @@ int bench_culling_main(const std::vector<std::string>& args) {
       desc.name.c_str(), o.width, o.height, o.frames, o.warmup, render::to_string(o.shading),
       gl->renderer().c_str());
 
+  // Rounds outermost, so that a slow spell of the machine falls on every algorithm of one round alike
+  // rather than on all rounds of one algorithm.
   std::vector<Run> plan;
-  for (double speed : o.speeds) {
-    for (visibility::Algorithm a : o.algorithms) {
-      if (a != visibility::Algorithm::adaptive) {
-        plan.push_back(Run{a, 0, false, -1.0, speed, {}});
-        continue;
+  for (int round = 0; round < o.repeat; ++round) {
+    for (double speed : o.speeds) {
+      for (visibility::Algorithm a : o.algorithms) {
+        if (a != visibility::Algorithm::adaptive) {
+          plan.push_back(Run{a, 0, false, -1.0, speed, round, true, {}});
+          continue;
+        }
+        for (int level : o.levels)
+          plan.push_back(Run{a, level, o.lookahead, -1.0, speed, round, level == o.levels.front(), {}});
+        if (o.budget_ms > 0)
+          plan.push_back(Run{a, o.levels.front(), o.lookahead, o.budget_ms, speed, round, false, {}});
       }
-      for (int level : o.levels) plan.push_back(Run{a, level, o.lookahead, -1.0, speed, {}});
-      if (o.budget_ms > 0) plan.push_back(Run{a, o.levels.front(), o.lookahead, o.budget_ms, speed, {}});
     }
   }
   std::signal(SIGINT, on_sigint);
@@ -652,9 +700,20 @@ int bench_culling_main(const std::vector<std::string>& args) {
   if (g_interrupted.load())
     std::printf("bench culling: interrupted; writing the %zu run(s) measured so far\n", done.size());
   std::vector<Summary> sums;
-  for (const Run& r : done) sums.push_back(summarise(r));
-  write_outputs(o, desc, gl->renderer(), done, sums);
-  print_table(done, sums);
+  std::vector<TargetRun> target_runs;
+  for (const Run& r : done) {
+    sums.push_back(summarise(r));
+    target_runs.push_back(TargetRun{visibility::to_string(r.algorithm), r.round, r.speed_kmh,
+                                    sums.back().frame_p50, sums.back().pixel_mean, r.primary});
+  }
+  const std::vector<TargetRow> targets = evaluate_targets(target_runs, desc.name, o.repeat);
+  write_outputs(o, desc, gl->renderer(), done, sums, targets);
+  print_table(done, sums, o.repeat);
+  // The targets are asked at 1280x720 of this machine's llvmpipe; at another size they are a guide only.
+  std::printf(
+      "\nIssue 8's targets at %dx%d (asked at 1280x720; a ratio pairs the runs of one round and speed, "
+      "and the figure is its median over the speeds):\n%s",
+      o.width, o.height, targets_table(targets, o.repeat).c_str());
   if (o.plots && !done.empty()) write_plots(o, desc, done, sums);
   std::printf("bench culling: wrote %s/results.json and %s/frames.csv\n", o.out.c_str(), o.out.c_str());
   return g_interrupted.load() ? 130 : 0;

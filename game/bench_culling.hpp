@@ -4,9 +4,10 @@
 // since alternating algorithms frame by frame would mix their queries in flight. The ground truth (the
 // `none` frame, DESIGN.md §5) is rendered after a frame's clock has stopped.
 //
-// Writes DIR/results.json (one object per run), DIR/frames.csv (one row per frame per run), PNG plots
-// through gnuplot when it is installed, and prints a markdown table with each run's ratios to none, vfc
-// and oracle at the same speed.
+// Writes DIR/results.json (one object per run, and the targets of issue 8 judged from them),
+// DIR/frames.csv (one row per frame per run), PNG plots through gnuplot when it is installed, and prints
+// a markdown table with each run's ratios to none, vfc and oracle at the same speed, then the targets
+// table (bench_targets.hpp). --repeat N runs the whole plan N times, one round after another.
 #pragma once
 
 #include <string>

@@ -50,9 +50,14 @@ foreach(scene highway hills town)
   set_tests_properties(clearway_algorithms_draw_the_same_frame_${scene} PROPERTIES LABELS game)
 endforeach()
 # The culling benchmark, briefly: schema and sanity of results.json (issue 9), on both thesis scenes.
+# Hills runs the plan twice (--repeat 2), so the rounds are checked too.
 foreach(scene highway hills)
+  set(repeat 1)
+  if(scene STREQUAL "hills")
+    set(repeat 2)
+  endif()
   add_test(NAME clearway_bench_culling_${scene}
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DSCENE=${scene}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DSCENE=${scene} -DREPEAT=${repeat}
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_culling/${scene}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/game/bench_culling_test.cmake)
   set_tests_properties(clearway_bench_culling_${scene} PROPERTIES LABELS game)
@@ -60,6 +65,9 @@ endforeach()
 add_test(NAME clearway_bench_rejects_unknown_algorithm COMMAND clearway bench culling --algorithms chc,chc+)
 set_tests_properties(clearway_bench_rejects_unknown_algorithm PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "--algorithms: expected none, vfc, .* or oracle, got 'chc\\+'")
+add_test(NAME clearway_bench_rejects_zero_rounds COMMAND clearway bench culling --repeat 0)
+set_tests_properties(clearway_bench_rejects_zero_rounds PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "--repeat: expected a number from 1 to 100, got '0'")
 add_test(NAME clearway_rejects_unknown_algorithm COMMAND clearway --headless --algorithm chc+)
 set_tests_properties(clearway_rejects_unknown_algorithm PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "--algorithm: expected none, vfc, stop-and-wait, chc, chc\\+\\+, adaptive or oracle")
@@ -149,6 +157,10 @@ cw_test(cw_test_play gfx game/play_test.cpp)
 target_link_libraries(cw_test_play PRIVATE cw_game PkgConfig::EPOXY)
 
 # Checkpoints and lap times: the timer's rules, and the hills course timed at a known speed.
+# The culling benchmark's verdict on issue 8's targets: plain arithmetic on run summaries, no GL.
+cw_test(cw_test_bench_targets unit game/bench_targets_test.cpp ${PROJECT_SOURCE_DIR}/game/bench_targets.cpp)
+target_include_directories(cw_test_bench_targets PRIVATE ${PROJECT_SOURCE_DIR}/game)
+
 cw_test(cw_test_laps gfx game/lap_timer_test.cpp)
 target_link_libraries(cw_test_laps PRIVATE cw_game PkgConfig::EPOXY)
 

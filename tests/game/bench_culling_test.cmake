@@ -1,9 +1,13 @@
 # A short `clearway bench culling` run (a few frames at a small resolution, ground truth on every frame),
 # then checks of its results.json: the schema of issue 9, and sane numbers. Not speed.
-#   -DEXE=clearway -DOUT=folder -DSCENE=name
+#   -DEXE=clearway -DOUT=folder -DSCENE=name [-DREPEAT=rounds]
+if(NOT DEFINED REPEAT)
+  set(REPEAT 1)
+endif()
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${EXE} bench culling --scene ${SCENE} --speeds 40,110 --frames 8 --warmup 3
                         --resolution 192x108 --truth-every 1 --levels 2,4 --no-plots --out ${OUT}
+                        --repeat ${REPEAT}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}")
 if(NOT rc EQUAL 0)
@@ -17,8 +21,11 @@ endforeach()
 if(NOT out MATCHES "\\| algorithm \\| km/h \\|.*vs none \\| vs vfc \\| vs oracle \\|")
   message(FATAL_ERROR "no markdown summary table on stdout")
 endif()
+if(NOT out MATCHES "\\| target \\| algorithm \\|.*\\| verdict \\|")
+  message(FATAL_ERROR "no targets table on stdout")
+endif()
 file(READ ${OUT}/results.json j)
-foreach(key scene resolution frames seed gl_renderer runs)
+foreach(key scene resolution frames seed gl_renderer rounds runs targets)
   string(JSON type ERROR_VARIABLE e TYPE "${j}" ${key})
   if(e)
     message(FATAL_ERROR "results.json: missing top-level '${key}'")
@@ -29,15 +36,39 @@ string(JSON h GET "${j}" resolution 1)
 if(NOT w EQUAL 192 OR NOT h EQUAL 108)
   message(FATAL_ERROR "results.json: resolution is [${w}, ${h}], expected [192, 108]")
 endif()
-string(JSON runs LENGTH "${j}" runs)
-# 2 speeds × (6 algorithms + adaptive at 2 levels)
-if(NOT runs EQUAL 16)
-  message(FATAL_ERROR "results.json: ${runs} runs, expected 16")
+string(JSON rounds GET "${j}" rounds)
+if(NOT rounds EQUAL REPEAT)
+  message(FATAL_ERROR "results.json: rounds is ${rounds}, expected ${REPEAT}")
 endif()
+string(JSON runs LENGTH "${j}" runs)
+# 2 speeds × (6 algorithms + adaptive at 2 levels), once per round
+math(EXPR expected_runs "16 * ${REPEAT}")
+if(NOT runs EQUAL expected_runs)
+  message(FATAL_ERROR "results.json: ${runs} runs, expected ${expected_runs}")
+endif()
+# The targets of issue 8: chc++ and adaptive against none, vfc and oracle, adaptive's frame rate and
+# pixel error, and the oracle's bound; each with a figure per round. Every run above was measured, so
+# every figure is a number; the exact algorithms have no pixel error at all.
+string(JSON targets LENGTH "${j}" targets)
+if(NOT targets EQUAL 9)
+  message(FATAL_ERROR "results.json: ${targets} targets, expected 9")
+endif()
+math(EXPR last_target "${targets} - 1")
+foreach(i RANGE ${last_target})
+  string(JSON name GET "${j}" targets ${i} target)
+  string(JSON n LENGTH "${j}" targets ${i} rounds)
+  if(NOT n EQUAL REPEAT)
+    message(FATAL_ERROR "target '${name}': ${n} round figures, expected ${REPEAT}")
+  endif()
+  string(JSON median_type TYPE "${j}" targets ${i} median)
+  if(NOT median_type STREQUAL "NUMBER")
+    message(FATAL_ERROR "target '${name}': median is ${median_type}, expected a number")
+  endif()
+endforeach()
 math(EXPR last "${runs} - 1")
 foreach(i RANGE ${last})
   string(JSON alg GET "${j}" runs ${i} algorithm)
-  foreach(path "params threshold_level" "params lookahead" "params budget_ms" "speed_kmh" "frame_ms mean"
+  foreach(path "round" "params threshold_level" "params lookahead" "params budget_ms" "speed_kmh" "frame_ms mean"
                "frame_ms p50" "frame_ms p95" "frame_ms max" "cull_ms mean" "wait_ms mean" "queries mean"
                "rendered_objects mean" "rendered_triangles mean" "visible_objects mean" "pixel_error mean"
                "pixel_error max" "id_error mean" "id_error max" "popping events" "popping pixels")
