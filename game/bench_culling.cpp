@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <tuple>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 #include <unistd.h>
 
 #include "bench_targets.hpp"
@@ -305,10 +305,8 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
   j["runs"] = nlohmann::json::array();
   std::ofstream csv(fs::path(o.out) / "frames.csv");
   csv << "run,round,algorithm,threshold_level,lookahead,budget_ms,speed_kmh,frame,frame_ms,cull_ms,wait_ms,"
-         "depth_"
-         "pass_ms,gpu_ms,"
-         "queries,nodes_traversed,rendered_objects,rendered_cars,rendered_triangles,visible_objects,"
-         "visible_cars,id_error,pixel_error,popping_events,popping_pixels\n";
+         "depth_pass_ms,gpu_ms,queries,nodes_traversed,rendered_objects,rendered_cars,rendered_triangles,"
+         "visible_objects,visible_cars,id_error,pixel_error,popping_events,popping_pixels\n";
   for (std::size_t ri = 0; ri < runs.size(); ++ri) {
     const Run& r = runs[ri];
     const Summary& s = sums[ri];
