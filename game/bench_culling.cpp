@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <sstream>
 #include <tuple>
 #include <unistd.h>
@@ -417,17 +418,11 @@ void print_table(const std::vector<Run>& runs, const std::vector<Summary>& sums,
 }
 
 // gnuplot script and data for the five plots of issue 9.
-void write_plots(const Options& o, const SceneDesc& desc, const std::vector<Run>& all_runs,
-                 const std::vector<Summary>& all_sums) {
+// `runs` and `sums` are the first round's (a prefix of the plan: rounds are outermost), so the plots
+// show one measurement per run; the tables give every round.
+void write_plots(const Options& o, const SceneDesc& desc, std::span<const Run> runs,
+                 std::span<const Summary> sums) {
   namespace fs = std::filesystem;
-  // The first round only: the plots show one measurement per run (the tables give every round).
-  std::vector<Run> runs;
-  std::vector<Summary> sums;
-  for (std::size_t i = 0; i < all_runs.size(); ++i) {
-    if (all_runs[i].round != 0) continue;
-    runs.push_back(all_runs[i]);
-    sums.push_back(all_sums[i]);
-  }
   if (runs.empty()) return;
   const fs::path dir(o.out);
   // Runs by label, one data block per label (gnuplot index), sorted by speed.
@@ -712,7 +707,12 @@ int bench_culling_main(const std::vector<std::string>& args) {
       "\nIssue 8's targets at %dx%d (asked at 1280x720; a ratio pairs the runs of one round and speed, "
       "and the figure is its median over the speeds):\n%s",
       o.width, o.height, targets_table(targets, o.repeat).c_str());
-  if (o.plots && !done.empty()) write_plots(o, desc, done, sums);
+  if (o.plots) {
+    const auto first_round = static_cast<std::size_t>(
+        std::find_if(done.begin(), done.end(), [](const Run& r) { return r.round != 0; }) - done.begin());
+    write_plots(o, desc, std::span<const Run>(done).first(first_round),
+                std::span<const Summary>(sums).first(first_round));
+  }
   std::printf("bench culling: wrote %s/results.json and %s/frames.csv\n", o.out.c_str(), o.out.c_str());
   return g_interrupted.load() ? 130 : 0;
 }

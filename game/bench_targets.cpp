@@ -24,22 +24,24 @@ double median(std::vector<double> v) {
 // bench never makes) would replace the first.
 using RoundRuns = std::map<std::string, std::map<double, const TargetRun*>>;
 
-// The figure of one round: `per_speed` maps the algorithm's and the reference's runs at one speed to a
-// number, and the figure is their median over the speeds where both ran (NaN where none did).
+// One algorithm's runs of a round by speed; null when it did not run.
+const std::map<double, const TargetRun*>* runs_of(const RoundRuns& rr, const std::string& alg) {
+  const auto it = rr.find(alg);
+  return it == rr.end() ? nullptr : &it->second;
+}
+
+// The figure of one round against a reference: `pair` maps the algorithm's and the reference's runs at
+// one speed to a number, and the figure is its median over the speeds where both ran (NaN where none did).
 template <class F>
-double over_speeds(const RoundRuns& rr, const std::string& alg, const std::string& ref, F per_speed) {
-  const auto a = rr.find(alg);
-  if (a == rr.end()) return kNaN;
-  const auto r = rr.find(ref);
+double paired(const RoundRuns& rr, const std::string& alg, const std::string& ref, F pair) {
+  const auto* a = runs_of(rr, alg);
+  const auto* r = runs_of(rr, ref);
+  if (!a || !r) return kNaN;
   std::vector<double> values;
-  for (const auto& [speed, run] : a->second) {
-    const TargetRun* other = nullptr;
-    if (r != rr.end()) {
-      const auto it = r->second.find(speed);
-      if (it != r->second.end()) other = it->second;
-    }
-    if (!ref.empty() && !other) continue;
-    const double v = per_speed(*run, other);
+  for (const auto& [speed, run] : *a) {
+    const auto other = r->find(speed);
+    if (other == r->end()) continue;
+    const double v = pair(*run, *other->second);
     if (std::isfinite(v)) values.push_back(v);
   }
   return median(values);
@@ -61,12 +63,12 @@ std::vector<TargetRow> evaluate_targets(const std::vector<TargetRun>& runs, cons
     by_round[static_cast<std::size_t>(r.round)][r.algorithm][r.speed_kmh] = &r;
   }
   // ref / alg: > 1 when the algorithm is faster than the reference.
-  auto speedup = [](const TargetRun& alg, const TargetRun* ref) {
-    return alg.frame_p50_ms > 0 ? ref->frame_p50_ms / alg.frame_p50_ms : kNaN;
+  auto speedup = [](const TargetRun& alg, const TargetRun& ref) {
+    return alg.frame_p50_ms > 0 ? ref.frame_p50_ms / alg.frame_p50_ms : kNaN;
   };
   // alg / oracle: how many times the ideal's frame time the algorithm takes.
-  auto slowdown = [](const TargetRun& alg, const TargetRun* oracle) {
-    return oracle->frame_p50_ms > 0 ? alg.frame_p50_ms / oracle->frame_p50_ms : kNaN;
+  auto slowdown = [](const TargetRun& alg, const TargetRun& oracle) {
+    return oracle.frame_p50_ms > 0 ? alg.frame_p50_ms / oracle.frame_p50_ms : kNaN;
   };
   std::vector<TargetRow> rows;
   auto add = [&](TargetRow row, auto figure) {
@@ -80,7 +82,7 @@ std::vector<TargetRow> evaluate_targets(const std::vector<TargetRun>& runs, cons
   };
   for (const char* alg : {"chc++", "adaptive"}) {
     add(TargetRow{"frame time: at least 5x faster than none", alg, "x", 5.0, true, true, false, {}, 0.0},
-        [&](const RoundRuns& rr) { return over_speeds(rr, alg, "none", speedup); });
+        [&](const RoundRuns& rr) { return paired(rr, alg, "none", speedup); });
     add(TargetRow{"frame time: at least 2x faster than vfc on hills",
                   alg,
                   "x",
@@ -90,30 +92,33 @@ std::vector<TargetRow> evaluate_targets(const std::vector<TargetRun>& runs, cons
                   false,
                   {},
                   0.0},
-        [&](const RoundRuns& rr) { return over_speeds(rr, alg, "vfc", speedup); });
+        [&](const RoundRuns& rr) { return paired(rr, alg, "vfc", speedup); });
     add(TargetRow{"frame time: within 1.2x of oracle", alg, "x", 1.2, false, true, false, {}, 0.0},
-        [&](const RoundRuns& rr) { return over_speeds(rr, alg, "oracle", slowdown); });
+        [&](const RoundRuns& rr) { return paired(rr, alg, "oracle", slowdown); });
   }
   add(
       TargetRow{
           "frame rate: a median of 60 fps or more", "adaptive", "fps", 60.0, true, true, false, {}, 0.0},
       [&](const RoundRuns& rr) {
-        const double ms = over_speeds(rr, "adaptive", "",
-                                      [](const TargetRun& a, const TargetRun*) { return a.frame_p50_ms; });
+        const auto* a = runs_of(rr, "adaptive");
+        if (!a) return kNaN;
+        std::vector<double> p50;
+        for (const auto& [speed, run] : *a) p50.push_back(run->frame_p50_ms);
+        const double ms = median(p50);
         return ms > 0 ? 1000.0 / ms : kNaN;
       });
   add(TargetRow{"mean pixel_error at most 0.1 %", "adaptive", "%", 0.1, false, true, false, {}, 0.0},
       [&](const RoundRuns& rr) {
-        const auto a = rr.find("adaptive");
-        if (a == rr.end() || a->second.empty()) return kNaN;
+        const auto* a = runs_of(rr, "adaptive");
+        if (!a || a->empty()) return kNaN;
         double sum = 0.0;
-        for (const auto& [speed, run] : a->second) sum += run->pixel_error;
-        return 100.0 * sum / static_cast<double>(a->second.size());
+        for (const auto& [speed, run] : *a) sum += run->pixel_error;
+        return 100.0 * sum / static_cast<double>(a->size());
       });
   // What the ideal reaches against none: no exact algorithm can be faster than drawing exactly the
   // visible set, so a "faster than none" target above this figure cannot be met on this machine.
   add(TargetRow{"bound: oracle against none", "oracle", "x", 0.0, true, true, true, {}, 0.0},
-      [&](const RoundRuns& rr) { return over_speeds(rr, "oracle", "none", speedup); });
+      [&](const RoundRuns& rr) { return paired(rr, "oracle", "none", speedup); });
   return rows;
 }
 
