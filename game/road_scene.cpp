@@ -249,6 +249,7 @@ struct RoadScene::Impl {
   bool have_heading = false;
   double last_heading = 0;  // rad, of the camera, for the ego yaw rate
   std::unique_ptr<visibility::GroundTruth> truth;
+  render::Lighting scene_lighting;  // the scene's own lighting and fog
   ecs::Entity camera;
   ecs::Entity ego_car;  // the player's car: in the driver's view only its body, seen from inside
   std::uint32_t tiles = 0;
@@ -750,7 +751,6 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   s.culler.params().algorithm = wants("visibility") ? options.algorithm : visibility::Algorithm::none;
   render::Lighting& light = s.renderer.lighting();
   light.fog_distance_m = desc.fog_m;
-  s.culler.set_scene_fog(desc.fog_m);
   s.fog_m = desc.fog_m;
   s.culler.params().lookahead.d_max_m = desc.fog_m;
   // The sun climbs from 0° at 6 h to 60° at noon and sets at 18 h, from the south-east to the south-west.
@@ -758,6 +758,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   const double elevation = std::sin(day * kPi) * 60.0 * kPi / 180.0, azimuth = (day - 0.5) * kPi;
   light.sun_direction = glm::vec3(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
                                   std::cos(azimuth) * std::cos(elevation));
+  s.scene_lighting = light;  // the reference's lighting (DESIGN.md §5), whatever a culler does later
 
   // Static tiles.
   road::SceneOptions so;
@@ -1250,6 +1251,12 @@ void RoadScene::set_free_camera(const glm::dvec3& position, double yaw, double p
 visibility::CullParams& RoadScene::cull_params() {
   return impl_->culler.params();
 }
+visibility::Culler& RoadScene::culler() {
+  return impl_->culler;
+}
+render::Renderer& RoadScene::renderer() {
+  return impl_->renderer;
+}
 void RoadScene::reset_coherence() {
   impl_->culler.reset_coherence();
 }
@@ -1272,6 +1279,10 @@ visibility::FrameMetrics RoadScene::metrics() const {
   return m;
 }
 
+const visibility::GroundTruth* RoadScene::ground_truth() const {
+  return impl_->truth.get();
+}
+
 bool RoadScene::measure_truth(visibility::FrameMetrics& m, std::string& error, bool colour) {
   Impl& s = *impl_;
   if (!s.truth) {
@@ -1280,6 +1291,7 @@ bool RoadScene::measure_truth(visibility::FrameMetrics& m, std::string& error, b
       s.truth.reset();
       return false;
     }
+    s.truth->set_reference_lighting(s.scene_lighting);
   }
   render::CameraView view;
   if (!s.renderer.camera_view(s.world, s.gl->width(), s.gl->height(), view)) {

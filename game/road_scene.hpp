@@ -23,7 +23,12 @@ class World;
 namespace cw::gfx {
 class GlContext;
 }
+namespace cw::render {
+class Renderer;
+}
 namespace cw::visibility {
+class Culler;
+class GroundTruth;
 struct CullStats;
 struct CullParams;
 struct FrameMetrics;
@@ -141,6 +146,10 @@ class RoadScene {
 
   // The culler's parameters (algorithm, thresholds, adaptive parts); changes apply from the next frame.
   visibility::CullParams& cull_params();
+  // The scene's culler and renderer, for tools and tests that need more than the parameters (the
+  // metrics' fault injection, the renderer's lighting).
+  visibility::Culler& culler();
+  render::Renderer& renderer();
   // Forgets the culler's temporal coherence (every node starts as visible again).
   void reset_coherence();
   // Tells the budget controller how long the previous frame took (ms).
@@ -151,6 +160,8 @@ class RoadScene {
   // (DESIGN.md §5). Call after frame() and before presenting; rebinds the default target afterwards.
   // With `colour` off only the object ids are compared (pixel_error stays 0), at about half the cost.
   bool measure_truth(visibility::FrameMetrics& m, std::string& error, bool colour = true);
+  // The ground truth of the latest measure_truth(), or null before the first.
+  const visibility::GroundTruth* ground_truth() const;
   double ego_speed_kmh() const;
   double distance_m() const;  // driven by the ego car since the start
 

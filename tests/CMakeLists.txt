@@ -139,9 +139,14 @@ target_compile_definitions(cw_test_content PRIVATE CW_TEST_OUT_DIR="${CMAKE_CURR
                                                    CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
                                                    CW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 
-# Conservative algorithms on the shipped scenes: 300 frames each, 0 pixels differing from `none`.
+# Conservative algorithms on the shipped scenes: 300 frames each, ids and colour equal to `none`.
 cw_test(cw_test_exactness gfx game/exactness_test.cpp)
 target_link_libraries(cw_test_exactness PRIVATE cw_game PkgConfig::EPOXY)
+
+# The error metrics' positive controls on real scene frames: a dropped car, a moved fog, and the
+# reference drawn as `none` whatever the culler did.
+cw_test(cw_test_metric_controls gfx game/metric_controls_test.cpp)
+target_link_libraries(cw_test_metric_controls PRIVATE cw_game PkgConfig::EPOXY)
 
 # The player's car in a scene with the real systems: scripted controls, reset, cameras.
 cw_test(cw_test_player gfx game/player_test.cpp)

@@ -333,8 +333,21 @@ RenderStats Renderer::submit(bool ids) {
   return stats;
 }
 
+void Renderer::select_lods(ecs::World& world, const CameraView& view) {
+  if (!lod_enabled_ || lod_frozen_) return;
+  world.view<scene::Transform, Renderable>().each(
+      [&](ecs::Entity e, const scene::Transform& t, const Renderable& r) {
+        if (r.model >= models_.size()) return;
+        const glm::vec3 rel(t.position - view.eye);
+        lod_for(e, models_[r.model], rel, std::max({t.scale.x, t.scale.y, t.scale.z}), view);
+      });
+}
+
 RenderStats Renderer::render(ecs::World& world, const CameraView& view, bool clear) {
-  if (clear) begin_frame(view);
+  if (clear) {
+    select_lods(world, view);
+    begin_frame(view);
+  }
   gather(world, view, false, true);
   device_.set_state(true, true, true, true);  // submit() binds each material's program
   const RenderStats s = submit(false);

@@ -114,6 +114,13 @@ class Renderer {
   // While frozen, LOD levels are chosen but the per-entity hysteresis state is not updated, so an
   // off-the-clock pass (a ground-truth frame) does not change what the next real frame draws.
   void set_lod_frozen(bool frozen) { lod_frozen_ = frozen; }
+  // Selects this frame's LOD level of every renderable (scene::Transform + Renderable) from `view`,
+  // visible or not, and keeps it as the entity's hysteresis state. A frame calls it once before it
+  // draws (render() with clear does); drawing the same view again picks the same levels, because the
+  // selection from a level it chose is that level. So an entity's level depends on the camera's path
+  // alone, never on which frames a culler drew it in, and the reference frame of DESIGN.md §5 uses
+  // the scene's own LOD rule. Does nothing while frozen.
+  void select_lods(ecs::World& world, const CameraView& view);
   // What the latest render() drew.
   const RenderStats& last_stats() const { return last_stats_; }
   Lighting& lighting() { return lighting_; }
@@ -126,7 +133,7 @@ class Renderer {
   bool camera_view(ecs::World& world, int width, int height, CameraView& out) const;
 
   // Draws the visible renderables into the bound target. With `clear` (the default) the frame begins here
-  // (begin_frame); without it, the frame begun earlier goes on: depth laid down by draw_depth() is kept,
+  // (select_lods and begin_frame); without it, the frame begun earlier goes on: depth laid down by draw_depth() is kept,
   // and the shading pass (depth test GEQUAL, reversed-Z) only shades what survives it.
   RenderStats render(ecs::World& world, const CameraView& view, bool clear = true);
 

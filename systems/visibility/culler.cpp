@@ -89,7 +89,6 @@ bool Culler::init(int width, int height, std::string& error) {
   box_capacity_ = 1024;
   box_instances_ = device_.create_buffer(box_capacity_ * sizeof(gfx::Instance), nullptr, true);
   id_target_ = device_.create_target(width, height, gfx::TargetFormat::r32ui);
-  scene_fog_m_ = renderer_.lighting().fog_distance_m;
   if (!box_mesh_.valid() || !id_target_.valid()) {
     error = device_.last_error();
     return false;
@@ -205,16 +204,11 @@ void Culler::prepare_adaptive() {
   lookahead2_ = 0.0;
   stats_.lookahead_m = 0.0;
   stats_.threshold_level = adaptive_ && params_.cascade.enabled ? setting.level : 0;
-  double fog = scene_fog_m_;
   if (adaptive_ && params_.lookahead.enabled) {
     const double d = lookahead_distance(params_.lookahead, motion_.speed_mps) * setting.lookahead_scale;
     lookahead2_ = d * d;
     stats_.lookahead_m = d;
-    // Fog matched to d(v): the renderer's exp² fog leaves < 1/255 of an object's colour at its fog
-    // distance, so whatever lies wholly beyond d(v) fades out instead of popping.
-    fog = scene_fog_m_ > 0.0 ? std::min(scene_fog_m_, d) : d;
   }
-  renderer_.lighting().fog_distance_m = fog;
 }
 
 bool Culler::in_frustum(spatial::NodeId n, const spatial::SceneHierarchy& h) const {
@@ -389,11 +383,20 @@ std::uint64_t Culler::wait_result(gfx::QueryId q) {
   return r;
 }
 
-void Culler::mark_visible(ecs::Entity e) {
+bool Culler::mark_visible(ecs::Entity e) {
   const std::uint32_t i = e.index();
-  if (i < culled_.size() && culled_[i] && !visible_[i]) {
-    visible_[i] = 1;
-    ++stats_.rendered_objects;
+  if (i >= culled_.size() || !culled_[i] || visible_[i]) return false;
+  if (i < dropped_.size() && dropped_[i]) return false;
+  visible_[i] = 1;
+  ++stats_.rendered_objects;
+  return true;
+}
+
+void Culler::inject_dropped(std::span<const ecs::Entity> entities) {
+  dropped_.clear();
+  for (ecs::Entity e : entities) {
+    if (e.index() >= dropped_.size()) dropped_.resize(e.index() + 1, 0);
+    dropped_[e.index()] = 1;
   }
 }
 
@@ -402,11 +405,7 @@ void Culler::render_leaf(spatial::NodeId n, const spatial::SceneHierarchy& h) {
   if (s.last_rendered == frame_) return;
   s.last_rendered = frame_;
   const ecs::Entity e = h.entity(n);
-  const std::uint32_t i = e.index();
-  if (i < culled_.size() && culled_[i] && !visible_[i]) {
-    mark_visible(e);
-    pending_.push_back(e);
-  }
+  if (mark_visible(e)) pending_.push_back(e);
 }
 
 void Culler::flush_renders(ecs::World& world) {
@@ -440,7 +439,7 @@ void Culler::traverse(spatial::NodeId n, const spatial::SceneHierarchy& h) {
 
 void Culler::run_none() {
   for (std::size_t i = 0; i < culled_.size(); ++i) {
-    if (culled_[i] && !visible_[i]) {
+    if (culled_[i] && !visible_[i] && !(i < dropped_.size() && dropped_[i])) {
       visible_[i] = 1;
       ++stats_.rendered_objects;
     }
@@ -740,6 +739,7 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
   stats_ = CullStats{};
   stats_.coherence_reset = was_reset;
   prepare(world, hierarchy, view);
+  renderer_.select_lods(world, view);  // every renderable's level, drawn or not (DESIGN.md §5)
   double off_clock_ms = 0.0;
   if (params_.algorithm == Algorithm::oracle) {
     const auto t_id = Clock::now();

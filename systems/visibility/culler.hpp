@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <functional>
 #include <queue>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -130,9 +131,6 @@ class Culler {
   // The measured time of the previous frame, for the budget controller. Without it, the controller
   // uses the wall time between the starts of consecutive cull() calls.
   void report_frame_ms(double ms) { reported_frame_ms_ = ms; }
-  // The renderer's fog distance of the scene (m, 0 = none); adaptive look-ahead lowers the fog to d(v)
-  // each frame and restores this otherwise. Read from the renderer at init().
-  void set_scene_fog(double m) { scene_fog_m_ = m; }
   const BudgetController& budget() const { return budget_; }
 
   // Runs one frame. `bind_target` rebinds the frame's target (the oracle renders ids elsewhere first).
@@ -141,6 +139,11 @@ class Culler {
 
   // Forgets all temporal coherence (after a camera teleport): every node starts as visible again.
   void reset_coherence();
+
+  // Fault injection for the metrics' positive controls: from the next cull() on, these entities are
+  // never marked visible, whatever the algorithm finds, as a broken culler would miss them. An empty
+  // list ends it.
+  void inject_dropped(std::span<const ecs::Entity> entities);
 
   // How the latest cull() left node n, for the culling view: outside the frustum or beyond the
   // look-ahead distance (culled), visited and found occluded, visited and visible, or not reached
@@ -195,7 +198,7 @@ class Culler {
   std::uint64_t wait_result(gfx::QueryId q);
   void render_leaf(spatial::NodeId n, const spatial::SceneHierarchy& h);
   void flush_renders(ecs::World& world);
-  void mark_visible(ecs::Entity e);
+  bool mark_visible(ecs::Entity e);  // false if it was already visible, not culled, or dropped
   void pull_up(spatial::NodeId n);
   void traverse(spatial::NodeId n, const spatial::SceneHierarchy& h);
   // Queries the i-queue; `multiqueries` off sends one query per node (a failed multiquery's re-queries).
@@ -224,7 +227,6 @@ class Culler {
   EgoMotion motion_;
   BudgetController budget_;
   double reported_frame_ms_ = -1.0;
-  double scene_fog_m_ = 0.0;
   bool have_last_start_ = false;
   std::chrono::steady_clock::time_point last_start_;
   render::CameraView view_;
@@ -246,6 +248,7 @@ class Culler {
   std::vector<ecs::Entity> pending_;       // visible leaves not yet drawn into depth
   std::vector<std::uint8_t> culled_;       // by entity index: 1 if it is a culled leaf this frame
   std::vector<std::uint8_t> visible_;      // by entity index: 1 if marked visible this frame
+  std::vector<std::uint8_t> dropped_;      // by entity index: 1 if inject_dropped() named it
   std::vector<ecs::Entity> always_drawn_;  // renderables without Visibility
   std::vector<std::uint32_t> id_pixels_;
   std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>> heap_;

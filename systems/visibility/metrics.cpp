@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
 
 #include "ecs/world.hpp"
 #include "render/components.hpp"
@@ -9,6 +10,7 @@
 #include "scene/components.hpp"
 #include "spatial/components.hpp"
 #include "visibility/culler.hpp"
+#include "visibility/image_error.hpp"
 
 namespace cw::visibility {
 
@@ -40,6 +42,11 @@ bool GroundTruth::init(int width, int height, std::string& error) {
   return true;
 }
 
+void GroundTruth::set_reference_lighting(const render::Lighting& lighting) {
+  reference_lighting_ = lighting;
+  have_reference_lighting_ = true;
+}
+
 bool GroundTruth::measure(ecs::World& world, const render::CameraView& view,
                           std::span<const std::uint8_t> frame_rgba, FrameMetrics& m, std::string& error) {
   const std::size_t pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
@@ -57,13 +64,18 @@ bool GroundTruth::measure(ecs::World& world, const render::CameraView& view,
   ok = ok && renderer_.render_ids(world, view, ids_, true, ref_counts_);
   if (ok) ref_ids_ = renderer_.last_id_image();
   if (colour) {
+    if (!have_reference_lighting_) set_reference_lighting(renderer_.lighting());
     saved_.clear();
     world.view<scene::Visibility>().each([&](scene::Visibility& v) {
       saved_.push_back(v.visible ? 1 : 0);
       v.visible = true;
     });
+    // The scene's lighting, not the frame's: a culler that moved the fog is charged for it.
+    const render::Lighting frame_lighting = renderer_.lighting();
+    renderer_.lighting() = reference_lighting_;
     if (ok) ok = device_.bind_target(colour_);
     if (ok) renderer_.render(world, view, true);
+    renderer_.lighting() = frame_lighting;
     std::size_t k = 0;
     world.view<scene::Visibility>().each([&](scene::Visibility& v) { v.visible = saved_[k++] != 0; });
     ok = ok && device_.read_rgba(colour_, ref_rgba_);
@@ -75,18 +87,20 @@ bool GroundTruth::measure(ecs::World& world, const render::CameraView& view,
   }
   const std::vector<std::uint32_t>& ref_ids = ref_ids_;
 
-  std::size_t id_diff = 0, px_diff = 0;
-  for (std::size_t i = 0; i < pixels; ++i) {
-    id_diff += alg_ids_[i] != ref_ids[i];
-    if (!colour) continue;
-    const std::uint8_t* a = &frame_rgba[i * 4];
-    const std::uint8_t* b = &ref_rgba_[i * 4];
-    const int d = std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});
-    px_diff += d > pixel_tolerance;
-  }
+  std::size_t id_diff = 0;
+  for (std::size_t i = 0; i < pixels; ++i) id_diff += alg_ids_[i] != ref_ids[i];
   m.has_truth = true;
   m.id_error = static_cast<double>(id_diff) / static_cast<double>(pixels);
-  m.pixel_error = static_cast<double>(px_diff) / static_cast<double>(pixels);
+  if (colour) {
+    m.pixel_error = static_cast<double>(count_pixel_differences(frame_rgba, ref_rgba_, pixel_tolerance)) /
+                    static_cast<double>(pixels);
+    m.colour_mae = mean_abs_colour_error(frame_rgba, ref_rgba_);
+    m.ssim = ssim_rgba(frame_rgba, ref_rgba_, width_, height_);
+  } else {
+    m.pixel_error = 0.0;
+    m.colour_mae = 0.0;
+    m.ssim = std::numeric_limits<double>::quiet_NaN();
+  }
   m.visible_objects = 0;
   m.visible_cars = 0;
   m.popping_events = 0;

@@ -1,17 +1,24 @@
 // Per-frame metrics of DESIGN.md §5, one definition for the HUD, the benchmark and the tests.
 //
 // FrameMetrics gathers a frame's timings and counts (from the culler and the renderer) and, when a
-// ground truth was asked for, its errors against the same frame drawn with `none`:
-//   id_error     fraction of pixels whose object id differs from the `none` frame (strict);
-//   pixel_error  fraction of pixels whose colour differs from the `none` frame by more than 8/255 in any
+// ground truth was asked for, its errors against the reference:
+//   id_error     fraction of pixels whose object id differs from the reference's (strict);
+//   pixel_error  fraction of pixels whose colour differs from the reference by more than 8/255 in any
 //                channel (what a driver could notice);
-//   popping      objects the ground truth shows with at least k pixels that the algorithm did not draw,
-//                counted, and weighted by the pixels they miss;
-//   visible_objects  culled objects that cover at least one pixel in the ground truth (the oracle's set);
+//   ssim         mean structural similarity of the two frames' luminance (image_error.hpp), 1 if equal;
+//   colour_mae   mean absolute colour difference over pixels and channels, in 8-bit levels;
+//   popping      objects the reference shows with at least k pixels that the algorithm did not draw,
+//                counted, and weighted by the pixels they cover in the reference;
+//   visible_objects  culled objects that cover at least one pixel in the reference (the oracle's set);
 //   overdraw     rendered_objects / visible_objects (1 is ideal).
+//
+// The reference is what `none` draws at the same pose and state with the scene's own lighting, fog and
+// level-of-detail rule: every renderable, lit by the lighting given to set_reference_lighting() (the
+// scene's, not whatever the renderer holds this frame), with the LOD levels the renderer selected for
+// every renderable this frame (Renderer::select_lods, which does not depend on what was culled). So an
+// algorithm that changes the fog, the lighting or anything else a driver sees is charged for it.
 // GroundTruth renders the reference off the clock: whoever times the frame must stop the clock before
-// calling measure(). The reference uses the frame's own lighting and fog, so fog that hides a
-// distance-culled car hides it in the reference too and the difference stays small, as it should.
+// calling measure().
 #pragma once
 
 #include <cstdint>
@@ -21,15 +28,11 @@
 
 #include "gfx/device.hpp"
 #include "gfx/query_pool.hpp"
+#include "render/renderer.hpp"
 
 namespace cw::ecs {
 class World;
 }
-namespace cw::render {
-class Renderer;
-struct CameraView;
-}  // namespace cw::render
-
 namespace cw::visibility {
 
 struct CullStats;
@@ -53,6 +56,8 @@ struct FrameMetrics {
   std::uint32_t visible_cars = 0;  // of visible_objects, the moving ones
   double id_error = 0.0;
   double pixel_error = 0.0;
+  double ssim = 1.0;        // NaN when the frame is smaller than the SSIM window or colour is off
+  double colour_mae = 0.0;  // levels of 255
   std::uint32_t popping_events = 0;
   std::uint64_t popping_pixels = 0;
   double overdraw = 0.0;
@@ -69,11 +74,15 @@ class GroundTruth {
   GroundTruth& operator=(const GroundTruth&) = delete;
 
   bool init(int width, int height, std::string& error);
+  // The scene's own lighting and fog, which every reference frame is lit with. Until it is set, the
+  // renderer's lighting at the first measure() is taken.
+  void set_reference_lighting(const render::Lighting& lighting);
   // k of the popping metric, in pixels.
   int popping_min_px = 4;
   // Colour difference (of 255) above which a pixel counts as an error.
   int pixel_tolerance = 8;
-  // Off: only the id images are compared (pixel_error is left 0), which halves the cost of a truth.
+  // Off: only the id images are compared (pixel_error, colour_mae left 0 and ssim NaN), which halves
+  // the cost of a truth.
   bool colour = true;
 
   // `frame_rgba` is the algorithm's finished frame (width × height, RGBA8, top row first), drawn from
@@ -85,6 +94,8 @@ class GroundTruth {
 
   // The latest reference frame, for overlays (RGBA8, top row first).
   const std::vector<std::uint8_t>& reference_rgba() const { return ref_rgba_; }
+  // The latest reference's object ids (entity index + 1 per pixel, 0 = none, top row first).
+  const std::vector<std::uint32_t>& reference_ids() const { return ref_ids_; }
 
  private:
   gfx::Device& device_;
@@ -92,6 +103,8 @@ class GroundTruth {
   gfx::TargetId colour_;
   gfx::TargetId ids_;
   int width_ = 0, height_ = 0;
+  render::Lighting reference_lighting_;
+  bool have_reference_lighting_ = false;
   std::vector<std::uint32_t> counts_, alg_ids_, ref_ids_, ref_counts_;
   std::vector<std::uint8_t> ref_rgba_, saved_;
 };

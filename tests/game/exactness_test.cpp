@@ -1,7 +1,7 @@
-// Exactness of the conservative algorithms on the thesis's scenes (issue 8): with threshold 0 and no
-// distance culling, every frame of vfc, stop-and-wait, chc and chc++ equals the `none` frame, 0 pixels
-// differing in object ids and in colour, over 300-frame drives of `highway` and `hills` with their
-// default traffic. The driver's eye is inside the player's car box on every frame; the hills drive has
+// Exactness of the conservative algorithms on the thesis's scenes: with threshold 0 and no distance
+// culling, every frame of vfc, stop-and-wait, chc and chc++ equals the `none` frame (DESIGN.md §4), 0
+// pixels differing in object ids and in colour (SSIM exactly 1), on every one of 300 frames of drives
+// of `highway` and `hills` with their default traffic, while each algorithm culls on most frames. The driver's eye is inside the player's car box on every frame; the hills drive has
 // sharp turns and crests; cars enter and leave the view. The ground truth is visibility::GroundTruth
 // (DESIGN.md §5).
 #include <gtest/gtest.h>
@@ -59,16 +59,20 @@ TEST_P(Exactness, every_frame_equals_the_none_frame) {
   double unwrapped = 0.0;
   std::uint32_t min_cars = ~0u, max_cars = 0;
   std::uint32_t inside = 0;
+  int culled_frames = 0;  // frames on which the algorithm drew fewer objects than it was given
   constexpr int kFrames = 300;
   for (int k = 0; k < kFrames; ++k) {
     // 1/20 s per frame at 120 km/h: 500 m of road in 300 frames, still a coherent drive.
     scene->frame(50'000'000);
     visibility::FrameMetrics m = scene->metrics();
-    // Ids every frame; colour too on every 10th (the colour truth costs a full shaded frame).
-    ASSERT_TRUE(scene->measure_truth(m, error, k % 10 == 0)) << error;
+    // Ids and colour on every frame.
+    ASSERT_TRUE(scene->measure_truth(m, error)) << error;
     ASSERT_EQ(m.id_error, 0.0) << c.scene << " " << visibility::to_string(c.algorithm) << " frame " << k;
     ASSERT_EQ(m.pixel_error, 0.0) << c.scene << " " << visibility::to_string(c.algorithm) << " frame " << k;
+    ASSERT_EQ(m.colour_mae, 0.0) << "bit-identical colour, frame " << k;
+    ASSERT_EQ(m.ssim, 1.0) << "frame " << k;
     EXPECT_LE(m.visible_objects, m.rendered_objects);
+    culled_frames += m.rendered_objects < m.candidates ? 1 : 0;
     min_cars = std::min(min_cars, m.visible_cars);
     max_cars = std::max(max_cars, m.visible_cars);
     // The camera's pose: pitch (crests) and heading (turns), and whether the eye is in a car's box.
@@ -97,6 +101,8 @@ TEST_P(Exactness, every_frame_equals_the_none_frame) {
         });
   }
   EXPECT_GE(inside, static_cast<std::uint32_t>(kFrames)) << "the eye must sit in the player's car box";
+  // An "exact" culler that culled nothing would pass the image checks trivially.
+  EXPECT_GE(culled_frames, kFrames * 9 / 10) << "the algorithm must cull on most frames";
   EXPECT_LT(min_cars, max_cars) << "cars must enter and leave the view";
   if (hills) {
     EXPECT_GT(max_heading - min_heading, 0.35) << "the hills drive must turn (> 20°)";

@@ -368,6 +368,52 @@ TEST_F(RenderTest, distant_objects_are_drawn_at_coarser_lod_levels) {
   EXPECT_EQ(draw(), rm->lod_triangles[0]);
 }
 
+// The LOD state is the scene's, not the culler's: Renderer::select_lods picks every renderable's level
+// each frame, drawn or not, so an entity hidden for the whole approach (as a culler would) and shown
+// inside the hysteresis band is drawn at the level of an identical entity drawn all along. Without
+// it, the hidden one would start from a stale level and settle on a finer one there.
+TEST_F(RenderTest, lod_levels_do_not_depend_on_which_frames_drew_an_entity) {
+  gfx::Device device;
+  render::Renderer renderer(device);
+  std::string error;
+  ASSERT_TRUE(renderer.init(error)) << error;
+  render::UploadOptions opt;
+  opt.cache_dir = std::string(CW_TEST_OUT_DIR) + "/lod_cache";
+  const std::uint32_t model = render::upload_model(device, renderer, sphere_model(), opt, error);
+  ASSERT_NE(model, 0u) << error;
+  const render::RenderModel* rm = renderer.model(model);
+  ASSERT_EQ(rm->lod_error_m.size(), 4u);
+  ecs::World w;
+  auto add = [&] {
+    const ecs::Entity e = w.create();
+    w.add<scene::Transform>(e, scene::Transform{glm::dvec3(0.0), glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
+    w.add<render::Renderable>(e, render::Renderable{model, glm::vec4(1.0f)});
+    w.add<scene::Visibility>(e);
+    return e;
+  };
+  const ecs::Entity shown = add(), hidden = add();
+  add_camera(w, glm::dvec3(0.0), glm::quat(1, 0, 0, 0));
+  // The distance where the coarsest level's deviation projects to exactly the tolerance: the middle
+  // of its hysteresis band, where the level drawn depends on the level before.
+  const float focal_px = 0.5f * static_cast<float>(gl_->height()) / std::tan(glm::radians(30.0f));
+  const float radius = 0.5f * glm::length(rm->bounds.extent());
+  const double band_z = radius + rm->lod_error_m[3] * focal_px / renderer.lod_selector().tolerance_px;
+  auto frame = [&](double z, bool show_hidden) {
+    w.get<scene::Transform>(shown).position.z = -z;
+    w.get<scene::Transform>(hidden).position.z = -z;
+    w.get<scene::Visibility>(shown).visible = true;
+    w.get<scene::Visibility>(hidden).visible = show_hidden;
+    render::CameraView view;
+    EXPECT_TRUE(renderer.camera_view(w, gl_->width(), gl_->height(), view));
+    gl_->bind_target();
+    return renderer.render(w, view).drawn_triangles;
+  };
+  for (double z = 10.0 * band_z; z > band_z; z /= 1.1) frame(z, false);  // the approach, from afar
+  const std::uint64_t one = frame(band_z, false);
+  EXPECT_EQ(one, rm->lod_triangles[3]) << "the drawn one keeps its coarse level inside the band";
+  EXPECT_EQ(frame(band_z, true), 2 * one) << "the hidden one, shown now, is drawn at the same level";
+}
+
 // The cockpit's pruning (assets::keep_faces_towards): from the eye it was pruned for, the frame is
 // bit-identical to the unpruned model's in every direction, because the faces it drops are exactly those
 // GL's back-face culling rejects from that eye. A sphere seen from outside keeps the faces of the cap

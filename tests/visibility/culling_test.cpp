@@ -310,6 +310,7 @@ TEST_F(CullingTest, adaptive_draws_nothing_beyond_the_lookahead_distance) {
   const double d = visibility::lookahead_distance(culler.params().lookahead, speed);
   ASSERT_DOUBLE_EQ(d, 320.0);
   Drive drive(device, renderer);
+  const double scene_fog = renderer.lighting().fog_distance_m;
   std::uint32_t beyond_in_frustum = 0;
   for (int k = 0; k < 90; ++k) {
     drive.step(k);
@@ -319,7 +320,8 @@ TEST_F(CullingTest, adaptive_draws_nothing_beyond_the_lookahead_distance) {
     const visibility::CullStats s =
         culler.cull(drive.world(), drive.hierarchy(), view, [&] { gl_->bind_target(); });
     EXPECT_DOUBLE_EQ(s.lookahead_m, d);
-    EXPECT_DOUBLE_EQ(renderer.lighting().fog_distance_m, d) << "fog must end where the look-ahead does";
+    EXPECT_EQ(renderer.lighting().fog_distance_m, scene_fog)
+        << "fog is the scene's (weather), never a culling knob";
     drive.world().view<scene::Transform, render::Renderable, scene::Visibility>().each(
         [&](const scene::Transform& t, const render::Renderable& r, const scene::Visibility& v) {
           const math::Aabb b = visibility::world_bounds_of(renderer, t, r);
