@@ -7,6 +7,7 @@ add_library(cw_core STATIC
   platform/assert.cpp
   platform/log.cpp
   platform/malloc_tuning.cpp
+  platform/process.cpp
   platform/user_files.cpp
   ecs/world.cpp
   ecs/schedule.cpp

@@ -19,6 +19,7 @@
 #include "bench_targets.hpp"
 #include "gfx/gl_context.hpp"
 #include "input/recording.hpp"
+#include "platform/process.hpp"
 #include "render/shading.hpp"
 #include "replay.hpp"
 #include "road_scene.hpp"
@@ -202,6 +203,13 @@ Options parse(const std::vector<std::string>& args) {
   return o;
 }
 
+// `v` with `digits` after the point (for CSV fields).
+std::string number(double v, int digits) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
 double mean_of(const std::vector<double>& v) {
   if (v.empty()) return 0.0;
   double s = 0;
@@ -217,18 +225,33 @@ double quantile(std::vector<double> v, double q) {
   return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
 }
 
+// Mean, 95th percentile and maximum over the frames of one metric (for SSIM, where low is bad: mean,
+// 5th percentile and minimum, in the same three fields).
+struct Spread {
+  double mean = 0, p95 = 0, max = 0;
+};
+
+Spread spread(const std::vector<double>& v, bool low_is_bad = false) {
+  Spread s;
+  if (v.empty()) return s;
+  s.mean = mean_of(v);
+  s.p95 = quantile(v, low_is_bad ? 0.05 : 0.95);
+  s.max = low_is_bad ? *std::min_element(v.begin(), v.end()) : *std::max_element(v.begin(), v.end());
+  return s;
+}
+
 struct Summary {
   double frame_mean = 0, frame_p50 = 0, frame_p95 = 0, frame_max = 0;
   double cull = 0, wait = 0, depth = 0, gpu = -1, queries = 0, rendered = 0, triangles = 0, visible = 0;
   double rendered_cars = 0, visible_cars = 0;
-  double pixel_mean = 0, pixel_max = 0, id_mean = 0, id_max = 0;
-  std::uint64_t popping_events = 0, popping_pixels = 0;
+  Spread pixel, id, mae, ssim, popping_events, popping_pixels;  // ssim: mean, p5, min
+  std::uint64_t popping_events_total = 0, popping_pixels_total = 0;
   std::size_t truth_frames = 0;
 };
 
 Summary summarise(const Run& r) {
   Summary s;
-  std::vector<double> ft, cull, wait, depth, gpu, q, ren, tri, vis, rc, vc, pe, ie;
+  std::vector<double> ft, cull, wait, depth, gpu, q, ren, tri, vis, rc, vc, pe, ie, mae, ssim, pop, popx;
   for (const visibility::FrameMetrics& m : r.frames) {
     ft.push_back(m.frame_ms);
     cull.push_back(m.cull_ms);
@@ -244,8 +267,12 @@ Summary summarise(const Run& r) {
       vc.push_back(m.visible_cars);
       pe.push_back(m.pixel_error);
       ie.push_back(m.id_error);
-      s.popping_events += m.popping_events;
-      s.popping_pixels += m.popping_pixels;
+      mae.push_back(m.colour_mae);
+      if (std::isfinite(m.ssim)) ssim.push_back(m.ssim);
+      pop.push_back(m.popping_events);
+      popx.push_back(static_cast<double>(m.popping_pixels));
+      s.popping_events_total += m.popping_events;
+      s.popping_pixels_total += m.popping_pixels;
     }
   }
   s.frame_mean = mean_of(ft);
@@ -262,10 +289,12 @@ Summary summarise(const Run& r) {
   s.rendered_cars = mean_of(rc);
   s.visible = mean_of(vis);
   s.visible_cars = mean_of(vc);
-  s.pixel_mean = mean_of(pe);
-  s.pixel_max = pe.empty() ? 0 : *std::max_element(pe.begin(), pe.end());
-  s.id_mean = mean_of(ie);
-  s.id_max = ie.empty() ? 0 : *std::max_element(ie.begin(), ie.end());
+  s.pixel = spread(pe);
+  s.id = spread(ie);
+  s.mae = spread(mae);
+  s.ssim = ssim.empty() ? Spread{1.0, 1.0, 1.0} : spread(ssim, true);
+  s.popping_events = spread(pop);
+  s.popping_pixels = spread(popx);
   s.truth_frames = pe.size();
   return s;
 }
@@ -307,7 +336,7 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
   std::ofstream csv(fs::path(o.out) / "frames.csv");
   csv << "run,round,algorithm,threshold_level,lookahead,budget_ms,speed_kmh,frame,frame_ms,cull_ms,wait_ms,"
          "depth_pass_ms,gpu_ms,queries,nodes_traversed,rendered_objects,rendered_cars,rendered_triangles,"
-         "visible_objects,visible_cars,id_error,pixel_error,popping_events,popping_pixels\n";
+         "visible_objects,visible_cars,id_error,pixel_error,ssim,colour_mae,popping_events,popping_pixels\n";
   for (std::size_t ri = 0; ri < runs.size(); ++ri) {
     const Run& r = runs[ri];
     const Summary& s = sums[ri];
@@ -334,17 +363,25 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
     run["rendered_triangles"] = {{"mean", s.triangles}};
     run["visible_objects"] = {{"mean", s.visible}};
     run["visible_cars"] = {{"mean", s.visible_cars}};
-    run["pixel_error"] = {{"mean", s.pixel_mean}, {"max", s.pixel_max}};
-    run["id_error"] = {{"mean", s.id_mean}, {"max", s.id_max}};
-    run["popping"] = {{"events", s.popping_events}, {"pixels", s.popping_pixels}};
+    auto spread_json = [](const Spread& v) {
+      return nlohmann::json{{"mean", v.mean}, {"p95", v.p95}, {"max", v.max}};
+    };
+    run["pixel_error"] = spread_json(s.pixel);
+    run["id_error"] = spread_json(s.id);
+    run["colour_mae"] = spread_json(s.mae);
+    run["ssim"] = {{"mean", s.ssim.mean}, {"p5", s.ssim.p95}, {"min", s.ssim.max}};
+    run["popping"] = {{"events", s.popping_events_total},
+                      {"pixels", s.popping_pixels_total},
+                      {"events_per_frame", spread_json(s.popping_events)},
+                      {"pixels_per_frame", spread_json(s.popping_pixels)}};
     run["truth_frames"] = s.truth_frames;
     run["renderables"] = r.frames.empty() ? 0u : r.frames.front().candidates;
     j["runs"].push_back(run);
     for (std::size_t k = 0; k < r.frames.size(); ++k) {
       const visibility::FrameMetrics& m = r.frames[k];
-      char line[512];
+      char line[640];
       std::snprintf(line, sizeof line,
-                    "%zu,%d,%s,%d,%d,%g,%g,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%u,%u,%u,%u,%llu,%s,%s,%s,%s,%s,%s\n",
+                    "%zu,%d,%s,%d,%d,%g,%g,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%u,%u,%u,%u,%llu,%s,%s,%s,%s,%s,%s,%s,%s\n",
                     ri, r.round + 1, visibility::to_string(r.algorithm), adaptive ? r.level : 0,
                     adaptive && r.lookahead ? 1 : 0, adaptive && r.budget_ms > 0 ? r.budget_ms : 0.0,
                     r.speed_kmh, k, m.frame_ms, m.cull_ms, m.wait_ms, m.depth_pass_ms, m.gpu_ms, m.queries,
@@ -354,6 +391,8 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
                     m.has_truth ? std::to_string(m.visible_cars).c_str() : "",
                     m.has_truth ? std::to_string(m.id_error).c_str() : "",
                     m.has_truth ? std::to_string(m.pixel_error).c_str() : "",
+                    m.has_truth && std::isfinite(m.ssim) ? number(m.ssim, 7).c_str() : "",
+                    m.has_truth ? number(m.colour_mae, 5).c_str() : "",
                     m.has_truth ? std::to_string(m.popping_events).c_str() : "",
                     m.has_truth ? std::to_string(m.popping_pixels).c_str() : "");
       csv << line;
@@ -367,27 +406,28 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
     row["target"] = t.target;
     row["algorithm"] = t.algorithm;
     row["unit"] = t.unit;
-    row["goal"] = t.informative ? nlohmann::json(nullptr) : nlohmann::json(t.goal);
+    row["goal"] = t.informative ? nlohmann::json(nullptr) : figure(t.goal);
     row["at_least"] = t.at_least;
-    row["applies"] = t.applies;
     row["informative"] = t.informative;
-    row["rounds"] = nlohmann::json::array();
-    for (double v : t.rounds) row["rounds"].push_back(figure(v));
-    row["median"] = figure(t.median);
+    row["speeds_kmh"] = t.speeds;
+    row["figures"] = nlohmann::json::array();
+    for (double v : t.figures) row["figures"].push_back(figure(v));
+    row["worst"] = figure(t.worst);
     row["met"] = t.informative ? nlohmann::json(nullptr) : nlohmann::json(t.met());
     j["targets"].push_back(row);
   }
   std::ofstream(fs::path(o.out) / "results.json") << j.dump(2) << "\n";
 }
 
-// The markdown table: one row per run, its frame time and its ratios (median frame times) to none,
-// vfc and oracle at the same speed; > 1 means faster than the reference.
+// The markdown table: one row per run, its frame time, its error against the reference, and its
+// ratios (median frame times) to none, chc++ and the oracle at the same round and speed; > 1 means
+// faster than the reference.
 void print_table(const std::vector<Run>& runs, const std::vector<Summary>& sums, int rounds) {
   std::map<std::tuple<int, double, visibility::Algorithm>, double> ref;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Run& r = runs[i];
-    if (r.algorithm == visibility::Algorithm::none || r.algorithm == visibility::Algorithm::vfc ||
-        r.algorithm == visibility::Algorithm::oracle)
+    if (r.primary && (r.algorithm == visibility::Algorithm::none || r.algorithm == visibility::Algorithm::chcpp ||
+                      r.algorithm == visibility::Algorithm::oracle))
       ref[{r.round, r.speed_kmh, r.algorithm}] = sums[i].frame_p50;
   }
   auto ratio = [&](int round, double speed, visibility::Algorithm a, double p50) -> std::string {
@@ -398,26 +438,40 @@ void print_table(const std::vector<Run>& runs, const std::vector<Summary>& sums,
     return b;
   };
   std::printf(
-      "\n| algorithm | km/h | frame ms p50 | fps (p50) | cull ms | queries | rendered | visible | pixel err "
-      "%% | popping | vs none | vs vfc | vs oracle "
-      "|\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-      "---:|\n");
+      "\n| algorithm | km/h | frame ms p50 | p95 | fps (p50) | cull ms | queries | rendered | visible | "
+      "pixel err %% mean | p95 | SSIM mean | popping /frame | vs none | vs chc++ | vs oracle |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Run& r = runs[i];
     const Summary& s = sums[i];
     std::string label = r.label();
     if (rounds > 1) label += " (round " + std::to_string(r.round + 1) + ")";
-    std::printf("| %s | %.0f | %.2f | %.1f | %.3f | %.0f | %.0f | %.0f | %.4f | %llu | %s | %s | %s |\n",
-                label.c_str(), r.speed_kmh, s.frame_p50, s.frame_p50 > 0 ? 1000.0 / s.frame_p50 : 0.0, s.cull,
-                s.queries, s.rendered, s.visible, 100.0 * s.pixel_mean,
-                static_cast<unsigned long long>(s.popping_events),
-                ratio(r.round, r.speed_kmh, visibility::Algorithm::none, s.frame_p50).c_str(),
-                ratio(r.round, r.speed_kmh, visibility::Algorithm::vfc, s.frame_p50).c_str(),
-                ratio(r.round, r.speed_kmh, visibility::Algorithm::oracle, s.frame_p50).c_str());
+    std::printf(
+        "| %s | %.0f | %.2f | %.2f | %.1f | %.3f | %.0f | %.0f | %.0f | %.4f | %.4f | %.5f | %.2f | %s | %s | %s "
+        "|\n",
+        label.c_str(), r.speed_kmh, s.frame_p50, s.frame_p95, s.frame_p50 > 0 ? 1000.0 / s.frame_p50 : 0.0,
+        s.cull, s.queries, s.rendered, s.visible, 100.0 * s.pixel.mean, 100.0 * s.pixel.p95, s.ssim.mean,
+        s.popping_events.mean, ratio(r.round, r.speed_kmh, visibility::Algorithm::none, s.frame_p50).c_str(),
+        ratio(r.round, r.speed_kmh, visibility::Algorithm::chcpp, s.frame_p50).c_str(),
+        ratio(r.round, r.speed_kmh, visibility::Algorithm::oracle, s.frame_p50).c_str());
   }
 }
 
-// gnuplot script and data for the five plots of issue 9.
+// Text that is safe inside a single-quoted gnuplot string: a scene's name comes from its file, and
+// gnuplot would expand backquotes or end the string at a quote.
+std::string plot_text(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    const bool safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == ' ' || c == '_' || c == '-' || c == '.' || c == ',' || c == '+' || c == '(' ||
+                      c == ')' || c == '/';
+    out += safe ? c : '?';
+  }
+  return out;
+}
+
+// The plots of the run, their data and a gnuplot script, all in the output folder; gnuplot runs there
+// with the script as its one argument (no shell), and the script names only its own files.
 // `runs` and `sums` are the first round's (a prefix of the plan: rounds are outermost), so the plots
 // show one measurement per run; the tables give every round.
 void write_plots(const Options& o, const SceneDesc& desc, std::span<const Run> runs,
@@ -430,51 +484,75 @@ void write_plots(const Options& o, const SceneDesc& desc, std::span<const Run> r
   for (const Run& r : runs) {
     if (std::find(labels.begin(), labels.end(), r.label()) == labels.end()) labels.push_back(r.label());
   }
+  auto runs_of = [&](const std::string& l) {
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (runs[i].label() == l) idx.push_back(i);
+    }
+    std::sort(idx.begin(), idx.end(),
+              [&](std::size_t a, std::size_t b) { return runs[a].speed_kmh < runs[b].speed_kmh; });
+    return idx;
+  };
   {
     std::ofstream f(dir / "by_speed.dat");
+    f << "# speed_kmh rendered_cars fps_mean visible_cars frame_ms_mean pixel_error_mean_% "
+         "pixel_error_p95_% one_minus_ssim_mean\n";
     for (const std::string& l : labels) {
       f << "\"" << l << "\"\n";
-      std::vector<std::size_t> idx;
-      for (std::size_t i = 0; i < runs.size(); ++i) {
-        if (runs[i].label() == l) idx.push_back(i);
-      }
-      std::sort(idx.begin(), idx.end(),
-                [&](std::size_t a, std::size_t b) { return runs[a].speed_kmh < runs[b].speed_kmh; });
-      for (std::size_t i : idx) {
+      for (std::size_t i : runs_of(l)) {
         const Summary& s = sums[i];
-        f << runs[i].speed_kmh << " " << s.rendered_cars << " "
-          << (s.frame_mean > 0 ? 1000.0 / s.frame_mean : 0) << " " << s.visible_cars << " " << s.frame_mean
-          << " " << 100.0 * s.pixel_mean << "\n";
+        f << runs[i].speed_kmh << " " << s.rendered_cars << " " << (s.frame_mean > 0 ? 1000.0 / s.frame_mean : 0)
+          << " " << s.visible_cars << " " << s.frame_mean << " " << 100.0 * s.pixel.mean << " "
+          << 100.0 * s.pixel.p95 << " " << 1.0 - s.ssim.mean << "\n";
       }
       f << "\n\n";
     }
   }
-  {
-    // Frame time against pixel error: every run, and the Pareto front (no other run is both faster and
-    // more accurate).
-    std::ofstream f(dir / "pareto.dat");
-    for (const std::string& l : labels) {
-      f << "\"" << l << "\"\n";
-      for (std::size_t i = 0; i < runs.size(); ++i) {
-        if (runs[i].label() == l) f << 100.0 * sums[i].pixel_mean << " " << sums[i].frame_mean << "\n";
-      }
-      f << "\n\n";
+  // One point per setting (label): its error (the mean over the speeds of the run means) against its
+  // frame time (the median over the speeds of the run p50s), and the Pareto front: the settings that no
+  // other setting beats in both. The oracle is drawn but not on the front: it is the ideal, not a culler.
+  struct Point {
+    std::string label;
+    double pixel = 0, dssim = 0, ms = 0;
+  };
+  std::vector<Point> points;
+  for (const std::string& l : labels) {
+    Point p{l};
+    std::vector<double> ms;
+    for (std::size_t i : runs_of(l)) {
+      p.pixel += 100.0 * sums[i].pixel.mean;
+      p.dssim += 1.0 - sums[i].ssim.mean;
+      ms.push_back(sums[i].frame_p50);
     }
-    std::vector<std::size_t> idx(runs.size());
-    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
-      return sums[a].pixel_mean < sums[b].pixel_mean ||
-             (sums[a].pixel_mean == sums[b].pixel_mean && sums[a].frame_mean < sums[b].frame_mean);
+    const double n = static_cast<double>(ms.size());
+    p.pixel /= n;
+    p.dssim /= n;
+    p.ms = quantile(ms, 0.5);
+    points.push_back(p);
+  }
+  auto write_front = [&](const char* name, auto error) {
+    std::ofstream f(dir / name);
+    std::vector<Point> sorted = points;
+    std::sort(sorted.begin(), sorted.end(), [&](const Point& a, const Point& b) {
+      return error(a) < error(b) || (error(a) == error(b) && a.ms < b.ms);
     });
-    std::ofstream front(dir / "front.dat");
     double best = INFINITY;
-    for (std::size_t i : idx) {
-      if (sums[i].frame_mean < best) {
-        best = sums[i].frame_mean;
-        front << 100.0 * sums[i].pixel_mean << " " << sums[i].frame_mean << "\n";
+    for (const Point& p : sorted) {
+      if (p.label == "oracle") continue;  // the ideal, whose id pass runs off the clock: not a setting
+      if (p.ms < best) {
+        best = p.ms;
+        f << error(p) << " " << p.ms << " \"" << p.label << "\"\n";
       }
     }
+  };
+  {
+    std::ofstream f(dir / "pareto.dat");
+    for (const Point& p : points) {
+      f << "\"" << p.label << "\"\n" << p.pixel << " " << p.ms << " " << p.dssim << "\n\n\n";
+    }
   }
+  write_front("front.dat", [](const Point& p) { return p.pixel; });
+  write_front("front_ssim.dat", [](const Point& p) { return p.dssim; });
   // Per-frame plots at the middle speed (a replayed drive has one speed, its mean).
   const double mid = o.replay.empty() ? o.speeds[o.speeds.size() / 2] : runs.front().speed_kmh;
   {
@@ -492,55 +570,79 @@ void write_plots(const Options& o, const SceneDesc& desc, std::span<const Run> r
       }
     }
   }
-  const std::string title = desc.name + ", " + std::to_string(o.width) + "x" + std::to_string(o.height);
+  // The adaptive settings' blocks in by_speed.dat, for the error-against-speed plot.
+  std::vector<std::size_t> adaptive_blocks;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (labels[i].rfind("adaptive", 0) == 0) adaptive_blocks.push_back(i);
+  }
+  const std::string title = plot_text(desc.name) + ", " + std::to_string(o.width) + "x" + std::to_string(o.height);
+  const std::size_t last = labels.size() - 1;
   std::ofstream gp(dir / "plots.gp");
   gp << "set terminal pngcairo size 1100,700 font 'Sans,11'\nset key outside right\nset grid\n"
      << "set datafile separator whitespace\n"
-     << "set output '" << (dir / "pareto.png").string() << "'\n"
-     << "set title 'Frame time against pixel error (" << title << ")'\n"
-     << "set xlabel 'pixel error (% of pixels differing > 8/255 from none)'\nset ylabel 'frame time (ms)'\n"
-     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "pareto.dat").string()
-     << "' index i using 1:2 with points pt 7 ps 1.5 title columnheader(1), '" << (dir / "front.dat").string()
-     << "' using 1:2 with lines lw 2 lc rgb 'black' title 'Pareto front'\n"
-     << "set output '" << (dir / "rendered_vs_speed.png").string() << "'\n"
+     << "set output 'pareto.png'\n"
+     << "set title 'Frame time against pixel error, each setting over every speed (" << title << ")'\n"
+     << "set xlabel 'pixel error: mean % of pixels differing > 8/255 from the reference'\n"
+     << "set ylabel 'frame time (ms, median over speeds of the p50)'\n"
+     << "plot 'front.dat' using 1:2 with linespoints lw 2 pt 6 ps 3 lc rgb 'black' title 'Pareto front', "
+     << "'front.dat' using 1:2:3 with labels offset char 1,0.7 left font 'Sans,9' notitle, "
+     << "for [i=0:" << last << "] 'pareto.dat' index i using 1:2 with points pt 7 ps 1.8 title columnheader(1)\n"
+     << "set output 'pareto_ssim.png'\n"
+     << "set title 'Frame time against structural dissimilarity (" << title << ")'\n"
+     << "set xlabel '1 - SSIM (mean over frames and speeds; 0 = identical to the reference)'\n"
+     << "plot 'front_ssim.dat' using 1:2 with linespoints lw 2 pt 6 ps 3 lc rgb 'black' title 'Pareto front', "
+     << "'front_ssim.dat' using 1:2:3 with labels offset char 1,0.7 left font 'Sans,9' notitle, "
+     << "for [i=0:" << last << "] 'pareto.dat' index i using 3:2 with points pt 7 ps 1.8 title columnheader(1)\n"
+     << "set output 'rendered_vs_speed.png'\n"
      << "set title 'Rendered cars against car speed (" << title << ")'\n"
      << "set xlabel 'ego car speed (km/h)'\nset ylabel 'rendered cars per frame'\n"
-     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "by_speed.dat").string()
-     << "' index i using 1:2 with linespoints lw 2 title columnheader(1)\n"
-     << "set output '" << (dir / "fps_vs_speed.png").string() << "'\n"
+     << "plot for [i=0:" << last << "] 'by_speed.dat' index i using 1:2 with linespoints lw 2 title columnheader(1)\n"
+     << "set output 'fps_vs_speed.png'\n"
      << "set title 'Frame rate against car speed (" << title << ")'\n"
      << "set xlabel 'ego car speed (km/h)'\nset ylabel 'frames per second (1000 / mean frame ms)'\n"
-     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "by_speed.dat").string()
-     << "' index i using 1:3 with linespoints lw 2 title columnheader(1)\n"
-     << "set output '" << (dir / "frames.png").string() << "'\n"
-     << "set multiplot layout 2,1 title 'Rendered cars and frame rate per frame at " << mid << " km/h ("
-     << title << ")'\nset xlabel 'frame'\nset ylabel 'rendered cars'\n"
-     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "per_frame.dat").string()
-     << "' index i using 1:2 with lines lw 1.5 title columnheader(1)\n"
-     << "set ylabel 'frames per second'\n"
-     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "per_frame.dat").string()
-     << "' index i using 1:3 with lines lw 1.5 title columnheader(1)\nunset multiplot\n"
-     << "set output '" << (dir / "queries.png").string() << "'\n"
+     << "plot for [i=0:" << last << "] 'by_speed.dat' index i using 1:3 with linespoints lw 2 title columnheader(1)\n";
+  if (!adaptive_blocks.empty()) {
+    gp << "set output 'error_vs_speed.png'\nset multiplot layout 2,1\n"
+       << "set title 'Adaptive: pixel error against car speed, mean (solid) and p95 (dashed) (" << title << ")'\n"
+       << "set xlabel 'ego car speed (km/h)'\nset ylabel 'pixel error (% of pixels)'\nplot ";
+    for (std::size_t k = 0; k < adaptive_blocks.size(); ++k) {
+      const std::size_t i = adaptive_blocks[k];
+      gp << (k ? ", " : "") << "'by_speed.dat' index " << i << " using 1:6 with linespoints lw 2 lc " << k + 1
+         << " title columnheader(1), 'by_speed.dat' index " << i << " using 1:7 with linespoints lw 1 dt 2 lc "
+         << k + 1 << " notitle";
+    }
+    gp << "\nset title 'Adaptive: 1 - SSIM against car speed'\nset ylabel '1 - mean SSIM'\nplot ";
+    for (std::size_t k = 0; k < adaptive_blocks.size(); ++k) {
+      gp << (k ? ", " : "") << "'by_speed.dat' index " << adaptive_blocks[k]
+         << " using 1:8 with linespoints lw 2 lc " << k + 1 << " title columnheader(1)";
+    }
+    gp << "\nunset multiplot\n";
+  }
+  gp << "set output 'frames.png'\nset multiplot layout 2,1\n"
+     << "set title 'Rendered cars per frame at " << mid << " km/h (" << title << ")'\n"
+     << "set xlabel 'frame'\nset ylabel 'rendered cars'\n"
+     << "plot for [i=0:" << last << "] 'per_frame.dat' index i using 1:2 with lines lw 1.5 title columnheader(1)\n"
+     << "set title 'Frame rate per frame at " << mid << " km/h'\nset ylabel 'frames per second'\n"
+     << "plot for [i=0:" << last << "] 'per_frame.dat' index i using 1:3 with lines lw 1.5 title columnheader(1)\n"
+     << "unset multiplot\n"
+     << "set output 'queries.png'\n"
      << "set title 'Occlusion queries per frame at " << mid << " km/h (" << title << ")'\n"
      << "set xlabel 'frame'\nset ylabel 'queries issued'\n"
-     << "plot for [i=0:" << labels.size() - 1 << "] '" << (dir / "per_frame.dat").string()
-     << "' index i using 1:4 with lines lw 1.5 title columnheader(1)\n";
+     << "plot for [i=0:" << last << "] 'per_frame.dat' index i using 1:4 with lines lw 1.5 title columnheader(1)\n";
   gp.close();
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+  const platform::ProcessResult r =
+      platform::run_process({"gnuplot", "plots.gp"}, dir.string(), (dir / "gnuplot.log").string());
+  if (!r.started) {
     std::printf(
-        "bench: gnuplot is not installed, so no plots were drawn (%s has the script; 'make setup' "
+        "bench: gnuplot could not be run (%s), so no plots were drawn; %s has the script ('make setup' "
         "installs gnuplot-nox)\n",
-        (dir / "plots.gp").string().c_str());
-    return;
-  }
-  const std::string cmd =
-      "gnuplot '" + (dir / "plots.gp").string() + "' 2>'" + (dir / "gnuplot.log").string() + "'";
-  if (std::system(cmd.c_str()) != 0) {
-    std::printf("bench: gnuplot failed; see %s\n", (dir / "gnuplot.log").string().c_str());
+        r.error.c_str(), (dir / "plots.gp").string().c_str());
+  } else if (!r.ok()) {
+    std::printf("bench: gnuplot failed (%s); see %s\n", r.error.c_str(), (dir / "gnuplot.log").string().c_str());
   } else {
-    std::printf(
-        "bench: plots in %s: pareto.png rendered_vs_speed.png fps_vs_speed.png frames.png queries.png\n",
-        o.out.c_str());
+    std::printf("bench: plots in %s: pareto.png pareto_ssim.png%s rendered_vs_speed.png fps_vs_speed.png "
+                "frames.png queries.png\n",
+                o.out.c_str(), adaptive_blocks.empty() ? "" : " error_vs_speed.png");
   }
 }
 
@@ -696,17 +798,21 @@ int bench_culling_main(const std::vector<std::string>& args) {
   std::vector<TargetRun> target_runs;
   for (const Run& r : done) {
     sums.push_back(summarise(r));
-    target_runs.push_back(TargetRun{visibility::to_string(r.algorithm), r.round, r.speed_kmh,
-                                    sums.back().frame_p50, sums.back().pixel_mean, r.primary});
+    const Summary& su = sums.back();
+    target_runs.push_back(TargetRun{visibility::to_string(r.algorithm), r.round, r.speed_kmh, su.frame_p50,
+                                    su.frame_p95, su.pixel.mean, su.pixel.p95, su.ssim.mean, su.queries,
+                                    r.primary, r.budget_ms});
   }
-  const std::vector<TargetRow> targets = evaluate_targets(target_runs, desc.name, o.repeat);
+  const std::vector<TargetRow> targets = evaluate_targets(target_runs, o.repeat);
   write_outputs(o, desc, gl->renderer(), done, sums, targets);
   print_table(done, sums, o.repeat);
   // The targets are asked at 1280x720 of this machine's llvmpipe; at another size they are a guide only.
   std::printf(
-      "\nIssue 8's targets at %dx%d (asked at 1280x720; a ratio pairs the runs of one round and speed, "
-      "and the figure is its median over the speeds):\n%s",
-      o.width, o.height, targets_table(targets, o.repeat).c_str());
+      "\nTargets at %dx%d (asked at 1280x720 on llvmpipe). At each speed, the median over the rounds; a "
+      "ratio pairs the runs of one round and speed. The verdict is on the worst speed:\n%s",
+      o.width, o.height, targets_table(targets).c_str());
+  std::printf(
+      "(The culler's own CPU work at 5,000 objects, <= 0.5 ms, is measured by 'make bench BENCH=culling'.)\n");
   if (o.plots) {
     const auto first_round = static_cast<std::size_t>(
         std::find_if(done.begin(), done.end(), [](const Run& r) { return r.round != 0; }) - done.begin());

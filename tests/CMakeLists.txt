@@ -62,6 +62,11 @@ foreach(scene highway hills)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/game/bench_culling_test.cmake)
   set_tests_properties(clearway_bench_culling_${scene} PROPERTIES LABELS game)
 endforeach()
+# The plots: drawn by gnuplot without a shell, into a folder whose name would run commands in one.
+add_test(NAME clearway_bench_culling_plots_without_a_shell
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_plots
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/game/bench_plots_test.cmake)
+set_tests_properties(clearway_bench_culling_plots_without_a_shell PROPERTIES LABELS game)
 add_test(NAME clearway_bench_rejects_unknown_algorithm COMMAND clearway bench culling --algorithms chc,chc+)
 set_tests_properties(clearway_bench_rejects_unknown_algorithm PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "--algorithms: expected none, vfc, .* or oracle, got 'chc\\+'")
@@ -162,7 +167,7 @@ cw_test(cw_test_play gfx game/play_test.cpp)
 target_link_libraries(cw_test_play PRIVATE cw_game PkgConfig::EPOXY)
 
 # Checkpoints and lap times: the timer's rules, and the hills course timed at a known speed.
-# The culling benchmark's verdict on issue 8's targets: plain arithmetic on run summaries, no GL.
+# The culling benchmark's verdict on its targets: plain arithmetic on run summaries, no GL.
 cw_test(cw_test_bench_targets unit game/bench_targets_test.cpp ${PROJECT_SOURCE_DIR}/game/bench_targets.cpp)
 target_include_directories(cw_test_bench_targets PRIVATE ${PROJECT_SOURCE_DIR}/game)
 

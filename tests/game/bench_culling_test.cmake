@@ -1,12 +1,12 @@
 # A short `clearway bench culling` run (a few frames at a small resolution, ground truth on every frame),
-# then checks of its results.json: the schema of issue 9, and sane numbers. Not speed.
+# then checks of its results.json: the schema, the error metrics, the targets, and sane numbers. Not speed.
 #   -DEXE=clearway -DOUT=folder -DSCENE=name [-DREPEAT=rounds]
 if(NOT DEFINED REPEAT)
   set(REPEAT 1)
 endif()
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${EXE} bench culling --scene ${SCENE} --speeds 40,110 --frames 8 --warmup 3
-                        --resolution 192x108 --truth-every 1 --levels 2,4 --no-plots --out ${OUT}
+                        --resolution 192x108 --truth-every 1 --levels 2,4 --budget 30 --no-plots --out ${OUT}
                         --repeat ${REPEAT}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}")
@@ -18,7 +18,7 @@ foreach(f results.json frames.csv)
     message(FATAL_ERROR "bench culling did not write ${f}")
   endif()
 endforeach()
-if(NOT out MATCHES "\\| algorithm \\| km/h \\|.*vs none \\| vs vfc \\| vs oracle \\|")
+if(NOT out MATCHES "\\| algorithm \\| km/h \\|.*pixel err % mean \\| p95 \\| SSIM mean \\|.*vs none \\| vs chc\\+\\+ \\| vs oracle \\|")
   message(FATAL_ERROR "no markdown summary table on stdout")
 endif()
 if(NOT out MATCHES "\\| target \\| algorithm \\|.*\\| verdict \\|")
@@ -41,28 +41,28 @@ if(NOT rounds EQUAL REPEAT)
   message(FATAL_ERROR "results.json: rounds is ${rounds}, expected ${REPEAT}")
 endif()
 string(JSON runs LENGTH "${j}" runs)
-# 2 speeds × (6 algorithms + adaptive at 2 levels), once per round
-math(EXPR expected_runs "16 * ${REPEAT}")
+# 2 speeds × (6 algorithms + adaptive at 2 levels + adaptive under the budget), once per round
+math(EXPR expected_runs "18 * ${REPEAT}")
 if(NOT runs EQUAL expected_runs)
   message(FATAL_ERROR "results.json: ${runs} runs, expected ${expected_runs}")
 endif()
-# The targets of issue 8: chc++ and adaptive against none, vfc and oracle, adaptive's frame rate and
-# pixel error, and the oracle's bound; each with a figure per round. Every run above was measured, so
-# every figure is a number; the exact algorithms have no pixel error at all.
+# The targets: adaptive's accuracy, speed and frame rate, the budget's p95 and the error it spends,
+# chc++ against the oracle and chc, and the oracle's bound; each with a figure per speed. Every run above
+# was measured, so every figure is a number.
 string(JSON targets LENGTH "${j}" targets)
-if(NOT targets EQUAL 9)
-  message(FATAL_ERROR "results.json: ${targets} targets, expected 9")
+if(NOT targets EQUAL 11)
+  message(FATAL_ERROR "results.json: ${targets} targets, expected 11")
 endif()
 math(EXPR last_target "${targets} - 1")
 foreach(i RANGE ${last_target})
   string(JSON name GET "${j}" targets ${i} target)
-  string(JSON n LENGTH "${j}" targets ${i} rounds)
-  if(NOT n EQUAL REPEAT)
-    message(FATAL_ERROR "target '${name}': ${n} round figures, expected ${REPEAT}")
+  string(JSON n LENGTH "${j}" targets ${i} figures)
+  if(NOT n EQUAL 2)
+    message(FATAL_ERROR "target '${name}': ${n} figures, expected one per speed (2)")
   endif()
-  string(JSON median_type TYPE "${j}" targets ${i} median)
-  if(NOT median_type STREQUAL "NUMBER")
-    message(FATAL_ERROR "target '${name}': median is ${median_type}, expected a number")
+  string(JSON worst_type TYPE "${j}" targets ${i} worst)
+  if(NOT worst_type STREQUAL "NUMBER")
+    message(FATAL_ERROR "target '${name}': worst is ${worst_type}, expected a number")
   endif()
 endforeach()
 math(EXPR last "${runs} - 1")
@@ -71,7 +71,10 @@ foreach(i RANGE ${last})
   foreach(path "round" "params threshold_level" "params lookahead" "params budget_ms" "speed_kmh" "frame_ms mean"
                "frame_ms p50" "frame_ms p95" "frame_ms max" "cull_ms mean" "wait_ms mean" "queries mean"
                "rendered_objects mean" "rendered_triangles mean" "visible_objects mean" "pixel_error mean"
-               "pixel_error max" "id_error mean" "id_error max" "popping events" "popping pixels")
+               "pixel_error p95" "pixel_error max" "id_error mean" "id_error p95" "id_error max"
+               "ssim mean" "ssim p5" "ssim min" "colour_mae mean" "colour_mae p95" "colour_mae max"
+               "popping events" "popping pixels" "popping events_per_frame mean"
+               "popping events_per_frame p95" "popping pixels_per_frame max")
     string(REPLACE " " ";" keys "${path}")
     string(JSON v ERROR_VARIABLE e GET "${j}" runs ${i} ${keys})
     if(e)
@@ -87,10 +90,13 @@ foreach(i RANGE ${last})
   if(NOT truth EQUAL 8)
     message(FATAL_ERROR "run ${i} (${alg}): ${truth} ground-truth frames, expected 8")
   endif()
+  string(JSON ssim_min GET "${j}" runs ${i} ssim min)
+  string(JSON mae_max GET "${j}" runs ${i} colour_mae max)
   if(alg MATCHES "^(vfc|stop-and-wait|chc|chc\\+\\+|oracle)$")
     # Conservative (and exact) algorithms: nothing visible is missed, so no error at all.
-    if(NOT id_max EQUAL 0 OR NOT px_max EQUAL 0)
-      message(FATAL_ERROR "run ${i} (${alg}): error ${id_max} (ids) / ${px_max} (pixels), expected 0")
+    if(NOT id_max EQUAL 0 OR NOT px_max EQUAL 0 OR NOT mae_max EQUAL 0 OR NOT ssim_min EQUAL 1)
+      message(FATAL_ERROR "run ${i} (${alg}): error ${id_max} (ids) / ${px_max} (pixels) / ${mae_max} "
+                          "(MAE) / SSIM ${ssim_min}, expected none")
     endif()
     if(visible GREATER rendered)
       message(FATAL_ERROR "run ${i} (${alg}): visible ${visible} > rendered ${rendered}")

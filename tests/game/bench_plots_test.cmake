@@ -1,0 +1,36 @@
+# `clearway bench culling` draws its plots with gnuplot, run without a shell, into an output folder whose
+# name holds a quote, a $(...) and backquotes: the plots must appear there, and nothing in the name may
+# run. -DEXE=clearway -DOUT=folder
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+set(dir "${OUT}/it's $(touch ${OUT}/pwned) `touch ${OUT}/pwned2` ; touch ${OUT}/pwned3")
+execute_process(COMMAND ${EXE} bench culling --scene highway --algorithms chc++,adaptive,oracle --speeds 50,90
+                        --frames 4 --warmup 1 --resolution 160x90 --truth-every 1 --out "${dir}"
+                WORKING_DIRECTORY ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "bench culling exited with ${rc}: ${err}")
+endif()
+foreach(f pwned pwned2 pwned3)
+  if(EXISTS ${OUT}/${f})
+    message(FATAL_ERROR "the output folder's name ran a command: ${OUT}/${f} exists")
+  endif()
+endforeach()
+foreach(png pareto pareto_ssim error_vs_speed rendered_vs_speed fps_vs_speed frames queries)
+  if(NOT EXISTS "${dir}/${png}.png")
+    file(READ "${dir}/gnuplot.log" log)
+    message(FATAL_ERROR "no ${png}.png in the output folder; gnuplot said: ${log}")
+  endif()
+  file(SIZE "${dir}/${png}.png" size)
+  if(size LESS 2000)
+    message(FATAL_ERROR "${png}.png is only ${size} bytes")
+  endif()
+endforeach()
+# The front is drawn from the settings that ran: chc++ and adaptive (the oracle is not a setting).
+file(READ "${dir}/front.dat" front)
+if(NOT front MATCHES "\"chc\\+\\+\"|\"adaptive L2\"")
+  message(FATAL_ERROR "front.dat names no setting: ${front}")
+endif()
+if(front MATCHES "oracle")
+  message(FATAL_ERROR "front.dat holds the oracle: ${front}")
+endif()
