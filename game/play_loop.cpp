@@ -303,6 +303,9 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       model.culling.rendered_objects = m.rendered_objects;
       model.culling.visible_objects = -1;
       model.culling.pixel_error = -1.0;
+      model.culling.pixel_error_px = -1;
+      model.culling.ssim = -1.0;
+      model.culling.popping = -1;
       model.culling.cull_ms = m.cull_ms;
       model.culling.wait_ms = m.wait_ms;
       model.culling.lookahead_m = static_cast<float>(scene->cull_stats().lookahead_m);
@@ -312,6 +315,9 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
         if (scene->measure_truth(t, error)) {
           model.culling.visible_objects = t.visible_objects;
           model.culling.pixel_error = t.pixel_error;
+          model.culling.pixel_error_px = std::lround(t.pixel_error * gl.width() * gl.height());
+          model.culling.ssim = t.ssim;
+          model.culling.popping = t.popping_events;
         }
       }
       if (const std::string_view n = devices.notice(now_s); !n.empty()) {

@@ -324,11 +324,17 @@ void Hud::Impl::culling(const HudModel& m) {
     ImGui::Text("algorithm       %s", c.algorithm.empty() ? "-" : c.algorithm.c_str());
     ImGui::Text("queries         %ld", c.queries);
     ImGui::Text("rendered        %ld", c.rendered_objects);
-    ImGui::Text("visible         %ld", c.visible_objects);
-    if (c.pixel_error < 0.0)
+    if (c.visible_objects < 0 || c.pixel_error < 0.0) {
+      ImGui::TextDisabled("visible         -");
       ImGui::TextDisabled("pixel error     - (ground truth off)");
-    else
-      ImGui::Text("pixel error     %.0f px", c.pixel_error);
+      ImGui::TextDisabled("SSIM            -");
+      ImGui::TextDisabled("popping         -");
+    } else {
+      ImGui::Text("visible         %ld", c.visible_objects);
+      ImGui::Text("pixel error     %.3f %% (%ld px)", 100.0 * c.pixel_error, c.pixel_error_px);
+      ImGui::Text("SSIM            %.5f", c.ssim);
+      ImGui::Text("popping         %ld", c.popping);
+    }
     ImGui::Text("look-ahead      %.0f m", static_cast<double>(c.lookahead_m));
     ImGui::Text("threshold level %d", c.threshold_level);
     ImGui::Text("cull            %.3f ms", c.cull_ms);

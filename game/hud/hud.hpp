@@ -60,8 +60,12 @@ struct CullingStats {
   std::string algorithm;  // e.g. "chc++"
   long queries = 0;
   long rendered_objects = 0;
-  long visible_objects = 0;
-  double pixel_error = -1.0;  // pixels differing from ground truth; < 0 when ground truth is off
+  // Against the reference (DESIGN.md §5), only while the ground-truth overlay is on; < 0 when it is off.
+  long visible_objects = -1;
+  double pixel_error = -1.0;  // fraction of pixels differing by more than 8/255
+  long pixel_error_px = -1;   // the same as a count of pixels
+  double ssim = -1.0;
+  long popping = -1;  // objects the reference shows that the frame left out
   float lookahead_m = 0.0f;
   int threshold_level = 0;
   double cull_ms = 0.0;

@@ -30,7 +30,18 @@ HudModel busy_model() {
   m.systems = {{"input", "input", 0.02, 0.05, true},       {"physics", "fixed", 0.81, 1.30, true},
                {"traffic", "update", 0.35, 0.60, true},    {"replay", "update", 0.0, 0.0, false},
                {"visibility", "render", 2.10, 3.40, true}, {"renderer", "render", 6.20, 9.90, true}};
-  m.culling = {"chc++", 412, 655, 598, -1.0, 120.0f, 2, 1.9, 0.4};
+  m.culling.algorithm = "chc++";
+  m.culling.queries = 412;
+  m.culling.rendered_objects = 655;
+  m.culling.visible_objects = 598;
+  m.culling.pixel_error = 0.0004;
+  m.culling.pixel_error_px = 369;
+  m.culling.ssim = 0.9991;
+  m.culling.popping = 3;
+  m.culling.lookahead_m = 120.0f;
+  m.culling.threshold_level = 2;
+  m.culling.cull_ms = 1.9;
+  m.culling.wait_ms = 0.4;
   m.now_s = 10.0;
   m.notify("Wheel unplugged: using the keyboard", 3.0);
   m.input_device = "Keyboard";
