@@ -46,6 +46,8 @@ options:
   --levels LIST         threshold levels for adaptive runs, 1-4 (default: 2)
   --lookahead on|off    adaptive look-ahead distance culling (default on)
   --budget MS           adaptive: also hold this frame budget with the controller (default: off)
+  --oracle-thresholds LIST  also run the oracle drawing only objects that cover more than each of these
+                        many pixels (e.g. 16,64,256): the fastest any culler could be for that error
   --truth-every K       ground truth on every K-th frame (default 4; 1 = every frame)
   --repeat N            run the whole plan N times over, one round after another (default 1): the
                         targets table gives each round's figure and judges their median
@@ -76,6 +78,7 @@ struct Options {
   std::vector<int> levels{2};
   bool lookahead = true;
   double budget_ms = -1.0;
+  std::vector<int> oracle_thresholds;
   int truth_every = 4;
   int repeat = 1;
   std::string replay;
@@ -92,6 +95,7 @@ struct Run {
   double speed_kmh = 0.0;
   int round = 0;        // 0-based; --repeat runs the plan once per round
   bool primary = true;  // stands for its algorithm in the targets (adaptive: the first level, no budget)
+  int oracle_px = 0;    // oracle only: objects of at most this many pixels are left out
   std::vector<visibility::FrameMetrics> frames;
   std::string label() const {
     std::string s = visibility::to_string(algorithm);
@@ -104,6 +108,7 @@ struct Run {
         s += b;
       }
     }
+    if (algorithm == visibility::Algorithm::oracle && oracle_px > 0) s += " >" + std::to_string(oracle_px) + "px";
     return s;
   }
 };
@@ -183,6 +188,11 @@ Options parse(const std::vector<std::string>& args) {
       o.lookahead = v == "on";
     } else if (a == "--budget") {
       o.budget_ms = parse_number("--budget", value(), 1, 1000);
+    } else if (a == "--oracle-thresholds") {
+      o.oracle_thresholds.clear();
+      for (const std::string& v : split(value()))
+        o.oracle_thresholds.push_back(static_cast<int>(parse_number("--oracle-thresholds", v, 1, 1e7)));
+      if (o.oracle_thresholds.empty()) fail("--oracle-thresholds: expected pixel counts such as 16,64");
     } else if (a == "--truth-every") {
       o.truth_every = static_cast<int>(parse_number("--truth-every", value(), 1, 1e6));
     } else if (a == "--repeat") {
@@ -709,13 +719,15 @@ int bench_culling_main(const std::vector<std::string>& args) {
     for (double speed : o.speeds) {
       for (visibility::Algorithm a : o.algorithms) {
         if (a != visibility::Algorithm::adaptive) {
-          plan.push_back(Run{a, 0, false, -1.0, speed, round, true, {}});
+          plan.push_back(Run{a, 0, false, -1.0, speed, round, true, 0, {}});
+          if (a == visibility::Algorithm::oracle)
+            for (int px : o.oracle_thresholds) plan.push_back(Run{a, 0, false, -1.0, speed, round, false, px, {}});
           continue;
         }
         for (int level : o.levels)
-          plan.push_back(Run{a, level, o.lookahead, -1.0, speed, round, level == o.levels.front(), {}});
+          plan.push_back(Run{a, level, o.lookahead, -1.0, speed, round, level == o.levels.front(), 0, {}});
         if (o.budget_ms > 0)
-          plan.push_back(Run{a, o.levels.front(), o.lookahead, o.budget_ms, speed, round, false, {}});
+          plan.push_back(Run{a, o.levels.front(), o.lookahead, o.budget_ms, speed, round, false, 0, {}});
       }
     }
   }
@@ -743,7 +755,7 @@ int bench_culling_main(const std::vector<std::string>& args) {
     double speed_sum = 0.0;
     visibility::CullParams& p = scene->cull_params();
     p.algorithm = run.algorithm;
-    p.threshold_px = 0.0f;
+    p.threshold_px = static_cast<float>(run.oracle_px);  // 0 but for the oracle's variants
     if (run.algorithm == visibility::Algorithm::adaptive) {
       p.cascade.level = run.level;
       p.lookahead.enabled = run.lookahead;

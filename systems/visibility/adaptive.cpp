@@ -11,6 +11,24 @@ double lookahead_distance(const Lookahead& la, double speed_mps) {
   return std::clamp(la.d_min_m + v * la.t_la_s, la.d_min_m, hi);
 }
 
+double fog_hidden_distance(double fog_m, double contrast) {
+  if (!(fog_m > 0.0) || !(contrast > 0.0) || !std::isfinite(fog_m)) return INFINITY;
+  if (contrast >= 1.0) return 0.0;
+  const double ln255 = std::log(255.0);
+  return fog_m * std::sqrt(std::log(1.0 / contrast) / ln255);
+}
+
+double level_contrast(int level) {
+  static constexpr std::array<double, kThresholdLevels> contrast = {7.0 / 255.0, 16.0 / 255.0, 32.0 / 255.0,
+                                                                   64.0 / 255.0};
+  return contrast[static_cast<std::size_t>(std::clamp(level, 1, kThresholdLevels) - 1)];
+}
+
+double effective_lookahead(const Lookahead& la, double speed_mps, double fog_m, int level, double scale) {
+  const double d = std::max(lookahead_distance(la, speed_mps), fog_hidden_distance(fog_m, level_contrast(level)));
+  return d * std::clamp(std::isfinite(scale) ? scale : 1.0, 0.0, 1.0);
+}
+
 const std::vector<ThresholdBand>& threshold_level(int level) {
   static const std::array<std::vector<ThresholdBand>, kThresholdLevels> levels = {{
       // Level 1: exact within 100 m, a pixel or two beyond.

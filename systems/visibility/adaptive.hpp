@@ -1,11 +1,15 @@
 // The thesis's adaptive parts (Mokhtar 2013, ch. 3–4) and two extensions, as pure functions and a small
 // controller, so each can be tested and benchmarked on its own:
-//   1. look-ahead distance culling from the ego car's speed, d(v) = clamp(d_min + v·t_la, d_min, d_max);
+//   1. look-ahead distance culling from the ego car's speed, d(v) = clamp(d_min + v·t_la, d_min, d_max),
+//      bounded below by the distance where the scene's fog has faded an object to a contrast the
+//      threshold level allows (fog_hidden_distance): what lies beyond d is culled, and whatever it was
+//      still worth on screen is error that the metrics of DESIGN.md §5 charge;
 //   2. cascaded visibility thresholds: levels 1–4, each a list of (distance band, pixels), or a
 //      screen-relative mode where the threshold is a fraction of the node's projected box area;
 //   3. (beyond the thesis) a frame-budget controller that moves along a ladder of (level, look-ahead
 //      scale) settings ordered by error, to hold a target frame time with the least error;
 //   4. (beyond the thesis) a speed-aware CHC++ re-query interval n_av(v, ω).
+// The fog is the scene's weather: nothing here changes it.
 #pragma once
 
 #include <array>
@@ -17,7 +21,8 @@ namespace cw::visibility {
 // Look-ahead distance. Defaults from driver preview: AASHTO's decision sight distance is 10–14.5 s of
 // travel at highway speeds (A Policy on Geometric Design of Highways and Streets, 2011, §3.2.3), so
 // t_la = 12 s; d_min = 200 m is about the stopping sight distance at 100 km/h (§3.2.2: 185 m), so even a
-// slow car sees what it must be able to stop for; d_max = 1200 m is the shipped scenes' fog distance.
+// slow car sees what it must be able to stop for. d_max caps it (a scene sets it to its fog distance,
+// beyond which nothing is visible anyway).
 struct Lookahead {
   bool enabled = true;
   double d_min_m = 200.0;
@@ -27,6 +32,24 @@ struct Lookahead {
 
 // d(v) in m for a speed in m/s (negative speeds count as their magnitude: reversing also looks ahead).
 double lookahead_distance(const Lookahead& la, double speed_mps);
+
+// The distance (m) beyond which the renderer's exp² fog, exp(−(ρ d)²) with ρ = √(ln 255) / fog_m
+// (assets/shaders/scene.frag), leaves at most `contrast` (0..1) of an object's colour against the fog:
+// d = fog_m · √(ln(1/contrast) / ln 255). Drawn or not, an object wholly beyond it changes no pixel by
+// more than `contrast` × max|lit − sky| in any channel: the pixel shows mix(sky, lit, c) against what
+// lies behind it, mix(sky, lit', c') with c' ≤ c (it is further away). Infinite
+// without fog (fog_m ≤ 0) or for a contrast ≤ 0; 0 for a contrast of 1 or more.
+double fog_hidden_distance(double fog_m, double contrast);
+
+// The contrast a threshold level lets the look-ahead cull at (of full scale): level 1 culls only what the
+// fog has faded below 7/255, so with lit colours up to 8/7 of the sky's range a pixel changes by under 8
+// levels before rounding and at most 8 after, which pixel_error (> 8/255) does not count: level 1's
+// look-ahead costs no pixel_error. Levels 2–4 allow 16, 32 and 64/255.
+double level_contrast(int level);  // level clamped to 1..4
+
+// The look-ahead distance actually used at `level`: max(d(v), fog_hidden_distance(fog_m, contrast)),
+// times `scale` (the budget controller's, ≤ 1).
+double effective_lookahead(const Lookahead& la, double speed_mps, double fog_m, int level, double scale);
 
 // One band of a cascade: nodes whose nearest point is closer than `until_m` (and beyond the previous
 // band) use `threshold_px` (absolute mode) or `fraction` of their projected box area (screen-relative).

@@ -205,9 +205,14 @@ void Culler::prepare_adaptive() {
   stats_.lookahead_m = 0.0;
   stats_.threshold_level = adaptive_ && params_.cascade.enabled ? setting.level : 0;
   if (adaptive_ && params_.lookahead.enabled) {
-    const double d = lookahead_distance(params_.lookahead, motion_.speed_mps) * setting.lookahead_scale;
-    lookahead2_ = d * d;
-    stats_.lookahead_m = d;
+    // Never nearer than the scene's fog allows at this level's contrast (adaptive.hpp); the fog itself
+    // is read, never changed.
+    const double d = effective_lookahead(params_.lookahead, motion_.speed_mps, renderer_.lighting().fog_distance_m,
+                                         setting.level, setting.lookahead_scale);
+    if (std::isfinite(d)) {
+      lookahead2_ = d * d;
+      stats_.lookahead_m = d;
+    }
   }
 }
 
@@ -721,13 +726,14 @@ void Culler::run_chcpp(ecs::World& world, const spatial::SceneHierarchy& h) {
 
 void Culler::run_oracle(ecs::World& world, const std::function<void()>& bind_target) {
   // The exact visible set: every culled entity that covers at least one pixel of an id render of the
-  // whole scene (occluders included). This is off the clock: the caller's frame time counts only the
+  // whole scene (occluders included); with threshold_px > 0, only those covering more than that many
+  // pixels, the fastest any culler could draw the frame at that error. This is off the clock: the caller's frame time counts only the
   // drawing of the set.
   renderer_.render_ids(world, view_, id_target_, true, id_pixels_);
   world.view<render::Renderable, scene::Visibility>().each(
       [&](ecs::Entity e, const render::Renderable&, scene::Visibility&) {
         const std::uint32_t id = e.index() + 1;
-        if (id < id_pixels_.size() && id_pixels_[id] > 0) mark_visible(e);
+        if (id < id_pixels_.size() && id_pixels_[id] > threshold_samples_) mark_visible(e);
       });
   bind_target();
 }

@@ -57,7 +57,8 @@ namespace cw::visibility {
 
 struct CullParams {
   Algorithm algorithm = Algorithm::chc;
-  float threshold_px = 0.0f;  // a node is visible when its query passes more than this many pixels
+  float threshold_px = 0.0f;  // a node is visible when its query (the oracle: its id count) passes more
+                              // than this many pixels
   int msaa_samples = 1;       // GL_SAMPLES_PASSED counts samples: every threshold is scaled by this
 
   // CHC++ (Mattausch, Bittner & Wimmer 2008), also the base of `adaptive`. Defaults are the paper's.

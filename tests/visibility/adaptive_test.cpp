@@ -26,6 +26,33 @@ TEST(Lookahead, follows_the_formula_and_its_clamps) {
   }
 }
 
+TEST(Lookahead, never_culls_nearer_than_the_fog_has_faded_objects_to_the_level_contrast) {
+  // The renderer's fog leaves exp(−(ρ d)²) of a colour, ρ = √(ln 255) / fog (scene.frag): at the fog
+  // distance 1/255, and at fog_hidden_distance exactly the contrast asked.
+  const double fog = 1400.0, rho = std::sqrt(std::log(255.0)) / fog;
+  EXPECT_NEAR(fog_hidden_distance(fog, 1.0 / 255.0), fog, 1e-9);
+  for (int level = 1; level <= kThresholdLevels; ++level) {
+    const double c = level_contrast(level);
+    const double d = fog_hidden_distance(fog, c);
+    EXPECT_NEAR(std::exp(-(rho * d) * (rho * d)), c, 1e-12) << "level " << level;
+    if (level > 1) {
+      EXPECT_GT(c, level_contrast(level - 1)) << "higher levels allow more contrast";
+    }
+  }
+  EXPECT_DOUBLE_EQ(level_contrast(1), 7.0 / 255.0) << "level 1 stays under pixel_error's 8/255";
+  EXPECT_TRUE(std::isinf(fog_hidden_distance(0.0, 0.1))) << "without fog nothing is hidden";
+  EXPECT_TRUE(std::isinf(fog_hidden_distance(1000.0, 0.0)));
+  EXPECT_EQ(fog_hidden_distance(1000.0, 1.0), 0.0);
+  // The look-ahead used is the larger of d(v) and the fog's distance, times the budget's scale.
+  Lookahead la;
+  const double hidden2 = fog_hidden_distance(fog, level_contrast(2));  // 0.707 × 1400 = 990 m
+  EXPECT_NEAR(hidden2, fog * std::sqrt(std::log(255.0 / 16.0) / std::log(255.0)), 1e-9);
+  EXPECT_DOUBLE_EQ(effective_lookahead(la, 10.0, fog, 2, 1.0), hidden2) << "slow: the fog's distance";
+  EXPECT_DOUBLE_EQ(effective_lookahead(la, 100.0, fog, 2, 1.0), 1200.0) << "fast: d(v), here d_max";
+  EXPECT_DOUBLE_EQ(effective_lookahead(la, 10.0, fog, 2, 0.5), 0.5 * hidden2);
+  EXPECT_TRUE(std::isinf(effective_lookahead(la, 10.0, 0.0, 2, 1.0))) << "no fog: no look-ahead culling";
+}
+
 TEST(Cascade, each_band_applies_its_threshold) {
   for (int level = 1; level <= kThresholdLevels; ++level) {
     const std::vector<ThresholdBand>& bands = threshold_level(level);

@@ -310,6 +310,10 @@ TEST_F(CullingTest, adaptive_draws_nothing_beyond_the_lookahead_distance) {
   const double d = visibility::lookahead_distance(culler.params().lookahead, speed);
   ASSERT_DOUBLE_EQ(d, 320.0);
   Drive drive(device, renderer);
+  // A fog near enough that it has faded objects at d(v) below level 2's contrast (16/255 beyond
+  // 0.707 × 400 = 283 m), so the thesis's d(v) is the look-ahead: it is never nearer than the fog allows.
+  renderer.lighting().fog_distance_m = 400.0;
+  ASSERT_LT(visibility::fog_hidden_distance(400.0, visibility::level_contrast(2)), d);
   const double scene_fog = renderer.lighting().fog_distance_m;
   std::uint32_t beyond_in_frustum = 0;
   for (int k = 0; k < 90; ++k) {
