@@ -663,7 +663,7 @@ bool TrafficSim::state(CarId id, CarState& out) const {
   out.acceleration = s.acc[c];
   out.lateral = s.lat[c];
   out.changing_from =
-      s.lc_t[c] >= 0.0 && s.from[c] >= 0 ? s.lanes[static_cast<std::size_t>(s.from[c])].lane : -1;
+      s.lc_t[c] >= 0.0 && s.from[c] >= 0 ? s.lanes[static_cast<std::size_t>(s.from[c])].lane : 0;
   out.type = static_cast<VehicleType>(s.type[c]);
   out.external = (s.flags[c] & kExternal) != 0;
   out.length = s.len[c];

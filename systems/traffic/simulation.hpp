@@ -77,7 +77,8 @@ struct CarState {
   double speed = 0;             // m/s
   double acceleration = 0;      // m/s², of the last step
   double lateral = 0;           // m, to the driver's left of the lane centre (non-zero in a lane change)
-  int changing_from = -1;       // lane id being left during a lane change, else −1 (0 is never a lane)
+  int changing_from = 0;        // lane id being left during a lane change, else 0 (the centre lane,
+                                // never a driving lane: −1 is the first right lane)
   VehicleType type = VehicleType::car;
   bool external = false;  // released to physics (or the ego): not driven by the AI
   double length = 0;      // m

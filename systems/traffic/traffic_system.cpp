@@ -76,11 +76,13 @@ void TrafficSystem::step(ecs::World& world, double dt) {
     spawner_->update(*sim_, centre_, spawned_, despawned_);
     apply_spawns(world);
   }
-  // Released cars: where physics put them, as obstacles in the lane they are on.
+  // Released cars: where physics put them, as obstacles in the lane they are on, at the speed they
+  // move along their heading (so that a car handed back to the AI goes on at its own speed, not at
+  // the one it had when it was released).
   for (std::size_t i = 0; i < released_.size();) {
-    const ecs::Entity e = released_[i];
-    const TrafficCar* tc = world.try_get<TrafficCar>(e);
-    const scene::Transform* tf = world.try_get<scene::Transform>(e);
+    Released& r = released_[i];
+    const TrafficCar* tc = world.try_get<TrafficCar>(r.entity);
+    const scene::Transform* tf = world.try_get<scene::Transform>(r.entity);
     if (!tc || !tf || !tc->released || !sim_->alive(tc->id)) {
       released_[i] = released_.back();
       released_.pop_back();
@@ -89,8 +91,14 @@ void TrafficSystem::step(ecs::World& world, double dt) {
     road::LanePosition at;  // road −1: off the road
     if (!road::locate_lane(*locator_, sim_->network(), tf->position, 0.0, at)) at = road::LanePosition{};
     CarState st;
-    (void)sim_->state(tc->id, st);
-    (void)sim_->set_external(tc->id, at, st.speed);
+    double speed = sim_->state(tc->id, st) ? st.speed : 0.0;
+    if (r.moved && dt > 0.0) {
+      const glm::dvec3 heading(tf->rotation * glm::vec3(0, 0, 1));
+      speed = std::max(0.0, glm::dot(tf->position - r.last_position, heading) / dt);
+    }
+    r.last_position = tf->position;
+    r.moved = true;
+    sim_->set_external(tc->id, at, speed);  // false only off the road: then it is nobody's obstacle
     ++i;
   }
   sim_->step(dt);
@@ -113,8 +121,29 @@ bool TrafficSystem::release(ecs::World& world, ecs::Entity e) {
   TrafficCar* tc = world.try_get<TrafficCar>(e);
   if (!tc || tc->released || !sim_->release(tc->id)) return false;
   tc->released = true;
-  released_.push_back(e);
+  released_.push_back(Released{e});
   return true;
+}
+
+std::size_t TrafficSystem::clear_lane_around(ecs::World& world, const road::LanePosition& at, double ahead_m,
+                                             double behind_m) {
+  sim_->cars(cars_);
+  // s grows along the road; a lane with a negative id drives with it (OpenDRIVE right-hand lanes).
+  const double dir = at.lane < 0 ? 1.0 : -1.0;
+  std::size_t n = 0;
+  for (const CarId id : cars_) {
+    CarState st;
+    if (!sim_->state(id, st) || st.external || st.position.road != at.road || st.position.lane != at.lane)
+      continue;
+    const double ahead = dir * (st.position.s - at.s);
+    if (ahead > ahead_m || ahead < -behind_m) continue;
+    if (sim_->despawn(id)) {
+      despawned_.push_back(id);
+      ++n;
+    }
+  }
+  apply_spawns(world);
+  return n;
 }
 
 bool TrafficSystem::reclaim(ecs::World& world, ecs::Entity e) {

@@ -19,8 +19,9 @@
 // Hand-over to physics. AI cars are kinematic. On a contact with the player or another dynamic body,
 // the physics side calls release(world, e): traffic stops writing that car's Transform and driving it,
 // and from then on reads its Transform every step, projects it onto the road (road::RoadLocator) and
-// keeps it in its lane's list as an obstacle (off the road it is nobody's leader). reclaim(e) gives it
-// back to the AI where it is, at its last speed; released cars are never despawned by the spawner.
+// keeps it in its lane's list as an obstacle (off the road it is nobody's leader), at the speed its
+// Transform moves along its heading. reclaim(e) gives it back to the AI where it is, at that speed;
+// released cars are never despawned by the spawner.
 #pragma once
 
 #include <functional>
@@ -67,6 +68,10 @@ class TrafficSystem {
 
   // Despawns every car (calling the despawn hook) and forgets the first fill.
   void clear(ecs::World& world);
+  // Despawns the AI cars on `at`'s road and lane whose front bumper lies from `behind_m` behind to
+  // `ahead_m` ahead of at.s (m along the direction of travel): room for a car placed there. Returns how
+  // many it despawned.
+  std::size_t clear_lane_around(ecs::World& world, const road::LanePosition& at, double ahead_m, double behind_m);
 
   TrafficSim& sim() { return *sim_; }
   const TrafficSim& sim() const { return *sim_; }
@@ -85,7 +90,12 @@ class TrafficSystem {
   SpawnHook on_spawn_;
   DespawnHook on_despawn_;
   std::vector<ecs::Entity> entities_;  // per car slot
-  std::vector<ecs::Entity> released_;
+  struct Released {
+    ecs::Entity entity;
+    glm::dvec3 last_position{0.0};  // its Transform's at the previous step, for its speed
+    bool moved = false;             // last_position is set
+  };
+  std::vector<Released> released_;
   std::vector<CarId> spawned_, despawned_, cars_;
   glm::dvec3 centre_{0.0};
   double since_spawn_ = 1e9;
