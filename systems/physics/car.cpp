@@ -31,9 +31,9 @@ glm::dquat yaw_rotation(double yaw) {
 
 }  // namespace
 
-// Gearbox: the driver's selection, or the automatic's choice of forward gear from the road speed (the
-// output shaft as a gearbox controller sees it, so wheelspin does not trigger upshifts), never during a
-// shift, so one shift completes before the next is chosen. Counts the shift timer down by h.
+// Gearbox: the driver's selection, or the automatic's choice of forward gear (drivetrain.hpp,
+// automatic_shift). Never during a shift, so one shift completes before the next is chosen. Counts the
+// shift timer down by h.
 void detail::update_gear(const CarModel& m, CarState& s, const CarControls& in, double h) {
   const VehicleParams& p = m.params;
   const double rpm_per_rad_s = 60.0 / kTwoPi;
@@ -45,9 +45,11 @@ void detail::update_gear(const CarModel& m, CarState& s, const CarControls& in, 
     } else if (s.shift_timer > 0) {
       want = s.gear;
     } else {
-      const double road_omega = glm::dot(s.velocity, s.orientation * glm::dvec3(0, 0, 1)) / m.driven_radius;
-      const double rpm_now = road_omega * overall_ratio(p.gearbox, s.gear) * rpm_per_rad_s;
-      want = automatic_gear(p.gearbox, s.gear, rpm_now);
+      const double road_speed = glm::dot(s.velocity, s.orientation * glm::dvec3(0, 0, 1));
+      const double road_rpm = road_speed / m.driven_radius * overall_ratio(p.gearbox, s.gear) * rpm_per_rad_s;
+      ShiftInput si{s.gear, road_speed, road_rpm, s.engine_rpm, in.throttle, s.upshift_speed};
+      want = automatic_shift(p.gearbox, si);
+      if (want > s.gear) s.upshift_speed = road_speed;
     }
   }
   if (want != s.gear) {
@@ -138,6 +140,23 @@ void set_speed(RigidCar& car, double speed) {
   for (int i = 0; i < car.model->wheel_count; ++i)
     st.wheels[static_cast<std::size_t>(i)].omega =
         speed / car.model->params.wheels[static_cast<std::size_t>(i)].tyre.radius;
+  // The automatic's gear for the speed: the lowest whose engine speed is below the upshift point, as
+  // it would have shifted up to accelerating from rest; the engine turns with the wheels.
+  const GearboxParams& g = car.model->params.gearbox;
+  const EngineParams& e = car.model->params.engine;
+  if (!g.automatic || st.gear < 1 || !(speed >= 0)) return;
+  const double wheel_rpm = speed / car.model->driven_radius * 60.0 / kTwoPi;
+  const int top = static_cast<int>(g.ratios.size());
+  int gear = top;
+  for (int k = 1; k <= top; ++k) {
+    if (wheel_rpm * overall_ratio(g, k) <= g.upshift_rpm) {
+      gear = k;
+      break;
+    }
+  }
+  st.gear = gear;
+  st.shift_timer = 0;
+  st.engine_rpm = std::clamp(wheel_rpm * overall_ratio(g, gear), e.idle_rpm, e.redline_rpm);
 }
 
 void step_car(RigidCar& car, const CarControls& in, const Ground& ground, double h) {
@@ -202,20 +221,19 @@ void step_car(RigidCar& car, const CarControls& in, const Ground& ground, double
     w.steer = wp.steered ? s.steer_angle : 0.0;
 
     const glm::dvec3 hard = s.position + R * (wp.position - p.centre_of_mass);
-    const double reach = su.bump + su.droop + ty.radius;
+    const double reach = detail::kRayLift + su.bump + su.droop + ty.radius;
     GroundHit hit;
-    const bool touched = ground.raycast(hard + up * su.bump, -up, reach, hit);
+    const bool touched = ground.raycast(hard + up * (su.bump + detail::kRayLift), -up, reach, hit) &&
+                         glm::dot(up, hit.normal) > detail::kUprightCos;
     double fz = 0;
     glm::dvec3 wheel_force(0.0);
     w.fx = w.fy = w.aligning_torque = 0;
     if (touched) {
-      w.compression = su.bump + ty.radius - hit.distance;
+      w.compression = su.bump + ty.radius - (hit.distance - detail::kRayLift);
       const glm::dvec3 n = hit.normal;
       const glm::dvec3 v_hard = s.velocity + glm::cross(s.angular_velocity, hard - s.position);
       const double rate = -glm::dot(v_hard, n) / std::max(glm::dot(up, n), 0.2);
-      double spring = m.static_load[iu] + su.stiffness * w.compression + su.damping * rate;
-      if (w.compression > su.bump) spring += su.bump_stop * (w.compression - su.bump);
-      fz = std::max(0.0, spring);
+      fz = std::max(0.0, detail::suspension_force(su, m.static_load[iu], w.compression, rate));
 
       // Wheel heading projected on the ground, and the contact point's velocity in that frame.
       const glm::dvec3 heading_body(std::sin(w.steer), 0.0, std::cos(w.steer));
@@ -275,6 +293,10 @@ void step_car(RigidCar& car, const CarControls& in, const Ground& ground, double
     const double friction = brake_torque + ty.rolling_resistance * fz * ty.radius;
     const double stop = h * friction / inertia;
     w.omega = std::abs(free_omega) <= stop ? 0.0 : free_omega - std::copysign(stop, free_omega);
+    // The energy the engine delivers over the sub-step: τ Δθ with the angle the step advances (ω after),
+    // when positive. A drive torque against the wheel's turning (engine braking, a slipping clutch)
+    // takes energy out as heat, which the engine does not give back.
+    if (wp.driven) s.engine_work_j += std::max(0.0, h * drive * w.omega);
     w.spin_angle = std::fmod(w.spin_angle + w.omega * h, kTwoPi);
     if (w.spin_angle < 0) w.spin_angle += kTwoPi;
   }
@@ -318,8 +340,9 @@ double mechanical_energy(const RigidCar& car) {
     const WheelState& w = s.wheels[iu];
     e += 0.5 * wp.tyre.inertia * w.omega * w.omega;
     if (w.contact) {
-      // Spring energy measured from its static state: ∫(F_static + k c) dc.
-      e += m.static_load[iu] * w.compression + 0.5 * wp.suspension.stiffness * w.compression * w.compression;
+      // Spring energy measured from its static state: ∫(F_static + k c) dc, and the bump stop's.
+      e += m.static_load[iu] * w.compression + 0.5 * wp.suspension.stiffness * w.compression * w.compression +
+           detail::bump_stop_energy(wp.suspension, w.compression);
     }
   }
   return e;

@@ -49,6 +49,36 @@ inline void damp_and_limit(TyreForces& f, double speed, double damping, double v
   }
 }
 
+// The ground ray of a wheel starts this far (m) above the top of its suspension travel, inside the body:
+// a wheel pushed below the road surface still finds it above, and the car is pushed back up instead of
+// falling through the road.
+inline constexpr double kRayLift = 1.0;
+// The bump stop's travel (m): a rubber stop compresses a few centimetres, and beyond that its force no
+// longer grows, so a wheel driven deep into the ground lifts the car out firmly, not violently.
+inline constexpr double kBumpStopTravel = 0.05;
+
+// A wheel stands on the ground only while the car's up axis is within 60° of the surface normal; a car
+// rolled further lies on its body (physics_system.cpp), and its wheels, seen from inside the body along a
+// slanted ray, must not push it off the road.
+inline constexpr double kUprightCos = 0.5;
+
+// The bump stop's stored energy (J) at `compression`: ∫ of its force, quadratic over its travel and
+// linear beyond it, where the force stops growing.
+inline double bump_stop_energy(const SuspensionParams& su, double compression) {
+  const double x = compression - su.bump;
+  if (x <= 0) return 0.0;
+  const double t = std::min(x, kBumpStopTravel);
+  return su.bump_stop * (0.5 * t * t + kBumpStopTravel * (x - t));
+}
+
+// The suspension's force along the wheel's axis (N) at `compression` (m, positive into the travel) and
+// compression `rate` (m/s): the static load, the spring, the damper and the bump stop.
+inline double suspension_force(const SuspensionParams& su, double static_load, double compression, double rate) {
+  double f = static_load + su.stiffness * compression + su.damping * rate;
+  if (compression > su.bump) f += su.bump_stop * std::min(compression - su.bump, kBumpStopTravel);
+  return f;
+}
+
 // The gearbox step at the start of a (sub-)step of h seconds: the driver's gear or the automatic's choice,
 // starting a shift when it changes, and the shift timer counted down by h (defined in car.cpp).
 void update_gear(const CarModel& m, CarState& s, const CarControls& in, double h);

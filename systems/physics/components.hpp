@@ -61,8 +61,12 @@ struct CarState {
   double steer_angle = 0;  // rad, the road wheels' angle after the rate limit
   int gear = 0;
   double shift_timer = 0;  // s left in a shift
+  double upshift_speed = 0;  // m/s, road speed at the automatic's latest upshift (drivetrain.hpp)
   double engine_rpm = 0;
   double steering_torque = 0;  // N·m, sum of the steered wheels' aligning torques (force feedback)
+  double engine_work_j = 0;    // J the engine has delivered to the driven wheels so far (the positive
+                               // part of τ Δθ), for energy budgets; kept by step_car, the default
+                               // integrator
   std::uint32_t rejected_controls = 0;
 };
 

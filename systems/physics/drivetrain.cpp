@@ -1,6 +1,7 @@
 #include "physics/drivetrain.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace cw::physics {
 
@@ -30,12 +31,16 @@ double overall_ratio(const GearboxParams& g, int gear) {
   return g.ratios[i] * g.final_drive;
 }
 
-int automatic_gear(const GearboxParams& g, int gear, double rpm) {
+int automatic_shift(const GearboxParams& g, const ShiftInput& in) {
+  constexpr double kStandstill = 1.0;  // m/s
+  constexpr double kOffThrottle = 0.1;
   const int top = static_cast<int>(g.ratios.size());
-  if (gear < 1) return gear;
-  if (rpm > g.upshift_rpm && gear < top) return gear + 1;
-  if (rpm < g.downshift_rpm && gear > 1) return gear - 1;
-  return std::min(gear, top);
+  const int gear = std::clamp(in.gear, 1, std::max(top, 1));
+  const bool off = in.throttle < kOffThrottle;
+  if (off && std::abs(in.road_speed) < kStandstill) return 1;
+  if (std::max(in.road_rpm, in.engine_rpm) > g.upshift_rpm && gear < top) return gear + 1;
+  if (in.road_rpm < g.downshift_rpm && gear > 1 && (in.road_speed < in.upshift_speed || off)) return gear - 1;
+  return gear;
 }
 
 }  // namespace cw::physics

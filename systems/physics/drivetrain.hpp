@@ -10,6 +10,11 @@
 
 namespace cw::physics {
 
+// How far past the redline (rpm) an engine may turn: the fuel is cut at the redline, so it rises above it
+// only by what the wheels drive it to in one sub-step, or when the wheels overspeed it on a downshift
+// (the automatic shifts up first).
+inline constexpr double kLimiterBandRpm = 200.0;
+
 // Full-throttle torque (N·m) at `rpm`, linear between the curve's points and held flat beyond its ends.
 double engine_curve(const EngineParams& e, double rpm);
 
@@ -20,8 +25,25 @@ double engine_torque(const EngineParams& e, double rpm, double throttle);
 // Overall ratio (engine turns per wheel turn) of `gear`: −1 reverse (negative), 0 neutral (0), 1..n.
 double overall_ratio(const GearboxParams& g, int gear);
 
-// The automatic's choice of forward gear at `rpm` in `gear`: one up above upshift_rpm, one down below
-// downshift_rpm (never below first), else unchanged.
-int automatic_gear(const GearboxParams& g, int gear, double rpm);
+// What the automatic's controller reads for its next decision.
+struct ShiftInput {
+  int gear = 1;                // the forward gear engaged
+  double road_speed = 0.0;     // m/s along the car's heading
+  double road_rpm = 0.0;       // the engine speed the road speed makes in this gear (no slip)
+  double engine_rpm = 0.0;     // the engine's own speed, which wheelspin or an obstacle can raise
+  double throttle = 0.0;       // 0..1
+  double upshift_speed = 0.0;  // m/s, the road speed at the latest upshift
+};
+
+// The automatic's choice of forward gear:
+//   - one up when the engine turns faster than upshift_rpm, by the road's speed or its own: at the
+//     limiter a gearbox controller shifts up whatever the road speed, with the driven wheels slipping
+//     or the car held against an obstacle, as a driver would;
+//   - one down when the road speed's engine speed falls below downshift_rpm, once the car has slowed
+//     below its speed at the last upshift or the throttle is off (without this, a car that shifted up
+//     with spinning wheels would shift straight back down when they grip, and hunt);
+//   - first gear again at a standstill with the throttle off;
+//   - else unchanged (never below first, never above the top gear).
+int automatic_shift(const GearboxParams& g, const ShiftInput& in);
 
 }  // namespace cw::physics

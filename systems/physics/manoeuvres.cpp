@@ -73,19 +73,6 @@ double interpolate(const std::vector<double>& v, double u) {
   return v[i] + f * (v[i + 1] - v[i]);
 }
 
-void settle_gear(RigidCar& car) {
-  const GearboxParams& g = car.model->params.gearbox;
-  const double rpm_per = forward_speed(car) / car.model->driven_radius * 60.0 / 6.28318530717958647692;
-  int gear = 1;
-  for (int k = 0; k < 16; ++k) {
-    const int next = automatic_gear(g, gear, rpm_per * overall_ratio(g, gear));
-    if (next == gear) break;
-    gear = next;
-  }
-  car.state.gear = gear;
-  car.state.shift_timer = 0;
-}
-
 double cone_clearance(const RigidCar& car, const std::vector<ConeLane>& lanes) {
   const Obb box = car_box(car);
   double least = 1e300;
@@ -164,8 +151,7 @@ RigidCar manoeuvre_start(Manoeuvre m, const std::shared_ptr<const CarModel>& mod
   RigidCar car = make_car(model);
   const PlaneGround ground;
   place_on_ground(car, ground, glm::dvec3(0.0), 0.0);
-  set_speed(car, kSpeed);
-  settle_gear(car);
+  set_speed(car, kSpeed);  // in the automatic's gear for the speed
   if (m == Manoeuvre::braking_in_turn) {
     double L = 0, K = 0;
     bicycle(*model, L, K);

@@ -27,10 +27,13 @@ namespace cw::physics {
 
 struct PhysicsSettings {
   double max_substep = 1.0 / 480.0;  // s: the stiffest mode needs ω_n h < 2 (car.hpp); 1/480 keeps it < 0.5
-  double restitution = 0.2;          // of car–car and car–barrier impacts
-  double friction = 0.5;             // Coulomb coefficient of body-to-body sliding
+  ContactSettings contacts;          // car–car and car–barrier contacts (collision.hpp)
   Integrator integrator = Integrator::semi_implicit_euler;  // rk4: the reference (4× the cost per sub-step)
 };
+
+// The up-axis bias of the car–car separating-axis test (obb_overlap): two cars on the road overlap far
+// more vertically than along any other axis, so a vertical normal must be clearly the least to win.
+inline constexpr double kCarPairUpBias = 2.0;
 
 struct PhysicsScene {
   std::shared_ptr<const Ground> ground;

@@ -113,16 +113,16 @@ Rates rates(const CarModel& m, const Body& b, const Frozen& f, double steer, con
     const double wheel_steer = wp.steered ? steer : 0.0;
     const glm::dvec3 hard = b.pos + R * (wp.position - p.centre_of_mass);
     GroundHit hit;
-    const bool touched = ground.raycast(hard + up * su.bump, -up, su.bump + su.droop + ty.radius, hit);
+    const bool touched = ground.raycast(hard + up * (su.bump + detail::kRayLift), -up,
+                                        detail::kRayLift + su.bump + su.droop + ty.radius, hit) &&
+                         glm::dot(up, hit.normal) > detail::kUprightCos;
     double fz = 0, fx = 0, fy = 0, aligning = 0, compression = -su.droop;
     if (touched) {
-      compression = su.bump + ty.radius - hit.distance;
+      compression = su.bump + ty.radius - (hit.distance - detail::kRayLift);
       const glm::dvec3 n = hit.normal;
       const glm::dvec3 v_hard = b.vel + glm::cross(b.spin, hard - b.pos);
       const double rate = -glm::dot(v_hard, n) / std::max(glm::dot(up, n), 0.2);
-      double spring = m.static_load[iu] + su.stiffness * compression + su.damping * rate;
-      if (compression > su.bump) spring += su.bump_stop * (compression - su.bump);
-      fz = std::max(0.0, spring);
+      fz = std::max(0.0, detail::suspension_force(su, m.static_load[iu], compression, rate));
       const glm::dvec3 heading_body(std::sin(wheel_steer), 0.0, std::cos(wheel_steer));
       glm::dvec3 fw = R * heading_body;
       fw = glm::normalize(fw - n * glm::dot(fw, n));

@@ -1,6 +1,7 @@
 # Tests of systems/physics (issue 5): accuracy against closed forms (braking, coast-down, steady circle,
 # energy, rest on a slope), numerical stress (step sizes, speed, hitches, far from the origin, landings),
-# collisions, the ECS system, and the shipped vehicle definitions driven through content.
+# collisions and contacts (no energy gained, no car launched), the automatic gearbox, the ECS system, and
+# the shipped vehicle definitions driven through content.
 cw_test(cw_test_physics unit
   accuracy_test.cpp
   stress_test.cpp
@@ -9,6 +10,7 @@ cw_test(cw_test_physics unit
   manoeuvre_test.cpp
   barrier_test.cpp
   ground_test.cpp
+  contact_test.cpp
 )
 target_link_libraries(cw_test_physics PRIVATE cw_physics cw_content)
 target_compile_definitions(cw_test_physics PRIVATE CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"

@@ -38,7 +38,7 @@ TEST(Collision, an_impact_conserves_linear_momentum) {
   Contact c;
   ASSERT_TRUE(obb_overlap(car_box(a), car_box(b), c));
   const glm::dvec3 before = a.state.velocity + b.state.velocity;
-  EXPECT_TRUE(resolve_contact(a, &b, c, 0.2, 0.5));
+  EXPECT_TRUE(resolve_contact(a, &b, c, ContactSettings{}, 1.0 / 480.0));
   const glm::dvec3 after = a.state.velocity + b.state.velocity;
   EXPECT_LT(glm::length(after - before), 1e-9);
   EXPECT_GT(b.state.velocity.z, 5.0);
