@@ -18,7 +18,8 @@ add_custom_command(OUTPUT ${generated_assets}
   COMMENT "Generating default vehicles and props")
 add_custom_target(default_assets ALL DEPENDS ${generated_assets})
 
-add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp bench_targets.cpp replay.cpp play_loop.cpp lap_timer.cpp)
+add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp bench_targets.cpp replay.cpp
+  play_loop.cpp lap_timer.cpp scripted_driver.cpp)
 target_include_directories(cw_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road cw_traffic cw_content cw_input
                       cw_hud glm::glm PRIVATE nlohmann_json::nlohmann_json glfw)

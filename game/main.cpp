@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "demo_scene.hpp"
+#include "scripted_driver.hpp"
 #include "bench_culling.hpp"
 #include "physics/bench.hpp"
 #include "traffic/bench.hpp"
@@ -57,6 +58,10 @@ options:
   --cars N            number of traffic cars in the smoke demo (default 24)
   --vehicle NAME      play: the car you drive, assets/vehicles/NAME.json (default sedan)
   --autopilot         play: let the autopilot drive instead of you
+  --driver NAME       demo: who drives: autopilot (the default: the ego car follows its lane, kinematic)
+                      or scripted (a scripted driver at the wheel of --vehicle, through the player's
+                      controls: a standstill start, full braking, a lane change, a rear-end into traffic,
+                      30 s pressed against it, reverse; it prints its phase every second)
   --no-hud            play: no heads-up display
   --record FILE       play: record the drive (inputs, scene, vehicle, seed, version) for 'clearway replay'
   --seconds N         drive N seconds (60 frames each), writing DIR/second_NNNN.png every second and a
@@ -93,6 +98,7 @@ struct Options {
   std::string command = "play";
   std::string vehicle = "sedan";
   bool autopilot = false;
+  bool scripted = false;  // demo: --driver scripted
   bool hud = true;
   long seconds = -1;  // demo: drive this long, writing a frame every second
   cw::visibility::Algorithm algorithm = cw::visibility::Algorithm::chc;
@@ -196,6 +202,11 @@ Options parse(int argc, char** argv) {
       o.vehicle_given = true;
     } else if (a == "--autopilot") {
       o.autopilot = true;
+    } else if (a == "--driver") {
+      const std::string v = value("--driver");
+      if (v != "autopilot" && v != "scripted")
+        usage_error("--driver: expected autopilot or scripted, got '" + v + "'");
+      o.scripted = v == "scripted";
     } else if (a == "--seconds") {
       o.seconds = parse_count("--seconds", value("--seconds"), 100'000);
     } else if (a == "--record") {
@@ -212,6 +223,9 @@ Options parse(int argc, char** argv) {
       usage_error("unknown option '" + a + "'");
     }
   }
+  if (o.scripted && o.command != "demo")
+    usage_error("--driver: only 'clearway demo' takes a driver ('play' is driven by you)");
+  if (o.scripted && o.scene.empty()) usage_error("--driver scripted: needs a road scene, not --smoke");
   return o;
 }
 
@@ -387,8 +401,9 @@ int main(int argc, char** argv) {
     demo.shading = opt.shading;
     demo_scene = cw::game::DemoScene::create(*gl, demo, error);
   } else {
-    // Headless runs and `demo` use the autopilot; a replay drives what was recorded.
-    if (opt.command != "replay") setup.vehicle.clear();
+    // Headless runs and `demo` use the autopilot unless the scripted driver takes the wheel; a replay
+    // drives what was recorded.
+    if (opt.command != "replay" && !opt.scripted) setup.vehicle.clear();
     road_scene = cw::game::build_scene(*gl, setup, opt.algorithm, error);
     if (road_scene) road_scene->set_shading(opt.shading);
   }
@@ -437,6 +452,13 @@ int main(int argc, char** argv) {
   std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
               gl->renderer().c_str());
   if (opt.command == "replay") return replay(*gl, *road_scene, recording, opt.replay, png);
+  // The scripted driver sets the player's controls before every fixed step, as a player's input does.
+  cw::game::ScriptedDriver driver;
+  if (opt.scripted && road_scene) {
+    cw::game::RoadScene* scene = road_scene.get();
+    road_scene->set_step_hooks(
+        {[&driver, scene](std::uint64_t) { scene->set_player_controls(driver.step(*scene, 1.0 / 120.0)); }, {}});
+  }
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   std::uint64_t k = 0;
@@ -449,6 +471,13 @@ int main(int argc, char** argv) {
       last = now;
     }
     run_frame(dt_ns);
+    if (opt.scripted && road_scene && k % 60 == 59) {
+      cw::game::RoadScene::DriverView v;
+      road_scene->driver_view(0.0, 0.0, v);
+      std::printf("clearway: t %4.0f s  %-11s %6.1f km/h  gear %2d  %5.0f rpm  %u cars handed to physics\n",
+                  driver.time_s(), cw::game::ScriptedDriver::name(driver.phase()), v.speed * 3.6, v.gear, v.rpm,
+                  road_scene->handovers());
+    }
     if (opt.seconds >= 0 && k % 60 == 59) {
       char name[32];
       std::snprintf(name, sizeof name, "second_%04llu.png", static_cast<unsigned long long>(k / 60 + 1));

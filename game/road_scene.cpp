@@ -52,6 +52,11 @@ namespace {
 
 using nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
+// The player's spawn gap is the IDM equilibrium gap, capped where it grows without bound near v0 (m).
+constexpr double kMaxSpawnGapM = 150.0;
+// m, bumper to bumper, at least any shipped vehicle's (the truck is about 12 m).
+constexpr double kLongestVehicleM = 16.0;
+constexpr double kReclaimClearanceM = 1.0;  // a released car goes back to the AI only this far from the player
 constexpr double kDriverEyeM = 1.2;  // the driver's eye above the car's origin, m
 
 }  // namespace
@@ -230,7 +235,6 @@ struct RoadScene::Impl {
   std::unique_ptr<road::RoadLocator> locator;
   PlayerControls controls;
   std::uint32_t reset_count = 0;
-  int grace_steps = 0;
   bool ghost = false;     // RoadSceneOptions::autopilot_ghost
   double distance = 0.0;  // m driven by the ego car
   // For AI cars handed to physics, by traffic::VehicleType (car, van, truck; the truck only when the scene
@@ -524,7 +528,6 @@ struct RoadScene::Impl {
     }
     world.get<scene::Transform>(ego_car) = physics::car_transform(car);
     if (counted) ++reset_count;
-    grace_steps = 120;
   }
 
   // Before physics: the player's controls onto the car (steer: input +1 is right, physics +1 is left).
@@ -543,8 +546,9 @@ struct RoadScene::Impl {
     controls.gear_up = controls.gear_down = false;  // edges act once
   }
 
-  // After physics: traffic learns where the player is; a collision with an AI car, or the reset key,
-  // puts the player back in its lane (no damage model).
+  // After physics: traffic learns where the player is; an AI car the player touches is handed to
+  // physics, and the contact between the two plays out (collision.hpp); the reset key puts the player
+  // back in its lane.
   void player_lane(const ecs::FrameTime& t) {
     const physics::RigidCar& car = world.get<physics::RigidCar>(ego_car);
     const glm::dvec3 origin = physics::model_origin(car);
@@ -557,19 +561,13 @@ struct RoadScene::Impl {
     } else if (traffic) {
       traffic->set_centre(origin);
     }
-    bool hit = controls.reset;
+    const bool reset = controls.reset;
     controls.reset = false;
-    // After a reset the car gets 1 s (120 steps) of grace, so that a follower that was too close cannot
-    // trigger reset after reset.
-    if (grace_steps > 0) --grace_steps;
-    ecs::Entity struck;
-    if (!hit && traffic && grace_steps == 0) {
-      const physics::Obb mine = physics::car_box(car);
-      struck = ai_car_touching(mine);
-      hit = !struck.is_null();
+    if (traffic) {
+      const ecs::Entity struck = ai_car_touching(physics::car_box(car));
+      if (!struck.is_null()) hand_to_physics(struck);
     }
-    if (!struck.is_null()) hand_to_physics(struck);
-    if (hit) reset_player(ego, true);
+    if (reset) reset_player(ego, true);
     time_lap(t);
     settle_released(t.dt);
   }
@@ -634,6 +632,13 @@ struct RoadScene::Impl {
     }
   }
 
+  // Whether the car's box grown by `clearance` (m) overlaps the player's car (false outside player mode).
+  bool near_player(const physics::RigidCar& car, double clearance) const {
+    const physics::RigidCar* mine = player ? world.try_get<physics::RigidCar>(ego_car) : nullptr;
+    physics::Contact c;
+    return mine && physics::obb_overlap(physics::grown(physics::car_box(car), clearance), physics::car_box(*mine), c);
+  }
+
   void settle_released(double step_s) {
     spread_contacts();
     for (std::size_t i = 0; i < released.size();) {
@@ -646,7 +651,10 @@ struct RoadScene::Impl {
       }
       r.age_s += step_s;
       r.still_s = glm::length(car->state.velocity) < 0.3 ? r.still_s + step_s : 0.0;
-      if (r.still_s > 3.0 || r.age_s > 20.0) {
+      // Back to the AI once it has stood for 3 s or after 20 s, but never while it is within a metre of
+      // the player's car: the AI puts it on its lane centre, and a car still pressed against the player
+      // would be struck again at once.
+      if ((r.still_s > 3.0 || r.age_s > 20.0) && !near_player(*car, kReclaimClearanceM)) {
         (void)world.remove<physics::CarControls>(r.entity);
         (void)world.remove<physics::RigidCar>(r.entity);
         (void)traffic->reclaim(world, r.entity);
@@ -1094,6 +1102,17 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   if (s.traffic) {
     (void)traffic::add_traffic_system(s.world, *s.traffic);
     s.traffic->step(s.world, 0.0);  // the first fill, so that the scene starts with its traffic
+    if (s.player) {
+      // Room for the player's car: at least the IDM equilibrium gap at its speed to the car ahead and
+      // from the car behind, as traffic keeps for itself (idm.hpp), so the first throttle is no crash.
+      const traffic::IdmParams& idm = s.traffic->sim().config().car.idm;
+      const double gap = std::min(traffic::idm_equilibrium_gap(idm, idm.v0, std::min(s.ego_speed, 0.95 * idm.v0)),
+                                  kMaxSpawnGapM);
+      // Traffic places a car by its front bumper: the leader's must be the gap, its own length (a truck's
+      // at most) and half the ego beyond the ego's centre; the follower's the gap and half the ego behind.
+      const double half = 0.5 * s.traffic->sim().config().ego_length;
+      s.traffic->clear_lane_around(s.world, s.ego, half + gap + kLongestVehicleM, half + gap);
+    }
   }
   (void)sched.add("step_end", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime& t) {
     if (impl->hooks.after) impl->hooks.after(t.step);
@@ -1208,6 +1227,65 @@ std::uint64_t RoadScene::steps() const {
 }
 bool RoadScene::player_mode() const {
   return impl_->player;
+}
+ecs::Entity RoadScene::player_car() const {
+  return impl_->player ? impl_->ego_car : ecs::Entity{};
+}
+bool RoadScene::driver_view(double lookahead_m, double lateral_m, DriverView& out) const {
+  const Impl& s = *impl_;
+  if (!s.player) return false;
+  const physics::RigidCar& car = s.world.get<physics::RigidCar>(s.ego_car);
+  out = DriverView{};
+  out.position = physics::model_origin(car);
+  out.forward = car.state.orientation * glm::dvec3(0, 0, 1);
+  out.left = car.state.orientation * glm::dvec3(1, 0, 0);
+  out.speed = physics::forward_speed(car);
+  out.rpm = car.state.engine_rpm;
+  out.gear = car.state.gear;
+  road::LanePosition at;
+  if (!s.lane_position_at(out.position, at)) return true;
+  out.on_lane = true;
+  out.road = at.road;
+  out.lane = at.lane;
+  // The lane centre ahead, shifted sideways in the lane's own frame.
+  const road::WalkResult w = road::walk(s.net, *s.graph, at, std::max(0.0, lookahead_m), 0);
+  glm::dvec3 pos;
+  glm::quat rot;
+  if (s.pose(w.position, 0.0, pos, rot, false)) out.target = pos + lateral_m * glm::dvec3(rot * glm::vec3(1, 0, 0));
+  // Driving lanes beside it: same sign of id (same direction), type driving.
+  const road::Road& r = s.net.roads[static_cast<std::size_t>(at.road)];
+  const road::LaneSection& sec = r.sections[static_cast<std::size_t>(at.section)];
+  const int dir = at.lane < 0 ? -1 : 1;  // ids grow outwards: to the right for right lanes
+  for (int id = at.lane + dir; sec.lane(id); id += dir) out.lanes_right += sec.lane(id)->type == road::LaneType::driving;
+  for (int id = at.lane - dir; id != 0 && sec.lane(id); id -= dir) out.lanes_left += sec.lane(id)->type == road::LaneType::driving;
+  // The nearest car ahead in the lane, as the autopilot finds its leader (its front bumper ahead of ours).
+  if (s.traffic) {
+    const traffic::TrafficConfig& tcfg = s.traffic->sim().config();
+    const double half = 0.5 * tcfg.ego_length;
+    std::vector<traffic::CarId> ids;
+    s.traffic->sim().cars(ids);
+    for (const traffic::CarId id : ids) {
+      traffic::CarState c;
+      if (!s.traffic->sim().state(id, c) || c.position.road != at.road ||
+          (c.position.lane != at.lane && c.changing_from != at.lane))
+        continue;
+      const double ahead = at.lane < 0 ? c.position.s - at.s : at.s - c.position.s;
+      const double gap = ahead - c.length - half;
+      if (ahead > half && gap < out.leader_gap) {
+        out.leader_gap = gap;
+        out.leader_speed = c.speed;
+      }
+    }
+  }
+  return true;
+}
+bool RoadScene::surface_below(const glm::dvec3& p, double& surface_y) const {
+  if (!impl_->player || !impl_->physics_scene || !impl_->physics_scene->ground) return false;
+  physics::GroundHit hit;
+  if (!impl_->physics_scene->ground->raycast(p + glm::dvec3(0, 100, 0), glm::dvec3(0, -1, 0), 1e4, hit))
+    return false;
+  surface_y = hit.point.y;
+  return true;
 }
 int RoadScene::player_gear() const {
   if (!impl_->player) return 1;

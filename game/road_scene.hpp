@@ -14,6 +14,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "ecs/entity.hpp"
 #include "render/shading.hpp"
 #include "visibility/algorithm.hpp"
 
@@ -193,6 +194,26 @@ class RoadScene {
   std::uint32_t resets() const;       // collisions and reset requests so far (each puts the car back in lane)
   std::uint32_t handovers() const;    // AI cars switched to full physics by a contact with the player
   std::uint32_t cars_on_physics() const;  // of those, the ones not yet handed back to the AI
+  // The player's car entity (null outside player mode).
+  ecs::Entity player_car() const;
+  // What a driver at the wheel reads off the road (player mode), for scripted drivers and tests.
+  struct DriverView {
+    glm::dvec3 position{0.0};  // the car's origin (world, m)
+    glm::dvec3 forward{0.0, 0.0, 1.0}, left{1.0, 0.0, 0.0};  // its heading and left, unit
+    double speed = 0.0;  // m/s along its heading (negative when reversing)
+    double rpm = 0.0;
+    int gear = 0;
+    bool on_lane = false;       // the car is on a driving lane; the rest is meaningful only then
+    int road = -1, lane = 0;    // which (RoadNetwork road index, OpenDRIVE lane id)
+    glm::dvec3 target{0.0};     // the lane centre `lookahead` m ahead along the lane, `lateral` m to its left
+    double leader_gap = 1e9;    // m, bumper to bumper, to the nearest car ahead in the lane (1e9: none)
+    double leader_speed = 0.0;  // m/s
+    int lanes_left = 0, lanes_right = 0;  // driving lanes beside it in its direction of travel
+  };
+  bool driver_view(double lookahead_m, double lateral_m, DriverView& out) const;
+  // Player mode: the height (y, m) of the surface the tyres drive on under `p` (the first surface below
+  // a point 100 m above it); false when there is none (or outside player mode).
+  bool surface_below(const glm::dvec3& p, double& surface_y) const;
   void set_camera(CameraMode m);
   // The HUD's "wireframe boxes": the hierarchy's traversal front drawn over the driver's view.
   void set_wireframe_boxes(bool on);

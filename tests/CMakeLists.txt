@@ -42,6 +42,14 @@ add_test(NAME clearway_headless_demo
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_out
           -P ${CMAKE_CURRENT_SOURCE_DIR}/game/headless_demo_test.cmake)
 set_tests_properties(clearway_headless_demo PROPERTIES LABELS game)
+# The scripted driver at the wheel (clearway demo --driver scripted), and its refusal outside demo.
+add_test(NAME clearway_demo_scripted_driver
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scripted_out
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/game/scripted_demo_test.cmake)
+set_tests_properties(clearway_demo_scripted_driver PROPERTIES LABELS game)
+add_test(NAME clearway_play_refuses_a_driver COMMAND clearway play --driver scripted)
+set_tests_properties(clearway_play_refuses_a_driver PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "--driver: only 'clearway demo' takes a driver")
 foreach(scene highway hills town)
   add_test(NAME clearway_algorithms_draw_the_same_frame_${scene}
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DSCENE=${scene} -DFRAMES=30
@@ -152,6 +160,12 @@ target_link_libraries(cw_test_exactness PRIVATE cw_game PkgConfig::EPOXY)
 # reference drawn as `none` whatever the culler did.
 cw_test(cw_test_metric_controls gfx game/metric_controls_test.cpp)
 target_link_libraries(cw_test_metric_controls PRIVATE cw_game PkgConfig::EPOXY)
+
+# The game at the wheel: spawn, 3 minutes of scripted human-like driving per scene, and the recorded
+# drive that once threw the car off the road.
+cw_test(cw_test_driving gfx game/driving_test.cpp)
+target_link_libraries(cw_test_driving PRIVATE cw_game PkgConfig::EPOXY)
+target_compile_definitions(cw_test_driving PRIVATE CW_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 
 # The player's car in a scene with the real systems: scripted controls, reset, cameras.
 cw_test(cw_test_player gfx game/player_test.cpp)

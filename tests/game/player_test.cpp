@@ -1,6 +1,6 @@
 // The player's car in a scene, with the real systems (physics, traffic, visibility, render): scripted
-// controls drive it, steer it and brake it; the reset key and a collision put it back in its lane; the
-// cameras follow it. Headless, deterministic.
+// controls drive it, steer it and brake it; the reset key puts it back in its lane, a collision hands the
+// struck car to physics; the cameras follow it. Headless, deterministic.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -141,7 +141,7 @@ TEST_F(Player, unknown_vehicle_is_refused_with_the_file_named) {
   EXPECT_NE(error.find("hovercraft.json"), std::string::npos) << error;
 }
 
-TEST_F(Player, hitting_an_ai_car_hands_it_to_physics_and_back_and_resets_the_player) {
+TEST_F(Player, hitting_an_ai_car_hands_it_to_physics_and_back) {
   // Dense highway traffic at about 60–100 km/h; the player floors it at 160 km/h in its lane, so it
   // runs into the car ahead within seconds.
   auto s = make("highway", 160.0, 40.0);
@@ -154,10 +154,12 @@ TEST_F(Player, hitting_an_ai_car_hands_it_to_physics_and_back_and_resets_the_pla
     s->frame(kFrame);
   }
   ASSERT_GT(s->handovers(), 0u) << "no contact in 10 s of driving into dense traffic";
-  EXPECT_GE(s->resets(), 1u) << "a collision puts the player back in its lane";
-  EXPECT_EQ(s->cars_on_physics(), 1u);
-  // The struck car is a physics body now; within 20 s it is back with the AI.
+  EXPECT_EQ(s->resets(), 0u) << "a collision is a contact that plays out, not a reset";
+  EXPECT_GE(s->cars_on_physics(), 1u);
+  // The struck car is a physics body now; once the player has braked away from it, within 20 s it is
+  // back with the AI.
   c = {};
+  c.brake = 1.0;
   for (int j = 0; j < 25 * 20 && s->cars_on_physics() > 0; ++j) {
     s->set_player_controls(c);
     s->frame(kLongFrame);
