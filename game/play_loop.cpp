@@ -310,6 +310,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       model.culling.wait_ms = m.wait_ms;
       model.culling.lookahead_m = static_cast<float>(scene->cull_stats().lookahead_m);
       model.culling.threshold_level = scene->cull_stats().threshold_level;
+      if (!controls.ground_truth_overlay) model.culling.history.clear();
       if (controls.ground_truth_overlay) {
         visibility::FrameMetrics t = m;
         if (scene->measure_truth(t, error)) {
@@ -318,6 +319,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
           model.culling.pixel_error_px = std::lround(t.pixel_error * gl.width() * gl.height());
           model.culling.ssim = t.ssim;
           model.culling.popping = t.popping_events;
+          model.culling.history.push(t.pixel_error, t.ssim);
         }
       }
       if (const std::string_view n = devices.notice(now_s); !n.empty()) {

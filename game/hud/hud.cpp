@@ -88,6 +88,40 @@ float FrameTimes::mean() const {
   return static_cast<float>(sum / count);
 }
 
+void ErrorHistory::push(double pixel_error, double ssim_value) {
+  pixel[static_cast<std::size_t>(next)] = static_cast<float>(pixel_error);
+  ssim[static_cast<std::size_t>(next)] = static_cast<float>(ssim_value);
+  next = (next + 1) % kFrames;
+  count = std::min(count + 1, kFrames);
+}
+
+namespace {
+
+// Mean, the q-quantile by nearest rank, and the extreme (max, or min when low is bad) of v[0..n).
+ErrorHistory::Spread spread_of(const std::array<float, ErrorHistory::kFrames>& v, int n, bool low_is_bad) {
+  ErrorHistory::Spread out;
+  if (n <= 0) return out;
+  std::array<float, ErrorHistory::kFrames> sorted = v;
+  std::sort(sorted.begin(), sorted.begin() + n);
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += sorted[static_cast<std::size_t>(i)];
+  out.mean = sum / n;
+  const int rank95 = std::clamp(static_cast<int>(std::ceil(0.95 * n)), 1, n);  // the 95th percentile
+  const int rank5 = std::clamp(static_cast<int>(std::ceil(0.05 * n)), 1, n);   // the 5th
+  out.p95 = sorted[static_cast<std::size_t>((low_is_bad ? rank5 : rank95) - 1)];
+  out.max = low_is_bad ? sorted[0] : sorted[static_cast<std::size_t>(n - 1)];
+  return out;
+}
+
+}  // namespace
+
+ErrorHistory::Spread ErrorHistory::pixel_spread() const {
+  return spread_of(pixel, count, false);
+}
+ErrorHistory::Spread ErrorHistory::ssim_spread() const {
+  return spread_of(ssim, count, true);
+}
+
 void HudModel::notify(std::string text, double seconds) {
   notices.push_back(Notice{std::move(text), now_s + seconds});
 }
@@ -332,7 +366,12 @@ void Hud::Impl::culling(const HudModel& m) {
     } else {
       ImGui::Text("visible         %ld", c.visible_objects);
       ImGui::Text("pixel error     %.3f %% (%ld px)", 100.0 * c.pixel_error, c.pixel_error_px);
+      const ErrorHistory::Spread px = c.history.pixel_spread();
+      ImGui::Text("  over %3d frames: mean %.3f  p95 %.3f  max %.3f %%", c.history.count, 100.0 * px.mean,
+                  100.0 * px.p95, 100.0 * px.max);
       ImGui::Text("SSIM            %.5f", c.ssim);
+      const ErrorHistory::Spread ss = c.history.ssim_spread();
+      ImGui::Text("  mean %.5f  p5 %.5f  min %.5f", ss.mean, ss.p95, ss.max);
       ImGui::Text("popping         %ld", c.popping);
     }
     ImGui::Text("look-ahead      %.0f m", static_cast<double>(c.lookahead_m));

@@ -56,6 +56,22 @@ struct SystemTiming {
   bool ran = true;  // false: skipped this frame (greyed out)
 };
 
+// The errors of the latest measured frames against the reference (DESIGN.md §5), for the HUD's mean,
+// 95th percentile and maximum over them (for SSIM, where low is bad: mean, 5th percentile, minimum).
+struct ErrorHistory {
+  static constexpr int kFrames = 240;  // 4 s at 60 fps
+  struct Spread {
+    double mean = 0.0, p95 = 0.0, max = 0.0;
+  };
+  std::array<float, kFrames> pixel{}, ssim{};
+  int next = 0;   // where the next frame goes
+  int count = 0;  // frames held
+  void push(double pixel_error, double ssim_value);
+  void clear() { next = count = 0; }
+  Spread pixel_spread() const;
+  Spread ssim_spread() const;  // mean, p5, min
+};
+
 struct CullingStats {
   std::string algorithm;  // e.g. "chc++"
   long queries = 0;
@@ -66,6 +82,7 @@ struct CullingStats {
   long pixel_error_px = -1;   // the same as a count of pixels
   double ssim = -1.0;
   long popping = -1;  // objects the reference shows that the frame left out
+  ErrorHistory history;  // the frames measured since the overlay was switched on (up to 4 s)
   float lookahead_m = 0.0f;
   int threshold_level = 0;
   double cull_ms = 0.0;

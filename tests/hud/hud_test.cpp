@@ -288,6 +288,25 @@ TEST(HudModel, Notices_expire_and_frame_times_wrap) {
   EXPECT_FLOAT_EQ(ft.mean(), (11.0f + FrameTimes::kFrameHistory + 10) / 2.0f);
 }
 
+TEST(ErrorHistory, Spreads_are_the_mean_nearest_rank_percentile_and_extreme_of_the_held_frames) {
+  ErrorHistory h;
+  EXPECT_EQ(h.pixel_spread().max, 0.0) << "empty";
+  // 100 frames with pixel errors 0.01 .. 1.00 and SSIM 1 − that / 10: mean 0.505, p95 the 95th value.
+  for (int i = 1; i <= 100; ++i) h.push(0.01 * i, 1.0 - 0.001 * i);
+  const ErrorHistory::Spread px = h.pixel_spread(), ss = h.ssim_spread();
+  EXPECT_NEAR(px.mean, 0.505, 1e-6);
+  EXPECT_NEAR(px.p95, 0.95, 1e-6);
+  EXPECT_NEAR(px.max, 1.00, 1e-6);
+  EXPECT_NEAR(ss.mean, 1.0 - 0.0505, 1e-6);
+  EXPECT_NEAR(ss.p95, 1.0 - 0.096, 1e-6) << "SSIM's low tail: the 5th percentile is the 96th worst error";
+  EXPECT_NEAR(ss.max, 0.9, 1e-6) << "and its extreme the minimum";
+  // It keeps the latest kFrames only.
+  for (int i = 0; i < ErrorHistory::kFrames; ++i) h.push(0.0, 1.0);
+  EXPECT_EQ(h.pixel_spread().max, 0.0);
+  h.clear();
+  EXPECT_EQ(h.count, 0);
+}
+
 TEST(HudNames, Algorithm_and_camera_indices) {
   EXPECT_EQ(algorithm_index("none"), 0);
   EXPECT_EQ(algorithm_index("chc++"), 4);
