@@ -520,7 +520,8 @@ void write_plots(const Options& o, const SceneDesc& desc, std::span<const Run> r
   }
   // One point per setting (label): its error (the mean over the speeds of the run means) against its
   // frame time (the median over the speeds of the run p50s), and the Pareto front: the settings that no
-  // other setting beats in both. The oracle is drawn but not on the front: it is the ideal, not a culler.
+  // other setting beats in both. The oracle and its thresholds are drawn apart, as the ideal's curve:
+  // they are not cullers (their id pass runs off the clock).
   struct Point {
     std::string label;
     double pixel = 0, dssim = 0, ms = 0;
@@ -548,7 +549,7 @@ void write_plots(const Options& o, const SceneDesc& desc, std::span<const Run> r
     });
     double best = INFINITY;
     for (const Point& p : sorted) {
-      if (p.label == "oracle") continue;  // the ideal, whose id pass runs off the clock: not a setting
+      if (p.label.rfind("oracle", 0) == 0) continue;  // the ideal, whose id pass is off the clock
       if (p.ms < best) {
         best = p.ms;
         f << error(p) << " " << p.ms << " \"" << p.label << "\"\n";
@@ -563,6 +564,15 @@ void write_plots(const Options& o, const SceneDesc& desc, std::span<const Run> r
   }
   write_front("front.dat", [](const Point& p) { return p.pixel; });
   write_front("front_ssim.dat", [](const Point& p) { return p.dssim; });
+  {
+    // The oracle and its thresholds, by error: what an ideal culler pays in time for each error.
+    std::vector<Point> ideal;
+    for (const Point& p : points)
+      if (p.label.rfind("oracle", 0) == 0) ideal.push_back(p);
+    std::sort(ideal.begin(), ideal.end(), [](const Point& a, const Point& b) { return a.pixel < b.pixel; });
+    std::ofstream f(dir / "ideal.dat");
+    for (const Point& p : ideal) f << p.pixel << " " << p.ms << " " << p.dssim << "\n";
+  }
   // Per-frame plots at the middle speed (a replayed drive has one speed, its mean).
   const double mid = o.replay.empty() ? o.speeds[o.speeds.size() / 2] : runs.front().speed_kmh;
   {
@@ -594,15 +604,21 @@ void write_plots(const Options& o, const SceneDesc& desc, std::span<const Run> r
      << "set title 'Frame time against pixel error, each setting over every speed (" << title << ")'\n"
      << "set xlabel 'pixel error: mean % of pixels differing > 8/255 from the reference'\n"
      << "set ylabel 'frame time (ms, median over speeds of the p50)'\n"
-     << "plot 'front.dat' using 1:2 with linespoints lw 2 pt 6 ps 3 lc rgb 'black' title 'Pareto front', "
+     << "set logscale y\n"
+     << "plot 'front.dat' using 1:2 with linespoints lw 2 pt 6 ps 3 lc rgb 'black' title 'Pareto front of the cullers', "
      << "'front.dat' using 1:2:3 with labels offset char 1,0.7 left font 'Sans,9' notitle, "
-     << "for [i=0:" << last << "] 'pareto.dat' index i using 1:2 with points pt 7 ps 1.8 title columnheader(1)\n"
+     << "'ideal.dat' using 1:2 with lines lw 1.5 dt 2 lc rgb 'gray40' title 'the oracle without small objects (ideal)', "
+     << "for [i=0:" << last << "] 'pareto.dat' index i using 1:2 with points pt (5 + i % 5) ps 1.8 lc (i + 1) "
+        "title columnheader(1)\n"
      << "set output 'pareto_ssim.png'\n"
      << "set title 'Frame time against structural dissimilarity (" << title << ")'\n"
      << "set xlabel '1 - SSIM (mean over frames and speeds; 0 = identical to the reference)'\n"
-     << "plot 'front_ssim.dat' using 1:2 with linespoints lw 2 pt 6 ps 3 lc rgb 'black' title 'Pareto front', "
+     << "plot 'front_ssim.dat' using 1:2 with linespoints lw 2 pt 6 ps 3 lc rgb 'black' title 'Pareto front of the cullers', "
      << "'front_ssim.dat' using 1:2:3 with labels offset char 1,0.7 left font 'Sans,9' notitle, "
-     << "for [i=0:" << last << "] 'pareto.dat' index i using 3:2 with points pt 7 ps 1.8 title columnheader(1)\n"
+     << "'ideal.dat' using 3:2 with lines lw 1.5 dt 2 lc rgb 'gray40' title 'the oracle without small objects (ideal)', "
+     << "for [i=0:" << last << "] 'pareto.dat' index i using 3:2 with points pt (5 + i % 5) ps 1.8 lc (i + 1) "
+        "title columnheader(1)\n"
+     << "unset logscale y\n"
      << "set output 'rendered_vs_speed.png'\n"
      << "set title 'Rendered cars against car speed (" << title << ")'\n"
      << "set xlabel 'ego car speed (km/h)'\nset ylabel 'rendered cars per frame'\n"

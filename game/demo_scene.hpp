@@ -27,7 +27,7 @@ struct DemoOptions {
   std::uint32_t cars = 24;  // boxes driving on the road
   std::uint64_t seed = 1;   // car placement and speeds
   double ego_speed = 25.0;  // m/s of the camera car
-  visibility::Algorithm algorithm = visibility::Algorithm::chc;
+  visibility::Algorithm algorithm = visibility::Algorithm::chcpp;
   render::Shading shading = render::Shading::per_vertex;
   std::string lod_cache_dir;  // empty: the user's cache folder (render::default_lod_cache_dir)
 };

@@ -33,8 +33,9 @@ constexpr const char* kUsage = R"(usage: clearway [play|demo] [options]
        clearway replay FILE [options]
 
 Runs the Clearway driving simulator: a scene on an OpenDRIVE road network with lane-following traffic,
-culled by the chosen visibility algorithm and drawn by the renderer. The ego car drives its lane on
-autopilot until physics and input land.
+culled by the chosen visibility algorithm and drawn by the renderer. 'play' puts you at the wheel of a
+car with full physics; 'demo' and headless runs let the autopilot (or, with --driver scripted, a
+scripted driver) drive.
 
 commands:
   play                drive in a window (the default; needs a display)
@@ -68,7 +69,8 @@ options:
                       summary (distance, fps, culling figures)
   --camera NAME       driver (the default headless), chase (play's default), bumper, free or culling (the
                       top-down culling view: frustum, look-ahead, hierarchy nodes by state, culled cars)
-  --algorithm NAME    visibility: none, vfc, stop-and-wait, chc (default), chc++, adaptive or oracle
+  --algorithm NAME    visibility: none, vfc, stop-and-wait, chc, chc++ (default: the fastest at no error
+                      in 'clearway bench culling' on this machine), adaptive or oracle
   --shading MODE      vertex (default) or pixel: where the sun's Lambert term is evaluated; per vertex is
                       exact on flat faces and about 20 % faster on llvmpipe, per pixel is the reference
   --screenshot FILE   save the last frame as PNG (default headless: DIR/smoke.png; a window needs --frames)
@@ -101,7 +103,7 @@ struct Options {
   bool scripted = false;  // demo: --driver scripted
   bool hud = true;
   long seconds = -1;  // demo: drive this long, writing a frame every second
-  cw::visibility::Algorithm algorithm = cw::visibility::Algorithm::chc;
+  cw::visibility::Algorithm algorithm = cw::visibility::Algorithm::chcpp;
   cw::render::Shading shading = cw::render::Shading::per_vertex;
 };
 

@@ -26,7 +26,7 @@ struct PlayOptions {
   std::string screenshot;  // written after the last frame when frames >= 0 (the window as shown, HUD too)
   bool hud = true;
   DriveSetup setup;  // the first drive: scene, vehicle, seed, density
-  visibility::Algorithm algorithm = visibility::Algorithm::chc;
+  visibility::Algorithm algorithm = visibility::Algorithm::chcpp;
   render::Shading shading = render::Shading::per_vertex;
   // Record the drive to this file (input/recording.hpp); empty: no recording. A restart ends it.
   std::string record;

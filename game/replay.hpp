@@ -31,7 +31,7 @@ struct DriveSetup {
   std::string vehicle = "sedan";
   long long seed = -1;
   double cars_per_km_per_lane = -1.0;
-  std::string algorithm = "chc";  // informative: culling does not change the drive
+  std::string algorithm = "chc++";  // informative: culling does not change the drive
 
   input::RecordingHeader header() const;
   // The scene options for this drive (the algorithm is the caller's).

@@ -111,7 +111,7 @@ struct PlayerControls {
 };
 
 struct RoadSceneOptions {
-  visibility::Algorithm algorithm = visibility::Algorithm::chc;
+  visibility::Algorithm algorithm = visibility::Algorithm::chcpp;
   std::string lod_cache_dir;
   double ego_speed_kmh = -1.0;  // the autopilot's speed; < 0: the scene's spawn speed
   long long traffic_seed = -1;  // < 0: the scene's seed

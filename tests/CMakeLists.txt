@@ -34,6 +34,9 @@ cw_test(cw_test_ecs unit
   ecs/state_hash_test.cpp
 )
 
+# Running a program without a shell (platform/process.hpp).
+cw_test(cw_test_platform unit platform/process_test.cpp)
+
 cw_test(cw_test_gfx gfx gfx/headless_test.cpp)
 target_link_libraries(cw_test_gfx PRIVATE cw_gfx cw_game PkgConfig::EPOXY)
 

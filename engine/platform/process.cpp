@@ -39,13 +39,14 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
       [[maybe_unused]] const ssize_t n = write(report[1], e, sizeof e);
       _exit(127);
     };
-    if (!cwd.empty() && chdir(cwd.c_str()) != 0) fail(1);
-    const int in = open("/dev/null", O_RDONLY);
-    if (in < 0 || dup2(in, 0) < 0) fail(2);
+    // The standard error file first: a relative path names it from the caller's folder, not cwd.
     if (!stderr_path.empty()) {
       const int err = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (err < 0 || dup2(err, 2) < 0) fail(3);
     }
+    const int in = open("/dev/null", O_RDONLY);
+    if (in < 0 || dup2(in, 0) < 0) fail(2);
+    if (!cwd.empty() && chdir(cwd.c_str()) != 0) fail(1);
     execvp(args[0], args.data());
     fail(4);
   }

@@ -17,7 +17,8 @@ struct ProcessResult {
 
 // Runs argv[0] (searched on PATH when it has no '/') with `argv`, and waits for it to end. `cwd`, if not
 // empty, is its working folder; `stderr_path`, if not empty, is a file (created or truncated) that
-// receives its standard error. Its standard input is /dev/null.
+// receives its standard error, a relative path taken from the caller's working folder. Its standard
+// input is /dev/null.
 ProcessResult run_process(const std::vector<std::string>& argv, const std::string& cwd = {},
                           const std::string& stderr_path = {});
 

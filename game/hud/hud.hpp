@@ -137,7 +137,7 @@ struct HudModel {
 // it was: a frame without input changes nothing. The *_requested flags are only ever set by frame(); the
 // game clears them once it has acted.
 struct HudControls {
-  int algorithm = 3;        // index into kAlgorithmNames (chc)
+  int algorithm = 4;        // index into kAlgorithmNames (chc++, the default: README "Culling")
   int threshold_level = 2;  // 1..4
   bool lookahead = true;
   bool budget = false;

@@ -12,7 +12,7 @@
 //     "width": 1280, "height": 720,          // window size in pixels, 160..16384
 //     "fullscreen": false, "vsync": true,
 //     "scene": "highway", "vehicle": "sedan", // the last ones driven (names; the game checks they exist)
-//     "algorithm": "chc",                     // none, vfc, stop-and-wait, chc, chc++, adaptive or oracle
+//     "algorithm": "chc++",                   // none, vfc, stop-and-wait, chc, chc++, adaptive or oracle
 //     "camera": "chase",                      // driver, chase, bumper, free or culling
 //     "show_hud": true,
 //     "traffic_density": null                 // cars/km/lane 0..60 overriding the scene's, or null
@@ -33,7 +33,7 @@ struct Settings {
   bool vsync = true;
   std::string scene = "highway";
   std::string vehicle = "sedan";
-  std::string algorithm = "chc";  // a kAlgorithmNames entry
+  std::string algorithm = "chc++";  // a kAlgorithmNames entry
   std::string camera = "chase";   // a kCameraNames entry
   bool show_hud = true;
   std::optional<float> traffic_density;  // cars/km/lane; nullopt: the scene's own

@@ -56,7 +56,7 @@ struct Renderable;
 namespace cw::visibility {
 
 struct CullParams {
-  Algorithm algorithm = Algorithm::chc;
+  Algorithm algorithm = Algorithm::chcpp;
   float threshold_px = 0.0f;  // a node is visible when its query (the oracle: its id count) passes more
                               // than this many pixels
   int msaa_samples = 1;       // GL_SAMPLES_PASSED counts samples: every threshold is scaled by this

@@ -3,13 +3,18 @@
 # run. -DEXE=clearway -DOUT=folder
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
-set(dir "${OUT}/it's $(touch ${OUT}/pwned) `touch ${OUT}/pwned2` ; touch ${OUT}/pwned3")
+# A relative folder, as a user types it: the plots and gnuplot's log must land in it, seen from here.
+set(rel "it's $(touch pwned) `touch pwned2` ; touch pwned3")
+set(dir "${OUT}/${rel}")
 execute_process(COMMAND ${EXE} bench culling --scene highway --algorithms chc++,adaptive,oracle --speeds 50,90
-                        --frames 4 --warmup 1 --resolution 160x90 --truth-every 1 --out "${dir}"
+                        --frames 4 --warmup 1 --resolution 160x90 --truth-every 1 --out "${rel}"
                 WORKING_DIRECTORY ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "bench culling exited with ${rc}: ${err}")
+endif()
+if(out MATCHES "gnuplot could not be run|gnuplot failed")
+  message(FATAL_ERROR "the plots were not drawn: ${out}")
 endif()
 foreach(f pwned pwned2 pwned3)
   if(EXISTS ${OUT}/${f})

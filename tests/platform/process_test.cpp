@@ -1,0 +1,61 @@
+// platform::run_process: a program run with an argument vector, no shell. Arguments that a shell would
+// split, expand or run reach the program verbatim; the working folder and the standard error file are
+// where the caller says (a relative error file from the caller's folder); failures are reported.
+#include "platform/process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using cw::platform::run_process;
+
+namespace {
+
+fs::path fresh_dir(const char* name) {
+  const fs::path d = fs::temp_directory_path() / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(RunProcess, arguments_reach_the_program_verbatim_and_nothing_runs_in_a_shell) {
+  const fs::path dir = fresh_dir("cw_process_args");
+  const std::string hostile = "it's $(touch pwned) `touch pwned2`; touch pwned3";
+  const auto r = run_process({"touch", hostile}, dir.string());
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_TRUE(fs::exists(dir / hostile)) << "one file, named by the whole argument";
+  for (const char* f : {"pwned", "pwned2", "pwned3"}) EXPECT_FALSE(fs::exists(dir / f)) << f;
+}
+
+TEST(RunProcess, the_error_file_is_taken_from_the_callers_folder_and_the_exit_status_reported) {
+  const fs::path dir = fresh_dir("cw_process_err");
+  fs::create_directories(dir / "logs");
+  const fs::path old = fs::current_path();
+  fs::current_path(dir);
+  // ls of a missing file in a sub-folder: exit status 2, and its complaint in logs/err.log.
+  fs::create_directories("work");
+  const auto r = run_process({"ls", "no_such_file"}, "work", "logs/err.log");
+  fs::current_path(old);
+  EXPECT_TRUE(r.started) << r.error;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.error.find("exited with status 2"), std::string::npos) << r.error;
+  std::ifstream in(dir / "logs" / "err.log");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("no_such_file"), std::string::npos) << text.str();
+}
+
+TEST(RunProcess, a_missing_program_or_folder_is_reported_without_starting) {
+  const auto missing = run_process({"clearway-no-such-program"});
+  EXPECT_FALSE(missing.started);
+  EXPECT_NE(missing.error.find("cannot run 'clearway-no-such-program'"), std::string::npos) << missing.error;
+  const auto folder = run_process({"true"}, "/no/such/folder");
+  EXPECT_FALSE(folder.started);
+  EXPECT_NE(folder.error.find("/no/such/folder"), std::string::npos) << folder.error;
+  EXPECT_FALSE(run_process({}).started);
+}
