@@ -334,6 +334,10 @@ double mechanical_energy(const RigidCar& car) {
   const glm::dvec3 wb = glm::conjugate(s.orientation) * s.angular_velocity;  // body-frame spin
   double e = 0.5 * m.params.mass * glm::dot(s.velocity, s.velocity) + 0.5 * glm::dot(wb, m.inertia * wb) +
              m.params.mass * kGravity * s.position.y;
+  // The engine's flywheel: coupled, it is the reflected inertia I_e G² / n on each driven wheel, whose
+  // spin energy it adds; the wheels give it back as they slow.
+  const double engine_omega = s.engine_rpm * kTwoPi / 60.0;
+  e += 0.5 * m.params.engine.inertia * engine_omega * engine_omega;
   for (int i = 0; i < m.wheel_count; ++i) {
     const auto iu = static_cast<std::size_t>(i);
     const WheelParams& wp = m.params.wheels[iu];

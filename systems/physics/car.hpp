@@ -65,8 +65,8 @@ scene::Transform car_transform(const RigidCar& car);
 glm::dvec3 model_origin(const RigidCar& car);
 // Speed along the body's forward axis (m/s).
 double forward_speed(const RigidCar& car);
-// Kinetic (body and wheels) plus gravitational (relative to y = 0) plus spring energy (J): the suspension
-// springs and their bump stops.
+// Kinetic (body, wheels and the engine's flywheel) plus gravitational (relative to y = 0) plus spring
+// energy (J): the suspension springs and their bump stops.
 double mechanical_energy(const RigidCar& car);
 
 }  // namespace cw::physics

@@ -62,17 +62,25 @@ struct Watch {
   double energy_gain = 0.0;  // J, the largest rise of the cars' mechanical energy in one step beyond
                              // the work their engines did in it, over the steps that handed no car to
                              // physics (a car handed over arrives from kinematic traffic, whose energy
-                             // no step accounts for)
+                             // no step accounts for) and no car changed gear (the engine's flywheel,
+                             // which mechanical_energy does not count, is coupled to the wheels again
+                             // at another speed)
   std::uint32_t handovers = 0;
   double min_speed = 0.0;    // m/s, of the player's car along its heading (reversing: negative)
   std::string failure;       // the first step that broke a bound, or ""
   std::uint64_t steps = 0;
-  std::map<std::uint32_t, std::pair<double, double>> last;  // by entity index: energy, engine work
+  struct Last {
+    double energy, work;
+    int gear;
+    bool shifting;
+  };
+  std::map<std::uint32_t, Last> last;  // by entity index
 
   void check(game::RoadScene& s, std::uint64_t step) {
     ++steps;
     double gain = 0.0;
-    std::map<std::uint32_t, std::pair<double, double>> now;
+    bool shift_step = false;  // some car changed gear: the step's gain is not the contacts'
+    std::map<std::uint32_t, Last> now;
     s.world().view<physics::RigidCar>().each([&](ecs::Entity e, const physics::RigidCar& car) {
       const glm::dvec3 o = physics::model_origin(car);
       const double v = glm::length(car.state.velocity);
@@ -87,9 +95,12 @@ struct Watch {
       rpm_over = std::max(rpm_over, over);
       if (e == s.player_car()) min_speed = std::min(min_speed, physics::forward_speed(car));
       const double energy = physics::mechanical_energy(car), work = car.state.engine_work_j;
-      now[e.index()] = {energy, work};
-      if (const auto it = last.find(e.index()); it != last.end())
-        gain += (energy - it->second.first) - (work - it->second.second);
+      const bool shifting = car.state.shift_timer > 0.0;
+      now[e.index()] = {energy, work, car.state.gear, shifting};
+      if (const auto it = last.find(e.index()); it != last.end()) {
+        gain += (energy - it->second.energy) - (work - it->second.work);
+        shift_step = shift_step || it->second.gear != car.state.gear || it->second.shifting || shifting;
+      }
       if (failure.empty()) {
         char b[160];
         const char* what = !finite               ? "a state is not finite"
@@ -105,7 +116,7 @@ struct Watch {
         }
       }
     });
-    if (s.handovers() == handovers) energy_gain = std::max(energy_gain, gain);
+    if (s.handovers() == handovers && !shift_step) energy_gain = std::max(energy_gain, gain);
     handovers = s.handovers();
     last = std::move(now);
   }

@@ -51,29 +51,46 @@ struct Seen {
   bool finite = true;
 };
 
+// The energy balance sums each step's ΔE − ΔW over the steps in which no car changed gear: at a shift
+// the model couples the engine's flywheel to the wheels at the new gear's speed at once, without the
+// clutch's slip, so its energy (part of mechanical_energy) jumps there by what no contact did.
 Seen run(Scene& s, double seconds, const PlaneGround& ground) {
   std::vector<CarRef> refs;
   for (std::size_t i = 0; i < s.cars.size(); ++i) refs.push_back({&s.cars[i], &s.controls[i]});
   const BarrierSet barriers(s.walls);
-  double e0 = 0.0, w0 = 0.0;
-  for (const RigidCar& c : s.cars) {
-    e0 += mechanical_energy(c);
-    w0 += c.state.engine_work_j;
-  }
+  auto totals = [&](double& e, double& w, std::vector<int>& gears, bool& shifting) {
+    e = w = 0.0;
+    gears.clear();
+    shifting = false;
+    for (const RigidCar& c : s.cars) {
+      e += mechanical_energy(c);
+      w += c.state.engine_work_j;
+      gears.push_back(c.state.gear);
+      shifting = shifting || c.state.shift_timer > 0.0;
+    }
+  };
+  double e_last = 0.0, w_last = 0.0, balance = 0.0;
+  std::vector<int> gears_last, gears;
+  bool shifting_last = false, shifting = false;
+  totals(e_last, w_last, gears_last, shifting_last);
   const double rest_bottom = lift(s.cars.front(), 0.0);  // every test car starts on its wheels
   Seen seen;
   for (long k = 0; k < std::lround(seconds / kDt); ++k) {
     step_cars(refs, ground, barriers, {}, kDt);
-    double e = 0.0, w = 0.0;
     for (const RigidCar& c : s.cars) {
       seen.finite = seen.finite && test::finite(c);
-      e += mechanical_energy(c);
-      w += c.state.engine_work_j;
       seen.lift = std::max(seen.lift, lift(c, rest_bottom));
       seen.speed = std::max(seen.speed, glm::length(c.state.velocity));
     }
     if (!seen.finite) break;
-    seen.energy_gain = std::max(seen.energy_gain, (e - e0) - (w - w0));
+    double e = 0.0, w = 0.0;
+    totals(e, w, gears, shifting);
+    if (gears == gears_last && !shifting && !shifting_last) balance += (e - e_last) - (w - w_last);
+    seen.energy_gain = std::max(seen.energy_gain, balance);
+    e_last = e;
+    w_last = w;
+    gears_last = gears;
+    shifting_last = shifting;
   }
   return seen;
 }
