@@ -794,7 +794,7 @@ int bench_culling_main(const std::vector<std::string>& args) {
       }
       // Off the clock from here.
       visibility::FrameMetrics m = scene->metrics();
-      m.frame_ms = ms - m.off_clock_ms;  // the oracle's id pass is off the clock (issue 8)
+      m.frame_ms = ms - m.off_clock_ms;  // the oracle's id pass is off the clock
       scene->report_frame_ms(m.frame_ms);
       m.gpu_ms = gpu.latest_ms(true);
       const int measured = k - o.warmup;

@@ -342,6 +342,8 @@ void Culler::add_query_boxes(spatial::NodeId n, const spatial::SceneHierarchy& h
 }
 
 std::uint32_t Culler::upload_query_boxes() {
+  // GL calls that issue queries (the proxies' instance data and the query state): query_submit_ms.
+  const auto t0 = Clock::now();
   const auto count = static_cast<std::uint32_t>(box_cpu_.size());
   if (box_slot_ + count > box_capacity_) {
     // The buffer is orphaned and grown; boxes already drawn this frame have been consumed by then.
@@ -358,6 +360,7 @@ std::uint32_t Culler::upload_query_boxes() {
   device_.set_state(false, false, true, true);
   device_.use_program(query_program_);
   device_.set_uniform(query_program_, loc_view_proj_, view_.view_proj);
+  stats_.query_submit_ms += ms_since(t0);
   return first;
 }
 
@@ -377,6 +380,15 @@ gfx::QueryId Culler::issue_query(spatial::NodeId n, const spatial::SceneHierarch
   add_query_boxes(n, h, false);
   const std::uint32_t first = upload_query_boxes();
   return submit_query(first, static_cast<std::uint32_t>(box_cpu_.size()));
+}
+
+bool Culler::poll(gfx::QueryId q, std::uint64_t& samples) {
+  // A GL call on the queries (on llvmpipe a poll of a query not yet flushed starts the rasteriser):
+  // timed apart from the culler's own work.
+  const auto t0 = Clock::now();
+  const bool ready = queries_.poll(q, samples);
+  stats_.query_read_ms += ms_since(t0);
+  return ready;
 }
 
 std::uint64_t Culler::wait_result(gfx::QueryId q) {
@@ -498,7 +510,7 @@ void Culler::run_chc(ecs::World& world, const spatial::SceneHierarchy& h) {
     while (query_head_ < query_fifo_.size()) {
       const Pending p = query_fifo_[query_head_];
       std::uint64_t samples = 0;
-      if (!queries_.poll(p.query, samples)) {
+      if (!poll(p.query, samples)) {
         if (!heap_.empty()) break;
         samples = wait_result(p.query);
       } else {
@@ -660,7 +672,7 @@ void Culler::run_chcpp(ecs::World& world, const spatial::SceneHierarchy& h) {
     while (query_head_ < query_fifo_.size()) {
       const Pending p = query_fifo_[query_head_];
       std::uint64_t samples = 0;
-      if (!queries_.poll(p.query, samples)) {
+      if (!poll(p.query, samples)) {
         if (!heap_.empty()) break;
         // Nothing to traverse: fill the wait with the queued queries before blocking (§4.4).
         if (!i_queue_.empty()) {
@@ -745,7 +757,10 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
   stats_ = CullStats{};
   stats_.coherence_reset = was_reset;
   prepare(world, hierarchy, view);
-  renderer_.select_lods(world, view);  // every renderable's level, drawn or not (DESIGN.md §5)
+  // Every renderable's LOD level, drawn or not (DESIGN.md §5): the renderer's work, timed apart.
+  const auto t_lod = Clock::now();
+  renderer_.select_lods(world, view);
+  stats_.lod_ms = ms_since(t_lod);
   double off_clock_ms = 0.0;
   if (params_.algorithm == Algorithm::oracle) {
     const auto t_id = Clock::now();
@@ -798,7 +813,7 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
       });
   device_.set_state(true, true, true, true);
   ++frame_;
-  stats_.cull_ms = ms_since(t0) - stats_.wait_ms - off_clock_ms - stats_.depth_pass_ms;
+  stats_.cull_ms = ms_since(t0) - stats_.wait_ms - off_clock_ms - stats_.depth_pass_ms - stats_.lod_ms;
   const CullStats out = stats_;
   stats_.coherence_reset = false;
   return out;

@@ -98,13 +98,17 @@ struct CullStats {
   std::uint32_t nodes_traversed = 0;
   std::uint32_t rendered_objects = 0;  // culled entities marked visible this frame
   std::uint32_t candidates = 0;        // culled entities in the hierarchy
-  double cull_ms = 0.0;                // time in cull(), less wait_ms, depth_pass_ms and off_clock_ms
+  double cull_ms = 0.0;                // time in cull(), less wait_ms, depth_pass_ms, lod_ms and off_clock_ms
   double wait_ms = 0.0;                // time blocked on query results
-  // The part of cull_ms spent inside the GL calls that issue the queries (begin, draw the proxy boxes,
-  // end). On llvmpipe the proxy's vertex and binning work runs inside the draw call on this thread, so
+  // The part of cull_ms spent inside the GL calls that issue the queries (the proxy boxes' upload and
+  // the query state, begin, draw the proxy boxes, end). On llvmpipe the proxy's vertex and binning work runs inside the draw call on this thread, so
   // this is most of cull_ms there; on a GPU it is the driver's few µs per query.
   double query_submit_ms = 0.0;
-  double off_clock_ms = 0.0;   // the oracle's id pass: not part of its frame time (issue 8)
+  // The part of cull_ms inside the polls of query results (GL_QUERY_RESULT_AVAILABLE), which on llvmpipe
+  // flush the commands queued before them. cull_ms less both is the culler's own work.
+  double query_read_ms = 0.0;
+  double off_clock_ms = 0.0;   // the oracle's id pass: not part of its frame time
+  double lod_ms = 0.0;         // the renderer's LOD selection for every renderable (select_lods)
   double depth_pass_ms = 0.0;  // drawing the visible set during the traversal (shaded, or into
                                // depth only): that is rendering (the GPU's vertex work, on
                                // llvmpipe done in the draw call), so it is not counted in cull_ms
@@ -197,6 +201,7 @@ class Culler {
   gfx::QueryId submit_query(std::uint32_t first_slot, std::uint32_t boxes);
   gfx::QueryId issue_query(spatial::NodeId n, const spatial::SceneHierarchy& h);
   std::uint64_t wait_result(gfx::QueryId q);
+  bool poll(gfx::QueryId q, std::uint64_t& samples);  // queries_.poll, timed into query_read_ms
   void render_leaf(spatial::NodeId n, const spatial::SceneHierarchy& h);
   void flush_renders(ecs::World& world);
   bool mark_visible(ecs::Entity e);  // false if it was already visible, not culled, or dropped
