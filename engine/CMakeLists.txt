@@ -6,6 +6,7 @@
 add_library(cw_core STATIC
   platform/assert.cpp
   platform/log.cpp
+  platform/json_text.cpp
   platform/malloc_tuning.cpp
   platform/process.cpp
   platform/user_files.cpp
@@ -14,7 +15,7 @@ add_library(cw_core STATIC
   ecs/fixed_step.cpp
 )
 target_include_directories(cw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cw_core PUBLIC glm::glm)
+target_link_libraries(cw_core PUBLIC glm::glm nlohmann_json::nlohmann_json)
 target_link_libraries(cw_core PUBLIC cw_options)
 
 add_library(cw_gfx STATIC

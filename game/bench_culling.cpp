@@ -1,4 +1,5 @@
 #include "bench_culling.hpp"
+#include "platform/json_text.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -426,7 +427,7 @@ void write_outputs(const Options& o, const SceneDesc& desc, const std::string& g
     row["met"] = t.informative ? nlohmann::json(nullptr) : nlohmann::json(t.met());
     j["targets"].push_back(row);
   }
-  std::ofstream(fs::path(o.out) / "results.json") << j.dump(2) << "\n";
+  std::ofstream(fs::path(o.out) / "results.json") << platform::dump_json(j, 2) << "\n";
 }
 
 // The markdown table: one row per run, its frame time, its error against the reference, and its

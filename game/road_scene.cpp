@@ -1,4 +1,5 @@
 #include "road_scene.hpp"
+#include "platform/json_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -67,13 +68,13 @@ std::string assets_dir() {
 }
 
 bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error) {
-  std::ifstream f(path);
-  if (!f) {
+  if (!std::ifstream(path)) {
     error = path + ": cannot open the scene file";
     return false;
   }
-  const json j = json::parse(f, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
+  json j;
+  if (!platform::read_json_file(path, j, error)) return false;
+  if (!j.is_object()) {
     error = path + ": not a JSON object";
     return false;
   }

@@ -34,8 +34,11 @@ cw_test(cw_test_ecs unit
   ecs/state_hash_test.cpp
 )
 
-# Running a program without a shell (platform/process.hpp).
-cw_test(cw_test_platform unit platform/process_test.cpp)
+# Running a program without a shell (platform/process.hpp); hostile JSON through the one reading path
+# and every file that takes it (platform/json_text.hpp).
+cw_test(cw_test_platform unit platform/process_test.cpp platform/json_text_test.cpp)
+target_link_libraries(cw_test_platform PRIVATE cw_game)
+target_include_directories(cw_test_platform PRIVATE ${PROJECT_SOURCE_DIR}/game)
 
 cw_test(cw_test_gfx gfx gfx/headless_test.cpp)
 target_link_libraries(cw_test_gfx PRIVATE cw_gfx cw_game PkgConfig::EPOXY)

@@ -1,4 +1,5 @@
 #include "input/input_config.hpp"
+#include "platform/json_text.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -20,7 +21,7 @@ struct FieldError {
 };
 
 std::string describe(const json& v) {
-  std::string dumped = v.dump();
+  std::string dumped = platform::dump_json(v);
   if (dumped.size() > 40) dumped = dumped.substr(0, 37) + "...";
   return dumped;
 }
@@ -167,12 +168,8 @@ InputConfigLoad parse_input_config(const std::string& text, const std::string& f
   InputConfigLoad out;
   out.found = true;
   json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    out.error = file_name;
-    out.error.append(":").append(text_position(text, e.byte == 0 ? 0 : e.byte - 1));
-    out.error.append(": expected valid JSON (").append(e.what()).append("); using default input settings");
+  if (!platform::parse_json(text, file_name, root, out.error)) {
+    out.error.append("; using default input settings");
     return out;
   }
   InputConfig parsed;
@@ -233,7 +230,7 @@ std::string input_config_to_json(const InputConfig& c) {
         {"clutch_axis", j.clutch_axis},
         {"pedals_inverted", j.pedals_inverted}}},
   };
-  return root.dump(2) + "\n";
+  return platform::dump_json(root, 2) + "\n";
 }
 
 std::string save_input_config(const std::string& path, const InputConfig& config) {

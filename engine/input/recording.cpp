@@ -1,4 +1,5 @@
 #include "input/recording.hpp"
+#include "platform/json_text.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -31,7 +32,7 @@ std::string header_line(const RecordingHeader& h) {
             {"program", h.program},  {"scene", h.scene},
             {"vehicle", h.vehicle},  {"seed", h.seed},
             {"step_hz", h.step_hz},  {"settings", settings}};
-  return j.dump() + "\n";
+  return platform::dump_json(j) + "\n";
 }
 
 // Longest step line: 10 digits + 4 floats of at most 15 chars + gear + 8 hex + separators < 128.
@@ -116,11 +117,9 @@ bool parse_number(std::string_view s, T& out, int base = 10) {
 
 bool read_header(Reader& rd, std::string_view line, const RecordingReadOptions& opt, RecordingHeader& h) {
   json j;
-  try {
-    j = json::parse(line);
-  } catch (const json::parse_error& e) {
-    return rd.fail(1, std::string("expected a JSON header line (") + e.what() + "), got " + shown(line));
-  }
+  std::string error;
+  if (!platform::parse_json(line, "the header", j, error))
+    return rd.fail(1, "expected a JSON header line (" + error + "), got " + shown(line));
   if (!j.is_object()) return rd.fail(1, "expected a JSON object as the header, got " + shown(line));
   const auto str = [&](const char* key, std::string& out) {
     auto it = j.find(key);

@@ -1,4 +1,5 @@
 #include "vehicle_def.hpp"
+#include "platform/json_text.hpp"
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -196,16 +197,12 @@ bool physics_block(JsonFields& c, const json& j, const json& wheels, VehicleDef&
 
 bool load_vehicle_def(const std::string& path, VehicleDef& out, std::string& error) {
   JsonFields c(path);
-  std::ifstream f(path);
-  if (!f) {
+  if (!std::ifstream(path)) {
     error = path + ": cannot open the vehicle definition";
     return false;
   }
-  json j = json::parse(f, nullptr, false);
-  if (j.is_discarded()) {
-    error = path + ": not valid JSON";
-    return false;
-  }
+  json j;
+  if (!platform::read_json_file(path, j, error)) return false;
   if (!j.is_object()) {
     error = path + ": /: expected an object";
     return false;

@@ -1,4 +1,5 @@
 #include "hud/settings.hpp"
+#include "platform/json_text.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -23,7 +24,7 @@ struct FieldError {
 };
 
 std::string describe(const json& v) {
-  std::string dumped = v.dump();
+  std::string dumped = platform::dump_json(v);
   if (dumped.size() > 40) dumped = dumped.substr(0, 37) + "...";
   return dumped;
 }
@@ -136,12 +137,8 @@ SettingsLoad parse_settings(const std::string& text, const std::string& file_nam
   SettingsLoad out;
   out.found = true;
   json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    out.error = file_name;
-    out.error.append(":").append(text_position(text, e.byte == 0 ? 0 : e.byte - 1));
-    out.error.append(": expected valid JSON (").append(e.what()).append(")").append(kUsingDefaults);
+  if (!platform::parse_json(text, file_name, root, out.error)) {
+    out.error.append(kUsingDefaults);
     return out;
   }
   Settings parsed;
@@ -184,7 +181,7 @@ std::string settings_to_json(const Settings& s) {
     root["traffic_density"] = *s.traffic_density;
   else
     root["traffic_density"] = nullptr;
-  return root.dump(2) + "\n";
+  return platform::dump_json(root, 2) + "\n";
 }
 
 std::string save_settings(const std::string& path, const Settings& settings) {

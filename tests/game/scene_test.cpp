@@ -85,7 +85,7 @@ TEST(SceneFiles, errors_name_the_file_and_the_json_path) {
       {R"({"name": "x", "road": "r.xodr", "props": [{"kind": "castle"}]})",
        "/props/0/kind: expected \"building\""},
       {R"({"name": "x", "road": "r.xodr", "terrain": 5})", "/terrain: expected an object, got number"},
-      {R"({"name": "x", )", "not a JSON object"},
+      {R"({"name": "x", )", ":1:15: not valid JSON"},
   };
   int i = 0;
   for (const auto& [text, expected] : cases) {

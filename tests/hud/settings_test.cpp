@@ -105,7 +105,7 @@ TEST(Settings, Malformed_json_names_the_file_line_and_column_and_leaves_it_untou
   EXPECT_EQ(l.settings, Settings{});
   EXPECT_EQ(l.error,
             path.string() +
-                ":3:15: expected valid JSON ([json.exception.parse_error.101] parse error at line 4, "
+                ":3:15: not valid JSON ([json.exception.parse_error.101] parse error at line 4, "
                 "column 0: syntax error while parsing value - invalid literal; last read: "
                 "'\"vsync\": tru<U+000A>'); using default settings");
   EXPECT_EQ(read_text(path), text) << "the file is left as it was";

@@ -176,7 +176,7 @@ TEST(InputConfig, Malformed_json_names_file_line_and_column_and_uses_defaults) {
       parse_input_config("{\n  \"axes\": {\n    \"steer\": {\"min\": -1,,}\n", "/cfg/input.json");
   EXPECT_TRUE(l.found);
   EXPECT_NE(l.error.find("/cfg/input.json:3:"), std::string::npos) << l.error;
-  EXPECT_NE(l.error.find("expected valid JSON"), std::string::npos) << l.error;
+  EXPECT_NE(l.error.find("not valid JSON"), std::string::npos) << l.error;
   EXPECT_NE(l.error.find("using default input settings"), std::string::npos) << l.error;
   EXPECT_EQ(l.config.steer.min, -1.0f);
 }
