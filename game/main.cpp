@@ -157,6 +157,7 @@ Options parse(int argc, char** argv) {
       o.out = value("--out");
     } else if (a == "--frames") {
       o.frames = parse_count("--frames", value("--frames"), 10'000'000);
+      if (o.frames == 0) usage_error("--frames: expected at least 1 frame, got 0");
     } else if (a == "--resolution") {
       const char* v = value("--resolution");
       int w = 0, h = 0;
@@ -224,6 +225,15 @@ Options parse(int argc, char** argv) {
     } else {
       usage_error("unknown option '" + a + "'");
     }
+  }
+  if (o.screenshot_at >= 0) {
+    const long frames = o.frames >= 0    ? o.frames
+                        : o.seconds >= 0 ? o.seconds * 60
+                        : o.headless     ? 120  // the headless default, as main() runs it
+                                         : -1;
+    if (frames >= 0 && o.screenshot_at >= frames)
+      usage_error("--screenshot-at: frame " + std::to_string(o.screenshot_at) + " is past the last frame (" +
+                  std::to_string(frames - 1) + ")");
   }
   if (o.scripted && o.command != "demo")
     usage_error("--driver: only 'clearway demo' takes a driver ('play' is driven by you)");
@@ -308,6 +318,16 @@ int main(int argc, char** argv) {
     std::string error;
     if (!cw::game::load_drive(opt.replay, recording, setup, error)) {
       std::fprintf(stderr, "clearway replay: %s\n", error.c_str());
+      return 1;
+    }
+    // A replay checks a drive by its state hashes: with no step or no hash it would check nothing.
+    if (recording.steps.empty() || recording.hashes.empty()) {
+      std::fprintf(stderr,
+                   "clearway replay: %s: %s, so there is nothing to check; expected a drive of at least one "
+                   "second (a state hash is taken every %u steps)\n",
+                   opt.replay.c_str(),
+                   recording.steps.empty() ? "the recording has no steps" : "the recording has no state hash",
+                   static_cast<unsigned>(cw::game::kHashEverySteps));
       return 1;
     }
     opt.scene = setup.scene;

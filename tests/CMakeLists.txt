@@ -48,6 +48,12 @@ add_test(NAME clearway_headless_demo
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_out
           -P ${CMAKE_CURRENT_SOURCE_DIR}/game/headless_demo_test.cmake)
 set_tests_properties(clearway_headless_demo PROPERTIES LABELS game)
+# What the command line refuses: recordings that check nothing, no frames, a screenshot past the end.
+cw_test(cw_test_cli_refusals game game/cli_refusals_test.cpp)
+target_link_libraries(cw_test_cli_refusals PRIVATE cw_game)
+target_compile_definitions(cw_test_cli_refusals PRIVATE CW_CLEARWAY_EXE="$<TARGET_FILE:clearway>")
+add_dependencies(cw_test_cli_refusals clearway)
+
 # The scripted driver at the wheel (clearway demo --driver scripted), and its refusal outside demo.
 add_test(NAME clearway_demo_scripted_driver
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scripted_out

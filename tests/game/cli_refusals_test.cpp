@@ -1,0 +1,73 @@
+// The game's command line refuses what would check or write nothing, with a clear message and a
+// non-zero exit: a recording with no step or no state hash to replay, no frames, a screenshot past the
+// last frame. The program is run as a user runs it, without a shell (platform::run_process).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "input/recording.hpp"
+#include "platform/process.hpp"
+#include "replay.hpp"
+
+namespace fs = std::filesystem;
+using cw::platform::run_process;
+
+namespace {
+
+struct Outcome {
+  int exit_code = -1;
+  std::string err;
+};
+
+Outcome clearway(std::vector<std::string> args) {
+  const fs::path log = fs::temp_directory_path() / "cw_cli_refusals.err";
+  args.insert(args.begin(), CW_CLEARWAY_EXE);
+  const auto r = run_process(args, {}, log.string());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {r.started ? r.exit_code : -1, text.str()};
+}
+
+}  // namespace
+
+TEST(CliRefusals, a_recording_with_no_steps_or_no_state_hash_is_refused) {
+  const fs::path dir = fs::temp_directory_path() / "cw_cli_refusals";
+  fs::create_directories(dir);
+  cw::input::RecordingHeader h;
+  h.program = cw::game::program_version();
+  h.scene = "highway";
+  h.vehicle = "sedan";
+  // No steps at all.
+  {
+    cw::input::RecordingWriter w;
+    ASSERT_EQ(w.open((dir / "empty.cwrec").string(), h), "");
+    ASSERT_EQ(w.close(), "");
+  }
+  // 30 steps, less than the second after which the first state hash is taken.
+  {
+    cw::input::RecordingWriter w;
+    ASSERT_EQ(w.open((dir / "short.cwrec").string(), h), "");
+    for (int k = 0; k < 30; ++k) w.append(cw::input::DriverInput{});
+    ASSERT_EQ(w.close(), "");
+  }
+  for (const char* name : {"empty.cwrec", "short.cwrec"}) {
+    const Outcome r = clearway({"replay", (dir / name).string(), "--headless"});
+    EXPECT_EQ(r.exit_code, 1) << name << ": " << r.err;
+    EXPECT_NE(r.err.find("nothing to check"), std::string::npos) << name << ": " << r.err;
+  }
+}
+
+TEST(CliRefusals, no_frames_or_a_screenshot_past_the_last_frame_is_an_error) {
+  Outcome r = clearway({"demo", "--headless", "--frames", "0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--frames: expected at least 1 frame, got 0"), std::string::npos) << r.err;
+  r = clearway({"demo", "--headless", "--frames", "10", "--screenshot-at", "10"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--screenshot-at: frame 10 is past the last frame (9)"), std::string::npos) << r.err;
+  r = clearway({"demo", "--headless", "--screenshot-at", "500"});  // the headless default is 120 frames
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("past the last frame (119)"), std::string::npos) << r.err;
+}
