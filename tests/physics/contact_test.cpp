@@ -95,6 +95,15 @@ Seen run(Scene& s, double seconds, const PlaneGround& ground) {
   return seen;
 }
 
+// The bounds every contact case is held to: finite, no energy beyond the engines' work, lifted under 0.3 m.
+void expect_settled(const Seen& seen, const char* what) {
+  EXPECT_TRUE(seen.finite) << what;
+  EXPECT_LE(seen.energy_gain, 0.0) << what << ": J beyond the engines' work";
+  EXPECT_LT(seen.lift, 0.3) << what;
+  std::printf("%s: energy beyond the engines' work %.1f J, lift %.3f m, speed max %.2f m/s\n", what,
+              seen.energy_gain, seen.lift, seen.speed);
+}
+
 RigidCar car_at(const std::shared_ptr<const CarModel>& model, const PlaneGround& ground, glm::dvec3 at,
                 double yaw) {
   RigidCar c = make_car(model);
@@ -169,12 +178,8 @@ TEST(Contacts, two_cars_pressed_together_for_120_s_gain_no_energy_beyond_the_eng
   s.controls[1].brake = 1.0;     // held
   s.controls[1].handbrake = 1.0;
   const Seen seen = run(s, 120.0, ground);
-  EXPECT_TRUE(seen.finite);
-  EXPECT_LE(seen.energy_gain, 0.0) << "J beyond the engine's work";
-  EXPECT_LT(seen.lift, 0.3);
+  expect_settled(seen, "pressed 120 s");
   EXPECT_LT(seen.speed, 5.0);
-  std::printf("pressed 120 s: energy beyond the engine's work %.1f J, lift %.3f m, speed max %.2f m/s\n",
-              seen.energy_gain, seen.lift, seen.speed);
 }
 
 TEST(Contacts, a_car_wedged_between_two_others_settles) {
@@ -186,12 +191,7 @@ TEST(Contacts, a_car_wedged_between_two_others_settles) {
   s.controls.resize(3);
   s.controls[0].throttle = 0.6;  // the rear one pushes the middle one into the braked front one
   s.controls[2].brake = 1.0;
-  const Seen seen = run(s, 20.0, ground);
-  EXPECT_TRUE(seen.finite);
-  EXPECT_LE(seen.energy_gain, 0.0);
-  EXPECT_LT(seen.lift, 0.3);
-  std::printf("wedged between two: energy beyond the engine's work %.1f J, lift %.3f m\n", seen.energy_gain,
-              seen.lift);
+  expect_settled(run(s, 20.0, ground), "wedged between two");
 }
 
 TEST(Contacts, a_car_wedged_against_a_barrier_settles) {
@@ -208,12 +208,7 @@ TEST(Contacts, a_car_wedged_against_a_barrier_settles) {
   s.cars.push_back(car_at(model, ground, {-3.2, 0, -0.5}, 1.2));  // heading into the first one's side
   s.controls.resize(2);
   s.controls[1].throttle = 1.0;
-  const Seen seen = run(s, 20.0, ground);
-  EXPECT_TRUE(seen.finite);
-  EXPECT_LE(seen.energy_gain, 0.0);
-  EXPECT_LT(seen.lift, 0.3);
-  std::printf("wedged against a wall: energy beyond the engine's work %.1f J, lift %.3f m\n", seen.energy_gain,
-              seen.lift);
+  expect_settled(run(s, 20.0, ground), "wedged against a wall");
 }
 
 TEST(Contacts, a_car_dropped_on_anothers_bonnet_settles) {

@@ -309,17 +309,24 @@ assets::Model sphere_model() {
   m.roots.push_back(0);
   return m;
 }
+// A renderer with the LOD chain of sphere_model(), uploaded through the LOD cache; model 0 on failure.
+std::uint32_t sphere_with_lods(gfx::Device& device, render::Renderer& renderer) {
+  std::string error;
+  EXPECT_TRUE(renderer.init(error)) << error;
+  render::UploadOptions opt;
+  opt.cache_dir = std::string(CW_TEST_OUT_DIR) + "/lod_cache";
+  const std::uint32_t model = render::upload_model(device, renderer, sphere_model(), opt, error);
+  EXPECT_NE(model, 0u) << error;
+  return model;
+}
+
 }  // namespace
 
 TEST_F(RenderTest, distant_objects_are_drawn_at_coarser_lod_levels) {
   gfx::Device device;
   render::Renderer renderer(device);
-  std::string error;
-  ASSERT_TRUE(renderer.init(error)) << error;
-  render::UploadOptions opt;
-  opt.cache_dir = std::string(CW_TEST_OUT_DIR) + "/lod_cache";
-  const std::uint32_t model = render::upload_model(device, renderer, sphere_model(), opt, error);
-  ASSERT_NE(model, 0u) << error;
+  const std::uint32_t model = sphere_with_lods(device, renderer);
+  ASSERT_NE(model, 0u);
   const render::RenderModel* rm = renderer.model(model);
   ASSERT_EQ(rm->lod_triangles.size(), 4u);
   EXPECT_EQ(rm->lod_triangles[0], 64u * 31u * 2u);
@@ -375,12 +382,8 @@ TEST_F(RenderTest, distant_objects_are_drawn_at_coarser_lod_levels) {
 TEST_F(RenderTest, lod_levels_do_not_depend_on_which_frames_drew_an_entity) {
   gfx::Device device;
   render::Renderer renderer(device);
-  std::string error;
-  ASSERT_TRUE(renderer.init(error)) << error;
-  render::UploadOptions opt;
-  opt.cache_dir = std::string(CW_TEST_OUT_DIR) + "/lod_cache";
-  const std::uint32_t model = render::upload_model(device, renderer, sphere_model(), opt, error);
-  ASSERT_NE(model, 0u) << error;
+  const std::uint32_t model = sphere_with_lods(device, renderer);
+  ASSERT_NE(model, 0u);
   const render::RenderModel* rm = renderer.model(model);
   ASSERT_EQ(rm->lod_error_m.size(), 4u);
   ecs::World w;
