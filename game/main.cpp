@@ -133,6 +133,10 @@ Options parse(int argc, char** argv) {
     o.command = command;
     first = 2;
     if (command == "replay") {
+      if (argc >= 3 && (std::strcmp(argv[2], "--help") == 0 || std::strcmp(argv[2], "-h") == 0)) {
+        std::fputs(kUsage, stdout);
+        std::exit(0);
+      }
       if (argc < 3 || argv[2][0] == '-')
         usage_error("replay: expected the recording to replay, e.g. 'clearway replay drive.cwrec'");
       o.replay = argv[2];
@@ -304,8 +308,10 @@ int main(int argc, char** argv) {
     const std::string what = argc > 2 ? argv[2] : "";
     const std::vector<std::string> rest(argv + std::min(argc, 3), argv + argc);
     if (what == "culling") return cw::game::bench_culling_main(rest);
-    usage_error("bench: expected 'bench culling', got '" + (what.empty() ? std::string("nothing") : what) +
-                "'");
+    if (what == "physics") return cw::physics::bench_main(rest, std::cout);
+    if (what == "traffic") return cw::traffic::bench_main(rest, std::cout);
+    usage_error("bench: expected 'bench culling', 'bench physics' or 'bench traffic', got '" +
+                (what.empty() ? std::string("nothing") : what) + "'");
   }
   Options opt = parse(argc, argv);
   // A replay rebuilds the recorded drive: its scene, vehicle, seed and density come from the recording.

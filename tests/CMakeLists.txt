@@ -111,6 +111,31 @@ set_tests_properties(clearway_rejects_unknown_command PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "unknown command 'drive'; expected play, demo or bench")
 add_test(NAME clearway_help COMMAND clearway --help)
 set_tests_properties(clearway_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "usage: clearway")
+# Every command the README names answers --help (exit 0, its usage on stdout).
+add_test(NAME clearway_replay_help COMMAND clearway replay --help)
+set_tests_properties(clearway_replay_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "clearway replay FILE")
+add_test(NAME clearway_bench_culling_help COMMAND clearway bench culling --help)
+set_tests_properties(clearway_bench_culling_help PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "usage: clearway bench culling")
+add_test(NAME clearway_bench_physics_help COMMAND clearway bench physics --help)
+set_tests_properties(clearway_bench_physics_help PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "usage: clearway bench physics")
+add_test(NAME clearway_bench_traffic_help COMMAND clearway bench traffic --help)
+set_tests_properties(clearway_bench_traffic_help PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "usage: clearway bench traffic")
+# Small runs of the two system benchmarks through the main binary: they write their tables, and the
+# traffic run checks every step for collisions and NaN.
+add_test(NAME clearway_bench_traffic_runs COMMAND clearway bench traffic --sizes 300 --steps 20
+  --hour-seconds 5 --hour-cars 100 --out ${CMAKE_CURRENT_BINARY_DIR}/bench_traffic)
+set_tests_properties(clearway_bench_traffic_runs PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "collisions 0, NaN steps 0.*wrote .*traffic.csv")
+add_test(NAME clearway_bench_physics_runs COMMAND clearway bench physics --quick
+  --out ${CMAKE_CURRENT_BINARY_DIR}/bench_physics)
+set_tests_properties(clearway_bench_physics_runs PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "wrote .*physics.csv, .*physics_targets.csv")
+add_test(NAME clearway_bench_rejects_an_unknown_benchmark COMMAND clearway bench render)
+set_tests_properties(clearway_bench_rejects_an_unknown_benchmark PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "expected 'bench culling', 'bench physics' or 'bench traffic', got 'render'")
 
 # A real window under a virtual X server (Xvfb), when xvfb-run is installed (make test installs it).
 find_program(XVFB_RUN xvfb-run)

@@ -16,8 +16,3 @@ add_library(cw_physics STATIC
 )
 target_include_directories(cw_physics PUBLIC ${PROJECT_SOURCE_DIR}/systems)
 target_link_libraries(cw_physics PUBLIC cw_core cw_road glm::glm)
-
-# clearway-bench-physics: the benchmark on its own (not built by default; `clearway bench physics` calls
-# the same bench_main).
-add_executable(clearway-bench-physics EXCLUDE_FROM_ALL tools/bench_physics.cpp)
-target_link_libraries(clearway-bench-physics PRIVATE cw_physics)

@@ -12,8 +12,3 @@ add_library(cw_traffic STATIC
 )
 target_include_directories(cw_traffic PUBLIC ${PROJECT_SOURCE_DIR}/systems)
 target_link_libraries(cw_traffic PUBLIC cw_core cw_road glm::glm)
-
-# clearway-bench-traffic: the benchmark on its own (not built by default; `clearway bench traffic` calls
-# the same bench_main).
-add_executable(clearway-bench-traffic EXCLUDE_FROM_ALL tools/bench_traffic.cpp)
-target_link_libraries(clearway-bench-traffic PRIVATE cw_traffic)

@@ -76,6 +76,18 @@ int bench_main(const std::vector<std::string>& args, std::ostream& out) {
     const std::string& a = args[i];
     const bool has_value = i + 1 < args.size();
     long n = 0;
+    if (a == "--help" || a == "-h") {
+      out << "usage: clearway bench traffic [--out DIR] [--sizes N,N,...] [--steps N] [--hour-seconds S] "
+             "[--hour-cars N]\n"
+             "  For each size (default 1000,10000,50000), that many cars on a closed 3-lane ring at 20 "
+             "cars/km/lane:\n"
+             "  the median time of one 1/120 s step and of the cars' poses over --steps steps (600); then "
+             "--hour-cars\n"
+             "  cars (2000) for --hour-seconds simulated seconds (3600), checked for collisions and NaN "
+             "every step.\n"
+             "  --out DIR   where traffic.csv goes (out/bench)\n";
+      return 0;
+    }
     if (a == "--out" && has_value) {
       dir = args[++i];
     } else if (a == "--sizes" && has_value) {
@@ -101,7 +113,7 @@ int bench_main(const std::vector<std::string>& args, std::ostream& out) {
       (a == "--steps" ? steps : a == "--hour-seconds" ? hour_seconds : hour_cars) = n;
     } else {
       out << "bench traffic: unknown argument '" << a
-          << "'; expected --out DIR, --sizes N,N,..., --steps N, --hour-seconds S, --hour-cars N\n";
+          << "'; expected --out DIR, --sizes N,N,..., --steps N, --hour-seconds S, --hour-cars N or --help\n";
       return 2;
     }
   }
