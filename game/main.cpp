@@ -501,7 +501,7 @@ int main(int argc, char** argv) {
     run_frame(dt_ns);
     if (opt.scripted && road_scene && k % 60 == 59) {
       cw::game::RoadScene::DriverView v;
-      road_scene->driver_view(0.0, 0.0, v);
+      road_scene->driver_view(v);
       std::printf("clearway: t %4.0f s  %-11s %6.1f km/h  gear %2d  %5.0f rpm  %u cars handed to physics\n",
                   driver.time_s(), cw::game::ScriptedDriver::name(driver.phase()), v.speed * 3.6, v.gear, v.rpm,
                   road_scene->handovers());

@@ -228,7 +228,7 @@ struct RoadScene::Impl {
   road::LanePosition ego;
   double ego_speed = 0;
   double ego_set_speed = 0;  // m/s, the autopilot's desired speed
-  std::vector<traffic::CarId> cars_scratch;
+  mutable std::vector<traffic::CarId> cars_scratch;  // leader_in_lane's list, kept to spare an allocation
   // Player mode: the car is a physics::RigidCar on the road and terrain surface.
   bool player = false;
   std::shared_ptr<physics::PhysicsScene> physics_scene;
@@ -448,6 +448,28 @@ struct RoadScene::Impl {
     return true;
   }
 
+  // The nearest AI car ahead of `at` (a car's centre, in its lane): its bumper-to-bumper gap (m) and speed
+  // (m/s), both left as they are when there is none. A car whose lane change is leaving this
+  // lane still counts. The car's s is its front bumper, ours our centre; right lanes (id < 0) run with s.
+  // A leader is a car whose front bumper is ahead of ours, the rule traffic uses for the ego too, so two
+  // overlapping cars never both wait for each other.
+  void leader_in_lane(const road::LanePosition& at, double& gap, double& speed) const {
+    const double half = 0.5 * traffic->sim().config().ego_length;  // our centre to our front bumper
+    traffic->sim().cars(cars_scratch);
+    for (const traffic::CarId id : cars_scratch) {
+      traffic::CarState c;
+      if (!traffic->sim().state(id, c) || c.position.road != at.road ||
+          (c.position.lane != at.lane && c.changing_from != at.lane))
+        continue;
+      const double ahead = at.lane < 0 ? c.position.s - at.s : at.s - c.position.s;
+      const double g = ahead - c.length - half;
+      if (ahead > half && g < gap) {
+        gap = g;
+        speed = c.speed;
+      }
+    }
+  }
+
   // The ego car on autopilot: it keeps its lane at its set speed, and tells traffic where it is (a
   // leader or follower for the AI cars, and the centre of spawning).
   void step(const ecs::FrameTime& t) {
@@ -456,29 +478,8 @@ struct RoadScene::Impl {
       // drives into the car ahead in its lane; the set speed is the desired speed v0.
       const traffic::TrafficConfig& tcfg = traffic->sim().config();
       const traffic::IdmParams& idm = tcfg.car.idm;
-      const double half = 0.5 * tcfg.ego_length;  // the ego's centre to its front bumper
       double gap = 1e9, leader_speed = ego_set_speed;
-      cars_scratch.clear();
-      traffic->sim().cars(cars_scratch);
-      for (const traffic::CarId id : cars_scratch) {
-        traffic::CarState c;
-        if (!traffic->sim().state(id, c) || c.position.road != ego.road ||
-            (c.position.lane != ego.lane && c.changing_from != ego.lane))
-          continue;
-        // The car's s is its front bumper; the ego's is its centre. Right lanes (id < 0) run with s.
-        const double ahead = ego.lane < 0 ? c.position.s - ego.s : ego.s - c.position.s;
-        const ecs::Entity e = traffic->entity_of(id);
-        const traffic::TrafficCar* tc =
-            !e.is_null() && world.alive(e) ? world.try_get<traffic::TrafficCar>(e) : nullptr;
-        const double length = tcfg.params(tc ? tc->type : traffic::VehicleType::car).length;
-        const double g = ahead - length - half;
-        // A leader is a car whose front bumper is ahead of ours, the rule traffic uses for the ego too,
-        // so two overlapping cars never both wait for each other.
-        if (ahead > half && g < gap) {
-          gap = g;
-          leader_speed = c.speed;
-        }
-      }
+      leader_in_lane(ego, gap, leader_speed);
       const double a = gap < 500.0 ? traffic::idm_acceleration(idm, ego_set_speed, ego_speed,
                                                                std::max(gap, 0.1), ego_speed - leader_speed)
                                    : traffic::idm_acceleration(idm, ego_set_speed, ego_speed, 1e9, 0.0);
@@ -1232,7 +1233,7 @@ bool RoadScene::player_mode() const {
 ecs::Entity RoadScene::player_car() const {
   return impl_->player ? impl_->ego_car : ecs::Entity{};
 }
-bool RoadScene::driver_view(double lookahead_m, double lateral_m, DriverView& out) const {
+bool RoadScene::driver_view(DriverView& out) const {
   const Impl& s = *impl_;
   if (!s.player) return false;
   const physics::RigidCar& car = s.world.get<physics::RigidCar>(s.ego_car);
@@ -1248,36 +1249,27 @@ bool RoadScene::driver_view(double lookahead_m, double lateral_m, DriverView& ou
   out.on_lane = true;
   out.road = at.road;
   out.lane = at.lane;
-  // The lane centre ahead, shifted sideways in the lane's own frame.
-  const road::WalkResult w = road::walk(s.net, *s.graph, at, std::max(0.0, lookahead_m), 0);
-  glm::dvec3 pos;
-  glm::quat rot;
-  if (s.pose(w.position, 0.0, pos, rot, false)) out.target = pos + lateral_m * glm::dvec3(rot * glm::vec3(1, 0, 0));
   // Driving lanes beside it: same sign of id (same direction), type driving.
   const road::Road& r = s.net.roads[static_cast<std::size_t>(at.road)];
   const road::LaneSection& sec = r.sections[static_cast<std::size_t>(at.section)];
   const int dir = at.lane < 0 ? -1 : 1;  // ids grow outwards: to the right for right lanes
   for (int id = at.lane + dir; sec.lane(id); id += dir) out.lanes_right += sec.lane(id)->type == road::LaneType::driving;
   for (int id = at.lane - dir; id != 0 && sec.lane(id); id -= dir) out.lanes_left += sec.lane(id)->type == road::LaneType::driving;
-  // The nearest car ahead in the lane, as the autopilot finds its leader (its front bumper ahead of ours).
-  if (s.traffic) {
-    const traffic::TrafficConfig& tcfg = s.traffic->sim().config();
-    const double half = 0.5 * tcfg.ego_length;
-    std::vector<traffic::CarId> ids;
-    s.traffic->sim().cars(ids);
-    for (const traffic::CarId id : ids) {
-      traffic::CarState c;
-      if (!s.traffic->sim().state(id, c) || c.position.road != at.road ||
-          (c.position.lane != at.lane && c.changing_from != at.lane))
-        continue;
-      const double ahead = at.lane < 0 ? c.position.s - at.s : at.s - c.position.s;
-      const double gap = ahead - c.length - half;
-      if (ahead > half && gap < out.leader_gap) {
-        out.leader_gap = gap;
-        out.leader_speed = c.speed;
-      }
-    }
-  }
+  // The nearest car ahead in the lane, as the autopilot finds its leader.
+  if (s.traffic) s.leader_in_lane(at, out.leader_gap, out.leader_speed);
+  return true;
+}
+bool RoadScene::lane_target(double lookahead_m, double lateral_m, glm::dvec3& out) const {
+  const Impl& s = *impl_;
+  if (!s.player) return false;
+  road::LanePosition at;
+  if (!s.lane_position_at(physics::model_origin(s.world.get<physics::RigidCar>(s.ego_car)), at)) return false;
+  // The lane centre ahead, shifted sideways in the lane's own frame.
+  const road::WalkResult w = road::walk(s.net, *s.graph, at, std::max(0.0, lookahead_m), 0);
+  glm::dvec3 pos;
+  glm::quat rot;
+  if (!s.pose(w.position, 0.0, pos, rot, false)) return false;
+  out = pos + lateral_m * glm::dvec3(rot * glm::vec3(1, 0, 0));
   return true;
 }
 bool RoadScene::surface_below(const glm::dvec3& p, double& surface_y) const {

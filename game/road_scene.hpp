@@ -205,12 +205,14 @@ class RoadScene {
     int gear = 0;
     bool on_lane = false;       // the car is on a driving lane; the rest is meaningful only then
     int road = -1, lane = 0;    // which (RoadNetwork road index, OpenDRIVE lane id)
-    glm::dvec3 target{0.0};     // the lane centre `lookahead` m ahead along the lane, `lateral` m to its left
     double leader_gap = 1e9;    // m, bumper to bumper, to the nearest car ahead in the lane (1e9: none)
     double leader_speed = 0.0;  // m/s
     int lanes_left = 0, lanes_right = 0;  // driving lanes beside it in its direction of travel
   };
-  bool driver_view(double lookahead_m, double lateral_m, DriverView& out) const;
+  bool driver_view(DriverView& out) const;
+  // The driver's aim point (world, m): the lane centre `lookahead_m` ahead of the player's car along its
+  // lane, `lateral_m` to the lane's left. False off the driving lanes (or outside player mode).
+  bool lane_target(double lookahead_m, double lateral_m, glm::dvec3& out) const;
   // Player mode: the height (y, m) of the surface the tyres drive on under `p` (the first surface below
   // a point 100 m above it); false when there is none (or outside player mode).
   bool surface_below(const glm::dvec3& p, double& surface_y) const;

@@ -47,11 +47,12 @@ void ScriptedDriver::next(Phase p) {
   in_phase_ = 0.0;
 }
 
-PlayerControls ScriptedDriver::hold_speed(const RoadScene::DriverView& v, double target_mps) const {
+PlayerControls ScriptedDriver::hold_speed(const RoadScene::DriverView& v, const glm::dvec3& aim,
+                                          double target_mps) const {
   PlayerControls c;
   if (v.on_lane) {
     // Pure pursuit: the bearing of the aim point, to the right positive (input +1 steers right).
-    const glm::dvec3 d = v.target - v.position;
+    const glm::dvec3 d = aim - v.position;
     const double ahead = std::max(glm::dot(d, v.forward), 0.5), right = -glm::dot(d, v.left);
     c.steer = std::clamp(2.0 * std::atan2(right, ahead), -1.0, 1.0);
   }
@@ -65,12 +66,13 @@ PlayerControls ScriptedDriver::step(const RoadScene& scene, double dt) {
   t_ += dt;
   in_phase_ += dt;
   RoadScene::DriverView v;
-  scene.driver_view(lookahead(0.0), 0.0, v);  // speed first, then the view at its look-ahead
+  scene.driver_view(v);
   const bool stopped = std::abs(v.speed) < kStoppedMps;
-  auto view = [&](double lateral) {
-    RoadScene::DriverView w;
-    scene.driver_view(lookahead(v.speed), lateral, w);
-    return w;
+  // Lane keeping towards the aim point `lateral` m to the lane's left, at the speed's look-ahead.
+  auto hold = [&](double lateral, double target_mps) {
+    glm::dvec3 aim{0.0};
+    (void)scene.lane_target(lookahead(v.speed), lateral, aim);  // off the lanes hold_speed does not steer
+    return hold_speed(v, aim, target_mps);
   };
   PlayerControls c;
   switch (phase_) {
@@ -79,13 +81,13 @@ PlayerControls ScriptedDriver::step(const RoadScene& scene, double dt) {
       if ((stopped && in_phase_ > 0.5) || in_phase_ > 15.0) next(Phase::launch);
       break;
     case Phase::launch:
-      c = hold_speed(view(0.0), 200.0);
+      c = hold(0.0, 200.0);
       c.throttle = 1.0;
       c.brake = 0.0;
       if (v.speed >= 80.0 * kKmh || in_phase_ > 30.0) next(Phase::cruise);
       break;
     case Phase::cruise:
-      c = hold_speed(view(0.0), 80.0 * kKmh);
+      c = hold(0.0, 80.0 * kKmh);
       if (in_phase_ > 5.0) {
         next(Phase::lane_change);
         side_ = v.lanes_left > 0 ? 1.0 : -1.0;
@@ -109,7 +111,7 @@ PlayerControls ScriptedDriver::step(const RoadScene& scene, double dt) {
         changed_ = false;
       }
       const double aim = !changed_ ? side_ * std::min(kLaneWidthM, kLaneWidthM * in_phase_ / 2.0) : 0.0;
-      c = hold_speed(view(aim), 80.0 * kKmh);
+      c = hold(aim, 80.0 * kKmh);
       if ((returning_ && changed_) || in_phase_ > 25.0) {
         returning_ = false;
         next(Phase::full_brake);
@@ -118,17 +120,15 @@ PlayerControls ScriptedDriver::step(const RoadScene& scene, double dt) {
     }
     case Phase::full_brake:
       c.brake = 1.0;
-      c.steer = hold_speed(view(0.0), 0.0).steer;
+      c.steer = hold(0.0, 0.0).steer;
       if (stopped && in_phase_ > 0.5) {
         next(Phase::rear_end);
         handovers_at_start_ = scene.handovers();
       }
       break;
     case Phase::rear_end: {
-      const RoadScene::DriverView w = view(0.0);
       // 30 km/h faster than the car ahead once it is in sight; 50 km/h while looking for one.
-      const double target = w.leader_gap < 300.0 ? w.leader_speed + 30.0 * kKmh : 50.0 * kKmh;
-      c = hold_speed(w, target);
+      c = hold(0.0, v.leader_gap < 300.0 ? v.leader_speed + 30.0 * kKmh : 50.0 * kKmh);
       if (scene.handovers() > handovers_at_start_) {
         rear_ended_ = true;
         next(Phase::pressed);
@@ -164,7 +164,7 @@ PlayerControls ScriptedDriver::step(const RoadScene& scene, double dt) {
       if (in_phase_ > 30.0) next(Phase::drive);
       break;
     case Phase::drive:
-      c = hold_speed(view(0.0), 60.0 * kKmh);
+      c = hold(0.0, 60.0 * kKmh);
       break;
   }
   return c;

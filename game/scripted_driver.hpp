@@ -13,7 +13,7 @@
 //   reverse      "down" at a standstill selects reverse: 4 s of reverse at half throttle, then brake
 //   drive        60 km/h in lane for the rest of the drive
 // Steering follows the lane by pure pursuit (Coulter 1992): the point of the lane centre a speed-
-// dependent distance ahead (RoadScene::driver_view), steered towards with a gain on its bearing. Speed is
+// dependent distance ahead (RoadScene::lane_target), steered towards with a gain on its bearing. Speed is
 // held with a proportional throttle and brake. Deterministic: the same scene and seed give the same drive.
 #pragma once
 
@@ -38,8 +38,8 @@ class ScriptedDriver {
 
  private:
   void next(Phase p);
-  // Lane keeping towards v.target and a proportional hold of `target_mps`.
-  PlayerControls hold_speed(const RoadScene::DriverView& v, double target_mps) const;
+  // Lane keeping towards `aim` (world, m) and a proportional hold of `target_mps`.
+  PlayerControls hold_speed(const RoadScene::DriverView& v, const glm::dvec3& aim, double target_mps) const;
 
   Phase phase_ = Phase::brake;
   double t_ = 0.0;        // s since the start

@@ -66,7 +66,7 @@ std::array<double, kSsimWindow> gaussian_kernel() {
 
 }  // namespace
 
-double ssim(std::span<const float> x, std::span<const float> y, int width, int height) {
+double ssim(std::span<const float> x, std::span<const float> y, int width, int height, SsimScratch& scratch) {
   CW_ASSERT(x.size() == y.size(), "images of different sizes");
   if (width < kSsimWindow || height < kSsimWindow || width <= 0 || height <= 0 ||
       x.size() < static_cast<std::size_t>(width) * static_cast<std::size_t>(height) || y.size() < x.size())
@@ -74,13 +74,20 @@ double ssim(std::span<const float> x, std::span<const float> y, int width, int h
   static const std::array<double, kSsimWindow> g = gaussian_kernel();
   const auto w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
   const std::size_t ow = w - kSsimWindow + 1, oh = h - kSsimWindow + 1;  // the valid region
-  // Horizontal pass: for every row, the windowed sums of x, y, x², y² and xy at each valid column.
+  // The horizontal pass gives, for a row, the windowed sums of x, y, x², y² and xy at each valid column;
+  // the vertical pass of output row r reads rows r .. r + 10. Only those 11 rows are kept, in a ring
+  // (row i in slot i mod 11): 5 · 11 · ow doubles instead of 5 · h · ow.
   constexpr int kMaps = 5;
-  std::vector<double> rows(kMaps * h * ow);
-  for (std::size_t r = 0; r < h; ++r) {
-    const float* xr = &x[r * w];
-    const float* yr = &y[r * w];
-    double* out = &rows[r * ow * kMaps];
+  constexpr auto kRing = static_cast<std::size_t>(kSsimWindow);
+  scratch.rows.resize(kMaps * kRing * ow);
+  double* const rows = scratch.rows.data();
+  const double c1 = (kSsimK1 * kSsimRange) * (kSsimK1 * kSsimRange);
+  const double c2 = (kSsimK2 * kSsimRange) * (kSsimK2 * kSsimRange);
+  double total = 0.0;
+  for (std::size_t i = 0; i < h; ++i) {
+    const float* xr = &x[i * w];
+    const float* yr = &y[i * w];
+    double* out = &rows[(i % kRing) * ow * kMaps];
     for (std::size_t c = 0; c < ow; ++c) {
       double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
       for (int k = 0; k < kSsimWindow; ++k) {
@@ -99,17 +106,15 @@ double ssim(std::span<const float> x, std::span<const float> y, int width, int h
       o[3] = syy;
       o[4] = sxy;
     }
-  }
-  // Vertical pass and the index: SSIM = (2 μx μy + C1)(2 σxy + C2) / ((μx² + μy² + C1)(σx² + σy² + C2)).
-  const double c1 = (kSsimK1 * kSsimRange) * (kSsimK1 * kSsimRange);
-  const double c2 = (kSsimK2 * kSsimRange) * (kSsimK2 * kSsimRange);
-  double total = 0.0;
-  for (std::size_t r = 0; r < oh; ++r) {
+    if (i + 1 < kRing) continue;
+    // Vertical pass of output row r = i − 10 and the index:
+    // SSIM = (2 μx μy + C1)(2 σxy + C2) / ((μx² + μy² + C1)(σx² + σy² + C2)).
+    const std::size_t r = i + 1 - kRing;
     for (std::size_t c = 0; c < ow; ++c) {
       double m[kMaps] = {0, 0, 0, 0, 0};
       for (int k = 0; k < kSsimWindow; ++k) {
         const double gk = g[static_cast<std::size_t>(k)];
-        const double* v = &rows[((r + static_cast<std::size_t>(k)) * ow + c) * kMaps];
+        const double* v = &rows[(((r + static_cast<std::size_t>(k)) % kRing) * ow + c) * kMaps];
         for (int j = 0; j < kMaps; ++j) m[j] += gk * v[j];
       }
       const double mx = m[0], my = m[1];
@@ -120,15 +125,25 @@ double ssim(std::span<const float> x, std::span<const float> y, int width, int h
   return total / static_cast<double>(ow * oh);
 }
 
-double ssim_rgba(std::span<const std::uint8_t> a, std::span<const std::uint8_t> b, int width, int height) {
+double ssim(std::span<const float> x, std::span<const float> y, int width, int height) {
+  SsimScratch scratch;
+  return ssim(x, y, width, height, scratch);
+}
+
+double ssim_rgba(std::span<const std::uint8_t> a, std::span<const std::uint8_t> b, int width, int height,
+                 SsimScratch& scratch) {
   CW_ASSERT(a.size() == b.size(), "images of different sizes");
   if (a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size()) == 0 && width >= kSsimWindow &&
       height >= kSsimWindow)
     return 1.0;  // identical: every window's index is exactly 1
-  std::vector<float> x, y;
-  luminance(a, x);
-  luminance(b, y);
-  return ssim(x, y, width, height);
+  luminance(a, scratch.x);
+  luminance(b, scratch.y);
+  return ssim(scratch.x, scratch.y, width, height, scratch);
+}
+
+double ssim_rgba(std::span<const std::uint8_t> a, std::span<const std::uint8_t> b, int width, int height) {
+  SsimScratch scratch;
+  return ssim_rgba(a, b, width, height, scratch);
 }
 
 }  // namespace cw::visibility

@@ -41,11 +41,21 @@ double mean_abs_colour_error(std::span<const std::uint8_t> a, std::span<const st
 // BT.601 luminance of an RGBA8 image into `out` (one float a pixel, in levels).
 void luminance(std::span<const std::uint8_t> rgba, std::vector<float>& out);
 
+// Working memory of ssim() and ssim_rgba(): pass the same one every frame and they allocate nothing
+// once it has grown to the image size.
+struct SsimScratch {
+  std::vector<float> x, y;    // luminance of the two images (ssim_rgba)
+  std::vector<double> rows;   // the horizontal pass's last 11 rows
+};
+
 // Mean SSIM of two width × height luminance images (levels). Images smaller than the window in either
 // direction have no valid window: the result is then NaN.
+double ssim(std::span<const float> x, std::span<const float> y, int width, int height, SsimScratch& scratch);
 double ssim(std::span<const float> x, std::span<const float> y, int width, int height);
 
 // Mean SSIM on the luminance of two RGBA8 images. Bit-identical images give exactly 1 without filtering.
+double ssim_rgba(std::span<const std::uint8_t> a, std::span<const std::uint8_t> b, int width, int height,
+                 SsimScratch& scratch);
 double ssim_rgba(std::span<const std::uint8_t> a, std::span<const std::uint8_t> b, int width, int height);
 
 }  // namespace cw::visibility

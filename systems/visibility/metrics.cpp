@@ -95,7 +95,7 @@ bool GroundTruth::measure(ecs::World& world, const render::CameraView& view,
     m.pixel_error = static_cast<double>(count_pixel_differences(frame_rgba, ref_rgba_, pixel_tolerance)) /
                     static_cast<double>(pixels);
     m.colour_mae = mean_abs_colour_error(frame_rgba, ref_rgba_);
-    m.ssim = ssim_rgba(frame_rgba, ref_rgba_, width_, height_);
+    m.ssim = ssim_rgba(frame_rgba, ref_rgba_, width_, height_, ssim_scratch_);
   } else {
     m.pixel_error = 0.0;
     m.colour_mae = 0.0;

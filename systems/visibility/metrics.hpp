@@ -29,6 +29,7 @@
 #include "gfx/device.hpp"
 #include "gfx/query_pool.hpp"
 #include "render/renderer.hpp"
+#include "visibility/image_error.hpp"
 
 namespace cw::ecs {
 class World;
@@ -107,6 +108,7 @@ class GroundTruth {
   bool have_reference_lighting_ = false;
   std::vector<std::uint32_t> counts_, alg_ids_, ref_ids_, ref_counts_;
   std::vector<std::uint8_t> ref_rgba_, saved_;
+  SsimScratch ssim_scratch_;
 };
 
 // GPU time of whole frames through GL_TIME_ELAPSED, read without blocking: begin() and end() bracket a

@@ -130,7 +130,7 @@ TEST_F(Driving, the_player_starts_in_a_fitting_gear_with_room_to_the_car_ahead) 
     ASSERT_NE(s, nullptr);
     s->frame(static_cast<std::int64_t>(kStep * 1e9));
     game::RoadScene::DriverView v;
-    ASSERT_TRUE(s->driver_view(10.0, 0.0, v)) << name;
+    ASSERT_TRUE(s->driver_view(v)) << name;
     const physics::RigidCar& car = s->world().get<physics::RigidCar>(s->player_car());
     const physics::GearboxParams& g = car.model->params.gearbox;
     EXPECT_GE(v.gear, 1) << name;
