@@ -12,6 +12,8 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <unordered_map>
 
+#include "math/to_int.hpp"
+
 namespace cw::assets {
 namespace {
 
@@ -237,7 +239,7 @@ SurfaceDistance::SurfaceDistance(const MeshData& to) {
   const double largest = std::max({size.x, size.y, size.z, 1e-9});
   cell_ = std::max({extent_sum / static_cast<double>(nt), largest / 128.0, 1e-9});
   origin_ = lo;
-  for (int a = 0; a < 3; ++a) n_[a] = std::max(1, static_cast<int>(std::ceil(size[a] / cell_)));
+  for (int a = 0; a < 3; ++a) n_[a] = math::ceil_to_int(size[a] / cell_, 1, 1 << 20);
   const std::size_t cells =
       static_cast<std::size_t>(n_[0]) * static_cast<std::size_t>(n_[1]) * static_cast<std::size_t>(n_[2]);
   // Two passes (count, then fill) into one array, counting-sort style.
@@ -267,7 +269,7 @@ SurfaceDistance::SurfaceDistance(const MeshData& to) {
 }
 
 int SurfaceDistance::cell_coord(double x, int axis) const {
-  return std::clamp(static_cast<int>(std::floor((x - origin_[axis]) / cell_)), 0, n_[axis] - 1);
+  return math::floor_to_int((x - origin_[axis]) / cell_, 0, n_[axis] - 1);
 }
 
 double SurfaceDistance::distance(const glm::dvec3& p) const {

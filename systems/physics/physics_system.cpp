@@ -6,12 +6,13 @@
 #include <stdexcept>
 
 #include "ecs/world.hpp"
+#include "math/to_int.hpp"
 
 namespace cw::physics {
 
 int substeps_for(std::span<const CarRef> cars, const PhysicsSettings& settings, bool collisions, double dt) {
   if (!(dt > 0)) return 0;
-  int n = static_cast<int>(std::ceil(dt / settings.max_substep - 1e-9));
+  int n = math::ceil_to_int(dt / settings.max_substep - 1e-9, 1, 4096);
   if (collisions) {
     double fastest = 0, thinnest = 1e300;
     for (const CarRef& c : cars) {
@@ -19,7 +20,7 @@ int substeps_for(std::span<const CarRef> cars, const PhysicsSettings& settings, 
       const glm::dvec3 d = c.car->model->params.dimensions;
       thinnest = std::min(thinnest, 0.5 * std::min(d.x, d.z));
     }
-    if (fastest > 0) n = std::max(n, static_cast<int>(std::ceil(2 * fastest * dt / (0.25 * thinnest))));
+    if (fastest > 0) n = std::max(n, math::ceil_to_int(2 * fastest * dt / (0.25 * thinnest), 1, 4096));
   }
   return std::clamp(n, 1, 4096);
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "math/to_int.hpp"
 #include "road/fresnel.hpp"
 
 namespace cw::road {
@@ -118,6 +119,27 @@ const char* to_string(GeometryKind kind) {
   return "?";
 }
 
+namespace {
+
+// Panels for the explicit-heading integral over [0, ds]: at most 0.25 rad of turn and 200 m each. The
+// parser bounds a geometry's turn (xodr.cpp, kMaxTurn) and length, so the cap is never reached by a file
+// it accepts; it only keeps the count defined for any input.
+int spiral_panels(double k0, double c, double ds) {
+  const double turn = std::abs(k0) * ds + std::abs(0.5 * c * ds * ds);
+  return math::ceil_to_int(std::max(turn / 0.25, ds / 200.0), 1, 100000);
+}
+
+// ∫ (cos θ, sin θ) dq over [lo, hi] with θ(q) = hdg + k0·q + c·q²/2, in `panels` 5-point Gauss panels.
+void far_integral(double hdg, double k0, double c, double lo, double hi, int panels, double& sx, double& sy) {
+  for (int i = 0; i < panels; ++i) {
+    const double a = lo + (hi - lo) * i / panels, b = lo + (hi - lo) * (i + 1) / panels;
+    sx += gauss5([&](double q) { return std::cos(hdg + k0 * q + 0.5 * c * q * q); }, a, b);
+    sy += gauss5([&](double q) { return std::sin(hdg + k0 * q + 0.5 * c * q * q); }, a, b);
+  }
+}
+
+}  // namespace
+
 RefPoint eval_spiral(double x, double y, double hdg, double k0, double k1, double length, double ds) {
   const double c = length > 0 ? (k1 - k0) / length : 0.0;  // curvature rate (1/m²)
   const double hdg_end = hdg + k0 * ds + 0.5 * c * ds * ds;
@@ -137,14 +159,8 @@ RefPoint eval_spiral(double x, double y, double hdg, double k0, double k1, doubl
   if (std::max(std::abs(u0), std::abs(u1)) > 100.0) {
     // Far from the curvature zero the Fresnel differences cancel (error ≈ ε·|σ0|): integrate the explicit
     // heading instead, in panels of at most 0.25 rad of turn.
-    const double turn = std::abs(k0) * ds + std::abs(0.5 * c * ds * ds);
-    const int panels = std::clamp(static_cast<int>(std::ceil(std::max(turn / 0.25, ds / 200.0))), 1, 100000);
     double sx = 0, sy = 0;
-    for (int i = 0; i < panels; ++i) {
-      const double lo = ds * i / panels, hi = ds * (i + 1) / panels;
-      sx += gauss5([&](double q) { return std::cos(hdg + k0 * q + 0.5 * c * q * q); }, lo, hi);
-      sy += gauss5([&](double q) { return std::sin(hdg + k0 * q + 0.5 * c * q * q); }, lo, hi);
-    }
+    far_integral(hdg, k0, c, 0.0, ds, spiral_panels(k0, c, ds), sx, sy);
     return {x + sx, y + sy, hdg_end, k};
   }
   const double theta_star = hdg - k0 * k0 / (2.0 * c);
@@ -175,10 +191,25 @@ void Geometry::prepare() {
     sp_f0s = f0.s;
     spiral_ready = std::isfinite(sp_u0) && std::isfinite(sp_a);
   }
+  sp_panel = 0;
+  sp_far_x.clear();
+  sp_far_y.clear();
+  if (spiral_ready && std::max(std::abs(sp_u0), std::abs((sp_sigma0 + length) / sp_a)) > 100.0) {
+    const int panels = spiral_panels(k0, sp_c, length);
+    sp_panel = length / panels;
+    sp_far_x.assign(1, 0.0);
+    sp_far_y.assign(1, 0.0);
+    for (int i = 0; i < panels; ++i) {
+      double sx = sp_far_x.back(), sy = sp_far_y.back();
+      far_integral(hdg, k0, sp_c, sp_panel * i, sp_panel * (i + 1), 1, sx, sy);
+      sp_far_x.push_back(sx);
+      sp_far_y.push_back(sy);
+    }
+  }
   table_p.clear();
   table_len.clear();
   if (kind != GeometryKind::poly3 && kind != GeometryKind::param_poly3) return;
-  const int panels = std::clamp(static_cast<int>(std::ceil(length / 4.0)), 16, 4096);
+  const int panels = math::ceil_to_int(length / 4.0, 16, 4096);
   if (kind == GeometryKind::param_poly3) {
     build_table(*this, normalized ? 1.0 : length, panels);
     return;
@@ -207,6 +238,14 @@ RefPoint Geometry::eval(double ds) const {
           return {x + sp_a * (sp_ct * dc - sp_sign * sp_st * dsn),
                   y + sp_a * (sp_st * dc + sp_sign * sp_ct * dsn), hdg + k0 * ds + 0.5 * sp_c * ds * ds,
                   k0 + sp_c * ds};
+        }
+        if (sp_panel > 0 && !(std::abs(sp_c) * ds * ds * ds < 1e-12)) {
+          // The explicit-heading branch: the tabulated prefix plus the part of one panel up to ds.
+          const int last = static_cast<int>(sp_far_x.size()) - 1;
+          const int i = math::floor_to_int(ds / sp_panel, 0, last);
+          double sx = sp_far_x[static_cast<std::size_t>(i)], sy = sp_far_y[static_cast<std::size_t>(i)];
+          if (i < last) far_integral(hdg, k0, sp_c, sp_panel * i, ds, 1, sx, sy);
+          return {x + sx, y + sy, hdg + k0 * ds + 0.5 * sp_c * ds * ds, k0 + sp_c * ds};
         }
       }
       return eval_spiral(x, y, hdg, k0, k1, length, ds);

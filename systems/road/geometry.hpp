@@ -44,13 +44,19 @@ struct Geometry {
   std::vector<double> table_p, table_len;
   // Filled by prepare(), what eval() needs that does not depend on ds: the start direction, and for a
   // spiral with a nonzero curvature rate eval_spiral's constants (c, σ0, a, u0, the sign of c, cos and
-  // sin of θ* and the start Fresnel integrals), so eval() gives eval_spiral's result bit for bit.
+  // sin of θ* and the start Fresnel integrals), so eval() gives eval_spiral's result bit for bit wherever
+  // the Fresnel form is used.
   // A Geometry that was never prepared computes them on every call.
   bool prepared = false;
   double cos_hdg = 1, sin_hdg = 0;
   bool spiral_ready = false;
   double sp_c = 0, sp_sigma0 = 0, sp_a = 0, sp_u0 = 0, sp_sign = 1, sp_ct = 1, sp_st = 0, sp_f0c = 0,
          sp_f0s = 0;
+  // A spiral whose Fresnel arguments exceed the cancellation limit somewhere (eval_spiral's explicit
+  // heading branch): the position integrals at the ends of equal panels of sp_panel m, each turning at
+  // most 0.25 rad, so eval() integrates one partial panel instead of the whole prefix.
+  double sp_panel = 0;
+  std::vector<double> sp_far_x, sp_far_y;
 
   // Must be called once after the fields above are set (the parser and the generator do).
   void prepare();

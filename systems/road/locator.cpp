@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "math/to_int.hpp"
 #include "road/query.hpp"
 
 namespace cw::road {
@@ -25,6 +26,24 @@ constexpr double kMaxEntries = 1.6e7;
 // Largest number of grid cells (memory bound: 4 bytes each plus the chord lists).
 constexpr double kMaxCells = 4e6;
 
+// Most chords for a whole network: 2^20 (about 150 MB with their boxes) samples 2,000 km of road every 2 m.
+// A network with more samples gets proportionally longer chords: Newton still refines from them, only its
+// start is rougher.
+constexpr double kMaxChords = 1 << 20;
+
+// Chord length on geometry `g` for a nominal `sample_step`: short enough on curves that the sagitta
+// (L²κ/8) stays below 5 cm, so the nearest chord starts Newton in the right basin.
+double chord_step(const Geometry& g, double sample_step) {
+  double step = sample_step;
+  const double k = std::max(std::abs(g.k0), std::abs(g.k1));
+  if (g.kind == GeometryKind::arc || g.kind == GeometryKind::spiral) {
+    if (k > 0) step = std::min(step, std::sqrt(8 * 0.05 / k));
+  } else if (g.kind != GeometryKind::line) {
+    step = std::min(step, 1.0);
+  }
+  return step;
+}
+
 }  // namespace
 
 RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double margin)
@@ -34,20 +53,17 @@ RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double marg
     double x0, y0, x1, y1;
   };
   std::vector<Box> boxes;
+  double samples = 0;
+  for (const Road& r : net.roads) {
+    for (const Geometry& g : r.geometry) samples += std::max(1.0, std::ceil(g.length / chord_step(g, sample_step)));
+  }
+  // Above kMaxChords every geometry's chord count shrinks by the same factor (and stays at least 1).
+  const double thin = samples > kMaxChords ? kMaxChords / samples : 1.0;
   double bx0 = std::numeric_limits<double>::max(), by0 = bx0, bx1 = -bx0, by1 = -bx0;
   for (std::size_t ri = 0; ri < net.roads.size(); ++ri) {
     const Road& r = net.roads[ri];
     for (const Geometry& g : r.geometry) {
-      // Chords short enough on curves that the sagitta (L²κ/8) stays below 5 cm, so the nearest chord
-      // starts Newton in the right basin.
-      double step = sample_step;
-      const double k = std::max(std::abs(g.k0), std::abs(g.k1));
-      if (g.kind == GeometryKind::arc || g.kind == GeometryKind::spiral) {
-        if (k > 0) step = std::min(step, std::sqrt(8 * 0.05 / k));
-      } else if (g.kind != GeometryKind::line) {
-        step = std::min(step, 1.0);
-      }
-      const int n = std::clamp(static_cast<int>(std::ceil(g.length / step)), 1, 1 << 22);
+      const int n = math::floor_to_int(std::ceil(g.length / chord_step(g, sample_step)) * thin, 1, 1 << 22);
       RefPoint prev = g.eval(0);
       double prev_reach = reach_at(r, g.s);
       for (int i = 1; i <= n; ++i) {
@@ -92,24 +108,27 @@ RoadLocator::RoadLocator(const RoadNetwork& net, double sample_step, double marg
   double side = 0;
   for (const Box& b : boxes) side += 0.5 * ((b.x1 - b.x0) + (b.y1 - b.y0));
   cell_ = std::max({cell_, side / static_cast<double>(boxes.size()) / 3.0, std::sqrt(area / kMaxCells)});
+  // Ends: once the cell is wider than every box each box counts 4, which the bound always admits.
+  const double max_entries = std::max(kMaxEntries, 4.0 * static_cast<double>(boxes.size()));
   for (;;) {
     double entries = 0;
     for (const Box& b : boxes)
       entries += (std::floor((b.x1 - b.x0) / cell_) + 2) * (std::floor((b.y1 - b.y0) / cell_) + 2);
-    if (entries <= kMaxEntries) break;
+    if (entries <= max_entries) break;
     cell_ *= 2;
   }
   min_x_ = bx0;
   min_y_ = by0;
-  nx_ = std::max(1, static_cast<int>(std::ceil((bx1 - bx0) / cell_)));
-  ny_ = std::max(1, static_cast<int>(std::ceil((by1 - by0) / cell_)));
+  // At most kMaxCells cells in all (the cell side is at least √(area / kMaxCells)).
+  nx_ = math::ceil_to_int((bx1 - bx0) / cell_, 1, 1 << 30);
+  ny_ = math::ceil_to_int((by1 - by0) / cell_, 1, 1 << 30);
   const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   std::vector<std::uint32_t> counts(cells + 1, 0);
   auto cell_range = [&](const Box& b, int& i0, int& j0, int& i1, int& j1) {
-    i0 = std::clamp(static_cast<int>((b.x0 - min_x_) / cell_), 0, nx_ - 1);
-    i1 = std::clamp(static_cast<int>((b.x1 - min_x_) / cell_), 0, nx_ - 1);
-    j0 = std::clamp(static_cast<int>((b.y0 - min_y_) / cell_), 0, ny_ - 1);
-    j1 = std::clamp(static_cast<int>((b.y1 - min_y_) / cell_), 0, ny_ - 1);
+    i0 = math::clamp_to_int((b.x0 - min_x_) / cell_, 0, nx_ - 1);
+    i1 = math::clamp_to_int((b.x1 - min_x_) / cell_, 0, nx_ - 1);
+    j0 = math::clamp_to_int((b.y0 - min_y_) / cell_, 0, ny_ - 1);
+    j1 = math::clamp_to_int((b.y1 - min_y_) / cell_, 0, ny_ - 1);
   };
   for (const Box& b : boxes) {
     int i0, j0, i1, j1;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "math/to_int.hpp"
+
 namespace cw::road {
 
 const Cubic* CubicProfile::at(double s) const {
@@ -133,7 +135,7 @@ std::vector<glm::dvec3> lane_centre(const Road& road, std::size_t section, int i
   if (section >= road.sections.size() || !(step > 0)) return out;
   const LaneSection& sec = road.sections[section];
   const double s1 = std::min(sec.s1, road.length);
-  const int n = std::max(1, static_cast<int>(std::ceil((s1 - sec.s0) / step)));
+  const int n = math::ceil_to_int((s1 - sec.s0) / step, 1, 1 << 24);
   out.reserve(static_cast<std::size_t>(n) + 1);
   for (int i = 0; i <= n; ++i) {
     const double s = sec.s0 + (s1 - sec.s0) * i / n;

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "road/locator.hpp"
+#include "math/to_int.hpp"
 #include "road/query.hpp"
 
 namespace cw::road {
@@ -72,7 +73,7 @@ Heightfield build_heightfield(const RoadNetwork& net, const TerrainOptions& o) {
   std::vector<Sample> samples;
   double bx0 = std::numeric_limits<double>::max(), by0 = bx0, bx1 = -bx0, by1 = -bx0;
   for (const Road& r : net.roads) {
-    const int n = std::clamp(static_cast<int>(std::ceil(r.length / 25.0)), 1, 100000);
+    const int n = math::ceil_to_int(r.length / 25.0, 1, 100000);
     for (int i = 0; i <= n; ++i) {
       const double s = r.length * i / n;
       const RefPoint p = reference_at(r, s);
@@ -95,15 +96,15 @@ Heightfield build_heightfield(const RoadNetwork& net, const TerrainOptions& o) {
   hf.spacing = spacing;
   hf.x0 = bx0;
   hf.y0 = by0;
-  hf.nx = static_cast<int>(std::ceil((bx1 - bx0) / spacing)) + 1;
-  hf.ny = static_cast<int>(std::ceil((by1 - by0) / spacing)) + 1;
+  hf.nx = math::ceil_to_int((bx1 - bx0) / spacing, 0, 1 << 24) + 1;
+  hf.ny = math::ceil_to_int((by1 - by0) / spacing, 0, 1 << 24) + 1;
   hf.height.assign(static_cast<std::size_t>(hf.nx) * static_cast<std::size_t>(hf.ny), 0.0f);
 
   // The base level on a coarse grid (64 m), by inverse-distance weighting (power 2) of the road samples.
   // At most ~20,000 coarse points, which bounds the weighting work (points × 4,000 samples).
   const double coarse = std::max({64.0, spacing, std::sqrt(area / 2e4)});
-  const int cx = static_cast<int>(std::ceil((bx1 - bx0) / coarse)) + 1;
-  const int cy = static_cast<int>(std::ceil((by1 - by0) / coarse)) + 1;
+  const int cx = math::ceil_to_int((bx1 - bx0) / coarse, 0, 1 << 24) + 1;
+  const int cy = math::ceil_to_int((by1 - by0) / coarse, 0, 1 << 24) + 1;
   std::vector<double> base(static_cast<std::size_t>(cx) * static_cast<std::size_t>(cy));
   const std::size_t stride = std::max<std::size_t>(1, samples.size() / 4000);  // bounds the work
   for (int j = 0; j < cy; ++j) {
@@ -308,7 +309,7 @@ assets::MeshData level_mesh(const Heightfield& f, const TerrainOptions& o, const
 void terrain_tiles(const Heightfield& f, const TerrainOptions& o, double tile_size, int levels,
                    std::vector<Tile>& out) {
   if (f.nx < 2 || f.ny < 2 || !(tile_size > 0)) return;
-  const int cells = std::max(1, static_cast<int>(std::lround(tile_size / f.spacing)));
+  const int cells = math::clamp_to_int(std::round(tile_size / f.spacing), 1, 1 << 24);
   const int bx = (f.nx - 2) / cells + 1, by = (f.ny - 2) / cells + 1;  // blocks along i and j
   auto block = [&](int p, int q) {
     return Block{p * cells, std::min((p + 1) * cells, f.nx - 1), q * cells,
@@ -325,8 +326,8 @@ void terrain_tiles(const Heightfield& f, const TerrainOptions& o, double tile_si
       tile.kind = TileKind::terrain;
       const glm::dvec3 lo = grid_position(f, b.i0, b.j0), hi = grid_position(f, b.i1, b.j1);
       tile.origin = {0.5 * (lo.x + hi.x), 0.0, 0.5 * (lo.z + hi.z)};
-      tile.ix = static_cast<int>(std::floor(tile.origin.x / tile_size));
-      tile.iz = static_cast<int>(std::floor(tile.origin.z / tile_size));
+      tile.ix = math::floor_to_int(tile.origin.x / tile_size, -(1 << 30), 1 << 30);
+      tile.iz = math::floor_to_int(tile.origin.z / tile_size, -(1 << 30), 1 << 30);
       const bool skirt[4] = {p > 0, p + 1 < bx, q > 0, q + 1 < by};
       for (std::size_t l = 0; l < d.size(); ++l) {
         assets::MeshData m = level_mesh(f, o, b, 1 << l, tile.origin, skirt, tile.bounds);

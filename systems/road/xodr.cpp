@@ -21,6 +21,11 @@ namespace {
 constexpr double kMaxMagnitude = 1e9;
 // Longest road or geometry accepted (m): 1000 km, which bounds the samples that meshing and projection take.
 constexpr double kMaxLength = 1e6;
+// Sharpest curvature accepted for an arc or spiral (1/m): a radius of 0.1 m, far tighter than any road.
+constexpr double kMaxCurvature = 10.0;
+// Most a single arc or spiral may turn (rad, about 160 full circles). Evaluating a spiral far from its
+// curvature zero integrates its heading in panels of a quarter radian, so this bounds that work.
+constexpr double kMaxTurn = 1000.0;
 
 // Numbers in messages: "%g" for values as written, "%.6f" for coordinates, "%.3g" for small gaps.
 std::string fmt_g(double v) {
@@ -207,6 +212,22 @@ class Parser {
       }
     } else {
       return fail(shape, el, "unknown geometry type <" + kind + ">");
+    }
+    if (g.kind == GeometryKind::arc || g.kind == GeometryKind::spiral) {
+      for (const double k : {g.k0, g.k1}) {
+        if (std::abs(k) > kMaxCurvature)
+          return fail(shape, sel,
+                      "curvature " + fmt_g(k) + " 1/m is beyond ±10 1/m (a radius under 0.1 m)");
+      }
+      // A spiral's curvature is linear in s, so its turn is the integral of |k0 + (k1 − k0)s/L|.
+      const double a = std::abs(g.k0), b = std::abs(g.k1);
+      const double turn = g.kind == GeometryKind::arc || (g.k0 >= 0) == (g.k1 >= 0)
+                              ? 0.5 * (a + (g.kind == GeometryKind::arc ? a : b)) * g.length
+                              : 0.5 * (a * a + b * b) / (a + b) * g.length;
+      if (turn > kMaxTurn)
+        return fail(shape, sel,
+                    "turns " + fmt_g(turn) + " rad over its " + fmt_g(g.length) +
+                        " m; at most 1000 rad (about 160 circles) is accepted");
     }
     g.prepare();
     return true;

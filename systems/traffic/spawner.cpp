@@ -5,6 +5,7 @@
 #include <iterator>
 #include <span>
 
+#include "math/to_int.hpp"
 #include "road/query.hpp"
 #include "traffic/idm.hpp"
 
@@ -54,7 +55,7 @@ Spawner::Spawner(const TrafficSim& sim, const DensityOptions& options)
     const int node = static_cast<int>(n);
     if (!sim.is_driving(node)) continue;
     const double length = sim.lane_length(node);
-    const int count = std::max(1, static_cast<int>(std::ceil(length / options.sample_step)));
+    const int count = math::ceil_to_int(length / options.sample_step, 1, 1 << 24);
     for (int i = 0; i < count; ++i) {
       const double u = std::min(length, (i + 0.5) * length / count);
       const road::LanePosition p = sim.position_of(node, u);

@@ -127,6 +127,71 @@ TEST(BadInput, bad_numbers_links_and_lane_ids_are_refused) {
   EXPECT_TRUE(contains(error, "/nonexistent/road.xodr: cannot open")) << error;
 }
 
+// Curvature beyond ±10 1/m, or a geometry that turns more than 1000 rad, is refused by name; before the
+// bound a spiral such as this one, within every number's range, took hours to mesh.
+TEST(BadInput, extreme_curvature_and_turn_are_refused_naming_the_shape) {
+  std::string e = error_of(test::road_xml(100, test::geometry_xml(0, 0, 0, 0, 100, "<arc curvature=\"1e6\"/>")));
+  EXPECT_TRUE(contains(e, "<arc> of <geometry> 0 in <road> '1'")) << e;
+  EXPECT_TRUE(contains(e, "curvature 1e+06 1/m is beyond ±10 1/m")) << e;
+  e = error_of(test::road_xml(
+      1e6, test::geometry_xml(0, 0, 0, 0, 1e6, "<spiral curvStart=\"-1e9\" curvEnd=\"1e9\"/>")));
+  EXPECT_TRUE(contains(e, "<spiral> of <geometry> 0")) << e;
+  EXPECT_TRUE(contains(e, "curvature -1e+09 1/m")) << e;
+  // Within the curvature bound but turning 5e6 rad: k from 0 to 10 1/m over 1000 km.
+  e = error_of(
+      test::road_xml(1e6, test::geometry_xml(0, 0, 0, 0, 1e6, "<spiral curvStart=\"0\" curvEnd=\"10\"/>")));
+  EXPECT_TRUE(contains(e, "turns 5e+06 rad over its 1e+06 m; at most 1000 rad")) << e;
+  // Through zero the turn is L(a² + b²)/(2(a + b)): here 100·(100 + 1)/(2·11) ≈ 459 rad, which loads.
+  RoadNetwork net;
+  std::string error;
+  EXPECT_TRUE(parse_xodr(test::road_xml(100, test::geometry_xml(0, 0, 0, 0, 100,
+                                                                "<spiral curvStart=\"-10\" curvEnd=\"1\"/>")),
+                         "through_zero.xodr", net, error))
+      << error;
+}
+
+// The sharpest spiral the parser accepts, far from its curvature zero (the explicit-heading branch of
+// eval_spiral on every point): the network loads, projects and meshes in bounded time.
+TEST(BadInput, the_sharpest_accepted_spiral_loads_and_meshes) {
+  RoadNetwork net;
+  std::string error;
+  ASSERT_TRUE(parse_xodr(test::road_xml(99, test::geometry_xml(0, 0, 0, 0, 99,
+                                                               "<spiral curvStart=\"10\" curvEnd=\"9.9\"/>")),
+                         "sharp.xodr", net, error))
+      << error;
+  const Geometry& g = net.roads[0].geometry[0];
+  EXPECT_GT(g.sp_panel, 0.0);  // the tabulated branch is the one taken
+  const RoadLocator locator(net);
+  EXPECT_GE(locator.chord_count(), 495u);  // 99 m in the 0.2 m chords a 10 1/m curve needs (5 cm sagitta)
+  const RefPoint mid = reference_at(net.roads[0], 50);
+  RoadCoord c;
+  ASSERT_TRUE(locator.project(mid.x, mid.y, c));
+  EXPECT_NEAR(c.s, 50, 1e-6);
+}
+
+// Five 1000 km roads sample to 5 million chords (poly3 every metre), beyond the locator's 2^20: before
+// the bound its cell-size search never ended. The chords are thinned and a projection still finds s.
+TEST(BadInput, a_network_with_more_chords_than_the_cap_builds_its_locator) {
+  std::string doc = "<?xml version=\"1.0\"?>\n<OpenDRIVE>\n<header revMajor=\"1\" revMinor=\"6\"/>\n";
+  for (int r = 1; r <= 5; ++r) {
+    doc += "<road name=\"r\" id=\"" + std::to_string(r) + "\" junction=\"-1\" length=\"1000000\"><planView>" +
+           test::geometry_xml(0, 0, 100.0 * r, 0, 1e6, "<poly3 a=\"0\" b=\"0\" c=\"0\" d=\"0\"/>") +
+           "</planView>" + test::lanes_xml() + "</road>\n";
+  }
+  doc += "</OpenDRIVE>\n";
+  RoadNetwork net;
+  std::string error;
+  ASSERT_TRUE(parse_xodr(doc, "five_roads.xodr", net, error)) << error;
+  const RoadLocator locator(net);
+  EXPECT_LE(locator.chord_count(), std::size_t{1} << 20);
+  EXPECT_GE(locator.chord_count(), 5u * 200000u);
+  RoadCoord c;
+  ASSERT_TRUE(locator.project(654321.25, 301.0, c));
+  EXPECT_EQ(net.roads[static_cast<std::size_t>(c.road)].id, "3");
+  EXPECT_NEAR(c.s, 654321.25, 1e-6);
+  EXPECT_NEAR(c.t, 1.0, 1e-6);
+}
+
 // 240 mutations of a document with every geometry kind, profiles, links and a junction. Each must load
 // or fail with an error naming the file; loaded networks must survive queries, projection and meshing
 // (the sanitizer build checks memory safety).

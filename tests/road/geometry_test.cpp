@@ -135,6 +135,42 @@ TEST(Geometry, clothoid_points_match_reference_fresnel_integrals) {
   }
 }
 
+// Far from the curvature zero (|u| > 100) the prepared geometry reads a table of panel integrals instead
+// of integrating the whole prefix on every call. Reference: Simpson's rule on θ(σ) as above. Both the
+// table and eval_spiral stay within 1e-7 m of it, and agree with each other to 1e-9 m.
+TEST(Geometry, spirals_far_from_their_curvature_zero_match_the_reference_from_the_table) {
+  struct Case {
+    double k0, k1, length, hdg;
+  };
+  const Case cases[] = {{10.0, 9.9, 99.0, 0.0}, {-2.0, -2.03, 300.0, 1.0}, {0.01, 0.01005, 2e4, 0.2}};
+  for (const Case& c : cases) {
+    Geometry g;
+    g.kind = GeometryKind::spiral;
+    g.k0 = c.k0;
+    g.k1 = c.k1;
+    g.length = c.length;
+    g.hdg = c.hdg;
+    g.prepare();
+    ASSERT_GT(g.sp_panel, 0.0) << c.k0;
+    const double rate = (c.k1 - c.k0) / c.length;
+    auto theta = [&](double q) { return c.hdg + c.k0 * q + 0.5 * rate * q * q; };
+    for (int i = 0; i <= 12; ++i) {
+      const double s = c.length * i / 12.0 * (i % 2 ? 0.993 : 1.0);
+      const double turn = std::abs(c.k0) * s + std::abs(0.5 * rate * s * s);
+      const int n = 2 * (200 + static_cast<int>(turn * 400) + static_cast<int>(s));
+      const double x = simpson([&](double q) { return std::cos(theta(q)); }, 0.0, s, n);
+      const double y = simpson([&](double q) { return std::sin(theta(q)); }, 0.0, s, n);
+      const RefPoint p = g.eval(s), q = eval_spiral(0, 0, c.hdg, c.k0, c.k1, c.length, s);
+      EXPECT_NEAR(p.x, x, 1e-7) << "k0=" << c.k0 << " s=" << s;
+      EXPECT_NEAR(p.y, y, 1e-7) << "k0=" << c.k0 << " s=" << s;
+      EXPECT_NEAR(p.x, q.x, 1e-9) << "k0=" << c.k0 << " s=" << s;
+      EXPECT_NEAR(p.y, q.y, 1e-9) << "k0=" << c.k0 << " s=" << s;
+      EXPECT_EQ(p.hdg, q.hdg);
+      EXPECT_EQ(p.curvature, q.curvature);
+    }
+  }
+}
+
 // Reference: the chord sum of a fine polyline converges to the arc length, so with s as the true arc length
 // consecutive points 1 mm apart in s are 1 mm apart in space. Checked for poly3 and both paramPoly3 ranges.
 TEST(Geometry, poly3_and_param_poly3_use_true_arc_length) {
