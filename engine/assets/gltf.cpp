@@ -141,14 +141,20 @@ class Reader {
       return fail(what + ": buffer view " + std::to_string(a->bufferView) +
                   " has a stride smaller than one element");
     if (a->count == 0) return fail(what + ": " + name + " is empty");
-    // Everything in 64-bit sizes, so a huge count cannot wrap around the check.
+    // The count is bounded by the view before it is multiplied, so stride * (count - 1) cannot wrap
+    // even for a count near 2^64 (JSON allows any integer there).
+    if (a->byteOffset > view.byteLength || (a->count - 1) > (view.byteLength - a->byteOffset) / stride) {
+      return fail(what + ": " + name + " (" + std::to_string(a->count) +
+                  " elements) reads past the end of buffer view " + std::to_string(a->bufferView));
+    }
     const std::uint64_t start = static_cast<std::uint64_t>(view.byteOffset) + a->byteOffset;
     const std::uint64_t span = static_cast<std::uint64_t>(stride) * (a->count - 1) + element;
     if (a->byteOffset + span > view.byteLength) {
       return fail(what + ": " + name + " (" + std::to_string(a->count) +
                   " elements) reads past the end of buffer view " + std::to_string(a->bufferView));
     }
-    if (start + span > buffer.data.size() || view.byteOffset + view.byteLength > buffer.data.size()) {
+    const std::size_t size = buffer.data.size();
+    if (view.byteOffset > size || view.byteLength > size - view.byteOffset || start + span > size) {
       return fail(what + ": " + name + " reads past the end of buffer " + std::to_string(view.buffer) + " (" +
                   std::to_string(buffer.data.size()) + " bytes; is the .bin truncated?)");
     }
@@ -310,9 +316,7 @@ bool finite_matrix(const glm::mat4& m) {
   return true;
 }
 
-}  // namespace
-
-bool load_gltf(const std::string& path, const GltfOptions& options, Model& out, std::string& error) {
+bool load_gltf_unguarded(const std::string& path, const GltfOptions& options, Model& out, std::string& error) {
   out = Model{};
   const std::string file = std::filesystem::path(path).filename().string();
   std::error_code ec;
@@ -513,6 +517,20 @@ bool load_gltf(const std::string& path, const GltfOptions& options, Model& out, 
   for (int root : m.roots) m.bounds.grow(m.nodes[static_cast<std::size_t>(root)].bounds);
   out = std::move(m);
   return true;
+}
+
+}  // namespace
+
+bool load_gltf(const std::string& path, const GltfOptions& options, Model& out, std::string& error) {
+  // Sizes the checks above let through can still be too large to allocate (a huge image, a vast but
+  // consistent accessor); those become an error naming the file, never an escaped exception.
+  try {
+    return load_gltf_unguarded(path, options, out, error);
+  } catch (const std::exception& e) {
+    out = Model{};
+    error = path + ": cannot be loaded (" + e.what() + ")";
+    return false;
+  }
 }
 
 namespace {

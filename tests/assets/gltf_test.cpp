@@ -295,6 +295,30 @@ TEST(Gltf, out_of_range_accessor_is_an_error) {
   EXPECT_NE(e.find("mesh 0 'Quad' primitive 0"), std::string::npos) << e;
 }
 
+// 12-byte VEC3 floats: 12 * 2^62 is 3 * 2^64, which wraps to 0 in 64 bits, so a check that multiplies
+// before it compares would pass this count and the loader would then try to allocate 2^62 vertices.
+TEST(Gltf, accessor_count_whose_byte_size_wraps_64_bits_is_an_error) {
+  for (std::uint64_t count : {(std::uint64_t{1} << 62) + 1, std::numeric_limits<std::uint64_t>::max(),
+                              (std::uint64_t{1} << 63) / 3 + 1}) {
+    std::string bin;
+    json j = make_quad(bin, true);
+    j["accessors"][0]["count"] = count;
+    const std::string e = load_error(write_quad("accessor_wrap", true, &j));
+    EXPECT_NE(e.find("quad.gltf"), std::string::npos) << e;
+    EXPECT_NE(e.find("reads past the end of buffer view"), std::string::npos) << count << ": " << e;
+  }
+}
+
+// A view that claims to start past its buffer: offset + length would wrap if added.
+TEST(Gltf, buffer_view_beyond_its_buffer_is_an_error) {
+  std::string bin;
+  json j = make_quad(bin, true);
+  j["bufferViews"][0]["byteOffset"] = std::numeric_limits<std::uint64_t>::max() - 8;
+  const std::string e = load_error(write_quad("view_wrap", true, &j));
+  EXPECT_NE(e.find("quad.gltf"), std::string::npos) << e;
+  EXPECT_FALSE(e.empty());
+}
+
 TEST(Gltf, index_beyond_the_vertices_is_an_error) {
   std::string bin;
   json j = make_quad(bin, true);
