@@ -59,6 +59,63 @@ void detail::update_gear(const CarModel& m, CarState& s, const CarControls& in, 
   s.shift_timer = std::max(0.0, s.shift_timer - h);
 }
 
+namespace {
+
+// 1/m_eff for a force along unit `n` at `r` (body frame, from the centre of mass): 1/m + Σ (r×n)_a² / I_a.
+double inverse_mass_at(const CarModel& m, const glm::dvec3& r, const glm::dvec3& n) {
+  const glm::dvec3 rn = glm::cross(r, n);
+  return 1.0 / m.params.mass + rn.x * rn.x / m.inertia.x + rn.y * rn.y / m.inertia.y + rn.z * rn.z / m.inertia.z;
+}
+
+// Semi-implicit Euler on x'' = −(k/m) x − (c/m) x' with step h has the amplification matrix
+// [[1 − ch/m, −kh/m], [h(1 − ch/m), 1 − kh²/m]]: determinant 1 − ch/m, trace 2 − ch/m − kh²/m, so it is
+// stable iff (ωh)² + 2ch/m ≤ 4 with ω = √(k/m). Each spring of the car is checked on the mass it moves:
+// the body's effective mass at the wheel (so a tiny inertia counts), and the wheel's own inertia for its spin
+// against the tyre carcass. The accepted bound keeps a margin of 1 below the limit of 4. The nonlinear car
+// is somewhat more forgiving than this linear picture: the sedan without sub-steps is predicted unstable
+// from 1/185 s and measured chattering from 1/136 s (stress_test.cpp), so the check errs on the safe side.
+constexpr double kStabilityBound = 3.0;
+
+std::string stability_error(const CarModel& m, double h) {
+  const VehicleParams& p = m.params;
+  char buf[400];
+  std::string out;
+  auto check = [&](const std::string& field, const char* mode, double k, double c, double mass) {
+    const double wh = std::sqrt(k / mass) * h, ch = c * h / mass;
+    const double q = wh * wh + 2 * ch;
+    if (!out.empty() || q <= kStabilityBound) return;
+    std::snprintf(buf, sizeof buf,
+                  ": %s gives omega*h = %.3g and c*h/m = %.3g at the %.4g s sub-step (omega = sqrt(k/m), "
+                  "m = %.3g); the integrator is stable for (omega*h)^2 + 2*c*h/m <= 4 and Clearway accepts up "
+                  "to %g, got %.3g",
+                  mode, wh, ch, h, mass, kStabilityBound, q);
+    out = field + buf;
+  };
+  const glm::dvec3 up(0, 1, 0), forward(0, 0, 1), side(1, 0, 0);
+  for (std::size_t i = 0; i < p.wheels.size(); ++i) {
+    const WheelParams& w = p.wheels[i];
+    const std::string at = "wheels[" + std::to_string(i) + "]";
+    const glm::dvec3 mount = w.position - p.centre_of_mass;
+    const glm::dvec3 patch = mount - glm::dvec3(0, w.tyre.radius, 0);
+    const double body_up = 1.0 / inverse_mass_at(m, mount, up);
+    check(at + ".suspension.stiffness", "the spring on the body", w.suspension.stiffness, w.suspension.damping,
+          body_up);
+    check(at + ".suspension.bump_stop", "the bump stop on the body", w.suspension.stiffness + w.suspension.bump_stop,
+          w.suspension.damping, body_up);
+    check(at + ".tyre.carcass_lateral", "the lateral carcass on the body", w.tyre.carcass_lat,
+          w.tyre.carcass_damping, 1.0 / inverse_mass_at(m, patch, side));
+    check(at + ".tyre.carcass_longitudinal", "the longitudinal carcass on the body", w.tyre.carcass_lon,
+          w.tyre.carcass_damping, 1.0 / inverse_mass_at(m, patch, forward));
+    // Wheel spin: the carcass acts at the radius r, so on the spin it is a spring k r² on inertia I.
+    const double r2 = w.tyre.radius * w.tyre.radius;
+    check(at + ".tyre.inertia", "the wheel's spin against its carcass", w.tyre.carcass_lon * r2,
+          w.tyre.carcass_damping * r2, w.tyre.inertia);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std::string& error) {
   if (!validate(params, error)) return nullptr;
   auto m = std::make_shared<CarModel>();
@@ -97,6 +154,12 @@ std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std
   if (m->inertia.y <= 0) m->inertia.y = p.mass * (d.x * d.x + d.z * d.z) / 12.0;
   if (m->inertia.z <= 0) m->inertia.z = p.mass * (d.x * d.x + d.y * d.y) / 12.0;
   m->max_reach = glm::length(glm::abs(p.box_centre - p.centre_of_mass) + 0.5 * d);
+  if (m->inertia.x <= 0 || m->inertia.y <= 0 || m->inertia.z <= 0) {
+    error = "inertia: expected each axis above 0 kg*m^2 (or 0 for a box of the dimensions)";
+    return nullptr;
+  }
+  error = stability_error(*m, kDefaultMaxSubstep);
+  if (!error.empty()) return nullptr;
   return m;
 }
 

@@ -24,7 +24,13 @@
 
 namespace cw::physics {
 
-// Validates `params` and derives the model; null with `error` set when the params are invalid.
+// The longest sub-step (s) the physics takes by default. The stiffest shipped mode, the wheel spin against
+// the tyre carcass at ω_n ≈ 230 rad/s, has ω_n h ≈ 0.5 there.
+inline constexpr double kDefaultMaxSubstep = 1.0 / 480.0;
+
+// Validates `params` and derives the model; null with `error` set when the params are invalid, including
+// springs and dampers too stiff for the mass they move to be integrated stably at kDefaultMaxSubstep (the
+// error names the field, ω·h and the bound).
 std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std::string& error);
 
 // A car at rest with its model origin at `origin` (world, m), heading `yaw` (rad about +y; 0 faces +z),

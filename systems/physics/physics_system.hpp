@@ -26,7 +26,7 @@ class World;
 namespace cw::physics {
 
 struct PhysicsSettings {
-  double max_substep = 1.0 / 480.0;  // s: the stiffest mode needs ω_n h < 2 (car.hpp); 1/480 keeps it < 0.5
+  double max_substep = kDefaultMaxSubstep;  // s: the sub-step every vehicle was checked stable at (car.hpp)
   ContactSettings contacts;          // car–car and car–barrier contacts (collision.hpp)
   Integrator integrator = Integrator::semi_implicit_euler;  // rk4: the reference (4× the cost per sub-step)
 };

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "ecs/world.hpp"
 #include "test_car.hpp"
@@ -186,6 +187,71 @@ TEST(Stress, invalid_params_are_refused_with_the_field_named) {
   p.centre_of_mass.z = 5;  // in front of the front axle
   EXPECT_FALSE(build_car_model(p, error));
   EXPECT_NE(error.find("centre of mass"), std::string::npos) << error;
+}
+
+// The check of build_car_model (car.cpp): semi-implicit Euler is stable for (ωh)² + 2ch/m ≤ 4 on each
+// spring, with m the mass it moves. A tiny inertia makes the body's mass at the wheel tiny; a 1 kg car on
+// 1e8 N/m springs has ω = 20,000 rad/s. Both passed the old range checks and are refused by name now.
+TEST(Stress, springs_too_stiff_for_the_sub_step_are_refused_naming_the_stable_range) {
+  std::string error;
+  VehicleParams p = passenger_car();
+  p.inertia = glm::dvec3(1e-6);
+  EXPECT_FALSE(build_car_model(p, error));
+  EXPECT_NE(error.find("wheels[0].suspension.stiffness: the spring on the body gives omega*h = "), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("(omega*h)^2 + 2*c*h/m <= 4 and Clearway accepts up to 3"), std::string::npos) << error;
+  p = passenger_car();
+  p.mass = 1;
+  p.inertia = glm::dvec3(0.0);  // a box of the dimensions
+  for (WheelParams& w : p.wheels) w.suspension.stiffness = 1e8;
+  EXPECT_FALSE(build_car_model(p, error));
+  EXPECT_EQ(error.rfind("wheels[0].suspension.stiffness", 0), 0u) << error;
+  p = passenger_car();
+  p.wheels[3].tyre.inertia = 0.05;  // a wheel of 50 g·m² on the sedan's carcass
+  EXPECT_FALSE(build_car_model(p, error));
+  EXPECT_EQ(error.rfind("wheels[3].tyre.inertia: the wheel's spin against its carcass", 0), 0u) << error;
+  // What is shipped and the race-car springs of the test above pass.
+  p = passenger_car();
+  EXPECT_TRUE(build_car_model(p, error)) << error;
+  for (WheelParams& w : p.wheels) {
+    w.suspension.stiffness = 250000;
+    w.suspension.damping = 12000;
+  }
+  EXPECT_TRUE(build_car_model(p, error)) << error;
+}
+
+// The real stability limit, with no sub-steps (max_substep = the step), measured: the sedan at rest with
+// one wheel's spin disturbed by 0.1 rad/s. Its stiffest mode is that spin against the tyre carcass
+// (k r²/I = 42,700 s⁻²). Up to a 1/157 s step the disturbance stays below 0.2 rad/s; from 1/136 s on the
+// wheels chatter at over 5 rad/s, a limit cycle that tyre saturation bounds (it never turns NaN). The
+// linear bound the model check uses, (ωh)² + 2ch/m ≤ 4 with the carcass damping, puts the limit at
+// 1/185 s: conservative by about 25 %. This is why the physics sub-steps at 1/480 s.
+TEST(Stress, without_sub_steps_the_car_is_stable_up_to_1_over_157_s_and_chatters_from_1_over_136_s) {
+  const auto model = model_of(passenger_car());
+  const PlaneGround ground;
+  auto peak_spin = [&](double dt) {
+    RigidCar car = make_car(model);
+    EXPECT_TRUE(place_on_ground(car, ground, {0, 0, 0}, 0));
+    car.state.wheels[0].omega = 0.1;  // a small disturbance of the stiffest mode
+    PhysicsSettings settings;
+    settings.max_substep = dt;
+    CarControls c;
+    c.brake = 0;
+    CarRef ref{&car, &c};
+    double peak = 0;
+    for (int k = 0; k < static_cast<int>(2.0 / dt); ++k) {
+      step_cars(std::span<const CarRef>(&ref, 1), ground, {}, settings, dt);
+      if (!test::finite(car)) return std::numeric_limits<double>::infinity();
+      for (int i = 0; i < 4; ++i) peak = std::max(peak, std::abs(car.state.wheels[static_cast<std::size_t>(i)].omega));
+    }
+    return peak;
+  };
+  for (const double hz : {480.0, 240.0, 185.0, 157.0}) EXPECT_LT(peak_spin(1.0 / hz), 0.2) << "dt = 1/" << hz;
+  for (const double hz : {136.0, 120.0, 60.0, 30.0}) {
+    const double peak = peak_spin(1.0 / hz);
+    EXPECT_GT(peak, 5.0) << "dt = 1/" << hz;
+    EXPECT_LT(peak, 100.0) << "dt = 1/" << hz << ": bounded by the tyres";
+  }
 }
 
 }  // namespace
