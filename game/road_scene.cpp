@@ -1005,17 +1005,21 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     std::shared_ptr<const physics::CarModel> car_model;
     if (!options.player_vehicle.empty()) {
       s.player = true;
-      const std::string path =
-          (std::filesystem::path(assets_dir()) / "vehicles" / (options.player_vehicle + ".json")).string();
+      // A shipped name (assets/vehicles/NAME.json) or the path of a vehicle file of the user's own.
+      const std::string path = content::vehicle_def_path(options.player_vehicle, assets_dir());
       if (!content::load_vehicle_def(path, def, error)) return nullptr;
       car_model = content::vehicle_model(def, error);
       if (!car_model) return nullptr;
-      // The default vehicles are generated (their .glb files are build outputs, not in assets/).
-      if (content::VehicleShape shape; content::default_vehicle_shape(def.name, shape)) {
+      // The shipped vehicles are generated (their .glb files are build outputs, not in assets/); any other
+      // file, whatever its name, draws the model it names.
+      content::VehicleShape shape;
+      std::error_code ec;
+      if (def.model == "vehicles/" + def.name + ".glb" && content::default_vehicle_shape(def.name, shape) &&
+          std::filesystem::equivalent(std::filesystem::path(path).parent_path(),
+                                      std::filesystem::path(assets_dir()) / "vehicles", ec)) {
         full = content::make_vehicle(shape);
       } else {
-        std::filesystem::path mp(def.model);
-        if (mp.is_relative()) mp = std::filesystem::path(assets_dir()) / mp;
+        const std::filesystem::path mp = content::vehicle_model_path(def, path, assets_dir());
         if (!assets::load_gltf(mp.string(), assets::GltfOptions{}, full, error)) return nullptr;
         if (!content::check_vehicle_nodes(def, full, error)) return nullptr;
       }

@@ -1,6 +1,7 @@
 #include "vehicle_def.hpp"
 #include "platform/json_text.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -271,6 +272,21 @@ bool check_vehicle_nodes(const VehicleDef& def, const assets::Model& model, std:
     }
   }
   return true;
+}
+
+std::string vehicle_def_path(const std::string& vehicle, const std::string& assets_dir) {
+  const std::filesystem::path v(vehicle);
+  if (v.extension() == ".json" || vehicle.find('/') != std::string::npos) return vehicle;
+  return (std::filesystem::path(assets_dir) / "vehicles" / (vehicle + ".json")).string();
+}
+
+std::string vehicle_model_path(const VehicleDef& def, const std::string& def_path, const std::string& assets_dir) {
+  const std::filesystem::path m(def.model);
+  if (m.is_absolute()) return m.string();
+  std::error_code ec;
+  const std::filesystem::path beside = std::filesystem::path(def_path).parent_path() / m;
+  if (std::filesystem::is_regular_file(beside, ec)) return beside.string();
+  return (std::filesystem::path(assets_dir) / m).string();
 }
 
 }  // namespace cw::content

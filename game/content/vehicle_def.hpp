@@ -26,7 +26,7 @@ struct WheelDef {
 struct VehicleDef {
   std::string name;
   std::string description;
-  std::string model;      // path relative to the assets folder, e.g. "vehicles/sedan.glb"
+  std::string model;      // a path relative to the definition's folder, or else to the assets folder
   std::string body_node;  // glTF node of the body
   std::vector<WheelDef> wheels;
   // Filled from the "physics" block; its wheels follow `wheels` in order. Without the block the vehicle
@@ -42,6 +42,15 @@ bool load_vehicle_def(const std::string& path, VehicleDef& out, std::string& err
 // The simulation model of a definition with a "physics" block (validated again, so a definition edited in
 // code is checked too); null with `error` set otherwise.
 std::shared_ptr<const physics::CarModel> vehicle_model(const VehicleDef& def, std::string& error);
+
+// The definition file for `vehicle`: a path when it names a .json file or holds a '/', else the shipped
+// `assets/vehicles/<vehicle>.json`.
+std::string vehicle_def_path(const std::string& vehicle, const std::string& assets_dir);
+
+// The model file of a definition read from `def_path`: `def.model` when absolute; else beside the
+// definition when such a file exists there (a user's vehicle carries its own model), else under the assets
+// folder (the shipped definitions name "vehicles/sedan.glb").
+std::string vehicle_model_path(const VehicleDef& def, const std::string& def_path, const std::string& assets_dir);
 
 // Checks that the nodes the definition names exist in `model`; the error names the missing node.
 bool check_vehicle_nodes(const VehicleDef& def, const assets::Model& model, std::string& error);

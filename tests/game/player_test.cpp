@@ -4,12 +4,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "ecs/world.hpp"
 #include "gfx/gl_test.hpp"
 #include "render/components.hpp"
+#include "content/vehicle_shapes.hpp"
+#include "assets/gltf.hpp"
+#include "platform/json_text.hpp"
 #include "road_scene.hpp"
+#include "spatial/components.hpp"
 #include "scene/components.hpp"
 
 using namespace cw;
@@ -139,6 +146,42 @@ TEST_F(Player, unknown_vehicle_is_refused_with_the_file_named) {
   o.player_vehicle = "hovercraft";
   EXPECT_EQ(game::RoadScene::create(*gl_, desc, o, error), nullptr);
   EXPECT_NE(error.find("hovercraft.json"), std::string::npos) << error;
+}
+
+// A vehicle of the user's own, outside assets/, named like a shipped one: it draws the model it names (a
+// van's shape written beside it), not the generated sedan; a model that is not there is an error naming it.
+TEST_F(Player, a_vehicle_file_of_your_own_named_sedan_uses_its_own_model) {
+  const std::filesystem::path dir = std::filesystem::path(CW_TEST_OUT_DIR) / "own_vehicle";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::string error;
+  const assets::Model van = content::make_vehicle(content::van());
+  ASSERT_TRUE(assets::write_glb((dir / "mine.glb").string(), van, error)) << error;
+  nlohmann::json def;
+  ASSERT_TRUE(platform::read_json_file(std::string(CW_ASSETS_DIR) + "/vehicles/sedan.json", def, error)) << error;
+  def["model"] = "mine.glb";  // beside the definition
+  std::ofstream((dir / "sedan.json").string()) << def.dump(2);
+  def["model"] = "absent.glb";
+  std::ofstream((dir / "absent.json").string()) << def.dump(2);
+
+  auto own = make("highway", 0.0, 0.0, (dir / "sedan.json").string().c_str());
+  ASSERT_NE(own, nullptr);
+  auto shipped = make("highway");
+  ASSERT_NE(shipped, nullptr);
+  own->frame(kFrame);
+  shipped->frame(kFrame);
+  auto box = [](game::RoadScene& s) {
+    return s.world().get<spatial::WorldBounds>(s.player_car()).box;
+  };
+  const spatial::Aabb a = box(*own), b = box(*shipped);
+  EXPECT_GT(a.max.y - a.min.y, b.max.y - b.min.y + 0.3f) << "the van is 0.9 m taller than the sedan";
+
+  game::SceneDesc desc;
+  ASSERT_TRUE(game::resolve_scene("highway", desc, error)) << error;
+  game::RoadSceneOptions o;
+  o.player_vehicle = (dir / "absent.json").string();
+  EXPECT_EQ(game::RoadScene::create(*gl_, desc, o, error), nullptr);
+  EXPECT_NE(error.find("absent.glb"), std::string::npos) << error;
 }
 
 TEST_F(Player, hitting_an_ai_car_hands_it_to_physics_and_back) {
