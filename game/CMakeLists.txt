@@ -18,8 +18,16 @@ add_custom_command(OUTPUT ${generated_assets}
   COMMENT "Generating default vehicles and props")
 add_custom_target(default_assets ALL DEPENDS ${generated_assets})
 
+# The build id (cmake/build_id.cmake): checked at every build, rewritten only when the sources changed.
+set(build_id_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.cpp)
+add_custom_target(cw_build_id
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${build_id_cpp} -P ${PROJECT_SOURCE_DIR}/cmake/build_id.cmake
+  BYPRODUCTS ${build_id_cpp}
+  COMMENT "Checking the build id")
+
 add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp bench_targets.cpp replay.cpp
-  play_loop.cpp lap_timer.cpp scripted_driver.cpp)
+  play_loop.cpp lap_timer.cpp scripted_driver.cpp ${build_id_cpp})
+add_dependencies(cw_game cw_build_id)
 target_include_directories(cw_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road cw_traffic cw_content cw_input
                       cw_hud glm::glm PRIVATE nlohmann_json::nlohmann_json glfw)

@@ -683,7 +683,10 @@ int bench_culling_main(const std::vector<std::string>& args) {
   input::Recording recording;
   DriveSetup setup;
   if (!o.replay.empty()) {
-    if (!load_drive(o.replay, recording, setup, error)) {
+    // The benchmark drives the recorded inputs; it checks no hash, so any build's recording serves.
+    LoadDriveOptions lo;
+    lo.any_build = true;
+    if (!load_drive(o.replay, recording, setup, error, lo)) {
       std::fprintf(stderr, "clearway bench culling: --replay: %s\n", error.c_str());
       return 1;
     }

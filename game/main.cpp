@@ -57,14 +57,18 @@ options:
   --road FILE.xodr    drive any OpenDRIVE road network with default terrain and traffic
   --smoke             the smoke demo: boxes-free cars on an endless three-lane strip, no road network
   --cars N            number of traffic cars in the smoke demo (default 24)
-  --vehicle NAME      play: the car you drive, assets/vehicles/NAME.json (default sedan)
+  --vehicle NAME|FILE play: the car you drive: a shipped name (assets/vehicles/NAME.json, default sedan)
+                      or the path of a vehicle .json of your own, its model beside it
   --autopilot         play: let the autopilot drive instead of you
   --driver NAME       demo: who drives: autopilot (the default: the ego car follows its lane, kinematic)
                       or scripted (a scripted driver at the wheel of --vehicle, through the player's
                       controls: a standstill start, full braking, a lane change, a rear-end into traffic,
                       30 s pressed against it, reverse; it prints its phase every second)
   --no-hud            play: no heads-up display
-  --record FILE       play: record the drive (inputs, scene, vehicle, seed, version) for 'clearway replay'
+  --record FILE       play: record the drive (inputs, scene, vehicle, seed, build) for 'clearway replay';
+                      written as it goes, and finished on Ctrl-C, SIGTERM or closing the window
+  --any-build         replay: replay a recording made by another build, reporting where it diverges
+                      (by default only the build that recorded a drive replays it)
   --seconds N         drive N seconds (60 frames each), writing DIR/second_NNNN.png every second and a
                       summary (distance, fps, culling figures)
   --camera NAME       driver (the default headless), chase (play's default), bumper, free or culling (the
@@ -77,7 +81,7 @@ options:
   --screenshot-at K   also save frame K (0-based) as DIR/frame_K.png
   --print-schedule    print the system pipeline with per-system timings at exit
   --help              show this text
-  --version           print the version
+  --version           print the version and the build id
 )";
 
 struct Options {
@@ -94,6 +98,7 @@ struct Options {
   std::string screenshot;
   long screenshot_at = -1;
   bool print_schedule = false;
+  bool any_build = false;
   std::string scene = "highway";  // empty: the smoke demo
   std::string record;             // play: record the drive here
   std::string replay;             // replay: the recording
@@ -153,7 +158,7 @@ Options parse(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       std::exit(0);
     } else if (a == "--version") {
-      std::printf("clearway %s\n", cw::game::program_version());
+      std::printf("clearway %s (build %s)\n", cw::game::program_version(), cw::game::build_id());
       std::exit(0);
     } else if (a == "--headless") {
       o.headless = true;
@@ -226,6 +231,9 @@ Options parse(int argc, char** argv) {
       o.screenshot_at = parse_count("--screenshot-at", value("--screenshot-at"), 10'000'000);
     } else if (a == "--print-schedule") {
       o.print_schedule = true;
+    } else if (a == "--any-build") {
+      if (o.command != "replay") usage_error("--any-build: only 'clearway replay' reads recordings");
+      o.any_build = true;
     } else {
       usage_error("unknown option '" + a + "'");
     }
@@ -322,10 +330,18 @@ int main(int argc, char** argv) {
   setup.seed = opt.seed_given ? static_cast<long long>(opt.seed) : -1;
   if (opt.command == "replay") {
     std::string error;
-    if (!cw::game::load_drive(opt.replay, recording, setup, error)) {
+    cw::game::LoadDriveOptions lo;
+    lo.any_build = opt.any_build;
+    std::string notice;
+    if (!cw::game::load_drive(opt.replay, recording, setup, error, lo, &notice)) {
       std::fprintf(stderr, "clearway replay: %s\n", error.c_str());
       return 1;
     }
+    if (!notice.empty()) std::printf("clearway replay: %s\n", notice.c_str());
+    if (opt.any_build && recording.header.build != cw::game::build_id())
+      std::printf("clearway replay: %s was recorded by build %s, this is build %s: replaying it anyway\n",
+                  opt.replay.c_str(), recording.header.build.empty() ? "(unnamed)" : recording.header.build.c_str(),
+                  cw::game::build_id());
     // A replay checks a drive by its state hashes: with no step or no hash it would check nothing.
     if (recording.steps.empty() || recording.hashes.empty()) {
       std::fprintf(stderr,

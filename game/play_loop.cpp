@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <cstdio>
 #include <memory>
@@ -23,6 +24,11 @@
 
 namespace cw::game {
 namespace {
+
+// SIGINT (Ctrl-C) and SIGTERM end the drive at the next frame, as closing the window does, so the
+// recording gets its end line and the settings are saved.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
 
 std::vector<std::string> json_stems_in(const std::filesystem::path& dir) {
   std::vector<std::string> names;
@@ -160,8 +166,15 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
   auto last = start;
   bool paused = false;
   long k = 0;
+  g_stop_signal = 0;
+  const auto old_int = std::signal(SIGINT, on_stop_signal);
+  const auto old_term = std::signal(SIGTERM, on_stop_signal);
   for (; options.frames < 0 || k < options.frames; ++k) {
     if (gl.should_close()) break;
+    if (g_stop_signal) {
+      std::printf("clearway: %s: ending the drive\n", g_stop_signal == SIGINT ? "interrupted" : "terminated");
+      break;
+    }
     const auto now = Clock::now();
     const double now_s = std::chrono::duration<double>(now - start).count();
     const double dt = k == 0 ? 1.0 / 60.0 : std::chrono::duration<double>(now - last).count();
@@ -345,6 +358,8 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
     }
     gl.present();
   }
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
   devices.release_force();
   const bool recorded = end_recording();
   recorder.detach();

@@ -30,6 +30,7 @@ PlayerControls player_controls_from(const input::DriverInput& in) {
 input::RecordingHeader DriveSetup::header() const {
   input::RecordingHeader h;
   h.program = program_version();
+  h.build = build_id();
   h.scene = scene;
   h.vehicle = vehicle;
   h.seed = seed < 0 ? 0 : static_cast<std::uint64_t>(seed);
@@ -85,14 +86,18 @@ bool drive_setup_from(const input::RecordingHeader& h, const std::string& file, 
   return true;
 }
 
-bool load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup, std::string& error) {
+bool load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup, std::string& error,
+                const LoadDriveOptions& options, std::string* notice) {
   input::RecordingReadOptions ro;
-  ro.expected_program = program_version();
+  if (!options.any_build) ro.expected_build = build_id();
   input::RecordingRead read = input::read_recording(file, ro);
   if (!read.ok()) {
     error = read.error;
+    if (!options.any_build && error.find("recorded by build") != std::string::npos)
+      error += "; --any-build replays it anyway and reports where it diverges";
     return false;
   }
+  if (notice) *notice = read.truncated;
   if (!drive_setup_from(read.recording.header, file, setup, error)) return false;
   recording = std::move(read.recording);
   return true;

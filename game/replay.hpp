@@ -20,6 +20,9 @@ namespace cw::game {
 
 // The program version a recording carries; a recording from another version is refused.
 const char* program_version();
+// What this build was compiled from (cmake/build_id.cmake): the git commit, with a hash of any changes on
+// top of it; recordings carry it, and a replay from another build is refused unless asked for.
+const char* build_id();
 
 // The player's controls for one step from the driver's input (input +1 steers right).
 PlayerControls player_controls_from(const input::DriverInput& in);
@@ -41,9 +44,15 @@ struct DriveSetup {
 // Reads a header back into a setup. Errors name the file and the setting.
 bool drive_setup_from(const input::RecordingHeader& header, const std::string& file, DriveSetup& out,
                       std::string& error);
-// Reads a recording made by this program version and the setup to rebuild its drive. Errors name the
-// file: another version, a corrupt or truncated log, a bad setting.
-bool load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup, std::string& error);
+// How load_drive treats a recording.
+struct LoadDriveOptions {
+  bool any_build = false;  // accept a recording from another build (its replay reports where it diverges)
+};
+// Reads a recording made by this build and the setup to rebuild its drive. Errors name the file: another
+// build (unless options.any_build), a corrupt log, a bad setting. A log cut short after a state hash loads
+// up to that hash, with `notice` saying so.
+bool load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup, std::string& error,
+                const LoadDriveOptions& options = {}, std::string* notice = nullptr);
 
 // The fixed step a recording is made at (its header's step_hz), and how often a state hash is logged.
 inline constexpr std::uint32_t kStepHz = ecs::FixedStep::kDefaultRateHz;

@@ -32,6 +32,7 @@ std::string header_line(const RecordingHeader& h) {
             {"program", h.program},  {"scene", h.scene},
             {"vehicle", h.vehicle},  {"seed", h.seed},
             {"step_hz", h.step_hz},  {"settings", settings}};
+  if (!h.build.empty()) j["build"] = h.build;
   return platform::dump_json(j) + "\n";
 }
 
@@ -143,6 +144,15 @@ bool read_header(Reader& rd, std::string_view line, const RecordingReadOptions& 
   if (!opt.expected_program.empty() && h.program != opt.expected_program)
     return rd.fail(1, "recorded by clearway " + h.program + ", this is clearway " + opt.expected_program +
                           ": a replay is bit-exact only with the version that recorded it");
+  h.build.clear();
+  if (auto b = j.find("build"); b != j.end()) {
+    if (!b->is_string()) return rd.fail(1, "header field \"build\": expected a string");
+    h.build = b->get<std::string>();
+  }
+  if (!opt.expected_build.empty() && h.build != opt.expected_build)
+    return rd.fail(1, "recorded by build " + (h.build.empty() ? std::string("(unnamed)") : h.build) +
+                          ", this is build " + opt.expected_build +
+                          ": a replay is bit-exact only with the build that recorded it");
   auto seed = j.find("seed");
   if (seed == j.end() || !seed->is_number_unsigned())
     return rd.fail(1, "header field \"seed\": expected an unsigned integer");
@@ -236,6 +246,7 @@ void RecordingWriter::append_state_hash(std::uint64_t hash) {
   if (!out_.is_open() || steps_ == 0) return;
   char buf[kLineMax];
   write_line(buf, format_hash(buf, steps_ - 1, hash));
+  out_.flush();  // a crash after this loses only the steps since this hash
 }
 
 std::string RecordingWriter::close() {
@@ -275,14 +286,16 @@ RecordingRead parse_recording(const std::string& text, const std::string& file_n
   std::uint64_t sum = kFnvOffset;
   std::size_t pos = 0, line_no = 0;
   bool ended = false;
+  std::string cut;  // how the file was cut short, when it was
   while (pos < text.size()) {
     const std::size_t nl = text.find('\n', pos);
     ++line_no;
     if (nl == std::string::npos) {
+      cut = "the file ends in the middle of line " + std::to_string(line_no) + " (byte " +
+            std::to_string(text.size()) + ")";
       rd.fail(line_no, "truncated: the file ends in the middle of a line (byte " +
                            std::to_string(text.size()) + "); the recording was cut short");
-      result.error = rd.error;
-      return result;
+      break;
     }
     const std::string_view raw(text.data() + pos, nl + 1 - pos);
     std::string_view line = raw.substr(0, raw.size() - 1);
@@ -338,10 +351,22 @@ RecordingRead parse_recording(const std::string& text, const std::string& file_n
     rec.steps.push_back(in);
   }
   if (rd.error.empty() && line_no == 0) rd.fail(1, "expected a JSON header line, got an empty file");
-  if (rd.error.empty() && !ended)
+  if (rd.error.empty() && !ended) {
+    cut = "it has no end line after step " + std::to_string(rec.steps.size()) + " (byte " +
+          std::to_string(text.size()) + ")";
     rd.fail(line_no + 1, "truncated: expected \"end <steps> <checksum>\" after " +
                              std::to_string(rec.steps.size()) + " steps (byte " +
                              std::to_string(text.size()) + "); the recording was cut short");
+  }
+  // A drive cut short (a crash, a killed process) keeps what its last state hash vouches for: the writer
+  // flushes at every hash, so that is at most a second from the end. Without a hash nothing can be checked.
+  if (!cut.empty() && !rec.hashes.empty() && line_no > 1) {
+    const std::uint32_t last = rec.hashes.back().step;
+    rec.steps.resize(last + 1);
+    result.truncated = file_name + ": cut short (" + cut + "); replaying its first " +
+                       std::to_string(last + 1) + " steps, up to its last state hash";
+    rd.error.clear();
+  }
   result.error = rd.error;
   if (!result.ok()) result.recording = Recording{};
   return result;

@@ -3,7 +3,8 @@
 //
 // Format (text, UTF-8, '\n' line ends; version 1):
 //   line 1   a JSON object, the header:
-//            {"format":"clearway-input-log","version":1,"program":"0.1.0","scene":"highway",
+//            {"format":"clearway-input-log","version":1,"program":"0.1.0","build":"3cae031f0a2b",
+//             "scene":"highway",
 //             "vehicle":"sedan","seed":42,"step_hz":120,"settings":{"algorithm":"chc"}}
 //            "settings" (string → string) holds whatever else the drive depends on; it may be empty.
 //   steps    "<step> <steer> <throttle> <brake> <clutch> <gear> <flags>", one per simulation step, steps
@@ -13,7 +14,8 @@
 //   hashes   "h <step> <hash>", optional, between step lines: the simulation's state hash (16 hex digits)
 //            after that step, e.g. once a second, for `clearway replay` to compare against.
 //   last     "end <steps> <checksum>": the step count and the FNV-1a 64-bit hash (16 hex digits) of every
-//            step and hash line above it, newline included. A file without it was cut short.
+//            step and hash line above it, newline included. A file without it was cut short: it is read
+//            up to its last state hash (RecordingRead::truncated says so), or refused if it has none.
 // The reader refuses, with "FILE:LINE: expected ..., got ...": another format or version, a header field
 // missing or of the wrong type, a program version other than the one asked for, a step out of order or
 // out of range, a bad checksum, anything after the end line, and a truncated file.
@@ -33,6 +35,7 @@ inline constexpr int kRecordingFormatVersion = 1;
 
 struct RecordingHeader {
   std::string program;  // the program version string that recorded it, e.g. "0.1.0"
+  std::string build;    // the build that recorded it (the git commit, and a hash of changes on top); may be ""
   std::string scene;
   std::string vehicle;
   std::uint64_t seed = 0;
@@ -55,7 +58,8 @@ struct Recording {
 };
 
 // Streams a recording to disk: open, one append() per simulation step, close(). Per-step appends do not
-// allocate. A writer destroyed without close() leaves a file the reader reports as truncated.
+// allocate. The file is flushed at every state hash, so a writer destroyed without close() (a crash) leaves
+// a file the reader replays up to its last hash and reports as truncated.
 class RecordingWriter {
  public:
   RecordingWriter() = default;
@@ -81,11 +85,15 @@ class RecordingWriter {
 
 struct RecordingReadOptions {
   std::string expected_program;  // if not empty, a recording from another program version is refused
+  std::string expected_build;    // if not empty, a recording from another build (or none named) is refused
 };
 
 struct RecordingRead {
   Recording recording;
   std::string error;  // empty on success
+  // Not empty when the file was cut short (no end line, or a last line without its newline) after at
+  // least one state hash: the recording then holds the steps up to that hash, and this says so.
+  std::string truncated;
   bool ok() const { return error.empty(); }
 };
 

@@ -38,6 +38,7 @@ TEST(CliRefusals, a_recording_with_no_steps_or_no_state_hash_is_refused) {
   fs::create_directories(dir);
   cw::input::RecordingHeader h;
   h.program = cw::game::program_version();
+  h.build = cw::game::build_id();
   h.scene = "highway";
   h.vehicle = "sedan";
   // No steps at all.

@@ -189,7 +189,9 @@ TEST_F(Driving, the_drive_that_once_launched_the_car_keeps_it_on_the_road) {
   input::Recording rec;
   game::DriveSetup setup;
   std::string error;
-  ASSERT_TRUE(game::load_drive(file, rec, setup, error)) << error;
+  game::LoadDriveOptions lo;
+  lo.any_build = true;  // recorded by an earlier build: its inputs are driven again, its hashes not compared
+  ASSERT_TRUE(game::load_drive(file, rec, setup, error, lo)) << error;
   game::SceneDesc desc;
   ASSERT_TRUE(game::resolve_scene(setup.scene, desc, error)) << error;
   auto s = game::RoadScene::create(*gl_, desc, setup.scene_options(), error);

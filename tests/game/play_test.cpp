@@ -3,11 +3,14 @@
 // scene and vehicle; a restart ends a recording; the settings are saved at exit and read back the same.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 
 #include "gfx/gl_test.hpp"
 #include "hud/settings.hpp"
+#include "input/recording.hpp"
 #include "play_loop.hpp"
+#include "replay.hpp"
 #include "road_scene.hpp"
 
 using namespace cw;
@@ -85,4 +88,30 @@ TEST_F(Play, slider_and_menu_act_on_the_drive_and_settings_persist) {
   EXPECT_EQ(*sl.settings.traffic_density, 3.0f);
   std::filesystem::remove(settings_file);
   std::filesystem::remove(recording);
+}
+
+// Ctrl-C and SIGTERM during `play --record` end the drive as closing the window does: the recording is
+// finished (its end line and checksum), and every state hash in it replays.
+TEST_F(Play, a_stop_signal_during_a_recorded_drive_finishes_the_recording) {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const std::string recording = temp(sig == SIGINT ? "sigint.cwrec" : "sigterm.cwrec");
+    std::filesystem::remove(recording);
+    game::PlayOptions o;
+    o.frames = -1;  // endless: only the signal ends it
+    o.setup.scene = "highway";
+    o.setup.vehicle = "sedan";
+    o.record = recording;
+    long frames = 0;
+    o.on_frame = [&](long, hud::HudControls&, game::RoadScene& scene) {
+      ++frames;
+      if (scene.steps() >= 3 * game::kHashEverySteps) std::raise(sig);
+      ASSERT_LT(frames, 100000) << "the signal did not end the drive";
+    };
+    EXPECT_EQ(game::run_play(*gl_, o), 0) << sig;
+    const input::RecordingRead r = input::read_recording(recording);
+    ASSERT_TRUE(r.ok()) << r.error;
+    EXPECT_TRUE(r.truncated.empty()) << r.truncated;
+    EXPECT_GE(r.recording.hashes.size(), 3u);
+    EXPECT_GE(r.recording.steps.size(), 3u * game::kHashEverySteps);
+  }
 }

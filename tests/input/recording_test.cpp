@@ -6,6 +6,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <sstream>
 
 #include "input/recording.hpp"
 
@@ -78,7 +80,7 @@ TEST(Recording, Writer_and_reader_through_a_file) {
   }
   EXPECT_EQ(w.steps(), 50u);
   ASSERT_EQ(w.close(), "");
-  const RecordingRead back = read_recording(path, {"0.1.0"});
+  const RecordingRead back = read_recording(path, {"0.1.0", ""});
   ASSERT_TRUE(back.ok()) << back.error;
   EXPECT_EQ(back.recording.steps, r.steps);
   ASSERT_EQ(back.recording.hashes.size(), 1u);
@@ -101,7 +103,7 @@ TEST(Recording, Header_line_is_documented_json) {
 }
 
 TEST(Recording, Another_program_version_is_refused) {
-  const RecordingRead r = parse_recording(recording_to_text(sample(3)), "old.cwrec", {"0.2.0"});
+  const RecordingRead r = parse_recording(recording_to_text(sample(3)), "old.cwrec", {"0.2.0", ""});
   EXPECT_EQ(r.error,
             "old.cwrec:1: recorded by clearway 0.1.0, this is clearway 0.2.0: a replay is bit-exact "
             "only with the version that recorded it");
@@ -185,4 +187,63 @@ TEST(Recording, Step_count_mismatch_and_trailing_data_are_refused) {
 TEST(Recording, Missing_file_is_named) {
   EXPECT_EQ(read_recording("/nonexistent/drive.cwrec").error,
             "/nonexistent/drive.cwrec: cannot be opened for reading");
+}
+
+// A drive cut short by a crash: the writer flushes at every state hash, so what is on disk after the
+// process dies holds every step up to the last hash. It replays up to that hash, and says so; without any
+// hash it is refused as before (Truncated_file_is_reported).
+TEST(Recording, a_drive_cut_short_after_a_state_hash_reads_up_to_that_hash) {
+  const std::string path = (std::filesystem::temp_directory_path() / "cw_recording_crash.cwrec").string();
+  {
+    auto w = std::make_unique<RecordingWriter>();
+    ASSERT_EQ(w->open(path, header()), "");
+    const Recording r = sample(25);
+    for (int i = 0; i < 25; ++i) {
+      w->append(r.steps[static_cast<std::size_t>(i)]);
+      if (i == 9 || i == 19) w->append_state_hash(0x1234u + static_cast<unsigned>(i));
+    }
+    // What a crash here leaves: the file as it is while the writer still holds steps 20–24 unflushed.
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    const std::string on_disk = ss.str();
+    const RecordingRead cut = parse_recording(on_disk, "crash.cwrec");
+    ASSERT_TRUE(cut.ok()) << cut.error;
+    EXPECT_EQ(cut.recording.steps.size(), 20u);
+    ASSERT_EQ(cut.recording.hashes.size(), 2u);
+    EXPECT_EQ(cut.recording.hashes[1].step, 19u);
+    for (int i = 0; i < 20; ++i) EXPECT_EQ(cut.recording.steps[static_cast<std::size_t>(i)], r.steps[static_cast<std::size_t>(i)]);
+    EXPECT_NE(cut.truncated.find("crash.cwrec: cut short"), std::string::npos) << cut.truncated;
+    EXPECT_NE(cut.truncated.find("replaying its first 20 steps, up to its last state hash"), std::string::npos)
+        << cut.truncated;
+    // Cut in the middle of the line after the second hash: the same 20 steps.
+    const RecordingRead mid = parse_recording(on_disk + "20 0.5 0", "crash.cwrec");
+    ASSERT_TRUE(mid.ok()) << mid.error;
+    EXPECT_EQ(mid.recording.steps.size(), 20u);
+    EXPECT_NE(mid.truncated.find("in the middle of line"), std::string::npos) << mid.truncated;
+  }
+  // The writer destroyed without close() (an exception unwinding past it): its buffer reaches the file,
+  // its end line does not; still read up to the last hash.
+  const RecordingRead after = read_recording(path);
+  ASSERT_TRUE(after.ok()) << after.error;
+  EXPECT_EQ(after.recording.steps.size(), 20u);
+  EXPECT_NE(after.truncated.find("no end line after step 25"), std::string::npos) << after.truncated;
+  std::filesystem::remove(path);
+}
+
+TEST(Recording, another_build_is_refused_by_name_when_a_build_is_expected) {
+  Recording r = sample(3);
+  r.header.build = "aaaaaaaaaaaa";
+  RecordingReadOptions o;
+  o.expected_build = "bbbbbbbbbbbb+01234567";
+  EXPECT_EQ(parse_recording(recording_to_text(r), "a.cwrec", o).error,
+            "a.cwrec:1: recorded by build aaaaaaaaaaaa, this is build bbbbbbbbbbbb+01234567: a replay is "
+            "bit-exact only with the build that recorded it");
+  r.header.build.clear();  // a recording from before builds were named
+  EXPECT_NE(parse_recording(recording_to_text(r), "a.cwrec", o).error.find("recorded by build (unnamed)"),
+            std::string::npos);
+  r.header.build = o.expected_build;
+  const RecordingRead same = parse_recording(recording_to_text(r), "a.cwrec", o);
+  ASSERT_TRUE(same.ok()) << same.error;
+  EXPECT_EQ(same.recording.header.build, o.expected_build);
 }
