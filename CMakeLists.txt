@@ -11,6 +11,7 @@ endif()
 
 option(CW_WERROR "Treat warnings as errors" OFF)
 option(CW_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(CW_FUZZ "Build the libFuzzer targets (clang; make fuzz sets the instrumentation flags)" OFF)
 # Contract checks (CW_ASSERT): on in Debug builds by default, off in Release where the checked API
 # reports errors as values instead (engine/platform/assert.hpp).
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
@@ -30,9 +31,10 @@ if(CW_ASSERTS)
   target_compile_definitions(cw_options INTERFACE CW_ASSERTS_ENABLED=1)
 endif()
 if(CW_SANITIZE)
-  target_compile_options(cw_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-    -fno-sanitize-recover=undefined)
-  target_link_options(cw_options INTERFACE -fsanitize=address,undefined)
+  # GCC's `undefined` leaves out float-cast-overflow (a float converted to an integer it does not fit).
+  target_compile_options(cw_options INTERFACE -fsanitize=address,undefined,float-cast-overflow
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow)
+  target_link_options(cw_options INTERFACE -fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -3,6 +3,7 @@
 #   make test             same set-up, then the whole suite with ctest
 #   make test SANITIZE=1  address + undefined sanitizers, asserts on, into build-asan/ (unit tests)
 #   make bench            all benchmarks (not part of make test); BENCH=ecs runs cw_bench_ecs only
+#   make fuzz             every libFuzzer target (clang, build-fuzz/) for FUZZ_SECONDS each (default 60)
 JOBS ?= 2
 ifeq ($(SANITIZE),1)
   BUILD_DIR ?= build-asan
@@ -13,7 +14,7 @@ else
   CMAKE_ARGS += -DCMAKE_BUILD_TYPE=Release
 endif
 
-.PHONY: all setup configure build run test bench clean
+.PHONY: all setup configure build run test bench fuzz clean
 all: build
 
 setup:
@@ -39,5 +40,13 @@ bench: configure
 	  echo "== $$b"; $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true $(ARGS) || exit 1; \
 	done
 
+# libFuzzer with address and undefined-behaviour sanitizers: clang instruments every library the targets use.
+FUZZ_SECONDS ?= 60
+fuzz: setup
+	@cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 -DCW_FUZZ=ON \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all" >/dev/null
+	@cmake --build build-fuzz -j$(JOBS) --target fuzzers
+	@bash scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
+
 clean:
-	rm -rf build build-asan
+	rm -rf build build-asan build-fuzz

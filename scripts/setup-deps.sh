@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
   gnuplot-nox
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

@@ -1,0 +1,18 @@
+// libFuzzer target: a vehicle definition through its loader and, when it loads, the physics model built
+// from it (the range and stability checks of physics/car.cpp).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "fuzz_target.hpp"
+#include "content/vehicle_def.hpp"
+#include "file_fuzz.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string path = cw::fuzz::input_file(data, size, ".json");
+  cw::content::VehicleDef def;
+  std::string error;
+  if (!cw::content::load_vehicle_def(path, def, error)) return 0;
+  if (def.has_physics) (void)cw::content::vehicle_model(def, error);
+  return 0;
+}

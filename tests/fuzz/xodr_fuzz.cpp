@@ -1,0 +1,24 @@
+// libFuzzer target: an OpenDRIVE document through the parser, and a network that loads through the
+// locator's build and a projection (the work whose bounds the parser's limits guarantee).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "fuzz_target.hpp"
+#include "road/locator.hpp"
+#include "road/query.hpp"
+#include "road/xodr.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  cw::road::RoadNetwork net;
+  std::string error;
+  if (!cw::road::parse_xodr(text, "fuzz.xodr", net, error)) return 0;
+  const cw::road::RoadLocator locator(net);
+  for (const cw::road::Road& r : net.roads) {
+    const cw::road::RefPoint p = cw::road::reference_at(r, 0.5 * r.length);
+    cw::road::RoadCoord c;
+    (void)locator.project(p.x, p.y, c);  // the answer may be anything; it must not crash or hang
+  }
+  return 0;
+}
