@@ -1205,8 +1205,16 @@ void RoadScene::set_shading(render::Shading s) {
   impl_->renderer.set_shading(s);
 }
 std::uint64_t RoadScene::state_hash() const {
+  // Every pose but the free camera's, the player's and released cars' motion down to wheel spin, gear
+  // and engine speed (physics::hash_append), and every AI car's lane, position, speed and lane change.
   const ecs::World& w = impl_->world;
-  return w.state_hash<scene::Transform>() - w.state_hash_term<scene::Transform>(impl_->camera);
+  std::uint64_t h = w.state_hash<scene::Transform, physics::RigidCar>() -
+                    w.state_hash_term<scene::Transform>(impl_->camera);
+  if (impl_->traffic) h += impl_->traffic->sim().state_hash();
+  return h;
+}
+traffic::TrafficSim* RoadScene::traffic_sim() {
+  return impl_->traffic ? &impl_->traffic->sim() : nullptr;
 }
 bool RoadScene::set_traffic_density(double cars_per_km_per_lane) {
   if (!impl_->traffic) return false;

@@ -27,6 +27,9 @@ class GlContext;
 namespace cw::render {
 class Renderer;
 }
+namespace cw::traffic {
+class TrafficSim;
+}
 namespace cw::visibility {
 class Culler;
 class GroundTruth;
@@ -171,9 +174,12 @@ class RoadScene {
   // Where lighting is evaluated (render::Shading; per vertex by default).
   void set_shading(render::Shading s);
   // A hash of the simulation's state: every entity's pose (scene::Transform) but the camera's, which
-  // follows frames rather than steps. Equal drives give equal hashes after equal steps, however their
-  // frames were sliced (record and replay compare it).
+  // follows frames rather than steps; each physics car's velocities, wheel spins and slips, gear and
+  // engine speed; each AI car's lane, position, speed and lane change. Equal drives give equal hashes
+  // after equal steps, however their frames were sliced (record and replay compare it).
   std::uint64_t state_hash() const;
+  // The traffic simulation, or null when the scene has none.
+  traffic::TrafficSim* traffic_sim();
   void set_step_hooks(StepHooks hooks);
   // The traffic density from the next step (cars/km/lane). False when the scene has no traffic system
   // (it started with none): a restart with the density is needed then.

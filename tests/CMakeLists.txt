@@ -114,6 +114,9 @@ set_tests_properties(clearway_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSIO
 # Every command the README names answers --help (exit 0, its usage on stdout).
 add_test(NAME clearway_replay_help COMMAND clearway replay --help)
 set_tests_properties(clearway_replay_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "clearway replay FILE")
+add_test(NAME clearway_version_names_the_build COMMAND clearway --version)
+set_tests_properties(clearway_version_names_the_build PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "^clearway [0-9]+\\.[0-9]+\\.[0-9]+ \\(build ([0-9a-f]+(\\+[0-9a-f]+)?|src-[0-9a-f]+)\\)")
 add_test(NAME clearway_bench_culling_help COMMAND clearway bench culling --help)
 set_tests_properties(clearway_bench_culling_help PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "usage: clearway bench culling")
@@ -129,6 +132,12 @@ add_test(NAME clearway_bench_traffic_runs COMMAND clearway bench traffic --sizes
   --hour-seconds 5 --hour-cars 100 --out ${CMAKE_CURRENT_BINARY_DIR}/bench_traffic)
 set_tests_properties(clearway_bench_traffic_runs PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "collisions 0, NaN steps 0.*wrote .*traffic.csv")
+# 10,000 AI cars on the ring for a simulated minute (7,200 steps, a few seconds): no AI-AI collision and no
+# NaN at any step. A correctness run, not a timing.
+add_test(NAME clearway_traffic_10000_cars_drive_a_minute_without_collision COMMAND clearway bench traffic
+  --sizes 300 --steps 20 --hour-seconds 60 --hour-cars 10000 --out ${CMAKE_CURRENT_BINARY_DIR}/bench_traffic_10k)
+set_tests_properties(clearway_traffic_10000_cars_drive_a_minute_without_collision PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "long run: 10000 cars, 60 simulated s \\(7200 steps\\)[^\n]*: collisions 0, NaN steps 0")
 add_test(NAME clearway_bench_physics_runs COMMAND clearway bench physics --quick
   --out ${CMAKE_CURRENT_BINARY_DIR}/bench_physics)
 set_tests_properties(clearway_bench_physics_runs PROPERTIES LABELS game
@@ -157,6 +166,11 @@ if(XVFB_RUN)
   set_tests_properties(clearway_replay_reproduces_the_recorded_drive PROPERTIES LABELS game
     FIXTURES_REQUIRED recorded_drive PASS_REGULAR_EXPRESSION "replayed, [1-9][0-9]* of [1-9][0-9]* state hashes match"
     FAIL_REGULAR_EXPRESSION "diverged")
+  add_test(NAME clearway_replay_checks_the_build_and_reads_a_drive_cut_short
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DRECORDING=${CMAKE_CURRENT_BINARY_DIR}/drive.cwrec
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/replay_build -P ${CMAKE_CURRENT_SOURCE_DIR}/game/replay_build_test.cmake)
+  set_tests_properties(clearway_replay_checks_the_build_and_reads_a_drive_cut_short PROPERTIES LABELS game
+    FIXTURES_REQUIRED recorded_drive)
   add_test(NAME clearway_bench_culling_replays_a_recording
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DRECORDING=${CMAKE_CURRENT_BINARY_DIR}/drive.cwrec
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_culling/replay -P ${CMAKE_CURRENT_SOURCE_DIR}/game/bench_replay_test.cmake)
@@ -167,6 +181,7 @@ add_test(NAME clearway_replay_refuses_a_missing_recording COMMAND clearway repla
 set_tests_properties(clearway_replay_refuses_a_missing_recording PROPERTIES LABELS game WILL_FAIL TRUE)
 
 add_subdirectory(bench)
+add_subdirectory(fuzz)
 # Test folders of the systems, mirroring systems/.
 foreach(system spatial render assets road visibility physics traffic input hud)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${system}/CMakeLists.txt)
@@ -207,6 +222,8 @@ target_compile_definitions(cw_test_driving PRIVATE CW_SHARED_DATA="${PROJECT_SOU
 # The player's car in a scene with the real systems: scripted controls, reset, cameras.
 cw_test(cw_test_player gfx game/player_test.cpp)
 target_link_libraries(cw_test_player PRIVATE cw_game PkgConfig::EPOXY)
+target_compile_definitions(cw_test_player PRIVATE CW_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+                                                  CW_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 # Record and replay: a recorded drive with traffic replays bit-exactly; changed inputs and other versions
 # are caught.

@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 #include <memory>
 
+#include "ecs/state_hash.hpp"
 #include "physics/vehicle_params.hpp"
 
 namespace cw::physics {
@@ -75,5 +76,28 @@ struct RigidCar {
   std::shared_ptr<const CarModel> model;
   CarState state;
 };
+
+// The state hash of a car (ecs/state_hash.hpp): what a divergence between two runs reaches first, the
+// body's motion, each wheel's spin and transient slips, the gear and the engine speed, beside the pose.
+inline void hash_append(ecs::StateHasher& h, const RigidCar& c) {
+  const CarState& s = c.state;
+  for (int a = 0; a < 3; ++a) {
+    h.value(s.position[a]);
+    h.value(s.velocity[a]);
+    h.value(s.angular_velocity[a]);
+  }
+  for (int a = 0; a < 4; ++a) h.value(s.orientation[a]);
+  const int wheels = c.model ? c.model->wheel_count : kMaxWheels;
+  for (int i = 0; i < wheels; ++i) {
+    const WheelState& w = s.wheels[static_cast<std::size_t>(i)];
+    h.value(w.omega);
+    h.value(w.kappa);
+    h.value(w.tan_alpha);
+    h.value(w.compression);
+  }
+  h.value(s.gear);
+  h.value(s.engine_rpm);
+  h.value(s.shift_timer);
+}
 
 }  // namespace cw::physics

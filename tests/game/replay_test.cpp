@@ -7,10 +7,13 @@
 #include <filesystem>
 #include <random>
 
+#include "ecs/world.hpp"
 #include "gfx/gl_test.hpp"
 #include "input/recording.hpp"
+#include "physics/components.hpp"
 #include "replay.hpp"
 #include "road_scene.hpp"
+#include "traffic/simulation.hpp"
 
 using namespace cw;
 
@@ -189,4 +192,47 @@ TEST(ReplaySetup, recordings_from_another_version_or_with_bad_settings_are_refus
   h.scene.clear();
   EXPECT_FALSE(game::drive_setup_from(h, "f.cwrec", back, error));
   EXPECT_NE(error.find("scene"), std::string::npos) << error;
+}
+
+// The state hash covers what a divergence reaches first, not only poses: a change of 1e-9 in the player's
+// velocity, angular velocity, a wheel's spin or slip, its engine speed, or a step of its gear, and a
+// change of an AI car's speed, is each caught; undone, the hash is back.
+TEST_F(Replay, the_state_hash_sees_velocities_wheel_spin_gear_engine_and_ai_speeds) {
+  game::DriveSetup setup;
+  setup.scene = "highway";
+  auto s = make(setup);
+  ASSERT_NE(s, nullptr);
+  game::PlayerControls c;
+  c.throttle = 0.6;
+  s->set_player_controls(c);
+  for (int k = 0; k < 60; ++k) s->frame(1'000'000'000 / 60);
+  const std::uint64_t h0 = s->state_hash();
+  physics::RigidCar& car = s->world().get<physics::RigidCar>(s->player_car());
+  auto caught = [&](const char* what, auto& field, auto delta) {
+    const auto keep = field;
+    field += delta;
+    EXPECT_NE(s->state_hash(), h0) << what;
+    field = keep;
+    EXPECT_EQ(s->state_hash(), h0) << what;
+  };
+  caught("velocity", car.state.velocity.x, 1e-9);
+  caught("angular velocity", car.state.angular_velocity.y, 1e-9);
+  caught("wheel spin", car.state.wheels[2].omega, 1e-9);
+  caught("wheel slip", car.state.wheels[0].kappa, 1e-9);
+  caught("engine speed", car.state.engine_rpm, 1e-9);
+  caught("gear", car.state.gear, 1);
+
+  traffic::TrafficSim* sim = s->traffic_sim();
+  ASSERT_NE(sim, nullptr);
+  std::vector<traffic::CarId> ids;
+  sim->cars(ids);
+  ASSERT_FALSE(ids.empty());
+  traffic::CarState st;
+  ASSERT_TRUE(sim->state(ids[0], st));
+  ASSERT_TRUE(sim->release(ids[0]));
+  const std::uint64_t released = s->state_hash();
+  ASSERT_TRUE(sim->set_external(ids[0], st.position, st.speed + 1e-6));
+  EXPECT_NE(s->state_hash(), released) << "an AI car's speed";
+  ASSERT_TRUE(sim->set_external(ids[0], st.position, st.speed));
+  EXPECT_EQ(s->state_hash(), released);
 }

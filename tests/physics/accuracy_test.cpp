@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "test_car.hpp"
 
@@ -91,49 +92,71 @@ TEST(Accuracy, coast_down_follows_the_drag_and_rolling_resistance_closed_form_wi
 }
 
 // Steady circle against the linear bicycle model (Rajamani 2012, §3.2; Gillespie 1992, ch. 6):
-// δ = L/R + K V²/R and r = V δ / (L + K V²), with the understeer gradient K = (m/L)(b/C_f − a/C_r), a and b
-// the centre of mass's distances to the front and rear axles and C_f, C_r the axles' cornering stiffnesses
-// B C μ Fz summed over their tyres (Fz static). Small lateral acceleration (1 m/s²) keeps the tyres linear.
+// δ = L/R + K a_y and r = V δ / (L + K V²), with a_y = V²/R and the understeer gradient
+// K = (m/L)(b/C_f − a/C_r), a and b the centre of mass's distances to the front and rear axles and C_f, C_r
+// the axles' cornering stiffnesses B C μ Fz summed over their tyres (Fz static). The shipped sedan's
+// axles give K = 0 exactly, where any lateral stiffness would pass: its tyres are alike and their slip
+// stiffness is proportional to the load, so b/C_f = a/C_r wherever the centre of mass is. The other cases
+// give the rear tyres three times the front's slip stiffness (understeer, K > 0) and the front three times
+// the rear's (oversteer, K < 0), each with K a_y at least 15 % of the steer.
+// a_y = 2 m/s² keeps the tyres' slip angles near 0.01 rad, in their linear range.
 TEST(Accuracy, steady_circle_matches_the_linear_bicycle_model_within_3_percent) {
-  const VehicleParams p = no_losses();
-  const auto model = model_of(p);
-  const double a = p.wheels[0].position.z - p.centre_of_mass.z,
-               b = p.centre_of_mass.z - p.wheels[2].position.z;
-  const double L = a + b;
-  double cf = 0, cr = 0;
-  for (int i = 0; i < 4; ++i) {
-    const TyreParams& t = p.wheels[static_cast<std::size_t>(i)].tyre;
-    (i < 2 ? cf : cr) += t.lat.B * t.lat.C * t.mu * model->static_load[static_cast<std::size_t>(i)];
-  }
-  const double K = p.mass / L * (b / cf - a / cr);
-  for (const double R : {50.0, 100.0}) {
-    const double V = std::sqrt(1.0 * R);  // a_y = 1 m/s²
-    const double delta = L / R + K * V * V / R;
-    RigidCar car = make_car(model);
-    const PlaneGround ground;
-    ASSERT_TRUE(place_on_ground(car, ground, {0, 0, 0}, 0));
-    set_speed(car, V);
-    CarControls c;
-    c.gear = 0;
-    c.steer = delta / p.steering.max_wheel_angle;
-    double yaw_rate = 0, speed = 0;
-    ASSERT_TRUE(run(car, c, ground, 15.0, kDt, [&](double) {
-      yaw_rate = car.state.angular_velocity.y;
-      speed = glm::length(car.state.velocity);
-      return true;
-    }));
-    const double r_model = speed * delta / (L + K * speed * speed);
-    const double radius = speed / yaw_rate;
-    const double delta_model = L / radius + K * speed * speed / radius;
-    std::printf(
-        "circle R=%.0f m: V %.3f m/s, yaw rate %.5f vs %.5f rad/s (%+.3f%%), radius %.2f m, steer %.5f vs "
-        "%.5f rad (%+.3f%%)\n",
-        R, speed, yaw_rate, r_model, 100 * (yaw_rate / r_model - 1), radius, delta, delta_model,
-        100 * (delta / delta_model - 1));
-    EXPECT_LT(std::abs(yaw_rate / r_model - 1), 0.03) << R;
-    EXPECT_LT(std::abs(delta / delta_model - 1), 0.03) << R;
-    EXPECT_GT(radius, 45.0);
-    EXPECT_LT(radius, 110.0);
+  struct Case {
+    const char* name;
+    double front_b, rear_b;  // lateral magic-formula B (the slip stiffness is B C D)
+    double com_forward;      // m
+  };
+  const Case cases[] = {{"shipped", 0, 0, 0.0}, {"understeer", 8.0, 24.0, 0.0}, {"oversteer", 24.0, 8.0, 0.0}};
+  for (const Case& k : cases) {
+    VehicleParams p = no_losses();
+    for (std::size_t i = 0; i < p.wheels.size(); ++i) {
+      const double b = i < 2 ? k.front_b : k.rear_b;
+      if (b > 0) p.wheels[i].tyre.lat.B = b;
+    }
+    p.centre_of_mass.z += k.com_forward;
+    const auto model = model_of(p);
+    ASSERT_TRUE(model) << k.name;
+    const double a = p.wheels[0].position.z - p.centre_of_mass.z,
+                 b = p.centre_of_mass.z - p.wheels[2].position.z;
+    const double L = a + b;
+    double cf = 0, cr = 0;
+    for (int i = 0; i < 4; ++i) {
+      const TyreParams& t = p.wheels[static_cast<std::size_t>(i)].tyre;
+      (i < 2 ? cf : cr) += t.lat.B * t.lat.C * t.mu * model->static_load[static_cast<std::size_t>(i)];
+    }
+    const double K = p.mass / L * (b / cf - a / cr);
+    for (const double R : {50.0, 100.0}) {
+      const double ay = 2.0, V = std::sqrt(ay * R);
+      const double delta = L / R + K * ay;
+      if (std::string(k.name) != "shipped") {
+        EXPECT_GT(std::abs(K * ay), 0.15 * L / R) << k.name;
+      }
+      RigidCar car = make_car(model);
+      const PlaneGround ground;
+      ASSERT_TRUE(place_on_ground(car, ground, {0, 0, 0}, 0));
+      set_speed(car, V);
+      CarControls c;
+      c.gear = 0;
+      c.steer = delta / p.steering.max_wheel_angle;
+      double yaw_rate = 0, speed = 0;
+      ASSERT_TRUE(run(car, c, ground, 15.0, kDt, [&](double) {
+        yaw_rate = car.state.angular_velocity.y;
+        speed = glm::length(car.state.velocity);
+        return true;
+      }));
+      const double r_model = speed * delta / (L + K * speed * speed);
+      const double radius = speed / yaw_rate;
+      const double delta_model = L / radius + K * speed * speed / radius;
+      std::printf(
+          "circle %s R=%.0f m: K %.5f rad/(m/s^2), V %.3f m/s, yaw rate %.5f vs %.5f rad/s (%+.3f%%), radius "
+          "%.2f m, steer %.5f vs %.5f rad (%+.3f%%)\n",
+          k.name, R, K, speed, yaw_rate, r_model, 100 * (yaw_rate / r_model - 1), radius, delta, delta_model,
+          100 * (delta / delta_model - 1));
+      EXPECT_LT(std::abs(yaw_rate / r_model - 1), 0.03) << k.name << " R=" << R;
+      EXPECT_LT(std::abs(delta / delta_model - 1), 0.03) << k.name << " R=" << R;
+      EXPECT_GT(radius, 0.9 * R) << k.name;
+      EXPECT_LT(radius, 1.1 * R) << k.name;
+    }
   }
 }
 

@@ -29,6 +29,20 @@ TEST(Idm, Free_road_acceleration_is_a_times_one_minus_speed_ratio_to_the_delta) 
   EXPECT_DOUBLE_EQ(idm_acceleration(p, 30.0, 20.0, 0.0, 0.0), -kIdmMaxBraking);
 }
 
+// The approach term of s* = s0 + max(0, vT + vΔv/(2√(ab))) (Treiber, Hennecke & Helbing 2000, eq. 2), by
+// hand with the defaults (T = 1.5 s, s0 = 2 m, a = 1, b = 2 m/s², δ = 4), v0 = 30 m/s, v = 20 m/s, 40 m gap:
+//   closing at Δv = 5 m/s: s* = 2 + 30 + 100/(2√2) = 67.355339 m,
+//     a = 1 − (2/3)⁴ − (67.355339/40)² = 1 − 0.197531 − 2.835463 = −2.032994 m/s²;
+//   opening at Δv = −5 m/s: vT + vΔv/(2√2) = 30 − 35.355 < 0, so s* = s0 = 2 m,
+//     a = 1 − 0.197531 − (2/40)² = 0.799969 m/s².
+TEST(Idm, Approach_term_matches_the_hand_computed_acceleration) {
+  IdmParams p;
+  EXPECT_NEAR(idm_acceleration(p, 30.0, 20.0, 40.0, 5.0), -2.032994, 1e-6);
+  EXPECT_NEAR(idm_acceleration(p, 30.0, 20.0, 40.0, -5.0), 0.799969, 1e-6);
+  // Without the approach term the closing case would read 1 − 0.197531 − (32/40)² = 0.162469.
+  EXPECT_LT(idm_acceleration(p, 30.0, 20.0, 40.0, 5.0), idm_acceleration(p, 30.0, 20.0, 40.0, 0.0) - 2.0);
+}
+
 TEST(Idm, Validate_refuses_nan_and_non_positive_parameters) {
   std::string error;
   IdmParams p;
