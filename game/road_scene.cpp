@@ -37,6 +37,7 @@
 #include "physics/ground.hpp"
 #include "physics/guardrails.hpp"
 #include "physics/physics_system.hpp"
+#include "platform/assert.hpp"
 #include "road/terrain.hpp"
 #include "traffic/idm.hpp"
 #include "traffic/traffic_system.hpp"
@@ -655,11 +656,14 @@ struct RoadScene::Impl {
       r.still_s = glm::length(car->state.velocity) < 0.3 ? r.still_s + step_s : 0.0;
       // Back to the AI once it has stood for 3 s or after 20 s, but never while it is within a metre of
       // the player's car: the AI puts it on its lane centre, and a car still pressed against the player
-      // would be struck again at once.
-      if ((r.still_s > 3.0 || r.age_s > 20.0) && !near_player(*car, kReclaimClearanceM)) {
-        (void)world.remove<physics::CarControls>(r.entity);
-        (void)world.remove<physics::RigidCar>(r.entity);
-        (void)traffic->reclaim(world, r.entity);
+      // would be struck again at once. Traffic refuses it while it touches an AI car (reclaim()); it
+      // stays a physics body then, and is tried again next step.
+      if ((r.still_s > 3.0 || r.age_s > 20.0) && !near_player(*car, kReclaimClearanceM) &&
+          traffic->reclaim(world, r.entity)) {
+        const bool removed = static_cast<bool>(world.remove<physics::CarControls>(r.entity)) &&
+                             static_cast<bool>(world.remove<physics::RigidCar>(r.entity));
+        CW_ASSERT(removed, "a released car has its physics components");
+        (void)removed;
         released.erase(released.begin() + static_cast<std::ptrdiff_t>(i));
         continue;
       }

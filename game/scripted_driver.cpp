@@ -163,9 +163,18 @@ PlayerControls ScriptedDriver::step(const RoadScene& scene, double dt) {
       }
       if (in_phase_ > 30.0) next(Phase::drive);
       break;
-    case Phase::drive:
-      c = hold(0.0, 60.0 * kKmh);
+    case Phase::drive: {
+      // 60 km/h in lane, following the car ahead as a driver would: no faster than closes the gap to
+      // a safe one (4 m plus 1.2 s of the own speed) over 2 s, so a queue ahead is met at its speed.
+      double target = 60.0 * kKmh;
+      if (v.leader_gap < 1e8) {
+        const double safe = 4.0 + 1.2 * std::max(v.speed, 0.0);
+        target = std::min(target, std::max(0.0, v.leader_speed + (v.leader_gap - safe) / 2.0));
+      }
+      c = hold(0.0, target);
+      if (target < 0.5 && v.speed < 1.0) c.brake = std::max(c.brake, 0.5);  // hold still in a queue
       break;
+    }
   }
   return c;
 }

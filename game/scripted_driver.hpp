@@ -11,7 +11,8 @@
 //   rear-end     catch the car ahead in the lane and run into it 30 km/h faster than it goes
 //   pressed      30 s of light throttle against the car that was hit
 //   reverse      "down" at a standstill selects reverse: 4 s of reverse at half throttle, then brake
-//   drive        60 km/h in lane for the rest of the drive
+//   drive        60 km/h in lane for the rest of the drive, following the car ahead (slowing to keep
+//                4 m + 1.2 s of its speed behind it, and stopping in a queue)
 // Steering follows the lane by pure pursuit (Coulter 1992): the point of the lane centre a speed-
 // dependent distance ahead (RoadScene::lane_target), steered towards with a gain on its bearing. Speed is
 // held with a proportional throttle and brake. Deterministic: the same scene and seed give the same drive.

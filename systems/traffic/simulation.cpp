@@ -17,6 +17,8 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 constexpr std::uint8_t kAlive = 1, kExternal = 2, kEgo = 4;
 // A car that has just finished a lane change waits this long (s) before MOBIL may move it again.
 constexpr double kLaneChangeCooldown = 2.0;
+// Least bumper gap (m) to any car in its lane for a released car to be taken back (spawn()'s default).
+constexpr double kReclaimGap = 0.5;
 // The least bumper gap (m) MOBIL accepts on either side of a lane change, whatever IDM says.
 constexpr double kMinChangeGap = 1.0;
 
@@ -769,6 +771,18 @@ bool TrafficSim::set_external(CarId id, const road::LanePosition& at, double spe
 
 bool TrafficSim::reclaim(CarId id) {
   if (!alive(id) || impl_->lane[id.index] < 0) return false;
+  // A car taken back closer than kReclaimGap to an AI car in its lane (pushed there in a pile-up) would
+  // start the AI in a collision IDM cannot undo, since it never reverses: it stays released until the
+  // place has room, as spawn() refuses such a place. Released cars and the ego are physics bodies and do
+  // not count: of two released cars pressed together the front one goes first and makes the room.
+  const Impl& s = *impl_;
+  const std::uint32_t c = id.index;
+  for (const std::uint32_t o : s.lists[static_cast<std::size_t>(s.lane[c])]) {
+    if (o == c || !s.is_ai(o)) continue;
+    const double ahead = s.u[o] - s.len[o] - s.u[c];   // bumper gap when o is in front of c
+    const double behind = s.u[c] - s.len[c] - s.u[o];  // bumper gap when o is behind c
+    if (ahead < kReclaimGap && behind < kReclaimGap) return false;
+  }
   impl_->flags[id.index] &= static_cast<std::uint8_t>(~kExternal);
   impl_->cooldown[id.index] = kLaneChangeCooldown;
   return true;

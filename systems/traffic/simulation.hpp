@@ -129,7 +129,8 @@ class TrafficSim {
   // release(): the AI stops driving the car (for full physics after a contact). It stays an obstacle at
   // the place last given by set_external(), or where it was released; set_external() with a road of −1
   // takes it out of the lane lists (off the road). reclaim(): the AI drives it again from the place and
-  // speed last given, and false (the car stays released) while that place is off the driving lanes.
+  // speed last given, and false (the car stays released) while that place is off the driving lanes or
+  // within 0.5 m of another car in its lane.
   bool release(CarId id);
   bool set_external(CarId id, const road::LanePosition& at, double speed);
   bool reclaim(CarId id);

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "traffic/idm.hpp"
 #include "traffic_fixture.hpp"
@@ -25,6 +28,59 @@ TEST(LaneEnd, Car_stops_before_a_dead_end) {
   EXPECT_NEAR(w.state(car).speed, 0.0, 1e-3);
   EXPECT_LT(max_s, 1000.0 - 1.0);
   EXPECT_GT(w.state(car).position.s, 1000.0 - 1.0 - 2.0 - 1.0);
+}
+
+// Through an OpenDRIVE 1.7 direct junction (tests/road/data/direct_junction.xodr): a car on road 1's
+// right lane drives on into road 2 without stopping, and one on road 2's left lane into road 1; each comes
+// to rest only before its far dead end.
+TEST(LaneEnd, Cars_drive_through_a_direct_junction_both_ways) {
+  std::ifstream in(std::string(CW_ROAD_TEST_DATA) + "/direct_junction.xodr");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  test::World w(text, test::exact_config());
+  ASSERT_TRUE(w.sim);
+  const int r1 = w.net.road_index("1"), r2 = w.net.road_index("2");
+  const CarId east = w.spawn(r1, -1, 20, 20.0);
+  const CarId west = w.spawn(r2, 1, 280, 20.0);
+  double slowest_crossing = 1e9;
+  for (int i = 0; i < 120 * 60; ++i) {
+    w.sim->step(kDt);
+    const CarState e = w.state(east);
+    if (std::abs(e.position.s - (e.position.road == r1 ? 200.0 : 0.0)) < 20.0)
+      slowest_crossing = std::min(slowest_crossing, e.speed);
+  }
+  const CarState e = w.state(east), o = w.state(west);
+  EXPECT_EQ(e.position.road, r2);
+  EXPECT_EQ(e.position.lane, -1);
+  EXPECT_GT(e.position.s, 250.0);  // near road 2's end, 300 m
+  EXPECT_GT(slowest_crossing, 15.0) << "the car braked for the junction as for a dead end";
+  EXPECT_EQ(o.position.road, r1);
+  EXPECT_EQ(o.position.lane, 1);
+  EXPECT_LT(o.position.s, 50.0);  // near road 1's start, driven against s
+  EXPECT_EQ(w.sim->count_collisions(), 0u);
+}
+
+// A released car pushed against another in a pile-up is not taken back into a collision IDM cannot undo
+// (it never reverses): reclaim() refuses while its bumper is within 0.5 m of a car in its lane, and takes
+// it once there is room. Found by the 30-minute soak (clearway soak), which counted such pairs.
+TEST(Handover, A_released_car_touching_another_is_not_reclaimed_until_there_is_room) {
+  test::World w(test::straight_xodr(1000, 1), test::exact_config());
+  ASSERT_TRUE(w.sim);
+  const CarId a = w.spawn(0, -1, 100, 0.0);
+  const CarId b = w.spawn(0, -1, 200, 0.0);
+  const double len = w.state(b).length;
+  ASSERT_TRUE(w.sim->release(b));
+  // b's rear bumper at 100.2 m: 0.2 m in front of a's front bumper.
+  ASSERT_TRUE(w.sim->set_external(b, road::LanePosition{0, 0, -1, 100.2 + len}, 0.0));
+  EXPECT_FALSE(w.sim->reclaim(b));
+  ASSERT_TRUE(w.sim->set_external(b, road::LanePosition{0, 0, -1, 99.0}, 0.0));  // overlapping a
+  EXPECT_FALSE(w.sim->reclaim(b));
+  ASSERT_TRUE(w.sim->set_external(b, road::LanePosition{0, 0, -1, 101.0 + len}, 0.0));  // 1 m of room
+  EXPECT_TRUE(w.sim->reclaim(b));
+  for (int i = 0; i < 120 * 10; ++i) {
+    w.sim->step(kDt);
+    ASSERT_EQ(w.sim->count_collisions(), 0u) << "step " << i;
+  }
+  EXPECT_GT(w.state(b).position.s, w.state(a).position.s);
 }
 
 TEST(LaneEnd, Car_on_an_ending_lane_merges_off_it_and_drives_on) {
