@@ -134,6 +134,7 @@ struct LaneLink {
 
 struct Connection {
   std::string id;
+  // In a direct junction connecting_road is the linkedRoad: the road the incoming road runs straight into.
   int incoming_road = -1, connecting_road = -1;
   Contact contact = Contact::start;  // the end of the connecting road that meets the incoming road
   std::vector<LaneLink> lane_links;
@@ -141,6 +142,7 @@ struct Connection {
 
 struct Junction {
   std::string id, name;
+  bool direct = false;  // type="direct" (OpenDRIVE 1.7): roads meet end to end, no connecting roads
   std::vector<Connection> connections;
 };
 

@@ -445,16 +445,23 @@ class Parser {
     j.name = node.attribute("name").value();
     const std::string desc = "<junction> '" + j.id + "'";
     if (!node.attribute("id")) return fail(node, desc, "missing attribute 'id'");
+    // A direct junction (OpenDRIVE 1.7 §10.8) joins roads end to end with no connecting roads: each
+    // connection names the road it leads into as linkedRoad, and contactPoint is that road's end.
+    j.direct = std::string(node.attribute("type").value()) == "direct";
     for (pugi::xml_node c = node.child("connection"); c; c = c.next_sibling("connection")) {
       Connection con;
       con.id = c.attribute("id").value();
       const std::string cdesc = "<connection> '" + con.id + "' in " + desc;
       const std::string in = c.attribute("incomingRoad").value();
-      const std::string via = c.attribute("connectingRoad").value();
+      const char* via_attr = j.direct || (!c.attribute("connectingRoad") && c.attribute("linkedRoad"))
+                                 ? "linkedRoad"
+                                 : "connectingRoad";
+      const std::string via = c.attribute(via_attr).value();
       con.incoming_road = net_.road_index(in);
       con.connecting_road = net_.road_index(via);
       if (con.incoming_road < 0) return fail(c, cdesc, "incomingRoad '" + in + "' does not exist");
-      if (con.connecting_road < 0) return fail(c, cdesc, "connectingRoad '" + via + "' does not exist");
+      if (con.connecting_road < 0)
+        return fail(c, cdesc, std::string(via_attr) + " '" + via + "' does not exist");
       if (!contact(c, cdesc, con.contact)) return false;
       for (pugi::xml_node ll = c.child("laneLink"); ll; ll = ll.next_sibling("laneLink")) {
         LaneLink link;

@@ -1,6 +1,9 @@
 // Projection world → (road, s, t) and the lane graph, on the esmini files and the generated scenes.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include <filesystem>
 #include <random>
 
@@ -180,6 +183,32 @@ TEST(LaneGraph, fabriksgatan_junction_connects_incoming_roads_through_connecting
   }
   // Reference: the file's 12 connections, each with its lane links, lead on to an outgoing road.
   EXPECT_GE(through, 12);
+}
+
+// An OpenDRIVE 1.7 direct junction (tests/road/data/direct_junction.xodr): its connections name a
+// linkedRoad and no connecting road. Road 1's right lane leads straight into road 2's, and road 2's left
+// lane (driven against s) back into road 1's.
+TEST(LaneGraph, a_direct_junction_links_the_roads_end_to_end) {
+  RoadNetwork net;
+  std::string error;
+  ASSERT_TRUE(load_xodr(std::string(CW_ROAD_TEST_DATA) + "/direct_junction.xodr", net, error)) << error;
+  ASSERT_EQ(net.junctions.size(), 1u);
+  EXPECT_TRUE(net.junctions[0].direct);
+  const LaneGraph g(net);
+  const int r1 = net.road_index("1"), r2 = net.road_index("2");
+  const auto succ = [&](int road, int lane) { return g.successors(g.node(road, 0, lane)); };
+  ASSERT_EQ(succ(r1, -1).size(), 1u);
+  EXPECT_EQ(succ(r1, -1)[0], g.node(r2, 0, -1));
+  ASSERT_EQ(succ(r2, 1).size(), 1u);
+  EXPECT_EQ(succ(r2, 1)[0], g.node(r1, 0, 1));
+  EXPECT_TRUE(succ(r2, -1).empty());  // road 2's far end leads nowhere
+  // A connection naming neither a connecting nor a linked road that exists is refused by name.
+  std::ifstream in(std::string(CW_ROAD_TEST_DATA) + "/direct_junction.xodr");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("linkedRoad=\"2\""), 14, "linkedRoad=\"9\"");
+  RoadNetwork bad;
+  EXPECT_FALSE(parse_xodr(text, "direct.xodr", bad, error));
+  EXPECT_NE(error.find("linkedRoad '9' does not exist"), std::string::npos) << error;
 }
 
 namespace {

@@ -8,4 +8,5 @@ cw_test(cw_test_traffic unit
   traffic_system_test.cpp
 )
 target_link_libraries(cw_test_traffic PRIVATE cw_traffic cw_road)
-target_compile_definitions(cw_test_traffic PRIVATE CW_ROAD_ASSETS="${PROJECT_SOURCE_DIR}/assets/roads")
+target_compile_definitions(cw_test_traffic PRIVATE CW_ROAD_ASSETS="${PROJECT_SOURCE_DIR}/assets/roads"
+                                                   CW_ROAD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/road/data")
