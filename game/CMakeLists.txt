@@ -26,7 +26,7 @@ add_custom_target(cw_build_id
   COMMENT "Checking the build id")
 
 add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp bench_targets.cpp replay.cpp
-  play_loop.cpp lap_timer.cpp scripted_driver.cpp ${build_id_cpp})
+  play_loop.cpp lap_timer.cpp scripted_driver.cpp soak.cpp ${build_id_cpp})
 add_dependencies(cw_game cw_build_id)
 target_include_directories(cw_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road cw_traffic cw_content cw_input

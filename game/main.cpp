@@ -13,6 +13,7 @@
 
 #include "demo_scene.hpp"
 #include "scripted_driver.hpp"
+#include "soak.hpp"
 #include "bench_culling.hpp"
 #include "physics/bench.hpp"
 #include "traffic/bench.hpp"
@@ -45,6 +46,8 @@ commands:
   bench culling       run time against error of every visibility algorithm ('clearway bench culling --help')
   bench traffic       traffic AI step time at 1,000 to 50,000 cars ('clearway bench traffic --help')
   bench physics       vehicle physics run time against error per integrator and step ('... --help')
+  soak                a long headless drive checked for NaN, AI collisions and memory growth
+                      ('clearway soak --help'; 'make soak' drives 30 minutes)
 
 options:
   --headless          render off-screen through EGL; needs no display (the default when DISPLAY is unset
@@ -321,6 +324,8 @@ int main(int argc, char** argv) {
     usage_error("bench: expected 'bench culling', 'bench physics' or 'bench traffic', got '" +
                 (what.empty() ? std::string("nothing") : what) + "'");
   }
+  if (argc > 1 && std::strcmp(argv[1], "soak") == 0)
+    return cw::game::soak_main(std::vector<std::string>(argv + 2, argv + argc));
   Options opt = parse(argc, argv);
   // A replay rebuilds the recorded drive: its scene, vehicle, seed and density come from the recording.
   cw::input::Recording recording;

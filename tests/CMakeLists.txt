@@ -8,6 +8,9 @@ function(cw_test name label)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE cw_core GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${label})
+  if(label STREQUAL "unit")
+    set_property(GLOBAL APPEND PROPERTY CW_UNIT_TEST_TARGETS ${name})
+  endif()
 endfunction()
 
 # cw_bench(NAME sources...): a Google Benchmark binary in build/bench/, built and run by `make bench` only.
@@ -138,6 +141,12 @@ add_test(NAME clearway_traffic_10000_cars_drive_a_minute_without_collision COMMA
   --sizes 300 --steps 20 --hour-seconds 60 --hour-cars 10000 --out ${CMAKE_CURRENT_BINARY_DIR}/bench_traffic_10k)
 set_tests_properties(clearway_traffic_10000_cars_drive_a_minute_without_collision PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "long run: 10000 cars, 60 simulated s \\(7200 steps\\)[^\n]*: collisions 0, NaN steps 0")
+# The soak (make soak drives 30 minutes) for a tenth of a minute: its checks run and report soundness.
+add_test(NAME clearway_soak_help COMMAND clearway soak --help)
+set_tests_properties(clearway_soak_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "usage: clearway soak")
+add_test(NAME clearway_soak_runs COMMAND clearway soak --minutes 0.1)
+set_tests_properties(clearway_soak_runs PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "720 steps, NaN steps 0, AI collisions 0.*: sound")
 add_test(NAME clearway_bench_physics_runs COMMAND clearway bench physics --quick
   --out ${CMAKE_CURRENT_BINARY_DIR}/bench_physics)
 set_tests_properties(clearway_bench_physics_runs PROPERTIES LABELS game
@@ -245,3 +254,9 @@ target_link_libraries(cw_test_laps PRIVATE cw_game PkgConfig::EPOXY)
 # The top-down culling view and the wireframe boxes.
 cw_test(cw_test_culling_view gfx game/culling_view_test.cpp)
 target_link_libraries(cw_test_culling_view PRIVATE cw_game PkgConfig::EPOXY)
+
+# unit_tests: every binary of the tests labelled unit, and nothing else (make test SANITIZE=1 builds only
+# these, since it runs only them).
+get_property(unit_test_targets GLOBAL PROPERTY CW_UNIT_TEST_TARGETS)
+add_custom_target(unit_tests)
+add_dependencies(unit_tests ${unit_test_targets})

@@ -1,5 +1,5 @@
 # Fuzz targets (libFuzzer's LLVMFuzzerTestOneInput) for every loader of user files: OpenDRIVE, glTF,
-# recordings, settings.json and input.json, vehicle definitions.
+# recordings, settings.json and input.json, vehicle definitions, scene files.
 #   - Every build: cw_fuzz_replay_<target> feeds the seed corpus and the regression corpus (inputs that
 #     once crashed or hung, tests/fuzz/regressions/<target>/) through the target once, as tests.
 #   - CW_FUZZ=ON (clang, `make fuzz`): cw_fuzz_<target>, instrumented libFuzzer binaries that
@@ -9,13 +9,15 @@ set(fuzz_seeds_gltf ${PROJECT_SOURCE_DIR}/../shared/data/gltf ${CMAKE_BINARY_DIR
 set(fuzz_seeds_recording ${PROJECT_SOURCE_DIR}/../shared/data/recordings)
 set(fuzz_seeds_json_config ${CMAKE_CURRENT_SOURCE_DIR}/corpus/json_config)
 set(fuzz_seeds_vehicle ${PROJECT_SOURCE_DIR}/assets/vehicles)
+set(fuzz_seeds_scene ${PROJECT_SOURCE_DIR}/assets/scenes)
 set(fuzz_libs_xodr cw_road)
 set(fuzz_libs_gltf cw_assets)
 set(fuzz_libs_recording cw_input)
 set(fuzz_libs_json_config cw_hud cw_input)
 set(fuzz_libs_vehicle cw_content)
+set(fuzz_libs_scene cw_game)
 
-set(fuzz_targets xodr gltf recording json_config vehicle)
+set(fuzz_targets xodr gltf recording json_config vehicle scene)
 add_custom_target(fuzzers)
 if(CW_FUZZ)
   add_dependencies(fuzzers default_assets)  # the generated .glb files seed the glTF target
@@ -43,6 +45,7 @@ foreach(t IN LISTS fuzz_targets)
     if(t STREQUAL "gltf")
       add_dependencies(cw_fuzz_replay_${t} default_assets)  # the generated .glb files seed it
     endif()
+    set_property(GLOBAL APPEND PROPERTY CW_UNIT_TEST_TARGETS cw_fuzz_replay_${t})
     add_test(NAME fuzz_corpus_replays_${t}
              COMMAND cw_fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t} ${seeds})
     set_tests_properties(fuzz_corpus_replays_${t} PROPERTIES LABELS unit TIMEOUT 120

@@ -1,0 +1,195 @@
+#include "soak.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "ecs/world.hpp"
+#include "gfx/gl_context.hpp"
+#include "physics/components.hpp"
+#include "road_scene.hpp"
+#include "scripted_driver.hpp"
+#include "traffic/simulation.hpp"
+
+namespace cw::game {
+namespace {
+
+constexpr const char* kUsage = R"(usage: clearway soak [options]
+
+A long headless drive that checks the simulation stays sound: scripted drives, one after another, at
+the wheel of a sedan with full physics in the scene's traffic. After every 120 Hz step: no NaN in any car, no AI-AI
+collision. Every simulated minute: resident memory, judged within each drive against the end of its
+first minute, and reported across drives.
+
+options:
+  --minutes N         simulated minutes to drive (default 30; fractions allowed, at least 1/60)
+  --scene NAME        a shipped scene (default highway)
+  --seed N            the first drive's traffic seed (default 1); each next drive takes the next
+  --drive-minutes N   minutes of each scripted drive (default 3): the script takes about 2, then the car
+                      drives on in traffic; every drive starts in a fresh scene
+  --max-growth PCT    allowed growth of resident memory after the first minute, in % (default 1)
+  --help              show this text
+
+Exit status 0 when the drive stayed sound, 1 when it did not, 2 on a usage error.
+)";
+
+[[noreturn]] void usage_error(const std::string& what) {
+  std::fprintf(stderr, "clearway soak: %s (see 'clearway soak --help')\n", what.c_str());
+  std::exit(2);
+}
+
+double number(const std::string& flag, const std::string& text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
+    usage_error(flag + ": expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                ", got '" + text + "'");
+  return v;
+}
+
+// Resident set size in MiB, from /proc/self/statm (its second field, in pages).
+double resident_mib() {
+  std::ifstream in("/proc/self/statm");
+  long pages = 0, resident = 0;
+  in >> pages >> resident;
+  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+bool finite_car(const physics::RigidCar& c) {
+  const physics::CarState& s = c.state;
+  double sum = s.engine_rpm + s.orientation.w + s.orientation.x + s.orientation.y + s.orientation.z;
+  for (int a = 0; a < 3; ++a) sum += s.position[a] + s.velocity[a] + s.angular_velocity[a];
+  for (const physics::WheelState& w : s.wheels) sum += w.omega + w.kappa + w.tan_alpha + w.compression;
+  return std::isfinite(sum);
+}
+
+}  // namespace
+
+int soak_main(const std::vector<std::string>& args) {
+  double minutes = 30.0, max_growth = 1.0, drive_minutes = 3.0;
+  std::string scene_name = "highway";
+  long long seed = -1;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) usage_error(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--minutes") {
+      minutes = number(a, value(), 1.0 / 60.0, 24 * 60);
+    } else if (a == "--scene") {
+      scene_name = value();
+    } else if (a == "--seed") {
+      seed = static_cast<long long>(number(a, value(), 0, 4294967295.0));
+    } else if (a == "--drive-minutes") {
+      drive_minutes = number(a, value(), 1.0 / 60.0, 24 * 60);
+    } else if (a == "--max-growth") {
+      max_growth = number(a, value(), 0, 1000);
+    } else {
+      usage_error("unknown option '" + a + "'");
+    }
+  }
+
+  std::string error;
+  SceneDesc desc;
+  if (!resolve_scene(scene_name, desc, error)) {
+    std::fprintf(stderr, "clearway soak: %s\n", error.c_str());
+    return 2;
+  }
+  gfx::ContextDesc cd;  // small: only the simulation is under test
+  cd.width = 160;
+  cd.height = 90;
+  cd.headless = true;
+  auto gl = gfx::GlContext::create(cd, error);
+  if (!gl) {
+    std::fprintf(stderr, "clearway soak: %s\n", error.c_str());
+    return 1;
+  }
+  // The drive is a run of scripted drives of `drive_minutes` each, every one in a fresh scene with the next
+  // traffic seed: the script (a launch, a lane change, a rear-end, 30 s pressed against the struck car,
+  // reverse, then driving on in traffic) exercises physics and the hand-over, and no shipped road is long
+  // enough for 30 minutes of driving. Building and tearing down the scenes is part of what memory covers.
+  std::uint64_t nan_steps = 0, collisions = 0, steps = 0;
+  const long frames = std::lround(minutes * 60.0 * 60.0);
+  const long drive_frames = std::max(1L, std::lround(drive_minutes * 60.0 * 60.0));
+  std::printf(
+      "clearway soak: %s, %.2f simulated minutes (%ld frames, %ld steps) in scripted drives of %.2f minutes, "
+      "a sedan with full physics in the scene's traffic\n",
+      desc.name.c_str(), minutes, frames, 2 * frames, drive_minutes);
+  const auto start = std::chrono::steady_clock::now();
+  // Memory is judged within each drive, against the end of its first minute: a leak in the simulation
+  // shows there. Across drives (scenes built and torn down) the figure against the first drive's first
+  // minute is reported too; allocator and driver caches make it grow for the first few scenes.
+  double first = -1.0, peak_growth = 0.0, peak_total = 0.0, distance_m = 0.0;
+  std::uint32_t handovers = 0;
+  int drives = 0;
+  for (long k = 0; k < frames;) {
+    RoadSceneOptions o;
+    o.player_vehicle = "sedan";
+    o.traffic_seed = (seed >= 0 ? seed : 1) + drives;
+    auto scene = RoadScene::create(*gl, desc, o, error);
+    if (!scene) {
+      std::fprintf(stderr, "clearway soak: %s\n", error.c_str());
+      return 1;
+    }
+    ++drives;
+    // Checked after every fixed step, once traffic and physics have moved.
+    StepHooks hooks;
+    hooks.after = [&](std::uint64_t) {
+      ++steps;
+      bool nan = false;
+      scene->world().view<physics::RigidCar>().each(
+          [&](const physics::RigidCar& c) { nan = nan || !finite_car(c); });
+      if (traffic::TrafficSim* sim = scene->traffic_sim()) {
+        nan = nan || sim->has_nan();
+        collisions += sim->count_collisions();
+      }
+      nan_steps += nan;
+    };
+    scene->set_step_hooks(std::move(hooks));
+    ScriptedDriver driver;
+    double baseline = -1.0;
+    for (long d = 0; d < drive_frames && k < frames; ++d, ++k) {
+      scene->set_player_controls(driver.step(*scene, 1.0 / 60.0));
+      scene->frame(static_cast<std::int64_t>((d + 1) * 1'000'000'000ll / 60 - d * 1'000'000'000ll / 60));
+      if ((k + 1) % 3600 != 0 && k + 1 != frames && d + 1 != 3600) continue;
+      const double rss = resident_mib();
+      if (first < 0) first = rss;
+      if (baseline < 0 && d + 1 >= 3600) baseline = rss;
+      const double growth = baseline > 0 ? 100.0 * (rss / baseline - 1.0) : 0.0;
+      const double total = 100.0 * (rss / first - 1.0);
+      peak_growth = std::max(peak_growth, growth);
+      peak_total = std::max(peak_total, total);
+      if ((k + 1) % 3600 != 0 && k + 1 != frames) continue;
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::printf(
+          "  minute %5.2f: drive %d, %5.1f km/h, phase %-11s  NaN steps %llu, AI collisions %llu, resident %.1f "
+          "MiB (%+.2f %% in this drive, %+.2f %% since the first), %.0f s wall\n",
+          static_cast<double>(k + 1) / 3600.0, drives, scene->ego_speed_kmh(), ScriptedDriver::name(driver.phase()),
+          static_cast<unsigned long long>(nan_steps), static_cast<unsigned long long>(collisions), rss, growth,
+          total, wall);
+      std::fflush(stdout);
+    }
+    scene->set_step_hooks({});
+    distance_m += scene->distance_m();
+    handovers += scene->handovers();
+  }
+  const bool sound = nan_steps == 0 && collisions == 0 && peak_growth <= max_growth;
+  std::printf(
+      "clearway soak: %s: %d drives, %.1f km, %u cars handed to physics, %llu steps, NaN steps %llu, AI "
+      "collisions %llu, resident memory %.1f MiB at first, growing at most %+.2f %% within a drive after its "
+      "first minute (allowed %.2f %%) and %+.2f %% across drives: %s\n",
+      desc.name.c_str(), drives, distance_m / 1000.0, handovers, static_cast<unsigned long long>(steps),
+      static_cast<unsigned long long>(nan_steps), static_cast<unsigned long long>(collisions), first,
+      peak_growth, max_growth, peak_total, sound ? "sound" : "NOT SOUND");
+  return sound ? 0 : 1;
+}
+}  // namespace cw::game
