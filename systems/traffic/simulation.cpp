@@ -596,6 +596,18 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
     error = "traffic: spawn: the place overlaps another car";
     return {};
   }
+  // At a given speed the new car must be able to match its leader's speed before the jam distance s0
+  // with at most the deceleration MOBIL calls safe (b_safe): (v − v_l)² / (2 (gap − s0)) ≤ b_safe. The
+  // leader search sees a car changing out of the lane, which the spawner's own index does not: without
+  // this a car entering the network at full speed behind such a car, slowed in a queue, could not stop
+  // (found by the soak).
+  const double closing = speed - l.speed;
+  if (speed != kMatchTraffic && l.gap < kInf && closing > 0.0 &&
+      closing * closing > 2.0 * p.mobil.b_safe * std::max(l.gap - p.idm.s0, 1e-3)) {
+    s.free_slot(c);
+    error = "traffic: spawn: the car could not brake in time for the car ahead";
+    return {};
+  }
   if (speed == kMatchTraffic) {
     // The steady IDM speed for the gap ahead, no faster than the leader plus what it can close
     // comfortably, and no faster than desired.

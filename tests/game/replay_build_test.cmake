@@ -3,7 +3,7 @@
 #     --any-build;
 #   - with --any-build the same copy replays (this build recorded the drive, so every hash still matches)
 #     and says it is replaying another build's drive;
-#   - RECORDING cut after its second state hash line, with no end line (what a crash leaves), replays up
+#   - RECORDING cut after its first state hash line, with no end line (what a crash leaves), replays up
 #     to that hash and says it was cut short.
 #   -DEXE=clearway -DRECORDING=file.cwrec -DOUT=folder
 file(REMOVE_RECURSE ${OUT})
@@ -27,22 +27,21 @@ if(NOT rc EQUAL 0 OR NOT out MATCHES "recorded by build 0123456789ab, this is bu
   message(FATAL_ERROR "--any-build: exit ${rc}; got: ${out}${err}")
 endif()
 
-# Cut after the second "h " line.
+# Cut after the first "h " line (a drive of any length has one after a second): the end line and any
+# later steps are gone, as when the process died there.
 string(FIND "${text}" "\nh " first)
+if(first LESS 0)
+  message(FATAL_ERROR "${RECORDING}: no state hash line")
+endif()
 math(EXPR from "${first} + 1")
 string(SUBSTRING "${text}" ${from} -1 rest)
-string(FIND "${rest}" "\nh " second)
-math(EXPR from "${second} + 1")
-string(SUBSTRING "${rest}" ${from} -1 rest2)
-string(FIND "${rest2}" "\n" eol)
-string(LENGTH "${text}" total)
-string(LENGTH "${rest2}" left)
-math(EXPR keep "${total} - ${left} + ${eol} + 1")
+string(FIND "${rest}" "\n" eol)
+math(EXPR keep "${from} + ${eol} + 1")
 string(SUBSTRING "${text}" 0 ${keep} cut)
 file(WRITE ${OUT}/cut.cwrec "${cut}")
 execute_process(COMMAND ${EXE} replay ${OUT}/cut.cwrec ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 OR NOT out MATCHES "cut.cwrec: cut short \\(it has no end line after step [0-9]+ .*up to its last state hash"
-   OR NOT out MATCHES "replayed, 2 of 2 state hashes match")
+   OR NOT out MATCHES "replayed, 1 of 1 state hashes match")
   message(FATAL_ERROR "a recording cut short: exit ${rc}; got: ${out}${err}")
 endif()
 message("${out}")

@@ -83,6 +83,23 @@ TEST(Handover, A_released_car_touching_another_is_not_reclaimed_until_there_is_r
   EXPECT_GT(w.state(b).position.s, w.state(a).position.s);
 }
 
+// A car spawned at a given speed must be able to slow to its leader's before the jam distance with at most
+// b_safe = 4 m/s²: (v − v_l)² ≤ 2 b_safe (gap − s0). 21.6 m/s behind a 4.2 m/s car 4.4 m ahead (what the
+// soak caught at the network entry, behind a car changing out of the lane) needs 63 m/s² and is refused;
+// 30 m/s 75 m behind a 12 m/s van needs 2.2 m/s² and is accepted.
+TEST(Spawn, A_car_that_could_not_brake_in_time_for_the_car_ahead_is_refused) {
+  test::World w(test::straight_xodr(1000, 1), test::exact_config());
+  ASSERT_TRUE(w.sim);
+  const CarId slow = w.spawn(0, -1, 100, 4.2);
+  std::string error;
+  const double len = w.state(slow).length;
+  const CarId fast = w.sim->spawn(road::LanePosition{0, 0, -1, 100 - len - 4.4}, VehicleType::car, 21.6, error);
+  EXPECT_FALSE(fast.valid());
+  EXPECT_EQ(error, "traffic: spawn: the car could not brake in time for the car ahead");
+  EXPECT_TRUE(w.sim->spawn(road::LanePosition{0, 0, -1, 100 - len - 75}, VehicleType::car, 4.2 + 18, error).valid())
+      << error;
+}
+
 TEST(LaneEnd, Car_on_an_ending_lane_merges_off_it_and_drives_on) {
   test::World w(test::straight_xodr(3000, 2, 800), test::exact_config());
   ASSERT_TRUE(w.sim);
