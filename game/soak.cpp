@@ -192,4 +192,5 @@ int soak_main(const std::vector<std::string>& args) {
       peak_growth, max_growth, peak_total, sound ? "sound" : "NOT SOUND");
   return sound ? 0 : 1;
 }
+
 }  // namespace cw::game
