@@ -63,7 +63,27 @@ constexpr double kDriverEyeM = 1.2;  // the driver's eye above the car's origin,
 
 }  // namespace
 
+namespace {
+
+// A folder holding Clearway's assets: it has their scenes/ and roads/.
+bool holds_assets(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_directory(p / "scenes", ec) && std::filesystem::is_directory(p / "roads", ec);
+}
+
+}  // namespace
+
 std::string assets_dir() {
+  // As an installed program finds its data: beside the executable (a moved or unpacked build), then
+  // under its install prefix (bin/../share/clearway); then $CLEARWAY_ASSETS; then the source tree, for a
+  // run from the build tree.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && !exe.empty()) {
+    const std::filesystem::path dir = exe.parent_path();
+    for (const std::filesystem::path& p : {dir / "assets", dir.parent_path() / "share" / "clearway"})
+      if (holds_assets(p)) return p.string();
+  }
   if (const char* env = std::getenv("CLEARWAY_ASSETS"); env && *env) return env;
   return CW_SOURCE_ASSETS;
 }

@@ -88,7 +88,8 @@ struct SceneDesc {
 // Reads and validates a scene file. Errors name the file, the JSON path and what was expected.
 bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error);
 
-// The folder holding scenes/, roads/ and vehicles/: $CLEARWAY_ASSETS, else the source tree's assets/.
+// The folder holding scenes/, roads/ and vehicles/: assets/ beside the executable, else
+// ../share/clearway from it (an installed program), else $CLEARWAY_ASSETS, else the source tree's assets/.
 std::string assets_dir();
 
 // Resolves --scene NAME (a shipped scene) or a path to a .json file, or builds a default description
