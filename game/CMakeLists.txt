@@ -38,3 +38,9 @@ target_compile_definitions(cw_game PRIVATE CW_SOURCE_ASSETS="${PROJECT_SOURCE_DI
 add_executable(clearway main.cpp)
 target_link_libraries(clearway PRIVATE cw_game cw_engine cw_traffic cw_physics cw_input cw_hud)
 add_dependencies(clearway default_assets)
+
+# cmake --install: the game in bin/ and its assets in share/clearway/, where assets_dir() looks first for
+# an installed program (the vehicles' and props' models are generated in memory, so assets/ is all it needs).
+include(GNUInstallDirs)
+install(TARGETS clearway RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/clearway)

@@ -119,7 +119,8 @@ add_test(NAME clearway_replay_help COMMAND clearway replay --help)
 set_tests_properties(clearway_replay_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "clearway replay FILE")
 add_test(NAME clearway_moved_or_installed_finds_its_assets
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DASSETS=${PROJECT_SOURCE_DIR}/assets
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/relocated -P ${CMAKE_CURRENT_SOURCE_DIR}/game/relocated_test.cmake)
+          -DBUILD=${CMAKE_BINARY_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/relocated
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/game/relocated_test.cmake)
 set_tests_properties(clearway_moved_or_installed_finds_its_assets PROPERTIES LABELS game)
 add_test(NAME clearway_version_names_the_build COMMAND clearway --version)
 set_tests_properties(clearway_version_names_the_build PROPERTIES LABELS game
