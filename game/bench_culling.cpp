@@ -1,5 +1,4 @@
 #include "bench_culling.hpp"
-#include "platform/json_text.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -20,6 +19,7 @@
 #include "bench_targets.hpp"
 #include "gfx/gl_context.hpp"
 #include "input/recording.hpp"
+#include "platform/json_text.hpp"
 #include "platform/process.hpp"
 #include "render/shading.hpp"
 #include "replay.hpp"

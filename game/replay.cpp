@@ -93,8 +93,7 @@ bool load_drive(const std::string& file, input::Recording& recording, DriveSetup
   input::RecordingRead read = input::read_recording(file, ro);
   if (!read.ok()) {
     error = read.error;
-    if (!options.any_build && error.find("recorded by build") != std::string::npos)
-      error += "; --any-build replays it anyway and reports where it diverges";
+    if (read.other_build) error += "; --any-build replays it anyway and reports where it diverges";
     return false;
   }
   if (notice) *notice = read.truncated;

@@ -1,10 +1,8 @@
 #include "road_scene.hpp"
-#include "platform/json_text.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
@@ -38,6 +36,7 @@
 #include "physics/guardrails.hpp"
 #include "physics/physics_system.hpp"
 #include "platform/assert.hpp"
+#include "platform/json_text.hpp"
 #include "road/terrain.hpp"
 #include "traffic/idm.hpp"
 #include "traffic/traffic_system.hpp"
@@ -89,12 +88,8 @@ std::string assets_dir() {
 }
 
 bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error) {
-  if (!std::ifstream(path)) {
-    error = path + ": cannot open the scene file";
-    return false;
-  }
   json j;
-  if (!platform::read_json_file(path, j, error)) return false;
+  if (!platform::read_json_file(path, j, error, "cannot open the scene file")) return false;
   if (!j.is_object()) {
     error = path + ": not a JSON object";
     return false;
@@ -1285,6 +1280,8 @@ bool RoadScene::driver_view(DriverView& out) const {
   out.on_lane = true;
   out.road = at.road;
   out.lane = at.lane;
+  out.section = at.section;
+  out.s = at.s;
   // Driving lanes beside it: same sign of id (same direction), type driving.
   const road::Road& r = s.net.roads[static_cast<std::size_t>(at.road)];
   const road::LaneSection& sec = r.sections[static_cast<std::size_t>(at.section)];
@@ -1295,11 +1292,10 @@ bool RoadScene::driver_view(DriverView& out) const {
   if (s.traffic) s.leader_in_lane(at, out.leader_gap, out.leader_speed);
   return true;
 }
-bool RoadScene::lane_target(double lookahead_m, double lateral_m, glm::dvec3& out) const {
+bool RoadScene::lane_target(const DriverView& view, double lookahead_m, double lateral_m, glm::dvec3& out) const {
   const Impl& s = *impl_;
-  if (!s.player) return false;
-  road::LanePosition at;
-  if (!s.lane_position_at(physics::model_origin(s.world.get<physics::RigidCar>(s.ego_car)), at)) return false;
+  if (!s.player || !view.on_lane) return false;
+  const road::LanePosition at{view.road, view.section, view.lane, view.s};
   // The lane centre ahead, shifted sideways in the lane's own frame.
   const road::WalkResult w = road::walk(s.net, *s.graph, at, std::max(0.0, lookahead_m), 0);
   glm::dvec3 pos;

@@ -212,14 +212,17 @@ class RoadScene {
     int gear = 0;
     bool on_lane = false;       // the car is on a driving lane; the rest is meaningful only then
     int road = -1, lane = 0;    // which (RoadNetwork road index, OpenDRIVE lane id)
+    int section = 0;            // lane section index on the road
+    double s = 0.0;             // m along the road
     double leader_gap = 1e9;    // m, bumper to bumper, to the nearest car ahead in the lane (1e9: none)
     double leader_speed = 0.0;  // m/s
     int lanes_left = 0, lanes_right = 0;  // driving lanes beside it in its direction of travel
   };
   bool driver_view(DriverView& out) const;
-  // The driver's aim point (world, m): the lane centre `lookahead_m` ahead of the player's car along its
-  // lane, `lateral_m` to the lane's left. False off the driving lanes (or outside player mode).
-  bool lane_target(double lookahead_m, double lateral_m, glm::dvec3& out) const;
+  // The driver's aim point (world, m): the lane centre `lookahead_m` ahead of the place `view` found
+  // (driver_view's lane position, so the car is not projected again), `lateral_m` to the lane's left.
+  // False off the driving lanes (or outside player mode).
+  bool lane_target(const DriverView& view, double lookahead_m, double lateral_m, glm::dvec3& out) const;
   // Player mode: the height (y, m) of the surface the tyres drive on under `p` (the first surface below
   // a point 100 m above it); false when there is none (or outside player mode).
   bool surface_below(const glm::dvec3& p, double& surface_y) const;

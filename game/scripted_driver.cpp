@@ -71,7 +71,7 @@ PlayerControls ScriptedDriver::step(const RoadScene& scene, double dt) {
   // Lane keeping towards the aim point `lateral` m to the lane's left, at the speed's look-ahead.
   auto hold = [&](double lateral, double target_mps) {
     glm::dvec3 aim{0.0};
-    (void)scene.lane_target(lookahead(v.speed), lateral, aim);  // off the lanes hold_speed does not steer
+    (void)scene.lane_target(v, lookahead(v.speed), lateral, aim);  // off the lanes hold_speed does not steer
     return hold_speed(v, aim, target_mps);
   };
   PlayerControls c;

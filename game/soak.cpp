@@ -60,14 +60,6 @@ double resident_mib() {
   return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
-bool finite_car(const physics::RigidCar& c) {
-  const physics::CarState& s = c.state;
-  double sum = s.engine_rpm + s.orientation.w + s.orientation.x + s.orientation.y + s.orientation.z;
-  for (int a = 0; a < 3; ++a) sum += s.position[a] + s.velocity[a] + s.angular_velocity[a];
-  for (const physics::WheelState& w : s.wheels) sum += w.omega + w.kappa + w.tan_alpha + w.compression;
-  return std::isfinite(sum);
-}
-
 }  // namespace
 
 int soak_main(const std::vector<std::string>& args) {
@@ -147,7 +139,7 @@ int soak_main(const std::vector<std::string>& args) {
       ++steps;
       bool nan = false;
       scene->world().view<physics::RigidCar>().each(
-          [&](const physics::RigidCar& c) { nan = nan || !finite_car(c); });
+          [&](const physics::RigidCar& c) { nan = nan || !physics::state_is_finite(c.state); });
       if (traffic::TrafficSim* sim = scene->traffic_sim()) {
         nan = nan || sim->has_nan();
         collisions += sim->count_collisions();

@@ -141,18 +141,16 @@ class Reader {
       return fail(what + ": buffer view " + std::to_string(a->bufferView) +
                   " has a stride smaller than one element");
     if (a->count == 0) return fail(what + ": " + name + " is empty");
-    // The count is bounded by the view before it is multiplied, so stride * (count - 1) cannot wrap
-    // even for a count near 2^64 (JSON allows any integer there).
-    if (a->byteOffset > view.byteLength || (a->count - 1) > (view.byteLength - a->byteOffset) / stride) {
+    // stride·(count − 1) + element must fit the view after the accessor's offset. The count is bounded by
+    // division before anything is multiplied, so nothing wraps even for a count near 2^64 (JSON allows any
+    // integer there).
+    const std::size_t room = a->byteOffset <= view.byteLength ? view.byteLength - a->byteOffset : 0;
+    if (room < element || (a->count - 1) > (room - element) / stride) {
       return fail(what + ": " + name + " (" + std::to_string(a->count) +
                   " elements) reads past the end of buffer view " + std::to_string(a->bufferView));
     }
     const std::uint64_t start = static_cast<std::uint64_t>(view.byteOffset) + a->byteOffset;
     const std::uint64_t span = static_cast<std::uint64_t>(stride) * (a->count - 1) + element;
-    if (a->byteOffset + span > view.byteLength) {
-      return fail(what + ": " + name + " (" + std::to_string(a->count) +
-                  " elements) reads past the end of buffer view " + std::to_string(a->bufferView));
-    }
     const std::size_t size = buffer.data.size();
     if (view.byteOffset > size || view.byteLength > size - view.byteOffset || start + span > size) {
       return fail(what + ": " + name + " reads past the end of buffer " + std::to_string(view.buffer) + " (" +

@@ -1,5 +1,4 @@
 #include "input/input_config.hpp"
-#include "platform/json_text.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -7,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "platform/json_text.hpp"
 #include "platform/user_files.hpp"
 
 namespace cw::input {

@@ -1,14 +1,15 @@
 #include "input/recording.hpp"
-#include "platform/json_text.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <sstream>
 #include <string_view>
 
 #include <nlohmann/json.hpp>
+
+#include "platform/json_text.hpp"
+#include "platform/user_files.hpp"
 
 namespace cw::input {
 
@@ -116,7 +117,8 @@ bool parse_number(std::string_view s, T& out, int base = 10) {
   return r.ec == std::errc() && r.ptr == end;
 }
 
-bool read_header(Reader& rd, std::string_view line, const RecordingReadOptions& opt, RecordingHeader& h) {
+bool read_header(Reader& rd, std::string_view line, const RecordingReadOptions& opt, RecordingHeader& h,
+                 bool& other_build) {
   json j;
   std::string error;
   if (!platform::parse_json(line, "the header", j, error))
@@ -149,7 +151,8 @@ bool read_header(Reader& rd, std::string_view line, const RecordingReadOptions& 
     if (!b->is_string()) return rd.fail(1, "header field \"build\": expected a string");
     h.build = b->get<std::string>();
   }
-  if (!opt.expected_build.empty() && h.build != opt.expected_build)
+  other_build = !opt.expected_build.empty() && h.build != opt.expected_build;
+  if (other_build)
     return rd.fail(1, "recorded by build " + (h.build.empty() ? std::string("(unnamed)") : h.build) +
                           ", this is build " + opt.expected_build +
                           ": a replay is bit-exact only with the build that recorded it");
@@ -306,7 +309,7 @@ RecordingRead parse_recording(const std::string& text, const std::string& file_n
       break;
     }
     if (line_no == 1) {
-      if (!read_header(rd, line, options, rec.header)) break;
+      if (!read_header(rd, line, options, rec.header, result.other_build)) break;
       continue;
     }
     if (line.starts_with("end")) {
@@ -373,15 +376,13 @@ RecordingRead parse_recording(const std::string& text, const std::string& file_n
 }
 
 RecordingRead read_recording(const std::string& path, const RecordingReadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::string text;
+  if (read_text_file(path, text) != FileRead::ok) {
     RecordingRead r;
     r.error = path + ": cannot be opened for reading";
     return r;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_recording(ss.str(), path, options);
+  return parse_recording(text, path, options);
 }
 
 }  // namespace cw::input

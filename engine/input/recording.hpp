@@ -94,6 +94,7 @@ struct RecordingRead {
   // Not empty when the file was cut short (no end line, or a last line without its newline) after at
   // least one state hash: the recording then holds the steps up to that hash, and this says so.
   std::string truncated;
+  bool other_build = false;  // refused because another build (expected_build) recorded it
   bool ok() const { return error.empty(); }
 };
 

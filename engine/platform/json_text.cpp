@@ -1,8 +1,5 @@
 #include "platform/json_text.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include "platform/user_files.hpp"
 
 namespace cw::platform {
@@ -41,15 +38,15 @@ bool parse_json(std::string_view text, std::string_view what, nlohmann::json& ou
   return false;
 }
 
-bool read_json_file(const std::string& path, nlohmann::json& out, std::string& error, int max_depth) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    error = path + ": cannot read it";
+bool read_json_file(const std::string& path, nlohmann::json& out, std::string& error, std::string_view cannot_read,
+                    int max_depth) {
+  std::string text;
+  if (read_text_file(path, text) != FileRead::ok) {
+    error = path + ": ";
+    error.append(cannot_read);
     return false;
   }
-  std::ostringstream text;
-  text << f.rdbuf();
-  return parse_json(text.str(), path, out, error, max_depth);
+  return parse_json(text, path, out, error, max_depth);
 }
 
 std::string dump_json(const nlohmann::json& j, int indent) {

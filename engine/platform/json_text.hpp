@@ -25,10 +25,10 @@ inline constexpr int kMaxJsonDepth = 64;
 bool parse_json(std::string_view text, std::string_view what, nlohmann::json& out, std::string& error,
                 int max_depth = kMaxJsonDepth);
 
-// Reads the file at `path` and parses it; errors name the file ("PATH: cannot read it" when it cannot be
-// opened).
+// Reads the file at `path` and parses it; errors name the file ("PATH: " and `cannot_read` when it cannot
+// be read, so that a loader can say what the file was meant to be).
 bool read_json_file(const std::string& path, nlohmann::json& out, std::string& error,
-                    int max_depth = kMaxJsonDepth);
+                    std::string_view cannot_read = "cannot read it", int max_depth = kMaxJsonDepth);
 
 // nlohmann's dump (indent < 0: one line), but with invalid UTF-8 replaced instead of thrown.
 std::string dump_json(const nlohmann::json& j, int indent = -1);

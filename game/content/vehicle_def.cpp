@@ -1,12 +1,11 @@
 #include "vehicle_def.hpp"
-#include "platform/json_text.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "json_fields.hpp"
 #include "physics/car.hpp"
+#include "platform/json_text.hpp"
 
 namespace cw::content {
 using nlohmann::json;
@@ -198,12 +197,8 @@ bool physics_block(JsonFields& c, const json& j, const json& wheels, VehicleDef&
 
 bool load_vehicle_def(const std::string& path, VehicleDef& out, std::string& error) {
   JsonFields c(path);
-  if (!std::ifstream(path)) {
-    error = path + ": cannot open the vehicle definition";
-    return false;
-  }
   json j;
-  if (!platform::read_json_file(path, j, error)) return false;
+  if (!platform::read_json_file(path, j, error, "cannot open the vehicle definition")) return false;
   if (!j.is_object()) {
     error = path + ": /: expected an object";
     return false;

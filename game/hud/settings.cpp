@@ -1,5 +1,4 @@
 #include "hud/settings.hpp"
-#include "platform/json_text.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -8,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "platform/json_text.hpp"
 #include "platform/user_files.hpp"
 
 namespace cw::hud {

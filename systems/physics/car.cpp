@@ -163,6 +163,31 @@ std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std
   return m;
 }
 
+LinearBicycle linear_bicycle(const CarModel& m) {
+  const VehicleParams& p = m.params;
+  double a = 0, b = 0, cf = 0, cr = 0, nf = 0, nr = 0;
+  for (int i = 0; i < m.wheel_count; ++i) {
+    const auto iu = static_cast<std::size_t>(i);
+    const WheelParams& w = p.wheels[iu];
+    const double c = w.tyre.lat.B * w.tyre.lat.C * w.tyre.mu * m.static_load[iu];
+    if (w.front) {
+      a += w.position.z - p.centre_of_mass.z;
+      cf += c;
+      nf += 1;
+    } else {
+      b += p.centre_of_mass.z - w.position.z;
+      cr += c;
+      nr += 1;
+    }
+  }
+  a /= std::max(1.0, nf);
+  b /= std::max(1.0, nr);
+  LinearBicycle out;
+  out.wheelbase = a + b;
+  out.understeer = p.mass / out.wheelbase * (b / cf - a / cr);
+  return out;
+}
+
 RigidCar make_car(std::shared_ptr<const CarModel> model, const glm::dvec3& origin, double yaw) {
   RigidCar car;
   car.model = std::move(model);

@@ -33,6 +33,15 @@ inline constexpr double kDefaultMaxSubstep = 1.0 / 480.0;
 // error names the field, ω·h and the bound).
 std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std::string& error);
 
+// The linear bicycle model of a car (Rajamani 2012, §3.2; Gillespie 1992, ch. 6): the wheelbase L (m, the
+// mean front and the mean rear axle distance from the centre of mass, a + b) and the understeer gradient
+// K = (m/L)(b/C_f − a/C_r) (rad per m/s² of lateral acceleration), C_f and C_r the axles' cornering
+// stiffnesses B C μ Fz summed over their tyres at the static loads. In a steady turn δ = L/R + K a_y.
+struct LinearBicycle {
+  double wheelbase = 0, understeer = 0;
+};
+LinearBicycle linear_bicycle(const CarModel& m);
+
 // A car at rest with its model origin at `origin` (world, m), heading `yaw` (rad about +y; 0 faces +z),
 // not yet touching anything: call place_on_ground() to sit it on a surface.
 RigidCar make_car(std::shared_ptr<const CarModel> model, const glm::dvec3& origin = glm::dvec3(0.0),

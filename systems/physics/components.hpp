@@ -3,7 +3,9 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 #include <memory>
@@ -76,6 +78,17 @@ struct RigidCar {
   std::shared_ptr<const CarModel> model;
   CarState state;
 };
+
+// True when every number of the car's motion is finite: its pose and velocities, and each wheel's spin,
+// transient slips, load, forces and compression (what turns NaN first when an integration blows up).
+inline bool state_is_finite(const CarState& s) {
+  bool ok = std::isfinite(glm::dot(s.position, s.position)) && std::isfinite(glm::dot(s.velocity, s.velocity)) &&
+            std::isfinite(glm::dot(s.angular_velocity, s.angular_velocity)) &&
+            std::isfinite(s.orientation.w + s.orientation.x + s.orientation.y + s.orientation.z);
+  for (const WheelState& w : s.wheels)
+    ok = ok && std::isfinite(w.omega + w.kappa + w.tan_alpha + w.load + w.fx + w.fy + w.compression);
+  return ok;
+}
 
 // The state hash of a car (ecs/state_hash.hpp): what a divergence between two runs reaches first, the
 // body's motion, each wheel's spin and transient slips, the gear and the engine speed, beside the pose.

@@ -29,30 +29,6 @@ double duration_of(Manoeuvre m) {
   return m == Manoeuvre::double_lane_change ? 7.5 : kBrakeTime + 1.5;
 }
 
-// Understeer gradient K (rad per m/s² of lateral acceleration) of the linear bicycle model and wheelbase L.
-void bicycle(const CarModel& m, double& wheelbase, double& understeer) {
-  const VehicleParams& p = m.params;
-  double a = 0, b = 0, cf = 0, cr = 0, nf = 0, nr = 0;
-  for (int i = 0; i < m.wheel_count; ++i) {
-    const auto iu = static_cast<std::size_t>(i);
-    const WheelParams& w = p.wheels[iu];
-    const double c = w.tyre.lat.B * w.tyre.lat.C * w.tyre.mu * m.static_load[iu];
-    if (w.front) {
-      a += w.position.z - p.centre_of_mass.z;
-      cf += c;
-      nf += 1;
-    } else {
-      b += p.centre_of_mass.z - w.position.z;
-      cr += c;
-      nr += 1;
-    }
-  }
-  a /= std::max(1.0, nf);
-  b /= std::max(1.0, nr);
-  wheelbase = a + b;
-  understeer = p.mass / wheelbase * (b / cf - a / cr);
-}
-
 // The point on the manoeuvre's path `preview` m ahead of the car.
 glm::dvec3 preview_point(Manoeuvre m, const glm::dvec3& pos, double preview) {
   if (m == Manoeuvre::double_lane_change) {
@@ -153,8 +129,8 @@ RigidCar manoeuvre_start(Manoeuvre m, const std::shared_ptr<const CarModel>& mod
   place_on_ground(car, ground, glm::dvec3(0.0), 0.0);
   set_speed(car, kSpeed);  // in the automatic's gear for the speed
   if (m == Manoeuvre::braking_in_turn) {
-    double L = 0, K = 0;
-    bicycle(*model, L, K);
+    const LinearBicycle bike = linear_bicycle(*model);
+    const double L = bike.wheelbase, K = bike.understeer;
     car.state.steer_angle = (L + K * kSpeed * kSpeed) / kCircleRadius;
     car.state.angular_velocity = glm::dvec3(0, kSpeed / kCircleRadius, 0);
   }
@@ -169,8 +145,8 @@ ControlTrack drive_manoeuvre(Manoeuvre m, const std::shared_ptr<const CarModel>&
   if (m == Manoeuvre::braking_in_turn) track.brake_time = kBrakeTime;
   RigidCar car = manoeuvre_start(m, model);
   const PlaneGround ground;
-  double L = 0, K = 0;
-  bicycle(*model, L, K);
+  const LinearBicycle bike = linear_bicycle(*model);
+  const double L = bike.wheelbase, K = bike.understeer;
   const double lock = model->params.steering.max_wheel_angle;
   const long steps = std::lround(track.duration / dt);
   CarControls c;

@@ -5,11 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <numbers>
 #include <pugixml.hpp>
-#include <sstream>
 
+#include "platform/user_files.hpp"
 #include "road/query.hpp"
 
 namespace cw::road {
@@ -619,14 +618,11 @@ bool parse_xodr(std::string_view text, const std::string& name, RoadNetwork& out
 
 bool load_xodr(const std::string& path, RoadNetwork& out, std::string& error) {
   out = RoadNetwork{};
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
+  std::string text;
+  if (read_text_file(path, text) != FileRead::ok) {
     error = path + ": cannot open the file";
     return false;
   }
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  const std::string text = ss.str();
   return parse_xodr(text, path, out, error);
 }
 

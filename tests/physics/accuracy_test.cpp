@@ -94,7 +94,8 @@ TEST(Accuracy, coast_down_follows_the_drag_and_rolling_resistance_closed_form_wi
 // Steady circle against the linear bicycle model (Rajamani 2012, §3.2; Gillespie 1992, ch. 6):
 // δ = L/R + K a_y and r = V δ / (L + K V²), with a_y = V²/R and the understeer gradient
 // K = (m/L)(b/C_f − a/C_r), a and b the centre of mass's distances to the front and rear axles and C_f, C_r
-// the axles' cornering stiffnesses B C μ Fz summed over their tyres (Fz static). The shipped sedan's
+// the axles' cornering stiffnesses B C μ Fz summed over their tyres (Fz static): physics::linear_bicycle,
+// the model's parameters from the vehicle's, which the car's dynamics never use. The shipped sedan's
 // axles give K = 0 exactly, where any lateral stiffness would pass: its tyres are alike and their slip
 // stiffness is proportional to the load, so b/C_f = a/C_r wherever the centre of mass is. The other cases
 // give the rear tyres three times the front's slip stiffness (understeer, K > 0) and the front three times
@@ -116,15 +117,8 @@ TEST(Accuracy, steady_circle_matches_the_linear_bicycle_model_within_3_percent) 
     p.centre_of_mass.z += k.com_forward;
     const auto model = model_of(p);
     ASSERT_TRUE(model) << k.name;
-    const double a = p.wheels[0].position.z - p.centre_of_mass.z,
-                 b = p.centre_of_mass.z - p.wheels[2].position.z;
-    const double L = a + b;
-    double cf = 0, cr = 0;
-    for (int i = 0; i < 4; ++i) {
-      const TyreParams& t = p.wheels[static_cast<std::size_t>(i)].tyre;
-      (i < 2 ? cf : cr) += t.lat.B * t.lat.C * t.mu * model->static_load[static_cast<std::size_t>(i)];
-    }
-    const double K = p.mass / L * (b / cf - a / cr);
+    const LinearBicycle bike = linear_bicycle(*model);
+    const double L = bike.wheelbase, K = bike.understeer;
     for (const double R : {50.0, 100.0}) {
       const double ay = 2.0, V = std::sqrt(ay * R);
       const double delta = L / R + K * ay;

@@ -87,15 +87,8 @@ double coast_error(double dt, const PhysicsSettings& s) {
 double circle_error(double dt, const PhysicsSettings& s) {
   const auto m = model(false);
   const VehicleParams& p = m->params;
-  const double a = p.wheels[0].position.z - p.centre_of_mass.z,
-               b = p.centre_of_mass.z - p.wheels[2].position.z;
-  const double L = a + b;
-  double cf = 0, cr = 0;
-  for (int i = 0; i < 4; ++i) {
-    const TyreParams& t = p.wheels[static_cast<std::size_t>(i)].tyre;
-    (i < 2 ? cf : cr) += t.lat.B * t.lat.C * t.mu * m->static_load[static_cast<std::size_t>(i)];
-  }
-  const double K = p.mass / L * (b / cf - a / cr);
+  const LinearBicycle bike = linear_bicycle(*m);
+  const double L = bike.wheelbase, K = bike.understeer;
   const double R = 50, V = std::sqrt(R), delta = L / R + K * V * V / R;
   RigidCar car = make_car(m);
   const PlaneGround ground;

@@ -19,14 +19,7 @@ inline std::shared_ptr<const CarModel> model_of(const VehicleParams& p) {
 }
 
 inline bool finite(const RigidCar& c) {
-  const CarState& s = c.state;
-  bool ok = std::isfinite(glm::dot(s.position, s.position)) &&
-            std::isfinite(glm::dot(s.velocity, s.velocity)) &&
-            std::isfinite(glm::dot(s.angular_velocity, s.angular_velocity)) &&
-            std::isfinite(s.orientation.w + s.orientation.x + s.orientation.y + s.orientation.z);
-  for (const WheelState& w : s.wheels)
-    ok = ok && std::isfinite(w.omega + w.kappa + w.tan_alpha + w.load + w.fx + w.fy + w.compression);
-  return ok;
+  return state_is_finite(c.state);
 }
 
 // Steps one car `seconds` long at outer step `dt`, calling `each(t)` after every step; stops early (and
