@@ -7,14 +7,13 @@
 #   make soak             a 30-minute headless drive checked for NaN, collisions and memory (SOAK_MINUTES)
 #   make fuzz             every libFuzzer target (clang, build-fuzz/) for FUZZ_SECONDS each (default 60)
 JOBS ?= 2
+# The builds are CMakePresets.json's: release into build/, asan into build-asan/.
 ifeq ($(SANITIZE),1)
-  BUILD_DIR ?= build-asan
-  CMAKE_ARGS += -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCW_SANITIZE=ON -DCW_ASSERTS=ON
-  CTEST_ARGS += -L unit
-  BUILD_TARGETS = --target unit_tests
+  PRESET = asan
+  BUILD_DIR = build-asan
 else
-  BUILD_DIR ?= build
-  CMAKE_ARGS += -DCMAKE_BUILD_TYPE=Release
+  PRESET = release
+  BUILD_DIR = build
 endif
 
 .PHONY: all setup configure build run test bench soak fuzz clean
@@ -24,16 +23,16 @@ setup:
 	@bash scripts/setup-deps.sh
 
 configure: setup
-	@cmake -S . -B $(BUILD_DIR) $(CMAKE_ARGS) -DCW_WERROR=ON >/dev/null
+	@cmake --preset $(PRESET) >/dev/null
 
 build: configure
-	@cmake --build $(BUILD_DIR) -j$(JOBS) $(BUILD_TARGETS)
+	@cmake --build --preset $(PRESET) -j$(JOBS)
 
 run: build
 	@bash scripts/run.sh $(BUILD_DIR)/game/clearway $(ARGS)
 
 test: build
-	@cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS) $(CTEST_ARGS)
+	@ctest --preset $(PRESET) -j$(JOBS) $(CTEST_ARGS)
 
 # Every benchmark binary (build/bench/cw_bench_*), or only those matching BENCH=pattern.
 BENCH ?= *

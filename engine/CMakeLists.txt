@@ -1,48 +1,59 @@
-# The reusable engine, which knows nothing of cars. Split so that a target links only what it uses:
-#   cw_core  platform/ and ecs/: no GL, no windowing (systems that only compute link just this)
-#   cw_gfx   gfx/: GL context (GLFW window or headless EGL), device and typed handles, queries, PNG I/O
-#   cw_assets  assets/: meshes, glTF loading, generators (no GL)
-#   cw_engine  everything above
+# The reusable engine, which knows nothing of cars. Headers are included as <clearway/ecs/world.hpp> and
+# so on. Split so that a target links only what it uses:
+#   clearway::core    platform/, ecs/, math/, scene/: no GL, no windowing (systems that only compute link
+#                     just this)
+#   clearway::gfx     gfx/: GL context (GLFW window or headless EGL), device and typed handles, queries,
+#                     PNG I/O
+#   clearway::assets  assets/: meshes, glTF loading, generators (no GL)
+#   clearway::input   input/: keyboard, gamepad and steering wheels, force feedback, recordings
+#   clearway::engine  all of the above
 add_library(cw_core STATIC
-  platform/assert.cpp
-  platform/log.cpp
-  platform/json_text.cpp
-  platform/malloc_tuning.cpp
-  platform/process.cpp
-  platform/user_files.cpp
-  ecs/world.cpp
-  ecs/schedule.cpp
-  ecs/fixed_step.cpp
+  clearway/platform/assert.cpp
+  clearway/platform/log.cpp
+  clearway/platform/json_text.cpp
+  clearway/platform/malloc_tuning.cpp
+  clearway/platform/process.cpp
+  clearway/platform/user_files.cpp
+  clearway/ecs/world.cpp
+  clearway/ecs/schedule.cpp
+  clearway/ecs/fixed_step.cpp
 )
-target_include_directories(cw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+clearway_library(cw_core core)
+target_include_directories(cw_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(cw_core PUBLIC cxx_std_20)
 target_link_libraries(cw_core PUBLIC glm::glm nlohmann_json::nlohmann_json)
-target_link_libraries(cw_core PUBLIC cw_options)
+# Headers change with the contract checks (engine/clearway/platform/assert.hpp), so whoever includes them
+# must see the same setting.
+if(CW_ASSERTS)
+  target_compile_definitions(cw_core PUBLIC CW_ASSERTS_ENABLED=1)
+endif()
 
 add_library(cw_gfx STATIC
-  gfx/gl_context.cpp
-  gfx/shader.cpp
-  gfx/image_io.cpp
-  gfx/device.cpp
-  gfx/query_pool.cpp
-  gfx/debug_output.cpp
+  clearway/gfx/gl_context.cpp
+  clearway/gfx/shader.cpp
+  clearway/gfx/image_io.cpp
+  clearway/gfx/device.cpp
+  clearway/gfx/query_pool.cpp
+  clearway/gfx/debug_output.cpp
 )
+clearway_library(cw_gfx gfx)
 target_link_libraries(cw_gfx PUBLIC cw_core glm::glm PRIVATE PkgConfig::EPOXY OpenGL::EGL glfw PkgConfig::STB)
 
 # assets/: CPU-side meshes and their loaders and generators.
 add_library(cw_assets STATIC
-  assets/mesh_data.cpp
-  assets/gltf.cpp
-  assets/lod.cpp
+  clearway/assets/mesh_data.cpp
+  clearway/assets/gltf.cpp
+  clearway/assets/lod.cpp
 )
+clearway_library(cw_assets assets)
 target_link_libraries(cw_assets PUBLIC cw_core PRIVATE TinyGLTF::TinyGLTF OpenMeshCore OpenMeshTools)
 
 add_library(cw_engine INTERFACE)
-target_link_libraries(cw_engine INTERFACE cw_core cw_gfx cw_assets)
+clearway_library(cw_engine engine)
 # OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized inside its own headers when
 # optimising with sanitizers (a known false positive of value-initialised VectorT temporaries).
-set_source_files_properties(assets/lod.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(clearway/assets/lod.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
 # input/: devices (keyboard, gamepad, steering wheels over hidapi) and force feedback, in its own folder.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/input/CMakeLists.txt)
-  add_subdirectory(input)
-endif()
+add_subdirectory(clearway/input)
+target_link_libraries(cw_engine INTERFACE cw_core cw_gfx cw_assets cw_input)

@@ -1,22 +1,15 @@
-# The driving game, its content generators and its command line.
-add_library(cw_content STATIC content/vehicle_shapes.cpp content/vehicle_def.cpp)
-target_include_directories(cw_content PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The driving game: its libraries (the vehicle content, the HUD and the game itself: scenes, the frame
+# loop, replay and the benchmarks, as clearway::content, clearway::hud and clearway::game), and, with
+# CLEARWAY_BUILD_GAME, the clearway executable and its generated assets.
+set(game_include $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+add_library(cw_content STATIC clearway/content/vehicle_shapes.cpp clearway/content/vehicle_def.cpp)
+clearway_library(cw_content content)
+target_include_directories(cw_content PUBLIC ${game_include})
 target_link_libraries(cw_content PUBLIC cw_assets cw_physics glm::glm PRIVATE nlohmann_json::nlohmann_json)
 
-add_subdirectory(hud)
-
-# Default vehicles and props are generated at build time into build/assets/ (not committed).
-add_executable(clearway-assetgen tools/assetgen.cpp)
-target_link_libraries(clearway-assetgen PRIVATE cw_content)
-set(generated_assets ${CMAKE_BINARY_DIR}/assets/vehicles/sedan.glb ${CMAKE_BINARY_DIR}/assets/vehicles/van.glb
-    ${CMAKE_BINARY_DIR}/assets/vehicles/truck.glb
-    ${CMAKE_BINARY_DIR}/assets/props/tree.glb ${CMAKE_BINARY_DIR}/assets/props/noise_barrier.glb
-    ${CMAKE_BINARY_DIR}/assets/props/building.glb)
-add_custom_command(OUTPUT ${generated_assets}
-  COMMAND clearway-assetgen --out ${CMAKE_BINARY_DIR}/assets
-  DEPENDS clearway-assetgen
-  COMMENT "Generating default vehicles and props")
-add_custom_target(default_assets ALL DEPENDS ${generated_assets})
+# Its build folder is hud/: game/clearway in the build tree is the executable.
+add_subdirectory(clearway/hud hud)
 
 # The build id (cmake/build_id.cmake): checked at every build, rewritten only when the sources changed.
 set(build_id_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.cpp)
@@ -25,22 +18,39 @@ add_custom_target(cw_build_id
   BYPRODUCTS ${build_id_cpp}
   COMMENT "Checking the build id")
 
-add_library(cw_game STATIC demo_scene.cpp road_scene.cpp bench_culling.cpp bench_targets.cpp replay.cpp
-  play_loop.cpp lap_timer.cpp scripted_driver.cpp soak.cpp ${build_id_cpp})
+set(game_sources demo_scene road_scene bench_culling bench_targets replay play_loop lap_timer scripted_driver soak)
+list(TRANSFORM game_sources PREPEND clearway/game/)
+list(TRANSFORM game_sources APPEND .cpp)
+add_library(cw_game STATIC ${game_sources} ${build_id_cpp})
+clearway_library(cw_game game)
 add_dependencies(cw_game cw_build_id)
-target_include_directories(cw_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(cw_game PUBLIC ${game_include})
 target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road cw_traffic cw_content cw_input
                       cw_hud glm::glm PRIVATE nlohmann_json::nlohmann_json glfw)
-# Where shipped scenes and roads are found when CLEARWAY_ASSETS is not set.
+# Where shipped scenes and roads are found (assets_dir(), after the folders beside the executable and
+# CLEARWAY_ASSETS): the install prefix's share/clearway, then this source tree.
 target_compile_definitions(cw_game PRIVATE CW_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+                           CW_INSTALL_ASSETS="${CMAKE_INSTALL_FULL_DATADIR}/clearway"
                            CW_VERSION="${PROJECT_VERSION}")
 
-add_executable(clearway main.cpp)
-target_link_libraries(clearway PRIVATE cw_game cw_engine cw_traffic cw_physics cw_input cw_hud)
-add_dependencies(clearway default_assets)
+if(CLEARWAY_BUILD_GAME)
+  # Default vehicles and props are generated at build time into build/assets/ (not committed).
+  add_executable(clearway-assetgen tools/assetgen.cpp)
+  target_link_libraries(clearway-assetgen PRIVATE cw_content cw_options)
+  set(generated_assets ${CMAKE_BINARY_DIR}/assets/vehicles/sedan.glb ${CMAKE_BINARY_DIR}/assets/vehicles/van.glb
+      ${CMAKE_BINARY_DIR}/assets/vehicles/truck.glb
+      ${CMAKE_BINARY_DIR}/assets/props/tree.glb ${CMAKE_BINARY_DIR}/assets/props/noise_barrier.glb
+      ${CMAKE_BINARY_DIR}/assets/props/building.glb)
+  add_custom_command(OUTPUT ${generated_assets}
+    COMMAND clearway-assetgen --out ${CMAKE_BINARY_DIR}/assets
+    DEPENDS clearway-assetgen
+    COMMENT "Generating default vehicles and props")
+  add_custom_target(default_assets ALL DEPENDS ${generated_assets})
 
-# cmake --install: the game in bin/ and its assets in share/clearway/, where assets_dir() looks first for
-# an installed program (the vehicles' and props' models are generated in memory, so assets/ is all it needs).
-include(GNUInstallDirs)
-install(TARGETS clearway RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/clearway)
+  # The command line of every command (cli.hpp), with CLI11 (header-only).
+  find_package(CLI11 CONFIG REQUIRED)
+  add_executable(clearway main.cpp cli.cpp)
+  target_link_libraries(clearway PRIVATE cw_game cw_engine cw_traffic cw_physics cw_input cw_hud cw_options
+                        CLI11::CLI11)
+  add_dependencies(clearway default_assets)
+endif()

@@ -1,5 +1,5 @@
-// clearway: the driving simulator's command line. Until the game lands (scenes, physics, traffic,
-// culling), it runs the smoke demo in a window or headless.
+// clearway: the driving simulator. The command line (cli.hpp) picks the command; this file runs it:
+// play at the wheel in a window, the headless or windowed demo, replay, the benchmarks and the soak.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -11,250 +11,25 @@
 #include <thread>
 #include <vector>
 
-#include "demo_scene.hpp"
-#include "scripted_driver.hpp"
-#include "soak.hpp"
-#include "bench_culling.hpp"
-#include "physics/bench.hpp"
-#include "traffic/bench.hpp"
-#include "play_loop.hpp"
-#include "replay.hpp"
-#include "road_scene.hpp"
-#include "hud/settings.hpp"
-#include "visibility/culler.hpp"
-#include "ecs/world.hpp"
-#include "gfx/gl_context.hpp"
-#include "gfx/image_io.hpp"
-#include "platform/malloc_tuning.hpp"
-#include "render/shading.hpp"
+#include "cli.hpp"
+#include "clearway/game/demo_scene.hpp"
+#include "clearway/game/scripted_driver.hpp"
+#include "clearway/game/soak.hpp"
+#include "clearway/game/bench_culling.hpp"
+#include "clearway/physics/bench.hpp"
+#include "clearway/traffic/bench.hpp"
+#include "clearway/game/play_loop.hpp"
+#include "clearway/game/replay.hpp"
+#include "clearway/game/road_scene.hpp"
+#include "clearway/hud/settings.hpp"
+#include "clearway/visibility/culler.hpp"
+#include "clearway/ecs/world.hpp"
+#include "clearway/gfx/gl_context.hpp"
+#include "clearway/gfx/image_io.hpp"
+#include "clearway/platform/malloc_tuning.hpp"
+#include "clearway/render/shading.hpp"
 
 namespace {
-
-constexpr const char* kUsage = R"(usage: clearway [play|demo] [options]
-       clearway replay FILE [options]
-
-Runs the Clearway driving simulator: a scene on an OpenDRIVE road network with lane-following traffic,
-culled by the chosen visibility algorithm and drawn by the renderer. 'play' puts you at the wheel of a
-car with full physics; 'demo' and headless runs let the autopilot (or, with --driver scripted, a
-scripted driver) drive.
-
-commands:
-  play                drive in a window (the default; needs a display)
-  demo                the same drive, meant for --headless runs that write frames
-  replay FILE         replay a drive recorded with 'play --record FILE' and check that it reproduces
-                      it bit for bit (the state hash, second by second); exit status 1 if it does not
-  bench culling       run time against error of every visibility algorithm ('clearway bench culling --help')
-  bench traffic       traffic AI step time at 1,000 to 50,000 cars ('clearway bench traffic --help')
-  bench physics       vehicle physics run time against error per integrator and step ('... --help')
-  soak                a long headless drive checked for NaN, AI collisions and memory growth
-                      ('clearway soak --help'; 'make soak' drives 30 minutes)
-
-options:
-  --headless          render off-screen through EGL; needs no display (the default when DISPLAY is unset
-                      is to stop with a hint)
-  --out DIR           headless: folder for the output frame (default: out)
-  --frames N          frames to run; headless default 120 (2 s at 60 fps), window default: until closed
-  --resolution WxH    frame size in pixels (default 1280x720)
-  --seed N            traffic seed (default 1)
-  --scene NAME|FILE   drive a scene: highway, hills, town (assets/scenes/*.json) or a scene .json file
-  --road FILE.xodr    drive any OpenDRIVE road network with default terrain and traffic
-  --smoke             the smoke demo: boxes-free cars on an endless three-lane strip, no road network
-  --cars N            number of traffic cars in the smoke demo (default 24)
-  --vehicle NAME|FILE play: the car you drive: a shipped name (assets/vehicles/NAME.json, default sedan)
-                      or the path of a vehicle .json of your own, its model beside it
-  --autopilot         play: let the autopilot drive instead of you
-  --driver NAME       demo: who drives: autopilot (the default: the ego car follows its lane, kinematic)
-                      or scripted (a scripted driver at the wheel of --vehicle, through the player's
-                      controls: a standstill start, full braking, a lane change, a rear-end into traffic,
-                      30 s pressed against it, reverse; it prints its phase every second)
-  --no-hud            play: no heads-up display
-  --record FILE       play: record the drive (inputs, scene, vehicle, seed, build) for 'clearway replay';
-                      written as it goes, and finished on Ctrl-C, SIGTERM or closing the window
-  --any-build         replay: replay a recording made by another build, reporting where it diverges
-                      (by default only the build that recorded a drive replays it)
-  --seconds N         drive N seconds (60 frames each), writing DIR/second_NNNN.png every second and a
-                      summary (distance, fps, culling figures)
-  --camera NAME       driver (the default headless), chase (play's default), bumper, free or culling (the
-                      top-down culling view: frustum, look-ahead, hierarchy nodes by state, culled cars)
-  --algorithm NAME    visibility: none, vfc, stop-and-wait, chc, chc++ (default: the fastest at no error
-                      in 'clearway bench culling' on this machine), adaptive or oracle
-  --shading MODE      vertex (default) or pixel: where the sun's Lambert term is evaluated; per vertex is
-                      exact on flat faces and about 20 % faster on llvmpipe, per pixel is the reference
-  --screenshot FILE   save the last frame as PNG (default headless: DIR/smoke.png; a window needs --frames)
-  --screenshot-at K   also save frame K (0-based) as DIR/frame_K.png
-  --print-schedule    print the system pipeline with per-system timings at exit
-  --help              show this text
-  --version           print the version and the build id
-)";
-
-struct Options {
-  bool headless = false;
-  std::string out = "out";
-  long frames = -1;
-  int width = 1280, height = 720;
-  unsigned long long seed = 1;
-  bool seed_given = false;
-  bool algorithm_given = false;
-  bool resolution_given = false, scene_given = false, vehicle_given = false;
-  std::string camera;  // empty: the default
-  long cars = 24;
-  std::string screenshot;
-  long screenshot_at = -1;
-  bool print_schedule = false;
-  bool any_build = false;
-  std::string scene = "highway";  // empty: the smoke demo
-  std::string record;             // play: record the drive here
-  std::string replay;             // replay: the recording
-  std::string command = "play";
-  std::string vehicle = "sedan";
-  bool autopilot = false;
-  bool scripted = false;  // demo: --driver scripted
-  bool hud = true;
-  long seconds = -1;  // demo: drive this long, writing a frame every second
-  cw::visibility::Algorithm algorithm = cw::visibility::Algorithm::chcpp;
-  cw::render::Shading shading = cw::render::Shading::per_vertex;
-};
-
-[[noreturn]] void usage_error(const std::string& msg) {
-  std::fprintf(stderr, "clearway: %s\nTry 'clearway --help'.\n", msg.c_str());
-  std::exit(2);
-}
-
-long parse_count(const char* flag, const char* text, long max) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(text, &end, 10);
-  if (errno || end == text || *end != '\0' || v < 0 || v > max) {
-    usage_error(std::string(flag) + ": expected a whole number from 0 to " + std::to_string(max) + ", got '" +
-                text + "'");
-  }
-  return v;
-}
-
-Options parse(int argc, char** argv) {
-  Options o;
-  int first = 1;
-  if (argc > 1 && argv[1][0] != '-') {
-    const std::string command = argv[1];
-    if (command != "play" && command != "demo" && command != "replay")
-      usage_error("unknown command '" + command + "'; expected play, demo, replay or bench");
-    o.command = command;
-    first = 2;
-    if (command == "replay") {
-      if (argc >= 3 && (std::strcmp(argv[2], "--help") == 0 || std::strcmp(argv[2], "-h") == 0)) {
-        std::fputs(kUsage, stdout);
-        std::exit(0);
-      }
-      if (argc < 3 || argv[2][0] == '-')
-        usage_error("replay: expected the recording to replay, e.g. 'clearway replay drive.cwrec'");
-      o.replay = argv[2];
-      first = 3;
-    }
-  }
-  for (int i = first; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* flag) -> const char* {
-      if (i + 1 >= argc) usage_error(std::string(flag) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    } else if (a == "--version") {
-      std::printf("clearway %s (build %s)\n", cw::game::program_version(), cw::game::build_id());
-      std::exit(0);
-    } else if (a == "--headless") {
-      o.headless = true;
-    } else if (a == "--out") {
-      o.out = value("--out");
-    } else if (a == "--frames") {
-      o.frames = parse_count("--frames", value("--frames"), 10'000'000);
-      if (o.frames == 0) usage_error("--frames: expected at least 1 frame, got 0");
-    } else if (a == "--resolution") {
-      const char* v = value("--resolution");
-      int w = 0, h = 0;
-      char tail = 0;
-      if (std::sscanf(v, "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0) {
-        usage_error(std::string("--resolution: expected WIDTHxHEIGHT such as 1280x720, got '") + v + "'");
-      }
-      o.width = w;
-      o.height = h;
-      o.resolution_given = true;
-    } else if (a == "--seed") {
-      o.seed = static_cast<unsigned long long>(parse_count("--seed", value("--seed"), 2'000'000'000));
-      o.seed_given = true;
-    } else if (a == "--cars") {
-      o.cars = parse_count("--cars", value("--cars"), 100'000);
-    } else if (a == "--scene") {
-      o.scene = value("--scene");
-      o.scene_given = true;
-    } else if (a == "--road") {
-      o.scene = value("--road");
-      if (std::filesystem::path(o.scene).extension() != ".xodr")
-        usage_error("--road: expected a .xodr file, got '" + o.scene + "'");
-      o.scene_given = true;
-    } else if (a == "--smoke") {
-      o.scene.clear();
-      o.scene_given = true;
-    } else if (a == "--algorithm") {
-      const char* v = value("--algorithm");
-      if (!cw::visibility::parse_algorithm(v, o.algorithm)) {
-        usage_error(std::string("--algorithm: expected ") + cw::visibility::algorithm_names() + ", got '" +
-                    v + "'");
-      }
-      o.algorithm_given = true;
-    } else if (a == "--shading") {
-      const char* v = value("--shading");
-      if (!cw::render::parse_shading(v, o.shading))
-        usage_error(std::string("--shading: expected vertex or pixel, got '") + v + "'");
-    } else if (a == "--camera") {
-      o.camera = value("--camera");
-      cw::game::CameraMode mode{};
-      if (!cw::game::parse_camera_mode(o.camera, mode))
-        usage_error("--camera: expected driver, chase, bumper, free or culling, got '" + o.camera + "'");
-    } else if (a == "--vehicle") {
-      o.vehicle = value("--vehicle");
-      o.vehicle_given = true;
-    } else if (a == "--autopilot") {
-      o.autopilot = true;
-    } else if (a == "--driver") {
-      const std::string v = value("--driver");
-      if (v != "autopilot" && v != "scripted")
-        usage_error("--driver: expected autopilot or scripted, got '" + v + "'");
-      o.scripted = v == "scripted";
-    } else if (a == "--seconds") {
-      o.seconds = parse_count("--seconds", value("--seconds"), 100'000);
-    } else if (a == "--record") {
-      o.record = value("--record");
-    } else if (a == "--no-hud") {
-      o.hud = false;
-    } else if (a == "--screenshot") {
-      o.screenshot = value("--screenshot");
-    } else if (a == "--screenshot-at") {
-      o.screenshot_at = parse_count("--screenshot-at", value("--screenshot-at"), 10'000'000);
-    } else if (a == "--print-schedule") {
-      o.print_schedule = true;
-    } else if (a == "--any-build") {
-      if (o.command != "replay") usage_error("--any-build: only 'clearway replay' reads recordings");
-      o.any_build = true;
-    } else {
-      usage_error("unknown option '" + a + "'");
-    }
-  }
-  if (o.screenshot_at >= 0) {
-    const long frames = o.frames >= 0    ? o.frames
-                        : o.seconds >= 0 ? o.seconds * 60
-                        : o.headless     ? 120  // the headless default, as main() runs it
-                                         : -1;
-    if (frames >= 0 && o.screenshot_at >= frames)
-      usage_error("--screenshot-at: frame " + std::to_string(o.screenshot_at) + " is past the last frame (" +
-                  std::to_string(frames - 1) + ")");
-  }
-  if (o.scripted && o.command != "demo")
-    usage_error("--driver: only 'clearway demo' takes a driver ('play' is driven by you)");
-  if (o.scripted && o.scene.empty()) usage_error("--driver scripted: needs a road scene, not --smoke");
-  return o;
-}
 
 // Exact 60 Hz frame lengths in ns: frame k lasts floor((k+1)·10^9/60) − floor(k·10^9/60), so any run of
 // 60 frames is exactly one second and the headless demo is deterministic.
@@ -315,25 +90,31 @@ int replay(cw::gfx::GlContext& gl, cw::game::RoadScene& scene, const cw::input::
 
 int main(int argc, char** argv) {
   cw::apply_malloc_tuning();
-  if (argc > 1 && std::strcmp(argv[1], "bench") == 0) {
-    const std::string what = argc > 2 ? argv[2] : "";
-    const std::vector<std::string> rest(argv + std::min(argc, 3), argv + argc);
-    if (what == "culling") return cw::game::bench_culling_main(rest);
-    if (what == "physics") return cw::physics::bench_main(rest, std::cout);
-    if (what == "traffic") return cw::traffic::bench_main(rest, std::cout);
-    usage_error("bench: expected 'bench culling', 'bench physics' or 'bench traffic', got '" +
-                (what.empty() ? std::string("nothing") : what) + "'");
+  cw::cli::CommandLine cl;
+  if (const int status = cw::cli::parse(argc, argv, cl); status >= 0) return status;
+  switch (cl.command) {
+    case cw::cli::Command::bench_culling:
+      return cw::game::run_bench_culling(cl.culling);
+    case cw::cli::Command::bench_physics:
+      return cw::physics::run_bench(cl.physics, std::cout);
+    case cw::cli::Command::bench_traffic:
+      return cw::traffic::run_bench(cl.traffic, std::cout);
+    case cw::cli::Command::soak:
+      return cw::game::run_soak(cl.soak);
+    case cw::cli::Command::play:
+    case cw::cli::Command::demo:
+    case cw::cli::Command::replay:
+      break;
   }
-  if (argc > 1 && std::strcmp(argv[1], "soak") == 0)
-    return cw::game::soak_main(std::vector<std::string>(argv + 2, argv + argc));
-  Options opt = parse(argc, argv);
+  cw::cli::DriveOptions& opt = cl.drive;
+  const bool replaying = cl.command == cw::cli::Command::replay;
   // A replay rebuilds the recorded drive: its scene, vehicle, seed and density come from the recording.
   cw::input::Recording recording;
   cw::game::DriveSetup setup;
   setup.scene = opt.scene;
   setup.vehicle = opt.autopilot ? "" : opt.vehicle;
   setup.seed = opt.seed_given ? static_cast<long long>(opt.seed) : -1;
-  if (opt.command == "replay") {
+  if (replaying) {
     std::string error;
     cw::game::LoadDriveOptions lo;
     lo.any_build = opt.any_build;
@@ -361,11 +142,11 @@ int main(int argc, char** argv) {
     if (!opt.algorithm_given) (void)cw::visibility::parse_algorithm(setup.algorithm, opt.algorithm);
   }
   // At the wheel in a window: the only place a drive can be recorded, and where the settings file applies.
-  const bool drive = opt.command == "play" && !opt.headless && !opt.autopilot && !opt.scene.empty();
+  const bool drive = cl.command == cw::cli::Command::play && !opt.headless && !opt.autopilot && !opt.scene.empty();
   if (!opt.record.empty() && !drive) {
-    usage_error(
-        "--record: records a drive at the wheel: 'clearway play --record FILE' in a window, without "
-        "--autopilot, --headless or --smoke");
+    cw::cli::usage_error(cl.command,
+                         "--record: records a drive at the wheel: 'clearway play --record FILE' in a window, "
+                         "without --autopilot, --headless or --smoke");
   }
 
   if (!opt.headless && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
@@ -452,7 +233,7 @@ int main(int argc, char** argv) {
   } else {
     // Headless runs and `demo` use the autopilot unless the scripted driver takes the wheel; a replay
     // drives what was recorded.
-    if (opt.command != "replay" && !opt.scripted) setup.vehicle.clear();
+    if (!replaying && !opt.scripted) setup.vehicle.clear();
     road_scene = cw::game::build_scene(*gl, setup, opt.algorithm, error);
     if (road_scene) road_scene->set_shading(opt.shading);
   }
@@ -500,7 +281,7 @@ int main(int argc, char** argv) {
   };
   std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
               gl->renderer().c_str());
-  if (opt.command == "replay") return replay(*gl, *road_scene, recording, opt.replay, png);
+  if (replaying) return replay(*gl, *road_scene, recording, opt.replay, png);
   // The scripted driver sets the player's controls before every fixed step, as a player's input does.
   cw::game::ScriptedDriver driver;
   if (opt.scripted && road_scene) {

@@ -9,7 +9,7 @@ packages=(
   libglfw3-dev libglm-dev libopenmesh-dev libtinygltf-dev libhidapi-dev
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev
   libimgui-dev libstb-dev nlohmann-json3-dev libpugixml-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   xvfb xauth
   gnuplot-nox
   clang-14 libclang-rt-14-dev

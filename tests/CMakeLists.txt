@@ -6,7 +6,7 @@ include(GoogleTest)
 function(cw_test name label)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  target_link_libraries(${name} PRIVATE cw_core GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE cw_core cw_options GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${label})
   if(label STREQUAL "unit")
     set_property(GLOBAL APPEND PROPERTY CW_UNIT_TEST_TARGETS ${name})
@@ -19,7 +19,7 @@ add_custom_target(benchmarks)
 function(cw_bench name)
   add_executable(${name} EXCLUDE_FROM_ALL ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  target_link_libraries(${name} PRIVATE cw_core benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE cw_core cw_options benchmark::benchmark)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   add_dependencies(benchmarks ${name})
 endfunction()
@@ -95,7 +95,7 @@ set_tests_properties(clearway_bench_rejects_unknown_algorithm PROPERTIES LABELS 
   PASS_REGULAR_EXPRESSION "--algorithms: expected none, vfc, .* or oracle, got 'chc\\+'")
 add_test(NAME clearway_bench_rejects_zero_rounds COMMAND clearway bench culling --repeat 0)
 set_tests_properties(clearway_bench_rejects_zero_rounds PROPERTIES LABELS game
-  PASS_REGULAR_EXPRESSION "--repeat: expected a number from 1 to 100, got '0'")
+  PASS_REGULAR_EXPRESSION "--repeat: expected a whole number from 1 to 100, got '0'")
 add_test(NAME clearway_rejects_unknown_algorithm COMMAND clearway --headless --algorithm chc+)
 set_tests_properties(clearway_rejects_unknown_algorithm PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "--algorithm: expected none, vfc, stop-and-wait, chc, chc\\+\\+, adaptive or oracle")
@@ -111,12 +111,12 @@ set_tests_properties(clearway_demo_writes_a_frame_every_second PROPERTIES LABELS
   PASS_REGULAR_EXPRESSION "demo summary: [0-9]+ m driven in 2 s.*wrote .*second_0001.png.*wrote .*second_0002.png")
 add_test(NAME clearway_rejects_unknown_command COMMAND clearway drive)
 set_tests_properties(clearway_rejects_unknown_command PROPERTIES LABELS game
-  PASS_REGULAR_EXPRESSION "unknown command 'drive'; expected play, demo or bench")
+  PASS_REGULAR_EXPRESSION "unknown command 'drive'; expected play, demo, replay, bench or soak")
 add_test(NAME clearway_help COMMAND clearway --help)
-set_tests_properties(clearway_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "usage: clearway")
+set_tests_properties(clearway_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "Usage: clearway \\[OPTIONS\\] \\[SUBCOMMAND\\].*Subcommands:.*replay.*bench.*soak")
 # Every command the README names answers --help (exit 0, its usage on stdout).
 add_test(NAME clearway_replay_help COMMAND clearway replay --help)
-set_tests_properties(clearway_replay_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "clearway replay FILE")
+set_tests_properties(clearway_replay_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "Usage: clearway replay \\[OPTIONS\\] \\[FILE\\].*--any-build")
 add_test(NAME clearway_moved_or_installed_finds_its_assets
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DASSETS=${PROJECT_SOURCE_DIR}/assets
           -DBUILD=${CMAKE_BINARY_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/relocated
@@ -127,13 +127,13 @@ set_tests_properties(clearway_version_names_the_build PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "^clearway [0-9]+\\.[0-9]+\\.[0-9]+ \\(build ([0-9a-f]+(\\+[0-9a-f]+)?|src-[0-9a-f]+)\\)")
 add_test(NAME clearway_bench_culling_help COMMAND clearway bench culling --help)
 set_tests_properties(clearway_bench_culling_help PROPERTIES LABELS game
-  PASS_REGULAR_EXPRESSION "usage: clearway bench culling")
+  PASS_REGULAR_EXPRESSION "Usage: clearway bench culling \\[OPTIONS\\].*--oracle-thresholds")
 add_test(NAME clearway_bench_physics_help COMMAND clearway bench physics --help)
 set_tests_properties(clearway_bench_physics_help PROPERTIES LABELS game
-  PASS_REGULAR_EXPRESSION "usage: clearway bench physics")
+  PASS_REGULAR_EXPRESSION "Usage: clearway bench physics \\[OPTIONS\\].*--repeats")
 add_test(NAME clearway_bench_traffic_help COMMAND clearway bench traffic --help)
 set_tests_properties(clearway_bench_traffic_help PROPERTIES LABELS game
-  PASS_REGULAR_EXPRESSION "usage: clearway bench traffic")
+  PASS_REGULAR_EXPRESSION "Usage: clearway bench traffic \\[OPTIONS\\].*--hour-cars")
 # Small runs of the two system benchmarks through the main binary: they write their tables, and the
 # traffic run checks every step for collisions and NaN.
 add_test(NAME clearway_bench_traffic_runs COMMAND clearway bench traffic --sizes 300 --steps 20
@@ -148,7 +148,7 @@ set_tests_properties(clearway_traffic_10000_cars_drive_a_minute_without_collisio
   PASS_REGULAR_EXPRESSION "long run: 10000 cars, 60 simulated s \\(7200 steps\\)[^\n]*: collisions 0, NaN steps 0")
 # The soak (make soak drives 30 minutes) for a tenth of a minute: its checks run and report soundness.
 add_test(NAME clearway_soak_help COMMAND clearway soak --help)
-set_tests_properties(clearway_soak_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "usage: clearway soak")
+set_tests_properties(clearway_soak_help PROPERTIES LABELS game PASS_REGULAR_EXPRESSION "Usage: clearway soak \\[OPTIONS\\].*--max-growth")
 add_test(NAME clearway_soak_runs COMMAND clearway soak --minutes 0.1)
 set_tests_properties(clearway_soak_runs PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "720 steps, NaN steps 0, AI collisions 0.*: sound")
@@ -250,7 +250,7 @@ target_link_libraries(cw_test_play PRIVATE cw_game PkgConfig::EPOXY)
 
 # Checkpoints and lap times: the timer's rules, and the hills course timed at a known speed.
 # The culling benchmark's verdict on its targets: plain arithmetic on run summaries, no GL.
-cw_test(cw_test_bench_targets unit game/bench_targets_test.cpp ${PROJECT_SOURCE_DIR}/game/bench_targets.cpp)
+cw_test(cw_test_bench_targets unit game/bench_targets_test.cpp ${PROJECT_SOURCE_DIR}/game/clearway/game/bench_targets.cpp)
 target_include_directories(cw_test_bench_targets PRIVATE ${PROJECT_SOURCE_DIR}/game)
 
 cw_test(cw_test_laps gfx game/lap_timer_test.cpp)
@@ -265,3 +265,17 @@ target_link_libraries(cw_test_culling_view PRIVATE cw_game PkgConfig::EPOXY)
 get_property(unit_test_targets GLOBAL PROPERTY CW_UNIT_TEST_TARGETS)
 add_custom_target(unit_tests)
 add_dependencies(unit_tests ${unit_test_targets})
+
+# Every clearway command the README shows runs (with small sizes).
+add_test(NAME clearway_readme_commands_run
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DREADME=${PROJECT_SOURCE_DIR}/README.md
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/readme_commands -P ${CMAKE_CURRENT_SOURCE_DIR}/game/readme_commands_test.cmake)
+set_tests_properties(clearway_readme_commands_run PROPERTIES LABELS game TIMEOUT 900)
+
+# Clearway as an installed package: examples/consumer built against a `cmake --install` into a scratch
+# prefix, with a system and a vehicle of its own.
+add_test(NAME clearway_package_consumer_example
+  COMMAND ${CMAKE_COMMAND} -DBIN=${CMAKE_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/consumer_example "-DGENERATOR=${CMAKE_GENERATOR}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/consumer_test.cmake)
+set_tests_properties(clearway_package_consumer_example PROPERTIES LABELS game TIMEOUT 600)

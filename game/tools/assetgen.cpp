@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "content/vehicle_shapes.hpp"
+#include "clearway/content/vehicle_shapes.hpp"
 
 int main(int argc, char** argv) {
   std::string out = "assets";

@@ -1,4 +1,4 @@
-#include "assets/gltf.hpp"
+#include "clearway/assets/gltf.hpp"
 
 #include <gtest/gtest.h>
 

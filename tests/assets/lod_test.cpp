@@ -1,4 +1,4 @@
-#include "assets/lod.hpp"
+#include "clearway/assets/lod.hpp"
 
 #include <gtest/gtest.h>
 

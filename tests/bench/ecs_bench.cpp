@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "ecs/world.hpp"
-#include "platform/malloc_tuning.hpp"
+#include "clearway/ecs/world.hpp"
+#include "clearway/platform/malloc_tuning.hpp"
 
 using namespace cw::ecs;
 

@@ -16,15 +16,15 @@
 #include <string>
 #include <vector>
 
-#include "content/vehicle_shapes.hpp"
-#include "ecs/world.hpp"
-#include "gfx/device.hpp"
-#include "gfx/gl_context.hpp"
-#include "platform/malloc_tuning.hpp"
-#include "render/components.hpp"
-#include "render/model_upload.hpp"
-#include "render/renderer.hpp"
-#include "scene/components.hpp"
+#include "clearway/content/vehicle_shapes.hpp"
+#include "clearway/ecs/world.hpp"
+#include "clearway/gfx/device.hpp"
+#include "clearway/gfx/gl_context.hpp"
+#include "clearway/platform/malloc_tuning.hpp"
+#include "clearway/render/components.hpp"
+#include "clearway/render/model_upload.hpp"
+#include "clearway/render/renderer.hpp"
+#include "clearway/scene/components.hpp"
 
 namespace cw::embedded {
 extern const char* const scene_vert;

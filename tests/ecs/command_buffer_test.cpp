@@ -1,4 +1,4 @@
-#include "ecs/command_buffer.hpp"
+#include "clearway/ecs/command_buffer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <string>
 
 #include "contract.hpp"
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 
 using namespace cw::ecs;
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "platform/assert.hpp"
+#include "clearway/platform/assert.hpp"
 
 namespace cw::test {
 

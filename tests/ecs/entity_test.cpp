@@ -1,4 +1,4 @@
-#include "ecs/entity.hpp"
+#include "clearway/ecs/entity.hpp"
 
 #include <gtest/gtest.h>
 

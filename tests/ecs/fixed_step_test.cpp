@@ -1,4 +1,4 @@
-#include "ecs/fixed_step.hpp"
+#include "clearway/ecs/fixed_step.hpp"
 
 #include <gtest/gtest.h>
 

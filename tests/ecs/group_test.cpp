@@ -3,7 +3,7 @@
 #include <random>
 #include <set>
 
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 
 using namespace cw::ecs;
 

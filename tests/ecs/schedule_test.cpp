@@ -1,11 +1,11 @@
-#include "ecs/schedule.hpp"
+#include "clearway/ecs/schedule.hpp"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 
 using namespace cw::ecs;
 

@@ -1,4 +1,4 @@
-#include "ecs/sparse_set.hpp"
+#include "clearway/ecs/sparse_set.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-#include "ecs/state_hash.hpp"
+#include "clearway/ecs/state_hash.hpp"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 
 using namespace cw::ecs;
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "contract.hpp"
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 
 using namespace cw::ecs;
 

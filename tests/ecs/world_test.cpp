@@ -1,4 +1,4 @@
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "fuzz_target.hpp"
-#include "assets/gltf.hpp"
+#include "clearway/assets/gltf.hpp"
 #include "file_fuzz.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

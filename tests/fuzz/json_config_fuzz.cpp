@@ -5,8 +5,8 @@
 #include <string>
 
 #include "fuzz_target.hpp"
-#include "hud/settings.hpp"
-#include "input/input_config.hpp"
+#include "clearway/hud/settings.hpp"
+#include "clearway/input/input_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

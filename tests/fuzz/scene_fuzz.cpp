@@ -5,7 +5,7 @@
 
 #include "fuzz_target.hpp"
 #include "file_fuzz.hpp"
-#include "road_scene.hpp"
+#include "clearway/game/road_scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = cw::fuzz::input_file(data, size, ".json");

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "fuzz_target.hpp"
-#include "content/vehicle_def.hpp"
+#include "clearway/content/vehicle_def.hpp"
 #include "file_fuzz.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "fuzz_target.hpp"
-#include "road/locator.hpp"
-#include "road/query.hpp"
-#include "road/xodr.hpp"
+#include "clearway/road/locator.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/xodr.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -1,4 +1,4 @@
-// The culling targets as `clearway bench culling` judges them (game/bench_targets.hpp), on synthetic runs
+// The culling targets as `clearway bench culling` judges them (game/clearway/game/bench_targets.hpp), on synthetic runs
 // whose figures are worked out by hand: a value pairs runs of one round and speed, a figure at a speed
 // is the median over the rounds, and the verdict is taken on the worst speed.
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bench_targets.hpp"
+#include "clearway/game/bench_targets.hpp"
 
 using cw::game::evaluate_targets;
 using cw::game::TargetRow;

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "input/recording.hpp"
-#include "platform/process.hpp"
-#include "replay.hpp"
+#include "clearway/input/recording.hpp"
+#include "clearway/platform/process.hpp"
+#include "clearway/game/replay.hpp"
 
 namespace fs = std::filesystem;
 using cw::platform::run_process;
@@ -64,7 +64,7 @@ TEST(CliRefusals, a_recording_with_no_steps_or_no_state_hash_is_refused) {
 TEST(CliRefusals, no_frames_or_a_screenshot_past_the_last_frame_is_an_error) {
   Outcome r = clearway({"demo", "--headless", "--frames", "0"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--frames: expected at least 1 frame, got 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--frames: expected a whole number from 1 to 10000000, got '0'"), std::string::npos) << r.err;
   r = clearway({"demo", "--headless", "--frames", "10", "--screenshot-at", "10"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--screenshot-at: frame 10 is past the last frame (9)"), std::string::npos) << r.err;

@@ -6,10 +6,10 @@
 #include <fstream>
 #include <map>
 
-#include "assets/gltf.hpp"
-#include "assets/lod.hpp"
-#include "content/vehicle_def.hpp"
-#include "content/vehicle_shapes.hpp"
+#include "clearway/assets/gltf.hpp"
+#include "clearway/assets/lod.hpp"
+#include "clearway/content/vehicle_def.hpp"
+#include "clearway/content/vehicle_shapes.hpp"
 
 using namespace cw;
 

@@ -7,12 +7,12 @@
 
 #include <vector>
 
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 #include "gfx/gl_test.hpp"
-#include "road_scene.hpp"
-#include "scene/components.hpp"
-#include "traffic/traffic_system.hpp"
-#include "visibility/culler.hpp"
+#include "clearway/game/road_scene.hpp"
+#include "clearway/scene/components.hpp"
+#include "clearway/traffic/traffic_system.hpp"
+#include "clearway/visibility/culler.hpp"
 
 using namespace cw;
 

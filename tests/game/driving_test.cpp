@@ -3,7 +3,7 @@
 //   - each shipped scene spawns the player's car in the gear that fits its speed, below the upshift
 //     point, with at least the IDM equilibrium gap (idm.hpp) to the car ahead in its lane;
 //   - each shipped scene is driven for 3 minutes of simulated time by the scripted driver
-//     (game/scripted_driver.hpp): a standstill start, full braking, a lane change and back, a rear-end
+//     (game/clearway/game/scripted_driver.hpp): a standstill start, full braking, a lane change and back, a rear-end
 //     into traffic 30 km/h faster than it, 30 s pressed against the car that was hit, and reverse. At
 //     every fixed step, every car on physics stays within 2 m of the ground beneath it, no speed exceeds
 //     300 km/h, no engine turns faster than its redline plus the limiter's band, and nothing is NaN;
@@ -17,20 +17,20 @@
 #include <filesystem>
 #include <map>
 
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 #include "gfx/gl_test.hpp"
-#include "physics/car.hpp"
-#include "physics/components.hpp"
-#include "physics/drivetrain.hpp"
-#include "render/components.hpp"
-#include "render/renderer.hpp"
-#include "replay.hpp"
-#include "road_scene.hpp"
-#include "scene/components.hpp"
-#include "scripted_driver.hpp"
-#include "traffic/components.hpp"
-#include "traffic/idm.hpp"
-#include "traffic/simulation.hpp"
+#include "clearway/physics/car.hpp"
+#include "clearway/physics/components.hpp"
+#include "clearway/physics/drivetrain.hpp"
+#include "clearway/render/components.hpp"
+#include "clearway/render/renderer.hpp"
+#include "clearway/game/replay.hpp"
+#include "clearway/game/road_scene.hpp"
+#include "clearway/scene/components.hpp"
+#include "clearway/game/scripted_driver.hpp"
+#include "clearway/traffic/components.hpp"
+#include "clearway/traffic/idm.hpp"
+#include "clearway/traffic/simulation.hpp"
 
 using namespace cw;
 

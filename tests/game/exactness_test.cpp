@@ -10,13 +10,13 @@
 #include <ostream>
 #include <glm/gtc/quaternion.hpp>
 
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 #include "gfx/gl_test.hpp"
-#include "render/components.hpp"
-#include "road_scene.hpp"
-#include "scene/components.hpp"
-#include "visibility/culler.hpp"
-#include "visibility/metrics.hpp"
+#include "clearway/render/components.hpp"
+#include "clearway/game/road_scene.hpp"
+#include "clearway/scene/components.hpp"
+#include "clearway/visibility/culler.hpp"
+#include "clearway/visibility/metrics.hpp"
 
 using namespace cw;
 

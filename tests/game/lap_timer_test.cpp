@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "gfx/gl_test.hpp"
-#include "lap_timer.hpp"
-#include "road_scene.hpp"
+#include "clearway/game/lap_timer.hpp"
+#include "clearway/game/road_scene.hpp"
 
 using namespace cw;
 using game::LapTimer;

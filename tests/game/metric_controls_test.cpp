@@ -11,15 +11,15 @@
 #include <cstdint>
 #include <vector>
 
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 #include "gfx/gl_test.hpp"
-#include "render/renderer.hpp"
-#include "road_scene.hpp"
-#include "scene/components.hpp"
-#include "spatial/components.hpp"
-#include "visibility/culler.hpp"
-#include "visibility/image_error.hpp"
-#include "visibility/metrics.hpp"
+#include "clearway/render/renderer.hpp"
+#include "clearway/game/road_scene.hpp"
+#include "clearway/scene/components.hpp"
+#include "clearway/spatial/components.hpp"
+#include "clearway/visibility/culler.hpp"
+#include "clearway/visibility/image_error.hpp"
+#include "clearway/visibility/metrics.hpp"
 
 using namespace cw;
 

@@ -7,11 +7,11 @@
 #include <filesystem>
 
 #include "gfx/gl_test.hpp"
-#include "hud/settings.hpp"
-#include "input/recording.hpp"
-#include "play_loop.hpp"
-#include "replay.hpp"
-#include "road_scene.hpp"
+#include "clearway/hud/settings.hpp"
+#include "clearway/input/recording.hpp"
+#include "clearway/game/play_loop.hpp"
+#include "clearway/game/replay.hpp"
+#include "clearway/game/road_scene.hpp"
 
 using namespace cw;
 

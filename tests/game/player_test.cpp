@@ -9,15 +9,15 @@
 #include <nlohmann/json.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 #include "gfx/gl_test.hpp"
-#include "render/components.hpp"
-#include "content/vehicle_shapes.hpp"
-#include "assets/gltf.hpp"
-#include "platform/json_text.hpp"
-#include "road_scene.hpp"
-#include "spatial/components.hpp"
-#include "scene/components.hpp"
+#include "clearway/render/components.hpp"
+#include "clearway/content/vehicle_shapes.hpp"
+#include "clearway/assets/gltf.hpp"
+#include "clearway/platform/json_text.hpp"
+#include "clearway/game/road_scene.hpp"
+#include "clearway/spatial/components.hpp"
+#include "clearway/scene/components.hpp"
 
 using namespace cw;
 

@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <random>
 
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 #include "gfx/gl_test.hpp"
-#include "input/recording.hpp"
-#include "physics/components.hpp"
-#include "replay.hpp"
-#include "road_scene.hpp"
-#include "traffic/simulation.hpp"
+#include "clearway/input/recording.hpp"
+#include "clearway/physics/components.hpp"
+#include "clearway/game/replay.hpp"
+#include "clearway/game/road_scene.hpp"
+#include "clearway/traffic/simulation.hpp"
 
 using namespace cw;
 

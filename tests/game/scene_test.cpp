@@ -8,12 +8,12 @@
 #include <fstream>
 
 #include "gfx/gl_test.hpp"
-#include "gfx/image_io.hpp"
-#include "road/query.hpp"
-#include "road/terrain.hpp"
-#include "road/xodr.hpp"
-#include "road_scene.hpp"
-#include "visibility/culler.hpp"
+#include "clearway/gfx/image_io.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/terrain.hpp"
+#include "clearway/road/xodr.hpp"
+#include "clearway/game/road_scene.hpp"
+#include "clearway/visibility/culler.hpp"
 
 using namespace cw;
 namespace fs = std::filesystem;

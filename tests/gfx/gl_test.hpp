@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
-#include "gfx/debug_output.hpp"
-#include "gfx/gl_context.hpp"
+#include "clearway/gfx/debug_output.hpp"
+#include "clearway/gfx/gl_context.hpp"
 
 namespace cw::test {
 

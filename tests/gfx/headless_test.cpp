@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "demo_scene.hpp"
-#include "ecs/state_hash.hpp"
-#include "gfx/gl_context.hpp"
-#include "gfx/image_io.hpp"
-#include "gfx/shader.hpp"
+#include "clearway/game/demo_scene.hpp"
+#include "clearway/ecs/state_hash.hpp"
+#include "clearway/gfx/gl_context.hpp"
+#include "clearway/gfx/image_io.hpp"
+#include "clearway/gfx/shader.hpp"
 
 using cw::gfx::ContextDesc;
 using cw::gfx::GlContext;

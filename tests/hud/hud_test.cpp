@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "gfx/gl_test.hpp"
-#include "gfx/image_io.hpp"
-#include "hud/hud.hpp"
-#include "visibility/algorithm.hpp"
+#include "clearway/gfx/image_io.hpp"
+#include "clearway/hud/hud.hpp"
+#include "clearway/visibility/algorithm.hpp"
 
 using namespace cw::hud;
 

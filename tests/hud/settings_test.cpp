@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "hud/settings.hpp"
+#include "clearway/hud/settings.hpp"
 
 using namespace cw::hud;
 namespace fs = std::filesystem;

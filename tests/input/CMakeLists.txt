@@ -1,4 +1,4 @@
-# Tests of engine/input: wheel reports from recorded bytes, force-feedback command bytes, the fake HID
+# Tests of engine/clearway/input: wheel reports from recorded bytes, force-feedback command bytes, the fake HID
 # layer with hot-plug, calibration and config files, and the record/replay format. No hardware, no display.
 cw_test(cw_test_input unit
   wheel_report_test.cpp

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "input/calibration.hpp"
-#include "input/gamepad.hpp"
-#include "input/input_config.hpp"
-#include "input/keyboard.hpp"
+#include "clearway/input/calibration.hpp"
+#include "clearway/input/gamepad.hpp"
+#include "clearway/input/input_config.hpp"
+#include "clearway/input/keyboard.hpp"
 
 using namespace cw::input;
 

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "input/device_manager.hpp"
-#include "input/fake_hid.hpp"
-#include "input/logitech_classic.hpp"
-#include "input/thrustmaster_t300rs.hpp"
+#include "clearway/input/device_manager.hpp"
+#include "clearway/input/fake_hid.hpp"
+#include "clearway/input/logitech_classic.hpp"
+#include "clearway/input/thrustmaster_t300rs.hpp"
 
 using namespace cw::input;
 using Bytes = std::vector<std::uint8_t>;

@@ -6,9 +6,9 @@
 #include <limits>
 #include <vector>
 
-#include "input/force_feedback.hpp"
-#include "input/logitech_classic.hpp"
-#include "input/thrustmaster_t300rs.hpp"
+#include "clearway/input/force_feedback.hpp"
+#include "clearway/input/logitech_classic.hpp"
+#include "clearway/input/thrustmaster_t300rs.hpp"
 
 using namespace cw::input;
 using Bytes = std::vector<std::uint8_t>;

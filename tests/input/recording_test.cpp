@@ -9,7 +9,7 @@
 #include <memory>
 #include <sstream>
 
-#include "input/recording.hpp"
+#include "clearway/input/recording.hpp"
 
 using namespace cw::input;
 

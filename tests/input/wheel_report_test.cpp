@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "input/logitech_classic.hpp"
-#include "input/thrustmaster_t300rs.hpp"
-#include "input/wheel_model.hpp"
+#include "clearway/input/logitech_classic.hpp"
+#include "clearway/input/thrustmaster_t300rs.hpp"
+#include "clearway/input/wheel_model.hpp"
 
 using namespace cw::input;
 using Bytes = std::vector<std::uint8_t>;

@@ -11,11 +11,11 @@
 #include <glm/gtc/quaternion.hpp>
 #include <random>
 
-#include "physics/guardrails.hpp"
-#include "road/locator.hpp"
-#include "road/query.hpp"
-#include "road/surface.hpp"
-#include "road/xodr.hpp"
+#include "clearway/physics/guardrails.hpp"
+#include "clearway/road/locator.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/surface.hpp"
+#include "clearway/road/xodr.hpp"
 #include "test_car.hpp"
 
 namespace cw::physics {

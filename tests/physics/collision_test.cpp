@@ -5,7 +5,7 @@
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
 
-#include "physics/collision.hpp"
+#include "clearway/physics/collision.hpp"
 #include "test_car.hpp"
 
 namespace cw::physics {

@@ -13,8 +13,8 @@
 #include <random>
 #include <vector>
 
-#include "physics/collision.hpp"
-#include "physics/drivetrain.hpp"
+#include "clearway/physics/collision.hpp"
+#include "clearway/physics/drivetrain.hpp"
 #include "test_car.hpp"
 
 namespace cw::physics {

@@ -8,10 +8,10 @@
 #include <glm/geometric.hpp>
 #include <random>
 
-#include "physics/ground.hpp"
-#include "road/locator.hpp"
-#include "road/query.hpp"
-#include "road/xodr.hpp"
+#include "clearway/physics/ground.hpp"
+#include "clearway/road/locator.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/xodr.hpp"
 
 using namespace cw;
 using namespace cw::physics;

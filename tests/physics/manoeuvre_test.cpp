@@ -3,7 +3,7 @@
 // to the reference on both manoeuvres.
 #include <gtest/gtest.h>
 
-#include "physics/manoeuvres.hpp"
+#include "clearway/physics/manoeuvres.hpp"
 
 namespace cw::physics {
 namespace {

@@ -10,12 +10,12 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 
-#include "physics/car.hpp"
-#include "physics/guardrails.hpp"
-#include "physics/physics_system.hpp"
-#include "road/locator.hpp"
-#include "road/query.hpp"
-#include "road/xodr.hpp"
+#include "clearway/physics/car.hpp"
+#include "clearway/physics/guardrails.hpp"
+#include "clearway/physics/physics_system.hpp"
+#include "clearway/road/locator.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/xodr.hpp"
 
 namespace {
 using namespace cw::physics;

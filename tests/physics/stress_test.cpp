@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "ecs/world.hpp"
+#include "clearway/ecs/world.hpp"
 #include "test_car.hpp"
 
 namespace cw::physics {

@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "content/vehicle_def.hpp"
-#include "ecs/world.hpp"
-#include "road/locator.hpp"
-#include "road/query.hpp"
-#include "road/xodr.hpp"
+#include "clearway/content/vehicle_def.hpp"
+#include "clearway/ecs/world.hpp"
+#include "clearway/road/locator.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/xodr.hpp"
 #include "test_car.hpp"
 
 namespace cw::physics {

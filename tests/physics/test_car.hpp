@@ -6,8 +6,8 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 
-#include "physics/car.hpp"
-#include "physics/physics_system.hpp"
+#include "clearway/physics/car.hpp"
+#include "clearway/physics/physics_system.hpp"
 
 namespace cw::physics::test {
 

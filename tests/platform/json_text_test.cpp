@@ -2,7 +2,7 @@
 // it: settings, input, scenes, vehicles and recordings. A number beyond the double range, nesting
 // 300,000 deep and a string that is not UTF-8 each give a clear error naming the file, or are written
 // safely; none aborts or overflows the stack.
-#include "platform/json_text.hpp"
+#include "clearway/platform/json_text.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,11 +10,11 @@
 #include <fstream>
 #include <string>
 
-#include "content/vehicle_def.hpp"
-#include "hud/settings.hpp"
-#include "input/input_config.hpp"
-#include "input/recording.hpp"
-#include "road_scene.hpp"
+#include "clearway/content/vehicle_def.hpp"
+#include "clearway/hud/settings.hpp"
+#include "clearway/input/input_config.hpp"
+#include "clearway/input/recording.hpp"
+#include "clearway/game/road_scene.hpp"
 
 namespace fs = std::filesystem;
 using cw::platform::parse_json;

@@ -1,7 +1,7 @@
 // platform::run_process: a program run with an argument vector, no shell. Arguments that a shell would
 // split, expand or run reach the program verbatim; the working folder and the standard error file are
 // where the caller says (a relative error file from the caller's folder); failures are reported.
-#include "platform/process.hpp"
+#include "clearway/platform/process.hpp"
 
 #include <gtest/gtest.h>
 

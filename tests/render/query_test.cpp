@@ -1,17 +1,17 @@
 // Occlusion and timer queries against a depth buffer filled by the renderer.
-#include "gfx/query_pool.hpp"
+#include "clearway/gfx/query_pool.hpp"
 
 #include <gtest/gtest.h>
 
-#include "assets/mesh_data.hpp"
-#include "ecs/world.hpp"
-#include "gfx/device.hpp"
+#include "clearway/assets/mesh_data.hpp"
+#include "clearway/ecs/world.hpp"
+#include "clearway/gfx/device.hpp"
 #include "gfx/gl_test.hpp"
-#include "math/aabb.hpp"
+#include "clearway/math/aabb.hpp"
 #include <glm/gtc/matrix_transform.hpp>
-#include "render/components.hpp"
-#include "render/renderer.hpp"
-#include "scene/components.hpp"
+#include "clearway/render/components.hpp"
+#include "clearway/render/renderer.hpp"
+#include "clearway/scene/components.hpp"
 
 namespace cw::embedded {
 extern const char* const scene_vert;

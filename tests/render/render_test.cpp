@@ -1,5 +1,5 @@
 // The render system on the headless context (llvmpipe renders bit-exactly, DESIGN.md §6).
-#include "render/renderer.hpp"
+#include "clearway/render/renderer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,13 +9,13 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "assets/mesh_data.hpp"
-#include "ecs/world.hpp"
+#include "clearway/assets/mesh_data.hpp"
+#include "clearway/ecs/world.hpp"
 #include "gfx/gl_test.hpp"
-#include "gfx/image_io.hpp"
-#include "render/components.hpp"
-#include "render/model_upload.hpp"
-#include "scene/components.hpp"
+#include "clearway/gfx/image_io.hpp"
+#include "clearway/render/components.hpp"
+#include "clearway/render/model_upload.hpp"
+#include "clearway/scene/components.hpp"
 
 using namespace cw;
 

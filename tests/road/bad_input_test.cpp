@@ -7,10 +7,10 @@
 #include <random>
 #include <sstream>
 
-#include "road/locator.hpp"
-#include "road/query.hpp"
-#include "road/surface.hpp"
-#include "road/xodr.hpp"
+#include "clearway/road/locator.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/surface.hpp"
+#include "clearway/road/xodr.hpp"
 #include "road/xodr_text.hpp"
 
 using namespace cw::road;

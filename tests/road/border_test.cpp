@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "road/query.hpp"
-#include "road/xodr.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/xodr.hpp"
 #include "xodr_text.hpp"
 
 namespace cw::road {

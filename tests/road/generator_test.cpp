@@ -8,9 +8,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "road/generator.hpp"
-#include "road/query.hpp"
-#include "road/xodr.hpp"
+#include "clearway/road/generator.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/xodr.hpp"
 
 using namespace cw::road;
 namespace fs = std::filesystem;

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <numbers>
 
-#include "road/fresnel.hpp"
-#include "road/query.hpp"
-#include "road/xodr.hpp"
+#include "clearway/road/fresnel.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/xodr.hpp"
 #include "road/xodr_text.hpp"
 
 using namespace cw::road;

@@ -7,11 +7,11 @@
 #include <filesystem>
 #include <random>
 
-#include "road/generator.hpp"
-#include "road/lane_graph.hpp"
-#include "road/locator.hpp"
-#include "road/query.hpp"
-#include "road/xodr.hpp"
+#include "clearway/road/generator.hpp"
+#include "clearway/road/lane_graph.hpp"
+#include "clearway/road/locator.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/xodr.hpp"
 
 using namespace cw::road;
 namespace fs = std::filesystem;

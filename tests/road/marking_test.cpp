@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <set>
 
-#include "road/generator.hpp"
-#include "road/surface.hpp"
-#include "road/xodr.hpp"
+#include "clearway/road/generator.hpp"
+#include "clearway/road/surface.hpp"
+#include "clearway/road/xodr.hpp"
 #include "xodr_text.hpp"
 
 namespace cw::road {

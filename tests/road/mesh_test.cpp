@@ -7,11 +7,11 @@
 #include <glm/geometric.hpp>
 #include <sstream>
 
-#include "road/generator.hpp"
-#include "road/locator.hpp"
-#include "road/query.hpp"
-#include "road/scene_tiles.hpp"
-#include "road/xodr.hpp"
+#include "clearway/road/generator.hpp"
+#include "clearway/road/locator.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/scene_tiles.hpp"
+#include "clearway/road/xodr.hpp"
 #include "road/xodr_text.hpp"
 
 using namespace cw::road;

@@ -5,10 +5,10 @@
 #include <random>
 #include <vector>
 
-#include "road/locator.hpp"
-#include "road/query.hpp"
-#include "road/scene_tiles.hpp"
-#include "road/xodr.hpp"
+#include "clearway/road/locator.hpp"
+#include "clearway/road/query.hpp"
+#include "clearway/road/scene_tiles.hpp"
+#include "clearway/road/xodr.hpp"
 
 using namespace cw::road;
 

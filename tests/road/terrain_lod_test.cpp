@@ -17,7 +17,7 @@
 #include <tuple>
 #include <glm/geometric.hpp>
 
-#include "road/terrain.hpp"
+#include "clearway/road/terrain.hpp"
 
 using namespace cw::road;
 

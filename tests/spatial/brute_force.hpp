@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "spatial/geometry.hpp"
+#include "clearway/spatial/geometry.hpp"
 
 namespace cw::spatial::test {
 

@@ -8,9 +8,9 @@
 
 #include "brute_force.hpp"
 #include "query_check.hpp"
-#include "spatial/dynamic_tree.hpp"
-#include "spatial/scene_hierarchy.hpp"
-#include "spatial/static_bvh.hpp"
+#include "clearway/spatial/dynamic_tree.hpp"
+#include "clearway/spatial/scene_hierarchy.hpp"
+#include "clearway/spatial/static_bvh.hpp"
 
 using namespace cw::spatial;
 using namespace cw::spatial::test;

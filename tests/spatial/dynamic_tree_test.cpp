@@ -1,4 +1,4 @@
-#include "spatial/dynamic_tree.hpp"
+#include "clearway/spatial/dynamic_tree.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include "brute_force.hpp"
 #include "query_check.hpp"
-#include "spatial/static_bvh.hpp"
+#include "clearway/spatial/static_bvh.hpp"
 
 using namespace cw::spatial;
 using namespace cw::spatial::test;

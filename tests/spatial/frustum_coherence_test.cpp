@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "brute_force.hpp"
-#include "spatial/scene_hierarchy.hpp"
+#include "clearway/spatial/scene_hierarchy.hpp"
 
 using namespace cw::spatial;
 using namespace cw::spatial::test;

@@ -1,4 +1,4 @@
-#include "spatial/scene_hierarchy.hpp"
+#include "clearway/spatial/scene_hierarchy.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,8 +10,8 @@
 #include <random>
 #include <vector>
 
-#include "platform/malloc_tuning.hpp"
-#include "spatial/scene_hierarchy.hpp"
+#include "clearway/platform/malloc_tuning.hpp"
+#include "clearway/spatial/scene_hierarchy.hpp"
 
 using namespace cw::spatial;
 

@@ -1,4 +1,4 @@
-#include "spatial/spatial_update.hpp"
+#include "clearway/spatial/spatial_update.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "ecs/world.hpp"
-#include "spatial/components.hpp"
+#include "clearway/ecs/world.hpp"
+#include "clearway/spatial/components.hpp"
 
 using namespace cw::ecs;
 using namespace cw::spatial;

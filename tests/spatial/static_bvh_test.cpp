@@ -1,4 +1,4 @@
-#include "spatial/static_bvh.hpp"
+#include "clearway/spatial/static_bvh.hpp"
 
 #include <gtest/gtest.h>
 

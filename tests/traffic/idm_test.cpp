@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "traffic/idm.hpp"
+#include "clearway/traffic/idm.hpp"
 #include "traffic_fixture.hpp"
 
 namespace cw::traffic {

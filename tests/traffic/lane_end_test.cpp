@@ -6,7 +6,7 @@
 #include <iterator>
 #include <string>
 
-#include "traffic/idm.hpp"
+#include "clearway/traffic/idm.hpp"
 #include "traffic_fixture.hpp"
 
 namespace cw::traffic {

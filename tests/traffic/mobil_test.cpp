@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "traffic/mobil.hpp"
+#include "clearway/traffic/mobil.hpp"
 #include "traffic_fixture.hpp"
 
 namespace cw::traffic {

@@ -7,11 +7,11 @@
 #include <memory>
 #include <string>
 
-#include "road/lane_graph.hpp"
-#include "road/xodr.hpp"
+#include "clearway/road/lane_graph.hpp"
+#include "clearway/road/xodr.hpp"
 #include "road/xodr_text.hpp"
-#include "traffic/ring.hpp"
-#include "traffic/simulation.hpp"
+#include "clearway/traffic/ring.hpp"
+#include "clearway/traffic/simulation.hpp"
 
 namespace cw::traffic::test {
 

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 
-#include "road/lane_graph.hpp"
-#include "road/xodr.hpp"
-#include "scene/components.hpp"
-#include "traffic/traffic_system.hpp"
+#include "clearway/road/lane_graph.hpp"
+#include "clearway/road/xodr.hpp"
+#include "clearway/scene/components.hpp"
+#include "clearway/traffic/traffic_system.hpp"
 #include "traffic_fixture.hpp"
 
 namespace cw::traffic {

@@ -1,4 +1,4 @@
-// The adaptive parts on their own (systems/visibility/adaptive.hpp): the look-ahead formula
+// The adaptive parts on their own (systems/clearway/visibility/adaptive.hpp): the look-ahead formula
 // d(v) = clamp(d_min + v·t_la, d_min, d_max) (Mokhtar 2013), the cascaded threshold bands, the
 // speed-aware re-query interval, and the frame-budget controller on a synthetic cost model.
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "visibility/adaptive.hpp"
+#include "clearway/visibility/adaptive.hpp"
 
 using namespace cw::visibility;
 

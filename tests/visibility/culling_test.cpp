@@ -10,15 +10,15 @@
 #include <functional>
 #include <random>
 
-#include "assets/mesh_data.hpp"
-#include "ecs/world.hpp"
+#include "clearway/assets/mesh_data.hpp"
+#include "clearway/ecs/world.hpp"
 #include "gfx/gl_test.hpp"
-#include "render/components.hpp"
-#include "render/renderer.hpp"
-#include "scene/components.hpp"
-#include "spatial/components.hpp"
-#include "spatial/spatial_update.hpp"
-#include "visibility/culler.hpp"
+#include "clearway/render/components.hpp"
+#include "clearway/render/renderer.hpp"
+#include "clearway/scene/components.hpp"
+#include "clearway/spatial/components.hpp"
+#include "clearway/spatial/spatial_update.hpp"
+#include "clearway/visibility/culler.hpp"
 
 using namespace cw;
 

@@ -1,4 +1,4 @@
-// Positive controls of the image metrics (systems/visibility/image_error.hpp, DESIGN.md §5): synthetic
+// Positive controls of the image metrics (systems/clearway/visibility/image_error.hpp, DESIGN.md §5): synthetic
 // image pairs whose answer is known by construction or worked out by hand from the definitions, so a
 // metric that miscounts, ignores a channel, uses the wrong window or constants, or always reports
 // "no error", fails here.
@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "visibility/image_error.hpp"
+#include "clearway/visibility/image_error.hpp"
 
 using namespace cw::visibility;
 

@@ -1,0 +1,251 @@
+// A driving scene on an OpenDRIVE road network: the shipped scenes (assets/scenes/*.json: highway, hills,
+// town) or any .xodr file with default settings. Road, shoulder, junction, guardrail and terrain tiles
+// become static entities in the scene hierarchy; traffic cars follow the lane graph at constant speed;
+// the ego car drives its lane on autopilot with the driver's camera; the visibility system culls and the
+// renderer shades what is visible.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "clearway/ecs/entity.hpp"
+#include "clearway/render/shading.hpp"
+#include "clearway/visibility/algorithm.hpp"
+
+namespace cw::ecs {
+class World;
+}
+namespace cw::gfx {
+class GlContext;
+}
+namespace cw::render {
+class Renderer;
+}
+namespace cw::traffic {
+class TrafficSim;
+}
+namespace cw::visibility {
+class Culler;
+class GroundTruth;
+struct CullStats;
+struct CullParams;
+struct FrameMetrics;
+}  // namespace cw::visibility
+
+namespace cw::game {
+
+class LapTimer;
+
+// What a scene file says (assets/scenes/<name>.json). Units: m, km/h, hours.
+struct SceneDesc {
+  std::string name;
+  std::string description;
+  std::string road;  // .xodr, relative to the assets folder or absolute
+  bool terrain = true;
+  std::uint32_t terrain_seed = 1;
+  double terrain_amplitude_m = 12.0;
+  double terrain_wavelength_m = 300.0;
+  double cars_per_km_per_lane = 20.0;
+  double van_fraction = 0.3;
+  double truck_fraction = 0.0;  // van_fraction + truck_fraction ≤ 1
+  double traffic_radius_m = 2000.0;
+  std::uint32_t traffic_seed = 1;
+  std::string spawn_road;  // road id; empty: the first road with a driving lane
+  double spawn_s_m = 0.0;
+  int spawn_lane = -1;
+  double spawn_speed_kmh = 80.0;
+  double time_of_day_h = 12.0;
+  double fog_m = 1200.0;
+  std::vector<std::string> systems;
+  // Rows of props beside every road outside junctions: a building, tree or noise_barrier every
+  // `spacing_m` along s, `setback_m` beyond the outermost lane edge on both sides. Props that would
+  // stand within 3 m of any road's lanes are left out.
+  struct PropRow {
+    std::string kind;
+    double spacing_m = 30.0;
+    double setback_m = 12.0;
+  };
+  std::vector<PropRow> props;
+  // A timed course along one road ("laps" in the scene file): from start_s_m to finish_s_m in the
+  // direction of travel of `lane`, with `checkpoints` gates evenly between. After the finish the car is
+  // put back at the spawn point for the next lap.
+  struct Laps {
+    bool enabled = false;
+    std::string road;
+    int lane = -1;
+    double start_s_m = 0.0, finish_s_m = 0.0;
+    int checkpoints = 0;
+  };
+  Laps laps;
+};
+
+// Reads and validates a scene file. Errors name the file, the JSON path and what was expected.
+bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error);
+
+// The folder holding scenes/, roads/ and vehicles/: the one set_assets_dir() named, else assets/ beside
+// the executable, else ../share/clearway from it (an installed program), else $CLEARWAY_ASSETS, else the
+// install prefix's share/clearway, else the source tree's assets/.
+std::string assets_dir();
+// A program of its own that links the installed package names the assets here (the package config's
+// clearway_ASSETS_DIR); empty returns to the search above.
+void set_assets_dir(std::string dir);
+
+// Resolves --scene NAME (a shipped scene) or a path to a .json file, or builds a default description
+// for a bare .xodr file.
+bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string& error);
+
+// Which camera draws the frame. The driver's view is the default (and the one the culling benchmark and
+// the thesis use); chase and bumper follow the player's car; free is a fly-through camera the game steers.
+// culling is the top-down culling view: the culler works from the driver's eye as always, and the frame
+// shows from above what it let through, the driver's frustum out to the look-ahead distance, the
+// hierarchy's traversal front coloured by state (green visible, red occluded, grey culled by the
+// frustum or the look-ahead) and the culled cars outlined in orange.
+enum class CameraMode : std::uint8_t { driver, chase, bumper, free, culling };
+inline constexpr int kCameraModes = 5;
+const char* to_string(CameraMode m);
+// The mode named by to_string(); false for any other name.
+bool parse_camera_mode(std::string_view name, CameraMode& out);
+
+// The player's controls for a step (from input::DriverInput): steer −1 left .. +1 right, pedals 0..1.
+struct PlayerControls {
+  double steer = 0, throttle = 0, brake = 0, handbrake = 0;
+  bool gear_up = false, gear_down = false, reset = false;
+};
+
+struct RoadSceneOptions {
+  visibility::Algorithm algorithm = visibility::Algorithm::chcpp;
+  std::string lod_cache_dir;
+  double ego_speed_kmh = -1.0;  // the autopilot's speed; < 0: the scene's spawn speed
+  long long traffic_seed = -1;  // < 0: the scene's seed
+  // Empty: the ego car drives on autopilot (kinematic, IDM towards ego_speed_kmh along its lane). Else the
+  // player drives this vehicle (assets/vehicles/<name>.json) with full physics (systems/clearway/physics).
+  std::string player_vehicle;
+  // The autopilot holds ego_speed_kmh exactly and drives through other cars instead of following them:
+  // for benchmarks and tests that need a drive of known speed and length (the thesis's camera paths).
+  bool autopilot_ghost = false;
+  double cars_per_km_per_lane = -1.0;  // traffic density; < 0: the scene's
+};
+
+// Called around every fixed simulation step with its 0-based index: `before` first of all (a replay sets
+// the player's controls here), `after` last, once traffic has moved (a recorder hashes the state here).
+struct StepHooks {
+  std::function<void(std::uint64_t step)> before;
+  std::function<void(std::uint64_t step)> after;
+};
+
+class RoadScene {
+ public:
+  static std::unique_ptr<RoadScene> create(gfx::GlContext& gl, const SceneDesc& desc,
+                                           const RoadSceneOptions& options, std::string& error);
+  ~RoadScene();
+
+  void frame(std::int64_t frame_ns);
+  ecs::World& world();
+  const visibility::CullStats& cull_stats() const;
+  std::uint32_t cars() const;
+  std::uint32_t tiles() const;
+  std::uint32_t props() const;
+  std::uint64_t drawn_triangles() const;
+
+  // The culler's parameters (algorithm, thresholds, adaptive parts); changes apply from the next frame.
+  visibility::CullParams& cull_params();
+  // The scene's culler and renderer, for tools and tests that need more than the parameters (the
+  // metrics' fault injection, the renderer's lighting).
+  visibility::Culler& culler();
+  render::Renderer& renderer();
+  // Forgets the culler's temporal coherence (every node starts as visible again).
+  void reset_coherence();
+  // Tells the budget controller how long the previous frame took (ms).
+  void report_frame_ms(double ms);
+  // The latest frame's counts and culler timings (frame_ms and gpu_ms are the caller's to fill).
+  visibility::FrameMetrics metrics() const;
+  // Renders the `none` frame of the latest frame's state off the clock and fills the error fields of `m`
+  // (DESIGN.md §5). Call after frame() and before presenting; rebinds the default target afterwards.
+  // With `colour` off only the object ids are compared (pixel_error stays 0), at about half the cost.
+  bool measure_truth(visibility::FrameMetrics& m, std::string& error, bool colour = true);
+  // The ground truth of the latest measure_truth(), or null before the first.
+  const visibility::GroundTruth* ground_truth() const;
+  double ego_speed_kmh() const;
+  double distance_m() const;  // driven by the ego car since the start
+
+  // Level of detail for vehicles (on by default).
+  void set_lod(bool on);
+  // Where lighting is evaluated (render::Shading; per vertex by default).
+  void set_shading(render::Shading s);
+  // A hash of the simulation's state: every entity's pose (scene::Transform) but the camera's, which
+  // follows frames rather than steps; each physics car's velocities, wheel spins and slips, gear and
+  // engine speed; each AI car's lane, position, speed and lane change. Equal drives give equal hashes
+  // after equal steps, however their frames were sliced (record and replay compare it).
+  std::uint64_t state_hash() const;
+  // The traffic simulation, or null when the scene has none.
+  traffic::TrafficSim* traffic_sim();
+  void set_step_hooks(StepHooks hooks);
+  // The traffic density from the next step (cars/km/lane). False when the scene has no traffic system
+  // (it started with none): a restart with the density is needed then.
+  bool set_traffic_density(double cars_per_km_per_lane);
+  double traffic_density() const;  // cars/km/lane in effect (0 without traffic)
+  const std::string& scene_name() const;
+  // The scene's lap timer, or null when the scene has no course.
+  const LapTimer* laps() const;
+  double sim_time_s() const;    // steps() / 120
+  std::uint64_t steps() const;  // fixed steps run so far
+
+  // Player mode (options.player_vehicle): the controls for the next steps.
+  void set_player_controls(const PlayerControls& c);
+  bool player_mode() const;
+  int player_gear() const;  // −1 reverse, 0 neutral, 1.. forward
+  double player_rpm() const;
+  double steering_torque_nm() const;  // front tyres' aligning torque, for force feedback
+  std::uint32_t resets() const;       // collisions and reset requests so far (each puts the car back in lane)
+  std::uint32_t handovers() const;    // AI cars switched to full physics by a contact with the player
+  std::uint32_t cars_on_physics() const;  // of those, the ones not yet handed back to the AI
+  // The player's car entity (null outside player mode).
+  ecs::Entity player_car() const;
+  // What a driver at the wheel reads off the road (player mode), for scripted drivers and tests.
+  struct DriverView {
+    glm::dvec3 position{0.0};  // the car's origin (world, m)
+    glm::dvec3 forward{0.0, 0.0, 1.0}, left{1.0, 0.0, 0.0};  // its heading and left, unit
+    double speed = 0.0;  // m/s along its heading (negative when reversing)
+    double rpm = 0.0;
+    int gear = 0;
+    bool on_lane = false;       // the car is on a driving lane; the rest is meaningful only then
+    int road = -1, lane = 0;    // which (RoadNetwork road index, OpenDRIVE lane id)
+    int section = 0;            // lane section index on the road
+    double s = 0.0;             // m along the road
+    double leader_gap = 1e9;    // m, bumper to bumper, to the nearest car ahead in the lane (1e9: none)
+    double leader_speed = 0.0;  // m/s
+    int lanes_left = 0, lanes_right = 0;  // driving lanes beside it in its direction of travel
+  };
+  bool driver_view(DriverView& out) const;
+  // The driver's aim point (world, m): the lane centre `lookahead_m` ahead of the place `view` found
+  // (driver_view's lane position, so the car is not projected again), `lateral_m` to the lane's left.
+  // False off the driving lanes (or outside player mode).
+  bool lane_target(const DriverView& view, double lookahead_m, double lateral_m, glm::dvec3& out) const;
+  // Player mode: the height (y, m) of the surface the tyres drive on under `p` (the first surface below
+  // a point 100 m above it); false when there is none (or outside player mode).
+  bool surface_below(const glm::dvec3& p, double& surface_y) const;
+  void set_camera(CameraMode m);
+  // The HUD's "wireframe boxes": the hierarchy's traversal front drawn over the driver's view.
+  void set_wireframe_boxes(bool on);
+  // The culling view's last picture: segments drawn by kind (for tests).
+  struct OverlayCounts {
+    std::uint32_t visible = 0, occluded = 0, culled = 0, culled_cars = 0, frustum = 0;
+  };
+  OverlayCounts overlay_counts() const;
+  CameraMode camera() const;
+  // The free camera's pose (used when camera() == free): world position and yaw/pitch in rad.
+  void set_free_camera(const glm::dvec3& position, double yaw, double pitch);
+
+ private:
+  RoadScene() = default;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cw::game

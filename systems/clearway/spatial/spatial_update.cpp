@@ -1,0 +1,83 @@
+#include "clearway/spatial/spatial_update.hpp"
+
+#include <algorithm>
+
+#include "clearway/ecs/world.hpp"
+#include "clearway/spatial/components.hpp"
+
+namespace cw::spatial {
+
+void SpatialUpdate::reject(const SpatialStatus& s) {
+  ++stats_.rejected;
+  last_error_ = s.message();
+}
+
+void SpatialUpdate::operator()(ecs::World& world, const ecs::FrameTime&) {
+  DynamicTree& tree = hierarchy_.dynamic();
+  stats_ = SpatialUpdateStats{};
+  // Stamps start at 1 so that a fresh seen_ entry (0) never counts as claimed.
+  if (++stamp_ == 0) {
+    std::fill(seen_.begin(), seen_.end(), 0u);
+    stamp_ = 1;
+  }
+  pending_.clear();
+  auto claim = [&](std::uint32_t node) {
+    if (node >= seen_.size()) seen_.resize(tree.node_capacity(), 0u);
+    seen_[node] = stamp_;
+  };
+
+  world.view<WorldBounds, Dynamic, SpatialProxy>().each(
+      [&](ecs::Entity e, WorldBounds& b, Dynamic&, SpatialProxy& p) {
+        if (!tree.valid(p.id) || tree.user(p.id.index) != e.id) {
+          pending_.push_back(e);
+          return;
+        }
+        claim(p.id.index);
+        bool reinserted = false;
+        if (SpatialStatus s = tree.move_proxy(p.id, b.box, &reinserted); !s) {
+          reject(s);
+          return;
+        }
+        ++stats_.moved;
+        stats_.reinserted += reinserted ? 1u : 0u;
+      });
+  world.view<WorldBounds, Dynamic>(ecs::exclude<SpatialProxy>)
+      .each([&](ecs::Entity e, WorldBounds&, Dynamic&) { pending_.push_back(e); });
+
+  // Structural changes after the views, when no pool is being iterated.
+  for (const ecs::Entity e : pending_) {
+    ProxyId id;
+    if (SpatialStatus s = tree.create_proxy(world.get<WorldBounds>(e).box, e.id, id); !s) {
+      reject(s);
+      continue;
+    }
+    claim(id.index);
+    (void)world.set<SpatialProxy>(e, SpatialProxy{id});
+    ++stats_.created;
+  }
+
+  // Proxies that no entity claimed: their entity is gone or no longer a moving object.
+  const std::uint32_t cap = tree.node_capacity();
+  if (seen_.size() < cap) seen_.resize(cap, 0u);
+  for (std::uint32_t n = 0; n < cap; ++n) {
+    if (!tree.in_use(n) || !tree.is_leaf(n) || seen_[n] == stamp_) continue;
+    const ecs::Entity owner{tree.user(n)};
+    const ProxyId id = tree.proxy_of(n);
+    (void)tree.destroy_proxy(id);
+    ++stats_.destroyed;
+    if (const SpatialProxy* p = world.try_get<SpatialProxy>(owner); p && p->id == id) {
+      (void)world.remove<SpatialProxy>(owner);
+    }
+  }
+  hierarchy_.refit();
+}
+
+SpatialStatus build_static_hierarchy(ecs::World& world, SceneHierarchy& hierarchy) {
+  std::vector<StaticObject> objects;
+  world.view<WorldBounds>(ecs::exclude<Dynamic>).each([&](ecs::Entity e, WorldBounds& b) {
+    objects.push_back(StaticObject{b.box, e.id});
+  });
+  return hierarchy.build_static(objects);
+}
+
+}  // namespace cw::spatial

@@ -1,0 +1,888 @@
+#include "clearway/traffic/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "clearway/ecs/state_hash.hpp"
+#include "clearway/road/query.hpp"
+
+namespace cw::traffic {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::uint32_t kNone = 0xffffffffu;
+constexpr std::uint8_t kAlive = 1, kExternal = 2, kEgo = 4;
+// A car that has just finished a lane change waits this long (s) before MOBIL may move it again.
+constexpr double kLaneChangeCooldown = 2.0;
+// Least bumper gap (m) to any car in its lane for a released car to be taken back (spawn()'s default).
+constexpr double kReclaimGap = 0.5;
+// The least bumper gap (m) MOBIL accepts on either side of a lane change, whatever IDM says.
+constexpr double kMinChangeGap = 1.0;
+
+std::uint64_t splitmix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+// Quintic smoothstep and its derivative: the lateral profile of a lane change.
+double smooth5(double x) {
+  return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+}
+double smooth5_rate(double x) {
+  return 30.0 * x * x * (1.0 - x) * (1.0 - x);
+}
+
+struct LaneInfo {
+  int road = -1, section = -1, lane = 0;
+  double s0 = 0, s1 = 0, length = 0;
+  int dir = 1;  // +1: u grows with s (right lanes); −1: left lanes
+  bool driving = false;
+  int left = -1, right = -1;    // driving neighbours in the same direction, on the driver's left/right
+  std::vector<int> next, prev;  // driving successors / predecessors
+};
+
+struct Leader {
+  double gap = kInf;  // m, bumper to bumper
+  double speed = 0;   // m/s
+};
+
+struct Follower {
+  std::uint32_t car = kNone;
+  double gap = kInf;
+};
+
+}  // namespace
+
+struct TrafficSim::Impl {
+  const road::RoadNetwork* net = nullptr;
+  const road::LaneGraph* graph = nullptr;
+  TrafficConfig config;
+  VehicleParams params[kVehicleTypes];
+  std::vector<LaneInfo> lanes;
+  std::vector<double> road_limit;  // m/s per road
+
+  // Cars, struct of arrays, indexed by slot.
+  std::vector<double> u, v, acc, v0, len, lat, lat0, lc_t, cooldown, factor;
+  std::vector<int> lane, from, prev_lane;
+  std::vector<std::uint64_t> route;
+  std::vector<std::uint32_t> gen;
+  std::vector<std::uint8_t> type, flags;
+  std::vector<std::uint32_t> free_slots;
+  std::uint32_t ego = kNone;
+
+  std::vector<std::vector<std::uint32_t>> lists;  // per lane node, sorted by u
+  std::vector<std::uint8_t> dirty;
+  std::vector<int> dirty_lanes;
+  std::vector<std::uint64_t> seen;  // per slot: the epoch of the last list that kept it
+  std::uint64_t epoch = 0;
+
+  std::uint64_t rng_state = 0;
+  std::uint64_t steps = 0;
+  std::uint64_t changes = 0;
+  std::size_t live = 0;
+
+  std::uint64_t next_bits() {
+    rng_state = splitmix(rng_state);
+    return rng_state;
+  }
+  double next_random() {  // uniform in [0, 1)
+    return static_cast<double>(next_bits() >> 11) * 0x1.0p-53;
+  }
+
+  bool is_live(std::uint32_t c) const { return flags[c] & kAlive; }
+  bool is_ai(std::uint32_t c) const { return (flags[c] & (kAlive | kExternal)) == kAlive; }
+  const VehicleParams& par(std::uint32_t c) const { return params[type[c]]; }
+
+  void mark(int n) {
+    if (n < 0) return;
+    if (!dirty[static_cast<std::size_t>(n)]) {
+      dirty[static_cast<std::size_t>(n)] = 1;
+      dirty_lanes.push_back(n);
+    }
+  }
+
+  int route_next(std::uint32_t c, int n) const {
+    const std::vector<int>& nx = lanes[static_cast<std::size_t>(n)].next;
+    if (nx.empty()) return -1;
+    if (nx.size() == 1) return nx[0];
+    const std::uint64_t h = splitmix(route[c] ^ (static_cast<std::uint64_t>(n) * 0x9e3779b97f4a7c15ull));
+    return nx[static_cast<std::size_t>(h % nx.size())];
+  }
+
+  void update_v0(std::uint32_t c) {
+    const double limit = road_limit[static_cast<std::size_t>(lanes[static_cast<std::size_t>(lane[c])].road)];
+    v0[c] = std::min(par(c).idm.v0, limit) * factor[c];
+  }
+
+  double idm(std::uint32_t c, const Leader& l) const {
+    return idm_acceleration(par(c).idm, v0[c], v[c], l.gap, v[c] - l.speed);
+  }
+  // IDM of an external car (the ego) standing in as a follower: car parameters at its own speed.
+  double idm_external(std::uint32_t c, const Leader& l) const {
+    return idm_acceleration(params[0].idm, std::max(v[c], 1.0), v[c], l.gap, v[c] - l.speed);
+  }
+
+  // The leader of car c at position u_from on lane n, whose list entries from index `ahead` on lie
+  // ahead of it; past the lane's end along c's route, up to the look-ahead distance.
+  Leader find_leader(std::uint32_t c, int n, std::size_t ahead, double u_from) const {
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    for (std::size_t j = ahead; j < ln.size(); ++j) {
+      const std::uint32_t l = ln[j];
+      if (l == c) continue;
+      return {u[l] - len[l] - u_from, v[l]};
+    }
+    double dist = lanes[static_cast<std::size_t>(n)].length - u_from;
+    int at = n;
+    for (int hops = 0; dist < config.lookahead && hops < 64; ++hops) {
+      const int m = route_next(c, at);
+      if (m < 0) return {dist - config.stop_margin, 0.0};  // a dead end: stop before it
+      Leader best;
+      const LaneInfo& lm = lanes[static_cast<std::size_t>(m)];
+      if (lm.prev.size() > 1) {
+        // A merge: the front car of another lane into m that is nearer the merge point leads.
+        for (int q : lm.prev) {
+          if (q == at) continue;
+          const std::vector<std::uint32_t>& lq = lists[static_cast<std::size_t>(q)];
+          if (lq.empty()) continue;
+          const std::uint32_t f = lq.back();
+          if (f == c || route_next(f, q) != m) continue;
+          const double df = lanes[static_cast<std::size_t>(q)].length - u[f];
+          if (df < dist || (df == dist && f < c)) {
+            const double gap = dist - df - len[f];
+            if (gap < best.gap) best = {gap, v[f]};
+          }
+        }
+      }
+      for (const std::uint32_t r : lists[static_cast<std::size_t>(m)]) {
+        if (r == c) continue;
+        const double gap = dist + u[r] - len[r];
+        if (gap < best.gap) best = {gap, v[r]};
+        break;
+      }
+      if (best.gap < kInf) return best;
+      dist += lm.length;
+      at = m;
+    }
+    return {};
+  }
+
+  // The nearest car behind rear position u_rear on lane n: list entry `behind` (or none when it is
+  // kNone), else the front cars of the lanes leading into n.
+  Follower find_follower(int n, std::size_t behind, double u_rear, std::uint32_t self) const {
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    for (std::size_t j = behind; j != static_cast<std::size_t>(-1) && j < ln.size(); --j) {
+      if (ln[j] == self) continue;
+      return {ln[j], u_rear - u[ln[j]]};
+    }
+    Follower best;
+    for (int q : lanes[static_cast<std::size_t>(n)].prev) {
+      const std::vector<std::uint32_t>& lq = lists[static_cast<std::size_t>(q)];
+      if (lq.empty() || lq.back() == self) continue;
+      const std::uint32_t f = lq.back();
+      const double gap = u_rear + lanes[static_cast<std::size_t>(q)].length - u[f];
+      if (gap < best.gap) best = {f, gap};
+    }
+    return best;
+  }
+
+  std::size_t lower_index(int n, double at) const {
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    return static_cast<std::size_t>(
+        std::lower_bound(ln.begin(), ln.end(), at, [&](std::uint32_t e, double x) { return u[e] < x; }) -
+        ln.begin());
+  }
+
+  std::size_t index_in(int n, std::uint32_t c) const {
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    std::size_t j = lower_index(n, u[c]);
+    for (; j < ln.size(); ++j)
+      if (ln[j] == c) return j;
+    for (std::size_t k = 0; k < ln.size(); ++k)
+      if (ln[k] == c) return k;
+    return kNone;
+  }
+
+  void insert_sorted(int n, std::uint32_t c) {
+    std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    ln.insert(ln.begin() + static_cast<std::ptrdiff_t>(lower_index(n, u[c])), c);
+  }
+
+  // Erases entries that no longer belong to their lane (dirty lanes only), then insertion-sorts lists by
+  // u: every list when `all`, else the dirty ones.
+  void fix_lists(bool all) {
+    for (int n : dirty_lanes) {
+      std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+      // Keep each live car that is still on n once (a slot can be entered twice between two fixes: a
+      // car that left and came back, or a slot despawned and reused).
+      ++epoch;
+      std::erase_if(ln, [&](std::uint32_t c) {
+        if (!is_live(c) || (lane[c] != n && from[c] != n) || seen[c] == epoch) return true;
+        seen[c] = epoch;
+        return false;
+      });
+      dirty[static_cast<std::size_t>(n)] = 0;
+      if (!all) sort_list(ln);
+    }
+    dirty_lanes.clear();
+    if (all)
+      for (std::vector<std::uint32_t>& ln : lists) sort_list(ln);
+  }
+
+  void sort_list(std::vector<std::uint32_t>& ln) const {
+    for (std::size_t j = 1; j < ln.size(); ++j) {
+      const std::uint32_t c = ln[j];
+      const double key = u[c];
+      std::size_t k = j;
+      while (k > 0 && u[ln[k - 1]] > key) {
+        ln[k] = ln[k - 1];
+        --k;
+      }
+      ln[k] = c;
+    }
+  }
+
+  std::uint32_t new_slot() {
+    std::uint32_t c;
+    if (!free_slots.empty()) {
+      c = free_slots.back();
+      free_slots.pop_back();
+    } else {
+      c = static_cast<std::uint32_t>(u.size());
+      for (auto* a : {&u, &v, &acc, &v0, &len, &lat, &lat0, &lc_t, &cooldown, &factor}) a->push_back(0.0);
+      for (auto* a : {&lane, &from, &prev_lane}) a->push_back(-1);
+      route.push_back(0);
+      gen.push_back(0);
+      seen.push_back(0);
+      type.push_back(0);
+      flags.push_back(0);
+    }
+    u[c] = v[c] = acc[c] = lat[c] = lat0[c] = cooldown[c] = 0.0;
+    lc_t[c] = -1.0;
+    factor[c] = 1.0;
+    lane[c] = from[c] = prev_lane[c] = -1;
+    flags[c] = kAlive;
+    return c;
+  }
+
+  void free_slot(std::uint32_t c) {
+    mark(lane[c]);
+    mark(from[c]);
+    flags[c] = 0;
+    lane[c] = from[c] = -1;
+    ++gen[c];
+    free_slots.push_back(c);
+  }
+
+  // t of the centre of lane node n at road coordinate s.
+  double centre_t(int n, double s) const {
+    const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
+    double ti = 0, to = 0;
+    road::lane_edges(net->roads[static_cast<std::size_t>(li.road)], static_cast<std::size_t>(li.section),
+                     li.lane, s, ti, to);
+    return 0.5 * (ti + to);
+  }
+  double s_of(int n, double at) const {
+    const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
+    return li.dir > 0 ? li.s0 + at : li.s1 - at;
+  }
+
+  void accelerations();
+  void lane_change_decisions(double dt);
+  void integrate(double dt);
+  bool try_change(std::uint32_t c, std::size_t j);
+};
+
+void TrafficSim::Impl::accelerations() {
+  for (std::size_t c = 0; c < acc.size(); ++c) acc[c] = kInf;
+  for (std::size_t n = 0; n < lists.size(); ++n) {
+    const std::vector<std::uint32_t>& ln = lists[n];
+    for (std::size_t j = 0; j < ln.size(); ++j) {
+      const std::uint32_t c = ln[j];
+      if (flags[c] & kExternal) continue;
+      const double a = idm(c, find_leader(c, static_cast<int>(n), j + 1, u[c]));
+      if (a < acc[c]) acc[c] = a;
+    }
+  }
+  for (std::size_t c = 0; c < acc.size(); ++c)
+    if (acc[c] == kInf) acc[c] = 0.0;  // external, dead, or on no lane
+}
+
+bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
+  const int n = lane[c];
+  const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
+  const VehicleParams& p = par(c);
+  // The move must end in this lane section, where the two lanes run side by side, except off a lane
+  // that ends here: there the car leaves the ending lane behind as it crosses into the next section.
+  if (!li.next.empty() && li.length - u[c] < v[c] * p.lane_change_s + 10.0) return false;
+  if (u[c] < len[c]) return false;  // the rear is still in the lane before
+
+  const Leader old_leader = find_leader(c, n, j + 1, u[c]);
+  const Follower old_follower = find_follower(n, j - 1, u[c] - len[c], c);
+  double old_follower_now = 0, old_follower_after = 0;
+  if (old_follower.car != kNone && is_ai(old_follower.car)) {
+    const std::uint32_t o = old_follower.car;
+    old_follower_now = acc[o];
+    old_follower_after = idm(o, {old_follower.gap + len[c] + old_leader.gap, old_leader.speed});
+  }
+
+  int best_target = -1;
+  double best_gain = -kInf;
+  std::size_t best_index = 0;
+  double best_self = 0, best_nf = 0;
+  std::uint32_t best_follower = kNone;
+  for (const Side side : {Side::left, Side::right}) {
+    const int t = side == Side::left ? li.left : li.right;
+    if (t < 0) continue;
+    const std::size_t k = lower_index(t, u[c]);
+    const Leader leader = find_leader(c, t, k, u[c]);
+    if (leader.gap < kMinChangeGap) continue;
+    const Follower f = find_follower(t, k - 1, u[c] - len[c], c);
+    if (f.gap < kMinChangeGap) continue;
+    MobilInput in;
+    in.self_now = acc[c];
+    in.self_after = idm(c, leader);
+    in.old_follower_now = old_follower_now;
+    in.old_follower_after = old_follower_after;
+    if (f.car != kNone) {
+      const Leader me{f.gap, v[c]};
+      if (is_ai(f.car)) {
+        in.new_follower_now = acc[f.car];
+        in.new_follower_after = idm(f.car, me);
+      } else {
+        // The player (or a released car) behind: only the safety criterion counts, with car parameters.
+        const double a = idm_external(f.car, me);
+        if (a < -p.mobil.b_safe) continue;
+      }
+    }
+    if (!mobil_should_change(p.mobil, in, side)) continue;
+    const double gain = mobil_incentive(p.mobil, in) + (side == Side::right ? p.mobil.bias_right : 0.0);
+    if (gain > best_gain) {
+      best_gain = gain;
+      best_target = t;
+      best_index = k;
+      best_self = in.self_after;
+      best_nf = in.new_follower_after;
+      best_follower = f.car;
+    }
+  }
+  if (best_target < 0) return false;
+  const double s = s_of(n, u[c] - 0.5 * len[c]);
+  lat0[c] = li.dir * (centre_t(n, s) - centre_t(best_target, s));
+  lat[c] = lat0[c];
+  lc_t[c] = 0.0;
+  from[c] = n;
+  lane[c] = best_target;
+  std::vector<std::uint32_t>& lt = lists[static_cast<std::size_t>(best_target)];
+  lt.insert(lt.begin() + static_cast<std::ptrdiff_t>(best_index), c);
+  // Both now see the change in this step's integration.
+  acc[c] = std::min(acc[c], best_self);
+  if (best_follower != kNone && is_ai(best_follower))
+    acc[best_follower] = std::min(acc[best_follower], best_nf);
+  ++changes;
+  return true;
+}
+
+void TrafficSim::Impl::lane_change_decisions(double dt) {
+  const auto every = static_cast<std::uint64_t>(std::max(1.0, std::round(config.mobil_interval / dt)));
+  for (std::uint32_t c = 0; c < u.size(); ++c) {
+    if (!is_ai(c) || lane[c] < 0 || lc_t[c] >= 0.0 || cooldown[c] > 0.0) continue;
+    if ((steps + c) % every != 0) continue;
+    const LaneInfo& li = lanes[static_cast<std::size_t>(lane[c])];
+    if (li.left < 0 && li.right < 0) continue;
+    const std::size_t j = index_in(lane[c], c);
+    if (j == kNone) continue;
+    (void)try_change(c, j);
+  }
+}
+
+void TrafficSim::Impl::integrate(double dt) {
+  for (std::uint32_t c = 0; c < u.size(); ++c) {
+    if (!is_ai(c) || lane[c] < 0) continue;
+    ballistic_step(u[c], v[c], acc[c], dt);
+    cooldown[c] -= dt;
+    if (lc_t[c] >= 0.0) {
+      lc_t[c] += dt;
+      const double x = lc_t[c] / par(c).lane_change_s;
+      if (x >= 1.0) {
+        lat[c] = 0.0;
+        lc_t[c] = -1.0;
+        cooldown[c] = kLaneChangeCooldown;
+        if (from[c] >= 0) {
+          mark(from[c]);
+          from[c] = -1;
+        }
+      } else {
+        lat[c] = lat0[c] * (1.0 - smooth5(x));
+      }
+    }
+    while (u[c] >= lanes[static_cast<std::size_t>(lane[c])].length) {
+      const int n = lane[c];
+      const int m = route_next(c, n);
+      if (m < 0) {  // IDM stops before a dead end; this only guards against overshoot
+        u[c] = lanes[static_cast<std::size_t>(n)].length;
+        v[c] = 0.0;
+        break;
+      }
+      u[c] -= lanes[static_cast<std::size_t>(n)].length;
+      mark(n);
+      mark(m);
+      lists[static_cast<std::size_t>(m)].push_back(c);
+      prev_lane[c] = n;
+      lane[c] = m;
+      update_v0(c);
+      if (from[c] >= 0) {
+        // The lane being left continues beside the new lane, or the car stops occupying it.
+        const int fm = route_next(c, from[c]);
+        mark(from[c]);
+        const LaneInfo& lm = lanes[static_cast<std::size_t>(m)];
+        if (fm >= 0 && (lm.left == fm || lm.right == fm)) {
+          from[c] = fm;
+          mark(fm);
+          lists[static_cast<std::size_t>(fm)].push_back(c);
+        } else {
+          from[c] = -1;
+        }
+      }
+    }
+  }
+}
+
+// ---- TrafficSim -------------------------------------------------------------------------------------
+
+TrafficSim::TrafficSim(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TrafficSim::~TrafficSim() = default;
+
+std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, const road::LaneGraph& graph,
+                                               const TrafficConfig& config, std::string& error) {
+  std::string why;
+  if (!validate(config.car, why)) {
+    error = "traffic: car: " + why;
+    return nullptr;
+  }
+  if (!validate(config.van, why)) {
+    error = "traffic: van: " + why;
+    return nullptr;
+  }
+  if (!validate(config.truck, why)) {
+    error = "traffic: truck: " + why;
+    return nullptr;
+  }
+  if (!(std::isfinite(config.default_speed_limit) && config.default_speed_limit > 0.0) ||
+      !(std::isfinite(config.mobil_interval) && config.mobil_interval > 0.0) ||
+      !(std::isfinite(config.lookahead) && config.lookahead > 0.0) ||
+      !(std::isfinite(config.stop_margin) && config.stop_margin >= 0.0) ||
+      !(std::isfinite(config.ego_length) && config.ego_length > 0.0)) {
+    error =
+        "traffic: default_speed_limit, mobil_interval, lookahead, ego_length must be finite and positive, "
+        "stop_margin finite and not negative";
+    return nullptr;
+  }
+  auto impl = std::make_unique<Impl>();
+  Impl& s = *impl;
+  s.net = &net;
+  s.graph = &graph;
+  s.config = config;
+  s.params[0] = config.car;
+  s.params[1] = config.van;
+  s.params[2] = config.truck;
+  s.rng_state = splitmix(config.seed ^ 0x7472616666696364ull);
+  s.road_limit.assign(net.roads.size(), config.default_speed_limit);
+  s.lanes.resize(graph.size());
+  std::size_t driving = 0;
+  for (std::size_t n = 0; n < graph.size(); ++n) {
+    const road::LaneKey& k = graph.key(static_cast<int>(n));
+    LaneInfo& li = s.lanes[n];
+    const road::Road& r = net.roads[static_cast<std::size_t>(k.road)];
+    const road::LaneSection& sec = r.sections[static_cast<std::size_t>(k.section)];
+    li.road = k.road;
+    li.section = k.section;
+    li.lane = k.lane;
+    li.s0 = sec.s0;
+    li.s1 = std::min(sec.s1, r.length);
+    li.length = std::max(0.0, li.s1 - li.s0);
+    li.dir = k.lane < 0 ? 1 : -1;
+    li.driving = graph.type(static_cast<int>(n)) == road::LaneType::driving && li.length > 0.0;
+    driving += li.driving ? 1 : 0;
+  }
+  if (driving == 0) {
+    error = "traffic: the road network";
+    error.append(net.source.empty() ? "" : " " + net.source).append(" has no driving lane");
+    return nullptr;
+  }
+  auto neighbour = [&](const LaneInfo& li, int id) {
+    if (id == 0 || (id > 0) != (li.lane > 0)) return -1;
+    const int m = graph.node(li.road, li.section, id);
+    return m >= 0 && s.lanes[static_cast<std::size_t>(m)].driving ? m : -1;
+  };
+  for (std::size_t n = 0; n < graph.size(); ++n) {
+    LaneInfo& li = s.lanes[n];
+    if (!li.driving) continue;
+    const int inward = li.lane > 0 ? li.lane - 1 : li.lane + 1;
+    const int outward = li.lane > 0 ? li.lane + 1 : li.lane - 1;
+    li.left = neighbour(li, inward);  // towards the centre line: the driver's left in right-hand traffic
+    li.right = neighbour(li, outward);
+    for (int m : graph.successors(static_cast<int>(n)))
+      if (s.lanes[static_cast<std::size_t>(m)].driving) li.next.push_back(m);
+    for (int m : graph.predecessors(static_cast<int>(n)))
+      if (s.lanes[static_cast<std::size_t>(m)].driving) li.prev.push_back(m);
+  }
+  s.lists.resize(graph.size());
+  s.dirty.assign(graph.size(), 0);
+  return std::unique_ptr<TrafficSim>(new TrafficSim(std::move(impl)));
+}
+
+bool TrafficSim::locate(const road::LanePosition& at, int& node, double& u_out) const {
+  node = impl_->graph->node(at.road, at.section, at.lane);
+  if (node < 0 || !impl_->lanes[static_cast<std::size_t>(node)].driving || !std::isfinite(at.s)) return false;
+  const LaneInfo& li = impl_->lanes[static_cast<std::size_t>(node)];
+  u_out = std::clamp(li.dir > 0 ? at.s - li.s0 : li.s1 - at.s, 0.0, li.length);
+  return true;
+}
+
+road::LanePosition TrafficSim::position_of(int node, double at) const {
+  const LaneInfo& li = impl_->lanes[static_cast<std::size_t>(node)];
+  return {li.road, li.section, li.lane, impl_->s_of(node, at)};
+}
+
+double TrafficSim::lane_length(int node) const {
+  if (node < 0 || static_cast<std::size_t>(node) >= impl_->lanes.size()) return 0.0;
+  return impl_->lanes[static_cast<std::size_t>(node)].length;
+}
+bool TrafficSim::is_driving(int node) const {
+  return node >= 0 && static_cast<std::size_t>(node) < impl_->lanes.size() &&
+         impl_->lanes[static_cast<std::size_t>(node)].driving;
+}
+
+CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double speed, std::string& error,
+                        double min_gap) {
+  Impl& s = *impl_;
+  int n = -1;
+  double at_u = 0;
+  if (!locate(at, n, at_u)) {
+    error = "traffic: spawn: no driving lane (road ";
+    error.append(std::to_string(at.road))
+        .append(", section ")
+        .append(std::to_string(at.section))
+        .append(", lane ")
+        .append(std::to_string(at.lane))
+        .append(") or a non-finite s");
+    return {};
+  }
+  if (!(std::isfinite(speed) && (speed >= 0.0 || speed == kMatchTraffic)) ||
+      static_cast<int>(vtype) >= kVehicleTypes) {
+    error = "traffic: spawn: speed must be finite and not negative, the type car or van";
+    return {};
+  }
+  const std::uint32_t c = s.new_slot();
+  s.type[c] = static_cast<std::uint8_t>(vtype);
+  s.len[c] = s.par(c).length;
+  s.u[c] = std::max(at_u, 0.0);
+  s.v[c] = speed;
+  s.lane[c] = n;
+  s.route[c] = s.next_bits();
+  const VehicleParams& p = s.par(c);
+  s.factor[c] = p.speed_factor_min + (p.speed_factor_max - p.speed_factor_min) * s.next_random();
+  s.update_v0(c);
+  const std::size_t k = s.lower_index(n, s.u[c]);
+  const Leader l = s.find_leader(c, n, k, s.u[c]);
+  const Follower f = s.find_follower(n, k - 1, s.u[c] - s.len[c], c);
+  if (l.gap < min_gap || f.gap < min_gap) {
+    s.free_slot(c);
+    error = "traffic: spawn: the place overlaps another car";
+    return {};
+  }
+  // At a given speed the new car must be able to match its leader's speed before the jam distance s0
+  // with at most the deceleration MOBIL calls safe (b_safe): (v − v_l)² / (2 (gap − s0)) ≤ b_safe. The
+  // leader search sees a car changing out of the lane, which the spawner's own index does not: without
+  // this a car entering the network at full speed behind such a car, slowed in a queue, could not stop
+  // (found by the soak).
+  const double closing = speed - l.speed;
+  if (speed != kMatchTraffic && l.gap < kInf && closing > 0.0 &&
+      closing * closing > 2.0 * p.mobil.b_safe * std::max(l.gap - p.idm.s0, 1e-3)) {
+    s.free_slot(c);
+    error = "traffic: spawn: the car could not brake in time for the car ahead";
+    return {};
+  }
+  if (speed == kMatchTraffic) {
+    // The steady IDM speed for the gap ahead, no faster than the leader plus what it can close
+    // comfortably, and no faster than desired.
+    // As fast as the car behind, so that it need not brake, when the gap ahead allows.
+    double v_new = std::max(s.v0[c], f.car != kNone ? s.v[f.car] : 0.0);
+    if (l.gap < kInf) {
+      v_new = std::min(v_new, idm_equilibrium_speed(p.idm, s.v0[c], l.gap));
+      v_new = std::min(v_new, l.speed + std::sqrt(2.0 * p.idm.b * std::max(0.0, l.gap - p.idm.s0)));
+    }
+    s.v[c] = std::max(0.0, v_new);
+    if (f.car != kNone && s.is_ai(f.car) &&
+        s.idm(f.car, {f.gap, s.v[c]}) < -p.mobil.b_safe) {  // the follower would brake too hard
+      s.free_slot(c);
+      error = "traffic: spawn: the car behind could not brake in time";
+      return {};
+    }
+  }
+  s.lists[static_cast<std::size_t>(n)].insert(
+      s.lists[static_cast<std::size_t>(n)].begin() + static_cast<std::ptrdiff_t>(k), c);
+  ++s.live;
+  return {c, s.gen[c]};
+}
+
+bool TrafficSim::alive(CarId id) const {
+  const Impl& s = *impl_;
+  return id.index < s.gen.size() && s.gen[id.index] == id.generation && (s.flags[id.index] & kAlive) &&
+         !(s.flags[id.index] & kEgo);
+}
+
+bool TrafficSim::despawn(CarId id) {
+  if (!alive(id)) return false;
+  impl_->free_slot(id.index);
+  --impl_->live;
+  return true;
+}
+
+std::size_t TrafficSim::car_count() const {
+  return impl_->live;
+}
+std::uint64_t TrafficSim::lane_changes() const {
+  return impl_->changes;
+}
+const road::RoadNetwork& TrafficSim::network() const {
+  return *impl_->net;
+}
+const road::LaneGraph& TrafficSim::graph() const {
+  return *impl_->graph;
+}
+const TrafficConfig& TrafficSim::config() const {
+  return impl_->config;
+}
+
+void TrafficSim::cars(std::vector<CarId>& out) const {
+  out.clear();
+  const Impl& s = *impl_;
+  for (std::uint32_t c = 0; c < s.flags.size(); ++c)
+    if ((s.flags[c] & kAlive) && !(s.flags[c] & kEgo)) out.push_back({c, s.gen[c]});
+}
+
+bool TrafficSim::state(CarId id, CarState& out) const {
+  if (!alive(id)) return false;
+  const Impl& s = *impl_;
+  const std::uint32_t c = id.index;
+  out = CarState{};
+  if (s.lane[c] >= 0) out.position = position_of(s.lane[c], s.u[c]);
+  out.speed = s.v[c];
+  out.acceleration = s.acc[c];
+  out.lateral = s.lat[c];
+  out.changing_from =
+      s.lc_t[c] >= 0.0 && s.from[c] >= 0 ? s.lanes[static_cast<std::size_t>(s.from[c])].lane : 0;
+  out.type = static_cast<VehicleType>(s.type[c]);
+  out.external = (s.flags[c] & kExternal) != 0;
+  out.length = s.len[c];
+  return true;
+}
+
+bool TrafficSim::pose(CarId id, CarPose& out) const {
+  if (!alive(id)) return false;
+  const Impl& s = *impl_;
+  const std::uint32_t c = id.index;
+  int n = s.lane[c];
+  if (n < 0) return false;
+  double uc = s.u[c] - 0.5 * s.len[c];
+  if (uc < 0.0 && s.prev_lane[c] >= 0) {  // the centre is still on the lane before
+    n = s.prev_lane[c];
+    uc += s.lanes[static_cast<std::size_t>(n)].length;
+  }
+  const LaneInfo& li = s.lanes[static_cast<std::size_t>(n)];
+  const road::Road& r = s.net->roads[static_cast<std::size_t>(li.road)];
+  const double sr = s.s_of(n, uc);
+  const double t = s.centre_t(n, sr) + li.dir * s.lat[c];
+  const road::Pose q = road::pose_at(r, sr, t);
+  out.position = road::to_engine(q.position);
+  double yaw = q.heading + (li.dir < 0 ? std::numbers::pi : 0.0);
+  if (s.lc_t[c] >= 0.0) {
+    // The lateral move turns the car: yaw += atan(lateral speed / speed), lateral speed positive left.
+    const double T = s.par(c).lane_change_s;
+    const double lat_rate = -s.lat0[c] * smooth5_rate(std::min(s.lc_t[c] / T, 1.0)) / T;
+    yaw += std::atan2(lat_rate, std::max(s.v[c], 0.5));
+  }
+  const double pitch = li.dir < 0 ? -q.pitch : q.pitch;
+  // Inertial heading h points the engine direction (cos h, 0, −sin h); a model's front (+z) turns onto
+  // it about +y by h + π/2, and climbing tilts the front up, −pitch about the model's x axis.
+  const glm::quat turn = glm::angleAxis(static_cast<float>(yaw + 0.5 * std::numbers::pi), glm::vec3(0, 1, 0));
+  out.rotation = turn * glm::angleAxis(static_cast<float>(-pitch), glm::vec3(1, 0, 0));
+  return true;
+}
+
+bool TrafficSim::set_ego(const road::LanePosition& at, double speed) {
+  Impl& s = *impl_;
+  if (s.ego == kNone) {
+    s.ego = s.new_slot();
+    s.flags[s.ego] = kAlive | kExternal | kEgo;
+    s.len[s.ego] = s.config.ego_length;
+  }
+  const std::uint32_t c = s.ego;
+  int n = -1;
+  double at_u = 0;
+  const bool on = locate(at, n, at_u) && std::isfinite(speed);
+  s.mark(s.lane[c]);
+  if (!on) {
+    s.lane[c] = -1;
+    return false;
+  }
+  if (s.lane[c] != n) {
+    s.lane[c] = n;
+    s.lists[static_cast<std::size_t>(n)].push_back(c);
+    s.mark(n);
+  }
+  s.u[c] = at_u;
+  s.v[c] = std::max(speed, 0.0);
+  return true;
+}
+
+void TrafficSim::clear_ego() {
+  Impl& s = *impl_;
+  if (s.ego == kNone) return;
+  s.mark(s.lane[s.ego]);
+  s.lane[s.ego] = -1;
+}
+
+bool TrafficSim::release(CarId id) {
+  if (!alive(id)) return false;
+  impl_->flags[id.index] |= kExternal;
+  return true;
+}
+
+bool TrafficSim::set_external(CarId id, const road::LanePosition& at, double speed) {
+  if (!alive(id) || !(impl_->flags[id.index] & kExternal)) return false;
+  Impl& s = *impl_;
+  const std::uint32_t c = id.index;
+  s.mark(s.lane[c]);
+  s.mark(s.from[c]);
+  s.from[c] = -1;
+  s.lc_t[c] = -1.0;
+  s.lat[c] = 0.0;
+  int n = -1;
+  double at_u = 0;
+  if (!locate(at, n, at_u) || !std::isfinite(speed)) {
+    s.lane[c] = -1;
+    return at.road < 0;
+  }
+  if (s.lane[c] != n) {
+    s.lane[c] = n;
+    s.lists[static_cast<std::size_t>(n)].push_back(c);
+    s.mark(n);
+    s.update_v0(c);
+  }
+  s.u[c] = at_u;
+  s.v[c] = std::max(speed, 0.0);
+  return true;
+}
+
+bool TrafficSim::reclaim(CarId id) {
+  if (!alive(id) || impl_->lane[id.index] < 0) return false;
+  // A car taken back closer than kReclaimGap to an AI car in its lane (pushed there in a pile-up) would
+  // start the AI in a collision IDM cannot undo, since it never reverses: it stays released until the
+  // place has room, as spawn() refuses such a place. Released cars and the ego are physics bodies and do
+  // not count: of two released cars pressed together the front one goes first and makes the room.
+  const Impl& s = *impl_;
+  const std::uint32_t c = id.index;
+  for (const std::uint32_t o : s.lists[static_cast<std::size_t>(s.lane[c])]) {
+    if (o == c || !s.is_ai(o)) continue;
+    const double ahead = s.u[o] - s.len[o] - s.u[c];   // bumper gap when o is in front of c
+    const double behind = s.u[c] - s.len[c] - s.u[o];  // bumper gap when o is behind c
+    if (ahead < kReclaimGap && behind < kReclaimGap) return false;
+  }
+  impl_->flags[id.index] &= static_cast<std::uint8_t>(~kExternal);
+  impl_->cooldown[id.index] = kLaneChangeCooldown;
+  return true;
+}
+
+bool TrafficSim::set_speed_limit(int road_index, double speed) {
+  Impl& s = *impl_;
+  if (road_index < 0 || static_cast<std::size_t>(road_index) >= s.road_limit.size() ||
+      !(std::isfinite(speed) && speed > 0.0))
+    return false;
+  s.road_limit[static_cast<std::size_t>(road_index)] = speed;
+  for (std::uint32_t c = 0; c < s.u.size(); ++c)
+    if (s.is_live(c) && s.lane[c] >= 0 && s.lanes[static_cast<std::size_t>(s.lane[c])].road == road_index)
+      s.update_v0(c);
+  return true;
+}
+
+double TrafficSim::speed_limit(int road_index) const {
+  const Impl& s = *impl_;
+  if (road_index < 0 || static_cast<std::size_t>(road_index) >= s.road_limit.size()) return 0.0;
+  return s.road_limit[static_cast<std::size_t>(road_index)];
+}
+
+void TrafficSim::step(double dt) {
+  Impl& s = *impl_;
+  if (!(std::isfinite(dt) && dt > 0.0)) return;
+  s.fix_lists(false);
+  s.accelerations();
+  s.lane_change_decisions(dt);
+  s.integrate(dt);
+  s.fix_lists(true);
+  ++s.steps;
+}
+
+std::size_t TrafficSim::count_collisions() const {
+  const Impl& s = *impl_;
+  std::size_t hits = 0;
+  for (std::size_t n = 0; n < s.lists.size(); ++n) {
+    const std::vector<std::uint32_t>& ln = s.lists[n];
+    for (std::size_t j = 0; j + 1 < ln.size(); ++j) {
+      const std::uint32_t a = ln[j], b = ln[j + 1];
+      if (s.is_ai(a) && s.is_ai(b) && s.u[b] - s.len[b] - s.u[a] < 0.0) ++hits;
+    }
+    if (ln.empty() || !s.is_ai(ln.back())) continue;
+    const std::uint32_t f = ln.back();
+    const int m = s.route_next(f, static_cast<int>(n));
+    if (m < 0) continue;
+    for (const std::uint32_t r : s.lists[static_cast<std::size_t>(m)]) {
+      if (r == f) continue;
+      if (s.is_ai(r) && s.lanes[n].length - s.u[f] + s.u[r] - s.len[r] < 0.0) ++hits;
+      break;
+    }
+  }
+  return hits;
+}
+
+bool TrafficSim::has_nan() const {
+  const Impl& s = *impl_;
+  for (std::uint32_t c = 0; c < s.u.size(); ++c) {
+    if (!s.is_live(c)) continue;
+    if (!std::isfinite(s.u[c]) || !std::isfinite(s.v[c]) || !std::isfinite(s.acc[c]) ||
+        !std::isfinite(s.lat[c]))
+      return true;
+  }
+  return false;
+}
+
+std::uint64_t TrafficSim::state_hash() const {
+  const Impl& s = *impl_;
+  ecs::StateHasher h;
+  for (std::uint32_t c = 0; c < s.u.size(); ++c) {
+    if (!s.is_live(c)) continue;
+    h.value(c);
+    h.value(s.lane[c]);
+    h.value(s.from[c]);
+    h.value(s.u[c]);
+    h.value(s.v[c]);
+    h.value(s.lat[c]);
+  }
+  return ecs::StateHasher::mix(h.state());
+}
+
+std::size_t TrafficSim::cars_on_lane(int node) const {
+  if (node < 0 || static_cast<std::size_t>(node) >= impl_->lists.size()) return 0;
+  std::size_t k = 0;
+  for (const std::uint32_t c : impl_->lists[static_cast<std::size_t>(node)])
+    if (!(impl_->flags[c] & kEgo)) ++k;
+  return k;
+}
+
+}  // namespace cw::traffic
