@@ -139,7 +139,10 @@ int main(int argc, char** argv) {
       return 1;
     }
     opt.scene = setup.scene;
-    if (!opt.algorithm_given) (void)cw::visibility::parse_algorithm(setup.algorithm, opt.algorithm);
+    if (!opt.algorithm_given && !cw::visibility::parse_algorithm(setup.algorithm, opt.algorithm))
+      std::printf("clearway replay: the recording names the algorithm '%s', which this build does not have; "
+                  "replaying with %s (culling does not change the drive)\n",
+                  setup.algorithm.c_str(), cw::visibility::to_string(opt.algorithm));
   }
   // At the wheel in a window: the only place a drive can be recorded, and where the settings file applies.
   const bool drive = cl.command == cw::cli::Command::play && !opt.headless && !opt.autopilot && !opt.scene.empty();
@@ -179,7 +182,10 @@ int main(int argc, char** argv) {
     if (!opt.scene_given && shipped(cw::game::shipped_scenes(), settings.scene)) opt.scene = settings.scene;
     if (!opt.vehicle_given && shipped(cw::game::shipped_vehicles(), settings.vehicle))
       opt.vehicle = settings.vehicle;
-    if (!opt.algorithm_given) (void)cw::visibility::parse_algorithm(settings.algorithm, opt.algorithm);
+    if (!opt.algorithm_given && !cw::visibility::parse_algorithm(settings.algorithm, opt.algorithm))
+      std::fprintf(stderr, "clearway: %s: algorithm '%s' is not one of %s; using %s\n", settings_path.c_str(),
+                   settings.algorithm.c_str(), cw::visibility::algorithm_names(),
+                   cw::visibility::to_string(opt.algorithm));
     settings.width = opt.width;
     settings.height = opt.height;
     if (!opt.camera.empty()) settings.camera = opt.camera;

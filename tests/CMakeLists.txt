@@ -72,7 +72,7 @@ foreach(scene highway hills town)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/game/algorithms_same_image.cmake)
   set_tests_properties(clearway_algorithms_draw_the_same_frame_${scene} PROPERTIES LABELS game)
 endforeach()
-# The culling benchmark, briefly: schema and sanity of results.json (issue 9), on both thesis scenes.
+# The culling benchmark, briefly: schema and sanity of results.json, on both thesis scenes.
 # Hills runs the plan twice (--repeat 2), so the rounds are checked too.
 foreach(scene highway hills)
   set(repeat 1)
@@ -279,3 +279,8 @@ add_test(NAME clearway_package_consumer_example
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/consumer_example "-DGENERATOR=${CMAKE_GENERATOR}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/consumer_test.cmake)
 set_tests_properties(clearway_package_consumer_example PROPERTIES LABELS game TIMEOUT 600)
+# Clearway as a subproject: add_subdirectory gives the libraries only, with no options leaking.
+add_test(NAME clearway_as_a_subproject
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/subproject
+          "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/subproject_test.cmake)
+set_tests_properties(clearway_as_a_subproject PROPERTIES LABELS game TIMEOUT 300)

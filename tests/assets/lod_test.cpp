@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <random>
 #include <set>
 #include <filesystem>
@@ -174,7 +175,7 @@ TEST(LodSelector, picks_levels_by_projected_size_with_hysteresis) {
 
 TEST(LodSelector, projected_diameter_follows_the_pinhole_formula) {
   // A 2 m sphere (r = 1) at 10 m, 90° vertical field of view, 720 px tall: 2/10 · 360 / tan 45° = 72 px.
-  EXPECT_NEAR(projected_diameter_px(1.0f, 10.0f, 3.14159265f / 2.0f, 720), 72.0f, 1e-3f);
+  EXPECT_NEAR(projected_diameter_px(1.0f, 10.0f, std::numbers::pi_v<float> / 2.0f, 720), 72.0f, 1e-3f);
 }
 
 namespace {

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
 
   // Cars in five lanes from 12 m to about 400 m ahead, facing the camera's direction of travel.
   ecs::World w;
-  const glm::quat heading = glm::angleAxis(3.14159265f, glm::vec3(0, 1, 0));
+  const glm::quat heading = glm::angleAxis(std::numbers::pi_v<float>, glm::vec3(0, 1, 0));
   for (int i = 0; i < cars; ++i) {
     const ecs::Entity e = w.create();
     const double x = (i % 5 - 2) * 3.5;

@@ -62,7 +62,7 @@ TEST(DefaultVehicles, van_is_about_30k_triangles_and_larger) {
   EXPECT_GT(van.bounds.extent().z, car.bounds.extent().z);
 }
 
-// The truck is the tall occluder of the highway (issue 4): taller and longer than the van, a closed
+// The truck is the tall occluder of the highway: taller and longer than the van, a closed
 // shell, and a cab lower than its cargo box.
 TEST(DefaultVehicles, truck_is_taller_and_longer_than_the_van_with_a_lower_cab) {
   const content::VehicleShape s = content::truck();

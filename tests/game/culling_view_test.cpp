@@ -60,7 +60,7 @@ TEST_F(CullingView, draws_the_frustum_the_traversal_front_and_every_culled_car) 
   gl_->bind_target();
   const std::vector<std::uint8_t> image = gl_->read_rgba();
 
-  const game::RoadScene::OverlayCounts c = top->overlay_counts();
+  const game::OverlayCounts c = top->overlay_counts();
   EXPECT_EQ(c.frustum, 34u);
   EXPECT_GT(c.visible, 0u);
   EXPECT_GT(c.occluded, 0u) << "hills and bends hide parts of the road from the driver";
@@ -89,7 +89,7 @@ TEST_F(CullingView, wireframe_boxes_draw_the_front_over_the_driver_view) {
   ASSERT_TRUE(s);
   s->set_wireframe_boxes(true);
   for (int k = 0; k < 10; ++k) s->frame(1'000'000'000 / 60);
-  const game::RoadScene::OverlayCounts c = s->overlay_counts();
+  const game::OverlayCounts c = s->overlay_counts();
   EXPECT_GT(c.visible, 0u);
   EXPECT_EQ(c.frustum, 0u);
   EXPECT_EQ(c.culled_cars, 0u) << "outlines belong to the top-down view";

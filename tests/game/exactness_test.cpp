@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <ostream>
 #include <glm/gtc/quaternion.hpp>
 
@@ -84,8 +85,8 @@ TEST_P(Exactness, every_frame_equals_the_none_frame) {
           const double heading = std::atan2(static_cast<double>(f.x), static_cast<double>(-f.z));
           if (k > 0) {
             double d = heading - last_heading;
-            while (d > M_PI) d -= 2 * M_PI;
-            while (d < -M_PI) d += 2 * M_PI;
+            while (d > std::numbers::pi) d -= 2 * std::numbers::pi;
+            while (d < -std::numbers::pi) d += 2 * std::numbers::pi;
             unwrapped += d;
           }
           last_heading = heading;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -100,8 +101,8 @@ TEST_F(Player, steering_turns_the_car_and_reset_puts_it_back_in_lane) {
     s->frame(kFrame);
   }
   double dh = heading(*s) - h0;
-  while (dh > M_PI) dh -= 2 * M_PI;
-  while (dh < -M_PI) dh += 2 * M_PI;
+  while (dh > std::numbers::pi) dh -= 2 * std::numbers::pi;
+  while (dh < -std::numbers::pi) dh += 2 * std::numbers::pi;
   // Heading grows towards +x, the driver's right when facing −z (x right, y up).
   EXPECT_GT(dh, 0.05) << "steering right turns the car to the right";
   c = {};
@@ -116,8 +117,8 @@ TEST_F(Player, steering_turns_the_car_and_reset_puts_it_back_in_lane) {
     s->frame(kFrame);
   }
   double back = heading(*s) - h0;
-  while (back > M_PI) back -= 2 * M_PI;
-  while (back < -M_PI) back += 2 * M_PI;
+  while (back > std::numbers::pi) back -= 2 * std::numbers::pi;
+  while (back < -std::numbers::pi) back += 2 * std::numbers::pi;
   EXPECT_LT(std::abs(back), 0.02) << "after the reset the car faces along its lane";
 }
 

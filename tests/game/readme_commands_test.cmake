@@ -26,7 +26,7 @@ foreach(span ${spans})
     if(NOT XVFB_RUN)
       message(FATAL_ERROR "README command ${i} needs xvfb-run, which is not installed (make test installs it): ${command}")
     endif()
-    set(prefix ${XVFB_RUN} -a)
+    set(prefix ${XVFB_RUN} -a -e "${OUT}/xvfb_${i}.log")
     list(REMOVE_AT args 0 1)
   endif()
   list(REMOVE_AT args 0)  # build/game/clearway
@@ -60,6 +60,17 @@ foreach(span ${spans})
   message(STATUS "README command ${i}: ${command}")
   execute_process(COMMAND ${prefix} "${EXE}" ${args} ${small} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
                   TIMEOUT 300)
+  file(WRITE "${OUT}/command_${i}.log" "${command}\nexit ${rc}\n${out}\n${err}")
+  # xvfb-run -a can lose a race for a display number to another test's server starting at the same time;
+  # that is the virtual display failing, not the command: start it once more.
+  if(NOT rc EQUAL 0 AND prefix AND EXISTS "${OUT}/xvfb_${i}.log")
+    file(READ "${OUT}/xvfb_${i}.log" xvfb_log)
+    if(xvfb_log MATCHES "[Ss]erver is already active|could not open|Xvfb failed to start")
+      message(STATUS "README command ${i}: the virtual display did not start (${xvfb_log}); once more")
+      execute_process(COMMAND ${prefix} "${EXE}" ${args} ${small} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                      ERROR_VARIABLE err TIMEOUT 300)
+    endif()
+  endif()
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "README command ${i} failed (exit ${rc}): ${command}\n  run as: ${EXE} ${args} ${small}\n${out}\n${err}")
   endif()

@@ -1,4 +1,4 @@
-// Record and replay (issue 10): a scripted drive with traffic is recorded at irregular frame lengths,
+// Record and replay: a scripted drive with traffic is recorded at irregular frame lengths,
 // replayed at steady 60 Hz frames in a fresh scene, and must match the recorded state hash at every
 // second; a changed input is caught; recordings from another version, or with bad settings, are refused.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-# Tests of systems/clearway/physics (issue 5): accuracy against closed forms (braking, coast-down, steady circle,
+# Tests of systems/clearway/physics: accuracy against closed forms (braking, coast-down, steady circle,
 # energy, rest on a slope), numerical stress (step sizes, speed, hitches, far from the origin, landings),
 # collisions and contacts (no energy gained, no car launched), the automatic gearbox, the ECS system, and
 # the shipped vehicle definitions driven through content.

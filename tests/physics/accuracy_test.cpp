@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include "test_car.hpp"
@@ -182,7 +183,7 @@ TEST(Accuracy, frictionless_incline_conserves_energy_within_half_a_percent_over_
 // 1 cm over 10 minutes, and within any 1 s window by less than 1 mm (rest jitter).
 TEST(Accuracy, parked_on_a_10_percent_slope_with_the_handbrake_drifts_under_1_cm_in_10_minutes) {
   const auto model = model_of(passenger_car());
-  for (const double yaw : {0.0, 3.14159265358979, 1.5707963267949}) {  // facing uphill, downhill, across
+  for (const double yaw : {0.0, std::numbers::pi, 0.5 * std::numbers::pi}) {  // facing uphill, downhill, across
     RigidCar car = make_car(model);
     const PlaneGround ground = PlaneGround::incline(0.1);
     ASSERT_TRUE(place_on_ground(car, ground, {0, 0, 0}, yaw));

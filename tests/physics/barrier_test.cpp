@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <numbers>
 #include <random>
 
 #include "clearway/physics/guardrails.hpp"
@@ -22,7 +23,7 @@ namespace cw::physics {
 namespace {
 using test::model_of;
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 road::RoadNetwork load(const std::string& path) {
   road::RoadNetwork net;

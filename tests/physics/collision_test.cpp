@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <glm/gtc/quaternion.hpp>
 
 #include "clearway/physics/collision.hpp"
@@ -69,7 +70,7 @@ TEST(Collision, cars_closing_at_250_kmh_do_not_pass_through_each_other) {
     // Head-on, each at 125 km/h.
     RigidCar a = make_car(model), b = make_car(model);
     ASSERT_TRUE(place_on_ground(a, ground, {0, 0, 0}, 0));
-    ASSERT_TRUE(place_on_ground(b, ground, {0.4, 0, 30}, 3.14159265358979));
+    ASSERT_TRUE(place_on_ground(b, ground, {0.4, 0, 30}, std::numbers::pi));
     set_speed(a, 125 / 3.6);
     set_speed(b, 125 / 3.6);
     run_cars({&a, &b}, {}, dt, 2.0);

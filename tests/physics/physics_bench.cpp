@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <numbers>
 #include <glm/geometric.hpp>
 
 #include "clearway/physics/car.hpp"
@@ -201,7 +202,7 @@ void BM_200_cars_frame_among_guardrails(benchmark::State& state) {
       double ti = 0, to = 0;
       if (id == 0 || !cw::road::lane_edges(r, si, id, s, ti, to)) continue;
       const cw::road::Pose q = cw::road::pose_at(r, s, 0.5 * (ti + to));
-      const double heading = (right ? q.heading : q.heading + 3.14159265358979) - 0.05;
+      const double heading = (right ? q.heading : q.heading + std::numbers::pi) - 0.05;
       RigidCar car = make_car(m);
       if (!place_on_ground(car, ground, cw::road::to_engine(q.position), heading + 1.5707963267948966))
         continue;

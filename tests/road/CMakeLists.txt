@@ -1,4 +1,4 @@
-# Tests of systems/clearway/road (issue 4): geometry accuracy against independent references, the esmini files in
+# Tests of systems/clearway/road: geometry accuracy against independent references, the esmini files in
 # ../shared/data/xodr, bad input and mutated files, projection, lane graph, meshes and the generator.
 cw_test(cw_test_road unit
   geometry_test.cpp

@@ -1,4 +1,4 @@
-// Road benchmarks (issue 4 targets): loading highway.xodr and building all its meshes (< 2 s), and one
+// Road benchmarks: loading highway.xodr and building all its meshes (< 2 s), and one
 // projection query (< 2 µs). Run with `make bench BENCH=road`; medians of repetitions.
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-# Tests of systems/clearway/spatial (issue 7): every query against brute force, random operation sequences with
+# Tests of systems/clearway/spatial: every query against brute force, random operation sequences with
 # validate(), degenerate input, stable ids, and the ECS system in a real World.
 cw_test(cw_test_spatial unit
   dynamic_tree_test.cpp

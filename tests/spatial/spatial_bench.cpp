@@ -1,4 +1,4 @@
-// Spatial hierarchy benchmarks (issue 7), run with `make bench BENCH=spatial`; not part of make test.
+// Spatial hierarchy benchmarks, run with `make bench BENCH=spatial`; not part of make test.
 // Targets on the 2-core CI machine: updating 10,000 moving cars ≤ 1 ms per frame; a frustum query over
 // 100,000 objects ≤ 0.5 ms; after 10 minutes of traffic (60 Hz × 600 s = 36,000 updates) the SAH cost
 // of the incrementally maintained dynamic tree within 1.5× of a full binned-SAH rebuild over the same

@@ -1,4 +1,4 @@
-# Tests of systems/clearway/traffic (issue 6): IDM equilibrium, ring-road convergence, MOBIL decisions, lane-change
+# Tests of systems/clearway/traffic: IDM equilibrium, ring-road convergence, MOBIL decisions, lane-change
 # continuity, long runs without collisions, determinism, and spawning around a moving player.
 cw_test(cw_test_traffic unit
   idm_test.cpp

@@ -10,6 +10,7 @@
 #include <limits>
 #include <glm/geometric.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <numbers>
 #include <unordered_map>
 
 #include "clearway/math/to_int.hpp"
@@ -152,7 +153,7 @@ MeshData with_crease_normals(const MeshData& mesh, float crease_deg) {
     for (int c = 0; c < 3; ++c)
       faces_of[mesh.indices[3 * t + static_cast<std::size_t>(c)]].push_back(static_cast<std::uint32_t>(t));
   }
-  const float cos_crease = std::cos(crease_deg * 3.14159265f / 180.0f);
+  const float cos_crease = std::cos(crease_deg * std::numbers::pi_v<float> / 180.0f);
   MeshData out;
   out.indices.resize(mesh.indices.size());
   // One output vertex per (source vertex, distinct corner normal).

@@ -1,6 +1,7 @@
 #include "clearway/assets/mesh_data.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace cw::assets {
 
@@ -59,7 +60,7 @@ MeshData make_wall_quad(float width, float height) {
 
 MeshData make_uv_sphere(float radius, std::uint32_t segments, std::uint32_t rings) {
   MeshData m;
-  constexpr float kPi = 3.14159265358979f;
+  constexpr float kPi = std::numbers::pi_v<float>;
   for (std::uint32_t r = 0; r <= rings; ++r) {
     const float theta = kPi * static_cast<float>(r) / static_cast<float>(rings);  // from +y
     for (std::uint32_t s = 0; s <= segments; ++s) {

@@ -1,6 +1,7 @@
 // Components shared by several systems: where an entity is, and whether visibility lets it be drawn.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
@@ -17,6 +18,13 @@ struct Transform {
   glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // w, x, y, z
   glm::vec3 scale{1.0f};                       // the renderer assumes uniform scale for normals
 };
+
+// The heading (rad) of a rotation about +y: the angle from +z towards +x of where it turns the +z axis
+// (a model's forward, glTF), as physics::place_on_ground and the road's poses take it.
+inline double heading_of(const glm::quat& rotation) {
+  const glm::vec3 f = rotation * glm::vec3(0, 0, 1);
+  return std::atan2(static_cast<double>(f.x), static_cast<double>(f.z));
+}
 
 // For World::state_hash: the ten values, not the struct's bytes, whose 4 bytes of tail padding have no
 // defined value (a byte-wise hash made equal poses hash differently).

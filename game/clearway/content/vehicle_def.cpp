@@ -1,6 +1,7 @@
 #include "clearway/content/vehicle_def.hpp"
 
 #include <filesystem>
+#include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "clearway/content/json_fields.hpp"
@@ -12,7 +13,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
+constexpr double kDegree = std::numbers::pi / 180.0;
 
 // An optional [x, y, z] of numbers in [lo, hi]; `required` makes its absence an error.
 bool vec3(JsonFields& c, const json& j, const std::string& path, const char* key, double lo, double hi,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "clearway/assets/lod.hpp"
@@ -9,7 +10,7 @@
 namespace cw::content {
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
+constexpr float kPi = std::numbers::pi_v<float>;
 
 float smooth_profile(const std::vector<VehicleShape::Knot>& k, float s) {
   if (s <= k.front().s) return k.front().top;

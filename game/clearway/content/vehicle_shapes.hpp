@@ -8,8 +8,11 @@
 // follows a side profile (bonnet, windscreen, roof, boot), with wheel arches cut into the sills.
 #pragma once
 
+#include <array>
 #include <string>
 #include <string_view>
+
+#include <glm/vec4.hpp>
 
 #include "clearway/assets/gltf.hpp"
 
@@ -41,6 +44,11 @@ VehicleShape truck();  // a rigid box truck, 9.5 × 2.5 × 3.6 m: a low cab ahea
 bool default_vehicle_shape(std::string_view name, VehicleShape& out);
 
 assets::Model make_vehicle(const VehicleShape& shape);
+
+// Body paints (linear RGBA) that traffic cycles through: red, blue, white, black, orange, green.
+inline constexpr std::array<glm::vec4, 6> kCarPaints = {{{0.75f, 0.10f, 0.10f, 1}, {0.10f, 0.25f, 0.70f, 1},
+                                                        {0.85f, 0.85f, 0.80f, 1}, {0.15f, 0.15f, 0.15f, 1},
+                                                        {0.90f, 0.60f, 0.10f, 1}, {0.20f, 0.45f, 0.25f, 1}}};
 assets::Model make_tree();           // a 7 m broadleaf tree: trunk and crown
 assets::Model make_noise_barrier();  // a 4 m × 3 m panel between two posts
 assets::Model make_building();       // a 20 m × 12 m × 15 m block with a roof slab

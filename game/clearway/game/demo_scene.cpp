@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -116,20 +117,16 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   std::uniform_real_distribution<float> along(-kLoopLength, 0.0f);
   std::uniform_real_distribution<float> speed(18.0f, 33.0f);
   std::uniform_int_distribution<int> lane(0, 2);
-  const glm::vec4 palette[] = {{0.75f, 0.10f, 0.10f, 1},
-                               {0.10f, 0.25f, 0.70f, 1},
-                               {0.85f, 0.85f, 0.80f, 1},
-                               {0.15f, 0.15f, 0.15f, 1},
-                               {0.90f, 0.60f, 0.10f, 1}};
   for (std::uint32_t i = 0; i < options.cars; ++i) {
     const ecs::Entity car = w.create();
     const double x = (static_cast<double>(lane(rng)) - 1.0) * kLaneWidth;
     // Models face +z (glTF); traffic drives towards −z, so turn them half a revolution about +y.
-    const glm::quat heading = glm::angleAxis(3.14159265f, glm::vec3(0.0f, 1.0f, 0.0f));
+    const glm::quat heading = glm::angleAxis(std::numbers::pi_v<float>, glm::vec3(0.0f, 1.0f, 0.0f));
     w.add<scene::Transform>(car, scene::Transform{{x, 0.0, along(rng)}, heading, glm::vec3(1.0f)});
     w.add<Speed>(car, speed(rng));
     const bool is_van = rng() % 10 < 3;  // 30% vans
-    w.add<render::Renderable>(car, render::Renderable{is_van ? van : sedan, palette[i % 5]});
+    // Five of the paints, cycled: the smoke demo's reference frames are of these.
+    w.add<render::Renderable>(car, render::Renderable{is_van ? van : sedan, content::kCarPaints[i % 5]});
     // Culled by the visibility system, through the dynamic tree.
     w.add<scene::Visibility>(car);
     w.add<spatial::WorldBounds>(car);
@@ -146,7 +143,12 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   (void)w.group<scene::Transform, Speed>();
 
   auto& s = w.schedule();
-  (void)s.add<scene::Transform, Speed>(
+  // The first system that cannot be registered fails the scene, naming it.
+  ecs::Status registered;
+  auto check = [&registered](ecs::Status st) {
+    if (registered && !st) registered = std::move(st);
+  };
+  check(s.add<scene::Transform, Speed>(
       "toy_traffic", ecs::Phase::simulation, [](ecs::World& world, const ecs::FrameTime& t) {
         // Constant-speed kinematics; cars that fall too far behind the ego car wrap ahead of it.
         double ego_z = 0.0;
@@ -157,8 +159,8 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
           if (tr.position.z > ego_z + 50.0) tr.position.z -= kLoopLength;
           if (tr.position.z < ego_z - kLoopLength + 50.0) tr.position.z += kLoopLength;
         });
-      });
-  (void)s.add<render::ActiveCamera>(
+      }));
+  check(s.add<render::ActiveCamera>(
       "driver_camera", ecs::Phase::late_update, [](ecs::World& world, const ecs::FrameTime&) {
         glm::dvec3 ego_pos{0.0};
         world.view<scene::Transform, EgoCar>().each(
@@ -172,14 +174,18 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
         const double z = std::floor(ego_pos.z / kMarkingPeriod) * kMarkingPeriod;
         world.view<scene::Transform, FollowsCamera>().each(
             [z](scene::Transform& tr, FollowsCamera&) { tr.position.z = z; });
-      });
+      }));
   if (!scene->gpu_->culler.init(gl.width(), gl.height(), error)) return nullptr;
   scene->gpu_->culler.params().algorithm = options.algorithm;
   gfx::GlContext* context = &gl;
-  visibility::add_visibility_systems(
-      w, scene->gpu_->culler, renderer, scene->gpu_->hierarchy, scene->gpu_->spatial_update, gl.width(),
-      gl.height(), [context] { context->bind_target(); }, scene->gpu_->cull_stats);
-  render::add_render_system(w, renderer, gl.width(), gl.height(), /*clear=*/false);
+  check(visibility::add_visibility_systems(w, scene->gpu_->culler, renderer, scene->gpu_->hierarchy,
+                                           scene->gpu_->spatial_update, gl.width(), gl.height(),
+                                           [context] { context->bind_target(); }, scene->gpu_->cull_stats));
+  check(render::add_render_system(w, renderer, gl.width(), gl.height(), /*clear=*/false));
+  if (!registered) {
+    error = "smoke demo: " + registered.message();
+    return nullptr;
+  }
   scene->gl_ = &gl;
   return scene;
 }

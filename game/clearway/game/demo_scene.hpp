@@ -1,6 +1,7 @@
-// The smoke demo that stands in for the game until scenes, physics and traffic land: a three-lane road
-// with boxes for cars, all ECS entities moved by ordered systems and drawn by the render system
-// (systems/clearway/render). It proves the path window/headless context → World → schedule → frame → PNG.
+// The smoke demo (`clearway --smoke`): an endless three-lane strip with cars at constant speed and no road
+// network, all ECS entities moved by ordered systems and drawn by the render system
+// (systems/clearway/render). The smallest path window/headless context → World → schedule → frame → PNG,
+// which the headless context test drives.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// Record and replay of a drive (issue 10): `clearway play --record FILE`, `clearway replay FILE` and
+// Record and replay of a drive: `clearway play --record FILE`, `clearway replay FILE` and
 // `clearway bench culling --replay FILE`.
 //
 // The simulation is deterministic given the scene, the vehicle, the traffic seed and the driver's input

@@ -5,10 +5,11 @@
 #include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
-#include <nlohmann/json.hpp>
+#include <numbers>
 #include <random>
 
-#include "clearway/content/json_fields.hpp"
+#include "clearway/game/camera_rig.hpp"
+#include "clearway/game/culling_overlay.hpp"
 #include "clearway/game/lap_timer.hpp"
 #include "clearway/assets/gltf.hpp"
 #include "clearway/content/vehicle_def.hpp"
@@ -36,7 +37,6 @@
 #include "clearway/physics/guardrails.hpp"
 #include "clearway/physics/physics_system.hpp"
 #include "clearway/platform/assert.hpp"
-#include "clearway/platform/json_text.hpp"
 #include "clearway/road/terrain.hpp"
 #include "clearway/traffic/idm.hpp"
 #include "clearway/traffic/traffic_system.hpp"
@@ -44,205 +44,17 @@
 #include "clearway/visibility/culler.hpp"
 #include "clearway/visibility/metrics.hpp"
 
-#ifndef CW_SOURCE_ASSETS
-#define CW_SOURCE_ASSETS "assets"
-#endif
-#ifndef CW_INSTALL_ASSETS
-#define CW_INSTALL_ASSETS ""
-#endif
-
 namespace cw::game {
 namespace {
 
-using nlohmann::json;
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 // The player's spawn gap is the IDM equilibrium gap, capped where it grows without bound near v0 (m).
 constexpr double kMaxSpawnGapM = 150.0;
 // m, bumper to bumper, at least any shipped vehicle's (the truck is about 12 m).
 constexpr double kLongestVehicleM = 16.0;
 constexpr double kReclaimClearanceM = 1.0;  // a released car goes back to the AI only this far from the player
-constexpr double kDriverEyeM = 1.2;  // the driver's eye above the car's origin, m
 
 }  // namespace
-
-namespace {
-
-// A folder holding Clearway's assets: it has their scenes/ and roads/.
-bool holds_assets(const std::filesystem::path& p) {
-  std::error_code ec;
-  return std::filesystem::is_directory(p / "scenes", ec) && std::filesystem::is_directory(p / "roads", ec);
-}
-
-std::string& assets_dir_override() {
-  static std::string dir;
-  return dir;
-}
-
-}  // namespace
-
-void set_assets_dir(std::string dir) {
-  assets_dir_override() = std::move(dir);
-}
-
-std::string assets_dir() {
-  if (!assets_dir_override().empty()) return assets_dir_override();
-  // As an installed program finds its data: beside the executable (a moved or unpacked build), then
-  // under its install prefix (bin/../share/clearway); then $CLEARWAY_ASSETS; then the prefix this library
-  // was configured to install into (a program of its own, linked against the installed package); then
-  // the source tree, for a run from the build tree.
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec && !exe.empty()) {
-    const std::filesystem::path dir = exe.parent_path();
-    for (const std::filesystem::path& p : {dir / "assets", dir.parent_path() / "share" / "clearway"})
-      if (holds_assets(p)) return p.string();
-  }
-  if (const char* env = std::getenv("CLEARWAY_ASSETS"); env && *env) return env;
-  if (holds_assets(CW_INSTALL_ASSETS)) return CW_INSTALL_ASSETS;
-  return CW_SOURCE_ASSETS;
-}
-
-bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error) {
-  json j;
-  if (!platform::read_json_file(path, j, error, "cannot open the scene file")) return false;
-  if (!j.is_object()) {
-    error = path + ": not a JSON object";
-    return false;
-  }
-  content::JsonFields r(path);
-  SceneDesc d;
-  const json *terrain = nullptr, *traffic = nullptr, *spawn = nullptr;
-  double seed = 1, tseed = 1, lane = -1;
-  bool ok = r.string(j, "", "name", d.name, true) && r.string(j, "", "description", d.description, false) &&
-            r.string(j, "", "road", d.road, true) && r.object(j, "", "terrain", terrain) &&
-            r.object(j, "", "traffic", traffic) && r.object(j, "", "spawn", spawn) &&
-            r.number(j, "", "time_of_day_h", 0, 24, d.time_of_day_h) &&
-            r.number(j, "", "fog_m", 0, 1e5, d.fog_m);
-  if (ok && terrain) {
-    ok = r.boolean(*terrain, "/terrain", "enabled", d.terrain) &&
-         r.number(*terrain, "/terrain", "seed", 0, 4e9, seed) &&
-         r.number(*terrain, "/terrain", "amplitude_m", 0, 500, d.terrain_amplitude_m) &&
-         r.number(*terrain, "/terrain", "wavelength_m", 10, 1e5, d.terrain_wavelength_m);
-  }
-  if (ok && traffic) {
-    ok = r.number(*traffic, "/traffic", "cars_per_km_per_lane", 0, 200, d.cars_per_km_per_lane) &&
-         r.number(*traffic, "/traffic", "van_fraction", 0, 1, d.van_fraction) &&
-         r.number(*traffic, "/traffic", "truck_fraction", 0, 1, d.truck_fraction) &&
-         r.number(*traffic, "/traffic", "radius_m", 0, 1e5, d.traffic_radius_m) &&
-         r.number(*traffic, "/traffic", "seed", 0, 4e9, tseed);
-  }
-  if (ok && traffic && d.van_fraction + d.truck_fraction > 1.0)
-    ok = r.fail("/traffic/truck_fraction", "expected van_fraction + truck_fraction <= 1");
-  if (ok && spawn) {
-    ok = r.string(*spawn, "/spawn", "road", d.spawn_road, false) &&
-         r.number(*spawn, "/spawn", "s_m", 0, 1e7, d.spawn_s_m) &&
-         r.number(*spawn, "/spawn", "lane", -20, 20, lane) &&
-         r.number(*spawn, "/spawn", "speed_kmh", 0, 400, d.spawn_speed_kmh);
-  }
-  if (ok) {
-    if (const auto it = j.find("props"); it != j.end()) {
-      if (!it->is_array()) {
-        ok = r.fail("/props", "expected an array of prop rows");
-      } else {
-        for (std::size_t i = 0; ok && i < it->size(); ++i) {
-          const std::string p = "/props/" + std::to_string(i);
-          const json& e = (*it)[i];
-          if (!e.is_object()) {
-            ok = r.fail(p, "expected an object");
-            break;
-          }
-          SceneDesc::PropRow row;
-          ok = r.string(e, p, "kind", row.kind, true) && r.number(e, p, "spacing_m", 2, 1e4, row.spacing_m) &&
-               r.number(e, p, "setback_m", 0, 1e3, row.setback_m);
-          if (ok && row.kind != "building" && row.kind != "tree" && row.kind != "noise_barrier") {
-            ok = r.fail(p + "/kind",
-                        "expected \"building\", \"tree\" or \"noise_barrier\", got \"" + row.kind + "\"");
-          }
-          if (ok) d.props.push_back(row);
-        }
-      }
-    }
-  }
-  if (ok) {
-    const json* laps = nullptr;
-    double lap_lane = -1, gates = 0;
-    ok = r.object(j, "", "laps", laps);
-    if (ok && laps) {
-      d.laps.enabled = true;
-      ok = r.string(*laps, "/laps", "road", d.laps.road, true) &&
-           r.number(*laps, "/laps", "lane", -20, 20, lap_lane) &&
-           r.number(*laps, "/laps", "start_s_m", 0, 1e7, d.laps.start_s_m) &&
-           r.number(*laps, "/laps", "finish_s_m", 0, 1e7, d.laps.finish_s_m) &&
-           r.number(*laps, "/laps", "checkpoints", 0, 100, gates);
-      if (ok && (lap_lane == 0 || lap_lane != std::floor(lap_lane)))
-        ok = r.fail("/laps/lane", "expected a non-zero whole lane id, got " + std::to_string(lap_lane));
-      if (ok && gates != std::floor(gates))
-        ok = r.fail("/laps/checkpoints", "expected a whole number, got " + std::to_string(gates));
-      // The finish lies ahead of the start in the lane's direction of travel (lanes < 0 drive with s).
-      if (ok &&
-          (lap_lane < 0 ? d.laps.finish_s_m <= d.laps.start_s_m : d.laps.finish_s_m >= d.laps.start_s_m))
-        ok = r.fail("/laps/finish_s_m", std::string("expected the finish ") +
-                                            (lap_lane < 0 ? "beyond" : "before") + " start_s_m in lane " +
-                                            std::to_string(static_cast<int>(lap_lane)) +
-                                            "'s direction of travel");
-      d.laps.lane = static_cast<int>(lap_lane);
-      d.laps.checkpoints = static_cast<int>(gates);
-    }
-  }
-  if (ok) {
-    if (const auto it = j.find("systems"); it != j.end()) {
-      if (!it->is_array()) {
-        ok = r.fail("/systems", "expected an array of system names");
-      } else {
-        for (std::size_t i = 0; ok && i < it->size(); ++i) {
-          if (!(*it)[i].is_string()) {
-            ok = r.fail("/systems/" + std::to_string(i), "expected a string");
-          } else {
-            d.systems.push_back((*it)[i].get<std::string>());
-          }
-        }
-      }
-    }
-  }
-  if (!ok) {
-    error = r.error();
-    return false;
-  }
-  if (lane == 0 || lane != std::floor(lane)) {
-    error = path + ": /spawn/lane: expected a non-zero whole lane id, got " + std::to_string(lane);
-    return false;
-  }
-  d.terrain_seed = static_cast<std::uint32_t>(seed);
-  d.traffic_seed = static_cast<std::uint32_t>(tseed);
-  d.spawn_lane = static_cast<int>(lane);
-  // A relative road path is relative to the assets folder (the scene file's parent's parent).
-  if (!std::filesystem::path(d.road).is_absolute()) {
-    d.road = (std::filesystem::path(path).parent_path().parent_path() / d.road).string();
-  }
-  out = std::move(d);
-  return true;
-}
-
-bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string& error) {
-  namespace fs = std::filesystem;
-  const fs::path p(scene_or_file);
-  if (p.extension() == ".xodr") {
-    out = SceneDesc{};
-    out.name = p.stem().string();
-    out.road = scene_or_file;
-    out.spawn_lane = -1;
-    out.spawn_speed_kmh = 50.0;
-    return true;
-  }
-  if (p.extension() == ".json") return load_scene_desc(scene_or_file, out, error);
-  const fs::path shipped = fs::path(assets_dir()) / "scenes" / (scene_or_file + ".json");
-  if (!fs::exists(shipped)) {
-    error = "no scene named '" + scene_or_file + "' (looked for " + shipped.string() +
-            "); expected highway, hills, town, a .json scene file or a .xodr road file";
-    return false;
-  }
-  return load_scene_desc(shipped.string(), out, error);
-}
 
 struct RoadScene::Impl {
   gfx::GlContext* gl = nullptr;
@@ -279,9 +91,6 @@ struct RoadScene::Impl {
   std::vector<Released> released;
   std::uint32_t handovers = 0;
   std::uint32_t model_full = 0, model_cockpit = 0;
-  CameraMode camera_mode = CameraMode::driver;
-  glm::dvec3 free_position{0.0};
-  double free_yaw = 0.0, free_pitch = 0.0;
   bool have_heading = false;
   double last_heading = 0;  // rad, of the camera, for the ego yaw rate
   std::unique_ptr<visibility::GroundTruth> truth;
@@ -295,141 +104,17 @@ struct RoadScene::Impl {
   StepHooks hooks;
   std::string scene_name;
   std::unique_ptr<LapTimer> laps;  // null: the scene has no course
-  std::unique_ptr<render::Lines> lines;
-  bool lines_failed = false;
+  CullingOverlay overlay;
   bool wireframe = false;
   double fog_m = 0.0;
-  RoadScene::OverlayCounts overlay;
-  std::vector<spatial::NodeId> front_stack;
-
-  // The traversal front of the latest cull: nodes are walked from the root and not descended below a
-  // culled or occluded one; visible leaves are the objects drawn.
-  void collect_front(bool with_culled) {
-    overlay = {};
-    if (hierarchy.empty()) return;
-    std::vector<spatial::NodeId>& stack = front_stack;  // kept between frames: no allocation per frame
-    stack.assign(1, hierarchy.root());
-    while (!stack.empty()) {
-      const spatial::NodeId n = stack.back();
-      stack.pop_back();
-      const visibility::Culler::NodeLook look = culler.node_look(n, hierarchy);
-      const auto& b = hierarchy.box(n);
-      const glm::dvec3 lo(b.min.x, b.min.y, b.min.z), hi(b.max.x, b.max.y, b.max.z);
-      if (look == visibility::Culler::NodeLook::culled) {
-        if (with_culled) lines->add_box(lo, hi, {0.55f, 0.55f, 0.55f, 0.8f});
-        ++overlay.culled;
-        continue;
-      }
-      if (look == visibility::Culler::NodeLook::occluded) {
-        lines->add_box(lo, hi, {0.95f, 0.15f, 0.10f, 1.0f});
-        ++overlay.occluded;
-        continue;
-      }
-      if (hierarchy.is_leaf(n)) {
-        if (look == visibility::Culler::NodeLook::visible) {
-          lines->add_box(lo, hi, {0.20f, 0.90f, 0.25f, 1.0f});
-          ++overlay.visible;
-        }
-        continue;
-      }
-      for (const spatial::NodeId c : hierarchy.children(n)) stack.push_back(c);
-    }
-  }
-
-  // The footprint of an entity's model at its pose, as four segments `lift` m above it.
-  void add_footprint(ecs::Entity e, const glm::vec4& colour, double lift) {
-    const scene::Transform* t = world.try_get<scene::Transform>(e);
-    const render::Renderable* r = world.try_get<render::Renderable>(e);
-    const render::RenderModel* m = r ? renderer.model(r->model) : nullptr;
-    if (!t || !m || m->bounds.empty()) return;
-    const glm::dmat3 axes(glm::mat3_cast(t->rotation));
-    const glm::dvec3 c = t->position + axes * glm::dvec3(m->bounds.centre());
-    // At least 1.5 m across, so a car far away still shows as a mark.
-    const glm::dvec3 half = glm::max(glm::dvec3(0.5f * m->bounds.extent()), glm::dvec3(1.5));
-    glm::dvec3 q[4];
-    const double sx[4] = {-1, 1, 1, -1}, sz[4] = {-1, -1, 1, 1};
-    for (int i = 0; i < 4; ++i)
-      q[i] = c + axes * glm::dvec3(sx[i] * half.x, 0.0, sz[i] * half.z) + glm::dvec3(0.0, lift, 0.0);
-    for (int i = 0; i < 4; ++i) lines->add(q[i], q[(i + 1) % 4], colour);
-  }
 
   // The culling view and the wireframe boxes, after the frame was rendered from the driver's eye.
   void draw_overlays() {
-    const bool top = camera_mode == CameraMode::culling;
-    if ((!top && !wireframe) || lines_failed) return;
-    if (!lines) {
-      lines = std::make_unique<render::Lines>(device);
-      std::string error;
-      if (!lines->init(error)) {
-        std::fprintf(stderr, "clearway: the culling view is off: %s\n", error.c_str());
-        lines.reset();
-        lines_failed = true;
-        return;
-      }
-    }
-    render::CameraView driver;
-    if (!renderer.camera_view(world, gl->width(), gl->height(), driver)) return;
-    lines->clear();
-    gl->bind_target();
-    if (!top) {
-      collect_front(false);
-      lines->draw(driver, false);
-      return;
-    }
-    // From above: centred ahead of the driver so that the look-ahead distance d fits the height.
-    const double d = cull_stats.lookahead_m > 0.0 ? cull_stats.lookahead_m : fog_m > 0.0 ? fog_m : 500.0;
-    const glm::dmat3 to_world = glm::transpose(glm::dmat3(glm::mat3(driver.view_rot)));
-    glm::dvec3 fwd = to_world * glm::dvec3(0, 0, -1);
-    fwd.y = 0.0;
-    fwd = glm::length(fwd) > 1e-6 ? glm::normalize(fwd) : glm::dvec3(0, 0, -1);
-    const double half_h = std::max(60.0, 0.55 * d);
-    const double half_w = half_h * gl->width() / std::max(1, gl->height());
-    render::CameraView view = driver;
-    view.eye = driver.eye + fwd * (0.45 * d) + glm::dvec3(0.0, 2000.0, 0.0);
-    view.view_rot = glm::mat4(glm::mat3(glm::lookAt(glm::vec3(0.0f), glm::vec3(0, -1, 0), glm::vec3(fwd))));
-    view.proj =
-        render::reversed_z_ortho(static_cast<float>(half_w), static_cast<float>(half_h), 1.0f, 4000.0f);
-    view.view_proj = view.proj * view.view_rot;
-    view.near_m = 1.0f;
-    view.far_m = 4000.0f;
-    // What the culler let through, unfogged and with LOD state untouched (an off-the-record pass).
-    render::Lighting& light = renderer.lighting();
-    const double fog = light.fog_distance_m;
-    light.fog_distance_m = 0.0;
-    renderer.set_lod_frozen(true);
-    renderer.begin_frame(view);
-    (void)renderer.render(world, view, false);
-    renderer.set_lod_frozen(false);
-    light.fog_distance_m = fog;
-
-    collect_front(true);
-    world.view<traffic::TrafficCar, scene::Visibility>().each(
-        [&](ecs::Entity e, const traffic::TrafficCar&, const scene::Visibility& v) {
-          if (v.visible) return;
-          add_footprint(e, {1.0f, 0.55f, 0.05f, 1.0f}, 3.0);
-          ++overlay.culled_cars;
-        });
-    add_footprint(ego_car, {1.0f, 1.0f, 1.0f, 1.0f}, 3.0);
-    // The driver's frustum out to d: its two side edges and the arc at d.
-    const float fov_y = world.get<render::Camera>(camera).fov_y_deg * static_cast<float>(kPi) / 180.0f;
-    const double half_fov = std::atan(std::tan(0.5 * fov_y) * gl->width() / std::max(1, gl->height()));
-    const glm::vec4 yellow{1.0f, 0.92f, 0.15f, 1.0f};
-    const glm::dvec3 eye = driver.eye + glm::dvec3(0.0, 3.0, 0.0);
-    auto dir = [&](double a) {  // fwd turned by a about +y
-      return glm::dvec3(fwd.x * std::cos(a) + fwd.z * std::sin(a), 0.0,
-                        -fwd.x * std::sin(a) + fwd.z * std::cos(a));
-    };
-    lines->add(eye, eye + dir(half_fov) * d, yellow);
-    lines->add(eye, eye + dir(-half_fov) * d, yellow);
-    constexpr int kArc = 32;
-    for (int i = 0; i < kArc; ++i) {
-      const double a0 = -half_fov + 2.0 * half_fov * i / kArc,
-                   a1 = -half_fov + 2.0 * half_fov * (i + 1) / kArc;
-      lines->add(eye + dir(a0) * d, eye + dir(a1) * d, yellow);
-    }
-    overlay.frustum = 2 + kArc;
-    lines->draw(view, false);
+    const bool top = rig().mode == CameraMode::culling;
+    if (!top && !wireframe) return;
+    overlay.draw({world, *gl, device, renderer, culler, hierarchy, cull_stats, fog_m, camera, ego_car}, top);
   }
+
   road::LanePosition spawn;  // where a lap starts again after the finish
 
   // After the ego's step: the lap timer learns where the car is; at the finish the car goes back to the
@@ -552,8 +237,7 @@ struct RoadScene::Impl {
     glm::quat rot;
     if (!pose(lane, 0.0, pos, rot, false)) return;
     physics::RigidCar& car = world.get<physics::RigidCar>(ego_car);
-    const glm::vec3 f = rot * glm::vec3(0, 0, 1);
-    const double yaw = std::atan2(static_cast<double>(f.x), static_cast<double>(f.z));
+    const double yaw = scene::heading_of(rot);
     const double speed = std::clamp(physics::forward_speed(car), 0.0, 10.0);
     if (physics::place_on_ground(car, *physics_scene->ground, pos + glm::dvec3(0, 0.3, 0), yaw)) {
       physics::set_speed(car, speed);
@@ -605,7 +289,7 @@ struct RoadScene::Impl {
     settle_released(t.dt);
   }
 
-  // The switch from kinematic to full physics (issue 6): an AI car the player hits becomes a
+  // The switch from kinematic to full physics: an AI car the player hits becomes a
   // physics::RigidCar at its pose and speed, braking gently as a startled driver would; traffic keeps it
   // as an obstacle in its lane meanwhile (TrafficSystem::release). Once it has stood still for 3 s, or
   // after 20 s, it goes back to the AI where it is (TrafficSystem::reclaim).
@@ -615,8 +299,7 @@ struct RoadScene::Impl {
     traffic::CarState st;
     const double speed = traffic->sim().state(tc->id, st) ? st.speed : 0.0;
     const scene::Transform t = world.get<scene::Transform>(e);
-    const glm::vec3 f = t.rotation * glm::vec3(0, 0, 1);
-    const double yaw = std::atan2(static_cast<double>(f.x), static_cast<double>(f.z));
+    const double yaw = scene::heading_of(t.rotation);
     const std::shared_ptr<const physics::CarModel>& model = ai_models[static_cast<int>(tc->type)];
     if (!model) return;
     physics::RigidCar car = physics::make_car(model);
@@ -642,10 +325,7 @@ struct RoadScene::Impl {
           if (!found.is_null() || tc.released || glm::length(t.position - box.centre) > 12.0) return;
           const render::RenderModel* m = renderer.model(r.model);
           if (!m || m->bounds.empty()) return;
-          physics::Obb other;
-          other.half = glm::dvec3(0.5f * m->bounds.extent());
-          other.axes = glm::dmat3(glm::mat3_cast(t.rotation));
-          other.centre = t.position + other.axes * glm::dvec3(m->bounds.centre());
+          const physics::Obb other = physics::box_at_pose(t, m->bounds);
           physics::Contact contact;
           if (physics::obb_overlap(box, other, contact)) found = e;
         });
@@ -701,59 +381,12 @@ struct RoadScene::Impl {
     }
   }
 
-  void follow_camera() {
-    const scene::Transform car = world.get<scene::Transform>(ego_car);
-    // A camera looks along its −z; the car's front is +z: turn by π about the car's up axis.
-    const glm::quat view_rot = car.rotation * glm::angleAxis(static_cast<float>(kPi), glm::vec3(0, 1, 0));
-    const glm::dvec3 up = glm::dvec3(car.rotation * glm::vec3(0, 1, 0));
-    const glm::dvec3 fwd = glm::dvec3(car.rotation * glm::vec3(0, 0, 1));
-    scene::Transform& c = world.get<scene::Transform>(camera);
-    std::uint32_t model = model_cockpit;
-    // The player's car's extent from its model (m from its origin): front and rear bumper, roof.
-    double front_m = 2.3, rear_m = 2.3, roof_m = 1.45;
-    if (const render::RenderModel* m = renderer.model(model_full); m && !m->bounds.empty()) {
-      front_m = m->bounds.max.z;
-      rear_m = -m->bounds.min.z;
-      roof_m = m->bounds.max.y;
-    }
-    switch (camera_mode) {
-      case CameraMode::culling:  // the culler works from the driver's eye; draw_overlays() shows it from
-                                 // above
-      case CameraMode::driver: {
-        c.position = car.position + up * kDriverEyeM;
-        // Yaw and pitch of the body, without its roll: a driver's head stays level in a turn.
-        const double yaw = std::atan2(-fwd.x, -fwd.z);
-        const double pitch = std::asin(std::clamp(fwd.y, -1.0, 1.0));
-        c.rotation = glm::angleAxis(static_cast<float>(yaw), glm::vec3(0, 1, 0)) *
-                     glm::angleAxis(static_cast<float>(pitch) - 0.03f, glm::vec3(1, 0, 0));
-        break;
-      }
-      case CameraMode::bumper:
-        c.position = car.position + up * 0.6 + fwd * (front_m + 0.15);  // just ahead of the front bumper
-        c.rotation = view_rot;
-        model = model_full;
-        break;
-      case CameraMode::chase: {
-        // 4.7 m behind the rear bumper and 1.15 m above the roof (7 m and 2.6 m for the sedan), looking
-        // slightly down at the car; the heading follows the car's yaw only, so the camera does not roll.
-        const glm::dvec3 flat = glm::normalize(glm::dvec3(fwd.x, 0.0, fwd.z) + glm::dvec3(1e-9, 0, 0));
-        c.position = car.position - flat * (rear_m + 4.7) + glm::dvec3(0, roof_m + 1.15, 0);
-        const double yaw = std::atan2(-flat.x, -flat.z);
-        c.rotation = glm::angleAxis(static_cast<float>(yaw), glm::vec3(0, 1, 0)) *
-                     glm::angleAxis(-0.2f, glm::vec3(1, 0, 0));
-        model = model_full;
-        break;
-      }
-      case CameraMode::free:
-        c.position = free_position;
-        c.rotation = glm::angleAxis(static_cast<float>(free_yaw), glm::vec3(0, 1, 0)) *
-                     glm::angleAxis(static_cast<float>(free_pitch), glm::vec3(1, 0, 0));
-        model = model_full;
-        break;
-    }
-    world.get<render::Renderable>(ego_car).model = model;
-    // The ego car's motion for the adaptive culler: speed, and yaw rate from the heading change over
-    // one 60 Hz frame (the camera follows the car once per frame).
+  CameraRig& rig() { return world.get<CameraRig>(camera); }
+
+  // The ego car's motion for the adaptive culler: speed, and yaw rate from the heading change over one
+  // 60 Hz frame (once per frame, after the camera rig).
+  void track_ego_motion() {
+    const glm::dvec3 fwd = glm::dvec3(world.get<scene::Transform>(ego_car).rotation * glm::vec3(0, 0, 1));
     const double heading = std::atan2(fwd.x, fwd.z);
     double yaw_rate = 0.0;
     if (have_heading) {
@@ -996,8 +629,6 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
 
   // Traffic: IDM and MOBIL on the lane graph (systems/clearway/traffic), kept at the scene's density around the
   // player by spawning and despawning; each AI car is an entity with the sedan or van model.
-  const glm::vec4 palette[] = {{0.75f, 0.10f, 0.10f, 1}, {0.10f, 0.25f, 0.70f, 1}, {0.85f, 0.85f, 0.80f, 1},
-                               {0.15f, 0.15f, 0.15f, 1}, {0.90f, 0.60f, 0.10f, 1}, {0.20f, 0.45f, 0.25f, 1}};
   const std::uint32_t seed =
       options.traffic_seed >= 0 ? static_cast<std::uint32_t>(options.traffic_seed) : desc.traffic_seed;
   const double cars_per_km_per_lane =
@@ -1018,8 +649,8 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     }
     Impl* owner = &s;
     s.traffic->on_spawn(
-        [owner, sedan, van, truck, palette](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
-          const glm::vec4 tint = palette[(owner->spawned++) % 6];
+        [owner, sedan, van, truck](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
+          const glm::vec4 tint = content::kCarPaints[(owner->spawned++) % content::kCarPaints.size()];
           const std::uint32_t models[traffic::kVehicleTypes] = {sedan, van, truck};  // by VehicleType
           w.add<render::Renderable>(e, render::Renderable{models[static_cast<int>(type)], tint});
           w.add<scene::Visibility>(e);
@@ -1074,7 +705,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
                (p.material < 0 || cockpit.materials[static_cast<std::size_t>(p.material)].name != "paint");
       });
     }
-    // The cockpit is only drawn from the driver's eye (follow_camera), so only the faces towards it stay:
+    // The cockpit is only drawn from the driver's eye (the camera rig), so only the faces towards it stay:
     // 1,919 of the sedan body's 16,420.
     assets::keep_faces_towards(cockpit, glm::vec3(0.0f, static_cast<float>(kDriverEyeM), 0.0f));
     render::UploadOptions cu = up;
@@ -1084,7 +715,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     if (!s.model_cockpit || !s.model_full) return nullptr;
     s.ego_car = s.world.create();
     s.world.add<scene::Transform>(s.ego_car);
-    s.world.add<render::Renderable>(s.ego_car, render::Renderable{s.model_cockpit, palette[0]});
+    s.world.add<render::Renderable>(s.ego_car, render::Renderable{s.model_cockpit, content::kCarPaints[0]});
     s.world.add<scene::Visibility>(s.ego_car);
     s.world.add<spatial::WorldBounds>(s.ego_car);
     s.world.add<spatial::Dynamic>(s.ego_car);
@@ -1120,27 +751,34 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   s.world.add<render::Camera>(
       s.camera, render::Camera{60.0f, 0.1f, static_cast<float>(std::max(2000.0, desc.fog_m * 1.2))});
   s.world.add<render::ActiveCamera>(s.camera);
-  s.follow_camera();
+  s.world.add<CameraRig>(s.camera, CameraRig{s.ego_car, CameraMode::driver, s.model_full, s.model_cockpit});
+  update_camera_rigs(s.world, s.renderer);
+  s.track_ego_motion();
 
   ecs::Schedule& sched = s.world.schedule();
   Impl* impl = &s;
+  // The first system that cannot be registered fails the scene, naming it.
+  ecs::Status registered;
+  auto check = [&registered](ecs::Status st) {
+    if (registered && !st) registered = std::move(st);
+  };
   // The step hooks frame every fixed step: step_begin runs first, step_end last (after traffic).
-  (void)sched.add("step_begin", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime& t) {
+  check(sched.add("step_begin", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime& t) {
     if (impl->hooks.before) impl->hooks.before(t.step);
-  });
+  }));
   if (s.player) {
     // Order within the fixed step: controls, physics, then traffic learns the player's lane.
-    (void)sched.add("player_controls", ecs::Phase::simulation,
-                    [impl](ecs::World&, const ecs::FrameTime&) { impl->player_controls(); });
-    (void)physics::add_physics_system(s.world, s.physics_scene);
-    (void)sched.add("player_lane", ecs::Phase::simulation,
-                    [impl](ecs::World&, const ecs::FrameTime& t) { impl->player_lane(t); });
+    check(sched.add("player_controls", ecs::Phase::simulation,
+                    [impl](ecs::World&, const ecs::FrameTime&) { impl->player_controls(); }));
+    check(physics::add_physics_system(s.world, s.physics_scene));
+    check(sched.add("player_lane", ecs::Phase::simulation,
+                    [impl](ecs::World&, const ecs::FrameTime& t) { impl->player_lane(t); }));
   } else {
-    (void)sched.add("ego_autopilot", ecs::Phase::simulation,
-                    [impl](ecs::World&, const ecs::FrameTime& t) { impl->step(t); });
+    check(sched.add("ego_autopilot", ecs::Phase::simulation,
+                    [impl](ecs::World&, const ecs::FrameTime& t) { impl->step(t); }));
   }
   if (s.traffic) {
-    (void)traffic::add_traffic_system(s.world, *s.traffic);
+    check(traffic::add_traffic_system(s.world, *s.traffic));
     s.traffic->step(s.world, 0.0);  // the first fill, so that the scene starts with its traffic
     if (s.player) {
       // Room for the player's car: at least the IDM equilibrium gap at its speed to the car ahead and
@@ -1154,19 +792,24 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
       s.traffic->clear_lane_around(s.world, s.ego, half + gap + kLongestVehicleM, half + gap);
     }
   }
-  (void)sched.add("step_end", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime& t) {
+  check(sched.add("step_end", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime& t) {
     if (impl->hooks.after) impl->hooks.after(t.step);
-  });
-  (void)sched.add<render::ActiveCamera>(
-      "driver_camera", ecs::Phase::late_update,
-      [impl](ecs::World&, const ecs::FrameTime&) { impl->follow_camera(); });
+  }));
+  check(add_camera_rig_system(s.world, s.renderer));
+  check(sched.add<render::ActiveCamera>("ego_motion", ecs::Phase::late_update, [impl](ecs::World&, const ecs::FrameTime&) {
+    impl->track_ego_motion();
+  }));
   gfx::GlContext* context = &gl;
-  visibility::add_visibility_systems(
-      s.world, s.culler, s.renderer, s.hierarchy, s.spatial_update, gl.width(), gl.height(),
-      [context] { context->bind_target(); }, s.cull_stats);
-  render::add_render_system(s.world, s.renderer, gl.width(), gl.height(), /*clear=*/false);
-  (void)sched.add("overlays", ecs::Phase::render,
-                  [impl](ecs::World&, const ecs::FrameTime&) { impl->draw_overlays(); });
+  check(visibility::add_visibility_systems(s.world, s.culler, s.renderer, s.hierarchy, s.spatial_update,
+                                           gl.width(), gl.height(), [context] { context->bind_target(); },
+                                           s.cull_stats));
+  check(render::add_render_system(s.world, s.renderer, gl.width(), gl.height(), /*clear=*/false));
+  check(sched.add("overlays", ecs::Phase::render,
+                  [impl](ecs::World&, const ecs::FrameTime&) { impl->draw_overlays(); }));
+  if (!registered) {
+    error = "scene '" + desc.name + "': " + registered.message();
+    return nullptr;
+  }
   return scene;
 }
 
@@ -1196,31 +839,6 @@ std::uint64_t RoadScene::drawn_triangles() const {
   return impl_->renderer.last_stats().drawn_triangles;
 }
 
-bool parse_camera_mode(std::string_view name, CameraMode& out) {
-  for (int m = 0; m < kCameraModes; ++m) {
-    if (name == to_string(static_cast<CameraMode>(m))) {
-      out = static_cast<CameraMode>(m);
-      return true;
-    }
-  }
-  return false;
-}
-
-const char* to_string(CameraMode m) {
-  switch (m) {
-    case CameraMode::driver:
-      return "driver";
-    case CameraMode::chase:
-      return "chase";
-    case CameraMode::bumper:
-      return "bumper";
-    case CameraMode::free:
-      return "free";
-    case CameraMode::culling:
-      return "culling";
-  }
-  return "?";
-}
 
 void RoadScene::set_player_controls(const PlayerControls& c) {
   // Edges (gear, reset) are kept until a step has used them.
@@ -1349,21 +967,22 @@ std::uint32_t RoadScene::cars_on_physics() const {
   return static_cast<std::uint32_t>(impl_->released.size());
 }
 void RoadScene::set_camera(CameraMode m) {
-  impl_->camera_mode = m;
+  impl_->rig().mode = m;
 }
 void RoadScene::set_wireframe_boxes(bool on) {
   impl_->wireframe = on;
 }
-RoadScene::OverlayCounts RoadScene::overlay_counts() const {
-  return impl_->overlay;
+OverlayCounts RoadScene::overlay_counts() const {
+  return impl_->overlay.counts();
 }
 CameraMode RoadScene::camera() const {
-  return impl_->camera_mode;
+  return impl_->world.get<CameraRig>(impl_->camera).mode;
 }
 void RoadScene::set_free_camera(const glm::dvec3& position, double yaw, double pitch) {
-  impl_->free_position = position;
-  impl_->free_yaw = yaw;
-  impl_->free_pitch = pitch;
+  CameraRig& rig = impl_->rig();
+  rig.free_position = position;
+  rig.free_yaw = yaw;
+  rig.free_pitch = pitch;
 }
 
 visibility::CullParams& RoadScene::cull_params() {

@@ -15,6 +15,9 @@
 #include <glm/vec3.hpp>
 
 #include "clearway/ecs/entity.hpp"
+#include "clearway/game/camera_rig.hpp"
+#include "clearway/game/culling_overlay.hpp"
+#include "clearway/game/scene_desc.hpp"
 #include "clearway/render/shading.hpp"
 #include "clearway/visibility/algorithm.hpp"
 
@@ -42,75 +45,6 @@ namespace cw::game {
 
 class LapTimer;
 
-// What a scene file says (assets/scenes/<name>.json). Units: m, km/h, hours.
-struct SceneDesc {
-  std::string name;
-  std::string description;
-  std::string road;  // .xodr, relative to the assets folder or absolute
-  bool terrain = true;
-  std::uint32_t terrain_seed = 1;
-  double terrain_amplitude_m = 12.0;
-  double terrain_wavelength_m = 300.0;
-  double cars_per_km_per_lane = 20.0;
-  double van_fraction = 0.3;
-  double truck_fraction = 0.0;  // van_fraction + truck_fraction ≤ 1
-  double traffic_radius_m = 2000.0;
-  std::uint32_t traffic_seed = 1;
-  std::string spawn_road;  // road id; empty: the first road with a driving lane
-  double spawn_s_m = 0.0;
-  int spawn_lane = -1;
-  double spawn_speed_kmh = 80.0;
-  double time_of_day_h = 12.0;
-  double fog_m = 1200.0;
-  std::vector<std::string> systems;
-  // Rows of props beside every road outside junctions: a building, tree or noise_barrier every
-  // `spacing_m` along s, `setback_m` beyond the outermost lane edge on both sides. Props that would
-  // stand within 3 m of any road's lanes are left out.
-  struct PropRow {
-    std::string kind;
-    double spacing_m = 30.0;
-    double setback_m = 12.0;
-  };
-  std::vector<PropRow> props;
-  // A timed course along one road ("laps" in the scene file): from start_s_m to finish_s_m in the
-  // direction of travel of `lane`, with `checkpoints` gates evenly between. After the finish the car is
-  // put back at the spawn point for the next lap.
-  struct Laps {
-    bool enabled = false;
-    std::string road;
-    int lane = -1;
-    double start_s_m = 0.0, finish_s_m = 0.0;
-    int checkpoints = 0;
-  };
-  Laps laps;
-};
-
-// Reads and validates a scene file. Errors name the file, the JSON path and what was expected.
-bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error);
-
-// The folder holding scenes/, roads/ and vehicles/: the one set_assets_dir() named, else assets/ beside
-// the executable, else ../share/clearway from it (an installed program), else $CLEARWAY_ASSETS, else the
-// install prefix's share/clearway, else the source tree's assets/.
-std::string assets_dir();
-// A program of its own that links the installed package names the assets here (the package config's
-// clearway_ASSETS_DIR); empty returns to the search above.
-void set_assets_dir(std::string dir);
-
-// Resolves --scene NAME (a shipped scene) or a path to a .json file, or builds a default description
-// for a bare .xodr file.
-bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string& error);
-
-// Which camera draws the frame. The driver's view is the default (and the one the culling benchmark and
-// the thesis use); chase and bumper follow the player's car; free is a fly-through camera the game steers.
-// culling is the top-down culling view: the culler works from the driver's eye as always, and the frame
-// shows from above what it let through, the driver's frustum out to the look-ahead distance, the
-// hierarchy's traversal front coloured by state (green visible, red occluded, grey culled by the
-// frustum or the look-ahead) and the culled cars outlined in orange.
-enum class CameraMode : std::uint8_t { driver, chase, bumper, free, culling };
-inline constexpr int kCameraModes = 5;
-const char* to_string(CameraMode m);
-// The mode named by to_string(); false for any other name.
-bool parse_camera_mode(std::string_view name, CameraMode& out);
 
 // The player's controls for a step (from input::DriverInput): steer −1 left .. +1 right, pedals 0..1.
 struct PlayerControls {
@@ -234,9 +168,6 @@ class RoadScene {
   // The HUD's "wireframe boxes": the hierarchy's traversal front drawn over the driver's view.
   void set_wireframe_boxes(bool on);
   // The culling view's last picture: segments drawn by kind (for tests).
-  struct OverlayCounts {
-    std::uint32_t visible = 0, occluded = 0, culled = 0, culled_cars = 0, frustum = 0;
-  };
   OverlayCounts overlay_counts() const;
   CameraMode camera() const;
   // The free camera's pose (used when camera() == free): world position and yaw/pitch in rad.

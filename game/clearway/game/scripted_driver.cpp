@@ -71,7 +71,8 @@ PlayerControls ScriptedDriver::step(const RoadScene& scene, double dt) {
   // Lane keeping towards the aim point `lateral` m to the lane's left, at the speed's look-ahead.
   auto hold = [&](double lateral, double target_mps) {
     glm::dvec3 aim{0.0};
-    (void)scene.lane_target(v, lookahead(v.speed), lateral, aim);  // off the lanes hold_speed does not steer
+    // No lane point that far ahead (the road ends within the look-ahead): aim straight on.
+    if (!scene.lane_target(v, lookahead(v.speed), lateral, aim)) aim = v.position + v.forward * lookahead(v.speed);
     return hold_speed(v, aim, target_mps);
   };
   PlayerControls c;

@@ -1,4 +1,4 @@
-// The driving game's HUD and in-game menu, drawn with Dear ImGui (issue 10, "HUD").
+// The driving game's HUD and in-game menu, drawn with Dear ImGui.
 //
 // The game fills a HudModel each frame (plain data: nothing here reads the World) and keeps a HudControls
 // with the current toggles. Hud::frame() draws both into the bound framebuffer and writes the user's

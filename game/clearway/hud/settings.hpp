@@ -1,4 +1,4 @@
-// The game's window and play settings, kept between runs as JSON (issue 10, "Window").
+// The game's window and play settings, kept between runs as JSON.
 //
 // Where: $XDG_CONFIG_HOME/clearway/settings.json, else ~/.config/clearway/settings.json
 // (default_settings_path()). A missing file gives the defaults. A malformed one gives the defaults too,

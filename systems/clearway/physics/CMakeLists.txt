@@ -1,4 +1,4 @@
-# Vehicle physics (issue 5): 6-DOF rigid-body cars on ray-cast spring/damper suspensions, Pacejka tyres
+# Vehicle physics: 6-DOF rigid-body cars on ray-cast spring/damper suspensions, Pacejka tyres
 # with transient slip, drivetrain, brakes, aerodynamics, box collisions and the ECS "physics" system.
 add_library(cw_physics STATIC
   vehicle_params.cpp

@@ -24,7 +24,9 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
+#include "clearway/math/aabb.hpp"
 #include "clearway/physics/components.hpp"
+#include "clearway/scene/components.hpp"
 
 namespace cw::physics {
 
@@ -33,6 +35,16 @@ struct Obb {
   glm::dmat3 axes{1.0};  // columns: unit axes
   glm::dvec3 half{0.5};  // m, half-extents along the axes
 };
+
+// A model's box (`local`, in the model's frame) at an entity's pose: scene::Transform's rotation and
+// position, its scale ignored (the game's vehicles are not scaled).
+inline Obb box_at_pose(const scene::Transform& pose, const math::Aabb& local) {
+  Obb b;
+  b.half = glm::dvec3(0.5f * local.extent());
+  b.axes = glm::dmat3(glm::mat3_cast(pose.rotation));
+  b.centre = pose.position + b.axes * glm::dvec3(local.centre());
+  return b;
+}
 
 struct Contact {
   glm::dvec3 normal{0, 1, 0};  // unit, from the first box towards the second

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -11,7 +12,7 @@
 namespace cw::physics {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr double kSpeed = 80.0 / 3.6;         // m/s, both manoeuvres
 constexpr double kCircleRadius = 100.0;       // m
 constexpr double kBrakeTime = 4.0;            // s into the braking-in-turn run

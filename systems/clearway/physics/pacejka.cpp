@@ -1,6 +1,7 @@
 #include "clearway/physics/pacejka.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace cw::physics {
 
@@ -18,7 +19,7 @@ double magic_formula_slope(const MagicFormula& mf, double x) {
 
 double magic_formula_peak(const MagicFormula& mf) {
   // Peak where phi(x) = tan(π / 2C); phi is increasing for E < 1, so Newton from the E = 0 answer converges.
-  const double target = std::tan(0.5 * 3.14159265358979323846 / mf.C);
+  const double target = std::tan(0.5 * std::numbers::pi / mf.C);
   double x = target / mf.B;
   for (int i = 0; i < 30; ++i) {
     const double bx = mf.B * x;

@@ -379,8 +379,8 @@ bool Renderer::render_ids(ecs::World& world, const CameraView& view, gfx::Target
   return true;
 }
 
-void add_render_system(ecs::World& world, Renderer& renderer, int width, int height, bool clear) {
-  (void)world.schedule().add<scene::Transform, Renderable>(
+ecs::Status add_render_system(ecs::World& world, Renderer& renderer, int width, int height, bool clear) {
+  return world.schedule().add<scene::Transform, Renderable>(
       "render", ecs::Phase::render, [&renderer, width, height, clear](ecs::World& w, const ecs::FrameTime&) {
         CameraView view;
         if (renderer.camera_view(w, width, height, view)) renderer.render(w, view, clear);

@@ -23,6 +23,7 @@
 
 #include "clearway/assets/lod.hpp"
 #include "clearway/ecs/entity.hpp"
+#include "clearway/ecs/error.hpp"
 #include "clearway/gfx/device.hpp"
 #include "clearway/gfx/handle.hpp"
 #include "clearway/math/aabb.hpp"
@@ -213,6 +214,6 @@ class Renderer {
 // Registers the render system (phase render) that draws the world through `renderer` into the bound
 // target of `width` × `height` px. Pass clear = false when a visibility system already began the frame
 // and laid depth (visibility::add_visibility_system).
-void add_render_system(ecs::World& world, Renderer& renderer, int width, int height, bool clear = true);
+ecs::Status add_render_system(ecs::World& world, Renderer& renderer, int width, int height, bool clear = true);
 
 }  // namespace cw::render

@@ -1,4 +1,4 @@
-# The road model (issue 4): OpenDRIVE 1.6 parsing, reference-line geometry, point queries, projection,
+# The road model: OpenDRIVE 1.6 parsing, reference-line geometry, point queries, projection,
 # the lane graph, road surface and terrain meshes in tiles, and the generator of the shipped scenes' roads.
 add_library(cw_road STATIC
   fresnel.cpp

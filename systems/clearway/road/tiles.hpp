@@ -1,4 +1,4 @@
-// Static scene geometry in tiles of bounded size, so that culling can skip whole tiles (issue 4).
+// Static scene geometry in tiles of bounded size, so that culling can skip whole tiles.
 //
 // Meshes are built in double precision in the engine frame (+y up, network.hpp `to_engine`) as a
 // WorldMesh, then cut into square tiles in the x–z plane by triangle centroid. Each tile's vertices are

@@ -1,4 +1,4 @@
-# The spatial hierarchy (issue 7): static BVH, dynamic AABB tree, the combined scene hierarchy, queries
+# The spatial hierarchy: static BVH, dynamic AABB tree, the combined scene hierarchy, queries
 # and the ECS update system. Depends on engine/ only (DESIGN.md §2).
 add_library(cw_spatial STATIC
   geometry.cpp

@@ -25,12 +25,9 @@
 // - The quality guard (Config::rebuild_ratio): refit() keeps, per internal node, the sum of the half
 //   areas in its subtree, so the SAH cost is known after every refit at O(1) cost. When it exceeds
 //   1.3× the cost right after the last rebuild (scaled by the leaf count), the tree is rebuilt
-//   (rebuild(): AVL-balanced binned SAH, leaf ids kept). Measured in spatial_bench with the default
-//   prediction of 20 frames: with 1,000 cars the worst one-minute checkpoint of ten minutes stays within
-//   1.41× of StaticBvh's rebuild over seeds 4, 5 and 6 (1.15, 1.24, 1.41), at 7 to 9 rebuilds per ten
-//   minutes; with 10,000 cars a rebuild costs about 3.4 ms and comes every 200 to 260 frames. The
-//   threshold 1.3 sits on a rebuilt tree that is itself about 1.15× StaticBvh (the AVL constraint), so
-//   the bound it keeps is about 1.3 × 1.15 ≈ 1.5.
+//   (rebuild(): AVL-balanced binned SAH, leaf ids kept). The threshold 1.3 sits on a rebuilt tree that
+//   is itself about 1.15× StaticBvh (the AVL constraint), so the bound it keeps is about 1.3 × 1.15 ≈ 1.5,
+//   the spatial target (README, "make bench BENCH=spatial", gives the measured drift and rebuild rate).
 // - Re-insertion walks up only while something changes: once an ancestor keeps its place, height and
 //   fat box, nothing above it can change either.
 //
@@ -56,9 +53,8 @@ class DynamicTree {
     float margin = 0.25f;  // m added on every side of a fat box
     // Fat boxes reach this many displacements (frames of motion) ahead. Fewer re-insertions cost less
     // per frame, fatter boxes make insertion choose worse; the quality guard (below) bounds how far the
-    // tree drifts either way. Measured with 10,000 cars at 22-33 m/s, 60 Hz (spatial_bench, one run):
-    // 12 → 770 re-insertions a frame, 0.97 ms, SAH 1.26× a full rebuild, a guard rebuild every 150
-    // frames; 20 → 480, 0.64 ms, 1.34×, one every 260 frames.
+    // tree drifts either way. 20 re-inserts a third fewer leaves a frame than 12 at 10,000 cars, for a
+    // slightly worse tree (README, spatial benchmarks).
     float prediction = 20.0f;
     float max_reach = 16.0f;  // m: a predicted stretch beyond this is a teleport and is not applied
     // Every rotation_period-th refit() (0: never) also offers every internal node a rotation judged on

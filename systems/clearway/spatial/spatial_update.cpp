@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "clearway/ecs/world.hpp"
+#include "clearway/platform/assert.hpp"
 #include "clearway/spatial/components.hpp"
 
 namespace cw::spatial {
@@ -52,7 +53,9 @@ void SpatialUpdate::operator()(ecs::World& world, const ecs::FrameTime&) {
       continue;
     }
     claim(id.index);
-    (void)world.set<SpatialProxy>(e, SpatialProxy{id});
+    // e came from a view of live entities this update, and nothing has destroyed entities since.
+    [[maybe_unused]] const bool set = world.set<SpatialProxy>(e, SpatialProxy{id}) != nullptr;
+    CW_ASSERT(set, "a pending entity is alive");
     ++stats_.created;
   }
 
@@ -63,10 +66,13 @@ void SpatialUpdate::operator()(ecs::World& world, const ecs::FrameTime&) {
     if (!tree.in_use(n) || !tree.is_leaf(n) || seen_[n] == stamp_) continue;
     const ecs::Entity owner{tree.user(n)};
     const ProxyId id = tree.proxy_of(n);
-    (void)tree.destroy_proxy(id);
+    // The id is the tree's own, read from an in-use leaf: it cannot be stale.
+    [[maybe_unused]] const SpatialStatus destroyed = tree.destroy_proxy(id);
+    CW_ASSERT(destroyed, "an in-use leaf's proxy id is current");
     ++stats_.destroyed;
     if (const SpatialProxy* p = world.try_get<SpatialProxy>(owner); p && p->id == id) {
-      (void)world.remove<SpatialProxy>(owner);
+      [[maybe_unused]] const bool removed = static_cast<bool>(world.remove<SpatialProxy>(owner));
+      CW_ASSERT(removed, "try_get found the proxy component");
     }
   }
   hierarchy_.refit();

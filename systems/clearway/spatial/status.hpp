@@ -27,7 +27,7 @@ class [[nodiscard]] SpatialStatus {
  public:
   // User-provided, not defaulted: `return SpatialStatus::ok()` on the per-frame path then constructs
   // only the code and an empty string, where value-initialising a defaulted one first zero-fills all
-  // 40 bytes (a `rep stos`, 10% of move_proxy in spatial_bench).
+  // 40 bytes, a cost that shows in move_proxy.
   SpatialStatus() {}  // NOLINT(modernize-use-equals-default)
   SpatialStatus(SpatialErrc code, std::string message) : code_(code), message_(std::move(message)) {}
   static SpatialStatus ok() { return {}; }

@@ -1,4 +1,4 @@
-# Traffic AI (issue 6): IDM car following and MOBIL lane changes on the road network's lane graph, spawning
+# Traffic AI: IDM car following and MOBIL lane changes on the road network's lane graph, spawning
 # around the player, the ECS system that writes the AI cars' transforms, and the traffic benchmark.
 add_library(cw_traffic STATIC
   idm.cpp

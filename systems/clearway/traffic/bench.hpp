@@ -3,7 +3,7 @@
 // For each size, that many cars on a closed 3-lane ring (ring.hpp) at 20 cars/km/lane, 30% vans, stepped
 // at the game's 1/120 s: the median wall time of one step (IDM, MOBIL, integration, lane lists) and of
 // the poses of every car (what the ECS system writes into transforms), µs per car and vehicle updates
-// per second next to SUMO's reference from issue 6. Then the long run: --hour-cars cars (2,000) for
+// per second next to SUMO's published figure. Then the long run: --hour-cars cars (2,000) for
 // --hour-seconds simulated seconds (3,600), with collisions and NaNs checked every step, mean speed and
 // flow. Prints a table and writes DIR/traffic.csv (DIR defaults to out/bench). Returns 0, 1 on a
 // collision or NaN in the long run, 2 when a file cannot be written. The command line (game/cli.cpp)

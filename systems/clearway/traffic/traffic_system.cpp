@@ -1,5 +1,6 @@
 #include "clearway/traffic/traffic_system.hpp"
 
+#include "clearway/platform/assert.hpp"
 #include "clearway/road/locator.hpp"
 #include "clearway/road/query.hpp"
 #include "clearway/scene/components.hpp"
@@ -45,7 +46,8 @@ void TrafficSystem::apply_spawns(ecs::World& world) {
     const ecs::Entity e = entities_[id.index];
     if (world.alive(e)) {
       if (on_despawn_) on_despawn_(world, e);
-      (void)world.destroy(e);
+      [[maybe_unused]] const bool destroyed = static_cast<bool>(world.destroy(e));
+      CW_ASSERT(destroyed, "a live entity can be destroyed");
     }
     entities_[id.index] = ecs::Entity{};
   }
@@ -58,10 +60,15 @@ void TrafficSystem::apply_spawns(ecs::World& world) {
       sim_->despawn(id);
       continue;
     }
+    CarPose p;
+    if (!sim_->pose(id, p)) {  // a car with no pose on the road cannot be shown either
+      [[maybe_unused]] const bool destroyed = static_cast<bool>(world.destroy(e));
+      CW_ASSERT(destroyed, "a new entity can be destroyed");
+      sim_->despawn(id);
+      continue;
+    }
     if (entities_.size() <= id.index) entities_.resize(id.index + 1);
     entities_[id.index] = e;
-    CarPose p;
-    (void)sim_->pose(id, p);
     world.add<scene::Transform>(e, scene::Transform{p.position, p.rotation, glm::vec3(1.0f)});
     world.add<TrafficCar>(e, TrafficCar{id, st.type, false});
     if (on_spawn_) on_spawn_(world, e, st.type);

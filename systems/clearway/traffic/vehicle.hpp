@@ -10,7 +10,7 @@
 namespace cw::traffic {
 
 // The thesis drove with two models, a passenger car and a van; a rigid box truck joins them, the tall and
-// long vehicle that hides most of the traffic behind it on a highway (issue 4, Scene 1).
+// long vehicle that hides most of the traffic behind it on a highway (Scene 1).
 enum class VehicleType : std::uint8_t { car, van, truck };
 inline constexpr int kVehicleTypes = 3;
 const char* to_string(VehicleType type);

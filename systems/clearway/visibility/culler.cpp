@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "clearway/assets/mesh_data.hpp"
@@ -269,7 +270,7 @@ std::uint64_t Culler::threshold_of(spatial::NodeId n, const spatial::SceneHierar
     const auto& b = h.box(n);
     const double r = 0.5 * glm::length(glm::dvec3(b.max.x - b.min.x, b.max.y - b.min.y, b.max.z - b.min.z));
     const double k = static_cast<double>(focal_px_) * r / std::max(d, static_cast<double>(view_.near_m));
-    projected_px = 3.14159265358979 * k * k;
+    projected_px = std::numbers::pi * k * k;
   }
   const float px = band_threshold_px(active_cascade_, d, projected_px);
   return static_cast<std::uint64_t>(std::floor(px * static_cast<float>(std::max(1, params_.msaa_samples))));
@@ -819,17 +820,21 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
   return out;
 }
 
-void add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer& renderer,
-                            spatial::SceneHierarchy& hierarchy, spatial::SpatialUpdate& spatial_update,
-                            int width, int height, std::function<void()> bind_target, CullStats& stats) {
+ecs::Status add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer& renderer,
+                                   spatial::SceneHierarchy& hierarchy, spatial::SpatialUpdate& spatial_update,
+                                   int width, int height, std::function<void()> bind_target, CullStats& stats) {
   ecs::Schedule& s = world.schedule();
-  (void)s.add<spatial::WorldBounds>(
-      "world_bounds", ecs::Phase::late_update,
-      [&renderer](ecs::World& w, const ecs::FrameTime&) { update_world_bounds(w, renderer); });
+  if (ecs::Status st = s.add<spatial::WorldBounds>(
+          "world_bounds", ecs::Phase::late_update,
+          [&renderer](ecs::World& w, const ecs::FrameTime&) { update_world_bounds(w, renderer); });
+      !st)
+    return st;
   // No required components: it must also run on the frame the last car is removed, to drop its proxy.
-  (void)s.add("spatial_update", ecs::Phase::late_update,
-              [&spatial_update](ecs::World& w, const ecs::FrameTime& t) { spatial_update(w, t); });
-  (void)s.add<render::ActiveCamera>(
+  if (ecs::Status st = s.add("spatial_update", ecs::Phase::late_update,
+                             [&spatial_update](ecs::World& w, const ecs::FrameTime& t) { spatial_update(w, t); });
+      !st)
+    return st;
+  return s.add<render::ActiveCamera>(
       "visibility", ecs::Phase::visibility,
       [&culler, &renderer, &hierarchy, width, height, bind = std::move(bind_target), &stats](
           ecs::World& w, const ecs::FrameTime&) {

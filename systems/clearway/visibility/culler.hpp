@@ -273,8 +273,8 @@ class Culler {
 // Registers, in order, the systems that keep the hierarchy current and cull: "world_bounds" and
 // "spatial_update" (phase late_update) and "visibility" (phase visibility), which culls from the active
 // camera into the target that `bind_target` binds. Register the renderer with clear = false after it.
-// The latest frame's metrics land in `stats`.
-void add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer& renderer,
+// The latest frame's metrics land in `stats`. Fails (naming the system) when one cannot be added.
+ecs::Status add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer& renderer,
                             spatial::SceneHierarchy& hierarchy, spatial::SpatialUpdate& spatial_update,
                             int width, int height, std::function<void()> bind_target, CullStats& stats);
 

@@ -1,0 +1,110 @@
+#include "clearway/game/camera_rig.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/quaternion.hpp>
+#include <numbers>
+
+#include "clearway/ecs/world.hpp"
+#include "clearway/render/components.hpp"
+#include "clearway/render/renderer.hpp"
+#include "clearway/scene/components.hpp"
+
+namespace cw::game {
+
+bool parse_camera_mode(std::string_view name, CameraMode& out) {
+  for (int m = 0; m < kCameraModes; ++m) {
+    if (name == to_string(static_cast<CameraMode>(m))) {
+      out = static_cast<CameraMode>(m);
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* to_string(CameraMode m) {
+  switch (m) {
+    case CameraMode::driver:
+      return "driver";
+    case CameraMode::chase:
+      return "chase";
+    case CameraMode::bumper:
+      return "bumper";
+    case CameraMode::free:
+      return "free";
+    case CameraMode::culling:
+      return "culling";
+  }
+  return "?";
+}
+
+namespace {
+
+void place(const CameraRig& rig, const scene::Transform& car, const render::Renderer& renderer,
+           scene::Transform& c, render::Renderable* car_look) {
+  // A camera looks along its −z; the car's front is +z: turn by π about the car's up axis.
+  const glm::quat view_rot = car.rotation * glm::angleAxis(std::numbers::pi_v<float>, glm::vec3(0, 1, 0));
+  const glm::dvec3 up = glm::dvec3(car.rotation * glm::vec3(0, 1, 0));
+  const glm::dvec3 fwd = glm::dvec3(car.rotation * glm::vec3(0, 0, 1));
+  std::uint32_t model = rig.model_cockpit;
+  // The car's extent from its model (m from its origin): front and rear bumper, roof.
+  double front_m = 2.3, rear_m = 2.3, roof_m = 1.45;
+  if (const render::RenderModel* m = renderer.model(rig.model_full); m && !m->bounds.empty()) {
+    front_m = m->bounds.max.z;
+    rear_m = -m->bounds.min.z;
+    roof_m = m->bounds.max.y;
+  }
+  switch (rig.mode) {
+    case CameraMode::culling:  // the culler works from the driver's eye; the culling overlay shows it from above
+    case CameraMode::driver: {
+      c.position = car.position + up * kDriverEyeM;
+      // Yaw and pitch of the body, without its roll: a driver's head stays level in a turn.
+      const double yaw = std::atan2(-fwd.x, -fwd.z);
+      const double pitch = std::asin(std::clamp(fwd.y, -1.0, 1.0));
+      c.rotation = glm::angleAxis(static_cast<float>(yaw), glm::vec3(0, 1, 0)) *
+                   glm::angleAxis(static_cast<float>(pitch) - 0.03f, glm::vec3(1, 0, 0));
+      break;
+    }
+    case CameraMode::bumper:
+      c.position = car.position + up * 0.6 + fwd * (front_m + 0.15);  // just ahead of the front bumper
+      c.rotation = view_rot;
+      model = rig.model_full;
+      break;
+    case CameraMode::chase: {
+      // 4.7 m behind the rear bumper and 1.15 m above the roof (7 m and 2.6 m for the sedan), looking
+      // slightly down at the car; the heading follows the car's yaw only, so the camera does not roll.
+      const glm::dvec3 flat = glm::normalize(glm::dvec3(fwd.x, 0.0, fwd.z) + glm::dvec3(1e-9, 0, 0));
+      c.position = car.position - flat * (rear_m + 4.7) + glm::dvec3(0, roof_m + 1.15, 0);
+      const double yaw = std::atan2(-flat.x, -flat.z);
+      c.rotation =
+          glm::angleAxis(static_cast<float>(yaw), glm::vec3(0, 1, 0)) * glm::angleAxis(-0.2f, glm::vec3(1, 0, 0));
+      model = rig.model_full;
+      break;
+    }
+    case CameraMode::free:
+      c.position = rig.free_position;
+      c.rotation = glm::angleAxis(static_cast<float>(rig.free_yaw), glm::vec3(0, 1, 0)) *
+                   glm::angleAxis(static_cast<float>(rig.free_pitch), glm::vec3(1, 0, 0));
+      model = rig.model_full;
+      break;
+  }
+  if (car_look) car_look->model = model;
+}
+
+}  // namespace
+
+void update_camera_rigs(ecs::World& world, const render::Renderer& renderer) {
+  world.view<CameraRig, scene::Transform>().each([&](const CameraRig& rig, scene::Transform& camera) {
+    const scene::Transform* car = world.try_get<scene::Transform>(rig.car);
+    if (!car) return;
+    place(rig, *car, renderer, camera, world.try_get<render::Renderable>(rig.car));
+  });
+}
+
+ecs::Status add_camera_rig_system(ecs::World& world, const render::Renderer& renderer) {
+  return world.schedule().add<CameraRig, scene::Transform>(
+      "camera_rig", ecs::Phase::late_update,
+      [&renderer](ecs::World& w, const ecs::FrameTime&) { update_camera_rigs(w, renderer); });
+}
+
+}  // namespace cw::game
