@@ -50,8 +50,9 @@ foreach(span ${spans})
       set(small --quick --out ${dir})
     endif()
   elseif(sub STREQUAL "play")
-    # Two seconds at the wheel in a window (a state hash every second), so the replay has something to check.
-    set(small --frames 130 --resolution 160x90)
+    # At the wheel in a window the simulation keeps wall-clock time, and a small window can run at several
+    # hundred frames a second: 600 frames are at least two seconds (a state hash each) for the replay.
+    set(small --frames 600 --resolution 160x90)
   elseif(sub STREQUAL "replay")
     set(small --resolution 160x90)
   else()  # demo or the bare command: a few frames
