@@ -475,9 +475,13 @@ int parse(int argc, const char* const* argv, CommandLine& out) {
   // A command name CLI11 does not know would read as a stray argument; name what is expected instead.
   if (argc > 1 && argv[1][0] != '-' && !has_command(app, argv[1]))
     fail("", "unknown command '" + std::string(argv[1]) + "'; expected play, demo, replay, bench or soak");
-  if (argc > 2 && std::string_view(argv[1]) == "bench" && argv[2][0] != '-' &&
-      !has_command(*bench, argv[2]))
-    fail("bench", "expected 'bench culling', 'bench physics' or 'bench traffic', got '" + std::string(argv[2]) + "'");
+  if (argc > 1 && std::string_view(argv[1]) == "bench") {
+    const std::string what = argc > 2 ? argv[2] : "";
+    const bool help = what == "--help" || what == "-h";
+    if (!help && (what.empty() || what[0] == '-' || !has_command(*bench, what)))
+      fail("bench", "expected 'bench culling', 'bench physics' or 'bench traffic', got " +
+                        (what.empty() ? std::string("nothing") : "'" + what + "'"));
+  }
 
   try {
     app.parse(argc, argv);

@@ -159,6 +159,9 @@ set_tests_properties(clearway_bench_physics_runs PROPERTIES LABELS game
 add_test(NAME clearway_bench_rejects_an_unknown_benchmark COMMAND clearway bench render)
 set_tests_properties(clearway_bench_rejects_an_unknown_benchmark PROPERTIES LABELS game
   PASS_REGULAR_EXPRESSION "expected 'bench culling', 'bench physics' or 'bench traffic', got 'render'")
+add_test(NAME clearway_bench_names_the_benchmarks COMMAND clearway bench)
+set_tests_properties(clearway_bench_names_the_benchmarks PROPERTIES LABELS game
+  PASS_REGULAR_EXPRESSION "expected 'bench culling', 'bench physics' or 'bench traffic', got nothing")
 
 # A real window under a virtual X server (Xvfb), when xvfb-run is installed (make test installs it).
 find_program(XVFB_RUN xvfb-run)
