@@ -141,6 +141,8 @@ struct Hud::Impl {
   bool mouse_down = false;
   std::vector<std::pair<std::string, WidgetRect>> rects;
   float perf_bottom = kMargin;  // where the performance panel ended last frame
+  float culling_right = 0.0f, culling_bottom = 0.0f;  // the culling panel's right and bottom edges, last frame
+  float info_height = 0.0f;                           // the info overlay's height, last frame
 
   void record(const char* label) {
     const ImVec2 min = ImGui::GetItemRectMin(), size = ImGui::GetItemRectSize();
@@ -379,6 +381,8 @@ void Hud::Impl::culling(const HudModel& m) {
     ImGui::Text("cull            %.3f ms", c.cull_ms);
     ImGui::Text("query wait      %.3f ms", c.wait_ms);
   }
+  culling_right = ImGui::GetWindowPos().x + ImGui::GetWindowSize().x;
+  culling_bottom = ImGui::GetWindowPos().y + ImGui::GetWindowSize().y;
   ImGui::End();
 }
 
@@ -424,7 +428,10 @@ void Hud::Impl::toggles(HudControls& c, float w) {
 }
 
 void Hud::Impl::info(const HudModel& m, float h) {
-  ImGui::SetNextWindowPos(ImVec2(kMargin, h - kMargin), ImGuiCond_Always, ImVec2(0.0f, 1.0f));
+  // Bottom left, under the panels; in a window too short for both it moves right of the culling panel.
+  const bool room_below = h - kMargin - info_height >= culling_bottom + kMargin;
+  const float x = room_below ? kMargin : culling_right + kMargin;
+  ImGui::SetNextWindowPos(ImVec2(x, h - kMargin), ImGuiCond_Always, ImVec2(0.0f, 1.0f));
   ImGui::SetNextWindowBgAlpha(0.6f);
   if (ImGui::Begin("##info", nullptr, kOverlay)) {
     ImGui::Text("input    %s", m.input_device.empty() ? "-" : m.input_device.c_str());
@@ -441,6 +448,7 @@ void Hud::Impl::info(const HudModel& m, float h) {
     }
     if (m.paused) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.2f, 1.0f), "PAUSED");
   }
+  info_height = ImGui::GetWindowSize().y;
   ImGui::End();
 }
 
