@@ -138,34 +138,66 @@ CLI::Validator validator(Check check) {
 
 // ---- Options shared by play, demo, replay and the bare `clearway`.
 
-struct Lists {  // raw texts converted after parsing, once their checks have passed
-  std::string resolution, road, algorithm, shading, driver;
-  std::string culling_algorithms, culling_speeds, culling_levels, culling_oracle, culling_resolution,
-      culling_lookahead, culling_shading, traffic_sizes;
-  bool smoke = false, no_hud = false, no_plots = false;
-};
 
-void add_drive_options(CLI::App& app, DriveOptions& o, Lists& l, bool replay) {
+// A checked comma-separated list, converted item by item.
+template <typename T, typename Convert>
+std::vector<T> list_values(const std::string& text, Convert convert) {
+  std::vector<T> out;
+  for (const std::string& item : split(text)) out.push_back(convert(item));
+  return out;
+}
+int to_int(const std::string& s) {
+  return std::atoi(s.c_str());
+}
+double to_double(const std::string& s) {
+  return std::strtod(s.c_str(), nullptr);
+}
+
+// Each option converts its text where it is declared, once its check has passed; options that the run
+// needs to know were given say so there too.
+void add_drive_options(CLI::App& app, DriveOptions& o, bool replay) {
   app.add_flag("--headless", o.headless, "render off-screen through EGL; needs no display");
   app.add_option("--out", o.out, "headless: folder for the output frames (default: out)")->type_name("DIR");
   app.add_option("--frames", o.frames,
                  "frames to run; headless default 120 (2 s at 60 fps), in a window: until it is closed")
       ->type_name("N")
       ->check(validator(whole(1, 1e7)));
-  app.add_option("--resolution", l.resolution, "frame size in pixels (default 1280x720)")
+  app.add_option_function<std::string>(
+         "--resolution",
+         [&o](const std::string& v) {
+           checked(parse_resolution(v, o.width, o.height), "--resolution");
+           o.resolution_given = true;
+         },
+         "frame size in pixels (default 1280x720)")
       ->type_name("WxH")
       ->check(validator(resolution()));
-  app.add_option("--seed", o.seed, "traffic seed (default: the scene's; 1 in the smoke demo)")->type_name("N")->check(validator(whole(0, 2e9)));
+  app.add_option("--seed", o.seed, "traffic seed (default: the scene's; 1 in the smoke demo)")
+      ->type_name("N")
+      ->check(validator(whole(0, 2e9)))
+      ->each([&o](const std::string&) { o.seed_given = true; });
   auto* scene = app.add_option("--scene", o.scene,
                                "drive a scene: highway, hills, town (assets/scenes/*.json) or a scene .json file")
-                    ->type_name("NAME|FILE");
-  auto* road = app.add_option("--road", l.road, "drive any OpenDRIVE road network with default terrain and traffic")
+                    ->type_name("NAME|FILE")
+                    ->each([&o](const std::string&) { o.scene_given = true; });
+  auto* road = app.add_option_function<std::string>(
+                      "--road",
+                      [&o](const std::string& v) {
+                        o.scene = v;
+                        o.scene_given = true;
+                      },
+                      "drive any OpenDRIVE road network with default terrain and traffic")
                    ->type_name("FILE.xodr")
                    ->check(validator([](const std::string& text) -> std::string {
                      if (std::filesystem::path(text).extension() == ".xodr") return {};
                      return "expected a .xodr file, got " + quoted(text);
                    }));
-  auto* smoke = app.add_flag("--smoke", l.smoke, "the smoke demo: cars on an endless three-lane strip, no road network");
+  auto* smoke = app.add_flag_callback(
+      "--smoke",
+      [&o] {
+        o.scene.clear();
+        o.scene_given = true;
+      },
+      "the smoke demo: cars on an endless three-lane strip, no road network");
   scene->excludes(road)->excludes(smoke);
   road->excludes(smoke);
   app.add_option("--cars", o.cars, "number of traffic cars in the smoke demo (default 24)")
@@ -174,16 +206,18 @@ void add_drive_options(CLI::App& app, DriveOptions& o, Lists& l, bool replay) {
   app.add_option("--vehicle", o.vehicle,
                  "the car you drive: a shipped name (assets/vehicles/NAME.json, default sedan) or the path of a "
                  "vehicle .json of your own, its model beside it")
-      ->type_name("NAME|FILE");
+      ->type_name("NAME|FILE")
+      ->each([&o](const std::string&) { o.vehicle_given = true; });
   app.add_flag("--autopilot", o.autopilot, "play: let the autopilot drive instead of you");
-  app.add_option("--driver", l.driver,
-                 "demo: who drives: autopilot (the default: the ego car follows its lane, kinematic) or "
+  app.add_option_function<std::string>(
+         "--driver", [&o](const std::string& v) { o.scripted = v == "scripted"; },
+         "demo: who drives: autopilot (the default: the ego car follows its lane, kinematic) or "
                  "scripted (a scripted driver at the wheel of --vehicle, through the player's controls: a "
                  "standstill start, full braking, a lane change, a rear-end into traffic, 30 s pressed "
                  "against it, reverse; it prints its phase every second)")
       ->type_name("NAME")
       ->check(validator(one_of({"autopilot", "scripted"})));
-  app.add_flag("--no-hud", l.no_hud, "play: no heads-up display");
+  app.add_flag_callback("--no-hud", [&o] { o.hud = false; }, "play: no heads-up display");
   app.add_option("--record", o.record,
                  "play: record the drive (inputs, scene, vehicle, seed, build) for 'clearway replay'; written "
                  "as it goes, and finished on Ctrl-C, SIGTERM or closing the window")
@@ -198,13 +232,19 @@ void add_drive_options(CLI::App& app, DriveOptions& o, Lists& l, bool replay) {
                  "culling view: frustum, look-ahead, hierarchy nodes by state, culled cars)")
       ->type_name("NAME")
       ->check(validator(one_of({"driver", "chase", "bumper", "free", "culling"})));
-  app.add_option("--algorithm", l.algorithm,
-                 "visibility: none, vfc, stop-and-wait, chc, chc++ (the default: the fastest at no error in "
+  app.add_option_function<std::string>(
+         "--algorithm",
+         [&o](const std::string& v) {
+           checked(visibility::parse_algorithm(v, o.algorithm), "--algorithm");
+           o.algorithm_given = true;
+         },
+         "visibility: none, vfc, stop-and-wait, chc, chc++ (the default: the fastest at no error in "
                  "'clearway bench culling' on this machine), adaptive or oracle")
       ->type_name("NAME")
       ->check(validator(algorithm_name()));
-  app.add_option("--shading", l.shading,
-                 "vertex (default) or pixel: where the sun's Lambert term is evaluated; per vertex is exact "
+  app.add_option_function<std::string>(
+         "--shading", [&o](const std::string& v) { checked(render::parse_shading(v, o.shading), "--shading"); },
+         "vertex (default) or pixel: where the sun's Lambert term is evaluated; per vertex is exact "
                  "on flat faces and about 20 % faster on llvmpipe, per pixel is the reference")
       ->type_name("MODE")
       ->check(validator(one_of({"vertex", "pixel"})));
@@ -223,13 +263,23 @@ void add_drive_options(CLI::App& app, DriveOptions& o, Lists& l, bool replay) {
   }
 }
 
-void add_culling_options(CLI::App& app, game::BenchCullingOptions& o, Lists& l) {
+void add_culling_options(CLI::App& app, game::BenchCullingOptions& o) {
   app.add_option("--scene", o.scene, "highway (default), hills, town, or a scene .json file")->type_name("NAME|FILE");
-  app.add_option("--algorithms", l.culling_algorithms,
+  app.add_option_function<std::string>(
+         "--algorithms",
+         [&o](const std::string& v) {
+           o.algorithms = list_values<visibility::Algorithm>(v, [](const std::string& name) {
+             visibility::Algorithm a{};
+             checked(visibility::parse_algorithm(name, a), "--algorithms");
+             return a;
+           });
+         },
                  "comma-separated (default: none,vfc,stop-and-wait,chc,chc++,adaptive,oracle)")
       ->type_name("LIST")
       ->check(validator(list_of(algorithm_name(), "algorithms")));
-  app.add_option("--speeds", l.culling_speeds, "ego speeds in km/h (default: 30,60,90,120,150)")
+  app.add_option_function<std::string>(
+         "--speeds", [&o](const std::string& v) { o.speeds = list_values<double>(v, to_double); },
+         "ego speeds in km/h (default: 30,60,90,120,150)")
       ->type_name("LIST")
       ->check(validator(list_of(number(0, 400), "speeds in km/h")));
   app.add_option("--frames", o.frames, "measured frames per run (default 120)")
@@ -238,20 +288,26 @@ void add_culling_options(CLI::App& app, game::BenchCullingOptions& o, Lists& l) 
   app.add_option("--warmup", o.warmup, "frames driven before measuring (default 10)")
       ->type_name("N")
       ->check(validator(whole(0, 1e5)));
-  app.add_option("--resolution", l.culling_resolution, "(default 1280x720)")
+  app.add_option_function<std::string>(
+         "--resolution",
+         [&o](const std::string& v) { checked(parse_resolution(v, o.width, o.height), "--resolution"); },
+         "(default 1280x720)")
       ->type_name("WxH")
       ->check(validator(resolution()));
   app.add_option("--seed", o.seed, "traffic seed (default: the scene's)")->type_name("N")->check(validator(whole(0, 4e9)));
-  app.add_option("--levels", l.culling_levels, "threshold levels for adaptive runs, 1-4 (default: 2)")
+  app.add_option_function<std::string>(
+         "--levels", [&o](const std::string& v) { o.levels = list_values<int>(v, to_int); }, "threshold levels for adaptive runs, 1-4 (default: 2)")
       ->type_name("LIST")
       ->check(validator(list_of(whole(1, visibility::kThresholdLevels), "levels")));
-  app.add_option("--lookahead", l.culling_lookahead, "adaptive look-ahead distance culling (default on)")
+  app.add_option_function<std::string>(
+         "--lookahead", [&o](const std::string& v) { o.lookahead = v == "on"; }, "adaptive look-ahead distance culling (default on)")
       ->type_name("on|off")
       ->check(validator(one_of({"on", "off"})));
   app.add_option("--budget", o.budget_ms, "adaptive: also hold this frame budget with the controller (default: off)")
       ->type_name("MS")
       ->check(validator(number(1, 1000)));
-  app.add_option("--oracle-thresholds", l.culling_oracle,
+  app.add_option_function<std::string>(
+         "--oracle-thresholds", [&o](const std::string& v) { o.oracle_thresholds = list_values<int>(v, to_int); },
                  "also run the oracle drawing only objects that cover more than each of these many pixels (e.g. "
                  "16,64,256): the fastest any culler could be for that error")
       ->type_name("LIST")
@@ -264,7 +320,9 @@ void add_culling_options(CLI::App& app, game::BenchCullingOptions& o, Lists& l) 
                  "each round's figure and judges their median")
       ->type_name("N")
       ->check(validator(whole(1, 100)));
-  app.add_option("--shading", l.culling_shading, "vertex (default) or pixel: where lighting is evaluated")
+  app.add_option_function<std::string>(
+         "--shading", [&o](const std::string& v) { checked(render::parse_shading(v, o.shading), "--shading"); },
+         "vertex (default) or pixel: where lighting is evaluated")
       ->type_name("MODE")
       ->check(validator(one_of({"vertex", "pixel"})));
   app.add_option("--replay", o.replay,
@@ -273,7 +331,7 @@ void add_culling_options(CLI::App& app, game::BenchCullingOptions& o, Lists& l) 
                  "--frames is capped at the recording's length")
       ->type_name("FILE");
   app.add_option("--out", o.out, "output folder (default: bench_out/culling)")->type_name("DIR");
-  app.add_flag("--no-plots", l.no_plots, "do not run gnuplot");
+  app.add_flag_callback("--no-plots", [&o] { o.plots = false; }, "do not run gnuplot");
 }
 
 void add_physics_options(CLI::App& app, physics::BenchOptions& o) {
@@ -286,9 +344,10 @@ void add_physics_options(CLI::App& app, physics::BenchOptions& o) {
       ->check(validator(whole(1, 1000)));
 }
 
-void add_traffic_options(CLI::App& app, traffic::BenchOptions& o, Lists& l) {
+void add_traffic_options(CLI::App& app, traffic::BenchOptions& o) {
   app.add_option("--out", o.out_dir, "where traffic.csv goes (default: out/bench)")->type_name("DIR");
-  app.add_option("--sizes", l.traffic_sizes, "cars on the ring, one timed run each (default: 1000,10000,50000)")
+  app.add_option_function<std::string>(
+         "--sizes", [&o](const std::string& v) { o.sizes = list_values<int>(v, to_int); }, "cars on the ring, one timed run each (default: 1000,10000,50000)")
       ->type_name("LIST")
       ->check(validator(list_of(whole(1, 1e6), "car counts")));
   app.add_option("--steps", o.steps, "timed steps per size (default 600)")->type_name("N")->check(validator(whole(1, 1e8)));
@@ -429,19 +488,18 @@ int parse(int argc, const char* const* argv, CommandLine& out) {
   app.require_subcommand(0, 1);
   // An option given twice takes its last value, as before CLI11 (and so a value can be overridden).
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  Lists lists;
   DriveOptions& d = out.drive;
 
-  add_drive_options(app, d, lists, false);
+  add_drive_options(app, d, false);
   CLI::App* play = add_command(app, "play", "drive in a window (the default; needs a display)");
-  add_drive_options(*play, d, lists, false);
+  add_drive_options(*play, d, false);
   CLI::App* demo = add_command(app, "demo", "the same drive, meant for --headless runs that write frames");
-  add_drive_options(*demo, d, lists, false);
+  add_drive_options(*demo, d, false);
   CLI::App* replay = add_command(
       app, "replay", "replay a recorded drive and check that it reproduces it bit for bit",
       "Replays a drive recorded with 'clearway play --record FILE' and checks that it reproduces it bit for bit "
       "(the state hash, second by second). Exit status 1 if it does not.");
-  add_drive_options(*replay, d, lists, true);
+  add_drive_options(*replay, d, true);
 
   CLI::App* bench = add_command(app, "bench", "the benchmarks: culling, physics and traffic");
   bench->require_subcommand(1);
@@ -450,7 +508,7 @@ int parse(int argc, const char* const* argv, CommandLine& out) {
       "Runs every chosen visibility algorithm over the same deterministic drive and measures run time against "
       "error. Each run rebuilds the scene from the seed, drives --frames frames at one speed (after --warmup "
       "frames that every run drives too but are not counted) and renders the ground truth off the clock.");
-  add_culling_options(*culling, out.culling, lists);
+  add_culling_options(*culling, out.culling);
   CLI::App* physics = add_command(
       *bench, "physics", "vehicle physics run time against error per integrator and step",
       "Every integrator (semi-implicit Euler and RK4, with and without sub-steps) at steps 1/1000 ... 1/30 s on an "
@@ -462,7 +520,7 @@ int parse(int argc, const char* const* argv, CommandLine& out) {
       "For each size, that many cars on a closed 3-lane ring at 20 cars/km/lane: the median time of one 1/120 s "
       "step and of the cars' poses over --steps steps; then --hour-cars cars for --hour-seconds simulated "
       "seconds, checked for collisions and NaN every step.");
-  add_traffic_options(*traffic, out.traffic, lists);
+  add_traffic_options(*traffic, out.traffic);
   CLI::App* soak = add_command(
       app, "soak", "a long headless drive checked for NaN, AI collisions and memory growth",
       "A long headless drive that checks the simulation stays sound: scripted drives, one after another, at the "
@@ -490,94 +548,31 @@ int parse(int argc, const char* const* argv, CommandLine& out) {
     fail(parsing_path(app), e.what());
   }
 
-  // Which command ran, and the options it was given (on it or before it, on the bare `clearway`).
-  CLI::App* chosen = &app;
+  // Which command ran. Every option has already written its value where it was declared.
   out.command = Command::play;
-  if (play->parsed()) chosen = play;
-  if (demo->parsed()) chosen = demo, out.command = Command::demo;
-  if (replay->parsed()) chosen = replay, out.command = Command::replay;
+  if (demo->parsed()) out.command = Command::demo;
+  if (replay->parsed()) out.command = Command::replay;
   if (culling->parsed()) out.command = Command::bench_culling;
   if (physics->parsed()) out.command = Command::bench_physics;
   if (traffic->parsed()) out.command = Command::bench_traffic;
   if (soak->parsed()) out.command = Command::soak;
-  auto given = [&](const char* name) {
-    return app.count(name) + (chosen != &app ? chosen->count(name) : 0) > 0;
-  };
 
-  switch (out.command) {
-    case Command::play:
-    case Command::demo:
-    case Command::replay: {
-      d.seed_given = given("--seed");
-      d.vehicle_given = given("--vehicle");
-      d.scene_given = given("--scene") || given("--road") || given("--smoke");
-      if (given("--road")) d.scene = lists.road;
-      if (given("--smoke")) d.scene.clear();
-      if (given("--resolution")) {
-        d.resolution_given = true;
-        checked(parse_resolution(lists.resolution, d.width, d.height), "--resolution");
-      }
-      if (given("--algorithm")) {
-        d.algorithm_given = true;
-        checked(visibility::parse_algorithm(lists.algorithm, d.algorithm), "--algorithm");
-      }
-      if (given("--shading")) checked(render::parse_shading(lists.shading, d.shading), "--shading");
-      d.scripted = lists.driver == "scripted";
-      d.hud = !lists.no_hud;
-      if (out.command == Command::replay && d.replay.empty())
-        usage_error(Command::replay, "expected the recording to replay, e.g. 'clearway replay drive.cwrec'");
-      if (d.screenshot_at >= 0) {
-        const long frames = d.frames >= 0    ? d.frames
-                            : d.seconds >= 0 ? d.seconds * 60
-                            : d.headless     ? 120  // the headless default, as main() runs it
-                                             : -1;
-        if (frames >= 0 && d.screenshot_at >= frames)
-          usage_error(out.command, "--screenshot-at: frame " + std::to_string(d.screenshot_at) +
-                                       " is past the last frame (" + std::to_string(frames - 1) + ")");
-      }
-      if (d.scripted && out.command != Command::demo)
-        usage_error(out.command, "--driver: only 'clearway demo' takes a driver ('play' is driven by you)");
-      if (d.scripted && d.scene.empty())
-        usage_error(out.command, "--driver scripted: needs a road scene, not --smoke");
-      break;
+  // What no single option can check: combinations, and what depends on the command.
+  if (out.command == Command::play || out.command == Command::demo || out.command == Command::replay) {
+    if (out.command == Command::replay && d.replay.empty())
+      usage_error(Command::replay, "expected the recording to replay, e.g. 'clearway replay drive.cwrec'");
+    if (d.screenshot_at >= 0) {
+      const long frames = d.frames >= 0    ? d.frames
+                          : d.seconds >= 0 ? d.seconds * 60
+                          : d.headless     ? 120  // the headless default, as main() runs it
+                                           : -1;
+      if (frames >= 0 && d.screenshot_at >= frames)
+        usage_error(out.command, "--screenshot-at: frame " + std::to_string(d.screenshot_at) +
+                                     " is past the last frame (" + std::to_string(frames - 1) + ")");
     }
-    case Command::bench_culling: {
-      game::BenchCullingOptions& c = out.culling;
-      if (culling->count("--algorithms")) {
-        c.algorithms.clear();
-        for (const std::string& name : split(lists.culling_algorithms)) {
-          visibility::Algorithm a{};
-          checked(visibility::parse_algorithm(name, a), "--algorithm");
-          c.algorithms.push_back(a);
-        }
-      }
-      if (culling->count("--speeds")) {
-        c.speeds.clear();
-        for (const std::string& v : split(lists.culling_speeds)) c.speeds.push_back(std::strtod(v.c_str(), nullptr));
-      }
-      if (culling->count("--levels")) {
-        c.levels.clear();
-        for (const std::string& v : split(lists.culling_levels)) c.levels.push_back(std::atoi(v.c_str()));
-      }
-      if (culling->count("--oracle-thresholds")) {
-        c.oracle_thresholds.clear();
-        for (const std::string& v : split(lists.culling_oracle)) c.oracle_thresholds.push_back(std::atoi(v.c_str()));
-      }
-      if (culling->count("--resolution")) checked(parse_resolution(lists.culling_resolution, c.width, c.height), "--resolution");
-      if (culling->count("--lookahead")) c.lookahead = lists.culling_lookahead == "on";
-      c.plots = !lists.no_plots;
-      if (culling->count("--shading")) checked(render::parse_shading(lists.culling_shading, c.shading), "--shading");
-      break;
-    }
-    case Command::bench_traffic:
-      if (traffic->count("--sizes")) {
-        out.traffic.sizes.clear();
-        for (const std::string& v : split(lists.traffic_sizes)) out.traffic.sizes.push_back(std::atoi(v.c_str()));
-      }
-      break;
-    case Command::bench_physics:
-    case Command::soak:
-      break;
+    if (d.scripted && out.command != Command::demo)
+      usage_error(out.command, "--driver: only 'clearway demo' takes a driver ('play' is driven by you)");
+    if (d.scripted && d.scene.empty()) usage_error(out.command, "--driver scripted: needs a road scene, not --smoke");
   }
   return -1;
 }

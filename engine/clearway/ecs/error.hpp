@@ -42,6 +42,11 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
+// For a run of fallible calls that must all succeed: `first` keeps the first failure among them.
+inline void keep_first_failure(Status& first, Status next) {
+  if (first && !next) first = std::move(next);
+}
+
 // Thrown only by accessors that must return a reference (World::get) when asserts are off.
 class Error : public std::runtime_error {
  public:

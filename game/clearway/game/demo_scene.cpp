@@ -145,9 +145,7 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   auto& s = w.schedule();
   // The first system that cannot be registered fails the scene, naming it.
   ecs::Status registered;
-  auto check = [&registered](ecs::Status st) {
-    if (registered && !st) registered = std::move(st);
-  };
+  auto check = [&registered](ecs::Status st) { ecs::keep_first_failure(registered, std::move(st)); };
   check(s.add<scene::Transform, Speed>(
       "toy_traffic", ecs::Phase::simulation, [](ecs::World& world, const ecs::FrameTime& t) {
         // Constant-speed kinematics; cars that fall too far behind the ego car wrap ahead of it.

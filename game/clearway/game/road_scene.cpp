@@ -386,8 +386,7 @@ struct RoadScene::Impl {
   // The ego car's motion for the adaptive culler: speed, and yaw rate from the heading change over one
   // 60 Hz frame (once per frame, after the camera rig).
   void track_ego_motion() {
-    const glm::dvec3 fwd = glm::dvec3(world.get<scene::Transform>(ego_car).rotation * glm::vec3(0, 0, 1));
-    const double heading = std::atan2(fwd.x, fwd.z);
+    const double heading = scene::heading_of(world.get<scene::Transform>(ego_car).rotation);
     double yaw_rate = 0.0;
     if (have_heading) {
       double d = heading - last_heading;
@@ -759,9 +758,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   Impl* impl = &s;
   // The first system that cannot be registered fails the scene, naming it.
   ecs::Status registered;
-  auto check = [&registered](ecs::Status st) {
-    if (registered && !st) registered = std::move(st);
-  };
+  auto check = [&registered](ecs::Status st) { ecs::keep_first_failure(registered, std::move(st)); };
   // The step hooks frame every fixed step: step_begin runs first, step_end last (after traffic).
   check(sched.add("step_begin", ecs::Phase::simulation, [impl](ecs::World&, const ecs::FrameTime& t) {
     if (impl->hooks.before) impl->hooks.before(t.step);

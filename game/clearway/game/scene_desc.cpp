@@ -54,7 +54,8 @@ std::string assets_dir() {
       if (holds_assets(p)) return p.string();
   }
   if (const char* env = std::getenv("CLEARWAY_ASSETS"); env && *env) return env;
-  if (holds_assets(CW_INSTALL_ASSETS)) return CW_INSTALL_ASSETS;
+  // An empty install prefix (a build without one) must not mean the working folder.
+  if (*CW_INSTALL_ASSETS != '\0' && holds_assets(CW_INSTALL_ASSETS)) return CW_INSTALL_ASSETS;
   return CW_SOURCE_ASSETS;
 }
 
