@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <unistd.h>
 
 #include "clearway/input/recording.hpp"
 #include "clearway/platform/process.hpp"
@@ -22,7 +24,11 @@ struct Outcome {
 };
 
 Outcome clearway(std::vector<std::string> args) {
-  const fs::path log = fs::temp_directory_path() / "cw_cli_refusals.err";
+  // One error file per test and process: ctest runs this binary's tests side by side, and a shared file
+  // let one test read the other's (or an emptied) stderr.
+  const fs::path log = fs::temp_directory_path() /
+                       ("cw_cli_refusals_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                        "_" + std::to_string(::getpid()) + ".err");
   args.insert(args.begin(), CW_CLEARWAY_EXE);
   const auto r = run_process(args, {}, log.string());
   std::ifstream in(log);
