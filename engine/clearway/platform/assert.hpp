@@ -1,7 +1,8 @@
 // Contract checks, the first of Clearway's two tiers of errors (STYLE.md §6).
 //
 // CW_ASSERT(cond, msg) checks a programmer contract. It is compiled in when CW_ASSERTS_ENABLED is defined
-// (Debug and sanitizer builds) and compiles to nothing otherwise. A failing assert calls the installed
+// (Debug and sanitizer builds) and compiles to nothing otherwise. CW_VERIFY(expr, msg) is the same check
+// on a call that must run in every build (it has effects), such as a removal that cannot fail. A failing assert calls the installed
 // handler; the default one prints "file:line: assertion 'cond' failed: msg" to stderr and aborts. Tests
 // install a throwing handler to observe that a contract fires without a death test.
 //
@@ -44,3 +45,10 @@ inline constexpr bool kAssertsEnabled = false;
   do {                       \
   } while (0)
 #endif
+
+// `expr` runs in every build; its result is checked like CW_ASSERT's condition.
+#define CW_VERIFY(expr, msg)                               \
+  do {                                                     \
+    [[maybe_unused]] const bool cw_verified_ = static_cast<bool>(expr); \
+    CW_ASSERT(cw_verified_, msg);                          \
+  } while (0)

@@ -1,8 +1,9 @@
 // A driving scene on an OpenDRIVE road network: the shipped scenes (assets/scenes/*.json: highway, hills,
-// town) or any .xodr file with default settings. Road, shoulder, junction, guardrail and terrain tiles
-// become static entities in the scene hierarchy; traffic cars follow the lane graph at constant speed;
-// the ego car drives its lane on autopilot with the driver's camera; the visibility system culls and the
-// renderer shades what is visible.
+// town) or any .xodr file with default settings. RoadScene owns the World, the renderer and the culler;
+// the rest is entities and systems: static tiles and props (scene_build.hpp) in the scene hierarchy, AI
+// cars driven by traffic, the ego car's drive (ego.hpp) on autopilot or at the player's wheel, hand-over
+// of hit cars (handover.hpp), laps (laps.hpp), the camera rig (camera_rig.hpp), visibility and the
+// renderer shading what is visible.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +18,7 @@
 #include "clearway/ecs/entity.hpp"
 #include "clearway/game/camera_rig.hpp"
 #include "clearway/game/culling_overlay.hpp"
+#include "clearway/game/ego.hpp"
 #include "clearway/game/scene_desc.hpp"
 #include "clearway/render/shading.hpp"
 #include "clearway/visibility/algorithm.hpp"
@@ -44,13 +46,6 @@ struct FrameMetrics;
 namespace cw::game {
 
 class LapTimer;
-
-
-// The player's controls for a step (from input::DriverInput): steer −1 left .. +1 right, pedals 0..1.
-struct PlayerControls {
-  double steer = 0, throttle = 0, brake = 0, handbrake = 0;
-  bool gear_up = false, gear_down = false, reset = false;
-};
 
 struct RoadSceneOptions {
   visibility::Algorithm algorithm = visibility::Algorithm::chcpp;
@@ -143,7 +138,7 @@ class RoadScene {
   ecs::Entity player_car() const;
   // What a driver at the wheel reads off the road (player mode), for scripted drivers and tests.
   struct DriverView {
-    glm::dvec3 position{0.0};  // the car's origin (world, m)
+    glm::dvec3 position{0.0};                                // the car's origin (world, m)
     glm::dvec3 forward{0.0, 0.0, 1.0}, left{1.0, 0.0, 0.0};  // its heading and left, unit
     double speed = 0.0;  // m/s along its heading (negative when reversing)
     double rpm = 0.0;

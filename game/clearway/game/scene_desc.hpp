@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <algorithm>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cw::game {
@@ -28,7 +30,11 @@ struct SceneDesc {
   double spawn_speed_kmh = 80.0;
   double time_of_day_h = 12.0;
   double fog_m = 1200.0;
-  std::vector<std::string> systems;
+  std::vector<std::string> systems;  // the systems the scene needs (traffic, spatial, visibility, render)
+  // Whether the scene needs `system`: a scene without a list needs them all.
+  bool wants(std::string_view system) const {
+    return systems.empty() || std::find(systems.begin(), systems.end(), system) != systems.end();
+  }
   // Rows of props beside every road outside junctions: a building, tree or noise_barrier every
   // `spacing_m` along s, `setback_m` beyond the outermost lane edge on both sides. Props that would
   // stand within 3 m of any road's lanes are left out.

@@ -885,4 +885,32 @@ std::size_t TrafficSim::cars_on_lane(int node) const {
   return k;
 }
 
+bool TrafficSim::nearest_ahead(const road::LanePosition& at, double half_length, double& gap,
+                               double& speed) const {
+  const Impl& s = *impl_;
+  if (at.road < 0 || static_cast<std::size_t>(at.road) >= s.net->roads.size()) return false;
+  bool found = false;
+  for (const int n : s.graph->lanes_of_road(at.road)) {
+    if (s.lanes[static_cast<std::size_t>(n)].lane != at.lane) continue;
+    // A list can hold a car that has left the lane, or a car twice, until the next step tidies it
+    // (fix_lists): each entry is checked against the car's own lane, and a repeat cannot lower the gap.
+    for (const std::uint32_t c : s.lists[static_cast<std::size_t>(n)]) {
+      if (!s.is_live(c) || (s.flags[c] & kEgo) || s.lane[c] < 0) continue;
+      const LaneInfo& on = s.lanes[static_cast<std::size_t>(s.lane[c])];
+      const bool leaving = s.lc_t[c] >= 0.0 && s.from[c] >= 0 &&
+                           s.lanes[static_cast<std::size_t>(s.from[c])].lane == at.lane;
+      if (on.road != at.road || (on.lane != at.lane && !leaving)) continue;
+      const double cs = s.s_of(s.lane[c], s.u[c]);
+      const double ahead = at.lane < 0 ? cs - at.s : at.s - cs;
+      const double g = ahead - s.len[c] - half_length;
+      if (ahead > half_length && g < gap) {
+        gap = g;
+        speed = s.v[c];
+        found = true;
+      }
+    }
+  }
+  return found;
+}
+
 }  // namespace cw::traffic

@@ -155,6 +155,16 @@ class TrafficSim {
   std::uint64_t state_hash() const;
   // Number of live cars whose lane list entry is in this lane node (including lane-changing ones).
   std::size_t cars_on_lane(int node) const;
+
+  // ---- queries for an outside driver (the autopilot, a scripted driver) ---------------------------
+  // The nearest car (AI or released, not the ego) ahead of a point on a road, found through the lane
+  // lists of `at.road`'s lanes with id `at.lane` (every section), so the cost is the cars in that lane,
+  // not all cars. A car counts when it is on that road and in that lane, or leaving it in a lane change.
+  // "Ahead" is along the direction of travel (right lanes, id < 0, run with s) by more than `half_length`
+  // (the asker's centre to its front bumper, m), the rule traffic applies to the ego, so two overlapping
+  // cars never both wait for each other. Sets `gap` (m, bumper to bumper: the car's rear to the asker's
+  // front) and `speed` (m/s) when that gap is below `gap`; returns whether it did.
+  bool nearest_ahead(const road::LanePosition& at, double half_length, double& gap, double& speed) const;
   std::uint64_t lane_changes() const;  // lane changes started since creation
 
   const road::RoadNetwork& network() const;
