@@ -345,6 +345,7 @@ int main(int argc, char** argv) {
         cw::visibility::to_string(opt.algorithm));
   }
   for (const std::string& path : written) std::printf("clearway: wrote %s\n", path.c_str());
-  if (opt.print_schedule) std::fputs(world.schedule().describe().c_str(), stdout);
+  if (opt.print_schedule)
+    std::fputs((road_scene ? road_scene->describe_schedule() : world.schedule().describe()).c_str(), stdout);
   return 0;
 }

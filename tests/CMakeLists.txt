@@ -245,7 +245,13 @@ target_compile_definitions(cw_test_player PRIVATE CW_TEST_OUT_DIR="${CMAKE_CURRE
 # Record and replay: a recorded drive with traffic replays bit-exactly; changed inputs and other versions
 # are caught.
 cw_test(cw_test_replay gfx game/replay_test.cpp)
+target_compile_definitions(cw_test_replay PRIVATE CW_GAME_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/game/data")
 target_link_libraries(cw_test_replay PRIVATE cw_game PkgConfig::EPOXY)
+
+# The pipeline table and the schedules built from it, in every scene mode.
+cw_test(cw_test_pipeline gfx game/pipeline_test.cpp)
+target_link_libraries(cw_test_pipeline PRIVATE cw_game PkgConfig::EPOXY)
+target_compile_definitions(cw_test_pipeline PRIVATE CW_README="${PROJECT_SOURCE_DIR}/README.md")
 
 # The play loop headless with scripted HUD actions: the traffic slider, the menu's restart, settings.
 cw_test(cw_test_play gfx game/play_test.cpp)

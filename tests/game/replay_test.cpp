@@ -84,10 +84,12 @@ class Replay : public test::GlTest {
     std::string divergence;
     std::uint32_t checked = 0, matched = 0;
   };
-  Outcome replay(const input::Recording& rec) {
+  // `order`, when given, replaces the order the recording names.
+  Outcome replay(const input::Recording& rec, const game::PipelineOrder* order = nullptr) {
     game::DriveSetup setup;
     std::string error;
     EXPECT_TRUE(game::drive_setup_from(rec.header, "recording", setup, error)) << error;
+    if (order) setup.pipeline = *order;
     auto scene = make(setup);
     Outcome o;
     if (!scene) return o;
@@ -235,4 +237,41 @@ TEST_F(Replay, the_state_hash_sees_velocities_wheel_spin_gear_engine_and_ai_spee
   EXPECT_NE(s->state_hash(), released) << "an AI car's speed";
   ASSERT_TRUE(sim->set_external(ids[0], st.position, st.speed));
   EXPECT_EQ(s->state_hash(), released);
+}
+
+// A recording made before traffic ran ahead of physics in the fixed step: the scripted driver on the
+// highway for 66 s, with a reset request and two cars handed to physics, recorded by build 83cff2d91e28
+// (tests/game/data/scripted_highway_traffic_last.cwrec). Its header names no pipeline, so it replays in
+// the order it was made in, and every one of its 65 state hashes matches. Replayed in today's order it
+// diverges, which shows the check can fail.
+TEST_F(Replay, a_recording_from_before_traffic_moved_ahead_replays_with_every_hash_matching) {
+  const input::RecordingRead read = input::read_recording(CW_GAME_TEST_DATA "/scripted_highway_traffic_last.cwrec");
+  ASSERT_TRUE(read.ok()) << read.error;
+  const input::Recording& rec = read.recording;
+  EXPECT_EQ(rec.header.settings.count("pipeline"), 0u);
+  game::DriveSetup setup;
+  std::string error;
+  ASSERT_TRUE(game::drive_setup_from(rec.header, "recording", setup, error)) << error;
+  EXPECT_EQ(setup.pipeline, game::PipelineOrder::traffic_last);
+  ASSERT_EQ(rec.hashes.size(), 65u);
+  const Outcome o = replay(rec);
+  EXPECT_TRUE(o.finished);
+  EXPECT_EQ(o.divergence, "");
+  EXPECT_EQ(o.matched, rec.hashes.size());
+  const game::PipelineOrder design = game::PipelineOrder::design;
+  const Outcome moved = replay(rec, &design);
+  EXPECT_NE(moved.divergence, "") << "traffic ahead of physics gave the same drive: the order test proves nothing";
+}
+
+TEST(ReplaySetup, a_new_recording_names_its_pipeline_and_a_bad_name_is_refused) {
+  game::DriveSetup setup;
+  input::RecordingHeader h = setup.header();
+  EXPECT_EQ(h.settings.at("pipeline"), "design");
+  game::DriveSetup back;
+  std::string error;
+  ASSERT_TRUE(game::drive_setup_from(h, "a.cwrec", back, error)) << error;
+  EXPECT_EQ(back.pipeline, game::PipelineOrder::design);
+  h.settings["pipeline"] = "physics-first";
+  EXPECT_FALSE(game::drive_setup_from(h, "a.cwrec", back, error));
+  EXPECT_EQ(error, "a.cwrec: header field \"settings/pipeline\": expected design or traffic-last, got \"physics-first\"");
 }

@@ -230,6 +230,38 @@ TEST_F(RenderTest, instances_of_one_mesh_and_material_are_one_draw_call) {
   EXPECT_EQ(s.drawn_triangles, 120u);
 }
 
+// Drawing from a visibility system's list: only the listed entities are drawn, whatever their
+// Visibility says, and the listed ones give the same image as the walk over every renderable when the
+// list holds exactly the visible ones.
+TEST_F(RenderTest, a_visible_list_draws_exactly_its_entities_and_matches_the_full_walk) {
+  gfx::Device device;
+  render::Renderer renderer(device);
+  std::string error;
+  ASSERT_TRUE(renderer.init(error)) << error;
+  g_renderer = &renderer;
+  ecs::World w;
+  const gfx::MeshId box = upload(device, assets::make_box({0.5f, 0.5f, 0.5f}));
+  std::vector<ecs::Entity> all, shown;
+  for (int i = 0; i < 10; ++i) {
+    const ecs::Entity e = add_object(w, box, 0, glm::dvec3(i * 2.0 - 9.0, 0.0, -15.0));
+    w.add<scene::Visibility>(e, scene::Visibility{i % 3 != 0});
+    all.push_back(e);
+    if (i % 3 != 0) shown.push_back(e);
+  }
+  add_camera(w, glm::dvec3(0.0), glm::quat(1, 0, 0, 0));
+  render::CameraView view;
+  ASSERT_TRUE(renderer.camera_view(w, gl_->width(), gl_->height(), view));
+  gl_->bind_target();
+  EXPECT_EQ(renderer.render(w, view).drawn_objects, shown.size());
+  const std::vector<std::uint8_t> walked = gl_->read_rgba();
+  EXPECT_EQ(renderer.render(w, view, std::span<const ecs::Entity>(shown), true).drawn_objects, shown.size());
+  EXPECT_EQ(gl_->read_rgba(), walked);
+  // The list rules: a hidden entity in it is drawn, and the image changes.
+  EXPECT_EQ(renderer.render(w, view, std::span<const ecs::Entity>(all), true).drawn_objects, all.size());
+  EXPECT_NE(gl_->read_rgba(), walked);
+  EXPECT_EQ(renderer.render(w, view, std::span<const ecs::Entity>(), true).drawn_objects, 0u);
+}
+
 class IdPassTest : public test::GlTest {
  protected:
   IdPassTest() : GlTest(64, 64) {}

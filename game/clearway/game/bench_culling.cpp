@@ -523,6 +523,14 @@ void write_plots(const BenchCullingOptions& o, const SceneDesc& desc, std::span<
 
 }  // namespace
 
+RoadSceneOptions bench_drive_options(double speed_kmh, long long seed) {
+  RoadSceneOptions ro;
+  ro.ego_speed_kmh = speed_kmh;
+  ro.autopilot_ghost = true;  // the drive holds the run's speed exactly (it passes through slower cars)
+  ro.traffic_seed = seed;
+  return ro;
+}
+
 int run_bench_culling(const BenchCullingOptions& options) {
   BenchCullingOptions o = options;  // --replay takes the recording's scene, speed and length
   std::string error;
@@ -603,14 +611,7 @@ int run_bench_culling(const BenchCullingOptions& options) {
   std::vector<Run> done;
   for (std::size_t ri = 0; ri < plan.size() && !g_interrupted.load(); ++ri) {
     Run run = plan[ri];
-    RoadSceneOptions ro;
-    if (recording.steps.empty()) {
-      ro.ego_speed_kmh = run.speed_kmh;
-      ro.autopilot_ghost = true;  // the drive holds the run's speed exactly (it passes through slower cars)
-      ro.traffic_seed = o.seed;
-    } else {
-      ro = setup.scene_options();
-    }
+    RoadSceneOptions ro = recording.steps.empty() ? bench_drive_options(run.speed_kmh, o.seed) : setup.scene_options();
     ro.algorithm = run.algorithm;
     std::unique_ptr<RoadScene> scene = RoadScene::create(*gl, desc, ro, error);
     if (!scene) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "clearway/game/road_scene.hpp"
 #include "clearway/render/shading.hpp"
 #include "clearway/visibility/algorithm.hpp"
 
@@ -41,5 +42,9 @@ struct BenchCullingOptions {
 
 // Runs the plan. Returns the process exit status.
 int run_bench_culling(const BenchCullingOptions& options);
+
+// The scene options of one benchmark drive: the autopilot at exactly `speed_kmh` through traffic seeded
+// with `seed`, passing through slower cars (the thesis's camera paths need a drive of known length).
+RoadSceneOptions bench_drive_options(double speed_kmh, long long seed);
 
 }  // namespace cw::game

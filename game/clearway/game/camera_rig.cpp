@@ -41,12 +41,11 @@ const char* to_string(CameraMode m) {
 namespace {
 
 void place(const CameraRig& rig, const scene::Transform& car, const render::Renderer& renderer,
-           scene::Transform& c, render::Renderable* car_look) {
+           scene::Transform& c) {
   // A camera looks along its −z; the car's front is +z: turn by π about the car's up axis.
   const glm::quat view_rot = car.rotation * glm::angleAxis(std::numbers::pi_v<float>, glm::vec3(0, 1, 0));
   const glm::dvec3 up = glm::dvec3(car.rotation * glm::vec3(0, 1, 0));
   const glm::dvec3 fwd = glm::dvec3(car.rotation * glm::vec3(0, 0, 1));
-  std::uint32_t model = rig.model_cockpit;
   // The car's extent from its model (m from its origin): front and rear bumper, roof.
   double front_m = 2.3, rear_m = 2.3, roof_m = 1.45;
   if (const render::RenderModel* m = renderer.model(rig.model_full); m && !m->bounds.empty()) {
@@ -68,7 +67,6 @@ void place(const CameraRig& rig, const scene::Transform& car, const render::Rend
     case CameraMode::bumper:
       c.position = car.position + up * 0.6 + fwd * (front_m + 0.15);  // just ahead of the front bumper
       c.rotation = view_rot;
-      model = rig.model_full;
       break;
     case CameraMode::chase: {
       // 4.7 m behind the rear bumper and 1.15 m above the roof (7 m and 2.6 m for the sedan), looking
@@ -78,33 +76,40 @@ void place(const CameraRig& rig, const scene::Transform& car, const render::Rend
       const double yaw = std::atan2(-flat.x, -flat.z);
       c.rotation =
           glm::angleAxis(static_cast<float>(yaw), glm::vec3(0, 1, 0)) * glm::angleAxis(-0.2f, glm::vec3(1, 0, 0));
-      model = rig.model_full;
       break;
     }
     case CameraMode::free:
       c.position = rig.free_position;
       c.rotation = glm::angleAxis(static_cast<float>(rig.free_yaw), glm::vec3(0, 1, 0)) *
                    glm::angleAxis(static_cast<float>(rig.free_pitch), glm::vec3(1, 0, 0));
-      model = rig.model_full;
       break;
   }
-  if (car_look) car_look->model = model;
 }
 
 }  // namespace
 
-void update_camera_rigs(ecs::World& world, const render::Renderer& renderer) {
-  world.view<CameraRig, scene::Transform>().each([&](const CameraRig& rig, scene::Transform& camera) {
-    const scene::Transform* car = world.try_get<scene::Transform>(rig.car);
-    if (!car) return;
-    place(rig, *car, renderer, camera, world.try_get<render::Renderable>(rig.car));
+std::uint32_t rig_model(const CameraRig& rig) {
+  // From the driver's seat (and in the culling view, which culls from there) only the cockpit is drawn.
+  return rig.mode == CameraMode::driver || rig.mode == CameraMode::culling ? rig.model_cockpit : rig.model_full;
+}
+
+void select_rig_models(ecs::World& world) {
+  world.view<CameraRig>().each([&](const CameraRig& rig) {
+    if (render::Renderable* look = world.try_get<render::Renderable>(rig.car)) look->model = rig_model(rig);
   });
 }
 
-ecs::Status add_camera_rig_system(ecs::World& world, const render::Renderer& renderer) {
-  return world.schedule().add<CameraRig, scene::Transform>(
-      "camera_rig", ecs::Phase::late_update,
-      [&renderer](ecs::World& w, const ecs::FrameTime&) { update_camera_rigs(w, renderer); });
+void place_camera_rigs(ecs::World& world, const render::Renderer& renderer) {
+  world.view<CameraRig, scene::Transform>().each([&](const CameraRig& rig, scene::Transform& camera) {
+    const scene::Transform* car = world.try_get<scene::Transform>(rig.car);
+    if (!car) return;
+    place(rig, *car, renderer, camera);
+  });
+}
+
+void update_camera_rigs(ecs::World& world, const render::Renderer& renderer) {
+  select_rig_models(world);
+  place_camera_rigs(world, renderer);
 }
 
 }  // namespace cw::game

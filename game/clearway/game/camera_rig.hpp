@@ -1,7 +1,7 @@
 // The camera rig: a CameraRig component on a camera entity makes it follow a car, from the driver's
 // seat, the front bumper, behind (chase), or not at all (free), and shows the car's model for the view
-// (from the driver's seat only the cockpit is drawn). The camera_rig system places every rig's camera
-// once per frame, after the simulation has moved the cars.
+// (from the driver's seat only the cockpit is drawn). The camera_view system picks that model before the
+// frame's steps; the camera_rig system places every rig's camera after the spatial update.
 #pragma once
 
 #include <cstdint>
@@ -43,10 +43,16 @@ struct CameraRig {
   double free_yaw = 0.0, free_pitch = 0.0;
 };
 
-// Places each rig's camera (its scene::Transform) and sets its car's model for the view.
+// The car's model for the rig's view: the cockpit from the driver's seat (and in the culling view), else
+// the whole car.
+std::uint32_t rig_model(const CameraRig& rig);
+// Sets each rig's car's render::Renderable model for its view (the camera_view system, once per frame
+// before the steps, so the car's world box is computed for the model it is drawn with).
+void select_rig_models(ecs::World& world);
+// Places each rig's camera (its scene::Transform) for its mode (the camera_rig system, once per frame
+// after the spatial update).
+void place_camera_rigs(ecs::World& world, const render::Renderer& renderer);
+// Both, as a scene does once when it is built.
 void update_camera_rigs(ecs::World& world, const render::Renderer& renderer);
-
-// Registers camera_rig in the late_update phase.
-ecs::Status add_camera_rig_system(ecs::World& world, const render::Renderer& renderer);
 
 }  // namespace cw::game

@@ -37,6 +37,7 @@ input::RecordingHeader DriveSetup::header() const {
   h.step_hz = static_cast<int>(kStepHz);
   h.settings["algorithm"] = algorithm;
   h.settings["seed"] = seed < 0 ? "scene" : std::to_string(seed);
+  h.settings["pipeline"] = to_string(pipeline);
   if (cars_per_km_per_lane >= 0.0) {
     char b[32];
     std::snprintf(b, sizeof b, "%.17g", cars_per_km_per_lane);  // round-trips the double exactly
@@ -50,6 +51,7 @@ RoadSceneOptions DriveSetup::scene_options() const {
   o.player_vehicle = vehicle;
   o.traffic_seed = seed;
   o.cars_per_km_per_lane = cars_per_km_per_lane;
+  o.pipeline = pipeline;
   return o;
 }
 
@@ -70,6 +72,11 @@ bool drive_setup_from(const input::RecordingHeader& h, const std::string& file, 
   d.seed = static_cast<long long>(h.seed);
   if (const auto it = h.settings.find("seed"); it != h.settings.end() && it->second == "scene") d.seed = -1;
   if (const auto it = h.settings.find("algorithm"); it != h.settings.end()) d.algorithm = it->second;
+  d.pipeline = PipelineOrder::traffic_last;  // recorded before the setting existed
+  if (const auto it = h.settings.find("pipeline"); it != h.settings.end() && !parse_pipeline_order(it->second, d.pipeline)) {
+    error = file + ": header field \"settings/pipeline\": expected design or traffic-last, got \"" + it->second + "\"";
+    return false;
+  }
   if (const auto it = h.settings.find("cars_per_km_per_lane"); it != h.settings.end()) {
     char* end = nullptr;
     const double v = std::strtod(it->second.c_str(), &end);

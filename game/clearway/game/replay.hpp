@@ -35,6 +35,9 @@ struct DriveSetup {
   long long seed = -1;
   double cars_per_km_per_lane = -1.0;
   std::string algorithm = "chc++";  // informative: culling does not change the drive
+  // The order the drive's systems ran in: settings "pipeline"; a recording without it was made before
+  // traffic ran ahead of physics, and replays in that order (pipeline.hpp).
+  PipelineOrder pipeline = PipelineOrder::design;
 
   input::RecordingHeader header() const;
   // The scene options for this drive (the algorithm is the caller's).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "clearway/content/vehicle_shapes.hpp"
@@ -12,6 +13,7 @@
 #include "clearway/game/handover.hpp"
 #include "clearway/game/lap_timer.hpp"
 #include "clearway/game/laps.hpp"
+#include "clearway/game/pipeline.hpp"
 #include "clearway/game/scene_build.hpp"
 #include "clearway/gfx/device.hpp"
 #include "clearway/gfx/gl_context.hpp"
@@ -78,6 +80,7 @@ struct RoadScene::Impl {
   CullingOverlay overlay;
   bool wireframe = false;
   double fog_m = 0.0;
+  PipelineOrder order = PipelineOrder::design;
 
   EgoDrive& drive() { return world.get<EgoDrive>(ego_car); }
   const EgoDrive& drive() const { return world.get<EgoDrive>(ego_car); }
@@ -112,7 +115,20 @@ struct RoadScene::Impl {
                    std::string& error);
   bool add_ego(const SceneDesc& desc, const RoadSceneOptions& options, const render::UploadOptions& up,
                const road::LanePosition& start, std::string& error);
+  DriveMode mode() const { return player ? DriveMode::player : DriveMode::autopilot; }
+  ecs::Status add_system(const PipelineEntry& p);
   ecs::Status add_systems();
+
+  // The stats system: the frame's counts, once everything is drawn.
+  void count_frame() {
+    visibility::FrameMetrics m;
+    visibility::add_cull_stats(cull_stats, m);
+    m.rendered_triangles = renderer.last_stats().drawn_triangles;
+    world.view<traffic::TrafficCar, scene::Visibility>().each(
+        [&](const traffic::TrafficCar&, const scene::Visibility& v) { m.rendered_cars += v.visible ? 1 : 0; });
+    frame_counts = m;
+  }
+  visibility::FrameMetrics frame_counts;  // the latest frame's, by the stats system
 };
 
 std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc& desc,
@@ -123,6 +139,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
   s.gl = &gl;
   s.scene_name = desc.name;
   if (!s.build(desc, options, error)) return nullptr;
+  s.order = options.pipeline;
   if (const ecs::Status registered = s.add_systems(); !registered) {
     error = "scene '" + desc.name + "': " + registered.message();
     return nullptr;
@@ -292,59 +309,78 @@ bool RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& opt
   return true;
 }
 
-ecs::Status RoadScene::Impl::add_systems() {
+ecs::Status RoadScene::Impl::add_system(const PipelineEntry& p) {
   ecs::Schedule& sched = world.schedule();
-  // The first system that cannot be registered fails the scene, naming it.
-  ecs::Status registered;
-  auto check = [&registered](ecs::Status st) { ecs::keep_first_failure(registered, std::move(st)); };
   const EgoRoad* r = &road;
-  // The step hooks frame every fixed step: step_begin runs first, step_end last (after traffic).
-  check(sched.add("step_begin", ecs::Phase::simulation, [this](ecs::World&, const ecs::FrameTime& t) {
-    if (hooks.before) hooks.before(t.step);
-  }));
-  if (player) {
-    Handover* h = handover.get();
-    check(sched.add<EgoDrive, physics::CarControls>(
-        "player_controls", ecs::Phase::simulation,
-        [](ecs::World& w, const ecs::FrameTime&) { player_controls(w); }));
-    check(physics::add_physics_system(world, physics_scene));
-    check(sched.add<EgoDrive, physics::RigidCar>(
-        "ego_follow", ecs::Phase::simulation,
-        [r](ecs::World& w, const ecs::FrameTime& t) { ego_follow(w, *r, t); }));
-    check(sched.add<EgoDrive>("ego_to_traffic", ecs::Phase::simulation,
-                              [r](ecs::World& w, const ecs::FrameTime&) { ego_to_traffic(w, *r); }));
-    check(sched.add<EgoDrive, physics::RigidCar>(
-        "player_contacts", ecs::Phase::simulation,
-        [h](ecs::World& w, const ecs::FrameTime&) { h->player_contacts(w); }));
-    check(sched.add<EgoDrive, physics::RigidCar>(
-        "ego_reset", ecs::Phase::simulation,
-        [r](ecs::World& w, const ecs::FrameTime&) { ego_reset(w, *r); }));
-    check(sched.add<EgoDrive, LapRun>("laps", ecs::Phase::simulation,
-                                      [r](ecs::World& w, const ecs::FrameTime& t) { time_laps(w, *r, t); }));
-    check(sched.add<Released>("handover", ecs::Phase::simulation,
-                              [h](ecs::World& w, const ecs::FrameTime& t) { h->settle(w, t); }));
-  } else {
-    check(sched.add<EgoDrive>("ego_autopilot", ecs::Phase::simulation,
-                              [r](ecs::World& w, const ecs::FrameTime& t) { ego_autopilot(w, *r, t); }));
-    check(sched.add<EgoDrive, LapRun>("laps", ecs::Phase::simulation,
-                                      [r](ecs::World& w, const ecs::FrameTime& t) { time_laps(w, *r, t); }));
-    check(sched.add<EgoDrive>("ego_to_traffic", ecs::Phase::simulation,
-                              [r](ecs::World& w, const ecs::FrameTime&) { ego_to_traffic(w, *r); }));
+  Handover* h = handover.get();
+  using ecs::FrameTime;
+  using ecs::World;
+  switch (p.id) {
+    case SystemId::camera_view:
+      return sched.add<CameraRig>(p.name, p.phase, [](World& w, const FrameTime&) { select_rig_models(w); });
+    case SystemId::step_begin:
+      return sched.add(p.name, p.phase, [this](World&, const FrameTime& t) {
+        if (hooks.before) hooks.before(t.step);
+      });
+    case SystemId::player_controls:
+      return sched.add<EgoDrive, physics::CarControls>(p.name, p.phase,
+                                                       [](World& w, const FrameTime&) { player_controls(w); });
+    case SystemId::traffic:
+      return traffic::add_traffic_system(world, *traffic);
+    case SystemId::ego_autopilot:
+      return sched.add<EgoDrive>(p.name, p.phase, [r](World& w, const FrameTime& t) { ego_autopilot(w, *r, t); });
+    case SystemId::physics:
+      return physics::add_physics_system(world, physics_scene);
+    case SystemId::ego_follow:
+      return sched.add<EgoDrive, physics::RigidCar>(p.name, p.phase,
+                                                    [r](World& w, const FrameTime& t) { ego_follow(w, *r, t); });
+    case SystemId::ego_to_traffic:
+      return sched.add<EgoDrive>(p.name, p.phase, [r](World& w, const FrameTime&) { ego_to_traffic(w, *r); });
+    case SystemId::player_contacts:
+      return sched.add<EgoDrive, physics::RigidCar>(p.name, p.phase,
+                                                    [h](World& w, const FrameTime&) { h->player_contacts(w); });
+    case SystemId::ego_reset:
+      return sched.add<EgoDrive, physics::RigidCar>(p.name, p.phase,
+                                                    [r](World& w, const FrameTime&) { ego_reset(w, *r); });
+    case SystemId::laps:
+      return sched.add<EgoDrive, LapRun>(p.name, p.phase, [r](World& w, const FrameTime& t) { time_laps(w, *r, t); });
+    case SystemId::handover:
+      return sched.add<Released>(p.name, p.phase, [h](World& w, const FrameTime& t) { h->settle(w, t); });
+    case SystemId::step_end:
+      return sched.add(p.name, p.phase, [this](World&, const FrameTime& t) {
+        if (hooks.after) hooks.after(t.step);
+      });
+    case SystemId::world_bounds:
+      return visibility::add_world_bounds_system(world, renderer);
+    case SystemId::spatial_update:
+      return spatial::add_spatial_update_system(world, spatial_update);
+    case SystemId::camera_rig:
+      return sched.add<CameraRig, scene::Transform>(
+          p.name, p.phase, [this](World& w, const FrameTime&) { place_camera_rigs(w, renderer); });
+    case SystemId::ego_motion:
+      return sched.add<render::ActiveCamera>(p.name, p.phase, [this](World&, const FrameTime&) { track_ego_motion(); });
+    case SystemId::visibility: {
+      gfx::GlContext* context = gl;
+      return visibility::add_visibility_system(world, culler, renderer, hierarchy, gl->width(), gl->height(),
+                                               [context] { context->bind_target(); }, cull_stats);
+    }
+    case SystemId::render:
+      return render::add_render_system(world, renderer, gl->width(), gl->height(), /*clear=*/false,
+                                       &culler.visible_list());
+    case SystemId::overlays:
+      return sched.add(p.name, p.phase, [this](World&, const FrameTime&) { draw_overlays(); });
+    case SystemId::stats:
+      return sched.add(p.name, p.phase, [this](World&, const FrameTime&) { count_frame(); });
   }
-  if (traffic) check(traffic::add_traffic_system(world, *traffic));
-  check(sched.add("step_end", ecs::Phase::simulation, [this](ecs::World&, const ecs::FrameTime& t) {
-    if (hooks.after) hooks.after(t.step);
-  }));
-  check(add_camera_rig_system(world, renderer));
-  check(sched.add<render::ActiveCamera>("ego_motion", ecs::Phase::late_update,
-                                        [this](ecs::World&, const ecs::FrameTime&) { track_ego_motion(); }));
-  gfx::GlContext* context = gl;
-  check(visibility::add_visibility_systems(
-      world, culler, renderer, hierarchy, spatial_update, gl->width(), gl->height(),
-      [context] { context->bind_target(); }, cull_stats));
-  check(render::add_render_system(world, renderer, gl->width(), gl->height(), /*clear=*/false));
-  check(sched.add("overlays", ecs::Phase::render,
-                  [this](ecs::World&, const ecs::FrameTime&) { draw_overlays(); }));
+  return ecs::Status(ecs::Errc::unknown_system, std::string("no such system in the pipeline: ") + p.name);
+}
+
+ecs::Status RoadScene::Impl::add_systems() {
+  // Every system from the pipeline table, in its order; the first that cannot be registered fails the
+  // scene, naming it.
+  ecs::Status registered;
+  for (const PipelineEntry* p : pipeline_for(mode(), order, traffic != nullptr))
+    ecs::keep_first_failure(registered, add_system(*p));
   return registered;
 }
 
@@ -546,12 +582,28 @@ double RoadScene::ego_speed_kmh() const {
 }
 
 visibility::FrameMetrics RoadScene::metrics() const {
-  visibility::FrameMetrics m;
-  visibility::add_cull_stats(impl_->cull_stats, m);
-  m.rendered_triangles = impl_->renderer.last_stats().drawn_triangles;
-  impl_->world.view<traffic::TrafficCar, scene::Visibility>().each(
-      [&](const traffic::TrafficCar&, const scene::Visibility& v) { m.rendered_cars += v.visible ? 1 : 0; });
-  return m;
+  return impl_->frame_counts;
+}
+
+std::string RoadScene::describe_schedule() const {
+  // The pipeline table's stage beside the schedule's own line (phase, name, state, timings).
+  const std::string timings = impl_->world.schedule().describe();
+  std::string out = "stage      phase        system                   last     timings over the last 120 runs\n";
+  std::size_t at = 0;
+  for (const PipelineEntry* p : pipeline_for(impl_->mode(), impl_->order, impl_->traffic != nullptr)) {
+    const std::size_t end = timings.find('\n', at);
+    if (end == std::string::npos) break;
+    char stage[16];
+    std::snprintf(stage, sizeof stage, "%-11s", to_string(p->stage));
+    out += stage;
+    out.append(timings, at, end - at + 1);
+    at = end + 1;
+  }
+  return out;
+}
+
+PipelineOrder RoadScene::pipeline_order() const {
+  return impl_->order;
 }
 
 const visibility::GroundTruth* RoadScene::ground_truth() const {

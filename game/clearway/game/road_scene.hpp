@@ -19,6 +19,7 @@
 #include "clearway/game/camera_rig.hpp"
 #include "clearway/game/culling_overlay.hpp"
 #include "clearway/game/ego.hpp"
+#include "clearway/game/pipeline.hpp"
 #include "clearway/game/scene_desc.hpp"
 #include "clearway/render/shading.hpp"
 #include "clearway/visibility/algorithm.hpp"
@@ -59,6 +60,9 @@ struct RoadSceneOptions {
   // for benchmarks and tests that need a drive of known speed and length (the thesis's camera paths).
   bool autopilot_ghost = false;
   double cars_per_km_per_lane = -1.0;  // traffic density; < 0: the scene's
+  // Where traffic runs in the fixed step (pipeline.hpp): the design order, except for replays of
+  // recordings made before it.
+  PipelineOrder pipeline = PipelineOrder::design;
 };
 
 // Called around every fixed simulation step with its 0-based index: `before` first of all (a replay sets
@@ -92,8 +96,13 @@ class RoadScene {
   void reset_coherence();
   // Tells the budget controller how long the previous frame took (ms).
   void report_frame_ms(double ms);
-  // The latest frame's counts and culler timings (frame_ms and gpu_ms are the caller's to fill).
+  // The latest frame's counts and culler timings, from the stats system (frame_ms and gpu_ms are the
+  // caller's to fill).
   visibility::FrameMetrics metrics() const;
+  // The scene's systems in order, after a header, one line each: stage (pipeline.hpp), phase, name, what
+  // happened on the latest frame (ran, skipped), and mean and max time over the last 120 runs.
+  std::string describe_schedule() const;
+  PipelineOrder pipeline_order() const;
   // Renders the `none` frame of the latest frame's state off the clock and fills the error fields of `m`
   // (DESIGN.md §5). Call after frame() and before presenting; rebinds the default target afterwards.
   // With `colour` off only the object ids are compared (pixel_error stays 0), at about half the cost.

@@ -349,6 +349,29 @@ RenderStats Renderer::render(ecs::World& world, const CameraView& view, bool cle
     begin_frame(view);
   }
   gather(world, view, false, true);
+  return finish_frame();
+}
+
+RenderStats Renderer::render(ecs::World& world, const CameraView& view, std::span<const ecs::Entity> visible,
+                             bool clear) {
+  if (clear) {
+    select_lods(world, view);
+    begin_frame(view);
+  }
+  items_.clear();
+  drawn_entities_ = 0;
+  for (const ecs::Entity e : visible) {
+    // Already shaded this frame by draw_shaded (during a culling traversal).
+    if (e.index() < shaded_.size() && shaded_[e.index()] == frame_) continue;
+    const scene::Transform* t = world.try_get<scene::Transform>(e);
+    const Renderable* r = world.try_get<Renderable>(e);
+    if (t && r) append(e, *t, *r, view);
+  }
+  sort_items();
+  return finish_frame();
+}
+
+RenderStats Renderer::finish_frame() {
   device_.set_state(true, true, true, true);  // submit() binds each material's program
   const RenderStats s = submit(false);
   // What this frame drew: the traversal's shaded batches plus this pass.
@@ -379,11 +402,18 @@ bool Renderer::render_ids(ecs::World& world, const CameraView& view, gfx::Target
   return true;
 }
 
-ecs::Status add_render_system(ecs::World& world, Renderer& renderer, int width, int height, bool clear) {
+ecs::Status add_render_system(ecs::World& world, Renderer& renderer, int width, int height, bool clear,
+                              const std::vector<ecs::Entity>* visible) {
   return world.schedule().add<scene::Transform, Renderable>(
-      "render", ecs::Phase::render, [&renderer, width, height, clear](ecs::World& w, const ecs::FrameTime&) {
+      "render", ecs::Phase::render,
+      [&renderer, width, height, clear, visible](ecs::World& w, const ecs::FrameTime&) {
         CameraView view;
-        if (renderer.camera_view(w, width, height, view)) renderer.render(w, view, clear);
+        if (!renderer.camera_view(w, width, height, view)) return;
+        if (visible) {
+          renderer.render(w, view, std::span<const ecs::Entity>(*visible), clear);
+        } else {
+          renderer.render(w, view, clear);
+        }
       });
 }
 

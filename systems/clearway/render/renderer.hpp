@@ -137,6 +137,10 @@ class Renderer {
   // (select_lods and begin_frame); without it, the frame begun earlier goes on: depth laid down by draw_depth() is kept,
   // and the shading pass (depth test GEQUAL, reversed-Z) only shades what survives it.
   RenderStats render(ecs::World& world, const CameraView& view, bool clear = true);
+  // The same, for the renderables in `visible` only (a visibility system's list): no walk over every
+  // renderable and no Visibility lookup. The draw order is the list's within each material and mesh.
+  RenderStats render(ecs::World& world, const CameraView& view, std::span<const ecs::Entity> visible,
+                     bool clear);
 
   // Clears colour (to the sky) and depth of the bound target: the start of a frame drawn in passes. It
   // also fixes the frame's camera and lighting for every shading pass until the next begin_frame, so
@@ -208,12 +212,15 @@ class Renderer {
   std::uint32_t frame_ = 1;                         // counts begin_frame() calls
   std::vector<std::uint32_t> shaded_;               // by entity index: the frame draw_shaded last drew it in
   RenderStats frame_stats_;                         // draw_shaded batches since begin_frame()
-  void set_frame_uniforms(const CameraView& view);  // camera and lighting of the shading programs
+  void set_frame_uniforms(const CameraView& view);
+  RenderStats finish_frame();  // the shading pass of what render() gathered, and the frame's stats  // camera and lighting of the shading programs
 };
 
 // Registers the render system (phase render) that draws the world through `renderer` into the bound
 // target of `width` × `height` px. Pass clear = false when a visibility system already began the frame
-// and laid depth (visibility::add_visibility_system).
-ecs::Status add_render_system(ecs::World& world, Renderer& renderer, int width, int height, bool clear = true);
+// and laid depth (visibility::add_visibility_system). With `visible` it shades that list (a culler's
+// visible_list(), filled before the render phase) instead of walking every renderable.
+ecs::Status add_render_system(ecs::World& world, Renderer& renderer, int width, int height, bool clear = true,
+                              const std::vector<ecs::Entity>* visible = nullptr);
 
 }  // namespace cw::render

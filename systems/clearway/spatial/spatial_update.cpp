@@ -86,4 +86,10 @@ SpatialStatus build_static_hierarchy(ecs::World& world, SceneHierarchy& hierarch
   return hierarchy.build_static(objects);
 }
 
+ecs::Status add_spatial_update_system(ecs::World& world, SpatialUpdate& update) {
+  // No required components: it must also run on the frame the last car is removed, to drop its proxy.
+  return world.schedule().add("spatial_update", ecs::Phase::late_update,
+                              [&update](ecs::World& w, const ecs::FrameTime& t) { update(w, t); });
+}
+
 }  // namespace cw::spatial

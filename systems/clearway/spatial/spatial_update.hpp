@@ -64,6 +64,9 @@ class SpatialUpdate {
   std::vector<ecs::Entity> pending_;  // entities that need a new proxy this frame
 };
 
+// Registers `update` as "spatial_update" in the late_update phase, with no needed components (above).
+ecs::Status add_spatial_update_system(ecs::World& world, SpatialUpdate& update);
+
 // Builds the static part of `hierarchy` from every entity with WorldBounds and without Dynamic
 // (pre-processing). The user ids are the entities' ids.
 SpatialStatus build_static_hierarchy(ecs::World& world, SceneHierarchy& hierarchy);

@@ -806,12 +806,17 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
     case Algorithm::oracle:
       break;
   }
-  // Publish the decisions to the renderer.
-  world.view<render::Renderable, scene::Visibility>().each(
-      [&](ecs::Entity e, const render::Renderable&, scene::Visibility& v) {
+  // Publish the decisions: each Visibility, and the visible list the renderer shades from. The list is
+  // in the order the renderer's own walk over (Transform, Renderable) meets them, so batching and draw
+  // order are the same either way; renderables without Visibility are always drawn, after them.
+  visible_list_.clear();
+  world.view<scene::Transform, render::Renderable, scene::Visibility>().each(
+      [&](ecs::Entity e, const scene::Transform&, const render::Renderable&, scene::Visibility& v) {
         const std::uint32_t i = e.index();
         v.visible = i < visible_.size() && visible_[i];
+        if (v.visible) visible_list_.push_back(e);
       });
+  visible_list_.insert(visible_list_.end(), always_drawn_.begin(), always_drawn_.end());
   device_.set_state(true, true, true, true);
   ++frame_;
   stats_.cull_ms = ms_since(t0) - stats_.wait_ms - off_clock_ms - stats_.depth_pass_ms - stats_.lod_ms;
@@ -820,21 +825,16 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
   return out;
 }
 
-ecs::Status add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer& renderer,
-                                   spatial::SceneHierarchy& hierarchy, spatial::SpatialUpdate& spatial_update,
-                                   int width, int height, std::function<void()> bind_target, CullStats& stats) {
-  ecs::Schedule& s = world.schedule();
-  if (ecs::Status st = s.add<spatial::WorldBounds>(
-          "world_bounds", ecs::Phase::late_update,
-          [&renderer](ecs::World& w, const ecs::FrameTime&) { update_world_bounds(w, renderer); });
-      !st)
-    return st;
-  // No required components: it must also run on the frame the last car is removed, to drop its proxy.
-  if (ecs::Status st = s.add("spatial_update", ecs::Phase::late_update,
-                             [&spatial_update](ecs::World& w, const ecs::FrameTime& t) { spatial_update(w, t); });
-      !st)
-    return st;
-  return s.add<render::ActiveCamera>(
+ecs::Status add_world_bounds_system(ecs::World& world, const render::Renderer& renderer) {
+  return world.schedule().add<spatial::WorldBounds>(
+      "world_bounds", ecs::Phase::late_update,
+      [&renderer](ecs::World& w, const ecs::FrameTime&) { update_world_bounds(w, renderer); });
+}
+
+ecs::Status add_visibility_system(ecs::World& world, Culler& culler, render::Renderer& renderer,
+                                  spatial::SceneHierarchy& hierarchy, int width, int height,
+                                  std::function<void()> bind_target, CullStats& stats) {
+  return world.schedule().add<render::ActiveCamera>(
       "visibility", ecs::Phase::visibility,
       [&culler, &renderer, &hierarchy, width, height, bind = std::move(bind_target), &stats](
           ecs::World& w, const ecs::FrameTime&) {
@@ -843,6 +843,14 @@ ecs::Status add_visibility_systems(ecs::World& world, Culler& culler, render::Re
         bind();
         stats = culler.cull(w, hierarchy, view, bind);
       });
+}
+
+ecs::Status add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer& renderer,
+                                   spatial::SceneHierarchy& hierarchy, spatial::SpatialUpdate& spatial_update,
+                                   int width, int height, std::function<void()> bind_target, CullStats& stats) {
+  if (ecs::Status st = add_world_bounds_system(world, renderer); !st) return st;
+  if (ecs::Status st = spatial::add_spatial_update_system(world, spatial_update); !st) return st;
+  return add_visibility_system(world, culler, renderer, hierarchy, width, height, std::move(bind_target), stats);
 }
 
 math::Aabb world_bounds_of(const render::Renderer& renderer, const scene::Transform& t,

@@ -138,6 +138,10 @@ class Culler {
   void report_frame_ms(double ms) { reported_frame_ms_ = ms; }
   const BudgetController& budget() const { return budget_; }
 
+  // The renderables the latest cull() marked visible, and those without Visibility (always drawn): what
+  // the render system shades (render::add_render_system's `visible`).
+  const std::vector<ecs::Entity>& visible_list() const { return visible_list_; }
+
   // Runs one frame. `bind_target` rebinds the frame's target (the oracle renders ids elsewhere first).
   CullStats cull(ecs::World& world, const spatial::SceneHierarchy& hierarchy, const render::CameraView& view,
                  const std::function<void()>& bind_target);
@@ -256,6 +260,7 @@ class Culler {
   std::vector<std::uint8_t> visible_;      // by entity index: 1 if marked visible this frame
   std::vector<std::uint8_t> dropped_;      // by entity index: 1 if inject_dropped() named it
   std::vector<ecs::Entity> always_drawn_;  // renderables without Visibility
+  std::vector<ecs::Entity> visible_list_;  // visible_list()
   std::vector<std::uint32_t> id_pixels_;
   std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>> heap_;
   std::vector<Pending> query_fifo_;
@@ -270,6 +275,13 @@ class Culler {
   std::vector<spatial::NodeId> tight_;  // scratch for tight bounds
 };
 
+// "world_bounds" (phase late_update): each renderable's WorldBounds from its model's box at its pose.
+ecs::Status add_world_bounds_system(ecs::World& world, const render::Renderer& renderer);
+// "visibility" (phase visibility): culls from the active camera into the target that `bind_target` binds;
+// the latest frame's metrics land in `stats`.
+ecs::Status add_visibility_system(ecs::World& world, Culler& culler, render::Renderer& renderer,
+                                  spatial::SceneHierarchy& hierarchy, int width, int height,
+                                  std::function<void()> bind_target, CullStats& stats);
 // Registers, in order, the systems that keep the hierarchy current and cull: "world_bounds" and
 // "spatial_update" (phase late_update) and "visibility" (phase visibility), which culls from the active
 // camera into the target that `bind_target` binds. Register the renderer with clear = false after it.
