@@ -13,6 +13,7 @@ add_library(cw_core STATIC
   clearway/platform/json_text.cpp
   clearway/platform/malloc_tuning.cpp
   clearway/platform/process.cpp
+  clearway/platform/status.cpp
   clearway/platform/user_files.cpp
   clearway/ecs/world.cpp
   clearway/ecs/schedule.cpp

@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
     visibility::update_world_bounds(world, renderer, false);
     spatial::SceneHierarchy hierarchy;
     spatial::SpatialUpdate update(hierarchy);
-    if (const spatial::SpatialStatus st = spatial::build_static_hierarchy(world, hierarchy); !st) {
+    if (const cw::Status st = spatial::build_static_hierarchy(world, hierarchy); !st) {
       std::fprintf(stderr, "cw_bench_culling: %s\n", st.message().c_str());
       return 1;
     }

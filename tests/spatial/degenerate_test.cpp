@@ -13,6 +13,8 @@
 #include "clearway/spatial/static_bvh.hpp"
 
 using namespace cw::spatial;
+using cw::Errc;
+using cw::Status;
 using namespace cw::spatial::test;
 
 namespace {
@@ -147,29 +149,29 @@ TEST(DynamicTreeDegenerate, nan_and_inf_boxes_are_rejected_and_the_tree_is_unhar
   const float inf = std::numeric_limits<float>::infinity();
 
   ProxyId none;
-  SpatialStatus s = tree.create_proxy({{0, 0, nan}, {1, 1, 1}}, 4242, none);
-  EXPECT_EQ(s.code(), SpatialErrc::non_finite_box);
+  Status s = tree.create_proxy({{0, 0, nan}, {1, 1, 1}}, 4242, none);
+  EXPECT_EQ(s.code(), Errc::non_finite_box);
   EXPECT_NE(s.message().find("user 4242"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("min.z is NaN"), std::string::npos) << s.message();
   EXPECT_TRUE(none.is_null());
 
   s = tree.create_proxy({{0, 0, 0}, {inf, 1, 1}}, 4243, none);
-  EXPECT_EQ(s.code(), SpatialErrc::non_finite_box);
+  EXPECT_EQ(s.code(), Errc::non_finite_box);
   EXPECT_NE(s.message().find("max.x is infinite"), std::string::npos) << s.message();
 
   s = tree.create_proxy({{0, 0, 0}, {2e9f, 1, 1}}, 4244, none);
-  EXPECT_EQ(s.code(), SpatialErrc::out_of_range);
+  EXPECT_EQ(s.code(), Errc::out_of_range);
 
   s = tree.create_proxy({{3, 0, 0}, {1, 1, 1}}, 4245, none);
-  EXPECT_EQ(s.code(), SpatialErrc::inverted_box);
+  EXPECT_EQ(s.code(), Errc::inverted_box);
   EXPECT_NE(s.message().find("min.x"), std::string::npos) << s.message();
 
   // A move to a NaN box changes nothing: the car keeps its previous box.
   s = tree.move_proxy(ids[5], {{nan, 0, 0}, {1, 1, 1}});
-  EXPECT_EQ(s.code(), SpatialErrc::non_finite_box);
+  EXPECT_EQ(s.code(), Errc::non_finite_box);
   EXPECT_NE(s.message().find("user 5"), std::string::npos) << s.message();
   s = tree.move_proxy(ids[6], {{0, 0, 0}, {1, -inf, 1}});
-  EXPECT_EQ(s.code(), SpatialErrc::non_finite_box);
+  EXPECT_EQ(s.code(), Errc::non_finite_box);
   tree.refit();
   EXPECT_EQ(tree.proxy_count(), 300u);
   EXPECT_EQ(tree.box(ids[5].index), objs[5].box);

@@ -12,6 +12,8 @@
 #include "clearway/spatial/static_bvh.hpp"
 
 using namespace cw::spatial;
+using cw::Errc;
+using cw::Status;
 using namespace cw::spatial::test;
 
 namespace {
@@ -114,7 +116,7 @@ TEST(DynamicTree, random_operations_keep_every_invariant) {
       reinserts += reinserted ? 1 : 0;
       it->second.second = b;
     }
-    const SpatialStatus v = tree.validate();
+    const Status v = tree.validate();
     ASSERT_TRUE(v) << "after op " << op << ": " << v.message();
     if (op % 50 == 0) {
       tree.refit();
@@ -177,12 +179,12 @@ TEST(DynamicTree, stale_ids_are_detected_after_destroy_and_reuse) {
   ASSERT_TRUE(tree.create_proxy({{5, 0, 0}, {6, 1, 1}}, 2, b));
   EXPECT_EQ(a.index, b.index) << "the freed node is reused first";
   EXPECT_NE(a.generation, b.generation);
-  const SpatialStatus moved = tree.move_proxy(a, {{0, 0, 0}, {2, 2, 2}});
-  EXPECT_EQ(moved.code(), SpatialErrc::stale_proxy);
+  const Status moved = tree.move_proxy(a, {{0, 0, 0}, {2, 2, 2}});
+  EXPECT_EQ(moved.code(), Errc::stale_proxy);
   EXPECT_NE(moved.message().find("stale"), std::string::npos);
-  EXPECT_EQ(tree.destroy_proxy(a).code(), SpatialErrc::stale_proxy);
-  EXPECT_EQ(tree.destroy_proxy(ProxyId{}).code(), SpatialErrc::stale_proxy);
-  EXPECT_EQ(tree.move_proxy(ProxyId{12345, 0}, {{0, 0, 0}, {1, 1, 1}}).code(), SpatialErrc::stale_proxy);
+  EXPECT_EQ(tree.destroy_proxy(a).code(), Errc::stale_proxy);
+  EXPECT_EQ(tree.destroy_proxy(ProxyId{}).code(), Errc::stale_proxy);
+  EXPECT_EQ(tree.move_proxy(ProxyId{12345, 0}, {{0, 0, 0}, {1, 1, 1}}).code(), Errc::stale_proxy);
   tree.refit();
   EXPECT_EQ(tree.proxy_count(), 1u);
   EXPECT_EQ(tree.box(b.index), (Aabb{{5, 0, 0}, {6, 1, 1}}));

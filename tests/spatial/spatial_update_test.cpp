@@ -14,6 +14,8 @@
 
 using namespace cw::ecs;
 using namespace cw::spatial;
+using cw::Errc;
+using cw::Status;
 
 namespace {
 
@@ -48,7 +50,7 @@ Aabb car_box(float x, float y) {
   if (h.dynamic().proxy_count() != cars) {
     return ::testing::AssertionFailure() << h.dynamic().proxy_count() << " proxies for " << cars << " cars";
   }
-  if (SpatialStatus s = h.validate(); !s) return ::testing::AssertionFailure() << s.message();
+  if (Status s = h.validate(); !s) return ::testing::AssertionFailure() << s.message();
   return ::testing::AssertionSuccess();
 }
 

@@ -9,6 +9,8 @@
 #include "query_check.hpp"
 
 using namespace cw::spatial;
+using cw::Errc;
+using cw::Status;
 using namespace cw::spatial::test;
 
 namespace {
@@ -102,8 +104,8 @@ TEST(StaticBvh, a_bad_box_fails_the_build_and_keeps_the_previous_hierarchy) {
   ASSERT_TRUE(bvh.build(good));
   std::vector<StaticObject> bad = good;
   bad.push_back({{{0, 0, 0}, {1, NAN, 1}}, 77});
-  const SpatialStatus s = bvh.build(bad);
-  EXPECT_EQ(s.code(), SpatialErrc::non_finite_box);
+  const Status s = bvh.build(bad);
+  EXPECT_EQ(s.code(), Errc::non_finite_box);
   EXPECT_NE(s.message().find("user 77"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("max.y"), std::string::npos) << s.message();
   EXPECT_EQ(bvh.object_count(), 2u);

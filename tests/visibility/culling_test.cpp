@@ -81,7 +81,7 @@ class Drive {
     world_.add<render::Camera>(camera_, render::Camera{60.0f, 0.1f, 1500.0f});
     world_.add<render::ActiveCamera>(camera_);
     visibility::update_world_bounds(world_, renderer_, /*dynamic_only=*/false);
-    const spatial::SpatialStatus built = spatial::build_static_hierarchy(world_, hierarchy_);
+    const cw::Status built = spatial::build_static_hierarchy(world_, hierarchy_);
     EXPECT_TRUE(static_cast<bool>(built)) << built.message();
     step(0);
   }

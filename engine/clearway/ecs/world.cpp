@@ -13,30 +13,6 @@ TypeId next_type_id() {
 }
 }  // namespace detail
 
-const char* to_string(Errc code) {
-  switch (code) {
-    case Errc::ok:
-      return "ok";
-    case Errc::stale_entity:
-      return "stale entity";
-    case Errc::missing_component:
-      return "missing component";
-    case Errc::duplicate_component:
-      return "duplicate component";
-    case Errc::entity_limit:
-      return "entity limit reached";
-    case Errc::duplicate_system:
-      return "duplicate system";
-    case Errc::unknown_system:
-      return "unknown system";
-    case Errc::bad_phase:
-      return "bad phase";
-    case Errc::group_conflict:
-      return "group conflict";
-  }
-  return "unknown error";
-}
-
 namespace {
 // A free slot keeps the generation its next entity will get, with this bit set so no id matches it.
 constexpr std::uint32_t kDeadBit = 0x80000000u;
@@ -205,9 +181,8 @@ void World::run_frame(double frame_seconds) {
 
 void CommandBuffer::destroy(Entity e) {
   commands_.push_back(Command{[](World& w, Entity target, void*) {
-                                if (!w.alive(target)) return false;
-                                (void)w.destroy(target);
-                                return true;
+                                // Counted as skipped when the entity died first.
+                                return w.alive(target) && static_cast<bool>(w.destroy(target));
                               },
                               nullptr, nullptr, e});
 }

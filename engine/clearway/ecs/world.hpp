@@ -276,9 +276,8 @@ void CommandBuffer::add(Entity e, T value) {
 template <class T>
 void CommandBuffer::remove(Entity e) {
   commands_.push_back(Command{[](World& w, Entity target, void*) {
-                                if (!w.has<T>(target)) return false;
-                                (void)w.remove<T>(target);
-                                return true;
+                                // Counted as skipped when the entity died or lost T first.
+                                return w.has<T>(target) && static_cast<bool>(w.remove<T>(target));
                               },
                               nullptr, nullptr, e});
 }

@@ -204,7 +204,8 @@ DriverInput InputDeviceManager::update(const PolledDevices& polled, double now_s
 }
 
 void InputDeviceManager::send_aligning_torque(float torque_nm) {
-  if (wheel_) (void)wheel_->send_torque(torque_nm);  // a failed write shows up as a failed poll next frame
+  // A failed write marks the wheel lost, and the next poll reports it with the device's error.
+  if (wheel_) wheel_->send_torque(torque_nm);
 }
 
 void InputDeviceManager::release_force() {

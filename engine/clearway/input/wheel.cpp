@@ -77,10 +77,11 @@ bool Wheel::send_torque(float torque_nm) {
 void Wheel::release_force() {
   if (!ok_ || force_released_) return;
   force_released_ = true;
+  // A failed write marks the wheel lost (write()), and an unplugged wheel has no force left to release.
   if (model_ == WheelModel::thrustmaster_t300rs) {
-    if (write(t300rs_modify_constant(0))) (void)write(t300rs_stop_constant());
+    if (write(t300rs_modify_constant(0))) write(t300rs_stop_constant());
   } else {
-    (void)write(logitech_constant_force(0.0f));
+    write(logitech_constant_force(0.0f));
   }
   last_force_ = 0x7fffffff;
 }

@@ -140,12 +140,11 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   w.add<scene::Transform>(camera);
   w.add<render::Camera>(camera, render::Camera{60.0f, 0.1f, 2000.0f});
   w.add<render::ActiveCamera>(camera);
-  (void)w.group<scene::Transform, Speed>();
-
   auto& s = w.schedule();
-  // The first system that cannot be registered fails the scene, naming it.
+  // The first group or system that cannot be registered fails the scene, naming it.
   ecs::Status registered;
   auto check = [&registered](ecs::Status st) { ecs::keep_first_failure(registered, std::move(st)); };
+  check(w.group<scene::Transform, Speed>());
   check(s.add<scene::Transform, Speed>(
       "toy_traffic", ecs::Phase::simulation, [](ecs::World& world, const ecs::FrameTime& t) {
         // Constant-speed kinematics; cars that fall too far behind the ego car wrap ahead of it.

@@ -15,6 +15,7 @@
 #include "clearway/scene/components.hpp"
 #include "clearway/traffic/idm.hpp"
 #include "clearway/traffic/traffic_system.hpp"
+#include "clearway/visibility/culler.hpp"
 
 namespace cw::game {
 
@@ -156,6 +157,23 @@ void ego_reset(ecs::World& world, const EgoRoad& road) {
     d.controls.reset = false;
     reset_to_lane(world, e, road, d.lane);
     ++d.resets;
+  });
+}
+
+void track_ego_motion(ecs::World& world, visibility::Culler& culler) {
+  constexpr double kPi = std::numbers::pi;
+  world.view<EgoDrive, scene::Transform>().each([&](EgoDrive& d, const scene::Transform& t) {
+    const double heading = scene::heading_of(t.rotation);
+    double yaw_rate = 0.0;
+    if (d.have_heading) {
+      double turn = heading - d.heading;
+      while (turn > kPi) turn -= 2.0 * kPi;
+      while (turn < -kPi) turn += 2.0 * kPi;
+      yaw_rate = turn * 60.0;
+    }
+    d.heading = heading;
+    d.have_heading = true;
+    culler.set_motion(visibility::EgoMotion{d.speed, yaw_rate});
   });
 }
 

@@ -29,6 +29,9 @@ class RoadLocator;
 namespace cw::traffic {
 class TrafficSystem;
 }
+namespace cw::visibility {
+class Culler;
+}
 
 namespace cw::game {
 
@@ -49,6 +52,8 @@ struct EgoDrive {
   bool ghost = false;        // the autopilot holds set_speed and drives through other cars
   PlayerControls controls;   // player mode: the controls for the next steps; edges act once
   std::uint32_t resets = 0;  // player mode: reset requests served
+  double heading = 0.0;      // rad, of the car at the last frame, for its yaw rate (track_ego_motion)
+  bool have_heading = false;
 };
 
 // What the ego systems read: the road and, when the scene has them, traffic and the physical surface.
@@ -91,5 +96,8 @@ void ego_follow(ecs::World& world, const EgoRoad& road, const ecs::FrameTime& t)
 void ego_to_traffic(ecs::World& world, const EgoRoad& road);
 // Simulation, player mode: a reset request puts the car back on its lane (counted in EgoDrive::resets).
 void ego_reset(ecs::World& world, const EgoRoad& road);
+// Late update, after the camera rig: the ego car's speed, and its yaw rate from the heading change over
+// one 60 Hz frame, for the adaptive culler (visibility::Culler::set_motion).
+void track_ego_motion(ecs::World& world, visibility::Culler& culler);
 
 }  // namespace cw::game

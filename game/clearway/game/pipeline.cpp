@@ -127,4 +127,21 @@ std::string describe_pipeline(DriveMode mode, PipelineOrder order, bool with_tra
   return out;
 }
 
+std::string describe_schedule(const ecs::Schedule& schedule, DriveMode mode, PipelineOrder order,
+                              bool with_traffic) {
+  const std::string timings = schedule.describe();
+  std::string out = "stage      phase        system                   last     timings over the last 120 runs\n";
+  std::size_t at = 0;
+  for (const PipelineEntry* p : pipeline_for(mode, order, with_traffic)) {
+    const std::size_t end = timings.find('\n', at);
+    if (end == std::string::npos) break;
+    char stage[16];
+    std::snprintf(stage, sizeof stage, "%-11s", to_string(p->stage));
+    out += stage;
+    out.append(timings, at, end - at + 1);
+    at = end + 1;
+  }
+  return out;
+}
+
 }  // namespace cw::game

@@ -81,4 +81,10 @@ std::vector<const PipelineEntry*> pipeline_for(DriveMode mode, PipelineOrder ord
 // README shows the player's, and a test keeps the two equal).
 std::string describe_pipeline(DriveMode mode, PipelineOrder order, bool with_traffic);
 
+// A scene's schedule as text: a header, then each system's stage beside the schedule's own line (phase,
+// name, what happened on the latest frame, mean and max time over the last 120 runs). `mode`, `order`
+// and `with_traffic` must be those the schedule was built from.
+std::string describe_schedule(const ecs::Schedule& schedule, DriveMode mode, PipelineOrder order,
+                              bool with_traffic);
+
 }  // namespace cw::game

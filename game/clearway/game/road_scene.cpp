@@ -68,8 +68,6 @@ struct RoadScene::Impl {
   std::unique_ptr<Handover> handover;  // player mode
   ecs::Entity camera;
   ecs::Entity ego_car;  // the car the camera rides in: in the driver's view only its body, seen from inside
-  bool have_heading = false;
-  double last_heading = 0;  // rad, of the ego car at the last frame, for its yaw rate
   std::unique_ptr<visibility::GroundTruth> truth;
   render::Lighting scene_lighting;  // the scene's own lighting and fog
   std::uint32_t tiles = 0;
@@ -93,22 +91,7 @@ struct RoadScene::Impl {
     overlay.draw({world, *gl, device, renderer, culler, hierarchy, cull_stats, fog_m, camera, ego_car}, top);
   }
 
-  // The ego car's motion for the adaptive culler: speed, and yaw rate from the heading change over one
-  // 60 Hz frame (once per frame, after the camera rig).
-  void track_ego_motion() {
-    constexpr double kPi = std::numbers::pi;
-    const double heading = scene::heading_of(world.get<scene::Transform>(ego_car).rotation);
-    double yaw_rate = 0.0;
-    if (have_heading) {
-      double d = heading - last_heading;
-      while (d > kPi) d -= 2.0 * kPi;
-      while (d < -kPi) d += 2.0 * kPi;
-      yaw_rate = d * 60.0;
-    }
-    last_heading = heading;
-    have_heading = true;
-    culler.set_motion(visibility::EgoMotion{drive().speed, yaw_rate});
-  }
+  void track_ego_motion() { game::track_ego_motion(world, culler); }
 
   bool build(const SceneDesc& desc, const RoadSceneOptions& options, std::string& error);
   bool add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const TrafficModels& models,
@@ -189,7 +172,7 @@ bool RoadScene::Impl::build(const SceneDesc& desc, const RoadSceneOptions& optio
   scene_lighting = light;  // the reference's lighting (DESIGN.md §5), whatever a culler does later
 
   if (!build_static_scene(world, device, renderer, net, desc, tiles, props, error)) return false;
-  if (const spatial::SpatialStatus st = spatial::build_static_hierarchy(world, hierarchy); !st) {
+  if (const cw::Status st = spatial::build_static_hierarchy(world, hierarchy); !st) {
     error = desc.road + ": " + st.message();
     return false;
   }
@@ -586,20 +569,7 @@ visibility::FrameMetrics RoadScene::metrics() const {
 }
 
 std::string RoadScene::describe_schedule() const {
-  // The pipeline table's stage beside the schedule's own line (phase, name, state, timings).
-  const std::string timings = impl_->world.schedule().describe();
-  std::string out = "stage      phase        system                   last     timings over the last 120 runs\n";
-  std::size_t at = 0;
-  for (const PipelineEntry* p : pipeline_for(impl_->mode(), impl_->order, impl_->traffic != nullptr)) {
-    const std::size_t end = timings.find('\n', at);
-    if (end == std::string::npos) break;
-    char stage[16];
-    std::snprintf(stage, sizeof stage, "%-11s", to_string(p->stage));
-    out += stage;
-    out.append(timings, at, end - at + 1);
-    at = end + 1;
-  }
-  return out;
+  return game::describe_schedule(impl_->world.schedule(), impl_->mode(), impl_->order, impl_->traffic != nullptr);
 }
 
 PipelineOrder RoadScene::pipeline_order() const {

@@ -5,6 +5,7 @@ add_library(cw_road STATIC
   geometry.cpp
   query.cpp
   xodr.cpp
+  network.cpp
   locator.cpp
   lane_graph.cpp
   tiles.cpp

@@ -4,6 +4,7 @@ add_library(cw_spatial STATIC
   geometry.cpp
   tree_queries.cpp
   dynamic_tree.cpp
+  tree_rebuild.cpp
   static_bvh.cpp
   scene_hierarchy.cpp
   spatial_update.cpp

@@ -6,12 +6,12 @@
 #pragma once
 
 #include "clearway/platform/assert.hpp"
-#include "clearway/spatial/status.hpp"
+#include "clearway/platform/status.hpp"
 
 #if defined(CW_ASSERTS_ENABLED)
 #define CW_SPATIAL_VALIDATE(structure)                                         \
   do {                                                                         \
-    const ::cw::spatial::SpatialStatus cw_validated_ = (structure).validate(); \
+    const ::cw::cw::Status cw_validated_ = (structure).validate(); \
     CW_ASSERT(cw_validated_, cw_validated_.message().c_str());                 \
   } while (0)
 #else

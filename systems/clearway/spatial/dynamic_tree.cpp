@@ -12,13 +12,13 @@
 namespace cw::spatial {
 
 namespace {
-SpatialStatus stale(const char* op, ProxyId id) {
-  return {SpatialErrc::stale_proxy, std::string(op) + ": proxy {index " + std::to_string(id.index) +
+Status stale(const char* op, ProxyId id) {
+  return {Errc::stale_proxy, std::string(op) + ": proxy {index " + std::to_string(id.index) +
                                         ", generation " + std::to_string(id.generation) +
                                         "} is stale or was never created"};
 }
-SpatialStatus broken(const std::string& what) {
-  return {SpatialErrc::invalid_tree, "DynamicTree::validate: " + what};
+Status broken(const std::string& what) {
+  return {Errc::invalid_tree, "DynamicTree::validate: " + what};
 }
 std::string node_name(std::uint32_t n) {
   return "node " + std::to_string(n);
@@ -96,7 +96,7 @@ Aabb DynamicTree::fatten(const Aabb& box, const Vec3& d, float extra) const {
   return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
 }
 
-SpatialStatus DynamicTree::create_proxy(const Aabb& box, std::uint32_t user, ProxyId& out) {
+Status DynamicTree::create_proxy(const Aabb& box, std::uint32_t user, ProxyId& out) {
   if (!box_is_sound(box)) return check_box(box, "create_proxy", user);
   const std::uint32_t leaf = allocate_node();
   boxes_[leaf] = box;
@@ -107,20 +107,20 @@ SpatialStatus DynamicTree::create_proxy(const Aabb& box, std::uint32_t user, Pro
   dirty_ = true;
   out = ProxyId{leaf, generation_[leaf]};
   CW_SPATIAL_VALIDATE(*this);
-  return SpatialStatus::ok();
+  return Status::ok();
 }
 
-SpatialStatus DynamicTree::destroy_proxy(ProxyId id) {
+Status DynamicTree::destroy_proxy(ProxyId id) {
   if (!valid(id)) return stale("destroy_proxy", id);
   remove_leaf(id.index);
   free_node(id.index);
   --proxies_;
   dirty_ = true;
   CW_SPATIAL_VALIDATE(*this);
-  return SpatialStatus::ok();
+  return Status::ok();
 }
 
-SpatialStatus DynamicTree::move_proxy(ProxyId id, const Aabb& box, bool* reinserted) {
+Status DynamicTree::move_proxy(ProxyId id, const Aabb& box, bool* reinserted) {
   if (reinserted) *reinserted = false;
   if (!valid(id)) return stale("move_proxy", id);
   const std::uint32_t leaf = id.index;
@@ -150,14 +150,14 @@ SpatialStatus DynamicTree::move_proxy(ProxyId id, const Aabb& box, bool* reinser
           reach >= -config_.max_reach && reach <= config_.max_reach ? std::fabs(reach) : 0.0f;
       oversized |= (fat.max[i] - fat.min[i]) > (box.max[i] - box.min[i]) + stretch + slack;
     }
-    if (!oversized) return SpatialStatus::ok();
+    if (!oversized) return Status::ok();
   }
   remove_leaf(leaf);
   nodes_[leaf].fat = fatten(box, d, 0.0f);
   insert_leaf(leaf);
   if (reinserted) *reinserted = true;
   CW_SPATIAL_VALIDATE(*this);
-  return SpatialStatus::ok();
+  return Status::ok();
 }
 
 void DynamicTree::replace_child(std::uint32_t parent, std::uint32_t old_child, std::uint32_t new_child) {
@@ -250,7 +250,7 @@ void DynamicTree::insert_leaf(std::uint32_t leaf) {
   update_node(np);
   stale_[np] = 1;
   mark_up(old_parent);
-  (void)rotate<false>(np, 0.0f);
+  rotate<false>(np, 0.0f);  // whether it rotated does not matter here
   fix_upwards(old_parent);
 }
 
@@ -417,145 +417,6 @@ double DynamicTree::tracked_sah_cost() const {
   return root_area > 0 ? double(subtree_area(root_)) / root_area : 0.0;
 }
 
-void DynamicTree::guard_quality() {
-  if (config_.rebuild_ratio <= 0 || proxies_ < config_.rebuild_min_leaves) return;
-  const double n = proxies_, n_ref = reference_leaves_;
-  // The SAH cost of a good tree grows about linearly with the leaf count when the leaves spread over
-  // the same area (every level's nodes then cover about the same total area as the level above), so
-  // the reference is scaled by it; a count that halved or doubled makes the reference meaningless.
-  const bool stale_reference = reference_leaves_ == 0 || n > 2 * n_ref || 2 * n < n_ref;
-  if (stale_reference || tracked_sah_cost() > config_.rebuild_ratio * reference_cost_ * (n / n_ref))
-    rebuild();
-}
-
-namespace {
-constexpr int kRebuildBins = 16;
-int bin_of(float c, float lo, double scale) {
-  const int b = static_cast<int>((double(c) - double(lo)) * scale);
-  return b < 0 ? 0 : (b >= kRebuildBins ? kRebuildBins - 1 : b);
-}
-int ceil_log2(std::uint32_t n) {
-  int h = 0;
-  while ((std::uint64_t{1} << h) < n) ++h;
-  return h;
-}
-}  // namespace
-
-void DynamicTree::rebuild() {
-  CW_ASSERT(!dirty_, kNeedsRefit);
-  // Every internal node goes back to the free list (a new generation each); the leaves stay where they
-  // are.
-  build_.clear();
-  for (std::uint32_t n = 0; n < node_capacity(); ++n) {
-    if (meta_[n].height == 0) {
-      build_.push_back({boxes_[n], boxes_[n].centre(), n});
-    } else if (meta_[n].height > 0) {
-      free_node(n);
-    }
-  }
-  ++rebuilds_;
-  if (build_.empty()) {
-    root_ = kNullNode;
-    return;
-  }
-  root_ = build_range(0, static_cast<std::uint32_t>(build_.size()));
-  meta_[root_].parent = kNullNode;
-  reference_cost_ = tracked_sah_cost();
-  reference_leaves_ = proxies_;
-  CW_SPATIAL_VALIDATE(*this);
-}
-
-std::uint32_t DynamicTree::build_range(std::uint32_t begin, std::uint32_t end) {
-  const std::uint32_t n = end - begin;
-  if (n == 1) return build_[begin].id;
-  // A subtree of n leaves built at its minimal height H = ceil(log2 n) is AVL-balanced when both
-  // children are, at their minimal heights, with heights H − 1 and H − 1 or H − 2: each side gets at
-  // most 2^(H−1) leaves and, from H = 3 on, more than 2^(H−3).
-  const int h = ceil_log2(n);
-  std::uint32_t min_side = n > (1u << (h - 1)) ? n - (1u << (h - 1)) : 1u;
-  if (h >= 3 && min_side < (1u << (h - 3)) + 1) min_side = (1u << (h - 3)) + 1;
-  if (min_side < 1) min_side = 1;
-  const std::uint32_t mid = split_range(begin, end, min_side);
-  const std::uint32_t left = build_range(begin, mid);
-  const std::uint32_t right = build_range(mid, end);
-  const std::uint32_t node = allocate_node();
-  set_children(node, left, right);
-  meta_[left].parent = node;
-  meta_[right].parent = node;
-  meta_[node].height =
-      1 + (meta_[left].height > meta_[right].height ? meta_[left].height : meta_[right].height);
-  nodes_[node].fat = merge(nodes_[left].fat, nodes_[right].fat);
-  boxes_[node] = merge(boxes_[left], boxes_[right]);
-  sah_[node] = node_area_sum(node);
-  return node;
-}
-
-std::uint32_t DynamicTree::split_range(std::uint32_t begin, std::uint32_t end, std::uint32_t min_side) {
-  // Binned SAH as in StaticBvh, over only the bin boundaries that leave at least min_side leaves on
-  // each side; the median of the longest centroid axis when none does.
-  const std::uint32_t n = end - begin;
-  BuildItem* first = build_.data() + begin;
-  BuildItem* last = build_.data() + end;
-  Aabb cb;
-  for (const BuildItem* it = first; it != last; ++it) cb.grow(it->centre);
-  // Only the longest centroid axis is binned (as in Wald 2007's fast builder): a third of the work of
-  // binning all three, which is what a rebuild spends its time on, at a small cost in quality
-  // (BM_rebuild_10k_cars reports the SAH ratio to StaticBvh, which bins all three).
-  const Vec3 cext = cb.extent();
-  int longest = 0;
-  if (cext.y > cext[longest]) longest = 1;
-  if (cext.z > cext[longest]) longest = 2;
-  double scale[3] = {0.0, 0.0, 0.0};
-  if (cext[longest] > 0) scale[longest] = kRebuildBins / double(cext[longest]);
-  std::uint32_t count[3][kRebuildBins] = {};
-  Aabb bin_box[3][kRebuildBins];
-  if (scale[longest] > 0) {
-    const float lo = cb.min[longest];
-    const double sc = scale[longest];
-    for (const BuildItem* it = first; it != last; ++it) {
-      const int b = bin_of(it->centre[longest], lo, sc);
-      ++count[longest][b];
-      bin_box[longest][b] = merge(bin_box[longest][b], it->box);
-    }
-  }
-  double best_cost = std::numeric_limits<double>::infinity();
-  int best_axis = -1, best_bin = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    if (scale[axis] == 0.0) continue;
-    double right_area[kRebuildBins];
-    Aabb acc;
-    for (int b = kRebuildBins - 1; b > 0; --b) {
-      acc = merge(acc, bin_box[axis][b]);
-      right_area[b] = acc.empty() ? 0.0 : double(half_area(acc));
-    }
-    acc = Aabb{};
-    std::uint32_t left_n = 0;
-    for (int b = 0; b < kRebuildBins - 1; ++b) {
-      acc = merge(acc, bin_box[axis][b]);
-      left_n += count[axis][b];
-      if (left_n < min_side || n - left_n < min_side) continue;
-      const double cost = double(half_area(acc)) * left_n + right_area[b + 1] * (n - left_n);
-      if (cost < best_cost) {
-        best_cost = cost;
-        best_axis = axis;
-        best_bin = b;
-      }
-    }
-  }
-  if (best_axis >= 0) {
-    const float lo = cb.min[best_axis];
-    const double sc = scale[best_axis];
-    BuildItem* m = std::partition(
-        first, last, [&](const BuildItem& it) { return bin_of(it.centre[best_axis], lo, sc) <= best_bin; });
-    return static_cast<std::uint32_t>(m - build_.data());
-  }
-  const int axis = longest;
-  std::nth_element(first, first + n / 2, last, [axis](const BuildItem& a, const BuildItem& b) {
-    return a.centre[axis] < b.centre[axis] || (a.centre[axis] == b.centre[axis] && a.id < b.id);
-  });
-  return begin + n / 2;
-}
-
 template <bool kAll>
 void DynamicTree::refit_subtree() {
   const bool rotate_now = config_.rotation_period > 0 && ++refits_ % config_.rotation_period == 0;
@@ -586,57 +447,14 @@ void DynamicTree::refit_subtree() {
     // Every node below n is refitted by now, so a rotation can be judged on the tight boxes, the ones
     // that traversal pays for (Kopta et al. 2012 rotate the whole tree each frame the same way). n's
     // leaves, height and box stay the same, so nothing above notices.
-    if (rotate_now && meta_[n].height >= 2) (void)rotate<true>(n, config_.min_rotation_gain);
+    if (rotate_now && meta_[n].height >= 2) rotate<true>(n, config_.min_rotation_gain);
     boxes_[n] = merge(boxes_[l.child[0]], boxes_[l.child[1]]);
     sah_[n] = node_area_sum(n);
     stale_[n] = 0;
   }
 }
 
-void DynamicTree::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out,
-                                const FrustumOptions& options) const {
-  CW_ASSERT(!dirty_, kNeedsRefit);
-  CW_ASSERT(options.last_plane.empty() || options.last_plane.size() >= node_capacity(),
-            "FrustumOptions::last_plane holds fewer entries than node_capacity()");
-  out.clear();
-  // A too-short array in a release build turns coherence off rather than write past its end.
-  std::uint8_t* last = options.last_plane.size() >= node_capacity() ? options.last_plane.data() : nullptr;
-  detail::query_frustum(view(), f, out, last, options.stats);
-}
-void DynamicTree::query_aabb(const Aabb& box, std::vector<std::uint32_t>& out) const {
-  CW_ASSERT(!dirty_, kNeedsRefit);
-  out.clear();
-  detail::query_aabb(view(), box, out);
-}
-void DynamicTree::query_sphere(const Sphere& s, std::vector<std::uint32_t>& out) const {
-  CW_ASSERT(!dirty_, kNeedsRefit);
-  out.clear();
-  detail::query_sphere(view(), s, out);
-}
-RayHit DynamicTree::raycast_closest(const Ray& ray) const {
-  CW_ASSERT(!dirty_, kNeedsRefit);
-  RayHit best;
-  detail::raycast_closest(view(), RaySlab(ray), best);
-  return best;
-}
-void DynamicTree::raycast_all(const Ray& ray, std::vector<RayHit>& out) const {
-  CW_ASSERT(!dirty_, kNeedsRefit);
-  out.clear();
-  detail::raycast_all(view(), RaySlab(ray), out);
-  detail::finish_ray_hits(out);
-}
-void DynamicTree::nearest_k(const Vec3& p, std::uint32_t k, std::vector<Nearest>& out) const {
-  CW_ASSERT(!dirty_, kNeedsRefit);
-  out.clear();
-  detail::nearest_k(view(), p, k, out);
-  detail::finish_nearest(out);
-}
-double DynamicTree::sah_cost() const {
-  CW_ASSERT(!dirty_, kNeedsRefit);
-  return detail::sah_cost(view());
-}
-
-SpatialStatus DynamicTree::validate() const {
+Status DynamicTree::validate() const {
   const std::uint32_t cap = node_capacity();
   // The free list: only free nodes, no cycle, and as long as the count says.
   std::uint32_t listed = 0;
@@ -656,7 +474,7 @@ SpatialStatus DynamicTree::validate() const {
   if (root_ == kNullNode) {
     if (proxies_ != 0) return broken("empty tree with a proxy count of " + std::to_string(proxies_));
     if (listed != cap) return broken("empty tree with nodes in use");
-    return SpatialStatus::ok();
+    return Status::ok();
   }
   if (root_ >= cap || meta_[root_].height < 0) return broken("root is not a node in use");
   if (meta_[root_].parent != kNullNode) return broken("root has a parent");
@@ -686,7 +504,7 @@ SpatialStatus DynamicTree::validate() const {
         return broken("leaf " + node_name(n) + " has height " + std::to_string(meta_[n].height));
       if (!contains(nodes_[n].fat, boxes_[n]))
         return broken("leaf " + node_name(n) + ": box outside its fat box");
-      if (check_box(boxes_[n], "leaf", users_[n]).code() != SpatialErrc::ok) {
+      if (check_box(boxes_[n], "leaf", users_[n]).code() != Errc::ok) {
         return broken("leaf " + node_name(n) + " holds a bad box");
       }
       ++leaves;
@@ -726,7 +544,7 @@ SpatialStatus DynamicTree::validate() const {
     return broken("height " + std::to_string(meta_[root_].height) + " exceeds the bound " +
                   std::to_string(height_bound(leaves)) + " for " + std::to_string(leaves) + " leaves");
   }
-  return SpatialStatus::ok();
+  return Status::ok();
 }
 
 }  // namespace cw::spatial

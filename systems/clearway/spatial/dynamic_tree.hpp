@@ -42,7 +42,7 @@
 
 #include "clearway/spatial/geometry.hpp"
 #include "clearway/spatial/proxy_id.hpp"
-#include "clearway/spatial/status.hpp"
+#include "clearway/platform/status.hpp"
 #include "clearway/spatial/tree_queries.hpp"
 
 namespace cw::spatial {
@@ -77,11 +77,11 @@ class DynamicTree {
   // ---- proxies --------------------------------------------------------------------------------------
   // Inserts an object with box `box` and opaque id `user`. Refuses a bad box (check_box) and leaves the
   // tree unchanged.
-  SpatialStatus create_proxy(const Aabb& box, std::uint32_t user, ProxyId& out);
-  SpatialStatus destroy_proxy(ProxyId id);
+  Status create_proxy(const Aabb& box, std::uint32_t user, ProxyId& out);
+  Status destroy_proxy(ProxyId id);
   // Sets the object's current box. Re-inserts only when it leaves the fat box (or the fat box grew too
   // large); `reinserted`, when given, says which. A stale id or a bad box changes nothing.
-  SpatialStatus move_proxy(ProxyId id, const Aabb& box, bool* reinserted = nullptr);
+  Status move_proxy(ProxyId id, const Aabb& box, bool* reinserted = nullptr);
   bool valid(ProxyId id) const {
     return id.index < nodes_.size() && meta_[id.index].height == 0 && generation_[id.index] == id.generation;
   }
@@ -144,7 +144,7 @@ class DynamicTree {
   // marked parents, and none is marked in a refitted tree. Returns the first broken invariant.
   // O(nodes).
   // Debug and sanitizer builds also run it after every structural change (spatial/debug_validate.hpp).
-  SpatialStatus validate() const;
+  Status validate() const;
 
  private:
   // What the insertion descent reads, in one 32-byte record: a node's fat box and its children (a copy

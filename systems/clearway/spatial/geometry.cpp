@@ -5,50 +5,32 @@
 
 namespace cw::spatial {
 
-const char* to_string(SpatialErrc code) {
-  switch (code) {
-    case SpatialErrc::ok:
-      return "ok";
-    case SpatialErrc::non_finite_box:
-      return "non_finite_box";
-    case SpatialErrc::out_of_range:
-      return "out_of_range";
-    case SpatialErrc::inverted_box:
-      return "inverted_box";
-    case SpatialErrc::stale_proxy:
-      return "stale_proxy";
-    case SpatialErrc::invalid_tree:
-      return "invalid_tree";
-  }
-  return "unknown";
-}
-
-SpatialStatus check_box(const Aabb& box, const char* what, std::uint32_t user) {
+Status check_box(const Aabb& box, const char* what, std::uint32_t user) {
   static constexpr const char* kField[6] = {"min.x", "min.y", "min.z", "max.x", "max.y", "max.z"};
   const float v[6] = {box.min.x, box.min.y, box.min.z, box.max.x, box.max.y, box.max.z};
   // The common case in one pass: NaN fails every comparison, so it falls through to the slow path too.
   bool sound = box.min.x <= box.max.x && box.min.y <= box.max.y && box.min.z <= box.max.z;
   for (const float x : v) sound &= x >= -kMaxCoordinate && x <= kMaxCoordinate;
-  if (sound) return SpatialStatus::ok();
+  if (sound) return Status::ok();
   for (int i = 0; i < 6; ++i) {
     if (std::isnan(v[i]) || std::isinf(v[i])) {
-      return {SpatialErrc::non_finite_box, std::string(what) + " (user " + std::to_string(user) + "): box " +
+      return {Errc::non_finite_box, std::string(what) + " (user " + std::to_string(user) + "): box " +
                                                kField[i] + " is " + (std::isnan(v[i]) ? "NaN" : "infinite")};
     }
     if (std::fabs(v[i]) > kMaxCoordinate) {
-      return {SpatialErrc::out_of_range, std::string(what) + " (user " + std::to_string(user) + "): box " +
+      return {Errc::out_of_range, std::string(what) + " (user " + std::to_string(user) + "): box " +
                                              kField[i] + " = " + std::to_string(v[i]) +
                                              " m is beyond ±1e9 m"};
     }
   }
   for (int i = 0; i < 3; ++i) {
     if (v[i] > v[i + 3]) {
-      return {SpatialErrc::inverted_box, std::string(what) + " (user " + std::to_string(user) + "): box " +
+      return {Errc::inverted_box, std::string(what) + " (user " + std::to_string(user) + "): box " +
                                              kField[i] + " = " + std::to_string(v[i]) + " > " +
                                              kField[i + 3] + " = " + std::to_string(v[i + 3])};
     }
   }
-  return SpatialStatus::ok();
+  return Status::ok();
 }
 
 Aabb outward_box(const double lo[3], const double hi[3]) {

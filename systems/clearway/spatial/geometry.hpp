@@ -20,7 +20,7 @@
 #include <glm/vec3.hpp>
 
 #include "clearway/math/aabb.hpp"
-#include "clearway/spatial/status.hpp"
+#include "clearway/platform/status.hpp"
 
 namespace cw::spatial {
 
@@ -41,7 +41,7 @@ Aabb outward_box(const double lo[3], const double hi[3]);
 
 // Checks that a box can enter a tree: finite, within ±kMaxCoordinate, min ≤ max. `what` names the
 // object in the message, e.g. "create_proxy(user 42)"; the field is named too ("min.y is NaN").
-SpatialStatus check_box(const Aabb& box, const char* what, std::uint32_t user);
+Status check_box(const Aabb& box, const char* what, std::uint32_t user);
 // The same test without the message: true when check_box() would pass. Inline, for the per-frame move;
 // NaN fails every comparison, so it is caught too.
 inline bool box_is_sound(const Aabb& b) {

@@ -7,8 +7,8 @@
 
 namespace cw::spatial {
 
-SpatialStatus SceneHierarchy::build_static(std::span<const StaticObject> objects) {
-  SpatialStatus s = static_.build(objects);
+Status SceneHierarchy::build_static(std::span<const StaticObject> objects) {
+  Status s = static_.build(objects);
   if (s) refit_root();
   CW_SPATIAL_VALIDATE(*this);
   return s;
@@ -81,17 +81,17 @@ void SceneHierarchy::nearest_k(const Vec3& p, std::uint32_t k, std::vector<Neare
   detail::finish_nearest(out);
 }
 
-SpatialStatus SceneHierarchy::validate() const {
-  if (SpatialStatus s = static_.validate(); !s) return s;
-  if (SpatialStatus s = dynamic_.validate(); !s) return s;
+Status SceneHierarchy::validate() const {
+  if (Status s = static_.validate(); !s) return s;
+  if (Status s = dynamic_.validate(); !s) return s;
   auto broken = [](const char* what) {
-    return SpatialStatus{SpatialErrc::invalid_tree, std::string("SceneHierarchy::validate: ") + what};
+    return Status{Errc::invalid_tree, std::string("SceneHierarchy::validate: ") + what};
   };
-  if (needs_refit()) return SpatialStatus::ok();
+  if (needs_refit()) return Status::ok();
   const Children rc = children(kRoot);
   if (rc.count == 0) {
     if (!empty()) return broken("root without children in a non-empty hierarchy");
-    return SpatialStatus::ok();
+    return Status::ok();
   }
   Aabb u = box(rc.ids[0]);
   for (NodeId c : rc) u = merge(u, box(c));
@@ -99,7 +99,7 @@ SpatialStatus SceneHierarchy::validate() const {
   for (NodeId c : rc) {
     if (c >= node_capacity()) return broken("a root child id is outside node_capacity()");
   }
-  return SpatialStatus::ok();
+  return Status::ok();
 }
 
 }  // namespace cw::spatial

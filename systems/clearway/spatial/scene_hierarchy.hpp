@@ -48,7 +48,7 @@ class SceneHierarchy {
   explicit SceneHierarchy(const DynamicTree::Config& config) : dynamic_(config) {}
 
   // Builds the static part (pre-processing). Fails, keeping the previous one, on a bad box.
-  SpatialStatus build_static(std::span<const StaticObject> objects);
+  Status build_static(std::span<const StaticObject> objects);
 
   DynamicTree& dynamic() { return dynamic_; }
   const DynamicTree& dynamic() const { return dynamic_; }
@@ -116,7 +116,7 @@ class SceneHierarchy {
 
   // Both parts' invariants, the root box as the union of theirs, and the id mapping.
   // Debug and sanitizer builds also run it after every structural change (spatial/debug_validate.hpp).
-  SpatialStatus validate() const;
+  Status validate() const;
 
  private:
   NodeId dynamic_base() const { return 1 + static_.node_count(); }

@@ -8,7 +8,7 @@
 
 namespace cw::spatial {
 
-void SpatialUpdate::reject(const SpatialStatus& s) {
+void SpatialUpdate::reject(const Status& s) {
   ++stats_.rejected;
   last_error_ = s.message();
 }
@@ -35,7 +35,7 @@ void SpatialUpdate::operator()(ecs::World& world, const ecs::FrameTime&) {
         }
         claim(p.id.index);
         bool reinserted = false;
-        if (SpatialStatus s = tree.move_proxy(p.id, b.box, &reinserted); !s) {
+        if (Status s = tree.move_proxy(p.id, b.box, &reinserted); !s) {
           reject(s);
           return;
         }
@@ -48,7 +48,7 @@ void SpatialUpdate::operator()(ecs::World& world, const ecs::FrameTime&) {
   // Structural changes after the views, when no pool is being iterated.
   for (const ecs::Entity e : pending_) {
     ProxyId id;
-    if (SpatialStatus s = tree.create_proxy(world.get<WorldBounds>(e).box, e.id, id); !s) {
+    if (Status s = tree.create_proxy(world.get<WorldBounds>(e).box, e.id, id); !s) {
       reject(s);
       continue;
     }
@@ -67,7 +67,7 @@ void SpatialUpdate::operator()(ecs::World& world, const ecs::FrameTime&) {
     const ecs::Entity owner{tree.user(n)};
     const ProxyId id = tree.proxy_of(n);
     // The id is the tree's own, read from an in-use leaf: it cannot be stale.
-    [[maybe_unused]] const SpatialStatus destroyed = tree.destroy_proxy(id);
+    [[maybe_unused]] const Status destroyed = tree.destroy_proxy(id);
     CW_ASSERT(destroyed, "an in-use leaf's proxy id is current");
     ++stats_.destroyed;
     if (const SpatialProxy* p = world.try_get<SpatialProxy>(owner); p && p->id == id) {
@@ -78,7 +78,7 @@ void SpatialUpdate::operator()(ecs::World& world, const ecs::FrameTime&) {
   hierarchy_.refit();
 }
 
-SpatialStatus build_static_hierarchy(ecs::World& world, SceneHierarchy& hierarchy) {
+Status build_static_hierarchy(ecs::World& world, SceneHierarchy& hierarchy) {
   std::vector<StaticObject> objects;
   world.view<WorldBounds>(ecs::exclude<Dynamic>).each([&](ecs::Entity e, WorldBounds& b) {
     objects.push_back(StaticObject{b.box, e.id});

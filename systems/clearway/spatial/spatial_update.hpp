@@ -26,7 +26,7 @@
 #include "clearway/ecs/entity.hpp"
 #include "clearway/ecs/schedule.hpp"
 #include "clearway/spatial/scene_hierarchy.hpp"
-#include "clearway/spatial/status.hpp"
+#include "clearway/platform/status.hpp"
 
 namespace cw::ecs {
 class World;
@@ -54,7 +54,7 @@ class SpatialUpdate {
   const std::string& last_error() const { return last_error_; }
 
  private:
-  void reject(const SpatialStatus& s);
+  void reject(const Status& s);
 
   SceneHierarchy& hierarchy_;
   SpatialUpdateStats stats_;
@@ -69,6 +69,6 @@ ecs::Status add_spatial_update_system(ecs::World& world, SpatialUpdate& update);
 
 // Builds the static part of `hierarchy` from every entity with WorldBounds and without Dynamic
 // (pre-processing). The user ids are the entities' ids.
-SpatialStatus build_static_hierarchy(ecs::World& world, SceneHierarchy& hierarchy);
+Status build_static_hierarchy(ecs::World& world, SceneHierarchy& hierarchy);
 
 }  // namespace cw::spatial

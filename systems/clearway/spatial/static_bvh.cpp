@@ -137,13 +137,13 @@ void StaticBvh::clear() {
   height_ = -1;
 }
 
-SpatialStatus StaticBvh::build(std::span<const StaticObject> objects) {
+Status StaticBvh::build(std::span<const StaticObject> objects) {
   for (const StaticObject& o : objects) {
-    if (SpatialStatus s = check_box(o.box, "StaticBvh::build", o.user); !s) return s;
+    if (Status s = check_box(o.box, "StaticBvh::build", o.user); !s) return s;
   }
   if (objects.empty()) {
     clear();
-    return SpatialStatus::ok();
+    return Status::ok();
   }
   Builder b;
   b.objects = objects;
@@ -156,14 +156,14 @@ SpatialStatus StaticBvh::build(std::span<const StaticObject> objects) {
   b.boxes.reserve(2 * objects.size() - 1);
   b.links.reserve(2 * objects.size() - 1);
   b.users.reserve(2 * objects.size() - 1);
-  (void)b.node(0, static_cast<std::uint32_t>(objects.size()), 0);
+  b.node(0, static_cast<std::uint32_t>(objects.size()), 0);  // the root, node 0
   boxes_ = std::move(b.boxes);
   links_ = std::move(b.links);
   users_ = std::move(b.users);
   objects_ = static_cast<std::uint32_t>(objects.size());
   height_ = b.height;
   CW_SPATIAL_VALIDATE(*this);
-  return SpatialStatus::ok();
+  return Status::ok();
 }
 
 void StaticBvh::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out,
@@ -199,12 +199,12 @@ void StaticBvh::nearest_k(const Vec3& p, std::uint32_t k, std::vector<Nearest>& 
   detail::finish_nearest(out);
 }
 
-SpatialStatus StaticBvh::validate() const {
+Status StaticBvh::validate() const {
   auto broken = [](const std::string& what) {
-    return SpatialStatus{SpatialErrc::invalid_tree, "StaticBvh::validate: " + what};
+    return Status{Errc::invalid_tree, "StaticBvh::validate: " + what};
   };
   const std::uint32_t count = node_count();
-  if (count == 0) return objects_ == 0 ? SpatialStatus::ok() : broken("objects but no nodes");
+  if (count == 0) return objects_ == 0 ? Status::ok() : broken("objects but no nodes");
   if (count != 2 * objects_ - 1) return broken("node count is not 2n - 1");
   std::vector<std::uint8_t> seen(count, 0);
   struct Item {
@@ -240,7 +240,7 @@ SpatialStatus StaticBvh::validate() const {
   if (leaves != objects_) return broken("leaf count differs from the object count");
   if (max_depth != height_) return broken("stored height is wrong");
   if (height_ > height_bound(objects_)) return broken("height exceeds the bound");
-  return SpatialStatus::ok();
+  return Status::ok();
 }
 
 }  // namespace cw::spatial

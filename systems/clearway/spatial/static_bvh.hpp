@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "clearway/spatial/geometry.hpp"
-#include "clearway/spatial/status.hpp"
+#include "clearway/platform/status.hpp"
 #include "clearway/spatial/tree_queries.hpp"
 
 namespace cw::spatial {
@@ -38,7 +38,7 @@ class StaticBvh {
 
   // Replaces the hierarchy by one over `objects`. A bad box fails the whole build with a message naming
   // the object and the field; the previous hierarchy is then kept unchanged.
-  SpatialStatus build(std::span<const StaticObject> objects);
+  Status build(std::span<const StaticObject> objects);
   void clear();
 
   std::uint32_t root() const { return links_.empty() ? kNullNode : 0u; }
@@ -69,7 +69,7 @@ class StaticBvh {
   // Links consistent (every node reached once, 2n − 1 nodes, n leaves), every box exactly the union of
   // its children's, height within height_bound().
   // Debug and sanitizer builds also run it after every structural change (spatial/debug_validate.hpp).
-  SpatialStatus validate() const;
+  Status validate() const;
 
  private:
   struct Builder;

@@ -1,5 +1,8 @@
 #include "clearway/spatial/tree_queries.hpp"
 
+#include "clearway/platform/assert.hpp"
+#include "clearway/spatial/dynamic_tree.hpp"
+
 #include <algorithm>
 #include <array>
 
@@ -268,3 +271,55 @@ double sah_cost(const TreeView& t) {
 }
 
 }  // namespace cw::spatial::detail
+
+namespace cw::spatial {
+
+// ---- DynamicTree's queries: the walks above over its arrays ---------------------------------------
+namespace {
+constexpr const char* kNeedsRefit = "call refit() after moving, creating or destroying proxies";
+}  // namespace
+
+void DynamicTree::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out,
+                                const FrustumOptions& options) const {
+  CW_ASSERT(!dirty_, kNeedsRefit);
+  CW_ASSERT(options.last_plane.empty() || options.last_plane.size() >= node_capacity(),
+            "FrustumOptions::last_plane holds fewer entries than node_capacity()");
+  out.clear();
+  // A too-short array in a release build turns coherence off rather than write past its end.
+  std::uint8_t* last = options.last_plane.size() >= node_capacity() ? options.last_plane.data() : nullptr;
+  detail::query_frustum(view(), f, out, last, options.stats);
+}
+void DynamicTree::query_aabb(const Aabb& box, std::vector<std::uint32_t>& out) const {
+  CW_ASSERT(!dirty_, kNeedsRefit);
+  out.clear();
+  detail::query_aabb(view(), box, out);
+}
+void DynamicTree::query_sphere(const Sphere& s, std::vector<std::uint32_t>& out) const {
+  CW_ASSERT(!dirty_, kNeedsRefit);
+  out.clear();
+  detail::query_sphere(view(), s, out);
+}
+RayHit DynamicTree::raycast_closest(const Ray& ray) const {
+  CW_ASSERT(!dirty_, kNeedsRefit);
+  RayHit best;
+  detail::raycast_closest(view(), RaySlab(ray), best);
+  return best;
+}
+void DynamicTree::raycast_all(const Ray& ray, std::vector<RayHit>& out) const {
+  CW_ASSERT(!dirty_, kNeedsRefit);
+  out.clear();
+  detail::raycast_all(view(), RaySlab(ray), out);
+  detail::finish_ray_hits(out);
+}
+void DynamicTree::nearest_k(const Vec3& p, std::uint32_t k, std::vector<Nearest>& out) const {
+  CW_ASSERT(!dirty_, kNeedsRefit);
+  out.clear();
+  detail::nearest_k(view(), p, k, out);
+  detail::finish_nearest(out);
+}
+double DynamicTree::sah_cost() const {
+  CW_ASSERT(!dirty_, kNeedsRefit);
+  return detail::sah_cost(view());
+}
+
+}  // namespace cw::spatial

@@ -5,6 +5,7 @@ add_library(cw_traffic STATIC
   mobil.cpp
   vehicle.cpp
   simulation.cpp
+  simulation_step.cpp
   ring.cpp
   bench.cpp
   spawner.cpp

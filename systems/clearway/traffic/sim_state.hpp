@@ -1,0 +1,309 @@
+// The traffic simulation's state, a struct of arrays (simulation.hpp describes the layout), and what its
+// two halves share: simulation.cpp (creation, spawning, queries, the ego and released cars) and
+// simulation_step.cpp (one step: IDM accelerations, MOBIL lane changes, integration). Internal to the
+// traffic system: include simulation.hpp instead.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "clearway/road/query.hpp"
+#include "clearway/traffic/idm.hpp"
+#include "clearway/traffic/mobil.hpp"
+#include "clearway/traffic/simulation.hpp"
+
+namespace cw::traffic::sim_detail {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::uint32_t kNone = 0xffffffffu;
+constexpr std::uint8_t kAlive = 1, kExternal = 2, kEgo = 4;
+// A car that has just finished a lane change waits this long (s) before MOBIL may move it again.
+constexpr double kLaneChangeCooldown = 2.0;
+// Least bumper gap (m) to any car in its lane for a released car to be taken back (spawn()'s default).
+constexpr double kReclaimGap = 0.5;
+// The least bumper gap (m) MOBIL accepts on either side of a lane change, whatever IDM says.
+constexpr double kMinChangeGap = 1.0;
+
+inline std::uint64_t splitmix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+// Quintic smoothstep and its derivative: the lateral profile of a lane change.
+inline double smooth5(double x) {
+  return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+}
+inline double smooth5_rate(double x) {
+  return 30.0 * x * x * (1.0 - x) * (1.0 - x);
+}
+
+struct LaneInfo {
+  int road = -1, section = -1, lane = 0;
+  double s0 = 0, s1 = 0, length = 0;
+  int dir = 1;  // +1: u grows with s (right lanes); −1: left lanes
+  bool driving = false;
+  int left = -1, right = -1;    // driving neighbours in the same direction, on the driver's left/right
+  std::vector<int> next, prev;  // driving successors / predecessors
+};
+
+struct Leader {
+  double gap = kInf;  // m, bumper to bumper
+  double speed = 0;   // m/s
+};
+
+struct Follower {
+  std::uint32_t car = kNone;
+  double gap = kInf;
+};
+
+}  // namespace cw::traffic::sim_detail
+
+namespace cw::traffic {
+
+using namespace sim_detail;  // NOLINT(google-build-using-namespace): this header's two includers only
+
+struct TrafficSim::Impl {
+  const road::RoadNetwork* net = nullptr;
+  const road::LaneGraph* graph = nullptr;
+  TrafficConfig config;
+  VehicleParams params[kVehicleTypes];
+  std::vector<LaneInfo> lanes;
+  std::vector<double> road_limit;  // m/s per road
+
+  // Cars, struct of arrays, indexed by slot.
+  std::vector<double> u, v, acc, v0, len, lat, lat0, lc_t, cooldown, factor;
+  std::vector<int> lane, from, prev_lane;
+  std::vector<std::uint64_t> route;
+  std::vector<std::uint32_t> gen;
+  std::vector<std::uint8_t> type, flags;
+  std::vector<std::uint32_t> free_slots;
+  std::uint32_t ego = kNone;
+
+  std::vector<std::vector<std::uint32_t>> lists;  // per lane node, sorted by u
+  std::vector<std::uint8_t> dirty;
+  std::vector<int> dirty_lanes;
+  std::vector<std::uint64_t> seen;  // per slot: the epoch of the last list that kept it
+  std::uint64_t epoch = 0;
+
+  std::uint64_t rng_state = 0;
+  std::uint64_t steps = 0;
+  std::uint64_t changes = 0;
+  std::size_t live = 0;
+
+  std::uint64_t next_bits() {
+    rng_state = splitmix(rng_state);
+    return rng_state;
+  }
+  double next_random() {  // uniform in [0, 1)
+    return static_cast<double>(next_bits() >> 11) * 0x1.0p-53;
+  }
+
+  bool is_live(std::uint32_t c) const { return flags[c] & kAlive; }
+  bool is_ai(std::uint32_t c) const { return (flags[c] & (kAlive | kExternal)) == kAlive; }
+  const VehicleParams& par(std::uint32_t c) const { return params[type[c]]; }
+
+  void mark(int n) {
+    if (n < 0) return;
+    if (!dirty[static_cast<std::size_t>(n)]) {
+      dirty[static_cast<std::size_t>(n)] = 1;
+      dirty_lanes.push_back(n);
+    }
+  }
+
+  int route_next(std::uint32_t c, int n) const {
+    const std::vector<int>& nx = lanes[static_cast<std::size_t>(n)].next;
+    if (nx.empty()) return -1;
+    if (nx.size() == 1) return nx[0];
+    const std::uint64_t h = splitmix(route[c] ^ (static_cast<std::uint64_t>(n) * 0x9e3779b97f4a7c15ull));
+    return nx[static_cast<std::size_t>(h % nx.size())];
+  }
+
+  void update_v0(std::uint32_t c) {
+    const double limit = road_limit[static_cast<std::size_t>(lanes[static_cast<std::size_t>(lane[c])].road)];
+    v0[c] = std::min(par(c).idm.v0, limit) * factor[c];
+  }
+
+  double idm(std::uint32_t c, const Leader& l) const {
+    return idm_acceleration(par(c).idm, v0[c], v[c], l.gap, v[c] - l.speed);
+  }
+  // IDM of an external car (the ego) standing in as a follower: car parameters at its own speed.
+  double idm_external(std::uint32_t c, const Leader& l) const {
+    return idm_acceleration(params[0].idm, std::max(v[c], 1.0), v[c], l.gap, v[c] - l.speed);
+  }
+
+  // The leader of car c at position u_from on lane n, whose list entries from index `ahead` on lie
+  // ahead of it; past the lane's end along c's route, up to the look-ahead distance.
+  Leader find_leader(std::uint32_t c, int n, std::size_t ahead, double u_from) const {
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    for (std::size_t j = ahead; j < ln.size(); ++j) {
+      const std::uint32_t l = ln[j];
+      if (l == c) continue;
+      return {u[l] - len[l] - u_from, v[l]};
+    }
+    double dist = lanes[static_cast<std::size_t>(n)].length - u_from;
+    int at = n;
+    for (int hops = 0; dist < config.lookahead && hops < 64; ++hops) {
+      const int m = route_next(c, at);
+      if (m < 0) return {dist - config.stop_margin, 0.0};  // a dead end: stop before it
+      Leader best;
+      const LaneInfo& lm = lanes[static_cast<std::size_t>(m)];
+      if (lm.prev.size() > 1) {
+        // A merge: the front car of another lane into m that is nearer the merge point leads.
+        for (int q : lm.prev) {
+          if (q == at) continue;
+          const std::vector<std::uint32_t>& lq = lists[static_cast<std::size_t>(q)];
+          if (lq.empty()) continue;
+          const std::uint32_t f = lq.back();
+          if (f == c || route_next(f, q) != m) continue;
+          const double df = lanes[static_cast<std::size_t>(q)].length - u[f];
+          if (df < dist || (df == dist && f < c)) {
+            const double gap = dist - df - len[f];
+            if (gap < best.gap) best = {gap, v[f]};
+          }
+        }
+      }
+      for (const std::uint32_t r : lists[static_cast<std::size_t>(m)]) {
+        if (r == c) continue;
+        const double gap = dist + u[r] - len[r];
+        if (gap < best.gap) best = {gap, v[r]};
+        break;
+      }
+      if (best.gap < kInf) return best;
+      dist += lm.length;
+      at = m;
+    }
+    return {};
+  }
+
+  // The nearest car behind rear position u_rear on lane n: list entry `behind` (or none when it is
+  // kNone), else the front cars of the lanes leading into n.
+  Follower find_follower(int n, std::size_t behind, double u_rear, std::uint32_t self) const {
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    for (std::size_t j = behind; j != static_cast<std::size_t>(-1) && j < ln.size(); --j) {
+      if (ln[j] == self) continue;
+      return {ln[j], u_rear - u[ln[j]]};
+    }
+    Follower best;
+    for (int q : lanes[static_cast<std::size_t>(n)].prev) {
+      const std::vector<std::uint32_t>& lq = lists[static_cast<std::size_t>(q)];
+      if (lq.empty() || lq.back() == self) continue;
+      const std::uint32_t f = lq.back();
+      const double gap = u_rear + lanes[static_cast<std::size_t>(q)].length - u[f];
+      if (gap < best.gap) best = {f, gap};
+    }
+    return best;
+  }
+
+  std::size_t lower_index(int n, double at) const {
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    return static_cast<std::size_t>(
+        std::lower_bound(ln.begin(), ln.end(), at, [&](std::uint32_t e, double x) { return u[e] < x; }) -
+        ln.begin());
+  }
+
+  std::size_t index_in(int n, std::uint32_t c) const {
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    std::size_t j = lower_index(n, u[c]);
+    for (; j < ln.size(); ++j)
+      if (ln[j] == c) return j;
+    for (std::size_t k = 0; k < ln.size(); ++k)
+      if (ln[k] == c) return k;
+    return kNone;
+  }
+
+  void insert_sorted(int n, std::uint32_t c) {
+    std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    ln.insert(ln.begin() + static_cast<std::ptrdiff_t>(lower_index(n, u[c])), c);
+  }
+
+  // Erases entries that no longer belong to their lane (dirty lanes only), then insertion-sorts lists by
+  // u: every list when `all`, else the dirty ones.
+  void fix_lists(bool all) {
+    for (int n : dirty_lanes) {
+      std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+      // Keep each live car that is still on n once (a slot can be entered twice between two fixes: a
+      // car that left and came back, or a slot despawned and reused).
+      ++epoch;
+      std::erase_if(ln, [&](std::uint32_t c) {
+        if (!is_live(c) || (lane[c] != n && from[c] != n) || seen[c] == epoch) return true;
+        seen[c] = epoch;
+        return false;
+      });
+      dirty[static_cast<std::size_t>(n)] = 0;
+      if (!all) sort_list(ln);
+    }
+    dirty_lanes.clear();
+    if (all)
+      for (std::vector<std::uint32_t>& ln : lists) sort_list(ln);
+  }
+
+  void sort_list(std::vector<std::uint32_t>& ln) const {
+    for (std::size_t j = 1; j < ln.size(); ++j) {
+      const std::uint32_t c = ln[j];
+      const double key = u[c];
+      std::size_t k = j;
+      while (k > 0 && u[ln[k - 1]] > key) {
+        ln[k] = ln[k - 1];
+        --k;
+      }
+      ln[k] = c;
+    }
+  }
+
+  std::uint32_t new_slot() {
+    std::uint32_t c;
+    if (!free_slots.empty()) {
+      c = free_slots.back();
+      free_slots.pop_back();
+    } else {
+      c = static_cast<std::uint32_t>(u.size());
+      for (auto* a : {&u, &v, &acc, &v0, &len, &lat, &lat0, &lc_t, &cooldown, &factor}) a->push_back(0.0);
+      for (auto* a : {&lane, &from, &prev_lane}) a->push_back(-1);
+      route.push_back(0);
+      gen.push_back(0);
+      seen.push_back(0);
+      type.push_back(0);
+      flags.push_back(0);
+    }
+    u[c] = v[c] = acc[c] = lat[c] = lat0[c] = cooldown[c] = 0.0;
+    lc_t[c] = -1.0;
+    factor[c] = 1.0;
+    lane[c] = from[c] = prev_lane[c] = -1;
+    flags[c] = kAlive;
+    return c;
+  }
+
+  void free_slot(std::uint32_t c) {
+    mark(lane[c]);
+    mark(from[c]);
+    flags[c] = 0;
+    lane[c] = from[c] = -1;
+    ++gen[c];
+    free_slots.push_back(c);
+  }
+
+  // t of the centre of lane node n at road coordinate s.
+  double centre_t(int n, double s) const {
+    const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
+    double ti = 0, to = 0;
+    road::lane_edges(net->roads[static_cast<std::size_t>(li.road)], static_cast<std::size_t>(li.section),
+                     li.lane, s, ti, to);
+    return 0.5 * (ti + to);
+  }
+  double s_of(int n, double at) const {
+    const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
+    return li.dir > 0 ? li.s0 + at : li.s1 - at;
+  }
+
+  void accelerations();
+  void lane_change_decisions(double dt);
+  void integrate(double dt);
+  bool try_change(std::uint32_t c, std::size_t j);
+};
+
+}  // namespace cw::traffic
