@@ -1,18 +1,17 @@
 // clearway: the driving simulator. The command line (cli.hpp) picks the command; this file runs it:
 // play at the wheel in a window, the headless or windowed demo, replay, the benchmarks and the soak.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cli.hpp"
 #include "clearway/game/demo_scene.hpp"
+#include "clearway/game/frame_loop.hpp"
 #include "clearway/game/scripted_driver.hpp"
 #include "clearway/game/soak.hpp"
 #include "clearway/game/bench_culling.hpp"
@@ -31,12 +30,6 @@
 
 namespace {
 
-// Exact 60 Hz frame lengths in ns: frame k lasts floor((k+1)·10^9/60) − floor(k·10^9/60), so any run of
-// 60 frames is exactly one second and the headless demo is deterministic.
-std::int64_t frame_ns_60hz(std::uint64_t k) {
-  const auto at = [](std::uint64_t n) { return static_cast<std::int64_t>(n * 1'000'000'000ull / 60); };
-  return at(k + 1) - at(k);
-}
 
 // `clearway replay FILE`: drives the scene with the recording's inputs at exactly two fixed steps per
 // 60 Hz frame (paced to real time in a window) and compares the state hash wherever the recording holds
@@ -45,26 +38,27 @@ int replay(cw::gfx::GlContext& gl, cw::game::RoadScene& scene, const cw::input::
            const std::string& file, const std::string& png) {
   cw::game::DriveReplayer replayer;
   replayer.attach(scene, rec);
-  const auto start = std::chrono::steady_clock::now();
-  std::uint64_t k = 0;
   std::string error;
-  while (!replayer.finished() && !replayer.diverged() && !gl.should_close()) {
-    scene.frame(frame_ns_60hz(k));
-    ++k;
-    if (replayer.finished() && !png.empty()) {
-      gl.bind_target();
-      if (!cw::gfx::write_png(png, gl.width(), gl.height(), gl.read_rgba(), error)) {
-        std::fprintf(stderr, "clearway replay: %s\n", error.c_str());
-        return 1;
-      }
-      std::printf("clearway replay: wrote %s\n", png.c_str());
+  bool failed = false;
+  cw::game::FrameLoopOptions lo;
+  lo.gl = &gl;
+  lo.real_time = !gl.headless();
+  cw::game::FrameHooks hooks;
+  hooks.before = [&](cw::game::FrameInfo&) { return !replayer.finished() && !replayer.diverged(); };
+  hooks.after = [&](const cw::game::FrameInfo&) {
+    if (!replayer.finished() || png.empty()) return true;
+    gl.bind_target();
+    if (!cw::gfx::write_png(png, gl.width(), gl.height(), gl.read_rgba(), error)) {
+      std::fprintf(stderr, "clearway replay: %s\n", error.c_str());
+      failed = true;
+      return false;
     }
-    gl.present();
-    if (!gl.headless())
-      std::this_thread::sleep_until(
-          start + std::chrono::nanoseconds(static_cast<std::int64_t>(k * 1'000'000'000ull / 60)));
-  }
+    std::printf("clearway replay: wrote %s\n", png.c_str());
+    return true;
+  };
+  cw::game::FrameLoop(lo).run([&](std::int64_t ns) { scene.frame(ns); }, hooks);
   replayer.detach();
+  if (failed) return 1;
   const double sim_s = static_cast<double>(replayer.steps_fed()) / cw::game::kStepHz;
   if (replayer.diverged()) {
     std::fprintf(stderr,
@@ -295,18 +289,15 @@ int main(int argc, char** argv) {
     road_scene->set_step_hooks(
         {[&driver, scene](std::uint64_t) { scene->set_player_controls(driver.step(*scene, 1.0 / 120.0)); }, {}});
   }
-  const auto start = std::chrono::steady_clock::now();
-  auto last = start;
-  std::uint64_t k = 0;
-  for (; frames < 0 || static_cast<long>(k) < frames; ++k) {
-    if (gl->should_close()) break;
-    std::int64_t dt_ns = frame_ns_60hz(k);
-    if (!opt.headless) {
-      const auto now = std::chrono::steady_clock::now();
-      dt_ns = k == 0 ? dt_ns : std::chrono::duration_cast<std::chrono::nanoseconds>(now - last).count();
-      last = now;
-    }
-    run_frame(dt_ns);
+  // Headless frames are exact 1/60 s slices, so the demo is deterministic; in a window, wall time.
+  cw::game::FrameLoopOptions lo;
+  lo.clock = opt.headless ? cw::game::FrameClock::fixed_60hz : cw::game::FrameClock::wall;
+  lo.frames = frames;
+  lo.gl = gl.get();
+  bool failed = false;
+  cw::game::FrameHooks hooks;
+  hooks.after = [&](const cw::game::FrameInfo& f) {
+    const std::uint64_t k = f.index;
     if (opt.scripted && road_scene && k % 60 == 59) {
       cw::game::RoadScene::DriverView v;
       road_scene->driver_view(v);
@@ -317,16 +308,17 @@ int main(int argc, char** argv) {
     if (opt.seconds >= 0 && k % 60 == 59) {
       char name[32];
       std::snprintf(name, sizeof name, "second_%04llu.png", static_cast<unsigned long long>(k / 60 + 1));
-      if (!save((std::filesystem::path(opt.out) / name).string())) return 1;
+      failed = !save((std::filesystem::path(opt.out) / name).string());
     }
-    if (opt.screenshot_at == static_cast<long>(k) &&
-        !save((std::filesystem::path(opt.out) / ("frame_" + std::to_string(k) + ".png")).string())) {
-      return 1;
-    }
-    if (!png.empty() && frames >= 0 && static_cast<long>(k) + 1 == frames && !save(png)) return 1;
-    gl->present();
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!failed && opt.screenshot_at == static_cast<long>(k))
+      failed = !save((std::filesystem::path(opt.out) / ("frame_" + std::to_string(k) + ".png")).string());
+    if (!failed && !png.empty() && frames >= 0 && static_cast<long>(k) + 1 == frames) failed = !save(png);
+    return !failed;
+  };
+  cw::game::FrameLoop loop(lo);
+  const std::uint64_t k = loop.run(run_frame, hooks);
+  if (failed) return 1;
+  const double wall = loop.elapsed_s();
 
   std::printf("clearway: ran %llu frames in %.2f s (%.1f ms/frame)\n", static_cast<unsigned long long>(k),
               wall, k ? 1000.0 * wall / static_cast<double>(k) : 0.0);

@@ -248,6 +248,10 @@ cw_test(cw_test_replay gfx game/replay_test.cpp)
 target_compile_definitions(cw_test_replay PRIVATE CW_GAME_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/game/data")
 target_link_libraries(cw_test_replay PRIVATE cw_game PkgConfig::EPOXY)
 
+# The frame loop every driver of a scene shares (no GL: a frame is a callback).
+cw_test(cw_test_frame_loop game game/frame_loop_test.cpp)
+target_link_libraries(cw_test_frame_loop PRIVATE cw_game)
+
 # The pipeline table and the schedules built from it, in every scene mode.
 cw_test(cw_test_pipeline gfx game/pipeline_test.cpp)
 target_link_libraries(cw_test_pipeline PRIVATE cw_game PkgConfig::EPOXY)

@@ -1,5 +1,6 @@
 #include "clearway/game/bench_culling.hpp"
 #include "clearway/game/bench_report.hpp"
+#include "clearway/game/frame_loop.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -175,34 +176,45 @@ int run_bench_culling(const BenchCullingOptions& options) {
       if (p.budget) p.budget_config.budget_ms = run.budget_ms;
     }
     visibility::GpuTimer gpu;
-    const std::int64_t frame_ns = 1'000'000'000 / 60;
-    for (int k = 0; k < o.warmup + o.frames && !g_interrupted.load(); ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      gpu.begin();
-      scene->frame(frame_ns);
-      gpu.end();
-      gl->present();  // headless: glFinish, so the frame's rasterisation is on the clock
-      const double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    // Exact 1/60 s frames; the present is inside the frame (headless: glFinish), so the frame's
+    // rasterisation is on the clock.
+    FrameLoopOptions lo;
+    lo.frames = o.warmup + o.frames;
+    FrameHooks hooks;
+    bool failed = false;
+    hooks.before = [](FrameInfo&) { return !g_interrupted.load(); };
+    hooks.after = [&](const FrameInfo& f) {
+      const int k = static_cast<int>(f.index);
       if (k < o.warmup) {
-        scene->report_frame_ms(ms - scene->metrics().off_clock_ms);
-        continue;
+        scene->report_frame_ms(f.frame_ms - scene->metrics().off_clock_ms);
+        return true;
       }
       // Off the clock from here.
       visibility::FrameMetrics m = scene->metrics();
-      m.frame_ms = ms - m.off_clock_ms;  // the oracle's id pass is off the clock
+      m.frame_ms = f.frame_ms - m.off_clock_ms;  // the oracle's id pass is off the clock
       scene->report_frame_ms(m.frame_ms);
       m.gpu_ms = gpu.latest_ms(true);
       const int measured = k - o.warmup;
       if (measured % o.truth_every == 0 && !scene->measure_truth(m, error)) {
         std::fprintf(stderr, "\nclearway bench culling: %s\n", error.c_str());
-        return 1;
+        failed = true;
+        return false;
       }
       run.frames.push_back(m);
       speed_sum += scene->ego_speed_kmh();
       if (measured % 10 == 0 || measured + 1 == o.frames)
         progress(ri + 1, plan.size(), run.label(), run.speed_kmh, measured + 1, o.frames);
-    }
+      return true;
+    };
+    FrameLoop(lo).run(
+        [&](std::int64_t ns) {
+          gpu.begin();
+          scene->frame(ns);
+          gpu.end();
+          gl->present();
+        },
+        hooks);
+    if (failed) return 1;
     if (replayer.diverged()) {
       std::fprintf(stderr,
                    "\nclearway bench culling: --replay: %s: the drive diverged from the recording at %s\n",

@@ -15,6 +15,7 @@
 #include "clearway/input/glfw_input.hpp"
 #include "clearway/input/hid_backend.hpp"
 #include "clearway/input/input_config.hpp"
+#include "clearway/game/frame_loop.hpp"
 #include "clearway/game/lap_timer.hpp"
 #include "clearway/game/replay.hpp"
 #include "clearway/render/shading.hpp"
@@ -82,7 +83,6 @@ std::vector<std::string> shipped_vehicles() {
 }
 
 int run_play(gfx::GlContext& gl, const PlayOptions& options) {
-  using Clock = std::chrono::steady_clock;
   // Input: the calibration file (defaults when missing; a malformed one is reported and not used).
   const input::InputConfigLoad cfg = input::load_input_config(input::default_config_path());
   std::unique_ptr<input::HidBackend> hid = gl.window() ? input::make_hidapi_backend() : nullptr;
@@ -162,23 +162,28 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       std::fprintf(stderr, "clearway: %s\n", e.c_str());
   };
 
-  const auto start = Clock::now();
-  auto last = start;
   bool paused = false;
-  long k = 0;
+  bool failed = false;
+  double now_s = 0.0;  // s since the drive began, for the devices' and the notices' timing
   g_stop_signal = 0;
   const auto old_int = std::signal(SIGINT, on_stop_signal);
   const auto old_term = std::signal(SIGTERM, on_stop_signal);
-  for (; options.frames < 0 || k < options.frames; ++k) {
-    if (gl.should_close()) break;
+  // Frames take the wall time since the previous one, at most 0.25 s.
+  FrameLoopOptions lo;
+  lo.clock = FrameClock::wall;
+  lo.frames = options.frames;
+  lo.gl = &gl;
+  FrameLoop loop(lo);
+  FrameHooks hooks;
+  // Before each frame: the driver's input, the HUD's choices onto the scene, a restart.
+  hooks.before = [&](FrameInfo& f) {
     if (g_stop_signal) {
       std::printf("clearway: %s: ending the drive\n", g_stop_signal == SIGINT ? "interrupted" : "terminated");
-      break;
+      return false;
     }
-    const auto now = Clock::now();
-    const double now_s = std::chrono::duration<double>(now - start).count();
-    const double dt = k == 0 ? 1.0 / 60.0 : std::chrono::duration<double>(now - last).count();
-    last = now;
+    const long k = static_cast<long>(f.index);
+    const double dt = f.dt_s;
+    now_s = loop.elapsed_s();
 
     input::PolledDevices polled;
     if (gl.window()) polled = input::poll_glfw_devices(gl.window());
@@ -207,7 +212,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
           next.scene == setup.scene && controls.traffic_density != static_cast<float>(scene_density);
       if (overridden) next.cars_per_km_per_lane = controls.traffic_density;
       const bool was_recording = recorder.recording();
-      if (!end_recording()) break;
+      if (!end_recording()) return false;
       if (was_recording) model.notify("Recording ended at the restart: " + options.record, 6.0);
       recorder.detach();
       double density = 0.0;
@@ -222,7 +227,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
         applied_density = controls.traffic_density;
         paused = false;
         laps_seen = 0;
-        last = Clock::now();  // the time spent building is not driving time
+        loop.restart_clock();  // the time spent building is not driving time
         model.notify("Restarted: " + setup.scene + ", " + setup.vehicle, 4.0);
         save();
       } else {
@@ -264,11 +269,16 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
     scene->set_camera(static_cast<CameraMode>(std::clamp(controls.camera, 0, kCameraModes - 1)));
     if (controls.resume_requested) paused = false;
     controls.resume_requested = false;
-    if (controls.quit_requested) break;
-
-    const auto t0 = Clock::now();
-    scene->frame(paused ? 0 : static_cast<std::int64_t>(std::min(dt, 0.25) * 1e9));
-    const double frame_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (controls.quit_requested) return false;
+    if (paused) f.sim_ns = 0;
+    return true;
+  };
+  // After each frame: the HUD over it, and the screenshot.
+  hooks.after = [&](const FrameInfo& f) {
+    const long k = static_cast<long>(f.index);
+    const double dt = f.dt_s;
+    const double frame_ms = f.frame_ms;
+    visibility::CullParams& p = scene->cull_params();
 
     if (have_hud) {
       model.now_s = now_s;
@@ -352,11 +362,18 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       const std::vector<std::uint8_t> shown = gl.read_shown_rgba(sw, sh);
       if (!gfx::write_png(options.screenshot, sw, sh, shown, error)) {
         std::fprintf(stderr, "clearway: %s\n", error.c_str());
-        return 1;
+        failed = true;
+        return false;
       }
       std::printf("clearway: wrote %s\n", options.screenshot.c_str());
     }
-    gl.present();
+    return true;
+  };
+  const long k = static_cast<long>(loop.run([&](std::int64_t ns) { scene->frame(ns); }, hooks));
+  if (failed) {
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+    return 1;
   }
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
@@ -364,7 +381,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
   const bool recorded = end_recording();
   recorder.detach();
   save();
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const double wall = loop.elapsed_s();
   std::printf("clearway: played %ld frames in %.1f s, %u resets\n", k, wall, scene->resets());
   return recorded ? 0 : 1;
 }

@@ -12,6 +12,7 @@
 #include "clearway/ecs/world.hpp"
 #include "clearway/gfx/gl_context.hpp"
 #include "clearway/physics/components.hpp"
+#include "clearway/game/frame_loop.hpp"
 #include "clearway/game/road_scene.hpp"
 #include "clearway/game/scripted_driver.hpp"
 #include "clearway/traffic/simulation.hpp"
@@ -93,10 +94,17 @@ int run_soak(const SoakOptions& options) {
     scene->set_step_hooks(std::move(hooks));
     ScriptedDriver driver;
     double baseline = -1.0;
-    for (long d = 0; d < drive_frames && k < frames; ++d, ++k) {
+    FrameLoopOptions lo;
+    lo.frames = std::min(drive_frames, frames - k);
+    FrameHooks frame_hooks;
+    frame_hooks.before = [&](FrameInfo&) {
       scene->set_player_controls(driver.step(*scene, 1.0 / 60.0));
-      scene->frame(static_cast<std::int64_t>((d + 1) * 1'000'000'000ll / 60 - d * 1'000'000'000ll / 60));
-      if ((k + 1) % 3600 != 0 && k + 1 != frames && d + 1 != 3600) continue;
+      return true;
+    };
+    frame_hooks.after = [&](const FrameInfo& f) {
+      const long d = static_cast<long>(f.index);
+      ++k;  // frames of the whole soak so far, this one included
+      if (k % 3600 != 0 && k != frames && d + 1 != 3600) return true;
       const double rss = resident_mib();
       if (first < 0) first = rss;
       if (baseline < 0 && d + 1 >= 3600) baseline = rss;
@@ -104,16 +112,18 @@ int run_soak(const SoakOptions& options) {
       const double total = 100.0 * (rss / first - 1.0);
       peak_growth = std::max(peak_growth, growth);
       peak_total = std::max(peak_total, total);
-      if ((k + 1) % 3600 != 0 && k + 1 != frames) continue;
+      if (k % 3600 != 0 && k != frames) return true;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::printf(
           "  minute %5.2f: drive %d, %5.1f km/h, phase %-11s  NaN steps %llu, AI collisions %llu, resident %.1f "
           "MiB (%+.2f %% in this drive, %+.2f %% since the first), %.0f s wall\n",
-          static_cast<double>(k + 1) / 3600.0, drives, scene->ego_speed_kmh(), ScriptedDriver::name(driver.phase()),
+          static_cast<double>(k) / 3600.0, drives, scene->ego_speed_kmh(), ScriptedDriver::name(driver.phase()),
           static_cast<unsigned long long>(nan_steps), static_cast<unsigned long long>(collisions), rss, growth,
           total, wall);
       std::fflush(stdout);
-    }
+      return true;
+    };
+    FrameLoop(lo).run([&](std::int64_t ns) { scene->frame(ns); }, frame_hooks);
     scene->set_step_hooks({});
     distance_m += scene->distance_m();
     handovers += scene->handovers();
