@@ -1,9 +1,10 @@
 // A driving scene on an OpenDRIVE road network: the shipped scenes (assets/scenes/*.json: highway, hills,
-// town) or any .xodr file with default settings. RoadScene owns the World, the renderer and the culler;
-// the rest is entities and systems: static tiles and props (scene_build.hpp) in the scene hierarchy, AI
-// cars driven by traffic, the ego car's drive (ego.hpp) on autopilot or at the player's wheel, hand-over
-// of hit cars (handover.hpp), laps (laps.hpp), the camera rig (camera_rig.hpp), visibility and the
-// renderer shading what is visible.
+// town) or any .xodr file with default settings. RoadScene owns the World, the renderer, the culler and
+// the state its systems share (the road network, traffic, the physics surface); the rest is entities and
+// systems, registered from the pipeline table (pipeline.hpp): static tiles and props (scene_build.hpp) in
+// the scene hierarchy, AI cars driven by traffic, the ego car's drive (ego.hpp) on autopilot or at the
+// player's wheel, hand-over of hit cars (handover.hpp), laps (laps.hpp), the camera rig
+// (camera_rig.hpp), visibility, and the renderer shading what is visible.
 #pragma once
 
 #include <cstdint>
