@@ -7,6 +7,7 @@ cw_test(cw_test_spatial unit
   degenerate_test.cpp
   spatial_update_test.cpp
   frustum_coherence_test.cpp
+  world_bounds_test.cpp
 )
 target_link_libraries(cw_test_spatial PRIVATE cw_spatial)
 

@@ -9,6 +9,7 @@
 #include "clearway/render/components.hpp"
 #include "clearway/render/renderer.hpp"
 #include "clearway/scene/components.hpp"
+#include "clearway/spatial/components.hpp"
 
 namespace cw::game {
 
@@ -93,9 +94,15 @@ std::uint32_t rig_model(const CameraRig& rig) {
   return rig.mode == CameraMode::driver || rig.mode == CameraMode::culling ? rig.model_cockpit : rig.model_full;
 }
 
-void select_rig_models(ecs::World& world) {
+void select_rig_models(ecs::World& world, const render::Renderer& renderer) {
   world.view<CameraRig>().each([&](const CameraRig& rig) {
-    if (render::Renderable* look = world.try_get<render::Renderable>(rig.car)) look->model = rig_model(rig);
+    render::Renderable* look = world.try_get<render::Renderable>(rig.car);
+    if (!look) return;
+    look->model = rig_model(rig);
+    // The car's own box follows its model, so its world box is the drawn model's.
+    const render::RenderModel* m = renderer.model(look->model);
+    if (spatial::LocalBounds* local = world.try_get<spatial::LocalBounds>(rig.car); local && m)
+      local->box = m->bounds;
   });
 }
 
@@ -108,7 +115,7 @@ void place_camera_rigs(ecs::World& world, const render::Renderer& renderer) {
 }
 
 void update_camera_rigs(ecs::World& world, const render::Renderer& renderer) {
-  select_rig_models(world);
+  select_rig_models(world, renderer);
   place_camera_rigs(world, renderer);
 }
 

@@ -46,9 +46,10 @@ struct CameraRig {
 // The car's model for the rig's view: the cockpit from the driver's seat (and in the culling view), else
 // the whole car.
 std::uint32_t rig_model(const CameraRig& rig);
-// Sets each rig's car's render::Renderable model for its view (the camera_view system, once per frame
-// before the steps, so the car's world box is computed for the model it is drawn with).
-void select_rig_models(ecs::World& world);
+// Sets each rig's car's render::Renderable model for its view, and its spatial::LocalBounds to that
+// model's box (the camera_view system, once per frame before the steps, so the car's world box is
+// computed for the model it is drawn with).
+void select_rig_models(ecs::World& world, const render::Renderer& renderer);
 // Places each rig's camera (its scene::Transform) for its mode (the camera_rig system, once per frame
 // after the spatial update).
 void place_camera_rigs(ecs::World& world, const render::Renderer& renderer);

@@ -129,6 +129,7 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
     w.add<render::Renderable>(car, render::Renderable{is_van ? van : sedan, content::kCarPaints[i % 5]});
     // Culled by the visibility system, through the dynamic tree.
     w.add<scene::Visibility>(car);
+    w.add<spatial::LocalBounds>(car, spatial::LocalBounds{renderer.model(is_van ? van : sedan)->bounds});
     w.add<spatial::WorldBounds>(car);
     w.add<spatial::Dynamic>(car);
   }

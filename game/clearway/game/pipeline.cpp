@@ -41,7 +41,7 @@ constexpr std::array kTable = {
     PipelineEntry{SystemId::step_end, "step_end", Stage::physics, Phase::simulation, P, A,
                   "the caller's hook after each step: a recorder's state hash"},
     PipelineEntry{SystemId::world_bounds, "world_bounds", Stage::spatial, Phase::late_update, P, A,
-                  "each renderable's world box from its model and pose"},
+                  "each moving entity's world box from its own box and pose"},
     PipelineEntry{SystemId::spatial_update, "spatial_update", Stage::spatial, Phase::late_update, P, A,
                   "the moving cars refitted or re-inserted in the dynamic tree"},
     PipelineEntry{SystemId::camera_rig, "camera_rig", Stage::camera, Phase::late_update, P, A,

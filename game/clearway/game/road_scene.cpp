@@ -32,6 +32,7 @@
 #include "clearway/scene/components.hpp"
 #include "clearway/spatial/components.hpp"
 #include "clearway/spatial/spatial_update.hpp"
+#include "clearway/spatial/world_bounds.hpp"
 #include "clearway/traffic/idm.hpp"
 #include "clearway/traffic/traffic_system.hpp"
 #include "clearway/visibility/culler.hpp"
@@ -210,8 +211,10 @@ bool RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions&
   road.traffic = traffic.get();
   traffic->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
     const glm::vec4 tint = content::kCarPaints[(spawned++) % content::kCarPaints.size()];
-    w.add<render::Renderable>(e, render::Renderable{models.ids[static_cast<int>(type)], tint});
+    const std::uint32_t model = models.ids[static_cast<int>(type)];
+    w.add<render::Renderable>(e, render::Renderable{model, tint});
     w.add<scene::Visibility>(e);
+    w.add<spatial::LocalBounds>(e, spatial::LocalBounds{renderer.model(model)->bounds});
     w.add<spatial::WorldBounds>(e);
     w.add<spatial::Dynamic>(e);
   });
@@ -256,6 +259,7 @@ bool RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& opt
   world.add<scene::Transform>(ego_car);
   world.add<render::Renderable>(ego_car, render::Renderable{looks.cockpit, content::kCarPaints[0]});
   world.add<scene::Visibility>(ego_car);
+  world.add<spatial::LocalBounds>(ego_car, spatial::LocalBounds{renderer.model(looks.cockpit)->bounds});
   world.add<spatial::WorldBounds>(ego_car);
   world.add<spatial::Dynamic>(ego_car);
   world.add<EgoDrive>(ego_car, d);
@@ -300,7 +304,8 @@ ecs::Status RoadScene::Impl::add_system(const PipelineEntry& p) {
   using ecs::World;
   switch (p.id) {
     case SystemId::camera_view:
-      return sched.add<CameraRig>(p.name, p.phase, [](World& w, const FrameTime&) { select_rig_models(w); });
+      return sched.add<CameraRig>(p.name, p.phase,
+                                  [this](World& w, const FrameTime&) { select_rig_models(w, renderer); });
     case SystemId::step_begin:
       return sched.add(p.name, p.phase, [this](World&, const FrameTime& t) {
         if (hooks.before) hooks.before(t.step);
@@ -334,7 +339,7 @@ ecs::Status RoadScene::Impl::add_system(const PipelineEntry& p) {
         if (hooks.after) hooks.after(t.step);
       });
     case SystemId::world_bounds:
-      return visibility::add_world_bounds_system(world, renderer);
+      return spatial::add_world_bounds_system(world);
     case SystemId::spatial_update:
       return spatial::add_spatial_update_system(world, spatial_update);
     case SystemId::camera_rig:

@@ -8,6 +8,7 @@ add_library(cw_spatial STATIC
   static_bvh.cpp
   scene_hierarchy.cpp
   spatial_update.cpp
+  world_bounds.cpp
 )
 clearway_library(cw_spatial spatial)
 target_include_directories(cw_spatial PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/systems> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -17,6 +17,13 @@ struct WorldBounds {
   Aabb box;
 };
 
+// The entity's box in its own frame (m): its model's bounds. The world_bounds system (world_bounds.hpp)
+// turns it into WorldBounds at the entity's pose for every moving entity; whoever changes the entity's
+// model changes this too.
+struct LocalBounds {
+  Aabb box;
+};
+
 // Tag: the entity moves, and lives in the dynamic tree.
 struct Dynamic {};
 

@@ -12,6 +12,7 @@
 #include "clearway/render/components.hpp"
 #include "clearway/scene/components.hpp"
 #include "clearway/spatial/components.hpp"
+#include "clearway/spatial/world_bounds.hpp"
 
 namespace cw::embedded {
 extern const char* const scene_vert;
@@ -512,12 +513,6 @@ CullStats Culler::cull(ecs::World& world, const spatial::SceneHierarchy& hierarc
   return out;
 }
 
-ecs::Status add_world_bounds_system(ecs::World& world, const render::Renderer& renderer) {
-  return world.schedule().add<spatial::WorldBounds>(
-      "world_bounds", ecs::Phase::late_update,
-      [&renderer](ecs::World& w, const ecs::FrameTime&) { update_world_bounds(w, renderer); });
-}
-
 ecs::Status add_visibility_system(ecs::World& world, Culler& culler, render::Renderer& renderer,
                                   spatial::SceneHierarchy& hierarchy, int width, int height,
                                   std::function<void()> bind_target, CullStats& stats) {
@@ -535,7 +530,7 @@ ecs::Status add_visibility_system(ecs::World& world, Culler& culler, render::Ren
 ecs::Status add_visibility_systems(ecs::World& world, Culler& culler, render::Renderer& renderer,
                                    spatial::SceneHierarchy& hierarchy, spatial::SpatialUpdate& spatial_update,
                                    int width, int height, std::function<void()> bind_target, CullStats& stats) {
-  if (ecs::Status st = add_world_bounds_system(world, renderer); !st) return st;
+  if (ecs::Status st = spatial::add_world_bounds_system(world); !st) return st;
   if (ecs::Status st = spatial::add_spatial_update_system(world, spatial_update); !st) return st;
   return add_visibility_system(world, culler, renderer, hierarchy, width, height, std::move(bind_target), stats);
 }
@@ -543,15 +538,7 @@ ecs::Status add_visibility_systems(ecs::World& world, Culler& culler, render::Re
 math::Aabb world_bounds_of(const render::Renderer& renderer, const scene::Transform& t,
                            const render::Renderable& r) {
   const render::RenderModel* m = renderer.model(r.model);
-  if (!m || m->bounds.empty()) return math::Aabb{};
-  // The model box under rotation and scale (Arvo), offset in double and rounded outward to float so the
-  // float box still holds the object far from the origin (floats are 6 cm apart at 1e6 m).
-  const glm::mat4 rs = glm::scale(glm::mat4_cast(t.rotation), t.scale);
-  const math::Aabb local = math::transform(m->bounds, rs);
-  const double lo[3] = {t.position.x + local.min.x, t.position.y + local.min.y, t.position.z + local.min.z};
-  const double hi[3] = {t.position.x + local.max.x, t.position.y + local.max.y, t.position.z + local.max.z};
-  const math::Aabb b = spatial::outward_box(lo, hi);
-  return b;
+  return m ? spatial::world_box(t, m->bounds) : math::Aabb{};
 }
 
 void update_world_bounds(ecs::World& world, const render::Renderer& renderer, bool dynamic_only) {

@@ -275,14 +275,13 @@ class Culler {
   std::vector<spatial::NodeId> tight_;  // scratch for tight bounds
 };
 
-// "world_bounds" (phase late_update): each renderable's WorldBounds from its model's box at its pose.
-ecs::Status add_world_bounds_system(ecs::World& world, const render::Renderer& renderer);
 // "visibility" (phase visibility): culls from the active camera into the target that `bind_target` binds;
 // the latest frame's metrics land in `stats`.
 ecs::Status add_visibility_system(ecs::World& world, Culler& culler, render::Renderer& renderer,
                                   spatial::SceneHierarchy& hierarchy, int width, int height,
                                   std::function<void()> bind_target, CullStats& stats);
-// Registers, in order, the systems that keep the hierarchy current and cull: "world_bounds" and
+// Registers, in order, the systems that keep the hierarchy current and cull: "world_bounds"
+// (spatial/world_bounds.hpp: the moving entities need LocalBounds) and
 // "spatial_update" (phase late_update) and "visibility" (phase visibility), which culls from the active
 // camera into the target that `bind_target` binds. Register the renderer with clear = false after it.
 // The latest frame's metrics land in `stats`. Fails (naming the system) when one cannot be added.
