@@ -9,10 +9,10 @@
 #include "clearway/platform/status.hpp"
 
 #if defined(CW_ASSERTS_ENABLED)
-#define CW_SPATIAL_VALIDATE(structure)                                         \
-  do {                                                                         \
-    const ::cw::cw::Status cw_validated_ = (structure).validate(); \
-    CW_ASSERT(cw_validated_, cw_validated_.message().c_str());                 \
+#define CW_SPATIAL_VALIDATE(structure)                         \
+  do {                                                         \
+    const ::cw::Status cw_validated_ = (structure).validate(); \
+    CW_ASSERT(cw_validated_, cw_validated_.message().c_str()); \
   } while (0)
 #else
 #define CW_SPATIAL_VALIDATE(structure) \
