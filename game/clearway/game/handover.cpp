@@ -104,8 +104,8 @@ void Handover::released_in_order(ecs::World& world) {
 void Handover::settle(ecs::World& world, const ecs::FrameTime& t) {
   // A released car is a dynamic body too: an AI car it runs into is handed to physics as well.
   released_in_order(world);
-  const std::vector<InOrder> striking = released_;
-  for (const InOrder& r : striking) {
+  // hand_to_physics adds Released components, not entries of this list: it can be walked as it is.
+  for (const InOrder& r : released_) {
     if (const physics::RigidCar* car = world.try_get<physics::RigidCar>(r.entity)) {
       const ecs::Entity struck = ai_car_touching(world, physics::car_box(*car));
       if (!struck.is_null()) hand_to_physics(world, struck);

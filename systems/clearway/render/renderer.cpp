@@ -281,16 +281,23 @@ RenderStats Renderer::draw_shaded(ecs::World& world, const CameraView& view,
   return s;
 }
 
-RenderStats Renderer::draw_depth(ecs::World& world, const CameraView& view,
-                                 std::span<const ecs::Entity> entities) {
+void Renderer::gather_list(ecs::World& world, const CameraView& view, std::span<const ecs::Entity> entities,
+                           bool skip_shaded) {
   items_.clear();
   drawn_entities_ = 0;
-  for (ecs::Entity e : entities) {
+  for (const ecs::Entity e : entities) {
+    // Already shaded this frame by draw_shaded (during a culling traversal).
+    if (skip_shaded && e.index() < shaded_.size() && shaded_[e.index()] == frame_) continue;
     const scene::Transform* t = world.try_get<scene::Transform>(e);
     const Renderable* r = world.try_get<Renderable>(e);
     if (t && r) append(e, *t, *r, view);
   }
   sort_items();
+}
+
+RenderStats Renderer::draw_depth(ecs::World& world, const CameraView& view,
+                                 std::span<const ecs::Entity> entities) {
+  gather_list(world, view, entities, false);
   device_.set_state(false, true, true, true);
   device_.use_program(ids_);  // same vertex shader as the shading pass (invariant gl_Position)
   device_.set_uniform(ids_, ids_view_proj_, view.view_proj);
@@ -358,16 +365,7 @@ RenderStats Renderer::render(ecs::World& world, const CameraView& view, std::spa
     select_lods(world, view);
     begin_frame(view);
   }
-  items_.clear();
-  drawn_entities_ = 0;
-  for (const ecs::Entity e : visible) {
-    // Already shaded this frame by draw_shaded (during a culling traversal).
-    if (e.index() < shaded_.size() && shaded_[e.index()] == frame_) continue;
-    const scene::Transform* t = world.try_get<scene::Transform>(e);
-    const Renderable* r = world.try_get<Renderable>(e);
-    if (t && r) append(e, *t, *r, view);
-  }
-  sort_items();
+  gather_list(world, view, visible, true);
   return finish_frame();
 }
 

@@ -134,8 +134,8 @@ class Renderer {
   bool camera_view(ecs::World& world, int width, int height, CameraView& out) const;
 
   // Draws the visible renderables into the bound target. With `clear` (the default) the frame begins here
-  // (select_lods and begin_frame); without it, the frame begun earlier goes on: depth laid down by draw_depth() is kept,
-  // and the shading pass (depth test GEQUAL, reversed-Z) only shades what survives it.
+  // (select_lods and begin_frame); without it, the frame begun earlier goes on: depth laid down by
+  // draw_depth() is kept, and the shading pass (depth test GEQUAL, reversed-Z) only shades what survives it.
   RenderStats render(ecs::World& world, const CameraView& view, bool clear = true);
   // The same, for the renderables in `visible` only (a visibility system's list): no walk over every
   // renderable and no Visibility lookup. The draw order is the list's within each material and mesh.
@@ -212,8 +212,11 @@ class Renderer {
   std::uint32_t frame_ = 1;                         // counts begin_frame() calls
   std::vector<std::uint32_t> shaded_;               // by entity index: the frame draw_shaded last drew it in
   RenderStats frame_stats_;                         // draw_shaded batches since begin_frame()
-  void set_frame_uniforms(const CameraView& view);
-  RenderStats finish_frame();  // the shading pass of what render() gathered, and the frame's stats  // camera and lighting of the shading programs
+  void set_frame_uniforms(const CameraView& view);  // camera and lighting of the shading programs
+  RenderStats finish_frame();  // the shading pass of what render() gathered, and the frame's stats
+  // Items of `entities` (sorted for batching), leaving out those draw_shaded drew this frame when asked.
+  void gather_list(ecs::World& world, const CameraView& view, std::span<const ecs::Entity> entities,
+                   bool skip_shaded);
 };
 
 // Registers the render system (phase render) that draws the world through `renderer` into the bound

@@ -23,7 +23,6 @@ Status broken(const std::string& what) {
 std::string node_name(std::uint32_t n) {
   return "node " + std::to_string(n);
 }
-constexpr const char* kNeedsRefit = "call refit() after moving, creating or destroying proxies";
 }  // namespace
 
 int DynamicTree::height_bound(std::uint32_t leaves) {

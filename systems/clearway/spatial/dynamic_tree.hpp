@@ -147,6 +147,9 @@ class DynamicTree {
   Status validate() const;
 
  private:
+  // The contract every query and rebuild checks (CW_ASSERT): the tight boxes are current.
+  static constexpr const char* kNeedsRefit = "call refit() after moving, creating or destroying proxies";
+
   // What the insertion descent reads, in one 32-byte record: a node's fat box and its children (a copy
   // of links_, which queries read next to the tight boxes). The descent is a chain of dependent loads,
   // one per level (a node's record gives its children, whose records give their boxes and children),

@@ -275,9 +275,6 @@ double sah_cost(const TreeView& t) {
 namespace cw::spatial {
 
 // ---- DynamicTree's queries: the walks above over its arrays ---------------------------------------
-namespace {
-constexpr const char* kNeedsRefit = "call refit() after moving, creating or destroying proxies";
-}  // namespace
 
 void DynamicTree::query_frustum(const Frustum& f, std::vector<std::uint32_t>& out,
                                 const FrustumOptions& options) const {

@@ -10,9 +10,6 @@
 #include "clearway/spatial/dynamic_tree.hpp"
 
 namespace cw::spatial {
-namespace {
-constexpr const char* kNeedsRefit = "call refit() after moving, creating or destroying proxies";
-}  // namespace
 
 void DynamicTree::guard_quality() {
   if (config_.rebuild_ratio <= 0 || proxies_ < config_.rebuild_min_leaves) return;
