@@ -71,6 +71,21 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_package(Threads REQUIRED)
+
+# SUMO traffic (systems/clearway/sumo) needs the TraCI client of Debian's sumo package, which ships no
+# CMake or pkg-config files: the header and the library are looked for directly.
+option(CLEARWAY_WITH_SUMO "Build the SUMO traffic back end when libtracicpp is found" ON)
+set(CW_HAVE_SUMO OFF)
+if(CLEARWAY_WITH_SUMO)
+  find_path(CW_TRACI_INCLUDE_DIR libsumo/libtraci.h)
+  find_library(CW_TRACI_LIBRARY tracicpp)
+  if(CW_TRACI_INCLUDE_DIR AND CW_TRACI_LIBRARY)
+    set(CW_HAVE_SUMO ON)
+  else()
+    message(STATUS "SUMO traffic: off (no libsumo/libtraci.h or libtracicpp: Debian package 'sumo')")
+  endif()
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(systems)

@@ -29,6 +29,10 @@ target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road c
                       cw_hud glm::glm PRIVATE nlohmann_json::nlohmann_json glfw)
 # Where shipped scenes and roads are found (assets_dir(), after the folders beside the executable and
 # CLEARWAY_ASSETS): the install prefix's share/clearway, then this source tree.
+if(CW_HAVE_SUMO)
+  target_link_libraries(cw_game PUBLIC cw_sumo)
+  target_compile_definitions(cw_game PUBLIC CW_WITH_SUMO=1)
+endif()
 target_compile_definitions(cw_game PRIVATE CW_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets"
                            CW_INSTALL_ASSETS="${CMAKE_INSTALL_FULL_DATADIR}/clearway"
                            CW_VERSION="${PROJECT_VERSION}")

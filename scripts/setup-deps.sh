@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   xvfb xauth
   gnuplot-nox
+  sumo sumo-tools
   clang-14 libclang-rt-14-dev
 )
 

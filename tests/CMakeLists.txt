@@ -297,3 +297,11 @@ add_test(NAME clearway_as_a_subproject
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/subproject
           "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/subproject_test.cmake)
 set_tests_properties(clearway_as_a_subproject PROPERTIES LABELS game TIMEOUT 300)
+
+# SUMO traffic against real SUMO servers on loopback ports chosen at run time (tests/sumo). Built when
+# the SUMO back end is (CW_HAVE_SUMO: Debian's sumo package, which make test installs).
+if(CW_HAVE_SUMO)
+  cw_test(cw_test_sumo sumo sumo/sumo_test.cpp)
+  target_link_libraries(cw_test_sumo PRIVATE cw_sumo cw_road)
+  target_compile_definitions(cw_test_sumo PRIVATE CW_SUMO_ASSETS="${PROJECT_SOURCE_DIR}/assets/sumo")
+endif()

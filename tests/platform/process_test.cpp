@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using cw::platform::run_process;
@@ -58,4 +59,32 @@ TEST(RunProcess, a_missing_program_or_folder_is_reported_without_starting) {
   EXPECT_FALSE(folder.started);
   EXPECT_NE(folder.error.find("/no/such/folder"), std::string::npos) << folder.error;
   EXPECT_FALSE(run_process({}).started);
+}
+
+// ChildProcess: started as run_process starts a program, running beside the caller until it ends or is
+// stopped (SIGTERM, then SIGKILL), its output where the caller says, how it ended reported.
+TEST(ChildProcess, runs_beside_the_caller_and_stops) {
+  const fs::path dir = fresh_dir("cw_child_process");
+  cw::platform::ChildProcess p;
+  std::string error;
+  ASSERT_TRUE(p.start({"sh", "-c", "echo ready; exec sleep 30", "it's $(touch pwned)"}, error, dir.string(), {},
+                      (dir / "out.txt").string()))
+      << error;
+  EXPECT_TRUE(p.running());
+  p.stop();
+  EXPECT_FALSE(p.running());
+  EXPECT_NE(p.ended().find("killed by signal 15"), std::string::npos) << p.ended();
+  std::ifstream out(dir / "out.txt");
+  std::string line;
+  std::getline(out, line);
+  EXPECT_EQ(line, "ready");
+  EXPECT_FALSE(fs::exists(dir / "pwned"));
+
+  ASSERT_TRUE(p.start({"sh", "-c", "exit 3"}, error)) << error;
+  for (int i = 0; i < 500 && p.running(); ++i) usleep(10000);
+  EXPECT_FALSE(p.running());
+  EXPECT_NE(p.ended().find("exited with status 3"), std::string::npos) << p.ended();
+
+  EXPECT_FALSE(p.start({"clearway-no-such-program"}, error));
+  EXPECT_NE(error.find("cannot run 'clearway-no-such-program'"), std::string::npos) << error;
 }

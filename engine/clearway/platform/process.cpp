@@ -2,35 +2,38 @@
 
 #include <cerrno>
 #include <cstring>
+#include <csignal>
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 namespace cw::platform {
 
-ProcessResult run_process(const std::vector<std::string>& argv, const std::string& cwd,
-                          const std::string& stderr_path) {
-  ProcessResult r;
+namespace {
+
+// Forks and execs argv with standard input /dev/null and the given redirections. Returns the child's pid,
+// or -1 with `error` set when it could not be started: a failed chdir, open or exec in the child comes
+// back as an errno and a step through a close-on-exec pipe, which stays empty on a successful exec.
+pid_t spawn(const std::vector<std::string>& argv, const std::string& cwd, const std::string& stderr_path,
+            const std::string& stdout_path, std::string& error, int& status_if_failed) {
   if (argv.empty() || argv[0].empty()) {
-    r.error = "no program to run";
-    return r;
+    error = "no program to run";
+    return -1;
   }
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  // The child reports a failure to start (chdir, open, exec) as an errno and a step through this pipe;
-  // it is closed on a successful exec, so the parent reads nothing then.
   int report[2];
   if (pipe2(report, O_CLOEXEC) != 0) {
-    r.error = std::string("pipe: ") + std::strerror(errno);
-    return r;
+    error = std::string("pipe: ") + std::strerror(errno);
+    return -1;
   }
   const pid_t pid = fork();
   if (pid < 0) {
-    r.error = std::string("fork: ") + std::strerror(errno);
+    error = std::string("fork: ") + std::strerror(errno);
     close(report[0]);
     close(report[1]);
-    return r;
+    return -1;
   }
   if (pid == 0) {
     close(report[0]);
@@ -39,10 +42,14 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
       [[maybe_unused]] const ssize_t n = write(report[1], e, sizeof e);
       _exit(127);
     };
-    // The standard error file first: a relative path names it from the caller's folder, not cwd.
+    // The output files first: a relative path names them from the caller's folder, not cwd.
     if (!stderr_path.empty()) {
       const int err = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (err < 0 || dup2(err, 2) < 0) fail(3);
+    }
+    if (!stdout_path.empty()) {
+      const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (out < 0 || dup2(out, 1) < 0) fail(5);
     }
     const int in = open("/dev/null", O_RDONLY);
     if (in < 0 || dup2(in, 0) < 0) fail(2);
@@ -57,25 +64,88 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
     got = read(report[0], e, sizeof e);
   } while (got < 0 && errno == EINTR);
   close(report[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
   if (got == static_cast<ssize_t>(sizeof e)) {
+    while (waitpid(pid, &status_if_failed, 0) < 0 && errno == EINTR) {
+    }
     const std::string what = e[0] == 1   ? "cannot enter the folder '" + cwd + "'"
                              : e[0] == 2 ? std::string("cannot open /dev/null")
                              : e[0] == 3 ? "cannot write '" + stderr_path + "'"
+                             : e[0] == 5 ? "cannot write '" + stdout_path + "'"
                                          : "cannot run '" + argv[0] + "'";
-    r.error = what + ": " + std::strerror(e[1]);
-    return r;
+    error = what + ": " + std::strerror(e[1]);
+    return -1;
+  }
+  return pid;
+}
+
+std::string describe_end(const std::string& name, int status) {
+  if (WIFEXITED(status)) return "'" + name + "' exited with status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "'" + name + "' was killed by signal " + std::to_string(WTERMSIG(status));
+  return "'" + name + "' ended";
+}
+
+}  // namespace
+
+ProcessResult run_process(const std::vector<std::string>& argv, const std::string& cwd,
+                          const std::string& stderr_path) {
+  ProcessResult r;
+  int status = 0;
+  const pid_t pid = spawn(argv, cwd, stderr_path, {}, r.error, status);
+  if (pid < 0) return r;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   r.started = true;
   if (WIFEXITED(status)) {
     r.exit_code = WEXITSTATUS(status);
-    if (r.exit_code != 0) r.error = "'" + argv[0] + "' exited with status " + std::to_string(r.exit_code);
-  } else if (WIFSIGNALED(status)) {
-    r.error = "'" + argv[0] + "' was killed by signal " + std::to_string(WTERMSIG(status));
+    if (r.exit_code != 0) r.error = describe_end(argv[0], status);
+  } else {
+    r.error = describe_end(argv[0], status);
   }
   return r;
+}
+
+ChildProcess::~ChildProcess() {
+  stop();
+}
+
+bool ChildProcess::start(const std::vector<std::string>& argv, std::string& error, const std::string& cwd,
+                         const std::string& stderr_path, const std::string& stdout_path) {
+  stop();
+  int status = 0;
+  pid_ = spawn(argv, cwd, stderr_path, stdout_path, error, status);
+  name_ = argv.empty() ? std::string() : argv[0];
+  ended_.clear();
+  return pid_ > 0;
+}
+
+void ChildProcess::note_status(int status) {
+  ended_ = describe_end(name_, status);
+  pid_ = -1;
+}
+
+bool ChildProcess::running() {
+  if (pid_ <= 0) return false;
+  int status = 0;
+  const pid_t r = waitpid(pid_, &status, WNOHANG);
+  if (r == pid_) note_status(status);
+  return pid_ > 0;
+}
+
+void ChildProcess::signal(int sig) {
+  if (pid_ > 0) kill(pid_, sig);
+}
+
+void ChildProcess::stop(double wait_s) {
+  if (!running()) return;
+  kill(pid_, SIGTERM);
+  // Polls every 10 ms: waitpid has no timeout.
+  for (double waited = 0; waited < wait_s && running(); waited += 0.01) usleep(10000);
+  if (!running()) return;
+  kill(pid_, SIGKILL);
+  int status = 0;
+  while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  note_status(status);
 }
 
 }  // namespace cw::platform

@@ -1,9 +1,11 @@
 // Running another program without a shell: the program and its arguments are passed to execvp as a
 // vector, so nothing in a path, a name or an option is ever interpreted (no quoting, no $(...), no
-// globbing). Used for gnuplot by the culling benchmark.
+// globbing). Used for gnuplot by the culling benchmark and for a local SUMO server by the SUMO traffic
+// back end.
 #pragma once
 
 #include <string>
+#include <sys/types.h>
 #include <vector>
 
 namespace cw::platform {
@@ -21,5 +23,33 @@ struct ProcessResult {
 // input is /dev/null.
 ProcessResult run_process(const std::vector<std::string>& argv, const std::string& cwd = {},
                           const std::string& stderr_path = {});
+
+// A program started as run_process starts it, that runs beside the caller until it ends or is stopped.
+// `stdout_path`, if not empty, receives its standard output (else it shares the caller's). The
+// destructor stops a program still running (SIGTERM, then SIGKILL after 1 s) and reaps it.
+class ChildProcess {
+ public:
+  ChildProcess() = default;
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  // False, with `error` set, when it could not be started (the same reasons as run_process).
+  bool start(const std::vector<std::string>& argv, std::string& error, const std::string& cwd = {},
+             const std::string& stderr_path = {}, const std::string& stdout_path = {});
+  // Whether it is still running (reaps it when it has ended).
+  bool running();
+  // How it ended ("exited with status 1", "was killed by signal 9"), empty while it runs.
+  const std::string& ended() const { return ended_; }
+  // Sends `signal`; then stop() waits up to `wait_s` seconds for it to end before SIGKILL.
+  void signal(int signal);
+  void stop(double wait_s = 1.0);
+  pid_t pid() const { return pid_; }
+
+ private:
+  void note_status(int status);
+  pid_t pid_ = -1;
+  std::string name_, ended_;
+};
 
 }  // namespace cw::platform

@@ -1,0 +1,41 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Traffic for highway.net.xml (netconvert of roads/highway.xodr with clearway.typ.xml) at the highway
+     scene's density, 25 vehicles per km and lane (scenes/highway.json), in both directions:
+       - at t = 0, 150 vehicles on each 2 km road of each direction (25 × 3 lanes × 2 km) at random
+         free places and lanes, so the road is full from the first step;
+       - then 7,200 veh/h entering each end (about SUMO's insertion capacity for 3 lanes at these
+         speeds), free lane, full speed; vehicles that cannot enter within 5 s are dropped
+         (highway.sumocfg, max-depart-delay), so no queue builds at the entry.
+     Measured with SUMO 1.15 over 30 simulated minutes: 22.8 vehicles per km and lane on average
+     after the first 5 minutes, a little below the scene's 25, which SUMO's drivers do not hold at
+     100-120 km/h on this road.
+     The mix follows the scene: 20 % vans (vClass delivery, drawn as vans) and 12 % trucks. -->
+<routes>
+  <vTypeDistribution id="mix">
+    <vType id="car" vClass="passenger" length="4.6" maxSpeed="36.1" speedFactor="normc(1,0.1,0.7,1.2)" probability="0.68"/>
+    <vType id="van" vClass="delivery" length="5.3" maxSpeed="27.8" speedFactor="normc(1,0.08,0.7,1.2)" probability="0.20"/>
+    <vType id="truck" vClass="truck" length="9.5" maxSpeed="23.6" speedFactor="normc(1,0.03,0.9,1.05)" probability="0.12"/>
+  </vTypeDistribution>
+  <route id="east_1" edges="-1 -2 -3 -4 -5"/>
+  <route id="west_1" edges="5 4 3 2 1"/>
+  <route id="east_2" edges="-2 -3 -4 -5"/>
+  <route id="west_2" edges="4 3 2 1"/>
+  <route id="east_3" edges="-3 -4 -5"/>
+  <route id="west_3" edges="3 2 1"/>
+  <route id="east_4" edges="-4 -5"/>
+  <route id="west_4" edges="2 1"/>
+  <route id="east_5" edges="-5"/>
+  <route id="west_5" edges="1"/>
+  <flow id="east_fill_1" route="east_1" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="west_fill_1" route="west_1" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="east_fill_2" route="east_2" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="west_fill_2" route="west_2" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="east_fill_3" route="east_3" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="west_fill_3" route="west_3" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="east_fill_4" route="east_4" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="west_fill_4" route="west_4" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="east_fill_5" route="east_5" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="west_fill_5" route="west_5" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="east" route="east_1" type="mix" begin="0.1" end="86400" vehsPerHour="7200" departLane="free" departSpeed="max"/>
+  <flow id="west" route="west_1" type="mix" begin="0.1" end="86400" vehsPerHour="7200" departLane="free" departSpeed="max"/>
+</routes>

@@ -1,0 +1,333 @@
+#include "clearway/sumo/link.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <csignal>
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include <libsumo/libtraci.h>
+
+namespace cw::sumo {
+
+bool parse_address(std::string_view text, Endpoint& out, std::string& error) {
+  std::string quoted = "'";
+  quoted.append(text).append("'");
+  std::string_view t = text;
+  if (t.starts_with("sumo://")) t.remove_prefix(7);
+  const std::size_t colon = t.rfind(':');
+  if (colon == std::string_view::npos || colon == 0 || colon + 1 >= t.size()) {
+    error = quoted + ": expected sumo://HOST:PORT, for example sumo://127.0.0.1:8813";
+    return false;
+  }
+  int port = 0;
+  const std::string_view p = t.substr(colon + 1);
+  const auto [end, ec] = std::from_chars(p.data(), p.data() + p.size(), port);
+  if (ec != std::errc() || end != p.data() + p.size() || port < 1 || port > 65535) {
+    error = quoted + ": the port must be a number from 1 to 65535";
+    return false;
+  }
+  out.host = std::string(t.substr(0, colon));
+  out.port = port;
+  return true;
+}
+
+int free_loopback_port(std::string& error) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) {
+    error = std::string("socket: ") + std::strerror(errno);
+    return 0;
+  }
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t len = sizeof a;
+  int port = 0;
+  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  else
+    error = std::string("cannot find a free port on 127.0.0.1: ") + std::strerror(errno);
+  close(fd);
+  return port;
+}
+
+namespace {
+
+// One Link per process (libtraci's active connection is process-wide). Cleared by the worker thread
+// when it ends, so a worker left blocked on a server that stopped answering keeps it.
+std::atomic<bool> g_open{false};
+
+template <class T>
+const T* as(const libsumo::TraCIResults& r, int var) {
+  const auto it = r.find(var);
+  return it == r.end() ? nullptr : dynamic_cast<const T*>(it->second.get());
+}
+
+}  // namespace
+
+// The state the caller and the worker share; a shared_ptr, so that a worker still blocked in a read
+// after the Link is gone (a server that stopped answering) keeps what it touches alive.
+struct Shared {
+  std::mutex m;
+  std::condition_variable cv;
+  enum class State { idle, requested, answered, failed, closing } state = State::idle;
+  EgoSample ego;
+  Snapshot answer;
+  std::string failure;
+};
+
+struct Link::Impl {
+  LinkOptions options;
+  double step_length = 0.1;
+  std::shared_ptr<Shared> shared = std::make_shared<Shared>();
+  std::thread worker;
+  bool timed_out = false;
+  std::string failure;  // the caller's copy
+
+  std::string where() const { return "SUMO at " + options.at.text(); }
+};
+
+namespace {
+
+// The worker: TraCI calls only, one exchange per request.
+void run_worker(std::shared_ptr<Shared> sh, LinkOptions opt) {
+  bool ego_added = false;
+  std::map<std::string, std::string> vclass_of_type;
+  const std::vector<int> vars = {libsumo::VAR_POSITION3D, libsumo::VAR_ANGLE, libsumo::VAR_SLOPE,
+                                 libsumo::VAR_SPEED,      libsumo::VAR_LENGTH, libsumo::VAR_TYPE};
+  for (;;) {
+    EgoSample ego;
+    {
+      std::unique_lock lock(sh->m);
+      sh->cv.wait(lock, [&] { return sh->state == Shared::State::requested || sh->state == Shared::State::closing; });
+      if (sh->state == Shared::State::closing) break;
+      ego = sh->ego;
+    }
+    Snapshot snap;
+    std::string failure;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      if (ego.valid && !ego_added) {
+        // The ego enters on any edge; moveToXY with keepRoute 2 then places it wherever it is.
+        std::string edge;
+        for (const std::string& e : libtraci::Edge::getIDList())
+          if (!e.empty() && e[0] != ':') {
+            edge = e;
+            break;
+          }
+        const std::string route = opt.ego_id + "_route", type = opt.ego_id + "_type";
+        libtraci::Route::add(route, {edge});
+        libtraci::VehicleType::copy("DEFAULT_VEHTYPE", type);
+        libtraci::VehicleType::setLength(type, opt.ego_length);
+        libtraci::VehicleType::setVehicleClass(type, "passenger");
+        libtraci::Vehicle::add(opt.ego_id, route, type, "now");
+        libtraci::Vehicle::setSpeedMode(opt.ego_id, 0);
+        libtraci::Vehicle::setLaneChangeMode(opt.ego_id, 0);
+      }
+      if (ego.valid) {
+        libtraci::Vehicle::moveToXY(opt.ego_id, "", -1, ego.x, ego.y, ego.angle_deg, 2);
+        libtraci::Vehicle::setSpeed(opt.ego_id, std::max(0.0, ego.speed));
+      }
+      libtraci::Simulation::step();
+      if (ego.valid && !ego_added) {
+        // The subscription's answer carries the values of this step, so no further step is needed.
+        libtraci::Vehicle::subscribeContext(opt.ego_id, libsumo::CMD_GET_VEHICLE_VARIABLE, opt.radius_m, vars);
+        ego_added = true;
+      }
+      const libsumo::TraCIResults sim = libtraci::Simulation::getSubscriptionResults("");
+      if (const auto* t = as<libsumo::TraCIDouble>(sim, libsumo::VAR_TIME)) snap.time = t->value;
+      if (const auto* n = as<libsumo::TraCIInt>(sim, libsumo::VAR_MIN_EXPECTED_VEHICLES))
+        snap.total = static_cast<std::size_t>(std::max(0, n->value));
+      if (ego_added) {
+        const libsumo::SubscriptionResults around = libtraci::Vehicle::getContextSubscriptionResults(opt.ego_id);
+        snap.vehicles.reserve(around.size());
+        for (const auto& [id, r] : around) {  // a std::map: sorted by id
+          if (id == opt.ego_id) continue;
+          VehicleSample v;
+          v.id = id;
+          if (const auto* p = as<libsumo::TraCIPosition>(r, libsumo::VAR_POSITION3D)) {
+            v.x = p->x;
+            v.y = p->y;
+            v.z = p->z;
+          }
+          if (const auto* a = as<libsumo::TraCIDouble>(r, libsumo::VAR_ANGLE)) v.angle_deg = a->value;
+          if (const auto* s = as<libsumo::TraCIDouble>(r, libsumo::VAR_SLOPE)) v.slope_deg = s->value;
+          if (const auto* s = as<libsumo::TraCIDouble>(r, libsumo::VAR_SPEED)) v.speed = s->value;
+          if (const auto* l = as<libsumo::TraCIDouble>(r, libsumo::VAR_LENGTH)) v.length = l->value;
+          if (const auto* t = as<libsumo::TraCIString>(r, libsumo::VAR_TYPE)) {
+            auto it = vclass_of_type.find(t->value);
+            if (it == vclass_of_type.end())
+              it = vclass_of_type.emplace(t->value, libtraci::VehicleType::getVehicleClass(t->value)).first;
+            v.vclass = it->second;
+          }
+          snap.vehicles.push_back(std::move(v));
+        }
+      }
+    } catch (const std::exception& e) {
+      failure = e.what();
+      if (failure.empty()) failure = "the connection failed";
+    }
+    snap.exchange_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::lock_guard lock(sh->m);
+    if (sh->state == Shared::State::closing) break;
+    if (!failure.empty()) {
+      sh->failure = failure;
+      sh->state = Shared::State::failed;
+      sh->cv.notify_all();
+      break;
+    }
+    sh->answer = std::move(snap);
+    sh->state = Shared::State::answered;
+    sh->cv.notify_all();
+  }
+  try {
+    libtraci::Simulation::close();
+  } catch (const std::exception&) {
+    // A server already gone: nothing to close.
+  }
+  g_open = false;
+}
+
+}  // namespace
+
+std::unique_ptr<Link> Link::open(const LinkOptions& options, std::string& error) {
+  const std::string where = "SUMO at " + options.at.text();
+  if (options.order < 1) {
+    error = where + ": the client order must be 1 or more";
+    return nullptr;
+  }
+  if (!(options.radius_m > 0.0) || !(options.answer_timeout_s > 0.0)) {
+    error = where + ": the context radius and the answer timeout must be positive";
+    return nullptr;
+  }
+  bool expected = false;
+  if (!g_open.compare_exchange_strong(expected, true)) {
+    error = where + ": this process already has a SUMO connection (libtraci allows one per process)";
+    return nullptr;
+  }
+  // A write to a server that has died raises SIGPIPE, which would end the game; ignored, the write fails
+  // with EPIPE instead and libtraci reports it as an error.
+  std::signal(SIGPIPE, SIG_IGN);
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  bool connected = false;
+  try {
+    libtraci::Simulation::init(options.at.port, std::max(0, options.connect_retries), options.at.host,
+                               options.ego_id);
+    connected = true;
+    libtraci::Simulation::setOrder(options.order);
+    impl->step_length = libtraci::Simulation::getDeltaT();
+    // The time and the vehicle count come back with every step's answer: no extra round trips.
+    libtraci::Simulation::subscribe(std::vector<int>{libsumo::VAR_TIME, libsumo::VAR_MIN_EXPECTED_VEHICLES});
+  } catch (const std::exception& e) {
+    error = where + ": " + (std::string(e.what()).empty() ? "cannot connect" : e.what());
+    if (connected) {
+      try {
+        libtraci::Simulation::close();
+      } catch (const std::exception&) {
+        // The server dropped the connection: nothing to close.
+      }
+    }
+    g_open = false;
+    return nullptr;
+  }
+  if (!(impl->step_length > 0.0)) {
+    error = where + ": SUMO reports a step length of " + std::to_string(impl->step_length) + " s";
+    try {
+      libtraci::Simulation::close();
+    } catch (const std::exception&) {
+      // Closing is all that is left to do.
+    }
+    g_open = false;
+    return nullptr;
+  }
+  impl->worker = std::thread(run_worker, impl->shared, impl->options);
+  return std::unique_ptr<Link>(new Link(std::move(impl)));
+}
+
+Link::Link(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Link::~Link() {
+  {
+    std::lock_guard lock(impl_->shared->m);
+    impl_->shared->state = Shared::State::closing;
+  }
+  impl_->shared->cv.notify_all();
+  if (!impl_->worker.joinable()) return;
+  // A worker blocked on a server that stopped answering cannot be woken: it is left to end with the
+  // process (its state is shared, so nothing it touches goes away).
+  if (impl_->timed_out)
+    impl_->worker.detach();
+  else
+    impl_->worker.join();
+}
+
+bool Link::request(const EgoSample& ego) {
+  Shared& sh = *impl_->shared;
+  std::lock_guard lock(sh.m);
+  if (sh.state != Shared::State::idle) return false;
+  sh.ego = ego;
+  sh.state = Shared::State::requested;
+  sh.cv.notify_all();
+  return true;
+}
+
+bool Link::wait(Snapshot& out, std::string& error) {
+  if (!impl_->failure.empty()) {
+    error = impl_->failure;
+    return false;
+  }
+  Shared& sh = *impl_->shared;
+  std::unique_lock lock(sh.m);
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(impl_->options.answer_timeout_s));
+  const bool done = sh.cv.wait_until(lock, deadline, [&] {
+    return sh.state == Shared::State::answered || sh.state == Shared::State::failed ||
+           sh.state == Shared::State::idle;
+  });
+  if (!done) {
+    impl_->timed_out = true;
+    impl_->failure = impl_->where() + ": no answer within " + std::to_string(impl_->options.answer_timeout_s).substr(0, 4) +
+                     " s (the server stopped answering)";
+  } else if (sh.state == Shared::State::failed) {
+    impl_->failure = impl_->where() + ": " + sh.failure;
+  } else if (sh.state == Shared::State::idle) {
+    error = impl_->where() + ": wait() without a request";
+    return false;
+  } else {
+    out = std::move(sh.answer);
+    sh.state = Shared::State::idle;
+    return true;
+  }
+  error = impl_->failure;
+  return false;
+}
+
+bool Link::failed() const {
+  return !impl_->failure.empty();
+}
+const std::string& Link::failure() const {
+  return impl_->failure;
+}
+double Link::step_length() const {
+  return impl_->step_length;
+}
+const LinkOptions& Link::options() const {
+  return impl_->options;
+}
+
+}  // namespace cw::sumo

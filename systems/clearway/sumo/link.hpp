@@ -1,0 +1,94 @@
+// One TraCI connection to a SUMO server (libtraci, Debian's libtracicpp), run on a worker thread so that
+// the frame never waits on the network: request() hands the worker the ego car's pose, the worker writes
+// it into SUMO (moveToXY), advances SUMO by one of its steps and reads the vehicles around the ego
+// (a context subscription of `radius_m`), and wait() collects that answer at the next step boundary.
+//
+// Frames. Everything here is in SUMO's network frame: x east, y north (m), angles in degrees clockwise
+// from north, positions of a vehicle's front bumper, as TraCI reports them. sumo_traffic.hpp maps them
+// onto Clearway's road (the net file's netOffset).
+//
+// Failure. A server that is not there is reported by open() after `connect_retries` one-second tries; one
+// that dies, closes or answers with an error mid-drive makes wait() fail with the address and what
+// happened; one that stops answering makes wait() fail after `answer_timeout_s`. Nothing blocks longer.
+//
+// libtraci keeps one active connection per process, not per thread, so one Link may be open at a time in
+// a process (open() refuses a second). Several drivers on one server are several processes.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cw::sumo {
+
+struct Endpoint {
+  std::string host = "127.0.0.1";
+  int port = 0;
+  std::string text() const { return host + ":" + std::to_string(port); }
+};
+
+// "sumo://HOST:PORT" (or "HOST:PORT") → endpoint. False with `error` naming what is wrong.
+bool parse_address(std::string_view text, Endpoint& out, std::string& error);
+
+// A free TCP port on 127.0.0.1 (bound once to port 0 and released), 0 with `error` set on failure.
+int free_loopback_port(std::string& error);
+
+struct VehicleSample {
+  std::string id;
+  double x = 0, y = 0, z = 0;  // front bumper, network frame (m)
+  double angle_deg = 0;        // clockwise from north
+  double slope_deg = 0;        // positive uphill
+  double speed = 0;            // m/s
+  double length = 4.6;         // m
+  std::string vclass;          // SUMO vehicle class of its type ("passenger", "truck", "delivery", …)
+};
+
+struct Snapshot {
+  double time = 0;                       // SUMO's simulation time (s) after the step
+  std::vector<VehicleSample> vehicles;   // within the radius, the own ego left out, sorted by id
+  std::size_t total = 0;                 // vehicles in the whole simulation
+  double exchange_ms = 0;                // wall time of write, step and read on the worker
+};
+
+struct EgoSample {
+  bool valid = false;  // false: the ego is not written this step (it stays where it was)
+  double x = 0, y = 0, angle_deg = 0, speed = 0;
+};
+
+struct LinkOptions {
+  Endpoint at;
+  int order = 1;              // this client's place among --num-clients (TraCI setOrder)
+  std::string ego_id = "clearway_ego_1";
+  double ego_length = 4.6;    // m
+  double radius_m = 600.0;    // context subscription around the ego
+  int connect_retries = 5;    // one-second tries (libtraci's numRetries)
+  double answer_timeout_s = 1.0;
+};
+
+class Link {
+ public:
+  // Connects and sets the client order. nullptr with `error` ("SUMO at HOST:PORT: …").
+  static std::unique_ptr<Link> open(const LinkOptions& options, std::string& error);
+  ~Link();
+  Link(const Link&) = delete;
+  Link& operator=(const Link&) = delete;
+
+  // Starts one exchange (false while one is outstanding or after a failure).
+  bool request(const EgoSample& ego);
+  // The answer of the outstanding exchange, waiting at most answer_timeout_s. False with `error` set on
+  // failure; from then on the link stays failed.
+  bool wait(Snapshot& out, std::string& error);
+  bool failed() const;
+  const std::string& failure() const;
+  double step_length() const;  // SUMO's step (s), read at open()
+  const LinkOptions& options() const;
+
+ private:
+  struct Impl;
+  explicit Link(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cw::sumo

@@ -1,0 +1,313 @@
+#include "clearway/sumo/sumo_traffic.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <numbers>
+#include <pugixml.hpp>
+#include <thread>
+
+#include "clearway/platform/assert.hpp"
+#include "clearway/road/network.hpp"
+#include "clearway/scene/components.hpp"
+
+namespace cw::sumo {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  return h;
+}
+std::uint64_t bits(double d) {
+  std::uint64_t u = 0;
+  std::memcpy(&u, &d, sizeof u);
+  return u;
+}
+
+// Shortest signed turn from a to b (rad), in (−π, π].
+double turn(double a, double b) {
+  double d = std::fmod(b - a, 2.0 * std::numbers::pi);
+  if (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
+  if (d <= -std::numbers::pi) d += 2.0 * std::numbers::pi;
+  return d;
+}
+
+}  // namespace
+
+bool read_net_offset(const std::string& net_path, NetOffset& out, std::string& error) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result r = doc.load_file(net_path.c_str());
+  if (!r) {
+    error = net_path + ": " + r.description();
+    return false;
+  }
+  const pugi::xml_node loc = doc.child("net").child("location");
+  const char* text = loc.attribute("netOffset").value();
+  if (!loc || !*text) {
+    error = net_path + ": no <location netOffset=\"x,y\"> in <net>";
+    return false;
+  }
+  char* end = nullptr;
+  const double x = std::strtod(text, &end);
+  if (end == text || *end != ',') {
+    error = net_path + ": netOffset '" + text + "': expected two numbers, x,y";
+    return false;
+  }
+  const char* second = end + 1;
+  const double y = std::strtod(second, &end);
+  if (end == second || *end != '\0' || !std::isfinite(x) || !std::isfinite(y)) {
+    error = net_path + ": netOffset '" + text + "': expected two numbers, x,y";
+    return false;
+  }
+  out = NetOffset{x, y};
+  return true;
+}
+
+bool read_config_net(const std::string& config_path, std::string& net_path, std::string& error) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result r = doc.load_file(config_path.c_str());
+  if (!r) {
+    error = config_path + ": " + r.description();
+    return false;
+  }
+  const pugi::xml_node input = doc.child("configuration").child("input");
+  const std::string value = input.child("net-file").attribute("value").value();
+  if (value.empty() || value.find(',') != std::string::npos) {
+    error = config_path + ": expected one <net-file value=\"…\"/> in <configuration><input>";
+    return false;
+  }
+  const std::filesystem::path p(value);
+  net_path = (p.is_absolute() ? p : std::filesystem::path(config_path).parent_path() / p).string();
+  return true;
+}
+
+traffic::VehicleType vehicle_type_of(const std::string& vclass) {
+  if (vclass == "truck" || vclass == "trailer" || vclass == "bus" || vclass == "coach")
+    return traffic::VehicleType::truck;
+  if (vclass == "delivery") return traffic::VehicleType::van;
+  return traffic::VehicleType::car;
+}
+
+std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::string& error) {
+  std::unique_ptr<SumoTraffic> s(new SumoTraffic());
+  s->options_ = o;
+  if (o.order < 1 || o.order > std::max(1, o.num_clients)) {
+    error = "SUMO: client order " + std::to_string(o.order) + " is outside 1.." + std::to_string(o.num_clients) +
+            " (--num-clients)";
+    return nullptr;
+  }
+  if (!o.config.empty()) {
+    std::string net;
+    if (!read_config_net(o.config, net, error) || !read_net_offset(net, s->offset_, error)) {
+      error = "SUMO: " + error;
+      return nullptr;
+    }
+  }
+  LinkOptions lo;
+  lo.order = o.order;
+  lo.ego_id = "clearway_" + std::to_string(o.order);
+  lo.ego_length = o.ego_length;
+  lo.radius_m = o.radius_m;
+  lo.answer_timeout_s = o.answer_timeout_s;
+  if (!o.address.empty()) {
+    if (!parse_address(o.address, lo.at, error)) {
+      error = "SUMO: " + error;
+      return nullptr;
+    }
+    lo.connect_retries = 2;  // a server that is not there is reported after about 2 s
+  } else {
+    if (o.config.empty()) {
+      error = "SUMO: name a configuration (--sumo-config FILE.sumocfg) or a server (sumo://HOST:PORT)";
+      return nullptr;
+    }
+    s->server_ = std::make_unique<LocalServer>();
+    ServerOptions so;
+    so.config = o.config;
+    so.num_clients = o.num_clients;
+    so.seed = o.seed;
+    so.log_path = o.log_path;
+    if (!s->server_->start(so, error)) return nullptr;
+    lo.at = s->server_->endpoint();
+    lo.connect_retries = 0;  // it is listening already
+  }
+  s->address_ = lo.at.text();
+  s->link_ = Link::open(lo, error);
+  if (!s->link_ && s->server_) {
+    // SUMO listens before it reads the routes, so a configuration it refuses shows up as a connection
+    // that it drops: its own error, with the file named, says more than the socket's.
+    for (int i = 0; i < 100 && s->server_->running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const std::string log = s->server_->log_text();
+    if (!s->server_->running() && !log.empty()) error = "sumo: " + o.config + ": " + log;
+  }
+  if (!s->link_) return nullptr;
+  return s;
+}
+
+SumoTraffic::~SumoTraffic() {
+  link_.reset();  // closes the connection before the local server stops
+}
+
+double SumoTraffic::step_length() const {
+  return link_ ? link_->step_length() : 0.0;
+}
+
+EgoSample SumoTraffic::ego_sample(const ecs::World& world) const {
+  EgoSample e;
+  const scene::Transform* tf = world.try_get<scene::Transform>(ego_);
+  if (!tf) return e;
+  const glm::vec3 f = tf->rotation * glm::vec3(0, 0, 1);  // the model's forward, engine frame
+  const glm::dvec3 d = road::from_engine(glm::dvec3(f));
+  const double h = std::atan2(d.y, d.x);
+  const glm::dvec3 c = road::from_engine(tf->position);
+  const double half = 0.5 * options_.ego_length;
+  e.valid = std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(h);
+  e.x = c.x + half * std::cos(h) + offset_.x;
+  e.y = c.y + half * std::sin(h) + offset_.y;
+  e.angle_deg = std::fmod(450.0 - h / kDeg, 360.0);
+  e.speed = std::isfinite(ego_speed_) ? ego_speed_ : 0.0;
+  return e;
+}
+
+void SumoTraffic::apply(ecs::World& world, const Snapshot& snap) {
+  ++boundaries_;
+  std::uint64_t h = mix(0, bits(snap.time));
+  for (const VehicleSample& v : snap.vehicles) {
+    Pose p;
+    const double heading = (90.0 - v.angle_deg) * kDeg;
+    const double half = 0.5 * v.length;
+    p.centre = {v.x - offset_.x - half * std::cos(heading), v.y - offset_.y - half * std::sin(heading), v.z};
+    p.heading = heading;
+    p.pitch = v.slope_deg * kDeg;
+    if (!std::isfinite(p.centre.x) || !std::isfinite(p.centre.y) || !std::isfinite(p.centre.z) ||
+        !std::isfinite(p.heading) || !std::isfinite(p.pitch))
+      continue;  // a vehicle SUMO reports without a pose (not yet inserted) is not shown
+    h = mix(h, std::hash<std::string>{}(v.id));
+    h = mix(mix(mix(h, bits(p.centre.x)), bits(p.centre.y)), bits(p.heading));
+    auto it = cars_.find(v.id);
+    if (it == cars_.end()) {
+      const ecs::Entity e = world.create();
+      if (e.is_null()) continue;  // the World is full: this car is not shown
+      Car c;
+      c.entity = e;
+      c.from = c.to = p;
+      it = cars_.emplace(v.id, c).first;
+      const traffic::VehicleType type = vehicle_type_of(v.vclass);
+      keys_.push_back(v.id);
+      world.add<scene::Transform>(e, scene::Transform{});
+      world.add<SumoCar>(e, SumoCar{static_cast<std::uint32_t>(keys_.size() - 1), type});
+      if (on_spawn_) on_spawn_(world, e, type);
+    } else {
+      it->second.from = it->second.to;
+      it->second.to = p;
+    }
+    it->second.length = v.length;
+    it->second.speed = v.speed;
+    it->second.seen = boundaries_;
+  }
+  for (auto it = cars_.begin(); it != cars_.end();) {
+    if (it->second.seen == boundaries_) {
+      ++it;
+      continue;
+    }
+    const ecs::Entity e = it->second.entity;
+    if (world.alive(e)) {
+      if (on_despawn_) on_despawn_(world, e);
+      [[maybe_unused]] const bool destroyed = static_cast<bool>(world.destroy(e));
+      CW_ASSERT(destroyed, "a live entity can be destroyed");
+    }
+    it = cars_.erase(it);
+  }
+  hash_ = mix(hash_, h);
+}
+
+void SumoTraffic::place(ecs::World& world, double a) {
+  for (auto& [id, c] : cars_) {
+    scene::Transform* tf = world.try_get<scene::Transform>(c.entity);
+    if (!tf) continue;
+    const glm::dvec3 centre = c.from.centre + a * (c.to.centre - c.from.centre);
+    const double yaw = c.from.heading + a * turn(c.from.heading, c.to.heading);
+    const double pitch = c.from.pitch + a * (c.to.pitch - c.from.pitch);
+    tf->position = road::to_engine(centre);
+    // As traffic::TrafficSim::pose: heading h points the engine direction (cos h, 0, −sin h); a model's
+    // front (+z) turns onto it about +y by h + π/2, and climbing tilts the front up, −pitch about x.
+    const glm::quat t = glm::angleAxis(static_cast<float>(yaw + 0.5 * std::numbers::pi), glm::vec3(0, 1, 0));
+    tf->rotation = t * glm::angleAxis(static_cast<float>(-pitch), glm::vec3(1, 0, 0));
+  }
+}
+
+void SumoTraffic::boundary(ecs::World& world) {
+  if (outstanding_) {
+    Snapshot s;
+    std::string error;
+    outstanding_ = false;
+    if (!link_->wait(s, error)) {
+      failure_ = error + "; SUMO's cars stay where they were";
+      return;
+    }
+    apply(world, s);
+    last_ = std::move(s);
+  }
+  outstanding_ = link_->request(ego_sample(world));
+}
+
+void SumoTraffic::step(ecs::World& world, double dt) {
+  if (!link_) return;
+  if (per_exchange_ == 0) per_exchange_ = std::max(1, static_cast<int>(std::lround(link_->step_length() / dt)));
+  if (!failed()) {
+    if (steps_ % static_cast<std::uint64_t>(per_exchange_) == 0) boundary(world);
+    // The ego's speed from how far it moved this step (SUMO's drivers read it as its speed).
+    if (const scene::Transform* tf = world.try_get<scene::Transform>(ego_)) {
+      if (ego_moved_ && dt > 0) ego_speed_ = glm::length(tf->position - ego_last_) / dt;
+      ego_last_ = tf->position;
+      ego_moved_ = true;
+    }
+  }
+  const double alpha =
+      failed() ? 1.0
+               : static_cast<double>(steps_ % static_cast<std::uint64_t>(per_exchange_)) / per_exchange_;
+  place(world, alpha);
+  ++steps_;
+}
+
+void SumoTraffic::clear(ecs::World& world) {
+  for (auto& [id, c] : cars_) {
+    if (!world.alive(c.entity)) continue;
+    if (on_despawn_) on_despawn_(world, c.entity);
+    [[maybe_unused]] const bool destroyed = static_cast<bool>(world.destroy(c.entity));
+    CW_ASSERT(destroyed, "a live entity can be destroyed");
+  }
+  cars_.clear();
+}
+
+bool SumoTraffic::nearest_ahead(const glm::dvec3& centre, const glm::quat& rotation, double half_length,
+                                double lateral_m, double& gap, double& speed) const {
+  const glm::dvec3 f(rotation * glm::vec3(0, 0, 1));
+  const glm::dvec3 fwd = glm::normalize(glm::dvec3(f.x, 0.0, f.z));
+  const glm::dvec3 side(-fwd.z, 0.0, fwd.x);
+  bool found = false;
+  for (const auto& [id, c] : cars_) {
+    const glm::dvec3 p = road::to_engine(c.to.centre) - centre;
+    const double along = glm::dot(p, fwd), across = glm::dot(p, side);
+    if (along <= half_length || std::abs(across) > lateral_m) continue;
+    const double g = along - half_length - 0.5 * c.length;
+    if (g < gap) {
+      gap = g;
+      speed = c.speed;
+      found = true;
+    }
+  }
+  return found;
+}
+
+ecs::Status add_sumo_traffic_system(ecs::World& world, SumoTraffic& sumo) {
+  SumoTraffic* s = &sumo;
+  return world.schedule().add("traffic", ecs::Phase::simulation,
+                              [s](ecs::World& w, const ecs::FrameTime& t) { s->step(w, t.dt); });
+}
+
+}  // namespace cw::sumo

@@ -1,0 +1,338 @@
+// SUMO traffic against real SUMO servers on loopback ports chosen at run time (sumo_fixture.hpp):
+// SUMO's cars as entities on Clearway's lane centres, the ego as a leader SUMO's drivers brake for, a
+// server killed mid-drive, two drivers on one server, and the same seed giving the same drive.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "clearway/road/network.hpp"
+#include "clearway/scene/components.hpp"
+#include "clearway/sumo/sumo_traffic.hpp"
+#include "sumo/sumo_fixture.hpp"
+
+namespace cw {
+namespace {
+
+using sumo::SumoCar;
+using sumo::SumoOptions;
+using sumo::SumoTraffic;
+using test::kLaneWidth;
+using test::kRoadX0;
+using test::kRoadY0;
+
+constexpr double kDt = 1.0 / 120.0;
+
+// An engine-frame Transform for a car whose centre is at inertial (x, y) heading h (rad from +x).
+scene::Transform car_at(double x, double y, double h) {
+  scene::Transform t;
+  t.position = road::to_engine({x, y, 0.0});
+  t.rotation = glm::angleAxis(static_cast<float>(h + 0.5 * std::numbers::pi), glm::vec3(0, 1, 0));
+  return t;
+}
+
+// Heading (rad from +x, inertial) of an engine rotation: where it turns the model's forward (+z).
+double heading_of(const glm::quat& q) {
+  const glm::dvec3 d = road::from_engine(glm::dvec3(q * glm::vec3(0, 0, 1)));
+  return std::atan2(d.y, d.x);
+}
+
+struct Drive {
+  ecs::World world;
+  ecs::Entity ego;
+  std::unique_ptr<SumoTraffic> sumo;
+  std::size_t spawned = 0, despawned = 0;
+
+  bool start(const SumoOptions& o, const scene::Transform& ego_pose, std::string& error) {
+    ego = world.create();
+    world.add<scene::Transform>(ego, ego_pose);
+    sumo = SumoTraffic::create(o, error);
+    if (!sumo) return false;
+    sumo->on_spawn([this](ecs::World&, ecs::Entity, traffic::VehicleType) { ++spawned; });
+    sumo->on_despawn([this](ecs::World&, ecs::Entity) { ++despawned; });
+    sumo->follow(ego);
+    return true;
+  }
+  void steps(int n) {
+    for (int i = 0; i < n; ++i) sumo->step(world, kDt);
+  }
+};
+
+TEST(SumoAddress, ParsesAndRefuses) {
+  sumo::Endpoint e;
+  std::string error;
+  ASSERT_TRUE(sumo::parse_address("sumo://10.0.0.2:8813", e, error)) << error;
+  EXPECT_EQ(e.host, "10.0.0.2");
+  EXPECT_EQ(e.port, 8813);
+  for (const char* bad : {"sumo://host", "sumo://host:", "sumo://:80", "sumo://h:0", "sumo://h:70000", "sumo://h:8x"}) {
+    EXPECT_FALSE(sumo::parse_address(bad, e, error)) << bad;
+    EXPECT_NE(error.find(bad), std::string::npos) << error;
+  }
+}
+
+TEST(SumoNet, ReadsTheOffsetAndRefusesBadFiles) {
+  const auto dir = test::test_dir("net");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "a.net.xml") << "<net><location netOffset=\"-5000.00,300.50\"/></net>";
+  std::ofstream(dir / "b.net.xml") << "<net><location netOffset=\"12\"/></net>";
+  std::ofstream(dir / "c.net.xml") << "<net><location/></net>";
+  sumo::NetOffset o;
+  std::string error;
+  ASSERT_TRUE(sumo::read_net_offset((dir / "a.net.xml").string(), o, error)) << error;
+  EXPECT_EQ(o.x, -5000.0);
+  EXPECT_EQ(o.y, 300.5);
+  for (const char* bad : {"b.net.xml", "c.net.xml", "missing.net.xml"}) {
+    EXPECT_FALSE(sumo::read_net_offset((dir / bad).string(), o, error));
+    EXPECT_NE(error.find(bad), std::string::npos) << error;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SumoNet, VehicleClassesMapToModels) {
+  EXPECT_EQ(sumo::vehicle_type_of("passenger"), traffic::VehicleType::car);
+  EXPECT_EQ(sumo::vehicle_type_of("delivery"), traffic::VehicleType::van);
+  for (const char* t : {"truck", "trailer", "bus", "coach"}) EXPECT_EQ(sumo::vehicle_type_of(t), traffic::VehicleType::truck);
+  EXPECT_EQ(sumo::vehicle_type_of("custom1"), traffic::VehicleType::car);
+}
+
+// SUMO's cars appear as entities at the places SUMO gives them, after the netOffset: on Clearway's lane
+// centres (OpenDRIVE: right lane −k at y0 − 3.5(k − ½), left lane +k at y0 + 3.5(k − ½)) within 0.1 m,
+// along the road (+x on the right, −x on the left) within 1°, and within the road's length.
+TEST(SumoTraffic, CarsAppearOnTheLaneCentres) {
+  const auto dir = test::test_dir("centres");
+  SumoOptions o;
+  o.config = test::make_straight_sumo(dir, 2,
+                                      "<flow id=\"e\" route=\"east\" type=\"car\" begin=\"0\" end=\"600\" vehsPerHour=\"2400\" departLane=\"random\"/>"
+                                      "<flow id=\"w\" route=\"west\" type=\"truck\" begin=\"0\" end=\"600\" vehsPerHour=\"1200\" departLane=\"random\"/>");
+  Drive d;
+  std::string error;
+  // The ego drives east at 20 m/s in lane −1, from x0 + 100 m.
+  ASSERT_TRUE(d.start(o, car_at(kRoadX0 + 100.0, kRoadY0 - 0.5 * kLaneWidth, 0.0), error)) << error;
+  EXPECT_EQ(d.sumo->steps_per_exchange(), 0);
+  std::size_t checked = 0, trucks = 0;
+  for (int step = 0; step < 120 * 40; ++step) {
+    auto& tf = d.world.get<scene::Transform>(d.ego);
+    tf.position.x += 20.0 * kDt;
+    d.sumo->step(d.world, kDt);
+    ASSERT_FALSE(d.sumo->failed()) << d.sumo->failure();
+    if (step % d.sumo->steps_per_exchange() != 0) continue;  // at a boundary a car stands at SUMO's answer
+    d.world.view<SumoCar, scene::Transform>().each([&](const SumoCar& c, const scene::Transform& t) {
+      const glm::dvec3 p = road::from_engine(t.position);
+      const double y = p.y - kRoadY0;
+      const bool right = y < 0;
+      const double lane = std::abs(y) / kLaneWidth + 0.5;  // k for a car on lane ±k's centre
+      EXPECT_NEAR(lane, std::round(lane), 0.1 / kLaneWidth) << "y " << y;
+      EXPECT_GE(std::round(lane), 1.0);
+      EXPECT_LE(std::round(lane), 2.0);
+      const double h = heading_of(t.rotation) * 180.0 / std::numbers::pi;
+      EXPECT_NEAR(right ? h : std::abs(h), right ? 0.0 : 180.0, 1.0);
+      EXPECT_GT(p.x, kRoadX0 - 10.0);
+      EXPECT_LT(p.x, kRoadX0 + test::kRoadLength + 10.0);
+      if (!right) trucks += c.type == traffic::VehicleType::truck;
+      ++checked;
+    });
+  }
+  EXPECT_GT(checked, 500u);
+  EXPECT_GT(trucks, 50u);  // the west flow's trucks are drawn as trucks
+  EXPECT_EQ(d.sumo->car_count(), d.world.count<SumoCar>());
+  EXPECT_GT(d.spawned, 20u);
+  EXPECT_GT(d.despawned, 0u);  // cars leave the radius or the road
+  d.sumo.reset();
+  std::filesystem::remove_all(dir);
+}
+
+// The ego written into SUMO is a leader: on a one-lane road with the ego standing in the lane, SUMO's
+// followers stop behind it and none passes through it.
+TEST(SumoTraffic, FollowersBrakeForTheEgo) {
+  const auto dir = test::test_dir("leader");
+  SumoOptions o;
+  o.config = test::make_straight_sumo(dir, 1,
+                                      "<flow id=\"e\" route=\"east\" type=\"car\" begin=\"0\" end=\"600\" vehsPerHour=\"1800\" departSpeed=\"max\"/>");
+  Drive d;
+  std::string error;
+  const double ego_x = kRoadX0 + 400.0;  // its centre; the rear is 2.3 m behind
+  ASSERT_TRUE(d.start(o, car_at(ego_x, kRoadY0 - 0.5 * kLaneWidth, 0.0), error)) << error;
+  double nearest_gap = 1e9, nearest_speed = 1e9;
+  int passed = 0;
+  for (int step = 0; step < 120 * 60; ++step) {
+    d.sumo->step(d.world, kDt);
+    ASSERT_FALSE(d.sumo->failed()) << d.sumo->failure();
+  }
+  for (const sumo::VehicleSample& v : d.sumo->last().vehicles) {
+    const double front = v.x - d.sumo->offset().x;  // inertial x of its front bumper
+    if (front > ego_x - 2.3) {
+      ++passed;
+      continue;
+    }
+    const double gap = ego_x - 2.3 - front;
+    if (gap < nearest_gap) {
+      nearest_gap = gap;
+      nearest_speed = v.speed;
+    }
+  }
+  EXPECT_EQ(passed, 0);
+  EXPECT_LT(nearest_gap, 10.0);      // the first follower stands close behind the ego
+  EXPECT_GT(nearest_gap, 0.0);
+  EXPECT_LT(nearest_speed, 0.5);     // and it has stopped (m/s)
+  EXPECT_GE(d.sumo->last().vehicles.size(), 5u);  // a queue formed behind it
+  d.sumo.reset();
+  std::filesystem::remove_all(dir);
+}
+
+// A server killed mid-drive (SIGKILL, as a crash ends it) is noticed within 1 s of wall time, with the
+// address in the message; the drive goes on with SUMO's cars frozen.
+TEST(SumoTraffic, AKilledServerIsReportedWithinASecond) {
+  const auto dir = test::test_dir("killed");
+  SumoOptions o;
+  o.config = test::make_straight_sumo(dir, 2,
+                                      "<flow id=\"e\" route=\"east\" type=\"car\" begin=\"0\" end=\"600\" vehsPerHour=\"2400\"/>");
+  Drive d;
+  std::string error;
+  ASSERT_TRUE(d.start(o, car_at(kRoadX0 + 300.0, kRoadY0 - 0.5 * kLaneWidth, 0.0), error)) << error;
+  d.steps(120 * 20);
+  ASSERT_FALSE(d.sumo->failed()) << d.sumo->failure();
+  const std::size_t cars = d.sumo->car_count();
+  ASSERT_GT(cars, 0u);
+  const std::string address = d.sumo->address();
+  d.sumo->server()->kill_now();
+  const auto t0 = std::chrono::steady_clock::now();
+  int steps = 0;
+  while (!d.sumo->failed() && steps < 1200) {
+    d.sumo->step(d.world, kDt);
+    ++steps;
+  }
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(d.sumo->failed());
+  EXPECT_LE(waited, 1.0);
+  EXPECT_NE(d.sumo->failure().find(address), std::string::npos) << d.sumo->failure();
+  EXPECT_NE(d.sumo->failure().find("stay where they were"), std::string::npos) << d.sumo->failure();
+  // Frozen: the cars are still there, and steps go on without waiting.
+  const auto t1 = std::chrono::steady_clock::now();
+  d.steps(240);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 0.5);
+  EXPECT_EQ(d.sumo->car_count(), cars);
+  d.sumo.reset();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SumoTraffic, NoServerAndBadConfigurationsAreClearErrors) {
+  SumoOptions o;
+  std::string error;
+  o.address = "sumo://127.0.0.1:" + std::to_string(sumo::free_loopback_port(error));
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(SumoTraffic::create(o, error), nullptr);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_NE(error.find(o.address.substr(7)), std::string::npos) << error;
+
+  const auto dir = test::test_dir("badcfg");
+  const std::string cfg = test::make_straight_sumo(dir, 1, "<flow id=\"e\" route=\"nowhere\" begin=\"0\" end=\"9\" number=\"3\"/>");
+  o = SumoOptions{};
+  o.config = cfg;
+  EXPECT_EQ(SumoTraffic::create(o, error), nullptr);
+  EXPECT_NE(error.find("straight.sumocfg"), std::string::npos) << error;
+  EXPECT_NE(error.find("nowhere"), std::string::npos) << error;  // SUMO's own message, passed on
+
+  o.config = (dir / "missing.sumocfg").string();
+  EXPECT_EQ(SumoTraffic::create(o, error), nullptr);
+  EXPECT_NE(error.find("missing.sumocfg"), std::string::npos) << error;
+  std::filesystem::remove_all(dir);
+}
+
+// The same seed gives the same drive: the applied answers hash alike over 30 s; another seed differs
+// (the positive control: speed factors and departures are drawn from SUMO's seed).
+TEST(SumoTraffic, TheSameSeedGivesTheSameDrive) {
+  const auto dir = test::test_dir("seed");
+  const std::string cfg = test::make_straight_sumo(
+      dir, 2,
+      "<vType id=\"rnd\" vClass=\"passenger\" speedFactor=\"normc(1,0.2,0.5,1.5)\"/>"
+      "<flow id=\"e\" route=\"east\" type=\"rnd\" begin=\"0\" end=\"600\" probability=\"0.3\" departLane=\"random\" departSpeed=\"random\"/>");
+  auto run = [&](std::uint64_t seed) {
+    SumoOptions o;
+    o.config = cfg;
+    o.seed = seed;
+    Drive d;
+    std::string error;
+    EXPECT_TRUE(d.start(o, car_at(kRoadX0 + 200.0, kRoadY0 - 0.5 * kLaneWidth, 0.0), error)) << error;
+    if (!d.sumo) return std::uint64_t{0};
+    for (int i = 0; i < 120 * 30; ++i) {
+      d.world.get<scene::Transform>(d.ego).position.x += 15.0 * kDt;
+      d.sumo->step(d.world, kDt);
+    }
+    EXPECT_FALSE(d.sumo->failed()) << d.sumo->failure();
+    EXPECT_GT(d.sumo->car_count(), 3u);
+    return d.sumo->state_hash() ^ d.world.state_hash<scene::Transform>();
+  };
+  const std::uint64_t a = run(7), b = run(7), c = run(8);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  std::filesystem::remove_all(dir);
+}
+
+// Two drivers on one server (--num-clients 2): each sees the other's car as a SUMO car, at the place
+// the other put it. libtraci allows one connection per process, so the second driver is a child
+// process, forked before any thread starts.
+TEST(SumoTraffic, TwoClientsSeeEachOther) {
+  const auto dir = test::test_dir("two");
+  const std::string cfg = test::make_straight_sumo(dir, 2, "");
+  sumo::LocalServer server;
+  sumo::ServerOptions so;
+  so.config = cfg;
+  so.num_clients = 2;
+  std::string error;
+  ASSERT_TRUE(server.start(so, error)) << error;
+  const std::string address = "sumo://" + server.endpoint().text();
+  // Each driver stands still in its own lane: driver 1 at x0 + 300 (lane −1), driver 2 at x0 + 320 (lane −2).
+  auto drive = [&](int order, double x, double y, const char* other, double other_x, double other_y) {
+    SumoOptions o;
+    o.config = cfg;
+    o.address = address;
+    o.num_clients = 2;
+    o.order = order;
+    Drive d;
+    std::string e;
+    if (!d.start(o, car_at(x, y, 0.0), e)) {
+      ADD_FAILURE() << e;
+      return false;
+    }
+    d.steps(120 * 3);
+    if (d.sumo->failed()) {
+      ADD_FAILURE() << d.sumo->failure();
+      return false;
+    }
+    bool seen = false;
+    for (const sumo::VehicleSample& v : d.sumo->last().vehicles) {
+      if (v.id != other) continue;
+      // SUMO reports the front bumper: the centre is 2.3 m behind it.
+      const double cx = v.x - d.sumo->offset().x - 2.3, cy = v.y - d.sumo->offset().y;
+      seen = std::abs(cx - other_x) < 0.1 && std::abs(cy - other_y) < 0.1;
+      EXPECT_TRUE(seen) << other << " at " << cx << ", " << cy;
+    }
+    bool drawn = false;
+    d.world.view<SumoCar, scene::Transform>().each([&](const SumoCar& c, const scene::Transform& t) {
+      const glm::dvec3 p = road::from_engine(t.position);
+      drawn |= c.type == traffic::VehicleType::car && std::abs(p.x - other_x) < 0.1 && std::abs(p.y - other_y) < 0.1;
+    });
+    EXPECT_TRUE(drawn);
+    return seen && drawn;
+  };
+  const double y1 = kRoadY0 - 0.5 * kLaneWidth, y2 = kRoadY0 - 1.5 * kLaneWidth;
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const bool ok = drive(2, kRoadX0 + 320.0, y2, "clearway_1", kRoadX0 + 300.0, y1);
+    _exit(ok && !::testing::Test::HasFailure() ? 0 : 1);
+  }
+  const bool ok = drive(1, kRoadX0 + 300.0, y1, "clearway_2", kRoadX0 + 320.0, y2);
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_TRUE(ok);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the second driver did not see the first";
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cw
