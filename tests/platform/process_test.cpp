@@ -71,6 +71,9 @@ TEST(ChildProcess, runs_beside_the_caller_and_stops) {
                       (dir / "out.txt").string()))
       << error;
   EXPECT_TRUE(p.running());
+  // It runs beside the test: its line arrives while it is still running.
+  for (int i = 0; i < 500 && fs::file_size(dir / "out.txt") == 0; ++i) usleep(10000);
+  EXPECT_TRUE(p.running());
   p.stop();
   EXPECT_FALSE(p.running());
   EXPECT_NE(p.ended().find("killed by signal 15"), std::string::npos) << p.ended();
