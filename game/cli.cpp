@@ -1,5 +1,6 @@
 #include "cli.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -255,6 +256,37 @@ void add_drive_options(CLI::App& app, DriveOptions& o, bool replay) {
       ->type_name("K")
       ->check(validator(whole(0, 1e7)));
   app.add_flag("--print-schedule", o.print_schedule, "print the system pipeline with per-system timings at exit");
+  if (!replay) {
+    app.add_option("--traffic", o.traffic,
+                   "where the AI traffic comes from: embedded (the default: Clearway's IDM/MOBIL), sumo (a SUMO "
+                   "server started here on --sumo-config, or the scene's) or sumo://HOST:PORT (a running SUMO "
+                   "server, one driver of --num-clients)")
+        ->type_name("SOURCE")
+        ->check(validator([](const std::string& text) -> std::string {
+          if (text == "embedded" || text == "sumo" || text.starts_with("sumo://")) return {};
+          return "expected embedded, sumo or sumo://HOST:PORT, got " + quoted(text);
+        }))
+        ->each([&o](const std::string&) { o.traffic_given = true; });
+    app.add_option("--sumo-config", o.sumo_config,
+                   "the SUMO configuration for --traffic sumo (default: the scene's; the highway ships "
+                   "assets/sumo/highway.sumocfg); given alone, it means --traffic sumo")
+        ->type_name("FILE.sumocfg")
+        ->check(validator([](const std::string& text) -> std::string {
+          if (std::filesystem::path(text).extension() == ".sumocfg") return {};
+          return "expected a .sumocfg file, got " + quoted(text);
+        }));
+    app.add_option("--num-clients", o.num_clients,
+                   "SUMO: drivers sharing one SUMO server (default 1); a server started here waits for all of "
+                   "them, each connecting with sumo://HOST:PORT and its own --client-order")
+        ->type_name("N")
+        ->check(validator(whole(1, 64)))
+        ->each([&o](const std::string&) { o.clients_given = true; });
+    app.add_option("--client-order", o.client_order,
+                   "SUMO: this driver's place among --num-clients, 1 to N (default 1)")
+        ->type_name("K")
+        ->check(validator(whole(1, 64)))
+        ->each([&o](const std::string&) { o.clients_given = true; });
+  }
   if (replay) {
     app.add_option("FILE", o.replay, "the recording ('clearway play --record FILE')")->type_name("");
     app.add_flag("--any-build", o.any_build,
@@ -573,6 +605,30 @@ int parse(int argc, const char* const* argv, CommandLine& out) {
     if (d.scripted && out.command != Command::demo)
       usage_error(out.command, "--driver: only 'clearway demo' takes a driver ('play' is driven by you)");
     if (d.scripted && d.scene.empty()) usage_error(out.command, "--driver scripted: needs a road scene, not --smoke");
+    if (!d.sumo_config.empty() && !d.traffic_given) d.traffic = "sumo";
+    const bool sumo = d.traffic != "embedded";
+    if (!sumo && !d.sumo_config.empty())
+      usage_error(out.command, "--sumo-config: SUMO's configuration is for --traffic sumo, not --traffic embedded");
+    if (!sumo && d.clients_given)
+      usage_error(out.command, "--num-clients and --client-order: drivers sharing a SUMO server; add --traffic sumo "
+                               "or --traffic sumo://HOST:PORT");
+    if (d.client_order > d.num_clients)
+      usage_error(out.command, "--client-order " + std::to_string(d.client_order) + ": expected 1 to --num-clients (" +
+                                   std::to_string(d.num_clients) + ")");
+    if (sumo && d.scene.empty()) usage_error(out.command, "--traffic " + d.traffic + ": needs a road scene, not --smoke");
+    if (sumo && !d.record.empty())
+      usage_error(out.command, "--record: records drives with the embedded traffic; SUMO's is another program's "
+                               "state, which a replay cannot rebuild");
+    if (d.traffic.starts_with("sumo://")) {
+      // The address is checked here, so a typo is a usage error rather than a failed connection.
+      const std::string rest = d.traffic.substr(7);
+      const std::size_t colon = rest.rfind(':');
+      const std::string port = colon == std::string::npos ? "" : rest.substr(colon + 1);
+      const bool digits = !port.empty() && port.size() <= 5 &&
+                          std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (colon == std::string::npos || colon == 0 || !digits || std::stoi(port) < 1 || std::stoi(port) > 65535)
+        usage_error(out.command, "--traffic: expected sumo://HOST:PORT with a port from 1 to 65535, got '" + d.traffic + "'");
+    }
   }
   return -1;
 }

@@ -42,6 +42,11 @@ struct DriveOptions {
   long seconds = -1;  // drive this long, writing a frame every second
   visibility::Algorithm algorithm = visibility::Algorithm::chcpp;
   render::Shading shading = render::Shading::per_vertex;
+  // Traffic: "embedded" (the default), "sumo" (a SUMO server started here) or "sumo://HOST:PORT".
+  std::string traffic = "embedded";
+  std::string sumo_config;  // empty: the scene's
+  int num_clients = 1, client_order = 1;
+  bool traffic_given = false, clients_given = false;
 };
 
 struct CommandLine {

@@ -108,6 +108,13 @@ int main(int argc, char** argv) {
   setup.scene = opt.scene;
   setup.vehicle = opt.autopilot ? "" : opt.vehicle;
   setup.seed = opt.seed_given ? static_cast<long long>(opt.seed) : -1;
+  if (opt.traffic != "embedded") {
+    setup.traffic = cw::game::TrafficSource::sumo;
+    setup.sumo_config = opt.sumo_config;
+    if (opt.traffic.starts_with("sumo://")) setup.sumo_address = opt.traffic;
+    setup.sumo_clients = opt.num_clients;
+    setup.sumo_order = opt.client_order;
+  }
   if (replaying) {
     std::string error;
     cw::game::LoadDriveOptions lo;
@@ -296,8 +303,16 @@ int main(int argc, char** argv) {
   lo.gl = gl.get();
   bool failed = false;
   cw::game::FrameHooks hooks;
+  bool traffic_failed = false;
   hooks.after = [&](const cw::game::FrameInfo& f) {
     const std::uint64_t k = f.index;
+    // A traffic source that fails (a SUMO server that died) is said once; the drive goes on.
+    if (road_scene && !traffic_failed) {
+      if (const std::string why = road_scene->traffic_failure(); !why.empty()) {
+        std::fprintf(stderr, "clearway: %s\n", why.c_str());
+        traffic_failed = true;
+      }
+    }
     if (opt.scripted && road_scene && k % 60 == 59) {
       cw::game::RoadScene::DriverView v;
       road_scene->driver_view(v);

@@ -305,3 +305,16 @@ if(CW_HAVE_SUMO)
   target_link_libraries(cw_test_sumo PRIVATE cw_sumo cw_road)
   target_compile_definitions(cw_test_sumo PRIVATE CW_SUMO_ASSETS="${PROJECT_SOURCE_DIR}/assets/sumo")
 endif()
+if(CW_HAVE_SUMO)
+  cw_test(cw_test_sumo_scene sumo game/sumo_scene_test.cpp)
+  target_link_libraries(cw_test_sumo_scene PRIVATE cw_game PkgConfig::EPOXY)
+  # The README's two drivers on one SUMO server, in windows on one virtual display.
+  find_program(CW_XVFB_RUN xvfb-run)
+  if(CW_XVFB_RUN)
+    add_test(NAME clearway_sumo_two_drivers
+             COMMAND ${CW_XVFB_RUN} -a ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clearway> -DREADME=${PROJECT_SOURCE_DIR}/README.md
+                     -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sumo_two_drivers
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/game/sumo_two_drivers_test.cmake)
+    set_tests_properties(clearway_sumo_two_drivers PROPERTIES LABELS sumo TIMEOUT 400)
+  endif()
+endif()

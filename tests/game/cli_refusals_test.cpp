@@ -78,3 +78,40 @@ TEST(CliRefusals, no_frames_or_a_screenshot_past_the_last_frame_is_an_error) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("past the last frame (119)"), std::string::npos) << r.err;
 }
+
+// The SUMO options: a bad source or address, options that need SUMO without it, an order past the
+// number of drivers, and a recording (SUMO's state is another program's) are usage errors; a server
+// that is not there is an error that names the address.
+TEST(CliRefusals, sumo_options_are_checked) {
+  struct Case {
+    std::vector<std::string> args;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {{"demo", "--headless", "--traffic", "sumo:/x"}, "--traffic: expected embedded, sumo or sumo://HOST:PORT, got 'sumo:/x'"},
+      {{"demo", "--headless", "--traffic", "sumo://host"}, "expected sumo://HOST:PORT with a port from 1 to 65535, got 'sumo://host'"},
+      {{"demo", "--headless", "--traffic", "sumo://host:99999"}, "with a port from 1 to 65535"},
+      {{"demo", "--headless", "--sumo-config", "a.xml"}, "--sumo-config: expected a .sumocfg file, got 'a.xml'"},
+      {{"demo", "--headless", "--traffic", "embedded", "--sumo-config", "a.sumocfg"}, "is for --traffic sumo"},
+      {{"demo", "--headless", "--num-clients", "2"}, "add --traffic sumo"},
+      {{"demo", "--headless", "--traffic", "sumo", "--num-clients", "2", "--client-order", "3"},
+       "--client-order 3: expected 1 to --num-clients (2)"},
+      {{"demo", "--headless", "--traffic", "sumo", "--num-clients", "65"}, "--num-clients: expected a whole number from 1 to 64"},
+      {{"demo", "--headless", "--traffic", "sumo", "--smoke"}, "needs a road scene, not --smoke"},
+      {{"play", "--traffic", "sumo", "--record", "x.cwrec"}, "--record: records drives with the embedded traffic"},
+  };
+  for (const Case& c : cases) {
+    const Outcome r = clearway(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args.back() << ": " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+  }
+#if CW_WITH_SUMO
+  // Port 1 on loopback: nothing listens there.
+  const Outcome r = clearway({"demo", "--headless", "--frames", "5", "--traffic", "sumo://127.0.0.1:1"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("SUMO at 127.0.0.1:1"), std::string::npos) << r.err;
+  const Outcome town = clearway({"demo", "--headless", "--frames", "5", "--scene", "town", "--traffic", "sumo"});
+  EXPECT_EQ(town.exit_code, 1) << town.err;
+  EXPECT_NE(town.err.find("names no SUMO configuration"), std::string::npos) << town.err;
+#endif
+}

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <numbers>
 
@@ -216,6 +217,55 @@ TEST(SumoTraffic, AKilledServerIsReportedWithinASecond) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 0.5);
   EXPECT_EQ(d.sumo->car_count(), cars);
   d.sumo.reset();
+  std::filesystem::remove_all(dir);
+}
+
+// A server that stops answering (SIGSTOP: alive, its socket open, silent) costs one answer timeout, not
+// a hang: noticed within 1 s of its last answer being due, the drive goes on frozen.
+TEST(SumoTraffic, AServerThatStopsAnsweringIsReportedWithinASecond) {
+  const auto dir = test::test_dir("stopped");
+  SumoOptions o;
+  o.config = test::make_straight_sumo(dir, 2,
+                                      "<flow id=\"e\" route=\"east\" type=\"car\" begin=\"0\" end=\"600\" vehsPerHour=\"2400\"/>");
+  Drive d;
+  std::string error;
+  ASSERT_TRUE(d.start(o, car_at(kRoadX0 + 300.0, kRoadY0 - 0.5 * kLaneWidth, 0.0), error)) << error;
+  d.steps(120 * 5);
+  ASSERT_FALSE(d.sumo->failed()) << d.sumo->failure();
+  const pid_t pid = d.sumo->server()->pid();
+  ASSERT_EQ(kill(pid, SIGSTOP), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  int steps = 0;
+  while (!d.sumo->failed() && steps < 1200) {
+    d.sumo->step(d.world, kDt);
+    ++steps;
+  }
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  kill(pid, SIGCONT);
+  ASSERT_TRUE(d.sumo->failed());
+  EXPECT_LE(waited, 1.5);  // one answer timeout (1 s) and the steps around it
+  EXPECT_NE(d.sumo->failure().find("no answer within 1"), std::string::npos) << d.sumo->failure();
+  EXPECT_NE(d.sumo->failure().find(d.sumo->address()), std::string::npos) << d.sumo->failure();
+  d.sumo.reset();
+  std::filesystem::remove_all(dir);
+}
+
+// A server waiting for drivers that never come (--num-clients 2, one driver) is given up after the
+// wait, with a message that says why.
+TEST(SumoTraffic, WaitingForAbsentDriversEnds) {
+  const auto dir = test::test_dir("absent");
+  SumoOptions o;
+  o.config = test::make_straight_sumo(dir, 1, "");
+  o.num_clients = 2;
+  o.wait_for_drivers_s = 1.0;
+  std::string notice, error;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto s = SumoTraffic::create(o, error, [&](const std::string& n) { notice = n; });
+  EXPECT_EQ(s, nullptr);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3.0);
+  EXPECT_NE(error.find("are all the drivers connected?"), std::string::npos) << error;
+  EXPECT_NE(notice.find("waits for 1 more driver"), std::string::npos) << notice;
+  EXPECT_NE(notice.find("--client-order 2"), std::string::npos) << notice;
   std::filesystem::remove_all(dir);
 }
 

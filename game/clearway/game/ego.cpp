@@ -103,6 +103,15 @@ void ego_autopilot(ecs::World& world, const EgoRoad& road, const ecs::FrameTime&
                                                                d.speed - leader_speed)
                                    : traffic::idm_acceleration(idm, d.set_speed, d.speed, 1e9, 0.0);
       d.speed = std::max(0.0, d.speed + a * t.dt);
+    } else if (road.leader_ahead && !d.ghost) {
+      // The same car following, with the leader from the other source and the embedded car's IDM.
+      const traffic::IdmParams idm = traffic::default_params(traffic::VehicleType::car).idm;
+      double gap = 500.0, leader_speed = d.set_speed;
+      const bool ahead = road.leader_ahead(world.get<scene::Transform>(e), gap, leader_speed);
+      const double a = ahead ? traffic::idm_acceleration(idm, d.set_speed, d.speed, std::max(gap, 0.1),
+                                                         d.speed - leader_speed)
+                             : traffic::idm_acceleration(idm, d.set_speed, d.speed, 1e9, 0.0);
+      d.speed = std::max(0.0, d.speed + a * t.dt);
     }
     const road::WalkResult w = road::walk(*road.net, *road.graph, d.lane, d.speed * t.dt, 0);
     d.lane = w.position;

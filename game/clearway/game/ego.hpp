@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
@@ -25,6 +26,9 @@ class Ground;
 }
 namespace cw::road {
 class RoadLocator;
+}
+namespace cw::scene {
+struct Transform;
 }
 namespace cw::traffic {
 class TrafficSystem;
@@ -63,6 +67,9 @@ struct EgoRoad {
   traffic::TrafficSystem* traffic = nullptr;   // null: the scene has no traffic
   const road::RoadLocator* locator = nullptr;  // player mode
   const physics::Ground* ground = nullptr;     // player mode
+  // The nearest car ahead of the ego's pose from another traffic source (SUMO), when `traffic` is null:
+  // gap (m, bumper to bumper) and speed (m/s), false when none is within `gap`.
+  std::function<bool(const scene::Transform& ego, double& gap, double& speed)> leader_ahead;
 };
 
 // World pose of a lane position, facing the direction of travel (right lanes run with s), `height` m

@@ -244,6 +244,9 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
         density_notice_shown = true;
       } else if (scene->set_traffic_density(controls.traffic_density)) {
         applied_density = controls.traffic_density;
+      } else if (scene->traffic_source() == TrafficSource::sumo) {
+        model.notify("SUMO's routes set its traffic density (the scene's .rou.xml)", 6.0);
+        applied_density = controls.traffic_density;
       } else {
         model.notify("This drive started without traffic: restart (pause menu) to add it", 6.0);
         applied_density = controls.traffic_density;
@@ -274,11 +277,17 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
     return true;
   };
   // After each frame: the HUD over it, and the screenshot.
+  std::string traffic_failure;  // said once per drive
   hooks.after = [&](const FrameInfo& f) {
     const long k = static_cast<long>(f.index);
     const double dt = f.dt_s;
     const double frame_ms = f.frame_ms;
     visibility::CullParams& p = scene->cull_params();
+    if (const std::string why = scene->traffic_failure(); !why.empty() && why != traffic_failure) {
+      traffic_failure = why;
+      std::fprintf(stderr, "clearway: %s\n", why.c_str());
+      model.notify(why, 10.0);
+    }
 
     if (have_hud) {
       model.now_s = now_s;

@@ -52,6 +52,11 @@ RoadSceneOptions DriveSetup::scene_options() const {
   o.traffic_seed = seed;
   o.cars_per_km_per_lane = cars_per_km_per_lane;
   o.pipeline = pipeline;
+  o.traffic_source = traffic;
+  o.sumo_config = sumo_config;
+  o.sumo_address = sumo_address;
+  o.sumo_clients = sumo_clients;
+  o.sumo_order = sumo_order;
   return o;
 }
 

@@ -38,6 +38,10 @@ struct DriveSetup {
   // The order the drive's systems ran in: settings "pipeline"; a recording without it was made before
   // traffic ran ahead of physics, and replays in that order (pipeline.hpp).
   PipelineOrder pipeline = PipelineOrder::design;
+  // Where the traffic comes from (RoadSceneOptions): drives with SUMO's traffic are not recorded.
+  TrafficSource traffic = TrafficSource::embedded;
+  std::string sumo_config, sumo_address;
+  int sumo_clients = 1, sumo_order = 1;
 
   input::RecordingHeader header() const;
   // The scene options for this drive (the algorithm is the caller's).

@@ -35,6 +35,9 @@
 #include "clearway/spatial/world_bounds.hpp"
 #include "clearway/traffic/idm.hpp"
 #include "clearway/traffic/traffic_system.hpp"
+#if CW_WITH_SUMO
+#include "clearway/sumo/sumo_traffic.hpp"
+#endif
 #include "clearway/visibility/culler.hpp"
 #include "clearway/visibility/metrics.hpp"
 
@@ -45,6 +48,8 @@ namespace {
 constexpr double kMaxSpawnGapM = 150.0;
 // m, bumper to bumper, at least any shipped vehicle's (the truck is about 12 m).
 constexpr double kLongestVehicleM = 16.0;
+// m along the lane between the start places of drivers sharing a SUMO server.
+constexpr double kDriverSpacingM = 30.0;
 
 }  // namespace
 
@@ -60,6 +65,10 @@ struct RoadScene::Impl {
   road::RoadNetwork net;
   std::unique_ptr<road::LaneGraph> graph;
   std::unique_ptr<traffic::TrafficSystem> traffic;  // null when the scene has no traffic
+#if CW_WITH_SUMO
+  std::unique_ptr<sumo::SumoTraffic> sumo;  // SUMO's traffic instead (TrafficSource::sumo)
+#endif
+  TrafficSource source = TrafficSource::embedded;
   // Player mode: the car is a physics::RigidCar on the road and terrain surface.
   bool player = false;
   std::shared_ptr<physics::PhysicsScene> physics_scene;
@@ -95,6 +104,25 @@ struct RoadScene::Impl {
   void track_ego_motion() { game::track_ego_motion(world, culler); }
 
   bool build(const SceneDesc& desc, const RoadSceneOptions& options, std::string& error);
+  bool add_sumo_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const TrafficModels& models,
+                        std::uint32_t seed, std::string& error);
+  // What every AI car entity gets, whatever its source: its model by type, a paint, and what the
+  // spatial hierarchy and the culler need.
+  void dress_car(ecs::World& w, ecs::Entity e, traffic::VehicleType type, const TrafficModels& models) {
+    const glm::vec4 tint = content::kCarPaints[(spawned++) % content::kCarPaints.size()];
+    const std::uint32_t model = models.ids[static_cast<int>(type)];
+    w.add<render::Renderable>(e, render::Renderable{model, tint});
+    w.add<scene::Visibility>(e);
+    w.add<spatial::LocalBounds>(e, spatial::LocalBounds{renderer.model(model)->bounds});
+    w.add<spatial::WorldBounds>(e);
+    w.add<spatial::Dynamic>(e);
+  }
+  bool has_traffic() const {
+#if CW_WITH_SUMO
+    if (sumo) return true;
+#endif
+    return traffic != nullptr;
+  }
   bool add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const TrafficModels& models,
                    std::string& error);
   bool add_ego(const SceneDesc& desc, const RoadSceneOptions& options, const render::UploadOptions& up,
@@ -110,6 +138,10 @@ struct RoadScene::Impl {
     m.rendered_triangles = renderer.last_stats().drawn_triangles;
     world.view<traffic::TrafficCar, scene::Visibility>().each(
         [&](const traffic::TrafficCar&, const scene::Visibility& v) { m.rendered_cars += v.visible ? 1 : 0; });
+#if CW_WITH_SUMO
+    world.view<sumo::SumoCar, scene::Visibility>().each(
+        [&](const sumo::SumoCar&, const scene::Visibility& v) { m.rendered_cars += v.visible ? 1 : 0; });
+#endif
     frame_counts = m;
   }
   visibility::FrameMetrics frame_counts;  // the latest frame's, by the stats system
@@ -128,6 +160,9 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     error = "scene '" + desc.name + "': " + registered.message();
     return nullptr;
   }
+#if CW_WITH_SUMO
+  if (s.sumo) s.sumo->follow(s.ego_car);  // written into SUMO from the first step
+#endif
   if (s.traffic) {
     s.traffic->step(s.world, 0.0);  // the first fill, so that the scene starts with its traffic
     if (s.player) {
@@ -182,6 +217,11 @@ bool RoadScene::Impl::build(const SceneDesc& desc, const RoadSceneOptions& optio
   if (!upload_traffic_models(device, renderer, desc, up, models, error)) return false;
   road::LanePosition start;
   if (!spawn_position(net, desc, start, error)) return false;
+  if (options.traffic_source == TrafficSource::sumo && options.sumo_order > 1) {
+    // Drivers sharing a SUMO server start one behind the other, 30 m apart along the lane, not inside
+    // each other.
+    start = road::walk(net, *graph, start, kDriverSpacingM * (options.sumo_order - 1), 0).position;
+  }
   if (!add_traffic(desc, options, models, error)) return false;
   return add_ego(desc, options, up, start, error);
 }
@@ -194,6 +234,14 @@ bool RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions&
       options.traffic_seed >= 0 ? static_cast<std::uint32_t>(options.traffic_seed) : desc.traffic_seed;
   const double cars_per_km_per_lane =
       options.cars_per_km_per_lane >= 0.0 ? options.cars_per_km_per_lane : desc.cars_per_km_per_lane;
+  source = options.traffic_source;
+  if (source == TrafficSource::sumo) {
+    if (!desc.wants("traffic")) {
+      error = desc.name + ": --traffic sumo: the scene has no traffic system (its \"systems\" leave it out)";
+      return false;
+    }
+    return add_sumo_traffic(desc, options, models, seed, error);
+  }
   if (!desc.wants("traffic") || !(cars_per_km_per_lane > 0)) return true;
   traffic::TrafficConfig tc;
   tc.seed = seed;
@@ -210,15 +258,50 @@ bool RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions&
   }
   road.traffic = traffic.get();
   traffic->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
-    const glm::vec4 tint = content::kCarPaints[(spawned++) % content::kCarPaints.size()];
-    const std::uint32_t model = models.ids[static_cast<int>(type)];
-    w.add<render::Renderable>(e, render::Renderable{model, tint});
-    w.add<scene::Visibility>(e);
-    w.add<spatial::LocalBounds>(e, spatial::LocalBounds{renderer.model(model)->bounds});
-    w.add<spatial::WorldBounds>(e);
-    w.add<spatial::Dynamic>(e);
+    dress_car(w, e, type, models);
   });
   return true;
+}
+
+// SUMO: a local server on the scene's (or the given) configuration, or a running one; its cars near the
+// ego are entities dressed as the embedded traffic's (systems/clearway/sumo).
+bool RoadScene::Impl::add_sumo_traffic(const SceneDesc& desc, [[maybe_unused]] const RoadSceneOptions& options,
+                                       [[maybe_unused]] const TrafficModels& models,
+                                       [[maybe_unused]] std::uint32_t seed, std::string& error) {
+#if CW_WITH_SUMO
+  sumo::SumoOptions so;
+  so.config = options.sumo_config.empty() ? desc.sumo : options.sumo_config;
+  so.address = options.sumo_address;
+  so.num_clients = options.sumo_clients;
+  so.order = options.sumo_order;
+  so.seed = seed;
+  so.log_path = options.sumo_log;
+  // SUMO's cars within the traffic radius, as the embedded traffic keeps its own.
+  so.radius_m = std::max(100.0, desc.traffic_radius_m);
+  if (so.config.empty()) {
+    error = desc.name + ": --traffic sumo: the scene names no SUMO configuration (\"sumo\" in its file); give "
+            "one with --sumo-config FILE.sumocfg";
+    return false;
+  }
+  sumo = sumo::SumoTraffic::create(so, error, [](const std::string& what) {
+    std::printf("clearway: %s\n", what.c_str());
+    std::fflush(stdout);
+  });
+  if (!sumo) return false;
+  sumo->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
+    dress_car(w, e, type, models);
+  });
+  sumo::SumoTraffic* s = sumo.get();
+  road.leader_ahead = [s](const scene::Transform& ego, double& gap, double& speed) {
+    // Within half a lane of the ego's line of travel: the cars in its lane (m).
+    return s->nearest_ahead(ego.position, ego.rotation, 2.3, 1.75, gap, speed);
+  };
+  return true;
+#else
+  error = desc.name + ": --traffic sumo: this build has no SUMO back end (it needs Debian's sumo package: "
+          "install it and rebuild)";
+  return false;
+#endif
 }
 
 // The ego car, and the camera that rides in it. The driver's eye sits inside the car's box, so every
@@ -314,6 +397,9 @@ ecs::Status RoadScene::Impl::add_system(const PipelineEntry& p) {
       return sched.add<EgoDrive, physics::CarControls>(p.name, p.phase,
                                                        [](World& w, const FrameTime&) { player_controls(w); });
     case SystemId::traffic:
+#if CW_WITH_SUMO
+      if (sumo) return sumo::add_sumo_traffic_system(world, *sumo);
+#endif
       return traffic::add_traffic_system(world, *traffic);
     case SystemId::ego_autopilot:
       return sched.add<EgoDrive>(p.name, p.phase, [r](World& w, const FrameTime& t) { ego_autopilot(w, *r, t); });
@@ -367,7 +453,7 @@ ecs::Status RoadScene::Impl::add_systems() {
   // Every system from the pipeline table, in its order; the first that cannot be registered fails the
   // scene, naming it.
   ecs::Status registered;
-  for (const PipelineEntry* p : pipeline_for(mode(), order, traffic != nullptr))
+  for (const PipelineEntry* p : pipeline_for(mode(), order, has_traffic()))
     ecs::keep_first_failure(registered, add_system(*p));
   return registered;
 }
@@ -386,6 +472,9 @@ const visibility::CullStats& RoadScene::cull_stats() const {
   return impl_->cull_stats;
 }
 std::uint32_t RoadScene::cars() const {
+#if CW_WITH_SUMO
+  if (impl_->sumo) return static_cast<std::uint32_t>(impl_->world.count<sumo::SumoCar>());
+#endif
   return static_cast<std::uint32_t>(impl_->world.count<traffic::TrafficCar>());
 }
 std::uint32_t RoadScene::tiles() const {
@@ -421,7 +510,19 @@ std::uint64_t RoadScene::state_hash() const {
   std::uint64_t h = w.state_hash<scene::Transform, physics::RigidCar>() -
                     w.state_hash_term<scene::Transform>(impl_->camera);
   if (impl_->traffic) h += impl_->traffic->sim().state_hash();
+#if CW_WITH_SUMO
+  if (impl_->sumo) h += impl_->sumo->state_hash();
+#endif
   return h;
+}
+TrafficSource RoadScene::traffic_source() const {
+  return impl_->source;
+}
+std::string RoadScene::traffic_failure() const {
+#if CW_WITH_SUMO
+  if (impl_->sumo) return impl_->sumo->failure();
+#endif
+  return {};
 }
 traffic::TrafficSim* RoadScene::traffic_sim() {
   return impl_->traffic ? &impl_->traffic->sim() : nullptr;
@@ -574,7 +675,7 @@ visibility::FrameMetrics RoadScene::metrics() const {
 }
 
 std::string RoadScene::describe_schedule() const {
-  return game::describe_schedule(impl_->world.schedule(), impl_->mode(), impl_->order, impl_->traffic != nullptr);
+  return game::describe_schedule(impl_->world.schedule(), impl_->mode(), impl_->order, impl_->has_traffic());
 }
 
 PipelineOrder RoadScene::pipeline_order() const {

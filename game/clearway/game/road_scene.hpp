@@ -49,6 +49,10 @@ namespace cw::game {
 
 class LapTimer;
 
+// Where the AI traffic comes from: Clearway's own IDM/MOBIL (systems/clearway/traffic), or a SUMO
+// server over TraCI (systems/clearway/sumo). The rest of the scene treats their cars alike.
+enum class TrafficSource { embedded, sumo };
+
 struct RoadSceneOptions {
   visibility::Algorithm algorithm = visibility::Algorithm::chcpp;
   std::string lod_cache_dir;
@@ -64,6 +68,12 @@ struct RoadSceneOptions {
   // Where traffic runs in the fixed step (pipeline.hpp): the design order, except for replays of
   // recordings made before it.
   PipelineOrder pipeline = PipelineOrder::design;
+  TrafficSource traffic_source = TrafficSource::embedded;
+  std::string sumo_config;   // SUMO: a .sumocfg; empty: the scene's ("sumo" in the scene file)
+  std::string sumo_address;  // SUMO: "sumo://HOST:PORT" of a running server; empty: start one here
+  int sumo_clients = 1;      // SUMO: drivers sharing the server (a local one waits for them all)
+  int sumo_order = 1;        // SUMO: this driver's order, 1..sumo_clients
+  std::string sumo_log;      // SUMO: where a local server's messages go (empty: the temporary folder)
 };
 
 // Called around every fixed simulation step with its 0-based index: `before` first of all (a replay sets
@@ -122,8 +132,11 @@ class RoadScene {
   // engine speed; each AI car's lane, position, speed and lane change. Equal drives give equal hashes
   // after equal steps, however their frames were sliced (record and replay compare it).
   std::uint64_t state_hash() const;
-  // The traffic simulation, or null when the scene has none.
+  // The traffic simulation, or null when the scene has none (or its traffic comes from SUMO).
   traffic::TrafficSim* traffic_sim();
+  TrafficSource traffic_source() const;
+  // What went wrong with the traffic source while driving (a SUMO server that died), empty if nothing.
+  std::string traffic_failure() const;
   void set_step_hooks(StepHooks hooks);
   // The traffic density from the next step (cars/km/lane). False when the scene has no traffic system
   // (it started with none): a restart with the density is needed then.

@@ -71,7 +71,8 @@ bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error
   const json *terrain = nullptr, *traffic = nullptr, *spawn = nullptr;
   double seed = 1, tseed = 1, lane = -1;
   bool ok = r.string(j, "", "name", d.name, true) && r.string(j, "", "description", d.description, false) &&
-            r.string(j, "", "road", d.road, true) && r.object(j, "", "terrain", terrain) &&
+            r.string(j, "", "road", d.road, true) && r.string(j, "", "sumo", d.sumo, false) &&
+            r.object(j, "", "terrain", terrain) &&
             r.object(j, "", "traffic", traffic) && r.object(j, "", "spawn", spawn) &&
             r.number(j, "", "time_of_day_h", 0, 24, d.time_of_day_h) &&
             r.number(j, "", "fog_m", 0, 1e5, d.fog_m);
@@ -175,6 +176,9 @@ bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error
   // A relative road path is relative to the assets folder (the scene file's parent's parent).
   if (!std::filesystem::path(d.road).is_absolute()) {
     d.road = (std::filesystem::path(path).parent_path().parent_path() / d.road).string();
+  }
+  if (!d.sumo.empty() && !std::filesystem::path(d.sumo).is_absolute()) {
+    d.sumo = (std::filesystem::path(path).parent_path().parent_path() / d.sumo).string();
   }
   out = std::move(d);
   return true;

@@ -15,6 +15,9 @@ struct SceneDesc {
   std::string name;
   std::string description;
   std::string road;  // .xodr, relative to the assets folder or absolute
+  // A SUMO configuration (.sumocfg) for this road, relative to the assets folder or absolute: what
+  // `--traffic sumo` runs when no --sumo-config is given. Empty: none.
+  std::string sumo;
   bool terrain = true;
   std::uint32_t terrain_seed = 1;
   double terrain_amplitude_m = 12.0;

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <charconv>
 #include <csignal>
@@ -83,7 +84,8 @@ const T* as(const libsumo::TraCIResults& r, int var) {
 struct Shared {
   std::mutex m;
   std::condition_variable cv;
-  enum class State { idle, requested, answered, failed, closing } state = State::idle;
+  enum class State { connecting, idle, requested, answered, failed, closing } state = State::connecting;
+  double step_length = 0.0;  // SUMO's, read when connected
   EgoSample ego;
   Snapshot answer;
   std::string failure;
@@ -103,8 +105,77 @@ struct Link::Impl {
 namespace {
 
 // The worker: TraCI calls only, one exchange per request.
+// Connects, sets the order and reads the step length; false (the state failed) when that fails.
+bool connect(Shared& sh, const LinkOptions& opt) {
+  bool connected = false;
+  std::string failure;
+  double step = 0.0;
+  try {
+    libtraci::Simulation::init(opt.at.port, std::max(0, opt.connect_retries), opt.at.host, opt.ego_id);
+    connected = true;
+    libtraci::Simulation::setOrder(opt.order);
+    step = libtraci::Simulation::getDeltaT();
+    // The time and the vehicle count come back with every step's answer: no extra round trips.
+    libtraci::Simulation::subscribe(std::vector<int>{libsumo::VAR_TIME, libsumo::VAR_MIN_EXPECTED_VEHICLES});
+    if (!(step > 0.0)) failure = "SUMO reports a step length of " + std::to_string(step) + " s";
+  } catch (const std::exception& e) {
+    failure = std::string(e.what()).empty() ? "cannot connect" : e.what();
+  }
+  if (!failure.empty() && connected) {
+    try {
+      libtraci::Simulation::close();
+    } catch (const std::exception&) {
+      // The server dropped the connection: nothing to close.
+    }
+  }
+  std::unique_lock lock(sh.m);
+  if (sh.state == Shared::State::closing) {  // the caller gave up waiting
+    lock.unlock();
+    if (failure.empty()) {
+      try {
+        libtraci::Simulation::close();
+      } catch (const std::exception&) {
+        // Nothing more to do with this connection.
+      }
+    }
+    return false;
+  }
+  sh.step_length = step;
+  sh.failure = failure;
+  sh.state = failure.empty() ? Shared::State::idle : Shared::State::failed;
+  sh.cv.notify_all();
+  return failure.empty();
+}
+
+// Puts the ego into SUMO as a vehicle of its own type ("<ego>_type": a passenger car of its length) on
+// a one-edge route; moveToXY with keepRoute 2 then places it wherever it is. SUMO neither steers it
+// nor changes its speed or lane (speed and lane-change modes 0).
+void add_ego(const LinkOptions& opt, bool& type_ready) {
+  const std::string route = opt.ego_id + "_route", type = opt.ego_id + "_type";
+  if (!type_ready) {
+    std::string edge;
+    for (const std::string& e : libtraci::Edge::getIDList())
+      if (!e.empty() && e[0] != ':') {
+        edge = e;
+        break;
+      }
+    libtraci::Route::add(route, {edge});
+    libtraci::VehicleType::copy("DEFAULT_VEHTYPE", type);
+    libtraci::VehicleType::setLength(type, opt.ego_length);
+    libtraci::VehicleType::setVehicleClass(type, "passenger");
+    type_ready = true;
+  }
+  libtraci::Vehicle::add(opt.ego_id, route, type, "now");
+  libtraci::Vehicle::setSpeedMode(opt.ego_id, 0);
+  libtraci::Vehicle::setLaneChangeMode(opt.ego_id, 0);
+}
+
 void run_worker(std::shared_ptr<Shared> sh, LinkOptions opt) {
-  bool ego_added = false;
+  if (!connect(*sh, opt)) {
+    g_open = false;
+    return;
+  }
+  bool in_sumo = false, ego_type_ready = false, cleared = false;
   std::map<std::string, std::string> vclass_of_type;
   const std::vector<int> vars = {libsumo::VAR_POSITION3D, libsumo::VAR_ANGLE, libsumo::VAR_SLOPE,
                                  libsumo::VAR_SPEED,      libsumo::VAR_LENGTH, libsumo::VAR_TYPE};
@@ -120,42 +191,52 @@ void run_worker(std::shared_ptr<Shared> sh, LinkOptions opt) {
     std::string failure;
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      if (ego.valid && !ego_added) {
-        // The ego enters on any edge; moveToXY with keepRoute 2 then places it wherever it is.
-        std::string edge;
-        for (const std::string& e : libtraci::Edge::getIDList())
-          if (!e.empty() && e[0] != ':') {
-            edge = e;
-            break;
-          }
-        const std::string route = opt.ego_id + "_route", type = opt.ego_id + "_type";
-        libtraci::Route::add(route, {edge});
-        libtraci::VehicleType::copy("DEFAULT_VEHTYPE", type);
-        libtraci::VehicleType::setLength(type, opt.ego_length);
-        libtraci::VehicleType::setVehicleClass(type, "passenger");
-        libtraci::Vehicle::add(opt.ego_id, route, type, "now");
-        libtraci::Vehicle::setSpeedMode(opt.ego_id, 0);
-        libtraci::Vehicle::setLaneChangeMode(opt.ego_id, 0);
-      }
+      bool added_now = false;
       if (ego.valid) {
-        libtraci::Vehicle::moveToXY(opt.ego_id, "", -1, ego.x, ego.y, ego.angle_deg, 2);
+        if (in_sumo) {
+          try {
+            libtraci::Vehicle::moveToXY(opt.ego_id, "", -1, ego.x, ego.y, ego.angle_deg, 2);
+          } catch (const libsumo::TraCIException&) {
+            in_sumo = false;  // SUMO let it arrive or someone removed it: it enters again
+          }
+        }
+        if (!in_sumo) {
+          add_ego(opt, ego_type_ready);
+          libtraci::Vehicle::moveToXY(opt.ego_id, "", -1, ego.x, ego.y, ego.angle_deg, 2);
+          in_sumo = added_now = true;
+        }
         libtraci::Vehicle::setSpeed(opt.ego_id, std::max(0.0, ego.speed));
       }
       libtraci::Simulation::step();
-      if (ego.valid && !ego_added) {
+      std::vector<std::string> removed;
+      if (added_now) {
         // The subscription's answer carries the values of this step, so no further step is needed.
         libtraci::Vehicle::subscribeContext(opt.ego_id, libsumo::CMD_GET_VEHICLE_VARIABLE, opt.radius_m, vars);
-        ego_added = true;
+        // Room for the ego where it first appears: SUMO placed its own vehicles without knowing of it, so
+        // those in its lane within clear_m of it go (as the embedded traffic clears the player's lane).
+        if (!cleared && opt.clear_m > 0.0) {
+          const std::string lane = libtraci::Vehicle::getLaneID(opt.ego_id);
+          const double at = libtraci::Vehicle::getLanePosition(opt.ego_id);
+          for (const auto& [id, r] : libtraci::Vehicle::getContextSubscriptionResults(opt.ego_id)) {
+            // Other drivers' cars (clearway_K) are people: they stay.
+            if (id.starts_with("clearway_") || libtraci::Vehicle::getLaneID(id) != lane) continue;
+            if (std::abs(libtraci::Vehicle::getLanePosition(id) - at) < opt.clear_m) {
+              libtraci::Vehicle::remove(id);
+              removed.push_back(id);
+            }
+          }
+        }
+        cleared = true;
       }
       const libsumo::TraCIResults sim = libtraci::Simulation::getSubscriptionResults("");
       if (const auto* t = as<libsumo::TraCIDouble>(sim, libsumo::VAR_TIME)) snap.time = t->value;
       if (const auto* n = as<libsumo::TraCIInt>(sim, libsumo::VAR_MIN_EXPECTED_VEHICLES))
         snap.total = static_cast<std::size_t>(std::max(0, n->value));
-      if (ego_added) {
+      if (in_sumo) {
         const libsumo::SubscriptionResults around = libtraci::Vehicle::getContextSubscriptionResults(opt.ego_id);
         snap.vehicles.reserve(around.size());
         for (const auto& [id, r] : around) {  // a std::map: sorted by id
-          if (id == opt.ego_id) continue;
+          if (id == opt.ego_id || std::find(removed.begin(), removed.end(), id) != removed.end()) continue;
           VehicleSample v;
           v.id = id;
           if (const auto* p = as<libsumo::TraCIPosition>(r, libsumo::VAR_POSITION3D)) {
@@ -223,38 +304,31 @@ std::unique_ptr<Link> Link::open(const LinkOptions& options, std::string& error)
   std::signal(SIGPIPE, SIG_IGN);
   auto impl = std::make_unique<Impl>();
   impl->options = options;
-  bool connected = false;
-  try {
-    libtraci::Simulation::init(options.at.port, std::max(0, options.connect_retries), options.at.host,
-                               options.ego_id);
-    connected = true;
-    libtraci::Simulation::setOrder(options.order);
-    impl->step_length = libtraci::Simulation::getDeltaT();
-    // The time and the vehicle count come back with every step's answer: no extra round trips.
-    libtraci::Simulation::subscribe(std::vector<int>{libsumo::VAR_TIME, libsumo::VAR_MIN_EXPECTED_VEHICLES});
-  } catch (const std::exception& e) {
-    error = where + ": " + (std::string(e.what()).empty() ? "cannot connect" : e.what());
-    if (connected) {
-      try {
-        libtraci::Simulation::close();
-      } catch (const std::exception&) {
-        // The server dropped the connection: nothing to close.
-      }
-    }
-    g_open = false;
-    return nullptr;
-  }
-  if (!(impl->step_length > 0.0)) {
-    error = where + ": SUMO reports a step length of " + std::to_string(impl->step_length) + " s";
-    try {
-      libtraci::Simulation::close();
-    } catch (const std::exception&) {
-      // Closing is all that is left to do.
-    }
-    g_open = false;
-    return nullptr;
-  }
+  // The worker connects, so that a server that accepts and then never answers (one still waiting for
+  // its other drivers, or a hung one) costs at most connect_timeout_s here.
   impl->worker = std::thread(run_worker, impl->shared, impl->options);
+  Shared& sh = *impl->shared;
+  std::unique_lock lock(sh.m);
+  const bool answered = sh.cv.wait_for(lock, std::chrono::duration<double>(options.connect_timeout_s),
+                                       [&] { return sh.state != Shared::State::connecting; });
+  if (!answered || sh.state == Shared::State::failed) {
+    error = where + ": " +
+            (answered ? sh.failure
+                      : "no answer within " + std::to_string(static_cast<int>(options.connect_timeout_s)) +
+                            " s after connecting" +
+                            (options.order > 1 || options.waiting_for_others ? " (are all the drivers connected?)" : ""));
+    if (!answered) {
+      sh.state = Shared::State::closing;
+      lock.unlock();
+      impl->worker.detach();  // blocked in a read that nothing can interrupt: it ends with the process
+    } else {
+      lock.unlock();
+      impl->worker.join();
+    }
+    return nullptr;
+  }
+  impl->step_length = sh.step_length;
+  lock.unlock();
   return std::unique_ptr<Link>(new Link(std::move(impl)));
 }
 

@@ -7,9 +7,10 @@
 // from north, positions of a vehicle's front bumper, as TraCI reports them. sumo_traffic.hpp maps them
 // onto Clearway's road (the net file's netOffset).
 //
-// Failure. A server that is not there is reported by open() after `connect_retries` one-second tries; one
-// that dies, closes or answers with an error mid-drive makes wait() fail with the address and what
-// happened; one that stops answering makes wait() fail after `answer_timeout_s`. Nothing blocks longer.
+// Failure. A server that is not there is reported by open() after `connect_retries` one-second tries, one
+// that accepts but does not answer after `connect_timeout_s`; one that dies, closes or answers with an
+// error mid-drive makes wait() fail with the address and what happened; one that stops answering makes
+// wait() fail after `answer_timeout_s`. Nothing blocks longer.
 //
 // libtraci keeps one active connection per process, not per thread, so one Link may be open at a time in
 // a process (open() refuses a second). Several drivers on one server are several processes.
@@ -63,7 +64,12 @@ struct LinkOptions {
   std::string ego_id = "clearway_ego_1";
   double ego_length = 4.6;    // m
   double radius_m = 600.0;    // context subscription around the ego
+  double clear_m = 40.0;      // SUMO vehicles in the ego's lane this near it when it appears are removed
   int connect_retries = 5;    // one-second tries (libtraci's numRetries)
+  // The longest wait for SUMO's first answer once connected: a server started with --num-clients N
+  // answers when all N drivers are there.
+  double connect_timeout_s = 10.0;
+  bool waiting_for_others = false;  // the server waits for more drivers: said in a timeout's message
   double answer_timeout_s = 1.0;
 };
 

@@ -36,7 +36,8 @@ class LocalServer {
   const Endpoint& endpoint() const { return at_; }
   bool running() { return process_.running(); }
   void kill_now();  // SIGKILL, as a crash would end it (tests)
-  void stop() { process_.stop(); }
+  // SUMO ends at once on SIGTERM while it steps; one blocked waiting for drivers gets SIGKILL after 0.5 s.
+  void stop() { process_.stop(0.5); }
   std::string log_text() const;  // what SUMO wrote, its errors first
   pid_t pid() const { return process_.pid(); }
 

@@ -93,9 +93,10 @@ traffic::VehicleType vehicle_type_of(const std::string& vclass) {
   return traffic::VehicleType::car;
 }
 
-std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::string& error) {
+std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::string& error, Notice notice) {
   std::unique_ptr<SumoTraffic> s(new SumoTraffic());
   s->options_ = o;
+  s->notice_ = std::move(notice);
   if (o.order < 1 || o.order > std::max(1, o.num_clients)) {
     error = "SUMO: client order " + std::to_string(o.order) + " is outside 1.." + std::to_string(o.num_clients) +
             " (--num-clients)";
@@ -114,12 +115,14 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
   lo.ego_length = o.ego_length;
   lo.radius_m = o.radius_m;
   lo.answer_timeout_s = o.answer_timeout_s;
+  lo.connect_timeout_s = o.num_clients > 1 ? o.wait_for_drivers_s : 10.0;
   if (!o.address.empty()) {
     if (!parse_address(o.address, lo.at, error)) {
       error = "SUMO: " + error;
       return nullptr;
     }
     lo.connect_retries = 2;  // a server that is not there is reported after about 2 s
+    lo.waiting_for_others = o.num_clients > 1;
   } else {
     if (o.config.empty()) {
       error = "SUMO: name a configuration (--sumo-config FILE.sumocfg) or a server (sumo://HOST:PORT)";
@@ -134,13 +137,19 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
     if (!s->server_->start(so, error)) return nullptr;
     lo.at = s->server_->endpoint();
     lo.connect_retries = 0;  // it is listening already
+    lo.waiting_for_others = o.num_clients > 1;
+    if (o.num_clients > 1 && s->notice_)
+      s->notice_("SUMO at " + lo.at.text() + " waits for " + std::to_string(o.num_clients - 1) +
+                 " more driver(s) for up to " + std::to_string(static_cast<int>(o.wait_for_drivers_s)) +
+                 " s: clearway play --traffic sumo://" + lo.at.text() + " --num-clients " +
+                 std::to_string(o.num_clients) + " --client-order 2");
   }
   s->address_ = lo.at.text();
   s->link_ = Link::open(lo, error);
   if (!s->link_ && s->server_) {
     // SUMO listens before it reads the routes, so a configuration it refuses shows up as a connection
     // that it drops: its own error, with the file named, says more than the socket's.
-    for (int i = 0; i < 100 && s->server_->running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (int i = 0; i < 30 && s->server_->running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const std::string log = s->server_->log_text();
     if (!s->server_->running() && !log.empty()) error = "sumo: " + o.config + ": " + log;
   }

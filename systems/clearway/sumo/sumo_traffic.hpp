@@ -59,6 +59,7 @@ struct SumoOptions {
   double answer_timeout_s = 1.0;  // longest wait for one exchange
   double ego_length = 4.6;        // m
   std::string log_path;           // the local server's log (empty: in the temporary folder)
+  double wait_for_drivers_s = 120.0;  // with num_clients > 1: how long the first answer may take
 };
 
 // Every SUMO car entity has one.
@@ -72,8 +73,10 @@ class SumoTraffic {
   using SpawnHook = std::function<void(ecs::World&, ecs::Entity, traffic::VehicleType)>;
   using DespawnHook = std::function<void(ecs::World&, ecs::Entity)>;
 
-  // Starts the local server (or reaches `address`) and connects. nullptr with `error` set.
-  static std::unique_ptr<SumoTraffic> create(const SumoOptions& options, std::string& error);
+  using Notice = std::function<void(const std::string&)>;
+  // Starts the local server (or reaches `address`) and connects. nullptr with `error` set. `notice`
+  // hears what the user should know while it waits (a server waiting for the other drivers).
+  static std::unique_ptr<SumoTraffic> create(const SumoOptions& options, std::string& error, Notice notice = {});
   ~SumoTraffic();
 
   void on_spawn(SpawnHook hook) { on_spawn_ = std::move(hook); }
@@ -131,6 +134,7 @@ class SumoTraffic {
   std::string address_, failure_;
   SpawnHook on_spawn_;
   DespawnHook on_despawn_;
+  Notice notice_;
   ecs::Entity ego_;
   glm::dvec3 ego_last_{0.0};
   bool ego_moved_ = false;
