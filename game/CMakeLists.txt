@@ -30,6 +30,7 @@ target_link_libraries(cw_game PUBLIC cw_engine cw_render cw_visibility cw_road c
 # Where shipped scenes and roads are found (assets_dir(), after the folders beside the executable and
 # CLEARWAY_ASSETS): the install prefix's share/clearway, then this source tree.
 if(CW_HAVE_SUMO)
+  target_sources(cw_game PRIVATE clearway/game/bench_sumo.cpp)
   target_link_libraries(cw_game PUBLIC cw_sumo)
   target_compile_definitions(cw_game PUBLIC CW_WITH_SUMO=1)
 endif()

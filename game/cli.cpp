@@ -376,19 +376,53 @@ void add_physics_options(CLI::App& app, physics::BenchOptions& o) {
       ->check(validator(whole(1, 1000)));
 }
 
-void add_traffic_options(CLI::App& app, traffic::BenchOptions& o) {
-  app.add_option("--out", o.out_dir, "where traffic.csv goes (default: out/bench)")->type_name("DIR");
+void add_traffic_options(CLI::App& app, traffic::BenchOptions& o, bool& sumo, game::SumoBenchOptions& so) {
   app.add_option_function<std::string>(
-         "--sizes", [&o](const std::string& v) { o.sizes = list_values<int>(v, to_int); }, "cars on the ring, one timed run each (default: 1000,10000,50000)")
+         "--backend", [&sumo](const std::string& v) { sumo = v == "sumo"; },
+         "embedded (the default: Clearway's IDM/MOBIL on a ring) or sumo (SUMO on generated grids: its step, "
+         "the TraCI exchange with a context subscription, and the highway's frame time beside the embedded "
+         "traffic's)")
+      ->type_name("NAME")
+      ->check(validator(one_of({"embedded", "sumo"})));
+  app.add_option_function<std::string>(
+         "--out", [&o, &so](const std::string& v) { o.out_dir = so.out_dir = v; },
+         "where traffic.csv (sumo: sumo.csv) goes (default: out/bench)")
+      ->type_name("DIR");
+  app.add_option_function<std::string>(
+         "--sizes", [&o, &so](const std::string& v) { o.sizes = so.sizes = list_values<int>(v, to_int); },
+         "cars (sumo: vehicles), one timed run each (default: 1000,10000,50000)")
       ->type_name("LIST")
       ->check(validator(list_of(whole(1, 1e6), "car counts")));
-  app.add_option("--steps", o.steps, "timed steps per size (default 600)")->type_name("N")->check(validator(whole(1, 1e8)));
-  app.add_option("--hour-seconds", o.hour_seconds, "simulated seconds of the long run (default 3600)")
+  app.add_option_function<std::string>(
+         "--steps", [&o, &so](const std::string& v) { o.steps = so.steps = std::atol(v.c_str()); },
+         "timed steps per size (default 600; sumo: SUMO steps, default 100)")
+      ->type_name("N")
+      ->check(validator(whole(1, 1e8)));
+  app.add_option("--hour-seconds", o.hour_seconds, "embedded: simulated seconds of the long run (default 3600)")
       ->type_name("S")
       ->check(validator(whole(1, 1e7)));
-  app.add_option("--hour-cars", o.hour_cars, "cars in the long run (default 2000)")
+  app.add_option("--hour-cars", o.hour_cars, "embedded: cars in the long run (default 2000)")
       ->type_name("N")
       ->check(validator(whole(1, 1e6)));
+  app.add_option("--radius", so.radius_m, "sumo: the context subscription's radius around the ego in m (default 600)")
+      ->type_name("M")
+      ->check(validator(whole(10, 1e5)));
+  app.add_option("--warmup-steps", so.warmup_steps, "sumo: SUMO steps before timing (default 50)")
+      ->type_name("N")
+      ->check(validator(whole(0, 1e6)));
+  app.add_option("--frames", so.frames,
+                 "sumo: timed frames of the highway per round and traffic source (default 300; 0: no frame "
+                 "comparison)")
+      ->type_name("N")
+      ->check(validator(whole(0, 1e6)));
+  app.add_option("--rounds", so.rounds, "sumo: rounds of the frame comparison, alternating the sources (default 3)")
+      ->type_name("N")
+      ->check(validator(whole(1, 100)));
+  app.add_option_function<std::string>(
+         "--resolution", [&so](const std::string& v) { checked(parse_resolution(v, so.width, so.height), "--resolution"); },
+         "sumo: frame size of the frame comparison (default 1280x720)")
+      ->type_name("WxH")
+      ->check(validator(resolution()));
 }
 
 void add_soak_options(CLI::App& app, game::SoakOptions& o) {
@@ -551,8 +585,10 @@ int parse(int argc, const char* const* argv, CommandLine& out) {
       *bench, "traffic", "traffic AI step time at 1,000 to 50,000 cars, and a long run",
       "For each size, that many cars on a closed 3-lane ring at 20 cars/km/lane: the median time of one 1/120 s "
       "step and of the cars' poses over --steps steps; then --hour-cars cars for --hour-seconds simulated "
-      "seconds, checked for collisions and NaN every step.");
-  add_traffic_options(*traffic, out.traffic);
+      "seconds, checked for collisions and NaN every step. With --backend sumo: for each size a generated SUMO "
+      "grid with that many vehicles (SUMO's step, a bare TraCI step, the game's exchange with a --radius "
+      "context subscription), then the highway's p50 frame time with SUMO's traffic beside the embedded one's.");
+  add_traffic_options(*traffic, out.traffic, out.traffic_sumo, out.sumo_bench);
   CLI::App* soak = add_command(
       app, "soak", "a long headless drive checked for NaN, AI collisions and memory growth",
       "A long headless drive that checks the simulation stays sound: scripted drives, one after another, at the "

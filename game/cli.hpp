@@ -7,6 +7,7 @@
 #include <string>
 
 #include "clearway/game/bench_culling.hpp"
+#include "clearway/game/bench_sumo.hpp"
 #include "clearway/game/soak.hpp"
 #include "clearway/physics/bench.hpp"
 #include "clearway/render/shading.hpp"
@@ -55,6 +56,8 @@ struct CommandLine {
   game::BenchCullingOptions culling;
   physics::BenchOptions physics;
   traffic::BenchOptions traffic;
+  bool traffic_sumo = false;  // bench traffic --backend sumo
+  game::SumoBenchOptions sumo_bench;
   game::SoakOptions soak;
 };
 

@@ -92,6 +92,15 @@ int main(int argc, char** argv) {
     case cw::cli::Command::bench_physics:
       return cw::physics::run_bench(cl.physics, std::cout);
     case cw::cli::Command::bench_traffic:
+      if (cl.traffic_sumo) {
+#if CW_WITH_SUMO
+        return cw::game::run_bench_sumo(cl.sumo_bench);
+#else
+        std::fprintf(stderr, "clearway bench traffic: --backend sumo: this build has no SUMO back end (it needs "
+                             "Debian's sumo package: install it and rebuild)\n");
+        return 1;
+#endif
+      }
       return cw::traffic::run_bench(cl.traffic, std::cout);
     case cw::cli::Command::soak:
       return cw::game::run_soak(cl.soak);

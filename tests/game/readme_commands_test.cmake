@@ -45,7 +45,10 @@ foreach(span ${spans})
       set(small --frames 2 --warmup 1 --speeds 60 --algorithms none,chc++,adaptive --resolution 160x90
                 --truth-every 1 --no-plots --out ${dir})
     elseif(what STREQUAL "traffic")
-      set(small --sizes 200 --steps 5 --hour-seconds 2 --hour-cars 50 --out ${dir})
+      # The SUMO options (--warmup-steps, --frames, --rounds, --resolution) serve --backend sumo and are
+      # accepted without it.
+      set(small --sizes 200 --steps 5 --hour-seconds 2 --hour-cars 50 --warmup-steps 2 --frames 3 --rounds 1
+                --resolution 160x90 --out ${dir})
     elseif(what STREQUAL "physics")
       set(small --quick --out ${dir})
     endif()

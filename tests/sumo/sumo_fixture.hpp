@@ -43,7 +43,7 @@ inline std::string make_straight_sumo(const std::filesystem::path& dir, int lane
   const platform::ProcessResult r = platform::run_process(
       {"netconvert", "--opendrive-files", "straight.xodr", "--type-files",
        std::string(CW_SUMO_ASSETS) + "/clearway.typ.xml", "-o", "straight.net.xml", "--no-warnings", "true"},
-      dir.string(), (dir / "netconvert.log").string());
+      dir.string(), (dir / "netconvert.log").string(), (dir / "netconvert.out").string());
   EXPECT_TRUE(r.ok()) << r.error;
   std::ofstream(dir / "straight.rou.xml")
       << "<routes><vType id=\"car\" vClass=\"passenger\" length=\"4.6\" sigma=\"0\"/>"

@@ -87,10 +87,10 @@ std::string describe_end(const std::string& name, int status) {
 }  // namespace
 
 ProcessResult run_process(const std::vector<std::string>& argv, const std::string& cwd,
-                          const std::string& stderr_path) {
+                          const std::string& stderr_path, const std::string& stdout_path) {
   ProcessResult r;
   int status = 0;
-  const pid_t pid = spawn(argv, cwd, stderr_path, {}, r.error, status);
+  const pid_t pid = spawn(argv, cwd, stderr_path, stdout_path, r.error, status);
   if (pid < 0) return r;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }

@@ -20,9 +20,10 @@ struct ProcessResult {
 // Runs argv[0] (searched on PATH when it has no '/') with `argv`, and waits for it to end. `cwd`, if not
 // empty, is its working folder; `stderr_path`, if not empty, is a file (created or truncated) that
 // receives its standard error, a relative path taken from the caller's working folder. Its standard
-// input is /dev/null.
+// input is /dev/null. `stdout_path`, if not empty, receives its standard output the same way (else it
+// shares the caller's).
 ProcessResult run_process(const std::vector<std::string>& argv, const std::string& cwd = {},
-                          const std::string& stderr_path = {});
+                          const std::string& stderr_path = {}, const std::string& stdout_path = {});
 
 // A program started as run_process starts it, that runs beside the caller until it ends or is stopped.
 // `stdout_path`, if not empty, receives its standard output (else it shares the caller's). The

@@ -122,8 +122,8 @@ void CullingOverlay::draw(const Scene& s, bool top) {
   light.fog_distance_m = fog;
 
   collect_front(s, true);
-  s.world.view<traffic::TrafficCar, scene::Visibility>().each(
-      [&](ecs::Entity e, const traffic::TrafficCar&, const scene::Visibility& v) {
+  s.world.view<traffic::AiCar, scene::Visibility>().each(
+      [&](ecs::Entity e, const traffic::AiCar&, const scene::Visibility& v) {
         if (v.visible) return;
         add_footprint(s, e, {1.0f, 0.55f, 0.05f, 1.0f}, 3.0);
         ++counts_.culled_cars;

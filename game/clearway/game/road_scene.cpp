@@ -37,6 +37,10 @@
 #include "clearway/traffic/traffic_system.hpp"
 #if CW_WITH_SUMO
 #include "clearway/sumo/sumo_traffic.hpp"
+#else
+namespace cw::sumo {
+class SumoTraffic;  // not built: the pointer stays null
+}
 #endif
 #include "clearway/visibility/culler.hpp"
 #include "clearway/visibility/metrics.hpp"
@@ -64,10 +68,11 @@ struct RoadScene::Impl {
   ecs::World world;
   road::RoadNetwork net;
   std::unique_ptr<road::LaneGraph> graph;
-  std::unique_ptr<traffic::TrafficSystem> traffic;  // null when the scene has no traffic
-#if CW_WITH_SUMO
-  std::unique_ptr<sumo::SumoTraffic> sumo;  // SUMO's traffic instead (TrafficSource::sumo)
-#endif
+  // The AI traffic, null when the scene has none; and the same back end by its type, for what only it
+  // does (the embedded traffic's hand-over to physics and lane index; SUMO's ego).
+  std::unique_ptr<traffic::TrafficBackend> backend;
+  traffic::TrafficSystem* traffic = nullptr;
+  sumo::SumoTraffic* sumo = nullptr;
   TrafficSource source = TrafficSource::embedded;
   // Player mode: the car is a physics::RigidCar on the road and terrain surface.
   bool player = false;
@@ -117,12 +122,7 @@ struct RoadScene::Impl {
     w.add<spatial::WorldBounds>(e);
     w.add<spatial::Dynamic>(e);
   }
-  bool has_traffic() const {
-#if CW_WITH_SUMO
-    if (sumo) return true;
-#endif
-    return traffic != nullptr;
-  }
+  bool has_traffic() const { return backend != nullptr; }
   bool add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const TrafficModels& models,
                    std::string& error);
   bool add_ego(const SceneDesc& desc, const RoadSceneOptions& options, const render::UploadOptions& up,
@@ -136,12 +136,8 @@ struct RoadScene::Impl {
     visibility::FrameMetrics m;
     visibility::add_cull_stats(cull_stats, m);
     m.rendered_triangles = renderer.last_stats().drawn_triangles;
-    world.view<traffic::TrafficCar, scene::Visibility>().each(
-        [&](const traffic::TrafficCar&, const scene::Visibility& v) { m.rendered_cars += v.visible ? 1 : 0; });
-#if CW_WITH_SUMO
-    world.view<sumo::SumoCar, scene::Visibility>().each(
-        [&](const sumo::SumoCar&, const scene::Visibility& v) { m.rendered_cars += v.visible ? 1 : 0; });
-#endif
+    world.view<traffic::AiCar, scene::Visibility>().each(
+        [&](const traffic::AiCar&, const scene::Visibility& v) { m.rendered_cars += v.visible ? 1 : 0; });
     frame_counts = m;
   }
   visibility::FrameMetrics frame_counts;  // the latest frame's, by the stats system
@@ -163,6 +159,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
 #if CW_WITH_SUMO
   if (s.sumo) s.sumo->follow(s.ego_car);  // written into SUMO from the first step
 #endif
+
   if (s.traffic) {
     s.traffic->step(s.world, 0.0);  // the first fill, so that the scene starts with its traffic
     if (s.player) {
@@ -223,6 +220,11 @@ bool RoadScene::Impl::build(const SceneDesc& desc, const RoadSceneOptions& optio
     start = road::walk(net, *graph, start, kDriverSpacingM * (options.sumo_order - 1), 0).position;
   }
   if (!add_traffic(desc, options, models, error)) return false;
+  if (backend) {
+    backend->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
+      dress_car(w, e, type, models);
+    });
+  }
   return add_ego(desc, options, up, start, error);
 }
 
@@ -251,15 +253,14 @@ bool RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions&
   density.truck_fraction = desc.truck_fraction;
   density.radius = desc.traffic_radius_m;
   density.seed = seed;
-  traffic = traffic::TrafficSystem::create(net, *graph, tc, density, error);
-  if (!traffic) {
+  std::unique_ptr<traffic::TrafficSystem> embedded = traffic::TrafficSystem::create(net, *graph, tc, density, error);
+  if (!embedded) {
     error = desc.name + ": traffic: " + error;
     return false;
   }
-  road.traffic = traffic.get();
-  traffic->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
-    dress_car(w, e, type, models);
-  });
+  traffic = embedded.get();
+  road.traffic = traffic;
+  backend = std::move(embedded);
   return true;
 }
 
@@ -283,15 +284,14 @@ bool RoadScene::Impl::add_sumo_traffic(const SceneDesc& desc, [[maybe_unused]] c
             "one with --sumo-config FILE.sumocfg";
     return false;
   }
-  sumo = sumo::SumoTraffic::create(so, error, [](const std::string& what) {
+  std::unique_ptr<sumo::SumoTraffic> server = sumo::SumoTraffic::create(so, error, [](const std::string& what) {
     std::printf("clearway: %s\n", what.c_str());
     std::fflush(stdout);
   });
-  if (!sumo) return false;
-  sumo->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
-    dress_car(w, e, type, models);
-  });
-  sumo::SumoTraffic* s = sumo.get();
+  if (!server) return false;
+  sumo = server.get();
+  backend = std::move(server);
+  sumo::SumoTraffic* s = sumo;
   road.leader_ahead = [s](const scene::Transform& ego, double& gap, double& speed) {
     // Within half a lane of the ego's line of travel: the cars in its lane (m).
     return s->nearest_ahead(ego.position, ego.rotation, 2.3, 1.75, gap, speed);
@@ -361,7 +361,7 @@ bool RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& opt
     road.locator = locator.get();
     road.ground = physics_scene->ground.get();
     world.add<physics::RigidCar>(ego_car, physics::make_car(looks.physics_model));
-    Handover::Setup hs{traffic.get(), road.ground, &renderer, &hierarchy, {}};
+    Handover::Setup hs{traffic, road.ground, &renderer, &hierarchy, {}};
     if (!load_traffic_physics(desc, hs.models, error)) return false;
     handover = std::make_unique<Handover>(std::move(hs));
     world.add<physics::CarControls>(ego_car);
@@ -397,10 +397,7 @@ ecs::Status RoadScene::Impl::add_system(const PipelineEntry& p) {
       return sched.add<EgoDrive, physics::CarControls>(p.name, p.phase,
                                                        [](World& w, const FrameTime&) { player_controls(w); });
     case SystemId::traffic:
-#if CW_WITH_SUMO
-      if (sumo) return sumo::add_sumo_traffic_system(world, *sumo);
-#endif
-      return traffic::add_traffic_system(world, *traffic);
+      return backend->add_system(world);
     case SystemId::ego_autopilot:
       return sched.add<EgoDrive>(p.name, p.phase, [r](World& w, const FrameTime& t) { ego_autopilot(w, *r, t); });
     case SystemId::physics:
@@ -472,10 +469,7 @@ const visibility::CullStats& RoadScene::cull_stats() const {
   return impl_->cull_stats;
 }
 std::uint32_t RoadScene::cars() const {
-#if CW_WITH_SUMO
-  if (impl_->sumo) return static_cast<std::uint32_t>(impl_->world.count<sumo::SumoCar>());
-#endif
-  return static_cast<std::uint32_t>(impl_->world.count<traffic::TrafficCar>());
+  return static_cast<std::uint32_t>(impl_->world.count<traffic::AiCar>());
 }
 std::uint32_t RoadScene::tiles() const {
   return impl_->tiles;
@@ -509,31 +503,23 @@ std::uint64_t RoadScene::state_hash() const {
   const ecs::World& w = impl_->world;
   std::uint64_t h = w.state_hash<scene::Transform, physics::RigidCar>() -
                     w.state_hash_term<scene::Transform>(impl_->camera);
-  if (impl_->traffic) h += impl_->traffic->sim().state_hash();
-#if CW_WITH_SUMO
-  if (impl_->sumo) h += impl_->sumo->state_hash();
-#endif
+  if (impl_->backend) h += impl_->backend->state_hash();
   return h;
 }
 TrafficSource RoadScene::traffic_source() const {
   return impl_->source;
 }
 std::string RoadScene::traffic_failure() const {
-#if CW_WITH_SUMO
-  if (impl_->sumo) return impl_->sumo->failure();
-#endif
-  return {};
+  return impl_->backend ? impl_->backend->failure() : std::string();
 }
 traffic::TrafficSim* RoadScene::traffic_sim() {
   return impl_->traffic ? &impl_->traffic->sim() : nullptr;
 }
 bool RoadScene::set_traffic_density(double cars_per_km_per_lane) {
-  if (!impl_->traffic) return false;
-  impl_->traffic->set_density(cars_per_km_per_lane);
-  return true;
+  return impl_->backend && impl_->backend->set_density(cars_per_km_per_lane);
 }
 double RoadScene::traffic_density() const {
-  return impl_->traffic ? impl_->traffic->spawner().options().cars_per_km_per_lane : 0.0;
+  return impl_->backend ? impl_->backend->density() : 0.0;
 }
 const LapTimer* RoadScene::laps() const {
   const LapRun* run = impl_->world.try_get<LapRun>(impl_->ego_car);

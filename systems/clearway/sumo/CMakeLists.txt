@@ -5,6 +5,7 @@ add_library(cw_sumo STATIC
   link.cpp
   server.cpp
   sumo_traffic.cpp
+  grid_scenario.cpp
 )
 clearway_library(cw_sumo sumo)
 target_include_directories(cw_sumo PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/systems> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -176,9 +176,16 @@ void run_worker(std::shared_ptr<Shared> sh, LinkOptions opt) {
     return;
   }
   bool in_sumo = false, ego_type_ready = false, cleared = false;
-  std::map<std::string, std::string> vclass_of_type;
+  // Per vehicle type, asked once: its class (the model it is drawn with) and length. A vehicle's length is
+  // its type's (TraCI can change one vehicle's, which nothing here does), so each step's answer carries
+  // five values per vehicle, not six: every value costs SUMO about 0.5 µs per vehicle to send.
+  struct TypeInfo {
+    std::string vclass;
+    double length = 4.6;
+  };
+  std::map<std::string, TypeInfo> types;
   const std::vector<int> vars = {libsumo::VAR_POSITION3D, libsumo::VAR_ANGLE, libsumo::VAR_SLOPE,
-                                 libsumo::VAR_SPEED,      libsumo::VAR_LENGTH, libsumo::VAR_TYPE};
+                                 libsumo::VAR_SPEED, libsumo::VAR_TYPE};
   for (;;) {
     EgoSample ego;
     {
@@ -205,10 +212,28 @@ void run_worker(std::shared_ptr<Shared> sh, LinkOptions opt) {
           libtraci::Vehicle::moveToXY(opt.ego_id, "", -1, ego.x, ego.y, ego.angle_deg, 2);
           in_sumo = added_now = true;
         }
-        libtraci::Vehicle::setSpeed(opt.ego_id, std::max(0.0, ego.speed));
+        // No setSpeed: SUMO takes the distance moveToXY moved it over one step as its speed, which is
+        // the speed it drove (and a round trip fewer).
       }
+      using Clock = std::chrono::steady_clock;
+      const auto t_step = Clock::now();
       libtraci::Simulation::step();
+      const auto t_stepped = Clock::now();
+      snap.write_ms = std::chrono::duration<double, std::milli>(t_step - t0).count();
+      snap.step_ms = std::chrono::duration<double, std::milli>(t_stepped - t_step).count();
       std::vector<std::string> removed;
+      if (opt.measure_context && in_sumo && !added_now) {
+        // Benchmarks: the context's cost on its own. The subscription was dropped after the previous
+        // answer, so this step carried none; subscribing again computes and sends this step's context
+        // at once. One round trip more than the step's answer carries it in, timed too.
+        const auto s0 = Clock::now();
+        libtraci::Vehicle::subscribeContext(opt.ego_id, libsumo::CMD_GET_VEHICLE_VARIABLE, opt.radius_m, vars);
+        const auto s1 = Clock::now();
+        [[maybe_unused]] const double now = libtraci::Simulation::getTime();  // a plain round trip
+        const auto s2 = Clock::now();
+        snap.context_ms = std::chrono::duration<double, std::milli>(s1 - s0).count();
+        snap.round_trip_ms = std::chrono::duration<double, std::milli>(s2 - s1).count();
+      }
       if (added_now) {
         // The subscription's answer carries the values of this step, so no further step is needed.
         libtraci::Vehicle::subscribeContext(opt.ego_id, libsumo::CMD_GET_VEHICLE_VARIABLE, opt.radius_m, vars);
@@ -247,12 +272,14 @@ void run_worker(std::shared_ptr<Shared> sh, LinkOptions opt) {
           if (const auto* a = as<libsumo::TraCIDouble>(r, libsumo::VAR_ANGLE)) v.angle_deg = a->value;
           if (const auto* s = as<libsumo::TraCIDouble>(r, libsumo::VAR_SLOPE)) v.slope_deg = s->value;
           if (const auto* s = as<libsumo::TraCIDouble>(r, libsumo::VAR_SPEED)) v.speed = s->value;
-          if (const auto* l = as<libsumo::TraCIDouble>(r, libsumo::VAR_LENGTH)) v.length = l->value;
           if (const auto* t = as<libsumo::TraCIString>(r, libsumo::VAR_TYPE)) {
-            auto it = vclass_of_type.find(t->value);
-            if (it == vclass_of_type.end())
-              it = vclass_of_type.emplace(t->value, libtraci::VehicleType::getVehicleClass(t->value)).first;
-            v.vclass = it->second;
+            auto it = types.find(t->value);
+            if (it == types.end())
+              it = types.emplace(t->value, TypeInfo{libtraci::VehicleType::getVehicleClass(t->value),
+                                                    libtraci::VehicleType::getLength(t->value)})
+                       .first;
+            v.vclass = it->second.vclass;
+            v.length = it->second.length;
           }
           snap.vehicles.push_back(std::move(v));
         }
@@ -261,7 +288,16 @@ void run_worker(std::shared_ptr<Shared> sh, LinkOptions opt) {
       failure = e.what();
       if (failure.empty()) failure = "the connection failed";
     }
-    snap.exchange_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const auto t1 = std::chrono::steady_clock::now();
+    snap.exchange_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    snap.read_ms = std::max(0.0, snap.exchange_ms - snap.write_ms - snap.step_ms - snap.context_ms - snap.round_trip_ms);
+    if (opt.measure_context && in_sumo && failure.empty()) {
+      try {
+        libtraci::Vehicle::unsubscribeContext(opt.ego_id, libsumo::CMD_GET_VEHICLE_VARIABLE, opt.radius_m);
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+    }
     std::lock_guard lock(sh->m);
     if (sh->state == Shared::State::closing) break;
     if (!failure.empty()) {

@@ -50,7 +50,12 @@ struct Snapshot {
   double time = 0;                       // SUMO's simulation time (s) after the step
   std::vector<VehicleSample> vehicles;   // within the radius, the own ego left out, sorted by id
   std::size_t total = 0;                 // vehicles in the whole simulation
-  double exchange_ms = 0;                // wall time of write, step and read on the worker
+  double exchange_ms = 0;                // wall time of the exchange on the worker: the sum of
+  double write_ms = 0, step_ms = 0, read_ms = 0;  // the ego's commands, the step (SUMO's work, its answer
+                                                  // and libtraci's parsing of it) and reading the answer
+  // LinkOptions::measure_context only: the context computed, sent and parsed on its own (one round trip
+  // included), and one plain round trip.
+  double context_ms = 0, round_trip_ms = 0;
 };
 
 struct EgoSample {
@@ -65,6 +70,9 @@ struct LinkOptions {
   double ego_length = 4.6;    // m
   double radius_m = 600.0;    // context subscription around the ego
   double clear_m = 40.0;      // SUMO vehicles in the ego's lane this near it when it appears are removed
+  // Benchmarks: each step is answered without the context, which is then fetched on its own and timed
+  // (Snapshot::context_ms), so what it costs is measured apart from SUMO's step.
+  bool measure_context = false;
   int connect_retries = 5;    // one-second tries (libtraci's numRetries)
   // The longest wait for SUMO's first answer once connected: a server started with --num-clients N
   // answers when all N drivers are there.

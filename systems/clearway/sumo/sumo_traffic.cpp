@@ -209,6 +209,7 @@ void SumoTraffic::apply(ecs::World& world, const Snapshot& snap) {
       keys_.push_back(v.id);
       world.add<scene::Transform>(e, scene::Transform{});
       world.add<SumoCar>(e, SumoCar{static_cast<std::uint32_t>(keys_.size() - 1), type});
+      world.add<traffic::AiCar>(e, traffic::AiCar{type});
       if (on_spawn_) on_spawn_(world, e, type);
     } else {
       it->second.from = it->second.to;
@@ -311,6 +312,10 @@ bool SumoTraffic::nearest_ahead(const glm::dvec3& centre, const glm::quat& rotat
     }
   }
   return found;
+}
+
+ecs::Status SumoTraffic::add_system(ecs::World& world) {
+  return add_sumo_traffic_system(world, *this);
 }
 
 ecs::Status add_sumo_traffic_system(ecs::World& world, SumoTraffic& sumo) {

@@ -32,6 +32,7 @@
 #include "clearway/ecs/world.hpp"
 #include "clearway/sumo/link.hpp"
 #include "clearway/sumo/server.hpp"
+#include "clearway/traffic/backend.hpp"
 #include "clearway/traffic/vehicle.hpp"
 
 namespace cw::sumo {
@@ -68,19 +69,20 @@ struct SumoCar {
   traffic::VehicleType type = traffic::VehicleType::car;
 };
 
-class SumoTraffic {
+// The SUMO traffic back end (traffic/backend.hpp).
+class SumoTraffic final : public traffic::TrafficBackend {
  public:
-  using SpawnHook = std::function<void(ecs::World&, ecs::Entity, traffic::VehicleType)>;
-  using DespawnHook = std::function<void(ecs::World&, ecs::Entity)>;
 
   using Notice = std::function<void(const std::string&)>;
   // Starts the local server (or reaches `address`) and connects. nullptr with `error` set. `notice`
   // hears what the user should know while it waits (a server waiting for the other drivers).
   static std::unique_ptr<SumoTraffic> create(const SumoOptions& options, std::string& error, Notice notice = {});
-  ~SumoTraffic();
+  ~SumoTraffic() override;
 
-  void on_spawn(SpawnHook hook) { on_spawn_ = std::move(hook); }
-  void on_despawn(DespawnHook hook) { on_despawn_ = std::move(hook); }
+  const char* name() const override { return "sumo"; }
+  void on_spawn(SpawnHook hook) override { on_spawn_ = std::move(hook); }
+  void on_despawn(DespawnHook hook) override { on_despawn_ = std::move(hook); }
+  ecs::Status add_system(ecs::World& world) override;
 
   // The ego car: its entity's Transform (centre, engine frame) is read each step and written into SUMO
   // at each boundary, with the speed it moves at.
@@ -92,7 +94,7 @@ class SumoTraffic {
   void clear(ecs::World& world);
 
   bool failed() const { return !failure_.empty(); }
-  const std::string& failure() const { return failure_; }
+  std::string failure() const override { return failure_; }
   std::size_t car_count() const { return cars_.size(); }
   const Snapshot& last() const { return last_; }  // the latest applied answer
   double step_length() const;
@@ -101,7 +103,7 @@ class SumoTraffic {
   LocalServer* server() { return server_.get(); }  // null when connected to a running server
   const std::string& address() const { return address_; }
   // A hash of the applied answers (ids and poses), for determinism tests.
-  std::uint64_t state_hash() const { return hash_; }
+  std::uint64_t state_hash() const override { return hash_; }
 
   // The nearest SUMO car ahead of a pose (engine frame) within ±lateral_m of its line of travel: gap
   // (m, its rear to the asker's front, `half_length` ahead of the asker's centre) and speed (m/s),

@@ -71,6 +71,7 @@ void TrafficSystem::apply_spawns(ecs::World& world) {
     entities_[id.index] = e;
     world.add<scene::Transform>(e, scene::Transform{p.position, p.rotation, glm::vec3(1.0f)});
     world.add<TrafficCar>(e, TrafficCar{id, st.type, false});
+    world.add<AiCar>(e, AiCar{st.type});
     if (on_spawn_) on_spawn_(world, e, st.type);
   }
   spawned_.clear();
@@ -170,6 +171,10 @@ void TrafficSystem::clear(ecs::World& world) {
   released_.clear();
   spawner_ = std::make_unique<Spawner>(*sim_, spawner_->options());
   since_spawn_ = 1e9;
+}
+
+ecs::Status TrafficSystem::add_system(ecs::World& world) {
+  return add_traffic_system(world, *this);
 }
 
 ecs::Status add_traffic_system(ecs::World& world, TrafficSystem& system) {

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "clearway/ecs/world.hpp"
+#include "clearway/traffic/backend.hpp"
 #include "clearway/traffic/components.hpp"
 #include "clearway/traffic/simulation.hpp"
 #include "clearway/traffic/spawner.hpp"
@@ -40,18 +41,24 @@ class RoadLocator;
 
 namespace cw::traffic {
 
-class TrafficSystem {
+// The embedded traffic back end (backend.hpp).
+class TrafficSystem final : public TrafficBackend {
  public:
-  using SpawnHook = std::function<void(ecs::World&, ecs::Entity, VehicleType)>;
-  using DespawnHook = std::function<void(ecs::World&, ecs::Entity)>;
-
   static std::unique_ptr<TrafficSystem> create(const road::RoadNetwork& net, const road::LaneGraph& graph,
                                                const TrafficConfig& config, const DensityOptions& density,
                                                std::string& error);
-  ~TrafficSystem();
+  ~TrafficSystem() override;
 
-  void on_spawn(SpawnHook hook) { on_spawn_ = std::move(hook); }
-  void on_despawn(DespawnHook hook) { on_despawn_ = std::move(hook); }
+  const char* name() const override { return "embedded"; }
+  void on_spawn(SpawnHook hook) override { on_spawn_ = std::move(hook); }
+  void on_despawn(DespawnHook hook) override { on_despawn_ = std::move(hook); }
+  ecs::Status add_system(ecs::World& world) override;
+  std::uint64_t state_hash() const override { return sim_->state_hash(); }
+  bool set_density(double cars_per_km_per_lane) override {
+    spawner_->set_cars_per_km_per_lane(cars_per_km_per_lane);
+    return true;
+  }
+  double density() const override { return spawner_->options().cars_per_km_per_lane; }
 
   // The player's car for this step: a leader/follower to the AI and the centre of spawning. False (and
   // no ego obstacle; the centre stays where it was) for a position off the driving lanes.
@@ -76,7 +83,6 @@ class TrafficSystem {
   TrafficSim& sim() { return *sim_; }
   const TrafficSim& sim() const { return *sim_; }
   const Spawner& spawner() const { return *spawner_; }
-  void set_density(double cars_per_km_per_lane) { spawner_->set_cars_per_km_per_lane(cars_per_km_per_lane); }
   ecs::Entity entity_of(CarId id) const;
   double spawn_interval = 0.5;  // s between two spawner updates
 

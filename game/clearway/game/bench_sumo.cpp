@@ -1,0 +1,226 @@
+#include "clearway/game/bench_sumo.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "clearway/game/bench_culling.hpp"
+#include "clearway/game/frame_loop.hpp"
+#include "clearway/game/road_scene.hpp"
+#include "clearway/game/scene_desc.hpp"
+#include "clearway/gfx/gl_context.hpp"
+#include "clearway/platform/process.hpp"
+#include "clearway/sumo/grid_scenario.hpp"
+#include "clearway/sumo/link.hpp"
+#include "clearway/sumo/server.hpp"
+#include "clearway/visibility/algorithm.hpp"
+
+namespace cw::game {
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// Wall time (s) of a standalone SUMO run of `steps` steps of 0.1 s.
+bool sumo_run_s(const std::string& config, long steps, double& seconds, std::string& error) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const platform::ProcessResult r = platform::run_process(
+      {"sumo", "-c", config, "--end", std::to_string(static_cast<double>(steps) / 10.0), "--seed", "1"}, {},
+      config + ".standalone.log", config + ".standalone.out");
+  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!r.ok()) error = "sumo -c " + config + ": " + r.error;
+  return r.ok();
+}
+
+struct LinkRun {
+  std::vector<double> exchange, write, step, context, round_trip, read;  // ms per timed SUMO step
+  double vehicles = 0;    // median vehicles in the context subscription
+  std::size_t total = 0;  // vehicles in the simulation at the end
+};
+
+// The game's exchange through TraCI on a fresh server, the ego moving east at 50 km/h through the grid's
+// centre, with the context fetched on its own after each step (LinkOptions::measure_context), so that
+// what it costs is timed apart from SUMO's step.
+bool time_link(const sumo::GridScenario& g, const SumoBenchOptions& o, LinkRun& out, std::string& error) {
+  sumo::LocalServer server;
+  sumo::ServerOptions so;
+  so.config = g.config;
+  so.start_timeout_s = 120.0;  // 50,000 vehicles take a while to load
+  if (!server.start(so, error)) return false;
+  sumo::LinkOptions lo;
+  lo.at = server.endpoint();
+  lo.connect_retries = 0;
+  lo.radius_m = o.radius_m;
+  lo.clear_m = 0.0;
+  lo.measure_context = true;
+  lo.connect_timeout_s = 120.0;
+  lo.answer_timeout_s = 120.0;  // the first steps insert every vehicle
+  std::unique_ptr<sumo::Link> link = sumo::Link::open(lo, error);
+  if (!link) return false;
+  std::vector<double> counts;
+  sumo::Snapshot snap;
+  for (long i = 0; i < o.warmup_steps + o.steps; ++i) {
+    sumo::EgoSample ego;
+    ego.valid = true;
+    ego.x = g.centre_x + 13.89 * 0.1 * static_cast<double>(i % 200);  // 277 m east, then back
+    ego.y = g.centre_y;
+    ego.angle_deg = 90.0;
+    ego.speed = 13.89;
+    if (!link->request(ego) || !link->wait(snap, error)) {
+      if (error.empty()) error = "SUMO at " + lo.at.text() + ": the exchange failed";
+      return false;
+    }
+    if (i >= std::max(2L, o.warmup_steps)) {
+      out.exchange.push_back(snap.exchange_ms);
+      out.write.push_back(snap.write_ms);
+      out.step.push_back(snap.step_ms);
+      out.context.push_back(snap.context_ms);
+      out.round_trip.push_back(snap.round_trip_ms);
+      out.read.push_back(snap.read_ms);
+      counts.push_back(static_cast<double>(snap.vehicles.size()));
+    }
+  }
+  out.vehicles = median(counts);
+  out.total = snap.total;
+  return true;
+}
+
+struct FrameRun {
+  std::vector<double> ms;
+  double cars = 0;
+};
+
+}  // namespace
+
+int run_bench_sumo(const SumoBenchOptions& o) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  const std::string csv_path = (fs::path(o.out_dir) / "sumo.csv").string();
+  std::ofstream csv(csv_path);
+  if (!csv) {
+    std::fprintf(stderr, "clearway bench traffic: cannot write %s\n", csv_path.c_str());
+    return 2;
+  }
+  csv << "kind,vehicles,running,sumo_step_ms,traci_step_ms,ego_command_ms,context_ms,round_trip_ms,read_ms,"
+         "exchange_added_ms,context_vehicles,radius_m,frames,p50_embedded_ms,p50_sumo_ms,ratio,cars_embedded,"
+         "cars_sumo\n";
+  std::printf("traffic --backend sumo: grids of 500 m blocks, 2 lanes, about 20 vehicles/km/lane; %ld SUMO steps of "
+              "0.1 s timed after %ld; context subscription %.0f m\n",
+              o.steps, o.warmup_steps, o.radius_m);
+  std::printf("medians, ms per SUMO step:           |       the exchange, timed in parts       |\n");
+  std::printf(" vehicles | running | SUMO step | TraCI step | ego cmd | context | 1 RTT |  read  |  added  | in range\n");
+  std::printf("----------+---------+-----------+------------+---------+---------+-------+--------+---------+---------\n");
+  std::string error;
+  for (const int n : o.sizes) {
+    sumo::GridScenario g;
+    const std::string dir = (fs::path(o.out_dir) / ("sumo_grid_" + std::to_string(n))).string();
+    if (!sumo::make_grid_scenario(dir, n, g, error)) {
+      std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+      return 1;
+    }
+    double t_short = 0, t_long = 0;
+    if (!sumo_run_s(g.config, o.warmup_steps, t_short, error) ||
+        !sumo_run_s(g.config, o.warmup_steps + o.steps, t_long, error)) {
+      std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+      return 1;
+    }
+    const double step_ms = std::max(0.0, (t_long - t_short) * 1000.0 / static_cast<double>(o.steps));
+    LinkRun run;
+    if (!time_link(g, o, run, error)) {
+      std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+      return 1;
+    }
+    // What the exchange adds to SUMO's step: the ego's command, the context (computed, sent and parsed;
+    // in the game it rides on the step's answer, so the round trip timed with it here is taken off), and
+    // reading it into the snapshot.
+    const double write_ms = median(run.write), context_ms = median(run.context), rtt_ms = median(run.round_trip),
+                 read_ms = median(run.read), traci_step_ms = median(run.step);
+    const double added = write_ms + std::max(0.0, context_ms - rtt_ms) + read_ms;
+    std::printf("%9d | %7zu | %9.2f | %10.2f | %7.2f | %7.2f | %5.2f | %6.2f | %7.2f | %7.0f\n", n, run.total,
+                step_ms, traci_step_ms, write_ms, context_ms, rtt_ms, read_ms, added, run.vehicles);
+    std::fflush(stdout);
+    char line[256];
+    std::snprintf(line, sizeof line, "exchange,%d,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.0f,%.0f,,,,,,\n", n,
+                  run.total, step_ms, traci_step_ms, write_ms, context_ms, rtt_ms, read_ms, added, run.vehicles,
+                  o.radius_m);
+    csv << line;
+  }
+  std::printf("  target: the exchange per SUMO step adds <= 2 ms at 50,000 vehicles with a 600 m subscription\n");
+
+  if (o.frames > 0) {
+    SceneDesc desc;
+    if (!resolve_scene("highway", desc, error)) {
+      std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+      return 1;
+    }
+    gfx::ContextDesc cd;
+    cd.width = o.width;
+    cd.height = o.height;
+    cd.headless = true;
+    auto gl = gfx::GlContext::create(cd, error);
+    if (!gl) {
+      std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+      return 1;
+    }
+    constexpr int kWarmup = 60;
+    FrameRun runs[2];  // embedded, sumo
+    for (int round = 0; round < o.rounds; ++round) {
+      for (int which = 0; which < 2; ++which) {
+        RoadSceneOptions ro = bench_drive_options(100.0, -1);
+        ro.algorithm = visibility::Algorithm::adaptive;
+        ro.traffic_source = which == 0 ? TrafficSource::embedded : TrafficSource::sumo;
+        std::unique_ptr<RoadScene> scene = RoadScene::create(*gl, desc, ro, error);
+        if (!scene) {
+          std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+          return 1;
+        }
+        FrameLoopOptions lo;
+        lo.frames = kWarmup + o.frames;
+        double cars = 0;
+        FrameHooks hooks;
+        hooks.after = [&](const FrameInfo& f) {
+          if (static_cast<int>(f.index) >= kWarmup) {
+            runs[which].ms.push_back(f.frame_ms);
+            cars += scene->cars();
+          }
+          return scene->traffic_failure().empty();
+        };
+        FrameLoop(lo).run(
+            [&](std::int64_t ns) {
+              scene->frame(ns);
+              gl->present();
+            },
+            hooks);
+        if (const std::string why = scene->traffic_failure(); !why.empty()) {
+          std::fprintf(stderr, "clearway bench traffic: %s\n", why.c_str());
+          return 1;
+        }
+        runs[which].cars += cars / o.frames / o.rounds;
+        std::fprintf(stderr, "\r[round %d/%d] %s done   ", round + 1, o.rounds, which == 0 ? "embedded" : "sumo");
+      }
+    }
+    std::fprintf(stderr, "\n");
+    const double p50e = median(runs[0].ms), p50s = median(runs[1].ms);
+    std::printf("\nhighway, adaptive culling, %dx%d, autopilot at 100 km/h, %d frames x %d rounds each (%s):\n",
+                o.width, o.height, o.frames, o.rounds, gl->renderer().c_str());
+    std::printf("  embedded traffic: p50 %.2f ms/frame, %.0f cars\n", p50e, runs[0].cars);
+    std::printf("  SUMO traffic:     p50 %.2f ms/frame, %.0f cars\n", p50s, runs[1].cars);
+    std::printf("  ratio SUMO / embedded: %.3f (target <= 1.1)\n", p50e > 0 ? p50s / p50e : 0.0);
+    char line[256];
+    std::snprintf(line, sizeof line, "frame,,,,,,,,,,,,%d,%.4f,%.4f,%.4f,%.0f,%.0f\n", o.frames * o.rounds, p50e, p50s,
+                  p50e > 0 ? p50s / p50e : 0.0, runs[0].cars, runs[1].cars);
+    csv << line;
+  }
+  std::printf("wrote %s\n", csv_path.c_str());
+  return 0;
+}
+
+}  // namespace cw::game
