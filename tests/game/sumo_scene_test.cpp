@@ -9,7 +9,7 @@
 #include "clearway/game/ego.hpp"
 #include "clearway/game/road_scene.hpp"
 #include "clearway/game/scene_desc.hpp"
-#include "clearway/render/renderer.hpp"
+#include "clearway/render/components.hpp"
 #include "clearway/scene/components.hpp"
 #include "clearway/spatial/components.hpp"
 #include "clearway/sumo/sumo_traffic.hpp"

@@ -13,6 +13,7 @@
 
 #include "clearway/road/network.hpp"
 #include "clearway/scene/components.hpp"
+#include "clearway/sumo/grid_scenario.hpp"
 #include "clearway/sumo/sumo_traffic.hpp"
 #include "sumo/sumo_fixture.hpp"
 
@@ -98,6 +99,46 @@ TEST(SumoNet, VehicleClassesMapToModels) {
   EXPECT_EQ(sumo::vehicle_type_of("delivery"), traffic::VehicleType::van);
   for (const char* t : {"truck", "trailer", "bus", "coach"}) EXPECT_EQ(sumo::vehicle_type_of(t), traffic::VehicleType::truck);
   EXPECT_EQ(sumo::vehicle_type_of("custom1"), traffic::VehicleType::car);
+}
+
+// The benchmark's generated grid: every vehicle asked for runs, circling its block on the streets (each
+// within a lane's reach of a grid line, 500 m apart), and the link reaches the ones near the centre.
+TEST(SumoGrid, AllVehiclesRunOnTheStreets) {
+  const auto dir = test::test_dir("grid");
+  sumo::GridScenario g;
+  std::string error;
+  ASSERT_TRUE(sumo::make_grid_scenario(dir.string(), 400, g, error)) << error;
+  EXPECT_EQ(g.junctions_per_side, 4);  // (K − 1)² blocks ≥ 400 / 80
+  sumo::LocalServer server;
+  sumo::ServerOptions so;
+  so.config = g.config;
+  ASSERT_TRUE(server.start(so, error)) << error;
+  sumo::LinkOptions lo;
+  lo.at = server.endpoint();
+  lo.connect_retries = 0;
+  lo.radius_m = 2000.0;
+  lo.clear_m = 0.0;  // no room made for the ego: every vehicle stays
+  auto link = sumo::Link::open(lo, error);
+  ASSERT_NE(link, nullptr) << error;
+  sumo::Snapshot snap;
+  for (int i = 0; i < 100; ++i) {
+    sumo::EgoSample ego;
+    ego.valid = true;
+    ego.x = g.centre_x;
+    ego.y = g.centre_y;
+    ego.angle_deg = 90.0;
+    ASSERT_TRUE(link->request(ego));
+    ASSERT_TRUE(link->wait(snap, error)) << error;
+  }
+  EXPECT_EQ(snap.total, 401u);  // the 400 and the ego
+  EXPECT_GT(snap.vehicles.size(), 300u);
+  for (const sumo::VehicleSample& v : snap.vehicles) {
+    const double dx = std::abs(v.x - 500.0 * std::round(v.x / 500.0));
+    const double dy = std::abs(v.y - 500.0 * std::round(v.y / 500.0));
+    EXPECT_LT(std::min(dx, dy), 12.0) << v.id << " at " << v.x << ", " << v.y;  // on a street or in a junction
+  }
+  link.reset();
+  std::filesystem::remove_all(dir);
 }
 
 // SUMO's cars appear as entities at the places SUMO gives them, after the netOffset: on Clearway's lane
