@@ -88,3 +88,36 @@ TEST_F(SumoScene, SumoCarsAreEntitiesTheCullerAndRendererTakeAlike) {
 }
 
 }  // namespace
+
+namespace {
+
+// The same seed gives the same drive with SUMO's traffic: answers are applied at fixed step boundaries,
+// never when the worker happens to finish, so two drives hash alike frame for frame; another seed
+// (SUMO's --seed draws its drivers' speed factors) gives another (the positive control).
+TEST_F(SumoScene, TheSameSeedGivesTheSameDrive) {
+  game::SceneDesc desc;
+  std::string error;
+  ASSERT_TRUE(game::resolve_scene("highway", desc, error)) << error;
+  auto drive = [&](long long seed) {
+    game::RoadSceneOptions o;
+    o.traffic_source = game::TrafficSource::sumo;
+    o.traffic_seed = seed;
+    auto scene = game::RoadScene::create(*gl_, desc, o, error);
+    EXPECT_NE(scene, nullptr) << error;
+    std::vector<std::uint64_t> hashes;
+    if (!scene) return hashes;
+    for (int k = 0; k < 300; ++k) {
+      scene->frame(1'000'000'000 / 60 + 1);
+      hashes.push_back(scene->state_hash());
+    }
+    EXPECT_EQ(scene->traffic_failure(), "");
+    EXPECT_GT(scene->cars(), 20u);
+    return hashes;
+  };
+  const std::vector<std::uint64_t> a = drive(3), b = drive(3), c = drive(4);
+  ASSERT_EQ(a.size(), 300u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a.back(), c.back());
+}
+
+}  // namespace

@@ -71,6 +71,9 @@ std::unique_ptr<RoadScene> build_scene(gfx::GlContext& gl, const DriveSetup& set
     std::printf("clearway: scene '%s' (%s): %u tiles, %u props, %u cars, built in %.2f s\n",
                 desc.name.c_str(), desc.road.c_str(), scene->tiles(), scene->props(), scene->cars(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (scene->traffic_source() == TrafficSource::sumo)
+      std::printf("clearway: traffic: %s; its cars appear after the first exchange (0.1 s)\n",
+                  scene->traffic_description().c_str());
   }
   return scene;
 }
@@ -114,6 +117,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
   }
   RoadScene* scene = scene_owner.get();
   scene->set_shading(options.shading);
+  if (scene->traffic_source() == TrafficSource::sumo) model.notify("Traffic: " + scene->traffic_description(), 6.0);
   const visibility::CullParams& p0 = scene->cull_params();
   controls.algorithm = static_cast<int>(p0.algorithm);
   controls.threshold_level = p0.cascade.level;

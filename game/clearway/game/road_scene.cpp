@@ -509,6 +509,9 @@ std::uint64_t RoadScene::state_hash() const {
 TrafficSource RoadScene::traffic_source() const {
   return impl_->source;
 }
+std::string RoadScene::traffic_description() const {
+  return impl_->backend ? impl_->backend->describe() : std::string();
+}
 std::string RoadScene::traffic_failure() const {
   return impl_->backend ? impl_->backend->failure() : std::string();
 }

@@ -135,6 +135,8 @@ class RoadScene {
   // The traffic simulation, or null when the scene has none (or its traffic comes from SUMO).
   traffic::TrafficSim* traffic_sim();
   TrafficSource traffic_source() const;
+  // What runs the traffic, in a line ("SUMO at 127.0.0.1:40123 (started here on …)"); empty without.
+  std::string traffic_description() const;
   // What went wrong with the traffic source while driving (a SUMO server that died), empty if nothing.
   std::string traffic_failure() const;
   void set_step_hooks(StepHooks hooks);

@@ -161,6 +161,13 @@ SumoTraffic::~SumoTraffic() {
   link_.reset();  // closes the connection before the local server stops
 }
 
+std::string SumoTraffic::describe() const {
+  std::string d = "SUMO at " + address_;
+  d += server_ ? " (started here on " + options_.config + ")"
+               : " (driver " + std::to_string(options_.order) + " of " + std::to_string(options_.num_clients) + ")";
+  return d;
+}
+
 double SumoTraffic::step_length() const {
   return link_ ? link_->step_length() : 0.0;
 }

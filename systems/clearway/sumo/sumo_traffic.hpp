@@ -80,6 +80,7 @@ class SumoTraffic final : public traffic::TrafficBackend {
   ~SumoTraffic() override;
 
   const char* name() const override { return "sumo"; }
+  std::string describe() const override;
   void on_spawn(SpawnHook hook) override { on_spawn_ = std::move(hook); }
   void on_despawn(DespawnHook hook) override { on_despawn_ = std::move(hook); }
   ecs::Status add_system(ecs::World& world) override;

@@ -28,6 +28,8 @@ class TrafficBackend {
   virtual ~TrafficBackend() = default;
   // "embedded" or "sumo".
   virtual const char* name() const = 0;
+  // One line for the user: what runs the traffic and where.
+  virtual std::string describe() const = 0;
   // Called for each new car after its Transform and AiCar are added, and before a car's entity goes.
   virtual void on_spawn(SpawnHook hook) = 0;
   virtual void on_despawn(DespawnHook hook) = 0;

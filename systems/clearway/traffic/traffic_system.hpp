@@ -50,6 +50,7 @@ class TrafficSystem final : public TrafficBackend {
   ~TrafficSystem() override;
 
   const char* name() const override { return "embedded"; }
+  std::string describe() const override { return "Clearway's IDM/MOBIL"; }
   void on_spawn(SpawnHook hook) override { on_spawn_ = std::move(hook); }
   void on_despawn(DespawnHook hook) override { on_despawn_ = std::move(hook); }
   ecs::Status add_system(ecs::World& world) override;
