@@ -300,6 +300,9 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       model.gear = scene->player_gear();
       model.rpm = static_cast<float>(scene->player_rpm());
       model.traffic_density = applied_density;
+      model.traffic_source.clear();
+      if (scene->traffic_source() == TrafficSource::sumo)
+        model.traffic_source = "SUMO, " + std::to_string(scene->cars()) + " cars";
       if (const LapTimer* lap = scene->laps(); !lap) {
         model.lap.reset();
       } else {

@@ -152,7 +152,7 @@ struct Hud::Impl {
   void speedometer(const HudModel& m, float w, float h);
   void performance(const HudModel& m);
   void culling(const HudModel& m);
-  void toggles(HudControls& c, float w);
+  void toggles(const HudModel& m, HudControls& c, float w);
   void info(const HudModel& m, float h);
   void notices(const HudModel& m, float w);
   void menu(const HudModel& m, HudControls& c, float w, float h);
@@ -262,7 +262,7 @@ void Hud::frame(const HudModel& model, HudControls& controls, int width, int hei
     impl_->speedometer(model, w, h);
     impl_->performance(model);
     impl_->culling(model);
-    impl_->toggles(controls, w);
+    impl_->toggles(model, controls, w);
     impl_->info(model, h);
   }
   impl_->notices(model, w);
@@ -386,7 +386,7 @@ void Hud::Impl::culling(const HudModel& m) {
   ImGui::End();
 }
 
-void Hud::Impl::toggles(HudControls& c, float w) {
+void Hud::Impl::toggles(const HudModel& m, HudControls& c, float w) {
   ImGui::SetNextWindowPos(ImVec2(w - kMargin, kMargin), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
   if (ImGui::Begin("Controls", nullptr, kPanel)) {
     ImGui::PushItemWidth(180.0f);
@@ -409,8 +409,12 @@ void Hud::Impl::toggles(HudControls& c, float w) {
     ImGui::Checkbox("Wireframe boxes", &c.wireframe_boxes);
     record("Wireframe boxes");
     ImGui::Separator();
-    ImGui::SliderFloat("Traffic", &c.traffic_density, 0.0f, 60.0f, "%.1f cars/km/lane");
-    record("Traffic");
+    if (m.traffic_source.empty()) {
+      ImGui::SliderFloat("Traffic", &c.traffic_density, 0.0f, 60.0f, "%.1f cars/km/lane");
+      record("Traffic");
+    } else {
+      ImGui::Text("Traffic from %s", m.traffic_source.c_str());
+    }
     ImGui::Combo("Camera", &c.camera, kCameraLabels.data(), static_cast<int>(kCameraLabels.size()));
     record("Camera");
     ImGui::Separator();
@@ -435,7 +439,11 @@ void Hud::Impl::info(const HudModel& m, float h) {
   ImGui::SetNextWindowBgAlpha(0.6f);
   if (ImGui::Begin("##info", nullptr, kOverlay)) {
     ImGui::Text("input    %s", m.input_device.empty() ? "-" : m.input_device.c_str());
-    ImGui::Text("traffic  %.1f cars/km/lane", static_cast<double>(m.traffic_density));
+    if (m.traffic_source.empty()) {
+      ImGui::Text("traffic  %.1f cars/km/lane", static_cast<double>(m.traffic_density));
+    } else {
+      ImGui::Text("traffic  %s", m.traffic_source.c_str());
+    }
     if (m.lap) {
       const LapTimes& lap = *m.lap;
       ImGui::Separator();

@@ -123,6 +123,9 @@ struct HudModel {
   bool paused = false;
   std::optional<LapTimes> lap;   // only on scenes with checkpoints (hills)
   float traffic_density = 0.0f;  // the density in effect, cars/km/lane
+  // Where the traffic comes from when it is not Clearway's own ("SUMO, 271 cars"): shown instead of the
+  // density, and the density slider gives way to it (the source sets its own). Empty: the embedded traffic.
+  std::string traffic_source;
   // The pause menu's lists; HudControls::scene and ::vehicle index them.
   std::vector<std::string> scenes;
   std::vector<std::string> vehicles;
