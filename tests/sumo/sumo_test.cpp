@@ -405,7 +405,8 @@ TEST(SumoTraffic, TwoClientsSeeEachOther) {
     bool drawn = false;
     d.world.view<SumoCar, scene::Transform>().each([&](const SumoCar& c, const scene::Transform& t) {
       const glm::dvec3 p = road::from_engine(t.position);
-      drawn |= c.type == traffic::VehicleType::car && std::abs(p.x - other_x) < 0.1 && std::abs(p.y - other_y) < 0.1;
+      drawn |= d.sumo->sumo_id(c) == other && c.type == traffic::VehicleType::car && std::abs(p.x - other_x) < 0.1 &&
+               std::abs(p.y - other_y) < 0.1;
     });
     EXPECT_TRUE(drawn);
     return seen && drawn;

@@ -72,7 +72,6 @@ bool time_link(const sumo::GridScenario& g, const SumoBenchOptions& o, LinkRun& 
     ego.x = g.centre_x + 13.89 * 0.1 * static_cast<double>(i % 200);  // 277 m east, then back
     ego.y = g.centre_y;
     ego.angle_deg = 90.0;
-    ego.speed = 13.89;
     if (!link->request(ego) || !link->wait(snap, error)) {
       if (error.empty()) error = "SUMO at " + lo.at.text() + ": the exchange failed";
       return false;

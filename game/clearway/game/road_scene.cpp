@@ -35,13 +35,7 @@
 #include "clearway/spatial/world_bounds.hpp"
 #include "clearway/traffic/idm.hpp"
 #include "clearway/traffic/traffic_system.hpp"
-#if CW_WITH_SUMO
-#include "clearway/sumo/sumo_traffic.hpp"
-#else
-namespace cw::sumo {
-class SumoTraffic;  // not built: the pointer stays null
-}
-#endif
+#include "clearway/game/traffic_source.hpp"
 #include "clearway/visibility/culler.hpp"
 #include "clearway/visibility/metrics.hpp"
 
@@ -68,11 +62,10 @@ struct RoadScene::Impl {
   ecs::World world;
   road::RoadNetwork net;
   std::unique_ptr<road::LaneGraph> graph;
-  // The AI traffic, null when the scene has none; and the same back end by its type, for what only it
-  // does (the embedded traffic's hand-over to physics and lane index; SUMO's ego).
+  // The AI traffic, null when the scene has none; and the same back end when it is the embedded one, for
+  // what only it does (the hand-over to physics, the lane index, the first fill).
   std::unique_ptr<traffic::TrafficBackend> backend;
   traffic::TrafficSystem* traffic = nullptr;
-  sumo::SumoTraffic* sumo = nullptr;
   TrafficSource source = TrafficSource::embedded;
   // Player mode: the car is a physics::RigidCar on the road and terrain surface.
   bool player = false;
@@ -109,8 +102,6 @@ struct RoadScene::Impl {
   void track_ego_motion() { game::track_ego_motion(world, culler); }
 
   bool build(const SceneDesc& desc, const RoadSceneOptions& options, std::string& error);
-  bool add_sumo_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const TrafficModels& models,
-                        std::uint32_t seed, std::string& error);
   // What every AI car entity gets, whatever its source: its model by type, a paint, and what the
   // spatial hierarchy and the culler need.
   void dress_car(ecs::World& w, ecs::Entity e, traffic::VehicleType type, const TrafficModels& models) {
@@ -123,8 +114,7 @@ struct RoadScene::Impl {
     w.add<spatial::Dynamic>(e);
   }
   bool has_traffic() const { return backend != nullptr; }
-  bool add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const TrafficModels& models,
-                   std::string& error);
+  bool add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, std::string& error);
   bool add_ego(const SceneDesc& desc, const RoadSceneOptions& options, const render::UploadOptions& up,
                const road::LanePosition& start, std::string& error);
   DriveMode mode() const { return player ? DriveMode::player : DriveMode::autopilot; }
@@ -156,9 +146,7 @@ std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc
     error = "scene '" + desc.name + "': " + registered.message();
     return nullptr;
   }
-#if CW_WITH_SUMO
-  if (s.sumo) s.sumo->follow(s.ego_car);  // written into SUMO from the first step
-#endif
+  if (s.backend) s.backend->follow(s.ego_car);
 
   if (s.traffic) {
     s.traffic->step(s.world, 0.0);  // the first fill, so that the scene starts with its traffic
@@ -219,7 +207,7 @@ bool RoadScene::Impl::build(const SceneDesc& desc, const RoadSceneOptions& optio
     // each other.
     start = road::walk(net, *graph, start, kDriverSpacingM * (options.sumo_order - 1), 0).position;
   }
-  if (!add_traffic(desc, options, models, error)) return false;
+  if (!add_traffic(desc, options, error)) return false;
   if (backend) {
     backend->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
       dress_car(w, e, type, models);
@@ -228,80 +216,17 @@ bool RoadScene::Impl::build(const SceneDesc& desc, const RoadSceneOptions& optio
   return add_ego(desc, options, up, start, error);
 }
 
-// Traffic: IDM and MOBIL on the lane graph (systems/clearway/traffic), kept at the scene's density around
-// the player by spawning and despawning; each AI car is an entity with the sedan, van or truck model.
-bool RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions& options,
-                                  const TrafficModels& models, std::string& error) {
-  const std::uint32_t seed =
-      options.traffic_seed >= 0 ? static_cast<std::uint32_t>(options.traffic_seed) : desc.traffic_seed;
-  const double cars_per_km_per_lane =
-      options.cars_per_km_per_lane >= 0.0 ? options.cars_per_km_per_lane : desc.cars_per_km_per_lane;
+// Traffic from the source the options name (traffic_source.hpp); each AI car is an entity with the sedan,
+// van or truck model.
+bool RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, std::string& error) {
   source = options.traffic_source;
-  if (source == TrafficSource::sumo) {
-    if (!desc.wants("traffic")) {
-      error = desc.name + ": --traffic sumo: the scene has no traffic system (its \"systems\" leave it out)";
-      return false;
-    }
-    return add_sumo_traffic(desc, options, models, seed, error);
-  }
-  if (!desc.wants("traffic") || !(cars_per_km_per_lane > 0)) return true;
-  traffic::TrafficConfig tc;
-  tc.seed = seed;
-  traffic::DensityOptions density;
-  density.cars_per_km_per_lane = cars_per_km_per_lane;
-  density.van_fraction = desc.van_fraction;
-  density.truck_fraction = desc.truck_fraction;
-  density.radius = desc.traffic_radius_m;
-  density.seed = seed;
-  std::unique_ptr<traffic::TrafficSystem> embedded = traffic::TrafficSystem::create(net, *graph, tc, density, error);
-  if (!embedded) {
-    error = desc.name + ": traffic: " + error;
-    return false;
-  }
-  traffic = embedded.get();
+  SceneTraffic made;
+  if (!make_traffic(desc, options, net, *graph, made, error)) return false;
+  backend = std::move(made.backend);
+  traffic = made.embedded;
   road.traffic = traffic;
-  backend = std::move(embedded);
+  road.leader_ahead = std::move(made.leader_ahead);
   return true;
-}
-
-// SUMO: a local server on the scene's (or the given) configuration, or a running one; its cars near the
-// ego are entities dressed as the embedded traffic's (systems/clearway/sumo).
-bool RoadScene::Impl::add_sumo_traffic(const SceneDesc& desc, [[maybe_unused]] const RoadSceneOptions& options,
-                                       [[maybe_unused]] const TrafficModels& models,
-                                       [[maybe_unused]] std::uint32_t seed, std::string& error) {
-#if CW_WITH_SUMO
-  sumo::SumoOptions so;
-  so.config = options.sumo_config.empty() ? desc.sumo : options.sumo_config;
-  so.address = options.sumo_address;
-  so.num_clients = options.sumo_clients;
-  so.order = options.sumo_order;
-  so.seed = seed;
-  so.log_path = options.sumo_log;
-  // SUMO's cars within the traffic radius, as the embedded traffic keeps its own.
-  so.radius_m = std::max(100.0, desc.traffic_radius_m);
-  if (so.config.empty()) {
-    error = desc.name + ": --traffic sumo: the scene names no SUMO configuration (\"sumo\" in its file); give "
-            "one with --sumo-config FILE.sumocfg";
-    return false;
-  }
-  std::unique_ptr<sumo::SumoTraffic> server = sumo::SumoTraffic::create(so, error, [](const std::string& what) {
-    std::printf("clearway: %s\n", what.c_str());
-    std::fflush(stdout);
-  });
-  if (!server) return false;
-  sumo = server.get();
-  backend = std::move(server);
-  sumo::SumoTraffic* s = sumo;
-  road.leader_ahead = [s](const scene::Transform& ego, double& gap, double& speed) {
-    // Within half a lane of the ego's line of travel: the cars in its lane (m).
-    return s->nearest_ahead(ego.position, ego.rotation, 2.3, 1.75, gap, speed);
-  };
-  return true;
-#else
-  error = desc.name + ": --traffic sumo: this build has no SUMO back end (it needs Debian's sumo package: "
-          "install it and rebuild)";
-  return false;
-#endif
 }
 
 // The ego car, and the camera that rides in it. The driver's eye sits inside the car's box, so every

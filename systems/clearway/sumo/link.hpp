@@ -60,7 +60,7 @@ struct Snapshot {
 
 struct EgoSample {
   bool valid = false;  // false: the ego is not written this step (it stays where it was)
-  double x = 0, y = 0, angle_deg = 0, speed = 0;
+  double x = 0, y = 0, angle_deg = 0;  // its front bumper; SUMO takes the distance it moved as its speed
 };
 
 struct LinkOptions {

@@ -185,7 +185,6 @@ EgoSample SumoTraffic::ego_sample(const ecs::World& world) const {
   e.x = c.x + half * std::cos(h) + offset_.x;
   e.y = c.y + half * std::sin(h) + offset_.y;
   e.angle_deg = std::fmod(450.0 - h / kDeg, 360.0);
-  e.speed = std::isfinite(ego_speed_) ? ego_speed_ : 0.0;
   return e;
 }
 
@@ -213,9 +212,18 @@ void SumoTraffic::apply(ecs::World& world, const Snapshot& snap) {
       c.from = c.to = p;
       it = cars_.emplace(v.id, c).first;
       const traffic::VehicleType type = vehicle_type_of(v.vclass);
-      keys_.push_back(v.id);
+      std::uint32_t key = 0;
+      if (free_keys_.empty()) {
+        key = static_cast<std::uint32_t>(keys_.size());
+        keys_.push_back(v.id);
+      } else {
+        key = free_keys_.back();
+        free_keys_.pop_back();
+        keys_[key] = v.id;
+      }
+      it->second.key = key;
       world.add<scene::Transform>(e, scene::Transform{});
-      world.add<SumoCar>(e, SumoCar{static_cast<std::uint32_t>(keys_.size() - 1), type});
+      world.add<SumoCar>(e, SumoCar{key, type});
       world.add<traffic::AiCar>(e, traffic::AiCar{type});
       if (on_spawn_) on_spawn_(world, e, type);
     } else {
@@ -237,6 +245,8 @@ void SumoTraffic::apply(ecs::World& world, const Snapshot& snap) {
       [[maybe_unused]] const bool destroyed = static_cast<bool>(world.destroy(e));
       CW_ASSERT(destroyed, "a live entity can be destroyed");
     }
+    keys_[it->second.key].clear();
+    free_keys_.push_back(it->second.key);
     it = cars_.erase(it);
   }
   hash_ = mix(hash_, h);
@@ -277,12 +287,6 @@ void SumoTraffic::step(ecs::World& world, double dt) {
   if (per_exchange_ == 0) per_exchange_ = std::max(1, static_cast<int>(std::lround(link_->step_length() / dt)));
   if (!failed()) {
     if (steps_ % static_cast<std::uint64_t>(per_exchange_) == 0) boundary(world);
-    // The ego's speed from how far it moved this step (SUMO's drivers read it as its speed).
-    if (const scene::Transform* tf = world.try_get<scene::Transform>(ego_)) {
-      if (ego_moved_ && dt > 0) ego_speed_ = glm::length(tf->position - ego_last_) / dt;
-      ego_last_ = tf->position;
-      ego_moved_ = true;
-    }
   }
   const double alpha =
       failed() ? 1.0
@@ -299,6 +303,13 @@ void SumoTraffic::clear(ecs::World& world) {
     CW_ASSERT(destroyed, "a live entity can be destroyed");
   }
   cars_.clear();
+  keys_.clear();
+  free_keys_.clear();
+}
+
+const std::string& SumoTraffic::sumo_id(const SumoCar& car) const {
+  static const std::string none;
+  return car.key < keys_.size() ? keys_[car.key] : none;
 }
 
 bool SumoTraffic::nearest_ahead(const glm::dvec3& centre, const glm::quat& rotation, double half_length,

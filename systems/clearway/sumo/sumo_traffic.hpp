@@ -85,9 +85,9 @@ class SumoTraffic final : public traffic::TrafficBackend {
   void on_despawn(DespawnHook hook) override { on_despawn_ = std::move(hook); }
   ecs::Status add_system(ecs::World& world) override;
 
-  // The ego car: its entity's Transform (centre, engine frame) is read each step and written into SUMO
-  // at each boundary, with the speed it moves at.
-  void follow(ecs::Entity ego) { ego_ = ego; }
+  // The ego car: its entity's Transform (centre, engine frame) is written into SUMO at each boundary;
+  // SUMO takes the distance it moved as its speed.
+  void follow(ecs::Entity ego) override { ego_ = ego; }
 
   // One World step of dt s.
   void step(ecs::World& world, double dt);
@@ -103,6 +103,8 @@ class SumoTraffic final : public traffic::TrafficBackend {
   const NetOffset& offset() const { return offset_; }
   LocalServer* server() { return server_.get(); }  // null when connected to a running server
   const std::string& address() const { return address_; }
+  // The SUMO id of a car ("" for one no longer driven).
+  const std::string& sumo_id(const SumoCar& car) const;
   // A hash of the applied answers (ids and poses), for determinism tests.
   std::uint64_t state_hash() const override { return hash_; }
 
@@ -122,6 +124,7 @@ class SumoTraffic final : public traffic::TrafficBackend {
     ecs::Entity entity;
     Pose from, to;  // the last two answers
     double length = 4.6, speed = 0;
+    std::uint32_t key = 0;  // its SumoCar::key
     std::uint64_t seen = 0;  // the boundary that last reported it
   };
   SumoTraffic() = default;
@@ -139,11 +142,9 @@ class SumoTraffic final : public traffic::TrafficBackend {
   DespawnHook on_despawn_;
   Notice notice_;
   ecs::Entity ego_;
-  glm::dvec3 ego_last_{0.0};
-  bool ego_moved_ = false;
-  double ego_speed_ = 0;
   std::map<std::string, Car> cars_;  // by SUMO id: ordered, so spawns happen in one order every run
-  std::vector<std::string> keys_;    // SumoCar::key → id
+  std::vector<std::string> keys_;    // SumoCar::key → id ("" for a free key)
+  std::vector<std::uint32_t> free_keys_;
   Snapshot last_;
   int per_exchange_ = 0;  // World steps per SUMO step, fixed at the first step
   std::uint64_t steps_ = 0, boundaries_ = 0, hash_ = 0;
