@@ -102,19 +102,9 @@ struct RoadScene::Impl {
   void track_ego_motion() { game::track_ego_motion(world, culler); }
 
   bool build(const SceneDesc& desc, const RoadSceneOptions& options, std::string& error);
-  // What every AI car entity gets, whatever its source: its model by type, a paint, and what the
-  // spatial hierarchy and the culler need.
-  void dress_car(ecs::World& w, ecs::Entity e, traffic::VehicleType type, const TrafficModels& models) {
-    const glm::vec4 tint = content::kCarPaints[(spawned++) % content::kCarPaints.size()];
-    const std::uint32_t model = models.ids[static_cast<int>(type)];
-    w.add<render::Renderable>(e, render::Renderable{model, tint});
-    w.add<scene::Visibility>(e);
-    w.add<spatial::LocalBounds>(e, spatial::LocalBounds{renderer.model(model)->bounds});
-    w.add<spatial::WorldBounds>(e);
-    w.add<spatial::Dynamic>(e);
-  }
   bool has_traffic() const { return backend != nullptr; }
-  bool add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, std::string& error);
+  bool add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const TrafficModels& models,
+                   std::string& error);
   bool add_ego(const SceneDesc& desc, const RoadSceneOptions& options, const render::UploadOptions& up,
                const road::LanePosition& start, std::string& error);
   DriveMode mode() const { return player ? DriveMode::player : DriveMode::autopilot; }
@@ -199,7 +189,9 @@ bool RoadScene::Impl::build(const SceneDesc& desc, const RoadSceneOptions& optio
   }
   const render::UploadOptions up = vehicle_upload_options(options.lod_cache_dir);
   TrafficModels models;
-  if (!upload_traffic_models(device, renderer, desc, up, models, error)) return false;
+  if (!upload_traffic_models(device, renderer, desc, up, models, error,
+                             options.traffic_source == TrafficSource::sumo))
+    return false;
   road::LanePosition start;
   if (!spawn_position(net, desc, start, error)) return false;
   if (options.traffic_source == TrafficSource::sumo && options.sumo_order > 1) {
@@ -207,22 +199,23 @@ bool RoadScene::Impl::build(const SceneDesc& desc, const RoadSceneOptions& optio
     // each other.
     start = road::walk(net, *graph, start, kDriverSpacingM * (options.sumo_order - 1), 0).position;
   }
-  if (!add_traffic(desc, options, error)) return false;
-  if (backend) {
-    backend->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
-      dress_car(w, e, type, models);
-    });
-  }
+  if (!add_traffic(desc, options, models, error)) return false;
   return add_ego(desc, options, up, start, error);
 }
 
 // Traffic from the source the options name (traffic_source.hpp); each AI car is an entity with the sedan,
-// van or truck model.
-bool RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, std::string& error) {
+// van or truck model, whatever its source.
+bool RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions& options,
+                                  const TrafficModels& models, std::string& error) {
   source = options.traffic_source;
   SceneTraffic made;
   if (!make_traffic(desc, options, net, *graph, made, error)) return false;
   backend = std::move(made.backend);
+  if (backend) {
+    backend->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
+      dress_ai_car(w, e, type, models, renderer, spawned);
+    });
+  }
   traffic = made.embedded;
   road.traffic = traffic;
   road.leader_ahead = std::move(made.leader_ahead);

@@ -162,22 +162,35 @@ render::UploadOptions vehicle_upload_options(const std::string& lod_cache_dir) {
 }
 
 bool upload_traffic_models(gfx::Device& device, render::Renderer& renderer, const SceneDesc& desc,
-                           const render::UploadOptions& up, TrafficModels& out, std::string& error) {
+                           const render::UploadOptions& up, TrafficModels& out, std::string& error,
+                           bool trucks) {
+  trucks = trucks || desc.truck_fraction > 0.0;
   const std::uint32_t sedan =
       render::upload_model(device, renderer, content::make_vehicle(content::sedan()), up, error);
   const std::uint32_t van =
       sedan ? render::upload_model(device, renderer, content::make_vehicle(content::van()), up, error) : 0;
   if (!sedan || !van) return false;
   const std::uint32_t truck =
-      desc.truck_fraction > 0.0
-          ? render::upload_model(device, renderer, content::make_vehicle(content::truck()), up, error)
-          : 0;
-  if (desc.truck_fraction > 0.0 && !truck) return false;
+      trucks ? render::upload_model(device, renderer, content::make_vehicle(content::truck()), up, error) : 0;
+  if (trucks && !truck) return false;
 
   out.ids[0] = sedan;
   out.ids[1] = van;
   out.ids[2] = truck;
   return true;
+}
+
+void dress_ai_car(ecs::World& world, ecs::Entity e, traffic::VehicleType type, const TrafficModels& models,
+                  const render::Renderer& renderer, std::uint32_t& painted) {
+  const glm::vec4 tint = content::kCarPaints[(painted++) % content::kCarPaints.size()];
+  // A model that was not uploaded (a truck where none was expected) is drawn as the sedan.
+  std::uint32_t model = models.ids[static_cast<int>(type)];
+  if (model == 0) model = models.ids[0];
+  world.add<render::Renderable>(e, render::Renderable{model, tint});
+  world.add<scene::Visibility>(e);
+  world.add<spatial::LocalBounds>(e, spatial::LocalBounds{renderer.model(model)->bounds});
+  world.add<spatial::WorldBounds>(e);
+  world.add<spatial::Dynamic>(e);
 }
 
 bool spawn_position(const road::RoadNetwork& net, const SceneDesc& desc, road::LanePosition& out,

@@ -8,8 +8,10 @@
 #include <memory>
 #include <string>
 
+#include "clearway/ecs/entity.hpp"
 #include "clearway/road/lane_graph.hpp"
 #include "clearway/road/scene_tiles.hpp"
+#include "clearway/traffic/vehicle.hpp"
 
 namespace cw::ecs {
 class World;
@@ -46,8 +48,14 @@ render::UploadOptions vehicle_upload_options(const std::string& lod_cache_dir);
 struct TrafficModels {
   std::uint32_t ids[3] = {0, 0, 0};
 };
+// The truck only where the scene has trucks, or `trucks` asks for it (a source that brings its own, SUMO).
 bool upload_traffic_models(gfx::Device& device, render::Renderer& renderer, const SceneDesc& desc,
-                           const render::UploadOptions& up, TrafficModels& out, std::string& error);
+                           const render::UploadOptions& up, TrafficModels& out, std::string& error,
+                           bool trucks = false);
+// What every AI car entity gets, whatever its source: its type's model, the next paint of the palette
+// (`painted` counts the cars painted so far), and what the spatial hierarchy and the culler need.
+void dress_ai_car(ecs::World& world, ecs::Entity e, traffic::VehicleType type, const TrafficModels& models,
+                  const render::Renderer& renderer, std::uint32_t& painted);
 
 // Where the ego car starts: the scene's spawn road and lane, or else the first road with a driving lane.
 bool spawn_position(const road::RoadNetwork& net, const SceneDesc& desc, road::LanePosition& out,
