@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "clearway/game/replay.hpp"
+#include "clearway/platform/address.hpp"
 #include "clearway/game/road_scene.hpp"
 #include "clearway/visibility/adaptive.hpp"
 
@@ -655,16 +656,11 @@ int parse(int argc, const char* const* argv, CommandLine& out) {
     if (sumo && !d.record.empty())
       usage_error(out.command, "--record: records drives with the embedded traffic; SUMO's is another program's "
                                "state, which a replay cannot rebuild");
-    if (d.traffic.starts_with("sumo://")) {
-      // The address is checked here, so a typo is a usage error rather than a failed connection.
-      const std::string rest = d.traffic.substr(7);
-      const std::size_t colon = rest.rfind(':');
-      const std::string port = colon == std::string::npos ? "" : rest.substr(colon + 1);
-      const bool digits = !port.empty() && port.size() <= 5 &&
-                          std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; });
-      if (colon == std::string::npos || colon == 0 || !digits || std::stoi(port) < 1 || std::stoi(port) > 65535)
-        usage_error(out.command, "--traffic: expected sumo://HOST:PORT with a port from 1 to 65535, got '" + d.traffic + "'");
-    }
+    std::string host;
+    int port = 0;
+    // The address is checked here, so a typo is a usage error rather than a failed connection.
+    if (d.traffic.starts_with("sumo://") && !platform::parse_host_port(d.traffic, "sumo://", host, port))
+      usage_error(out.command, "--traffic: expected sumo://HOST:PORT with a port from 1 to 65535, got '" + d.traffic + "'");
   }
   return -1;
 }

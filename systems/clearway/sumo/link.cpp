@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <atomic>
-#include <charconv>
 #include <csignal>
 #include <chrono>
 #include <condition_variable>
@@ -20,28 +19,16 @@
 
 #include <libsumo/libtraci.h>
 
+#include "clearway/platform/address.hpp"
+
 namespace cw::sumo {
 
 bool parse_address(std::string_view text, Endpoint& out, std::string& error) {
+  if (platform::parse_host_port(text, "sumo://", out.host, out.port)) return true;
   std::string quoted = "'";
   quoted.append(text).append("'");
-  std::string_view t = text;
-  if (t.starts_with("sumo://")) t.remove_prefix(7);
-  const std::size_t colon = t.rfind(':');
-  if (colon == std::string_view::npos || colon == 0 || colon + 1 >= t.size()) {
-    error = quoted + ": expected sumo://HOST:PORT, for example sumo://127.0.0.1:8813";
-    return false;
-  }
-  int port = 0;
-  const std::string_view p = t.substr(colon + 1);
-  const auto [end, ec] = std::from_chars(p.data(), p.data() + p.size(), port);
-  if (ec != std::errc() || end != p.data() + p.size() || port < 1 || port > 65535) {
-    error = quoted + ": the port must be a number from 1 to 65535";
-    return false;
-  }
-  out.host = std::string(t.substr(0, colon));
-  out.port = port;
-  return true;
+  error = quoted + ": expected sumo://HOST:PORT with a port from 1 to 65535, for example sumo://127.0.0.1:8813";
+  return false;
 }
 
 int free_loopback_port(std::string& error) {
@@ -427,17 +414,8 @@ bool Link::wait(Snapshot& out, std::string& error) {
   return false;
 }
 
-bool Link::failed() const {
-  return !impl_->failure.empty();
-}
-const std::string& Link::failure() const {
-  return impl_->failure;
-}
 double Link::step_length() const {
   return impl_->step_length;
-}
-const LinkOptions& Link::options() const {
-  return impl_->options;
 }
 
 }  // namespace cw::sumo

@@ -94,10 +94,7 @@ class Link {
   // The answer of the outstanding exchange, waiting at most answer_timeout_s. False with `error` set on
   // failure; from then on the link stays failed.
   bool wait(Snapshot& out, std::string& error);
-  bool failed() const;
-  const std::string& failure() const;
   double step_length() const;  // SUMO's step (s), read at open()
-  const LinkOptions& options() const;
 
  private:
   struct Impl;

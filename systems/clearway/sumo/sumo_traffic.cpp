@@ -295,18 +295,6 @@ void SumoTraffic::step(ecs::World& world, double dt) {
   ++steps_;
 }
 
-void SumoTraffic::clear(ecs::World& world) {
-  for (auto& [id, c] : cars_) {
-    if (!world.alive(c.entity)) continue;
-    if (on_despawn_) on_despawn_(world, c.entity);
-    [[maybe_unused]] const bool destroyed = static_cast<bool>(world.destroy(c.entity));
-    CW_ASSERT(destroyed, "a live entity can be destroyed");
-  }
-  cars_.clear();
-  keys_.clear();
-  free_keys_.clear();
-}
-
 const std::string& SumoTraffic::sumo_id(const SumoCar& car) const {
   static const std::string none;
   return car.key < keys_.size() ? keys_[car.key] : none;
@@ -333,13 +321,8 @@ bool SumoTraffic::nearest_ahead(const glm::dvec3& centre, const glm::quat& rotat
 }
 
 ecs::Status SumoTraffic::add_system(ecs::World& world) {
-  return add_sumo_traffic_system(world, *this);
-}
-
-ecs::Status add_sumo_traffic_system(ecs::World& world, SumoTraffic& sumo) {
-  SumoTraffic* s = &sumo;
   return world.schedule().add("traffic", ecs::Phase::simulation,
-                              [s](ecs::World& w, const ecs::FrameTime& t) { s->step(w, t.dt); });
+                              [this](ecs::World& w, const ecs::FrameTime& t) { step(w, t.dt); });
 }
 
 }  // namespace cw::sumo

@@ -91,8 +91,6 @@ class SumoTraffic final : public traffic::TrafficBackend {
 
   // One World step of dt s.
   void step(ecs::World& world, double dt);
-  // Removes every SUMO car entity.
-  void clear(ecs::World& world);
 
   bool failed() const { return !failure_.empty(); }
   std::string failure() const override { return failure_; }
@@ -151,7 +149,5 @@ class SumoTraffic final : public traffic::TrafficBackend {
   bool outstanding_ = false;
 };
 
-// Registers `sumo` as the "traffic" system in Phase::simulation.
-ecs::Status add_sumo_traffic_system(ecs::World& world, SumoTraffic& sumo);
 
 }  // namespace cw::sumo
