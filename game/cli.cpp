@@ -260,16 +260,17 @@ void add_drive_options(CLI::App& app, DriveOptions& o, bool replay) {
   if (!replay) {
     app.add_option("--traffic", o.traffic,
                    "where the AI traffic comes from: embedded (the default: Clearway's IDM/MOBIL), sumo (a SUMO "
-                   "server started here on --sumo-config, or the scene's) or sumo://HOST:PORT (a running SUMO "
-                   "server, one driver of --num-clients)")
+                   "server started here on --sumo-config, or the scene's), sumo://HOST:PORT (a running SUMO "
+                   "server, one driver of --num-clients) or libsumo (SUMO in this process, on --sumo-config or "
+                   "the scene's)")
         ->type_name("SOURCE")
         ->check(validator([](const std::string& text) -> std::string {
-          if (text == "embedded" || text == "sumo" || text.starts_with("sumo://")) return {};
-          return "expected embedded, sumo or sumo://HOST:PORT, got " + quoted(text);
+          if (text == "embedded" || text == "sumo" || text == "libsumo" || text.starts_with("sumo://")) return {};
+          return "expected embedded, sumo, sumo://HOST:PORT or libsumo, got " + quoted(text);
         }))
         ->each([&o](const std::string&) { o.traffic_given = true; });
     app.add_option("--sumo-config", o.sumo_config,
-                   "the SUMO configuration for --traffic sumo (default: the scene's; the highway ships "
+                   "the SUMO configuration for --traffic sumo or libsumo (default: the scene's; the highway ships "
                    "assets/sumo/highway.sumocfg); given alone, it means --traffic sumo")
         ->type_name("FILE.sumocfg")
         ->check(validator([](const std::string& text) -> std::string {
@@ -649,6 +650,9 @@ int parse(int argc, const char* const* argv, CommandLine& out) {
     if (!sumo && d.clients_given)
       usage_error(out.command, "--num-clients and --client-order: drivers sharing a SUMO server; add --traffic sumo "
                                "or --traffic sumo://HOST:PORT");
+    if (d.traffic == "libsumo" && d.clients_given)
+      usage_error(out.command, "--num-clients and --client-order: drivers sharing a SUMO server; --traffic libsumo "
+                               "runs SUMO in this process, for one driver (use --traffic sumo)");
     if (d.client_order > d.num_clients)
       usage_error(out.command, "--client-order " + std::to_string(d.client_order) + ": expected 1 to --num-clients (" +
                                    std::to_string(d.num_clients) + ")");

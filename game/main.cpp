@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
     setup.traffic = cw::game::TrafficSource::sumo;
     setup.sumo_config = opt.sumo_config;
     if (opt.traffic.starts_with("sumo://")) setup.sumo_address = opt.traffic;
+    setup.sumo_in_process = opt.traffic == "libsumo";
     setup.sumo_clients = opt.num_clients;
     setup.sumo_order = opt.client_order;
   }

@@ -301,7 +301,7 @@ set_tests_properties(clearway_as_a_subproject PROPERTIES LABELS game TIMEOUT 300
 # SUMO traffic against real SUMO servers on loopback ports chosen at run time (tests/sumo). Built when
 # the SUMO back end is (CW_HAVE_SUMO: Debian's sumo package, which make test installs).
 if(CW_HAVE_SUMO)
-  cw_test(cw_test_sumo sumo sumo/sumo_test.cpp)
+  cw_test(cw_test_sumo sumo sumo/sumo_test.cpp sumo/in_process_test.cpp)
   target_link_libraries(cw_test_sumo PRIVATE cw_sumo cw_road)
   target_compile_definitions(cw_test_sumo PRIVATE CW_SUMO_ASSETS="${PROJECT_SOURCE_DIR}/assets/sumo")
 endif()

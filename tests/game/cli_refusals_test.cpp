@@ -88,7 +88,8 @@ TEST(CliRefusals, sumo_options_are_checked) {
     const char* message;
   };
   const std::vector<Case> cases = {
-      {{"demo", "--headless", "--traffic", "sumo:/x"}, "--traffic: expected embedded, sumo or sumo://HOST:PORT, got 'sumo:/x'"},
+      {{"demo", "--headless", "--traffic", "sumo:/x"},
+       "--traffic: expected embedded, sumo, sumo://HOST:PORT or libsumo, got 'sumo:/x'"},
       {{"demo", "--headless", "--traffic", "sumo://host"}, "expected sumo://HOST:PORT with a port from 1 to 65535, got 'sumo://host'"},
       {{"demo", "--headless", "--traffic", "sumo://host:99999"}, "with a port from 1 to 65535"},
       {{"demo", "--headless", "--sumo-config", "a.xml"}, "--sumo-config: expected a .sumocfg file, got 'a.xml'"},
@@ -99,6 +100,9 @@ TEST(CliRefusals, sumo_options_are_checked) {
       {{"demo", "--headless", "--traffic", "sumo", "--num-clients", "65"}, "--num-clients: expected a whole number from 1 to 64"},
       {{"demo", "--headless", "--traffic", "sumo", "--smoke"}, "needs a road scene, not --smoke"},
       {{"play", "--traffic", "sumo", "--record", "x.cwrec"}, "--record: records drives with the embedded traffic"},
+      {{"play", "--traffic", "libsumo", "--record", "x.cwrec"}, "--record: records drives with the embedded traffic"},
+      {{"demo", "--headless", "--traffic", "libsumo", "--num-clients", "2"}, "runs SUMO in this process, for one driver"},
+      {{"demo", "--headless", "--traffic", "libsumo", "--smoke"}, "needs a road scene, not --smoke"},
   };
   for (const Case& c : cases) {
     const Outcome r = clearway(c.args);

@@ -13,14 +13,23 @@
 #include <fstream>
 #include <string>
 
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "clearway/ecs/world.hpp"
 #include "clearway/platform/process.hpp"
+#include "clearway/road/network.hpp"
+#include "clearway/scene/components.hpp"
 #include "clearway/sumo/server.hpp"
+#include "clearway/sumo/sumo_traffic.hpp"
 
 namespace cw::test {
 
 constexpr double kRoadX0 = 5000.0, kRoadY0 = -300.0, kRoadLength = 1000.0, kLaneWidth = 3.5;
 
-inline std::string straight_xodr(int lanes) {
+// `grade`: the road climbs along +x by this much per metre (OpenDRIVE elevation b).
+inline std::string straight_xodr(int lanes, double grade = 0.0) {
   std::string left, right;
   for (int k = lanes; k >= 1; --k)
     left += "<lane id=\"" + std::to_string(k) + "\" type=\"driving\" level=\"false\"><width sOffset=\"0\" a=\"3.5\" b=\"0\" c=\"0\" d=\"0\"/></lane>";
@@ -29,16 +38,18 @@ inline std::string straight_xodr(int lanes) {
   return "<?xml version=\"1.0\"?><OpenDRIVE><header revMajor=\"1\" revMinor=\"6\" name=\"straight\"/>"
          "<road name=\"\" length=\"1000\" id=\"1\" junction=\"-1\"><planView>"
          "<geometry s=\"0\" x=\"5000\" y=\"-300\" hdg=\"0\" length=\"1000\"><line/></geometry></planView>"
+         "<elevationProfile><elevation s=\"0\" a=\"0\" b=\"" + std::to_string(grade) + "\" c=\"0\" d=\"0\"/></elevationProfile>"
          "<lanes><laneSection s=\"0\"><left>" + left + "</left><center><lane id=\"0\" type=\"none\" level=\"false\"/></center>"
          "<right>" + right + "</right></laneSection></lanes></road></OpenDRIVE>";
 }
 
 // Writes the road, converts it and writes routes (`flows`: <flow> elements over routes "east" = edge −1
 // and "west" = edge 1) and a configuration. Returns the .sumocfg path.
-inline std::string make_straight_sumo(const std::filesystem::path& dir, int lanes, const std::string& flows) {
+inline std::string make_straight_sumo(const std::filesystem::path& dir, int lanes, const std::string& flows,
+                                      double grade = 0.0) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  std::ofstream(dir / "straight.xodr") << straight_xodr(lanes);
+  std::ofstream(dir / "straight.xodr") << straight_xodr(lanes, grade);
   sumo::ensure_sumo_home();
   const platform::ProcessResult r = platform::run_process(
       {"netconvert", "--opendrive-files", "straight.xodr", "--type-files",
@@ -56,6 +67,43 @@ inline std::string make_straight_sumo(const std::filesystem::path& dir, int lane
          "</configuration>";
   return (dir / "straight.sumocfg").string();
 }
+
+inline constexpr double kDt = 1.0 / 120.0;
+
+// An engine-frame Transform for a car whose centre is at inertial (x, y) heading h (rad from +x).
+inline scene::Transform car_at(double x, double y, double h) {
+  scene::Transform t;
+  t.position = road::to_engine({x, y, 0.0});
+  t.rotation = glm::angleAxis(static_cast<float>(h + 0.5 * std::numbers::pi), glm::vec3(0, 1, 0));
+  return t;
+}
+
+// Heading (rad from +x, inertial) of an engine rotation: where it turns the model's forward (+z).
+inline double heading_of(const glm::quat& q) {
+  const glm::dvec3 d = road::from_engine(glm::dvec3(q * glm::vec3(0, 0, 1)));
+  return std::atan2(d.y, d.x);
+}
+
+struct Drive {
+  ecs::World world;
+  ecs::Entity ego;
+  std::unique_ptr<sumo::SumoTraffic> sumo;
+  std::size_t spawned = 0, despawned = 0;
+
+  bool start(const sumo::SumoOptions& o, const scene::Transform& ego_pose, std::string& error) {
+    ego = world.create();
+    world.add<scene::Transform>(ego, ego_pose);
+    sumo = sumo::SumoTraffic::create(o, error);
+    if (!sumo) return false;
+    sumo->on_spawn([this](ecs::World&, ecs::Entity, traffic::VehicleType) { ++spawned; });
+    sumo->on_despawn([this](ecs::World&, ecs::Entity) { ++despawned; });
+    sumo->follow(ego);
+    return true;
+  }
+  void steps(int n) {
+    for (int i = 0; i < n; ++i) sumo->step(world, kDt);
+  }
+};
 
 inline std::filesystem::path test_dir(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("cw_sumo_test_" + std::to_string(getpid()) + "_" + name);

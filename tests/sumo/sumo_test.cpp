@@ -27,42 +27,10 @@ using test::kLaneWidth;
 using test::kRoadX0;
 using test::kRoadY0;
 
-constexpr double kDt = 1.0 / 120.0;
-
-// An engine-frame Transform for a car whose centre is at inertial (x, y) heading h (rad from +x).
-scene::Transform car_at(double x, double y, double h) {
-  scene::Transform t;
-  t.position = road::to_engine({x, y, 0.0});
-  t.rotation = glm::angleAxis(static_cast<float>(h + 0.5 * std::numbers::pi), glm::vec3(0, 1, 0));
-  return t;
-}
-
-// Heading (rad from +x, inertial) of an engine rotation: where it turns the model's forward (+z).
-double heading_of(const glm::quat& q) {
-  const glm::dvec3 d = road::from_engine(glm::dvec3(q * glm::vec3(0, 0, 1)));
-  return std::atan2(d.y, d.x);
-}
-
-struct Drive {
-  ecs::World world;
-  ecs::Entity ego;
-  std::unique_ptr<SumoTraffic> sumo;
-  std::size_t spawned = 0, despawned = 0;
-
-  bool start(const SumoOptions& o, const scene::Transform& ego_pose, std::string& error) {
-    ego = world.create();
-    world.add<scene::Transform>(ego, ego_pose);
-    sumo = SumoTraffic::create(o, error);
-    if (!sumo) return false;
-    sumo->on_spawn([this](ecs::World&, ecs::Entity, traffic::VehicleType) { ++spawned; });
-    sumo->on_despawn([this](ecs::World&, ecs::Entity) { ++despawned; });
-    sumo->follow(ego);
-    return true;
-  }
-  void steps(int n) {
-    for (int i = 0; i < n; ++i) sumo->step(world, kDt);
-  }
-};
+using test::car_at;
+using test::Drive;
+using test::heading_of;
+using test::kDt;
 
 TEST(SumoAddress, ParsesAndRefuses) {
   sumo::Endpoint e;
@@ -143,10 +111,12 @@ TEST(SumoGrid, AllVehiclesRunOnTheStreets) {
 
 // SUMO's cars appear as entities at the places SUMO gives them, after the netOffset: on Clearway's lane
 // centres (OpenDRIVE: right lane −k at y0 − 3.5(k − ½), left lane +k at y0 + 3.5(k − ½)) within 0.1 m,
-// along the road (+x on the right, −x on the left) within 1°, and within the road's length.
-TEST(SumoTraffic, CarsAppearOnTheLaneCentres) {
-  const auto dir = test::test_dir("centres");
+// along the road (+x on the right, −x on the left) within 1°, and within the road's length; over TraCI
+// from a server, and in process through libsumo.
+void expect_cars_on_the_lane_centres(bool in_process) {
+  const auto dir = test::test_dir(in_process ? "centres_in_process" : "centres");
   SumoOptions o;
+  o.in_process = in_process;
   o.config = test::make_straight_sumo(dir, 2,
                                       "<flow id=\"e\" route=\"east\" type=\"car\" begin=\"0\" end=\"600\" vehsPerHour=\"2400\" departLane=\"random\"/>"
                                       "<flow id=\"w\" route=\"west\" type=\"truck\" begin=\"0\" end=\"600\" vehsPerHour=\"1200\" departLane=\"random\"/>");
@@ -185,6 +155,14 @@ TEST(SumoTraffic, CarsAppearOnTheLaneCentres) {
   EXPECT_GT(d.despawned, 0u);  // cars leave the radius or the road
   d.sumo.reset();
   std::filesystem::remove_all(dir);
+}
+
+TEST(SumoTraffic, CarsAppearOnTheLaneCentres) {
+  expect_cars_on_the_lane_centres(false);
+}
+
+TEST(SumoInProcess, CarsAppearOnTheLaneCentres) {
+  expect_cars_on_the_lane_centres(true);
 }
 
 // The ego written into SUMO is a leader: on a one-lane road with the ego standing in the lane, SUMO's

@@ -57,6 +57,7 @@ RoadSceneOptions DriveSetup::scene_options() const {
   o.sumo_address = sumo_address;
   o.sumo_clients = sumo_clients;
   o.sumo_order = sumo_order;
+  o.sumo_in_process = sumo_in_process;
   return o;
 }
 

@@ -42,6 +42,7 @@ struct DriveSetup {
   TrafficSource traffic = TrafficSource::embedded;
   std::string sumo_config, sumo_address;
   int sumo_clients = 1, sumo_order = 1;
+  bool sumo_in_process = false;
 
   input::RecordingHeader header() const;
   // The scene options for this drive (the algorithm is the caller's).

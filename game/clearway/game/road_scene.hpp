@@ -74,6 +74,7 @@ struct RoadSceneOptions {
   int sumo_clients = 1;      // SUMO: drivers sharing the server (a local one waits for them all)
   int sumo_order = 1;        // SUMO: this driver's order, 1..sumo_clients
   std::string sumo_log;      // SUMO: where a local server's messages go (empty: the temporary folder)
+  bool sumo_in_process = false;  // SUMO: in this process (libsumo) on sumo_config, not a server
 };
 
 // Called around every fixed simulation step with its 0-based index: `before` first of all (a replay sets

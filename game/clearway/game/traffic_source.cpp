@@ -24,6 +24,7 @@ bool make_sumo(const SceneDesc& desc, [[maybe_unused]] const RoadSceneOptions& o
   so.order = options.sumo_order;
   so.seed = seed;
   so.log_path = options.sumo_log;
+  so.in_process = options.sumo_in_process;
   // SUMO's cars within the traffic radius, as the embedded traffic keeps its own.
   so.radius_m = std::max(100.0, desc.traffic_radius_m);
   if (so.config.empty()) {

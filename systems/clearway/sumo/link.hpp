@@ -1,7 +1,9 @@
-// One TraCI connection to a SUMO server (libtraci, Debian's libtracicpp), run on a worker thread so that
-// the frame never waits on the network: request() hands the worker the ego car's pose, the worker writes
-// it into SUMO (moveToXY), advances SUMO by one of its steps and reads the vehicles around the ego
-// (a context subscription of `radius_m`), and wait() collects that answer at the next step boundary.
+// One connection to SUMO, run on a worker thread so that the frame never waits on it: request() hands the
+// worker the ego car's pose, the worker writes it into SUMO (moveToXY), advances SUMO by one of its
+// steps and reads the vehicles around the ego (a context subscription of `radius_m`), and wait()
+// collects that answer at the next step boundary. SUMO is either a server reached over TraCI (libtraci,
+// Debian's libtracicpp) or, with `in_process`, a simulation in this process (libsumo, Debian's
+// libsumocpp, through the module clearway_libsumo): the same calls either way (session_impl.hpp).
 //
 // Frames. Everything here is in SUMO's network frame: x east, y north (m), angles in degrees clockwise
 // from north, positions of a vehicle's front bumper, as TraCI reports them. sumo_traffic.hpp maps them
@@ -12,8 +14,9 @@
 // error mid-drive makes wait() fail with the address and what happened; one that stops answering makes
 // wait() fail after `answer_timeout_s`. Nothing blocks longer.
 //
-// libtraci keeps one active connection per process, not per thread, so one Link may be open at a time in
-// a process (open() refuses a second). Several drivers on one server are several processes.
+// libtraci keeps one active connection per process, not per thread, and libsumo one simulation, so one
+// Link may be open at a time in a process (open() refuses a second). Several drivers on one server are
+// several processes.
 #pragma once
 
 #include <cstdint>
@@ -79,11 +82,21 @@ struct LinkOptions {
   double connect_timeout_s = 10.0;
   bool waiting_for_others = false;  // the server waits for more drivers: said in a timeout's message
   double answer_timeout_s = 1.0;
+
+  // SUMO in this process (libsumo) instead of a server at `at`: it loads `config` with `seed`, writes its
+  // messages to `log_path` (empty: a file in the temporary folder), and has no other clients.
+  bool in_process = false;
+  std::string config;
+  std::uint64_t seed = 1;
+  std::string log_path;
+
+  // "SUMO at HOST:PORT", or "SUMO in this process": how messages name it.
+  std::string where() const { return in_process ? "SUMO in this process" : "SUMO at " + at.text(); }
 };
 
 class Link {
  public:
-  // Connects and sets the client order. nullptr with `error` ("SUMO at HOST:PORT: …").
+  // Connects (or loads, in process) and sets the client order. nullptr with `error` ("SUMO at HOST:PORT: …").
   static std::unique_ptr<Link> open(const LinkOptions& options, std::string& error);
   ~Link();
   Link(const Link&) = delete;

@@ -116,7 +116,21 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
   lo.radius_m = o.radius_m;
   lo.answer_timeout_s = o.answer_timeout_s;
   lo.connect_timeout_s = o.num_clients > 1 ? o.wait_for_drivers_s : 10.0;
-  if (!o.address.empty()) {
+  if (o.in_process) {
+    if (o.config.empty() || !o.address.empty() || o.num_clients > 1) {
+      error = o.config.empty() ? "SUMO in process: name a configuration (--sumo-config FILE.sumocfg)"
+                               : "SUMO in process has no server and no other drivers: for sumo://HOST:PORT or "
+                                 "--num-clients, use --traffic sumo";
+      return nullptr;
+    }
+    ensure_sumo_home();
+    lo.in_process = true;
+    lo.config = o.config;
+    lo.seed = o.seed;
+    lo.log_path = o.log_path;
+    lo.connect_timeout_s = o.in_process_timeout_s;
+    lo.answer_timeout_s = o.in_process_timeout_s;
+  } else if (!o.address.empty()) {
     if (!parse_address(o.address, lo.at, error)) {
       error = "SUMO: " + error;
       return nullptr;
@@ -144,7 +158,7 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
                  " s: clearway play --traffic sumo://" + lo.at.text() + " --num-clients " +
                  std::to_string(o.num_clients) + " --client-order 2");
   }
-  s->address_ = lo.at.text();
+  s->address_ = o.in_process ? "this process" : lo.at.text();
   s->link_ = Link::open(lo, error);
   if (!s->link_ && s->server_) {
     // SUMO listens before it reads the routes, so a configuration it refuses shows up as a connection
@@ -162,6 +176,7 @@ SumoTraffic::~SumoTraffic() {
 }
 
 std::string SumoTraffic::describe() const {
+  if (options_.in_process) return "SUMO in this process (libsumo, " + options_.config + ")";
   std::string d = "SUMO at " + address_;
   d += server_ ? " (started here on " + options_.config + ")"
                : " (driver " + std::to_string(options_.order) + " of " + std::to_string(options_.num_clients) + ")";

@@ -61,6 +61,10 @@ struct SumoOptions {
   double ego_length = 4.6;        // m
   std::string log_path;           // the local server's log (empty: in the temporary folder)
   double wait_for_drivers_s = 120.0;  // with num_clients > 1: how long the first answer may take
+  // SUMO in this process (libsumo) on `config`, with no server and no other clients. Its step is waited
+  // for up to in_process_timeout_s: a slow step in process is a slow step, not a lost server.
+  bool in_process = false;
+  double in_process_timeout_s = 60.0;
 };
 
 // Every SUMO car entity has one.
@@ -99,7 +103,7 @@ class SumoTraffic final : public traffic::TrafficBackend {
   double step_length() const;
   int steps_per_exchange() const { return per_exchange_; }
   const NetOffset& offset() const { return offset_; }
-  LocalServer* server() { return server_.get(); }  // null when connected to a running server
+  LocalServer* server() { return server_.get(); }  // null with a running server or in process
   const std::string& address() const { return address_; }
   // The SUMO id of a car ("" for one no longer driven).
   const std::string& sumo_id(const SumoCar& car) const;
