@@ -54,7 +54,7 @@ if(CLEARWAY_BUILD_GAME)
 
   # The command line of every command (cli.hpp), with CLI11 (header-only).
   find_package(CLI11 CONFIG REQUIRED)
-  add_executable(clearway main.cpp cli.cpp)
+  add_executable(clearway main.cpp cli.cpp cli_options.cpp)
   target_link_libraries(clearway PRIVATE cw_game cw_engine cw_traffic cw_physics cw_input cw_hud cw_options
                         CLI11::CLI11)
   add_dependencies(clearway default_assets)
