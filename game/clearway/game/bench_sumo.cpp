@@ -45,17 +45,23 @@ struct LinkRun {
   std::size_t total = 0;  // vehicles in the simulation at the end
 };
 
-// The game's exchange through TraCI on a fresh server, the ego moving east at 50 km/h through the grid's
-// centre, with the context fetched on its own after each step (LinkOptions::measure_context), so that
-// what it costs is timed apart from SUMO's step.
-bool time_link(const sumo::GridScenario& g, const SumoBenchOptions& o, LinkRun& out, std::string& error) {
+// The game's exchange, through TraCI on a fresh server or with libsumo in this process, the ego moving
+// east at 50 km/h through the grid's centre, with the context fetched on its own after each step
+// (LinkOptions::measure_context), so that what it costs is timed apart from SUMO's step.
+bool time_link(const sumo::GridScenario& g, const SumoBenchOptions& o, bool in_process, LinkRun& out,
+               std::string& error) {
   sumo::LocalServer server;
-  sumo::ServerOptions so;
-  so.config = g.config;
-  so.start_timeout_s = 120.0;  // 50,000 vehicles take a while to load
-  if (!server.start(so, error)) return false;
   sumo::LinkOptions lo;
-  lo.at = server.endpoint();
+  if (in_process) {
+    lo.in_process = true;
+    lo.config = g.config;
+  } else {
+    sumo::ServerOptions so;
+    so.config = g.config;
+    so.start_timeout_s = 120.0;  // 50,000 vehicles take a while to load
+    if (!server.start(so, error)) return false;
+    lo.at = server.endpoint();
+  }
   lo.connect_retries = 0;
   lo.radius_m = o.radius_m;
   lo.clear_m = 0.0;
@@ -73,7 +79,7 @@ bool time_link(const sumo::GridScenario& g, const SumoBenchOptions& o, LinkRun& 
     ego.y = g.centre_y;
     ego.angle_deg = 90.0;
     if (!link->request(ego) || !link->wait(snap, error)) {
-      if (error.empty()) error = "SUMO at " + lo.at.text() + ": the exchange failed";
+      if (error.empty()) error = lo.where() + ": the exchange failed";
       return false;
     }
     if (i >= std::max(2L, o.warmup_steps)) {
@@ -98,7 +104,7 @@ struct FrameRun {
 
 }  // namespace
 
-int run_bench_sumo(const SumoBenchOptions& o) {
+int run_bench_sumo(SumoBenchOptions o) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
@@ -108,15 +114,15 @@ int run_bench_sumo(const SumoBenchOptions& o) {
     std::fprintf(stderr, "clearway bench traffic: cannot write %s\n", csv_path.c_str());
     return 2;
   }
-  csv << "kind,vehicles,running,sumo_step_ms,traci_step_ms,ego_command_ms,context_ms,round_trip_ms,read_ms,"
+  csv << "kind,transport,vehicles,running,sumo_step_ms,link_step_ms,ego_command_ms,context_ms,round_trip_ms,read_ms,"
          "exchange_added_ms,context_vehicles,radius_m,frames,p50_embedded_ms,p50_sumo_ms,ratio,cars_embedded,"
          "cars_sumo\n";
   std::printf("traffic --backend sumo: grids of 500 m blocks, 2 lanes, about 20 vehicles/km/lane; %ld SUMO steps of "
               "0.1 s timed after %ld; context subscription %.0f m\n",
               o.steps, o.warmup_steps, o.radius_m);
   std::printf("medians, ms per SUMO step:           |       the exchange, timed in parts       |\n");
-  std::printf(" vehicles | running | SUMO step | TraCI step | ego cmd | context | 1 RTT |  read  |  added  | in range\n");
-  std::printf("----------+---------+-----------+------------+---------+---------+-------+--------+---------+---------\n");
+  std::printf(" vehicles | via     | running | SUMO step | link step | ego cmd | context | 1 RTT |  read  |  added  | in range\n");
+  std::printf("----------+---------+---------+-----------+-----------+---------+---------+-------+--------+---------+---------\n");
   std::string error;
   for (const int n : o.sizes) {
     sumo::GridScenario g;
@@ -132,25 +138,33 @@ int run_bench_sumo(const SumoBenchOptions& o) {
       return 1;
     }
     const double step_ms = std::max(0.0, (t_long - t_short) * 1000.0 / static_cast<double>(o.steps));
-    LinkRun run;
-    if (!time_link(g, o, run, error)) {
-      std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
-      return 1;
+    for (const bool in_process : {false, true}) {
+      if (in_process && !o.in_process) continue;
+      LinkRun run;
+      if (!time_link(g, o, in_process, run, error)) {
+        std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+        if (in_process) {  // a build without libsumo still times TraCI
+          o.in_process = false;
+          continue;
+        }
+        return 1;
+      }
+      // What the exchange adds to SUMO's step: the ego's command, the context (computed, sent and parsed;
+      // in the game it rides on the step's answer, so the round trip timed with it here is taken off),
+      // and reading it into the snapshot.
+      const double write_ms = median(run.write), context_ms = median(run.context),
+                   rtt_ms = median(run.round_trip), read_ms = median(run.read), link_step_ms = median(run.step);
+      const double added = write_ms + std::max(0.0, context_ms - rtt_ms) + read_ms;
+      const char* via = in_process ? "libsumo" : "TraCI";
+      std::printf("%9d | %-7s | %7zu | %9.2f | %9.2f | %7.2f | %7.2f | %5.2f | %6.2f | %7.2f | %7.0f\n", n, via,
+                  run.total, step_ms, link_step_ms, write_ms, context_ms, rtt_ms, read_ms, added, run.vehicles);
+      std::fflush(stdout);
+      char line[256];
+      std::snprintf(line, sizeof line, "exchange,%s,%d,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.0f,%.0f,,,,,,\n", via,
+                    n, run.total, step_ms, link_step_ms, write_ms, context_ms, rtt_ms, read_ms, added, run.vehicles,
+                    o.radius_m);
+      csv << line;
     }
-    // What the exchange adds to SUMO's step: the ego's command, the context (computed, sent and parsed;
-    // in the game it rides on the step's answer, so the round trip timed with it here is taken off), and
-    // reading it into the snapshot.
-    const double write_ms = median(run.write), context_ms = median(run.context), rtt_ms = median(run.round_trip),
-                 read_ms = median(run.read), traci_step_ms = median(run.step);
-    const double added = write_ms + std::max(0.0, context_ms - rtt_ms) + read_ms;
-    std::printf("%9d | %7zu | %9.2f | %10.2f | %7.2f | %7.2f | %5.2f | %6.2f | %7.2f | %7.0f\n", n, run.total,
-                step_ms, traci_step_ms, write_ms, context_ms, rtt_ms, read_ms, added, run.vehicles);
-    std::fflush(stdout);
-    char line[256];
-    std::snprintf(line, sizeof line, "exchange,%d,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.0f,%.0f,,,,,,\n", n,
-                  run.total, step_ms, traci_step_ms, write_ms, context_ms, rtt_ms, read_ms, added, run.vehicles,
-                  o.radius_m);
-    csv << line;
   }
   std::printf("  target: the exchange per SUMO step adds <= 2 ms at 50,000 vehicles with a 600 m subscription\n");
 
@@ -170,12 +184,15 @@ int run_bench_sumo(const SumoBenchOptions& o) {
       return 1;
     }
     constexpr int kWarmup = 60;
-    FrameRun runs[2];  // embedded, sumo
+    FrameRun runs[3];  // embedded, SUMO over TraCI, SUMO in process
+    const char* names[3] = {"embedded", "sumo", "libsumo"};
+    const int sources = o.in_process ? 3 : 2;
     for (int round = 0; round < o.rounds; ++round) {
-      for (int which = 0; which < 2; ++which) {
+      for (int which = 0; which < sources; ++which) {
         RoadSceneOptions ro = bench_drive_options(100.0, -1);
         ro.algorithm = visibility::Algorithm::adaptive;
         ro.traffic_source = which == 0 ? TrafficSource::embedded : TrafficSource::sumo;
+        ro.sumo_in_process = which == 2;
         std::unique_ptr<RoadScene> scene = RoadScene::create(*gl, desc, ro, error);
         if (!scene) {
           std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
@@ -203,20 +220,24 @@ int run_bench_sumo(const SumoBenchOptions& o) {
           return 1;
         }
         runs[which].cars += cars / o.frames / o.rounds;
-        std::fprintf(stderr, "\r[round %d/%d] %s done   ", round + 1, o.rounds, which == 0 ? "embedded" : "sumo");
+        std::fprintf(stderr, "\r[round %d/%d] %s done   ", round + 1, o.rounds, names[which]);
       }
     }
     std::fprintf(stderr, "\n");
-    const double p50e = median(runs[0].ms), p50s = median(runs[1].ms);
+    const double p50e = median(runs[0].ms);
     std::printf("\nhighway, adaptive culling, %dx%d, autopilot at 100 km/h, %d frames x %d rounds each (%s):\n",
                 o.width, o.height, o.frames, o.rounds, gl->renderer().c_str());
-    std::printf("  embedded traffic: p50 %.2f ms/frame, %.0f cars\n", p50e, runs[0].cars);
-    std::printf("  SUMO traffic:     p50 %.2f ms/frame, %.0f cars\n", p50s, runs[1].cars);
-    std::printf("  ratio SUMO / embedded: %.3f (target <= 1.1)\n", p50e > 0 ? p50s / p50e : 0.0);
-    char line[256];
-    std::snprintf(line, sizeof line, "frame,,,,,,,,,,,,%d,%.4f,%.4f,%.4f,%.0f,%.0f\n", o.frames * o.rounds, p50e, p50s,
-                  p50e > 0 ? p50s / p50e : 0.0, runs[0].cars, runs[1].cars);
-    csv << line;
+    std::printf("  embedded traffic:          p50 %.2f ms/frame, %.0f cars\n", p50e, runs[0].cars);
+    for (int which = 1; which < sources; ++which) {
+      const double p50s = median(runs[which].ms), ratio = p50e > 0 ? p50s / p50e : 0.0;
+      std::printf("  SUMO traffic (%-7s):    p50 %.2f ms/frame, %.0f cars; ratio to embedded %.3f (target <= 1.1)\n",
+                  which == 1 ? "TraCI" : "libsumo", p50s, runs[which].cars, ratio);
+      char line[256];
+      std::snprintf(line, sizeof line, "frame,%s,,,,,,,,,,,,%d,%.4f,%.4f,%.4f,%.0f,%.0f\n",
+                    which == 1 ? "TraCI" : "libsumo", o.frames * o.rounds, p50e, p50s, ratio, runs[0].cars,
+                    runs[which].cars);
+      csv << line;
+    }
   }
   std::printf("wrote %s\n", csv_path.c_str());
   return 0;
