@@ -25,9 +25,10 @@ using test::kRoadY0;
 
 const std::string kMixedFlows =
     "<vType id=\"rnd\" vClass=\"passenger\" speedFactor=\"normc(1,0.2,0.5,1.5)\"/>"
-    "<flow id=\"e\" route=\"east\" type=\"rnd\" begin=\"0\" end=\"600\" probability=\"0.3\" departLane=\"random\" "
-    "departSpeed=\"random\"/>"
-    "<flow id=\"w\" route=\"west\" type=\"truck\" begin=\"0\" end=\"600\" vehsPerHour=\"900\" departLane=\"random\"/>";
+    "<flow id=\"e\" route=\"east\" type=\"rnd\" begin=\"0\" end=\"600\" probability=\"0.3\" "
+    "departLane=\"random\" departSpeed=\"random\"/>"
+    "<flow id=\"w\" route=\"west\" type=\"truck\" begin=\"0\" end=\"600\" vehsPerHour=\"900\" "
+    "departLane=\"random\"/>";
 
 // 20 s of a drive east at 15 m/s; the applied answers' hash and the cars' Transforms.
 std::uint64_t drive_hash(const std::string& config, bool in_process, std::uint64_t seed) {
@@ -81,7 +82,8 @@ TEST(SumoInProcess, SumosErrorsArePassedOn) {
   const auto dir = test::test_dir("bad_in_process");
   SumoOptions o;
   o.in_process = true;
-  o.config = test::make_straight_sumo(dir, 1, "<flow id=\"e\" route=\"nowhere\" begin=\"0\" end=\"9\" number=\"3\"/>");
+  o.config = test::make_straight_sumo(
+      dir, 1, "<flow id=\"e\" route=\"nowhere\" begin=\"0\" end=\"9\" number=\"3\"/>");
   std::string error;
   EXPECT_EQ(sumo::SumoTraffic::create(o, error), nullptr);
   EXPECT_NE(error.find("in this process"), std::string::npos) << error;

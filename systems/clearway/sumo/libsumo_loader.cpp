@@ -57,7 +57,8 @@ std::unique_ptr<Session> make_libsumo_session(std::string& error) {
     return std::unique_ptr<Session>(entry());
   }
   error = "the in-process module " + std::string(kModuleFile) + " is not there (looked at " + looked +
-          "); it is built when Debian's libsumocpp is found (package sumo), or use --traffic sumo for a local server";
+          "); it is built when Debian's libsumocpp is found (package sumo), or use --traffic sumo for a "
+          "local server";
   return nullptr;
 }
 

@@ -41,10 +41,11 @@ double ApiSession<LibsumoApi>::start(const LinkOptions& opt) {
   opt_ = opt;
   std::string log = opt.log_path;
   if (log.empty())
-    log = (std::filesystem::temp_directory_path() / ("clearway-libsumo-" + std::to_string(getpid()) + ".log")).string();
+    log = (std::filesystem::temp_directory_path() / ("clearway-libsumo-" + std::to_string(getpid()) + ".log"))
+              .string();
   // Warnings stay in the log, not on the game's console; errors go to both.
-  const std::vector<std::string> args = {"-c", opt.config, "--seed", std::to_string(opt.seed), "--log", log,
-                                         "--no-step-log", "true", "--duration-log.disable", "true"};
+  std::vector<std::string> args = {"-c", opt.config, "--seed", std::to_string(opt.seed), "--log", log};
+  args.insert(args.end(), {"--no-step-log", "true", "--duration-log.disable", "true"});
   try {
     libsumo::Simulation::load(args);
   } catch (const std::exception& e) {

@@ -92,8 +92,10 @@ class ApiSession final : public Session {
       snap.total = static_cast<std::size_t>(std::max(0, n->value));
     ++epoch_;
     if (in_sumo_) read_context(removed, snap);
-    if constexpr (Api::kValuesOnce)
-      for (auto it = known_.begin(); it != known_.end();) it = it->second.epoch == epoch_ ? std::next(it) : known_.erase(it);
+    if constexpr (Api::kValuesOnce) {  // forget the vehicles this answer left out
+      for (auto it = known_.begin(); it != known_.end();)
+        it = it->second.epoch == epoch_ ? std::next(it) : known_.erase(it);
+    }
     const auto t1 = Clock::now();
     snap.exchange_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     snap.read_ms =
@@ -165,7 +167,9 @@ class ApiSession final : public Session {
   const TypeInfo& type_info(const std::string& type) {
     auto it = types_.find(type);
     if (it == types_.end())
-      it = types_.emplace(type, TypeInfo{Api::VehicleType::getVehicleClass(type), Api::VehicleType::getLength(type)})
+      it = types_
+               .emplace(type,
+                        TypeInfo{Api::VehicleType::getVehicleClass(type), Api::VehicleType::getLength(type)})
                .first;
     return it->second;  // std::map: the reference stays valid as types are added
   }
