@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include "clearway/road/network.hpp"
 #include "clearway/scene/components.hpp"
@@ -199,6 +200,39 @@ TEST(SumoTraffic, FollowersBrakeForTheEgo) {
   EXPECT_GT(nearest_gap, 0.0);
   EXPECT_LT(nearest_speed, 0.5);     // and it has stopped (m/s)
   EXPECT_GE(d.sumo->last().vehicles.size(), 5u);  // a queue formed behind it
+  d.sumo.reset();
+  std::filesystem::remove_all(dir);
+}
+
+// SUMO's drivers change lanes around the ego: on a two-lane carriageway with the ego standing in the
+// outer lane, the followers in that lane overtake it in the inner lane (SUMO's drivers pass on the
+// left), and none drives through it. The one-lane road of FollowersBrakeForTheEgo is the control, where
+// nobody passes.
+TEST(SumoTraffic, DriversChangeLanesAroundTheEgo) {
+  const auto dir = test::test_dir("around");
+  SumoOptions o;
+  o.config = test::make_straight_sumo(
+      dir, 2, "<flow id=\"e\" route=\"east\" type=\"car\" begin=\"0\" end=\"600\" vehsPerHour=\"900\" departLane=\"0\"/>");
+  Drive d;
+  std::string error;
+  const double ego_x = kRoadX0 + 400.0, outer_y = kRoadY0 - 1.5 * kLaneWidth;  // lane −2's centre
+  ASSERT_TRUE(d.start(o, car_at(ego_x, outer_y, 0.0), error)) << error;
+  std::set<std::string> passed;
+  std::size_t through = 0;
+  for (int step = 0; step < 120 * 90; ++step) {
+    d.sumo->step(d.world, kDt);
+    ASSERT_FALSE(d.sumo->failed()) << d.sumo->failure();
+    if (step % 12 != 0) continue;
+    for (const sumo::VehicleSample& v : d.sumo->last().vehicles) {
+      const double front = v.x - d.sumo->offset().x, y = v.y - d.sumo->offset().y;
+      const bool in_ego_lane = std::abs(y - outer_y) < 0.5 * kLaneWidth;
+      // Its body (front − length … front) overlaps the ego's (ego_x ± 2.3) in the ego's lane.
+      if (in_ego_lane && front > ego_x - 2.3 && front - v.length < ego_x + 2.3) ++through;
+      if (front > ego_x + 2.3 + v.length) passed.insert(v.id);
+    }
+  }
+  EXPECT_EQ(through, 0u);
+  EXPECT_GE(passed.size(), 10u);  // 900 veh/h for 90 s is 22 entering; 19 got by when this was written
   d.sumo.reset();
   std::filesystem::remove_all(dir);
 }

@@ -1,6 +1,7 @@
-// SUMO as the traffic of a World: the cars a SUMO server simulates around the ego become entities with a
-// scene::Transform and a SumoCar, made and removed through the same spawn hooks as the embedded traffic
-// (traffic_system.hpp), so the dynamic tree, the culling and the renderer treat them alike.
+// SUMO as the traffic of a World: the cars SUMO (a server, or libsumo in this process) simulates around
+// the ego become entities with a scene::Transform and a SumoCar, made and removed through the same spawn
+// hooks as the embedded traffic (traffic_system.hpp), so the dynamic tree, the culling and the renderer
+// treat them alike.
 //
 // Time. SUMO steps at its own step length (0.1 s by default); the World steps at the game's fixed step
 // (1/120 s). Every n = step_length / dt World steps is an exchange boundary: there the answer of the
@@ -17,7 +18,8 @@
 //
 // Failure. When the server dies or stops answering, failure() says which address and what happened,
 // and SUMO's cars stay frozen where they last were (still drawn, still obstacles); nothing waits longer
-// than the link's answer timeout (1 s).
+// than the link's answer timeout (1 s; in process, where no server can be lost, a slow step is waited
+// for up to SumoOptions::in_process_timeout_s).
 #pragma once
 
 #include <cstdint>
