@@ -2,7 +2,10 @@
 <!-- Traffic for highway.net.xml (netconvert of roads/highway.xodr with clearway.typ.xml) at the highway
      scene's density, 25 vehicles per km and lane (scenes/highway.json), in both directions:
        - at t = 0, 150 vehicles on each 2 km road of each direction (25 × 3 lanes × 2 km) at random
-         free places and lanes, so the road is full from the first step;
+         free places and lanes, each at the highest speed that is safe behind its leader (departSpeed
+         max): 24.3 per km and lane after 6 s. At their desired speed SUMO found room for too few
+         (19.7 after 6 s, the rest dropped); from a standstill all of them enter (25.2), but the whole
+         road then starts from rest;
        - then 7,200 veh/h entering each end (about SUMO's insertion capacity for 3 lanes at these
          speeds), free lane, full speed; vehicles that cannot enter within 5 s are dropped
          (highway.sumocfg, max-depart-delay), so no queue builds at the entry.
@@ -27,16 +30,16 @@
   <route id="west_4" edges="2 1"/>
   <route id="east_5" edges="-5"/>
   <route id="west_5" edges="1"/>
-  <flow id="east_fill_1" route="east_1" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
-  <flow id="west_fill_1" route="west_1" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
-  <flow id="east_fill_2" route="east_2" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
-  <flow id="west_fill_2" route="west_2" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
-  <flow id="east_fill_3" route="east_3" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
-  <flow id="west_fill_3" route="west_3" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
-  <flow id="east_fill_4" route="east_4" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
-  <flow id="west_fill_4" route="west_4" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
-  <flow id="east_fill_5" route="east_5" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
-  <flow id="west_fill_5" route="west_5" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="desired"/>
+  <flow id="east_fill_1" route="east_1" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="max"/>
+  <flow id="west_fill_1" route="west_1" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="max"/>
+  <flow id="east_fill_2" route="east_2" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="max"/>
+  <flow id="west_fill_2" route="west_2" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="max"/>
+  <flow id="east_fill_3" route="east_3" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="max"/>
+  <flow id="west_fill_3" route="west_3" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="max"/>
+  <flow id="east_fill_4" route="east_4" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="max"/>
+  <flow id="west_fill_4" route="west_4" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="max"/>
+  <flow id="east_fill_5" route="east_5" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="max"/>
+  <flow id="west_fill_5" route="west_5" type="mix" begin="0" end="0.1" number="150" departPos="random_free" departLane="random" departSpeed="max"/>
   <flow id="east" route="east_1" type="mix" begin="0.1" end="86400" vehsPerHour="7200" departLane="free" departSpeed="max"/>
   <flow id="west" route="west_1" type="mix" begin="0.1" end="86400" vehsPerHour="7200" departLane="free" departSpeed="max"/>
 </routes>
