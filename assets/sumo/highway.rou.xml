@@ -9,10 +9,11 @@
        - then 7,200 veh/h entering each end (about SUMO's insertion capacity for 3 lanes at these
          speeds), free lane, full speed; vehicles that cannot enter within 5 s are dropped
          (highway.sumocfg, max-depart-delay), so no queue builds at the entry.
-     Measured with SUMO 1.15 (seed 1) over minutes 5 to 30: 23.7 vehicles per km and lane (the
+     Measured with SUMO 1.15 (seed 1) over minutes 5 to 30: 24.1 vehicles per km and lane (the
      vehicles in the network over its 60 lane-km), a little below the scene's 25. The entries run at
-     SUMO's insertion capacity (7,800 and 8,400 veh/h gave 22.9 and 23.2), and 25 per km and lane at
-     110-120 km/h is about 2,900 veh/h per lane, more than SUMO's default drivers (tau 1 s) carry.
+     SUMO's insertion capacity (with the earlier fill, 7,800 and 8,400 veh/h gave 22.9 and 23.2, no
+     more than 7,200's 23.7), and 25 per km and lane at 110-120 km/h is about 2,900 veh/h per lane,
+     more than SUMO's default drivers (tau 1 s) carry.
      The mix follows the scene: 20 % vans (vClass delivery, drawn as vans) and 12 % trucks. -->
 <routes>
   <vTypeDistribution id="mix">
