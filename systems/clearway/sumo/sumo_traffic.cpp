@@ -114,7 +114,7 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
   lo.ego_id = "clearway_" + std::to_string(o.order);
   lo.ego_length = o.ego_length;
   lo.radius_m = o.radius_m;
-  lo.answer_timeout_s = o.answer_timeout_s;
+  lo.answer_timeout_s = o.num_clients > 1 ? std::max(o.answer_timeout_s, o.peers_timeout_s) : o.answer_timeout_s;
   lo.connect_timeout_s = o.num_clients > 1 ? o.wait_for_drivers_s : 10.0;
   if (o.in_process) {
     if (o.config.empty() || !o.address.empty() || o.num_clients > 1) {

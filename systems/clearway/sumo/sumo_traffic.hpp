@@ -60,6 +60,10 @@ struct SumoOptions {
   std::uint64_t seed = 1;
   double radius_m = 600.0;        // the context subscription around the ego
   double answer_timeout_s = 1.0;  // longest wait for one exchange
+  // With num_clients > 1 SUMO answers a step when every driver has asked for it, so an answer also waits
+  // for the slowest driver (one still loading, or behind on a loaded machine): the wait is this long. A
+  // server that dies is still reported at once (its connection closes).
+  double peers_timeout_s = 5.0;
   double ego_length = 4.6;        // m
   std::string log_path;           // the local server's log (empty: in the temporary folder)
   double wait_for_drivers_s = 120.0;  // with num_clients > 1: how long the first answer may take
