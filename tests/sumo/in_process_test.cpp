@@ -30,34 +30,15 @@ const std::string kMixedFlows =
     "<flow id=\"w\" route=\"west\" type=\"truck\" begin=\"0\" end=\"600\" vehsPerHour=\"900\" "
     "departLane=\"random\"/>";
 
-// 20 s of a drive east at 15 m/s; the applied answers' hash and the cars' Transforms.
-std::uint64_t drive_hash(const std::string& config, bool in_process, std::uint64_t seed) {
-  SumoOptions o;
-  o.config = config;
-  o.in_process = in_process;
-  o.seed = seed;
-  Drive d;
-  std::string error;
-  EXPECT_TRUE(d.start(o, car_at(kRoadX0 + 200.0, kRoadY0 - 0.5 * kLaneWidth, 0.0), error)) << error;
-  if (!d.sumo) return 0;
-  for (int i = 0; i < 120 * 20; ++i) {
-    d.world.get<scene::Transform>(d.ego).position.x += 15.0 * kDt;
-    d.sumo->step(d.world, kDt);
-  }
-  EXPECT_FALSE(d.sumo->failed()) << d.sumo->failure();
-  EXPECT_GT(d.sumo->car_count(), 3u);
-  return d.sumo->state_hash() ^ d.world.state_hash<scene::Transform>();
-}
-
 // SUMO is one simulation whichever way it is reached: in process, the same seed and the same ego give
 // the drive a server gives, to the bit (on a flat road, where SUMO's slope and the chord's are both 0).
 // Another seed differs (the positive control).
 TEST(SumoInProcess, GivesTheDriveAServerGives) {
   const auto dir = test::test_dir("same_as_server");
   const std::string cfg = test::make_straight_sumo(dir, 2, kMixedFlows);
-  const std::uint64_t server = drive_hash(cfg, false, 5), here = drive_hash(cfg, true, 5);
+  const std::uint64_t server = test::drive_hash(cfg, false, 5, 20), here = test::drive_hash(cfg, true, 5, 20);
   EXPECT_EQ(here, server);
-  EXPECT_NE(drive_hash(cfg, true, 6), here);
+  EXPECT_NE(test::drive_hash(cfg, true, 6, 20), here);
   std::filesystem::remove_all(dir);
 }
 

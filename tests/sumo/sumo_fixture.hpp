@@ -105,6 +105,26 @@ struct Drive {
   }
 };
 
+// `seconds` of a drive east at 15 m/s from 200 m along the straight road, in lane −1: the hash of the
+// answers SUMO gave and of every Transform, for determinism tests.
+inline std::uint64_t drive_hash(const std::string& config, bool in_process, std::uint64_t seed, int seconds) {
+  sumo::SumoOptions o;
+  o.config = config;
+  o.in_process = in_process;
+  o.seed = seed;
+  Drive d;
+  std::string error;
+  EXPECT_TRUE(d.start(o, car_at(kRoadX0 + 200.0, kRoadY0 - 0.5 * kLaneWidth, 0.0), error)) << error;
+  if (!d.sumo) return 0;
+  for (int i = 0; i < 120 * seconds; ++i) {
+    d.world.get<scene::Transform>(d.ego).position.x += 15.0 * kDt;
+    d.sumo->step(d.world, kDt);
+  }
+  EXPECT_FALSE(d.sumo->failed()) << d.sumo->failure();
+  EXPECT_GT(d.sumo->car_count(), 3u);
+  return d.sumo->state_hash() ^ d.world.state_hash<scene::Transform>();
+}
+
 inline std::filesystem::path test_dir(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("cw_sumo_test_" + std::to_string(getpid()) + "_" + name);
 }

@@ -353,22 +353,7 @@ TEST(SumoTraffic, TheSameSeedGivesTheSameDrive) {
       dir, 2,
       "<vType id=\"rnd\" vClass=\"passenger\" speedFactor=\"normc(1,0.2,0.5,1.5)\"/>"
       "<flow id=\"e\" route=\"east\" type=\"rnd\" begin=\"0\" end=\"600\" probability=\"0.3\" departLane=\"random\" departSpeed=\"random\"/>");
-  auto run = [&](std::uint64_t seed) {
-    SumoOptions o;
-    o.config = cfg;
-    o.seed = seed;
-    Drive d;
-    std::string error;
-    EXPECT_TRUE(d.start(o, car_at(kRoadX0 + 200.0, kRoadY0 - 0.5 * kLaneWidth, 0.0), error)) << error;
-    if (!d.sumo) return std::uint64_t{0};
-    for (int i = 0; i < 120 * 30; ++i) {
-      d.world.get<scene::Transform>(d.ego).position.x += 15.0 * kDt;
-      d.sumo->step(d.world, kDt);
-    }
-    EXPECT_FALSE(d.sumo->failed()) << d.sumo->failure();
-    EXPECT_GT(d.sumo->car_count(), 3u);
-    return d.sumo->state_hash() ^ d.world.state_hash<scene::Transform>();
-  };
+  auto run = [&](std::uint64_t seed) { return test::drive_hash(cfg, false, seed, 30); };
   const std::uint64_t a = run(7), b = run(7), c = run(8);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);

@@ -185,7 +185,7 @@ int run_bench_sumo(SumoBenchOptions o) {
     }
     constexpr int kWarmup = 60;
     FrameRun runs[3];  // embedded, SUMO over TraCI, SUMO in process
-    const char* names[3] = {"embedded", "sumo", "libsumo"};
+    const char* const names[3] = {"embedded", "TraCI", "libsumo"};
     const int sources = o.in_process ? 3 : 2;
     for (int round = 0; round < o.rounds; ++round) {
       for (int which = 0; which < sources; ++which) {
@@ -231,10 +231,10 @@ int run_bench_sumo(SumoBenchOptions o) {
     for (int which = 1; which < sources; ++which) {
       const double p50s = median(runs[which].ms), ratio = p50e > 0 ? p50s / p50e : 0.0;
       std::printf("  SUMO traffic (%-7s):    p50 %.2f ms/frame, %.0f cars; ratio to embedded %.3f (target <= 1.1)\n",
-                  which == 1 ? "TraCI" : "libsumo", p50s, runs[which].cars, ratio);
+                  names[which], p50s, runs[which].cars, ratio);
       char line[256];
-      std::snprintf(line, sizeof line, "frame,%s,,,,,,,,,,,,%d,%.4f,%.4f,%.4f,%.0f,%.0f\n",
-                    which == 1 ? "TraCI" : "libsumo", o.frames * o.rounds, p50e, p50s, ratio, runs[0].cars,
+      std::snprintf(line, sizeof line, "frame,%s,,,,,,,,,,,,%d,%.4f,%.4f,%.4f,%.0f,%.0f\n", names[which],
+                    o.frames * o.rounds, p50e, p50s, ratio, runs[0].cars,
                     runs[which].cars);
       csv << line;
     }

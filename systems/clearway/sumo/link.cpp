@@ -109,9 +109,17 @@ struct Link::Impl {
   std::thread worker;
   bool timed_out = false;
   std::string failure;  // the caller's copy
-
-  std::string where() const { return options.where(); }
 };
+
+namespace {
+
+// Whether a worker can block for good: one waiting on a server that stopped answering can, and is left
+// to end with the process; libsumo in this process always returns, and is waited for.
+bool can_hang(const LinkOptions& o) {
+  return !o.in_process;
+}
+
+}  // namespace
 
 namespace {
 
@@ -226,9 +234,7 @@ std::unique_ptr<Link> Link::open(const LinkOptions& options, std::string& error)
                             (options.order > 1 || options.waiting_for_others ? " (are all the drivers connected?)" : ""));
     if (!answered) sh.state = Shared::State::closing;
     lock.unlock();
-    // A worker blocked in a read that nothing can interrupt ends with the process; libsumo in this
-    // process always returns, and is waited for.
-    if (!answered && !options.in_process)
+    if (!answered && can_hang(options))
       impl->worker.detach();
     else
       impl->worker.join();
@@ -249,8 +255,8 @@ Link::~Link() {
   impl_->shared->cv.notify_all();
   if (!impl_->worker.joinable()) return;
   // A worker blocked on a server that stopped answering cannot be woken: it is left to end with the
-  // process (its state is shared, so nothing it touches goes away). In process, its step ends.
-  if (impl_->timed_out && !impl_->options.in_process)
+  // process (its state is shared, so nothing it touches goes away).
+  if (impl_->timed_out && can_hang(impl_->options))
     impl_->worker.detach();
   else
     impl_->worker.join();
@@ -282,12 +288,12 @@ bool Link::wait(Snapshot& out, std::string& error) {
   });
   if (!done) {
     impl_->timed_out = true;
-    impl_->failure = impl_->where() + ": no answer within " + std::to_string(impl_->options.answer_timeout_s).substr(0, 4) +
-                     (impl_->options.in_process ? " s (its step takes longer)" : " s (the server stopped answering)");
+    impl_->failure = impl_->options.where() + ": no answer within " + std::to_string(impl_->options.answer_timeout_s).substr(0, 4) +
+                     (can_hang(impl_->options) ? " s (the server stopped answering)" : " s (its step takes longer)");
   } else if (sh.state == Shared::State::failed) {
-    impl_->failure = impl_->where() + ": " + sh.failure;
+    impl_->failure = impl_->options.where() + ": " + sh.failure;
   } else if (sh.state == Shared::State::idle) {
-    error = impl_->where() + ": wait() without a request";
+    error = impl_->options.where() + ": wait() without a request";
     return false;
   } else {
     out = std::move(sh.answer);
