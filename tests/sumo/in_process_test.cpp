@@ -39,6 +39,8 @@ TEST(SumoInProcess, GivesTheDriveAServerGives) {
   const std::uint64_t server = test::drive_hash(cfg, false, 5, 20), here = test::drive_hash(cfg, true, 5, 20);
   EXPECT_EQ(here, server);
   EXPECT_NE(test::drive_hash(cfg, true, 6, 20), here);
+  // A seed past SUMO's int range reaches SUMO as the same value both ways.
+  EXPECT_EQ(test::drive_hash(cfg, true, 3000000000u, 20), test::drive_hash(cfg, false, 3000000000u, 20));
   std::filesystem::remove_all(dir);
 }
 

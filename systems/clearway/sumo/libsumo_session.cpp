@@ -44,7 +44,7 @@ double ApiSession<LibsumoApi>::start(const LinkOptions& opt) {
     log = (std::filesystem::temp_directory_path() / ("clearway-libsumo-" + std::to_string(getpid()) + ".log"))
               .string();
   // Warnings stay in the log, not on the game's console; errors go to both.
-  std::vector<std::string> args = {"-c", opt.config, "--seed", std::to_string(opt.seed), "--log", log};
+  std::vector<std::string> args = {"-c", opt.config, "--seed", seed_option(opt.seed), "--log", log};
   args.insert(args.end(), {"--no-step-log", "true", "--duration-log.disable", "true"});
   try {
     libsumo::Simulation::load(args);

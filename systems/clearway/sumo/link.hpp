@@ -94,6 +94,12 @@ struct LinkOptions {
   std::string where() const { return in_process ? "SUMO in this process" : "SUMO at " + at.text(); }
 };
 
+// The value of SUMO's --seed for a seed: SUMO reads an int, so larger seeds wrap (mod 2^31 − 1), the same
+// for a server and in process.
+inline std::string seed_option(std::uint64_t seed) {
+  return std::to_string(seed % 2147483647u);
+}
+
 class Link {
  public:
   // Connects (or loads, in process) and sets the client order. nullptr with `error` ("SUMO at HOST:PORT: …").

@@ -86,7 +86,7 @@ bool LocalServer::start(const ServerOptions& o, std::string& error) {
                                    o.config,        "--remote-port",
                                    std::to_string(at_.port), "--num-clients",
                                    std::to_string(o.num_clients), "--seed",
-                                   std::to_string(o.seed % 2147483647u), "--no-step-log",
+                                   seed_option(o.seed),           "--no-step-log",
                                    "true"};
   argv.insert(argv.end(), o.extra.begin(), o.extra.end());
   if (!process_.start(argv, error, {}, log_path_, log_path_ + ".out")) {
