@@ -15,6 +15,7 @@ add_library(cw_core STATIC
   clearway/platform/process.cpp
   clearway/platform/status.cpp
   clearway/platform/user_files.cpp
+  clearway/platform/workers.cpp
   clearway/ecs/world.cpp
   clearway/ecs/schedule.cpp
   clearway/ecs/fixed_step.cpp
@@ -22,7 +23,7 @@ add_library(cw_core STATIC
 clearway_library(cw_core core)
 target_include_directories(cw_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(cw_core PUBLIC cxx_std_20)
-target_link_libraries(cw_core PUBLIC glm::glm nlohmann_json::nlohmann_json)
+target_link_libraries(cw_core PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads)
 # Headers change with the contract checks (engine/clearway/platform/assert.hpp), so whoever includes them
 # must see the same setting.
 if(CW_ASSERTS)

@@ -39,7 +39,7 @@ cw_test(cw_test_ecs unit
 
 # Running a program without a shell (platform/process.hpp); hostile JSON through the one reading path
 # and every file that takes it (platform/json_text.hpp).
-cw_test(cw_test_platform unit platform/process_test.cpp platform/json_text_test.cpp)
+cw_test(cw_test_platform unit platform/process_test.cpp platform/json_text_test.cpp platform/workers_test.cpp)
 target_link_libraries(cw_test_platform PRIVATE cw_game)
 target_include_directories(cw_test_platform PRIVATE ${PROJECT_SOURCE_DIR}/game)
 

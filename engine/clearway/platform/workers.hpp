@@ -1,0 +1,60 @@
+// Threads for a loop whose iterations are independent of each other.
+//
+//   platform::Workers workers;              // as many threads as the machine has cores
+//   workers.run(n, 1024, [&](std::size_t begin, std::size_t end) { for (i in [begin, end)) out[i] = f(i); });
+//
+// run() splits [0, n) into one contiguous range per thread, the caller's own thread taking the first, and
+// returns when every range is done. A job that reads shared state and writes only its own elements gives
+// the same bits on any number of threads, so determinism does not depend on the machine.
+// Below `min_per_thread` elements per thread, fewer threads take part (one: the caller alone, with no
+// hand-off at all), since waking a thread costs microseconds. After a run the helpers watch for the next
+// one for 1 ms before they sleep, so a loop run every step finds them awake.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace cw::platform {
+
+class Workers {
+ public:
+  // `threads` in all, the caller's included; 0: std::thread::hardware_concurrency() (1 if unknown).
+  // The helper threads start on the first run() that needs them.
+  explicit Workers(unsigned threads = 0);
+  ~Workers();
+  Workers(const Workers&) = delete;
+  Workers& operator=(const Workers&) = delete;
+
+  unsigned threads() const { return threads_; }
+  // The number of ranges run(n, min_per_thread, …) splits into: between 1 and threads().
+  unsigned ranges_for(std::size_t n, std::size_t min_per_thread) const;
+
+  // job(begin, end) for each range of [0, n). The job must not throw.
+  void run(std::size_t n, std::size_t min_per_thread,
+           const std::function<void(std::size_t, std::size_t)>& job);
+
+ private:
+  void start_helpers();
+  void helper_loop(unsigned index);
+  static std::size_t range_begin(std::size_t n, unsigned ranges, unsigned k) { return n * k / ranges; }
+
+  unsigned threads_ = 1;
+  std::vector<std::thread> helpers_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  // The current run, written before generation_ moves on and read by the helpers after they see it move.
+  const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
+  std::size_t n_ = 0;
+  unsigned ranges_ = 0;
+  std::atomic<unsigned> pending_{0};          // helpers not done with the current run
+  std::atomic<std::uint64_t> generation_{0};  // one per run() that hands out work
+  std::atomic<bool> stopping_{false};
+};
+
+}  // namespace cw::platform

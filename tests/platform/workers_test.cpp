@@ -1,0 +1,141 @@
+// platform::Workers: run(n, …) hands every index of [0, n) to exactly one call, in contiguous ranges, on
+// at most threads() threads, and a loop whose iterations are independent gives the same result on any
+// number of threads. Runs in quick succession (as the traffic system's, one per step) must neither lose
+// nor repeat a range.
+#include "clearway/platform/workers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
+
+using cw::platform::Workers;
+
+namespace {
+
+struct Range {
+  std::size_t begin, end;
+  bool operator<(const Range& o) const { return begin < o.begin; }
+};
+
+// The ranges one run gave, and which threads ran them.
+struct Seen {
+  std::mutex m;
+  std::vector<Range> ranges;
+  std::set<std::thread::id> threads;
+};
+
+void run_and_record(Workers& w, std::size_t n, std::size_t min_per_thread, Seen& seen) {
+  w.run(n, min_per_thread, [&](std::size_t b, std::size_t e) {
+    const std::lock_guard<std::mutex> lock(seen.m);
+    seen.ranges.push_back({b, e});
+    seen.threads.insert(std::this_thread::get_id());
+  });
+}
+
+}  // namespace
+
+TEST(Workers, every_index_is_handed_out_once_in_contiguous_ranges) {
+  for (const unsigned threads : {1u, 2u, 3u, 8u}) {
+    Workers w(threads);
+    ASSERT_EQ(w.threads(), threads);
+    for (const std::size_t n :
+         {std::size_t{0}, std::size_t{1}, std::size_t{5}, std::size_t{1023}, std::size_t{1024},
+          std::size_t{2047}, std::size_t{2048}, std::size_t{100003}}) {
+      for (const std::size_t min_per_thread : {std::size_t{1}, std::size_t{1024}}) {
+        Seen seen;
+        run_and_record(w, n, min_per_thread, seen);
+        const unsigned ranges = w.ranges_for(n, min_per_thread);
+        EXPECT_GE(ranges, 1u);
+        EXPECT_LE(ranges, threads);
+        if (n == 0) {
+          EXPECT_TRUE(seen.ranges.empty()) << "no call for an empty loop";
+          continue;
+        }
+        std::vector<Range> r = seen.ranges;
+        std::sort(r.begin(), r.end());
+        ASSERT_EQ(r.size(), ranges) << n << " items, " << threads << " threads";
+        EXPECT_EQ(r.front().begin, 0u);
+        EXPECT_EQ(r.back().end, n);
+        for (std::size_t k = 1; k < r.size(); ++k)
+          EXPECT_EQ(r[k].begin, r[k - 1].end) << "ranges tile [0, n)";
+        EXPECT_LE(seen.threads.size(), ranges) << "one thread per range at most";
+      }
+    }
+  }
+}
+
+TEST(Workers, fewer_threads_take_part_below_the_least_share) {
+  Workers w(4);
+  EXPECT_EQ(w.ranges_for(1000, 1024), 1u) << "under one share: the caller alone";
+  EXPECT_EQ(w.ranges_for(2048, 1024), 2u);
+  EXPECT_EQ(w.ranges_for(3 * 1024 + 5, 1024), 3u);
+  EXPECT_EQ(w.ranges_for(1 << 20, 1024), 4u) << "never more than threads()";
+  Seen seen;
+  run_and_record(w, 1000, 1024, seen);
+  ASSERT_EQ(seen.ranges.size(), 1u);
+  EXPECT_EQ(seen.threads.count(std::this_thread::get_id()), 1u) << "a single range runs on the caller";
+}
+
+TEST(Workers, with_several_ranges_the_work_is_shared_between_threads) {
+  Workers w(2);
+  Seen seen;
+  run_and_record(w, 4096, 1024, seen);
+  ASSERT_EQ(seen.ranges.size(), 2u);
+  EXPECT_EQ(seen.threads.size(), 2u) << "the second range runs on a helper";
+  EXPECT_EQ(seen.threads.count(std::this_thread::get_id()), 1u) << "the caller takes a range itself";
+}
+
+TEST(Workers, a_pure_loop_gives_the_same_bits_on_any_number_of_threads) {
+  const std::size_t n = 50000;
+  auto compute = [&](unsigned threads) {
+    Workers w(threads);
+    std::vector<double> out(n);
+    w.run(n, 64, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) out[i] = std::sin(0.001 * static_cast<double>(i)) / (1.0 + i);
+    });
+    return out;
+  };
+  const std::vector<double> one = compute(1);
+  for (const unsigned t : {2u, 3u, 7u}) EXPECT_EQ(compute(t), one) << t << " threads";
+}
+
+TEST(Workers, many_runs_in_quick_succession_lose_and_repeat_nothing) {
+  // The traffic system runs one pass per step: back-to-back runs, helpers that are still spinning and
+  // helpers that have gone to sleep between two runs.
+  Workers w(3);
+  std::vector<std::atomic<int>> hits(6000);
+  for (int run = 0; run < 3000; ++run) {
+    const std::size_t n = run % 3 == 0 ? 5000 : 6000;
+    w.run(n, 1000, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) hits[i].fetch_add(1, std::memory_order_relaxed);
+    });
+    if (run % 1000 == 999) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // past the spin
+  }
+  for (std::size_t i = 0; i < 5000; ++i) ASSERT_EQ(hits[i].load(), 3000) << "index " << i;
+  for (std::size_t i = 5000; i < 6000; ++i) ASSERT_EQ(hits[i].load(), 2000) << "index " << i;
+}
+
+TEST(Workers, zero_threads_means_one_per_core_and_idle_helpers_stop_with_the_pool) {
+  {
+    Workers w(0);
+    EXPECT_EQ(w.threads(), std::max(1u, std::thread::hardware_concurrency()));
+  }
+  {
+    Workers w(4);  // helpers started, then asleep past the spin, then destroyed
+    std::atomic<std::size_t> sum{0};
+    w.run(8192, 1024, [&](std::size_t b, std::size_t e) { sum += e - b; });
+    EXPECT_EQ(sum.load(), 8192u);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  {
+    Workers w(4);  // helpers never started
+  }
+}
