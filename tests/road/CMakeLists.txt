@@ -9,6 +9,7 @@ cw_test(cw_test_road unit
   border_test.cpp
   marking_test.cpp
   terrain_lod_test.cpp
+  shortcut_test.cpp
 )
 target_link_libraries(cw_test_road PRIVATE cw_road)
 # Shared test data lives beside the repository (../shared/data); tests skip with a message without it.

@@ -37,13 +37,14 @@ struct Cubic {
 struct CubicProfile {
   std::vector<Cubic> pieces;  // sorted by s0
   const Cubic* at(double s) const;
+  // With no record or one (most profiles), without the search.
   double eval(double s) const {
-    const Cubic* c = at(s);
-    return c ? c->eval(s) : 0.0;
+    if (pieces.size() <= 1) return pieces.empty() ? 0.0 : pieces.front().eval(s);
+    return at(s)->eval(s);
   }
   double slope(double s) const {
-    const Cubic* c = at(s);
-    return c ? c->slope(s) : 0.0;
+    if (pieces.size() <= 1) return pieces.empty() ? 0.0 : pieces.front().slope(s);
+    return at(s)->slope(s);
   }
 };
 

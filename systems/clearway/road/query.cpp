@@ -57,11 +57,15 @@ Pose pose_at(const Road& road, double s, double t) {
   const RefPoint r = reference_at(road, s);
   const double phi = road.superelevation.eval(s);
   const double z = road.elevation.eval(s);
-  const double lateral = t * std::cos(phi);
+  // On a level and uncambered road (most of them) cos, sin and atan of ±0 are 1, ±0 and ±0 exactly, so
+  // they are not called: the same bits, without three calls per point.
+  const double lateral = phi == 0.0 ? t : t * std::cos(phi);
+  const double sin_phi = phi == 0.0 ? phi : std::sin(phi);
+  const double slope = road.elevation.slope(s);
   Pose p;
-  p.position = {r.x - std::sin(r.hdg) * lateral, r.y + std::cos(r.hdg) * lateral, z + t * std::sin(phi)};
+  p.position = {r.x - std::sin(r.hdg) * lateral, r.y + std::cos(r.hdg) * lateral, z + t * sin_phi};
   p.heading = r.hdg;
-  p.pitch = std::atan(road.elevation.slope(s));
+  p.pitch = slope == 0.0 ? slope : std::atan(slope);
   p.roll = phi;
   p.curvature = r.curvature;
   return p;
@@ -96,6 +100,31 @@ bool lane_edges(const Road& road, std::size_t section, int id, double s, double&
     }
   }
   return false;
+}
+
+namespace {
+
+// A profile whose eval(s) is the same bits at every finite s: a + ds·(b + ds·(c + ds·d)) with
+// b = c = d = 0 is a + (±0), which is a for a ≠ 0. For a = 0 the sum's zero can take its sign from ds,
+// so it only counts as constant with `zero_ok`, as for widths, whose max(0, ·) makes either zero +0.
+bool constant_profile(const CubicProfile& p, bool zero_ok) {
+  if (p.pieces.empty()) return true;  // 0.0
+  if (p.pieces.size() != 1) return false;
+  const Cubic& c = p.pieces.front();
+  return c.b == 0.0 && c.c == 0.0 && c.d == 0.0 && std::isfinite(c.a) && (zero_ok || c.a != 0.0);
+}
+
+}  // namespace
+
+bool lane_edges_constant(const Road& road, std::size_t section, int id) {
+  if (section >= road.sections.size() || !constant_profile(road.lane_offset, false)) return false;
+  const LaneSection& sec = road.sections[section];
+  const std::vector<Lane>& side = id > 0 ? sec.left : sec.right;
+  for (const Lane& l : side) {
+    if (!constant_profile(l.width, true)) return false;
+    if (l.id == id) return true;
+  }
+  return id == 0;
 }
 
 void road_extent(const Road& road, double s, double& t_min, double& t_max) {

@@ -37,6 +37,10 @@ std::size_t section_at(const Road& road, double s);
 double lane_width(const Lane& lane, double s);
 // t of the inner and outer edges of lane `id` at s (inner is nearer the centre lane). False if absent.
 bool lane_edges(const Road& road, std::size_t section, int id, double s, double& t_inner, double& t_outer);
+// True when lane_edges(road, section, id, s, …) gives the same bits at every finite s: no lane offset or
+// a constant non-zero one, and constant widths for the lanes from the centre out to `id`. A caller may
+// then evaluate the edges once.
+bool lane_edges_constant(const Road& road, std::size_t section, int id);
 // t range [t_min, t_max] covered by all lanes of the road at s.
 void road_extent(const Road& road, double s, double& t_min, double& t_max);
 
