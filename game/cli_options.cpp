@@ -407,6 +407,10 @@ void add_traffic_options(CLI::App& app, traffic::BenchOptions& o, bool& sumo, ga
   app.add_option("--hour-cars", o.hour_cars, "embedded: cars in the long run (default 2000)")
       ->type_name("N")
       ->check(validator(whole(1, 1e6)));
+  app.add_option("--threads", o.threads,
+                 "embedded: threads for the poses' second timing (default 0: one per core)")
+      ->type_name("N")
+      ->check(validator(whole(0, 256)));
   app.add_option("--radius", so.radius_m, "sumo: the context subscription's radius around the ego in m (default 600)")
       ->type_name("M")
       ->check(validator(whole(10, 1e5)));

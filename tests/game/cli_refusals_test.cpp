@@ -79,6 +79,16 @@ TEST(CliRefusals, no_frames_or_a_screenshot_past_the_last_frame_is_an_error) {
   EXPECT_NE(r.err.find("past the last frame (119)"), std::string::npos) << r.err;
 }
 
+TEST(CliRefusals, the_traffic_benchmarks_thread_count_is_checked) {
+  for (const char* bad : {"257", "-1", "two"}) {
+    const Outcome r = clearway({"bench", "traffic", "--threads", bad});
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string("--threads: expected a whole number from 0 to 256, got '") + bad + "'"),
+              std::string::npos)
+        << r.err;
+  }
+}
+
 // The SUMO options: a bad source or address, options that need SUMO without it, an order past the
 // number of drivers, and a recording (SUMO's state is another program's) are usage errors; a server
 // that is not there is an error that names the address.

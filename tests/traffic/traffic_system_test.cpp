@@ -201,6 +201,51 @@ TEST(TrafficSystem, Transforms_lie_on_the_road_and_hash_the_same_for_the_same_se
   EXPECT_GT(n, 100);
 }
 
+// With thousands of cars the system writes the poses on several threads: the Transforms are the same
+// bits as on one thread, and each is its car's pose from the simulation. A 30 km ring inside the
+// spawning radius holds about 2,250 cars at 25 per km and lane.
+TEST(TrafficSystem, Transforms_are_the_same_bits_on_one_thread_and_on_several) {
+  struct RingDrive {
+    road::RoadNetwork net;
+    std::unique_ptr<road::LaneGraph> graph;
+    ecs::World world;
+    std::unique_ptr<TrafficSystem> traffic;
+    explicit RingDrive(unsigned threads) {
+      std::string error;
+      EXPECT_TRUE(road::parse_xodr(make_ring_xodr(30000.0, 3), "ring.xodr", net, error)) << error;
+      graph = std::make_unique<road::LaneGraph>(net);
+      DensityOptions d;
+      d.radius = 20000.0;
+      traffic = TrafficSystem::create(net, *graph, TrafficConfig{}, d, error);
+      EXPECT_TRUE(traffic) << error;
+      traffic->pose_threads = threads;
+      EXPECT_TRUE(add_traffic_system(world, *traffic));
+    }
+    void run(double seconds) {
+      for (int i = 0; i < static_cast<int>(seconds / kDt); ++i) {
+        traffic->set_ego(road::LanePosition{0, 0, -2, 100.0 + 30.0 * i * kDt}, 30.0);
+        world.run_frame(kDt);
+      }
+    }
+  };
+  RingDrive one(1), three(3);
+  ASSERT_TRUE(one.traffic && three.traffic);
+  one.run(3.0);
+  three.run(3.0);
+  ASSERT_GE(three.traffic->sim().car_count(), 2 * kPosesPerThread) << "enough cars for two threads";
+  EXPECT_EQ(one.world.state_hash<scene::Transform>(), three.world.state_hash<scene::Transform>());
+  EXPECT_EQ(one.traffic->sim().state_hash(), three.traffic->sim().state_hash());
+  std::size_t checked = 0;
+  three.world.view<TrafficCar, scene::Transform>().each([&](const TrafficCar& tc, const scene::Transform& t) {
+    CarPose p;
+    ASSERT_TRUE(three.traffic->sim().pose(tc.id, p));
+    EXPECT_EQ(t.position, p.position);
+    EXPECT_EQ(t.rotation, p.rotation);
+    ++checked;
+  });
+  EXPECT_EQ(checked, three.traffic->sim().car_count());
+}
+
 TEST(TrafficSystem, Released_car_is_an_obstacle_where_physics_puts_it_until_reclaimed) {
   test::World w(test::straight_xodr(3000, 1), test::exact_config());
   ASSERT_TRUE(w.sim);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <ostream>
 
+#include "clearway/platform/workers.hpp"
 #include "clearway/road/lane_graph.hpp"
 #include "clearway/road/xodr.hpp"
 #include "clearway/traffic/ring.hpp"
@@ -75,12 +76,22 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
     return 2;
   }
   csv << "kind,cars,lanes,ring_km,steps,median_step_ms,us_per_car,vehicle_updates_per_s,median_pose_ms,"
-         "lane_changes_per_car_min,collisions,nans,mean_speed_kmh,flow_veh_per_h_per_lane\n";
+         "lane_changes_per_car_min,collisions,nans,mean_speed_kmh,flow_veh_per_h_per_lane,pose_threads,"
+         "median_pose_threads_ms,step_plus_poses_ms\n";
 
+  platform::Workers workers(options.threads);
   out << "traffic: " << kLanes << "-lane ring, " << kDensity << " cars/km/lane, 30% vans, dt = 1/120 s, "
-      << steps << " steps per size, one core\n";
-  out << "   cars |  step ms | us/car | updates/s  | poses ms | SUMO 1.15 ref. (IDM, 3-lane ring)\n";
-  out << "--------+----------+--------+------------+----------+----------------------------------\n";
+      << steps << " steps per size; the step on one thread, the poses on 1 and on " << workers.threads()
+      << "\n";
+  char head[256];
+  std::snprintf(head, sizeof head,
+                "        |          |  updates/s | poses ms on         | step +   |\n"
+                "   cars |  step ms |  per s     | 1 thread | %2u thr.  | poses ms | "
+                "SUMO 1.15 ref. (IDM, 3-lane ring)\n",
+                workers.threads());
+  out << head;
+  out << "--------+----------+------------+----------+----------+----------+"
+         "----------------------------------\n";
   for (const int n : sizes) {
     Ring r;
     std::string error;
@@ -90,39 +101,53 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
     }
     for (int i = 0; i < 240; ++i) r.sim->step(kDt);  // 2 s to settle lane lists and lane changes
     const std::uint64_t changes0 = r.sim->lane_changes();
-    std::vector<double> times, pose_times;
+    std::vector<double> times, pose_times, pose_times_n;
     times.reserve(static_cast<std::size_t>(steps));
     std::vector<CarId> ids;
     r.sim->cars(ids);
+    // The poses go where the traffic system puts them in the game, one target per car (here a plain
+    // array instead of the cars' Transforms), on one thread and then on `workers`.
+    std::vector<CarPose> poses(ids.size());
+    std::vector<PoseTarget> targets(ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k)
+      targets[k] = {ids[k], &poses[k].position, &poses[k].rotation};
+    auto time_poses = [&](platform::Workers* w) {
+      const auto p0 = std::chrono::steady_clock::now();
+      r.sim->write_poses(targets, w);
+      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - p0).count();
+    };
     double sink = 0;
     for (long i = 0; i < steps; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       r.sim->step(kDt);
       const auto t1 = std::chrono::steady_clock::now();
       times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      if (i % 20 == 0) {
-        CarPose p;
-        const auto p0 = std::chrono::steady_clock::now();
-        for (const CarId id : ids)
-          if (r.sim->pose(id, p)) sink += p.position.x;
-        const auto p1 = std::chrono::steady_clock::now();
-        pose_times.push_back(std::chrono::duration<double, std::milli>(p1 - p0).count());
+      // As in the game, every step's cars get their poses (on the workers); every fifth step they are
+      // also timed on one thread, first.
+      if (i % 5 == 0) {
+        pose_times.push_back(time_poses(nullptr));
+        sink += poses.back().position.x;
       }
+      pose_times_n.push_back(time_poses(&workers));
+      sink += poses.front().position.x;
     }
-    const double ms = median(times), pose_ms = median(pose_times);
+    const double ms = median(times), pose_ms = median(pose_times), pose_n_ms = median(pose_times_n);
     const double us_car = ms * 1000.0 / n;
     const double ups = n / (ms / 1000.0);
     const double changes_per_car_min =
         static_cast<double>(r.sim->lane_changes() - changes0) / n / (static_cast<double>(steps) * kDt / 60.0);
-    char line[256];
+    // What the game's traffic system spends per step: the step, and the poses on the workers.
+    const double total_ms = ms + pose_n_ms;
+    char line[320];
     std::snprintf(line, sizeof line,
-                  "%7d | %8.3f | %6.3f | %10.3g | %8.3f | 2.5-7 us/car, 1.5e5-4e5 upd/s%s\n", n, ms, us_car,
-                  ups, pose_ms, sink == 12345.678 ? " " : "");
+                  "%7d | %8.3f | %10.3g | %8.3f | %8.3f | %8.3f | 2.5-7 us/car, 1.5e5-4e5 upd/s%s\n", n, ms,
+                  ups, pose_ms, pose_n_ms, total_ms, sink == 12345.678 ? " " : "");
     out << line;
-    std::snprintf(line, sizeof line, "step,%d,%d,%.3f,%ld,%.5f,%.5f,%.6g,%.5f,%.4f,,,,\n", n, kLanes,
-                  r.length / 1000.0, steps, ms, us_car, ups, pose_ms, changes_per_car_min);
+    std::snprintf(line, sizeof line, "step,%d,%d,%.3f,%ld,%.5f,%.5f,%.6g,%.5f,%.4f,,,,,%u,%.5f,%.5f\n", n,
+                  kLanes, r.length / 1000.0, steps, ms, us_car, ups, pose_ms, changes_per_car_min,
+                  workers.threads(), pose_n_ms, total_ms);
     csv << line;
-    if (n == 10000) out << "        target for 10,000 cars: <= 2 ms per step\n";
+    if (n == 10000) out << "        target for 10,000 cars: step <= 2 ms; step + poses <= 0.5 ms\n";
   }
 
   // The long run: collisions (bumper gap < 0 between AI cars in one lane) and NaNs, every step.
@@ -166,8 +191,8 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
         ids.size(), hour_seconds, total, wall, collisions, nan_steps, mean_kmh, density, flow,
         static_cast<unsigned long long>(r.sim->lane_changes()));
     out << line;
-    std::snprintf(line, sizeof line, "long_run,%zu,%d,%.3f,%ld,,,,,,%zu,%zu,%.3f,%.1f\n", ids.size(), kLanes,
-                  r.length / 1000.0, total, collisions, nan_steps, mean_kmh, flow);
+    std::snprintf(line, sizeof line, "long_run,%zu,%d,%.3f,%ld,,,,,,%zu,%zu,%.3f,%.1f,,,\n", ids.size(),
+                  kLanes, r.length / 1000.0, total, collisions, nan_steps, mean_kmh, flow);
     csv << line;
     out << "wrote " << csv_path << "\n";
     return collisions == 0 && nan_steps == 0 ? 0 : 1;

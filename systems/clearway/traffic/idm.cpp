@@ -8,15 +8,6 @@ namespace cw::traffic {
 
 namespace {
 
-// (v/v0)^δ, with the common δ = 4 as two multiplications.
-double free_power(double ratio, double delta) {
-  if (delta == 4.0) {
-    const double r2 = ratio * ratio;
-    return r2 * r2;
-  }
-  return std::pow(ratio, delta);
-}
-
 bool positive(double x) {
   return std::isfinite(x) && x > 0.0;
 }
@@ -43,17 +34,8 @@ bool validate(const IdmParams& p, std::string& error) {
   return false;
 }
 
-double idm_acceleration(const IdmParams& p, double v0, double v, double gap, double dv) {
-  const double free_term = 1.0 - free_power(std::max(v, 0.0) / v0, p.delta);
-  if (!(gap < std::numeric_limits<double>::infinity())) return std::max(p.a * free_term, -kIdmMaxBraking);
-  if (gap <= 1e-3) return -kIdmMaxBraking;
-  const double s_star = p.s0 + std::max(0.0, v * p.T + v * dv / (2.0 * std::sqrt(p.a * p.b)));
-  const double q = s_star / gap;
-  return std::max(p.a * (free_term - q * q), -kIdmMaxBraking);
-}
-
 double idm_equilibrium_gap(const IdmParams& p, double v0, double v) {
-  const double d = 1.0 - free_power(std::max(v, 0.0) / v0, p.delta);
+  const double d = 1.0 - detail::free_power(std::max(v, 0.0) / v0, p.delta);
   if (d <= 0.0) return std::numeric_limits<double>::infinity();
   return (p.s0 + std::max(v, 0.0) * p.T) / std::sqrt(d);
 }

@@ -11,6 +11,9 @@
 // e.g. v0 = 120 km/h, T = 1.8 s, s0 = 2 m, δ = 4, v = 25 m/s give s_e = 56.85 m.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 
 namespace cw::traffic {
@@ -28,14 +31,33 @@ struct IdmParams {
 // δ > 0, s0 ≥ 0).
 bool validate(const IdmParams& p, std::string& error);
 
-// a_IDM (m/s²) for a follower at speed v with desired speed v0 (the model's own p.v0 is not used, so that
-// speed limits and driver variation need no copy of the parameters). gap (m) may be +∞ for a free road;
-// gap ≤ 0 gives the strongest braking, floored at −kIdmMaxBraking.
-double idm_acceleration(const IdmParams& p, double v0, double v, double gap, double dv);
-
 // Deepest deceleration the model is allowed to ask for (m/s²): a numerical floor for gap → 0, far beyond
 // what a consistent IDM platoon ever needs.
 inline constexpr double kIdmMaxBraking = 30.0;
+
+namespace detail {
+// (v/v0)^δ, with the common δ = 4 as two multiplications.
+inline double free_power(double ratio, double delta) {
+  if (delta == 4.0) {
+    const double r2 = ratio * ratio;
+    return r2 * r2;
+  }
+  return std::pow(ratio, delta);
+}
+}  // namespace detail
+
+// a_IDM (m/s²) for a follower at speed v with desired speed v0 (the model's own p.v0 is not used, so that
+// speed limits and driver variation need no copy of the parameters). gap (m) may be +∞ for a free road;
+// gap ≤ 0 gives the strongest braking, floored at −kIdmMaxBraking. Inline: the traffic step calls it
+// once per car and lane.
+inline double idm_acceleration(const IdmParams& p, double v0, double v, double gap, double dv) {
+  const double free_term = 1.0 - detail::free_power(std::max(v, 0.0) / v0, p.delta);
+  if (!(gap < std::numeric_limits<double>::infinity())) return std::max(p.a * free_term, -kIdmMaxBraking);
+  if (gap <= 1e-3) return -kIdmMaxBraking;
+  const double s_star = p.s0 + std::max(0.0, v * p.T + v * dv / (2.0 * std::sqrt(p.a * p.b)));
+  const double q = s_star / gap;
+  return std::max(p.a * (free_term - q * q), -kIdmMaxBraking);
+}
 
 // s_e(v) (m) for 0 ≤ v < v0: the gap at which a_IDM = 0 with Δv = 0. +∞ for v ≥ v0.
 double idm_equilibrium_gap(const IdmParams& p, double v0, double v);

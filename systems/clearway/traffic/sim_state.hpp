@@ -49,6 +49,10 @@ struct LaneInfo {
   bool driving = false;
   int left = -1, right = -1;    // driving neighbours in the same direction, on the driver's left/right
   std::vector<int> next, prev;  // driving successors / predecessors
+  // The centre's t when the lane's edges are the same at every s (road::lane_edges_constant): centre_t()
+  // then returns it, the value the profiles would give, without evaluating them.
+  bool fixed_centre = false;
+  double centre = 0;
 };
 
 struct Leader {
@@ -290,6 +294,7 @@ struct TrafficSim::Impl {
   // t of the centre of lane node n at road coordinate s.
   double centre_t(int n, double s) const {
     const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
+    if (li.fixed_centre) return li.centre;
     double ti = 0, to = 0;
     road::lane_edges(net->roads[static_cast<std::size_t>(li.road)], static_cast<std::size_t>(li.section),
                      li.lane, s, ti, to);
@@ -299,6 +304,9 @@ struct TrafficSim::Impl {
     const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
     return li.dir > 0 ? li.s0 + at : li.s1 - at;
   }
+
+  // The pose of live car c (TrafficSim::pose): false when it is on no lane.
+  bool pose_of(std::uint32_t c, CarPose& out) const;
 
   void accelerations();
   void lane_change_decisions(double dt);

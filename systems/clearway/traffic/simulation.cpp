@@ -6,10 +6,20 @@
 #include <numbers>
 
 #include "clearway/ecs/state_hash.hpp"
+#include "clearway/platform/workers.hpp"
 #include "clearway/road/query.hpp"
 #include "clearway/traffic/sim_state.hpp"
 
 namespace cw::traffic {
+
+namespace {
+
+// The rotations by +0 and −0 about the model's x axis, as glm::angleAxis gives them, signed zeros and all,
+// so that a level car's rotation is the product it always was.
+const glm::quat kLevel[2] = {glm::angleAxis(0.0f, glm::vec3(1, 0, 0)),
+                             glm::angleAxis(-0.0f, glm::vec3(1, 0, 0))};
+
+}  // namespace
 
 // ---- TrafficSim -------------------------------------------------------------------------------------
 
@@ -89,6 +99,14 @@ std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, con
       if (s.lanes[static_cast<std::size_t>(m)].driving) li.next.push_back(m);
     for (int m : graph.predecessors(static_cast<int>(n)))
       if (s.lanes[static_cast<std::size_t>(m)].driving) li.prev.push_back(m);
+  }
+  for (std::size_t n = 0; n < graph.size(); ++n) {
+    LaneInfo& li = s.lanes[n];
+    if (!li.driving || !road::lane_edges_constant(net.roads[static_cast<std::size_t>(li.road)],
+                                                  static_cast<std::size_t>(li.section), li.lane))
+      continue;
+    li.centre = s.centre_t(static_cast<int>(n), li.s0);
+    li.fixed_centre = true;
   }
   s.lists.resize(graph.size());
   s.dirty.assign(graph.size(), 0);
@@ -244,34 +262,56 @@ bool TrafficSim::state(CarId id, CarState& out) const {
 }
 
 bool TrafficSim::pose(CarId id, CarPose& out) const {
-  if (!alive(id)) return false;
+  return alive(id) && impl_->pose_of(id.index, out);
+}
+
+void TrafficSim::write_poses(std::span<const PoseTarget> targets, platform::Workers* workers) const {
   const Impl& s = *impl_;
-  const std::uint32_t c = id.index;
-  int n = s.lane[c];
+  auto range = [&](std::size_t begin, std::size_t end) {
+    CarPose p;
+    for (std::size_t i = begin; i < end; ++i) {
+      const PoseTarget& t = targets[i];
+      if (!alive(t.id) || !s.pose_of(t.id.index, p)) continue;
+      *t.position = p.position;
+      *t.rotation = p.rotation;
+    }
+  };
+  if (workers)
+    workers->run(targets.size(), kPosesPerThread, range);
+  else
+    range(0, targets.size());
+}
+
+bool TrafficSim::Impl::pose_of(std::uint32_t c, CarPose& out) const {
+  int n = lane[c];
   if (n < 0) return false;
-  double uc = s.u[c] - 0.5 * s.len[c];
-  if (uc < 0.0 && s.prev_lane[c] >= 0) {  // the centre is still on the lane before
-    n = s.prev_lane[c];
-    uc += s.lanes[static_cast<std::size_t>(n)].length;
+  double uc = u[c] - 0.5 * len[c];
+  if (uc < 0.0 && prev_lane[c] >= 0) {  // the centre is still on the lane before
+    n = prev_lane[c];
+    uc += lanes[static_cast<std::size_t>(n)].length;
   }
-  const LaneInfo& li = s.lanes[static_cast<std::size_t>(n)];
-  const road::Road& r = s.net->roads[static_cast<std::size_t>(li.road)];
-  const double sr = s.s_of(n, uc);
-  const double t = s.centre_t(n, sr) + li.dir * s.lat[c];
+  const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
+  const road::Road& r = net->roads[static_cast<std::size_t>(li.road)];
+  const double sr = s_of(n, uc);
+  const double t = centre_t(n, sr) + li.dir * lat[c];
   const road::Pose q = road::pose_at(r, sr, t);
   out.position = road::to_engine(q.position);
   double yaw = q.heading + (li.dir < 0 ? std::numbers::pi : 0.0);
-  if (s.lc_t[c] >= 0.0) {
+  if (lc_t[c] >= 0.0) {
     // The lateral move turns the car: yaw += atan(lateral speed / speed), lateral speed positive left.
-    const double T = s.par(c).lane_change_s;
-    const double lat_rate = -s.lat0[c] * smooth5_rate(std::min(s.lc_t[c] / T, 1.0)) / T;
-    yaw += std::atan2(lat_rate, std::max(s.v[c], 0.5));
+    const double T = par(c).lane_change_s;
+    const double lat_rate = -lat0[c] * smooth5_rate(std::min(lc_t[c] / T, 1.0)) / T;
+    yaw += std::atan2(lat_rate, std::max(v[c], 0.5));
   }
   const double pitch = li.dir < 0 ? -q.pitch : q.pitch;
   // Inertial heading h points the engine direction (cos h, 0, −sin h); a model's front (+z) turns onto
-  // it about +y by h + π/2, and climbing tilts the front up, −pitch about the model's x axis.
+  // it about +y by h + π/2, and climbing tilts the front up, −pitch about the model's x axis. On a level
+  // road the tilt is the rotation by ±0, taken from kLevel instead of two more sines.
+  const auto tilt_angle = static_cast<float>(-pitch);
+  const glm::quat tilt = tilt_angle == 0.0f ? kLevel[std::signbit(tilt_angle) ? 1 : 0]
+                                            : glm::angleAxis(tilt_angle, glm::vec3(1, 0, 0));
   const glm::quat turn = glm::angleAxis(static_cast<float>(yaw + 0.5 * std::numbers::pi), glm::vec3(0, 1, 0));
-  out.rotation = turn * glm::angleAxis(static_cast<float>(-pitch), glm::vec3(1, 0, 0));
+  out.rotation = turn * tilt;
   return true;
 }
 

@@ -43,6 +43,10 @@
 #include "clearway/road/network.hpp"
 #include "clearway/traffic/vehicle.hpp"
 
+namespace cw::platform {
+class Workers;
+}
+
 namespace cw::traffic {
 
 struct TrafficConfig {
@@ -90,6 +94,16 @@ struct CarPose {
   glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
 };
 
+// Where write_poses() puts one car's pose, e.g. into its entity's scene::Transform.
+struct PoseTarget {
+  CarId id;
+  glm::dvec3* position = nullptr;
+  glm::quat* rotation = nullptr;
+};
+
+// Below this many cars per thread, write_poses() leaves a thread out: waking one costs more than it saves.
+inline constexpr std::size_t kPosesPerThread = 1024;
+
 class TrafficSim {
  public:
   // The network and graph must outlive the simulation and stay unchanged. nullptr with `error` set on
@@ -118,6 +132,11 @@ class TrafficSim {
   // Pose of the car's centre: lane centre plus lateral offset, heading from the road plus the yaw of the
   // lateral move, pitch from the elevation profile. False for a stale id or a car off the lanes.
   bool pose(CarId id, CarPose& out) const;
+  // pose() of many cars, each written through its target's pointers (a stale id or a car off the lanes
+  // leaves its target as it was). With `workers` the targets are split over its threads once there are
+  // kPosesPerThread of them per thread; each pose depends on its own car alone, so the bits are the
+  // same on any number of threads.
+  void write_poses(std::span<const PoseTarget> targets, platform::Workers* workers = nullptr) const;
 
   // ---- the player's car --------------------------------------------------------------------------
   // Where the player's car is this step (front bumper) and how fast it goes; AI cars in its lane treat it

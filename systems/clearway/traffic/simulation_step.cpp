@@ -97,9 +97,11 @@ bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
 
 void TrafficSim::Impl::lane_change_decisions(double dt) {
   const auto every = static_cast<std::uint64_t>(std::max(1.0, std::round(config.mobil_interval / dt)));
-  for (std::uint32_t c = 0; c < u.size(); ++c) {
+  // This step's share of the cars: the slots c with (steps + c) mod every = 0, in slot order.
+  const std::uint64_t first = (every - steps % every) % every;
+  for (std::uint64_t slot = first; slot < u.size(); slot += every) {
+    const auto c = static_cast<std::uint32_t>(slot);
     if (!is_ai(c) || lane[c] < 0 || lc_t[c] >= 0.0 || cooldown[c] > 0.0) continue;
-    if ((steps + c) % every != 0) continue;
     const LaneInfo& li = lanes[static_cast<std::size_t>(lane[c])];
     if (li.left < 0 && li.right < 0) continue;
     const std::size_t j = index_in(lane[c], c);

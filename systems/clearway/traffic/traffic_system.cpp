@@ -1,6 +1,7 @@
 #include "clearway/traffic/traffic_system.hpp"
 
 #include "clearway/platform/assert.hpp"
+#include "clearway/platform/workers.hpp"
 #include "clearway/road/locator.hpp"
 #include "clearway/road/query.hpp"
 #include "clearway/scene/components.hpp"
@@ -110,19 +111,15 @@ void TrafficSystem::step(ecs::World& world, double dt) {
     ++i;
   }
   sim_->step(dt);
-  sim_->cars(cars_);
-  CarPose p;
-  for (const CarId id : cars_) {
-    if (id.index >= entities_.size()) continue;
-    const ecs::Entity e = entities_[id.index];
-    TrafficCar* tc = world.try_get<TrafficCar>(e);
-    if (!tc || tc->released) continue;
-    scene::Transform* tf = world.try_get<scene::Transform>(e);
-    if (tf && sim_->pose(id, p)) {
-      tf->position = p.position;
-      tf->rotation = p.rotation;
-    }
-  }
+  // Each AI car's Transform is written in place from its TrafficCar's handle. The view walks the two
+  // pools; no structural change happens until the poses are written.
+  pose_targets_.clear();
+  world.view<TrafficCar, scene::Transform>().each([this](const TrafficCar& tc, scene::Transform& tf) {
+    if (!tc.released) pose_targets_.push_back(PoseTarget{tc.id, &tf.position, &tf.rotation});
+  });
+  if (!workers_ && pose_targets_.size() >= 2 * kPosesPerThread)
+    workers_ = std::make_unique<platform::Workers>(pose_threads);
+  sim_->write_poses(pose_targets_, workers_.get());
 }
 
 bool TrafficSystem::release(ecs::World& world, ecs::Entity e) {

@@ -13,8 +13,8 @@
 // Each step the system (1) every `spawn_interval` s despawns far cars and spawns new ones around the
 // ego, calling the hooks (spawned entities get scene::Transform and TrafficCar first), (2) re-locates
 // released cars from their scene::Transform onto the lanes, so that they stay obstacles, (3) steps the
-// simulation and (4) writes the Transform of every AI car (lane centre + lateral offset, heading and
-// pitch from the road, elevation from the road's profile).
+// simulation and (4) writes the Transform of every AI car in place (lane centre + lateral offset, heading
+// and pitch from the road, elevation from the road's profile), over several threads when there are many.
 //
 // Hand-over to physics. AI cars are kinematic. On a contact with the player or another dynamic body,
 // the physics side calls release(world, e): traffic stops writing that car's Transform and driving it,
@@ -37,6 +37,9 @@
 
 namespace cw::road {
 class RoadLocator;
+}
+namespace cw::platform {
+class Workers;
 }
 
 namespace cw::traffic {
@@ -86,6 +89,9 @@ class TrafficSystem final : public TrafficBackend {
   const Spawner& spawner() const { return *spawner_; }
   ecs::Entity entity_of(CarId id) const;
   double spawn_interval = 0.5;  // s between two spawner updates
+  // Threads for the AI cars' poses once there are kPosesPerThread cars per thread (0: one per core).
+  // The poses are the same bits on any number.
+  unsigned pose_threads = 0;
 
  private:
   TrafficSystem() = default;
@@ -104,6 +110,8 @@ class TrafficSystem final : public TrafficBackend {
   };
   std::vector<Released> released_;
   std::vector<CarId> spawned_, despawned_, cars_;
+  std::vector<PoseTarget> pose_targets_;
+  std::unique_ptr<platform::Workers> workers_;  // made when the cars first need more than one thread
   glm::dvec3 centre_{0.0};
   double since_spawn_ = 1e9;
 };
