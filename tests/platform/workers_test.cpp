@@ -1,5 +1,5 @@
-// platform::Workers: run(n, …) hands every index of [0, n) to exactly one call, in contiguous ranges, on
-// at most threads() threads, and a loop whose iterations are independent gives the same result on any
+// platform::Workers: run(n, …) hands every index of [0, n) to exactly one call, in chunks, on at most
+// threads() threads, and a loop whose iterations are independent gives the same result on any
 // number of threads. Runs in quick succession (as the traffic system's, one per step) must neither lose
 // nor repeat a range.
 #include "clearway/platform/workers.hpp"
@@ -42,7 +42,7 @@ void run_and_record(Workers& w, std::size_t n, std::size_t min_per_thread, Seen&
 
 }  // namespace
 
-TEST(Workers, every_index_is_handed_out_once_in_contiguous_ranges) {
+TEST(Workers, every_index_is_handed_out_once_in_chunks_that_tile_the_loop) {
   for (const unsigned threads : {1u, 2u, 3u, 8u}) {
     Workers w(threads);
     ASSERT_EQ(w.threads(), threads);
@@ -52,21 +52,23 @@ TEST(Workers, every_index_is_handed_out_once_in_contiguous_ranges) {
       for (const std::size_t min_per_thread : {std::size_t{1}, std::size_t{1024}}) {
         Seen seen;
         run_and_record(w, n, min_per_thread, seen);
-        const unsigned ranges = w.ranges_for(n, min_per_thread);
-        EXPECT_GE(ranges, 1u);
-        EXPECT_LE(ranges, threads);
+        const unsigned taking = w.threads_for(n, min_per_thread);
+        EXPECT_GE(taking, 1u);
+        EXPECT_LE(taking, threads);
         if (n == 0) {
           EXPECT_TRUE(seen.ranges.empty()) << "no call for an empty loop";
           continue;
         }
         std::vector<Range> r = seen.ranges;
         std::sort(r.begin(), r.end());
-        ASSERT_EQ(r.size(), ranges) << n << " items, " << threads << " threads";
+        const std::size_t chunk = Workers::chunk_for(min_per_thread);
+        ASSERT_EQ(r.size(), taking == 1 ? 1 : (n + chunk - 1) / chunk)
+            << n << " items, " << threads << " threads";
         EXPECT_EQ(r.front().begin, 0u);
         EXPECT_EQ(r.back().end, n);
         for (std::size_t k = 1; k < r.size(); ++k)
-          EXPECT_EQ(r[k].begin, r[k - 1].end) << "ranges tile [0, n)";
-        EXPECT_LE(seen.threads.size(), ranges) << "one thread per range at most";
+          EXPECT_EQ(r[k].begin, r[k - 1].end) << "chunks tile [0, n)";
+        EXPECT_LE(seen.threads.size(), taking) << "no more threads than threads_for()";
       }
     }
   }
@@ -74,23 +76,29 @@ TEST(Workers, every_index_is_handed_out_once_in_contiguous_ranges) {
 
 TEST(Workers, fewer_threads_take_part_below_the_least_share) {
   Workers w(4);
-  EXPECT_EQ(w.ranges_for(1000, 1024), 1u) << "under one share: the caller alone";
-  EXPECT_EQ(w.ranges_for(2048, 1024), 2u);
-  EXPECT_EQ(w.ranges_for(3 * 1024 + 5, 1024), 3u);
-  EXPECT_EQ(w.ranges_for(1 << 20, 1024), 4u) << "never more than threads()";
+  EXPECT_EQ(w.threads_for(1000, 1024), 1u) << "under one share: the caller alone";
+  EXPECT_EQ(w.threads_for(2048, 1024), 2u);
+  EXPECT_EQ(w.threads_for(3 * 1024 + 5, 1024), 3u);
+  EXPECT_EQ(w.threads_for(1 << 20, 1024), 4u) << "never more than threads()";
   Seen seen;
   run_and_record(w, 1000, 1024, seen);
-  ASSERT_EQ(seen.ranges.size(), 1u);
+  ASSERT_EQ(seen.ranges.size(), 1u) << "one call for the whole loop";
   EXPECT_EQ(seen.threads.count(std::this_thread::get_id()), 1u) << "a single range runs on the caller";
 }
 
-TEST(Workers, with_several_ranges_the_work_is_shared_between_threads) {
+TEST(Workers, with_several_threads_the_chunks_are_shared_between_them) {
   Workers w(2);
   Seen seen;
-  run_and_record(w, 4096, 1024, seen);
-  ASSERT_EQ(seen.ranges.size(), 2u);
-  EXPECT_EQ(seen.threads.size(), 2u) << "the second range runs on a helper";
-  EXPECT_EQ(seen.threads.count(std::this_thread::get_id()), 1u) << "the caller takes a range itself";
+  // 64 chunks of 1 ms: the helper is awake long before the caller could have taken them all.
+  w.run(64 * 256, 1024, [&](std::size_t b, std::size_t e) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const std::lock_guard<std::mutex> lock(seen.m);
+    seen.ranges.push_back({b, e});
+    seen.threads.insert(std::this_thread::get_id());
+  });
+  ASSERT_EQ(seen.ranges.size(), 64u);
+  EXPECT_EQ(seen.threads.size(), 2u) << "a helper takes chunks";
+  EXPECT_EQ(seen.threads.count(std::this_thread::get_id()), 1u) << "the caller takes chunks itself";
 }
 
 TEST(Workers, a_pure_loop_gives_the_same_bits_on_any_number_of_threads) {

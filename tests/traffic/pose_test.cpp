@@ -190,7 +190,7 @@ TEST(Poses, are_the_same_bits_on_one_thread_and_on_several_after_lane_changes) {
   EXPECT_GT(changing, 0u) << "some cars are in a lane change, with their turned heading";
   for (const unsigned threads : {2u, 3u, 5u}) {
     platform::Workers workers(threads);
-    ASSERT_GT(workers.ranges_for(ids.size(), kPosesPerThread), 1u) << "the targets are split";
+    ASSERT_GT(workers.threads_for(ids.size(), kPosesPerThread), 1u) << "the targets are shared out";
     const std::vector<CarPose> split = poses_on(&workers);
     for (std::size_t i = 0; i < ids.size(); ++i)
       ASSERT_TRUE(same_bits(split[i].position, alone[i].position) &&

@@ -47,7 +47,7 @@ Workers::~Workers() {
   for (std::thread& t : helpers_) t.join();
 }
 
-unsigned Workers::ranges_for(std::size_t n, std::size_t min_per_thread) const {
+unsigned Workers::threads_for(std::size_t n, std::size_t min_per_thread) const {
   const std::size_t by_size = n / std::max<std::size_t>(min_per_thread, 1);
   return static_cast<unsigned>(std::clamp<std::size_t>(by_size, 1, threads_));
 }
@@ -57,26 +57,36 @@ void Workers::start_helpers() {
   for (unsigned i = 1; i < threads_; ++i) helpers_.emplace_back([this, i] { helper_loop(i); });
 }
 
+void Workers::take_chunks() {
+  for (;;) {
+    const std::size_t begin = next_.fetch_add(chunk_, std::memory_order_relaxed);
+    if (begin >= n_) return;
+    (*job_)(begin, std::min(begin + chunk_, n_));
+  }
+}
+
 void Workers::run(std::size_t n, std::size_t min_per_thread,
                   const std::function<void(std::size_t, std::size_t)>& job) {
-  const unsigned ranges = ranges_for(n, min_per_thread);
-  if (ranges <= 1) {
+  const unsigned taking = threads_for(n, min_per_thread);
+  if (taking <= 1) {
     if (n > 0) job(0, n);
     return;
   }
   if (helpers_.empty()) start_helpers();
-  // Every helper takes part in every run, those without a range only to say so, so that none can still
-  // be reading this run's fields when the next run writes them.
+  // Every helper takes part in every run, those left out only to say so, so that none can still be
+  // reading this run's fields when the next run writes them.
   job_ = &job;
   n_ = n;
-  ranges_ = ranges;
+  chunk_ = chunk_for(min_per_thread);
+  taking_ = taking;
+  next_.store(0, std::memory_order_relaxed);
   pending_.store(threads_ - 1, std::memory_order_relaxed);
   {
     const std::lock_guard<std::mutex> lock(mutex_);  // a helper going to sleep sees it or is woken
     generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
-  job(0, range_begin(n, ranges, 1));
+  take_chunks();
   if (!spin_until([this] { return pending_.load(std::memory_order_acquire) == 0; })) {
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
@@ -96,7 +106,7 @@ void Workers::helper_loop(unsigned index) {
     }
     if (stopping_.load(std::memory_order_acquire)) return;
     seen = generation_.load(std::memory_order_acquire);
-    if (index < ranges_) (*job_)(range_begin(n_, ranges_, index), range_begin(n_, ranges_, index + 1));
+    if (index < taking_) take_chunks();
     if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
       const std::lock_guard<std::mutex> lock(mutex_);
       done_.notify_one();

@@ -3,14 +3,18 @@
 //   platform::Workers workers;              // as many threads as the machine has cores
 //   workers.run(n, 1024, [&](std::size_t begin, std::size_t end) { for (i in [begin, end)) out[i] = f(i); });
 //
-// run() splits [0, n) into one contiguous range per thread, the caller's own thread taking the first, and
-// returns when every range is done. A job that reads shared state and writes only its own elements gives
-// the same bits on any number of threads, so determinism does not depend on the machine.
-// Below `min_per_thread` elements per thread, fewer threads take part (one: the caller alone, with no
-// hand-off at all), since waking a thread costs microseconds. After a run the helpers watch for the next
-// one for 1 ms before they sleep, so a loop run every step finds them awake.
+// run() hands out [0, n) in chunks of min_per_thread / 4 items, which the threads, the caller's own among
+// them, take in turn until none is left, and returns when every chunk is done. A thread that reads its
+// data from another core's cache is slower than one that finds it in its own; taking chunks in turn, the
+// faster thread does more of them, where fixed halves would wait for the slower one. A job that reads
+// shared state and writes only its own elements gives the same bits whichever thread runs which chunk,
+// so determinism does not depend on the machine.
+// Below `min_per_thread` items per thread, fewer threads take part (one: the caller alone, in one call,
+// with no hand-off at all), since waking a thread costs microseconds. After a run the helpers watch for
+// the next one for 1 ms before they sleep, so a loop run every step finds them awake.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
@@ -32,17 +36,21 @@ class Workers {
   Workers& operator=(const Workers&) = delete;
 
   unsigned threads() const { return threads_; }
-  // The number of ranges run(n, min_per_thread, …) splits into: between 1 and threads().
-  unsigned ranges_for(std::size_t n, std::size_t min_per_thread) const;
+  // How many threads run(n, min_per_thread, …) uses: between 1 and threads().
+  unsigned threads_for(std::size_t n, std::size_t min_per_thread) const;
+  // The size of the chunks run() hands out.
+  static std::size_t chunk_for(std::size_t min_per_thread) {
+    return std::max<std::size_t>(1, min_per_thread / 4);
+  }
 
-  // job(begin, end) for each range of [0, n). The job must not throw.
+  // job(begin, end) for each chunk of [0, n). The job must not throw.
   void run(std::size_t n, std::size_t min_per_thread,
            const std::function<void(std::size_t, std::size_t)>& job);
 
  private:
   void start_helpers();
   void helper_loop(unsigned index);
-  static std::size_t range_begin(std::size_t n, unsigned ranges, unsigned k) { return n * k / ranges; }
+  void take_chunks();
 
   unsigned threads_ = 1;
   std::vector<std::thread> helpers_;
@@ -50,8 +58,9 @@ class Workers {
   std::condition_variable wake_, done_;
   // The current run, written before generation_ moves on and read by the helpers after they see it move.
   const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
-  std::size_t n_ = 0;
-  unsigned ranges_ = 0;
+  std::size_t n_ = 0, chunk_ = 1;
+  unsigned taking_ = 0;                       // threads that take chunks in this run
+  std::atomic<std::size_t> next_{0};          // the first item not handed out yet
   std::atomic<unsigned> pending_{0};          // helpers not done with the current run
   std::atomic<std::uint64_t> generation_{0};  // one per run() that hands out work
   std::atomic<bool> stopping_{false};
