@@ -82,7 +82,7 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
   platform::Workers workers(options.threads);
   out << "traffic: " << kLanes << "-lane ring, " << kDensity << " cars/km/lane, 30% vans, dt = 1/120 s, "
       << steps << " steps per size; the step on one thread, the poses on 1 and on " << workers.threads()
-      << "\n";
+      << " threads\n";
   char head[256];
   std::snprintf(head, sizeof head,
                 "        |          |  updates/s | poses ms on         | step +   |\n"
