@@ -52,9 +52,9 @@ void check_against_reference(const char* file, std::uint32_t seed, bool lane_cha
   density.van_fraction = 0.3;
   density.radius = 1500.0;
   density.seed = seed;
-  std::unique_ptr<TrafficSystem> traffic = TrafficSystem::create(net, graph, config, density, error);
-  ASSERT_TRUE(traffic) << error;
   ecs::World world;
+  std::unique_ptr<TrafficSystem> traffic = TrafficSystem::create(net, graph, config, density, world, error);
+  ASSERT_TRUE(traffic) << error;
   ASSERT_TRUE(add_traffic_system(world, *traffic));
   std::mt19937 rng(seed);
   // The player drives the first driving lane found, so the spawner keeps traffic around it.

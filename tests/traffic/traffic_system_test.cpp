@@ -47,7 +47,7 @@ struct Drive {
     d.truck_fraction = truck_fraction;
     d.radius = 2000.0;
     d.seed = seed;
-    traffic = TrafficSystem::create(net, *graph, c, d, error);
+    traffic = TrafficSystem::create(net, *graph, c, d, world, error);
     if (!traffic) {
       ADD_FAILURE() << error;
       return;
@@ -216,7 +216,7 @@ TEST(TrafficSystem, Transforms_are_the_same_bits_on_one_thread_and_on_several) {
       graph = std::make_unique<road::LaneGraph>(net);
       DensityOptions d;
       d.radius = 20000.0;
-      traffic = TrafficSystem::create(net, *graph, TrafficConfig{}, d, error);
+      traffic = TrafficSystem::create(net, *graph, TrafficConfig{}, d, world, error);
       EXPECT_TRUE(traffic) << error;
       traffic->pose_threads = threads;
       EXPECT_TRUE(add_traffic_system(world, *traffic));

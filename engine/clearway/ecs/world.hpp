@@ -18,6 +18,7 @@
 #include <initializer_list>
 #include <memory>
 #include <new>
+#include <span>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -135,6 +136,20 @@ class World {
   // Number of components in the pool with this type id (0 if none): what the schedule checks to skip.
   std::uint32_t pool_size(TypeId id) const {
     return id < pools_.size() && pools_[id] ? pools_[id]->size() : 0;
+  }
+
+  // T's components as one contiguous array, in pool order, and their entities in the same order. For
+  // the types of a group the first group-size rows of each are the group's entities, aligned across its
+  // pools. Valid until T's pool next changes structure (an add, remove or destroy that involves a T).
+  template <class T>
+  std::span<T> components() {
+    Pool<T>* p = find_pool<T>();
+    return p ? std::span<T>(p->data(), p->size()) : std::span<T>();
+  }
+  template <class T>
+  std::span<const Entity> entities() const {
+    const Pool<T>* p = find_pool<T>();
+    return p ? std::span<const Entity>(p->entities().data(), p->size()) : std::span<const Entity>();
   }
 
   template <class T>

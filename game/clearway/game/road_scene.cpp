@@ -209,7 +209,7 @@ bool RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions&
                                   const TrafficModels& models, std::string& error) {
   source = options.traffic_source;
   SceneTraffic made;
-  if (!make_traffic(desc, options, net, *graph, made, error)) return false;
+  if (!make_traffic(desc, options, net, *graph, world, made, error)) return false;
   backend = std::move(made.backend);
   if (backend) {
     backend->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
@@ -251,7 +251,6 @@ bool RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& opt
                                                              desc.laps.finish_s_m, desc.laps.checkpoints)),
                                         start});
   }
-  if (traffic) traffic->set_ego(front_bumper(road, start), d.speed);
 
   EgoModels looks;
   if (!upload_ego_models(device, renderer, options.player_vehicle, up, looks, error)) return false;
@@ -264,6 +263,10 @@ bool RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& opt
   world.add<spatial::WorldBounds>(ego_car);
   world.add<spatial::Dynamic>(ego_car);
   world.add<EgoDrive>(ego_car, d);
+  if (traffic) {
+    traffic->follow(ego_car);  // the ego's traffic state rides on its own entity
+    traffic->set_ego(front_bumper(road, start), d.speed);
+  }
   if (lap_run) world.add<LapRun>(ego_car, std::move(*lap_run));
   place_on_lane(world, ego_car, net, start);
   if (player) {

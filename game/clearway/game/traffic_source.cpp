@@ -55,7 +55,7 @@ bool make_sumo(const SceneDesc& desc, [[maybe_unused]] const RoadSceneOptions& o
 }  // namespace
 
 bool make_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const road::RoadNetwork& net,
-                  const road::LaneGraph& graph, SceneTraffic& out, std::string& error) {
+                  const road::LaneGraph& graph, ecs::World& world, SceneTraffic& out, std::string& error) {
   out = SceneTraffic{};
   const std::uint32_t seed =
       options.traffic_seed >= 0 ? static_cast<std::uint32_t>(options.traffic_seed) : desc.traffic_seed;
@@ -77,7 +77,7 @@ bool make_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const 
   density.truck_fraction = desc.truck_fraction;
   density.radius = desc.traffic_radius_m;
   density.seed = seed;
-  std::unique_ptr<traffic::TrafficSystem> embedded = traffic::TrafficSystem::create(net, graph, tc, density, error);
+  std::unique_ptr<traffic::TrafficSystem> embedded = traffic::TrafficSystem::create(net, graph, tc, density, world, error);
   if (!embedded) {
     error = desc.name + ": traffic: " + error;
     return false;

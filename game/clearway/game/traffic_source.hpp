@@ -34,7 +34,8 @@ struct SceneTraffic {
 
 // False with `error` naming the scene and what is wrong (a SUMO server that cannot start or be reached,
 // a scene without a SUMO configuration, a build without SUMO).
+// The embedded traffic keeps its cars' entities and state in `world`.
 bool make_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const road::RoadNetwork& net,
-                  const road::LaneGraph& graph, SceneTraffic& out, std::string& error);
+                  const road::LaneGraph& graph, ecs::World& world, SceneTraffic& out, std::string& error);
 
 }  // namespace cw::game

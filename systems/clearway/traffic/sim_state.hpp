@@ -7,10 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <vector>
 
+#include "clearway/ecs/world.hpp"
 #include "clearway/road/query.hpp"
+#include "clearway/traffic/car_rows.hpp"
 #include "clearway/traffic/idm.hpp"
 #include "clearway/traffic/mobil.hpp"
 #include "clearway/traffic/simulation.hpp"
@@ -71,7 +75,7 @@ namespace cw::traffic {
 
 using namespace sim_detail;  // NOLINT(google-build-using-namespace): this header's two includers only
 
-struct TrafficSim::Impl {
+struct TrafficSim::Impl : Checked {
   const road::RoadNetwork* net = nullptr;
   const road::LaneGraph* graph = nullptr;
   TrafficConfig config;
@@ -79,14 +83,19 @@ struct TrafficSim::Impl {
   std::vector<LaneInfo> lanes;
   std::vector<double> road_limit;  // m/s per road
 
-  // Cars, struct of arrays, indexed by slot.
-  std::vector<double> u, v, acc, v0, len, lat, lat0, lc_t, cooldown, factor;
-  std::vector<int> lane, from, prev_lane;
-  std::vector<std::uint64_t> route;
+  std::unique_ptr<ecs::World> own_world;  // when created without a World
+  Rows rows;
+  Direct direct{&rows};  // the step's access (the Impl itself is the checked one)
+  Impl() : Checked(&rows) {}
+  // Slot bookkeeping: generation, flags (kAlive, kExternal, kEgo), free slots (reused last in, first out).
   std::vector<std::uint32_t> gen;
-  std::vector<std::uint8_t> type, flags;
+  std::vector<std::uint8_t> flags;
   std::vector<std::uint32_t> free_slots;
   std::uint32_t ego = kNone;
+  ecs::Entity ego_entity;  // the entity given for the ego (TrafficSim::set_ego_entity), else null
+  std::function<void(ecs::Entity)> on_destroy;
+
+  std::uint32_t slots() const { return static_cast<std::uint32_t>(rows.row.size()); }
 
   std::vector<std::vector<std::uint32_t>> lists;  // per lane node, sorted by u
   std::vector<std::uint8_t> dirty;
@@ -109,7 +118,10 @@ struct TrafficSim::Impl {
 
   bool is_live(std::uint32_t c) const { return flags[c] & kAlive; }
   bool is_ai(std::uint32_t c) const { return (flags[c] & (kAlive | kExternal)) == kAlive; }
-  const VehicleParams& par(std::uint32_t c) const { return params[type[c]]; }
+  template <class K>
+  const VehicleParams& par(const K& k, std::uint32_t c) const {
+    return params[k.type[c]];
+  }
 
   void mark(int n) {
     if (n < 0) return;
@@ -119,40 +131,48 @@ struct TrafficSim::Impl {
     }
   }
 
-  int route_next(std::uint32_t c, int n) const {
+  template <class K>
+  int route_next(const K& k, std::uint32_t c, int n) const {
     const std::vector<int>& nx = lanes[static_cast<std::size_t>(n)].next;
     if (nx.empty()) return -1;
     if (nx.size() == 1) return nx[0];
-    const std::uint64_t h = splitmix(route[c] ^ (static_cast<std::uint64_t>(n) * 0x9e3779b97f4a7c15ull));
+    const std::uint64_t h = splitmix(k.route[c] ^ (static_cast<std::uint64_t>(n) * 0x9e3779b97f4a7c15ull));
     return nx[static_cast<std::size_t>(h % nx.size())];
   }
 
-  void update_v0(std::uint32_t c) {
-    const double limit = road_limit[static_cast<std::size_t>(lanes[static_cast<std::size_t>(lane[c])].road)];
-    v0[c] = std::min(par(c).idm.v0, limit) * factor[c];
+  template <class K>
+  void update_v0(const K& k, std::uint32_t c) {
+    const double limit =
+        road_limit[static_cast<std::size_t>(lanes[static_cast<std::size_t>(k.lane[c])].road)];
+    k.v0[c] = std::min(par(k, c).idm.v0, limit) * k.factor[c];
   }
 
-  double idm(std::uint32_t c, const Leader& l) const {
-    return idm_acceleration(par(c).idm, v0[c], v[c], l.gap, v[c] - l.speed);
+  template <class K>
+  double idm(const K& k, std::uint32_t c, const Leader& l) const {
+    return idm_acceleration(par(k, c).idm, k.v0[c], k.v[c], l.gap, k.v[c] - l.speed);
   }
   // IDM of an external car (the ego) standing in as a follower: car parameters at its own speed.
-  double idm_external(std::uint32_t c, const Leader& l) const {
-    return idm_acceleration(params[0].idm, std::max(v[c], 1.0), v[c], l.gap, v[c] - l.speed);
+  template <class K>
+  double idm_external(const K& k, std::uint32_t c, const Leader& l) const {
+    return idm_acceleration(params[0].idm, std::max(k.v[c], 1.0), k.v[c], l.gap, k.v[c] - l.speed);
   }
 
   // The leader of car c at position u_from on lane n, whose list entries from index `ahead` on lie
   // ahead of it; past the lane's end along c's route, up to the look-ahead distance.
-  Leader find_leader(std::uint32_t c, int n, std::size_t ahead, double u_from) const {
+  template <class K>
+  [[gnu::always_inline]] Leader find_leader(const K& k, std::uint32_t c, int n, std::size_t ahead,
+                                            double u_from) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
     for (std::size_t j = ahead; j < ln.size(); ++j) {
       const std::uint32_t l = ln[j];
       if (l == c) continue;
-      return {u[l] - len[l] - u_from, v[l]};
+      const CarRef o = k.car(l);
+      return {o.place.u - o.driver.length - u_from, o.speed.v};
     }
     double dist = lanes[static_cast<std::size_t>(n)].length - u_from;
     int at = n;
     for (int hops = 0; dist < config.lookahead && hops < 64; ++hops) {
-      const int m = route_next(c, at);
+      const int m = route_next(k, c, at);
       if (m < 0) return {dist - config.stop_margin, 0.0};  // a dead end: stop before it
       Leader best;
       const LaneInfo& lm = lanes[static_cast<std::size_t>(m)];
@@ -163,18 +183,18 @@ struct TrafficSim::Impl {
           const std::vector<std::uint32_t>& lq = lists[static_cast<std::size_t>(q)];
           if (lq.empty()) continue;
           const std::uint32_t f = lq.back();
-          if (f == c || route_next(f, q) != m) continue;
-          const double df = lanes[static_cast<std::size_t>(q)].length - u[f];
+          if (f == c || route_next(k, f, q) != m) continue;
+          const double df = lanes[static_cast<std::size_t>(q)].length - k.u[f];
           if (df < dist || (df == dist && f < c)) {
-            const double gap = dist - df - len[f];
-            if (gap < best.gap) best = {gap, v[f]};
+            const double gap = dist - df - k.len[f];
+            if (gap < best.gap) best = {gap, k.v[f]};
           }
         }
       }
       for (const std::uint32_t r : lists[static_cast<std::size_t>(m)]) {
         if (r == c) continue;
-        const double gap = dist + u[r] - len[r];
-        if (gap < best.gap) best = {gap, v[r]};
+        const double gap = dist + k.u[r] - k.len[r];
+        if (gap < best.gap) best = {gap, k.v[r]};
         break;
       }
       if (best.gap < kInf) return best;
@@ -186,55 +206,54 @@ struct TrafficSim::Impl {
 
   // The nearest car behind rear position u_rear on lane n: list entry `behind` (or none when it is
   // kNone), else the front cars of the lanes leading into n.
-  Follower find_follower(int n, std::size_t behind, double u_rear, std::uint32_t self) const {
+  template <class K>
+  Follower find_follower(const K& k, int n, std::size_t behind, double u_rear, std::uint32_t self) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
     for (std::size_t j = behind; j != static_cast<std::size_t>(-1) && j < ln.size(); --j) {
       if (ln[j] == self) continue;
-      return {ln[j], u_rear - u[ln[j]]};
+      return {ln[j], u_rear - k.u[ln[j]]};
     }
     Follower best;
     for (int q : lanes[static_cast<std::size_t>(n)].prev) {
       const std::vector<std::uint32_t>& lq = lists[static_cast<std::size_t>(q)];
       if (lq.empty() || lq.back() == self) continue;
       const std::uint32_t f = lq.back();
-      const double gap = u_rear + lanes[static_cast<std::size_t>(q)].length - u[f];
+      const double gap = u_rear + lanes[static_cast<std::size_t>(q)].length - k.u[f];
       if (gap < best.gap) best = {f, gap};
     }
     return best;
   }
 
-  std::size_t lower_index(int n, double at) const {
+  template <class K>
+  std::size_t lower_index(const K& k, int n, double at) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
     return static_cast<std::size_t>(
-        std::lower_bound(ln.begin(), ln.end(), at, [&](std::uint32_t e, double x) { return u[e] < x; }) -
+        std::lower_bound(ln.begin(), ln.end(), at, [&](std::uint32_t e, double x) { return k.u[e] < x; }) -
         ln.begin());
   }
 
-  std::size_t index_in(int n, std::uint32_t c) const {
+  template <class K>
+  std::size_t index_in(const K& k, int n, std::uint32_t c) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
-    std::size_t j = lower_index(n, u[c]);
+    std::size_t j = lower_index(k, n, k.u[c]);
     for (; j < ln.size(); ++j)
       if (ln[j] == c) return j;
-    for (std::size_t k = 0; k < ln.size(); ++k)
-      if (ln[k] == c) return k;
+    for (std::size_t i = 0; i < ln.size(); ++i)
+      if (ln[i] == c) return i;
     return kNone;
-  }
-
-  void insert_sorted(int n, std::uint32_t c) {
-    std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
-    ln.insert(ln.begin() + static_cast<std::ptrdiff_t>(lower_index(n, u[c])), c);
   }
 
   // Erases entries that no longer belong to their lane (dirty lanes only), then insertion-sorts lists by
   // u: every list when `all`, else the dirty ones.
   void fix_lists(bool all) {
+    const Direct& k = direct;  // a dead slot is not read: is_live() comes first
     for (int n : dirty_lanes) {
       std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
       // Keep each live car that is still on n once (a slot can be entered twice between two fixes: a
       // car that left and came back, or a slot despawned and reused).
       ++epoch;
       std::erase_if(ln, [&](std::uint32_t c) {
-        if (!is_live(c) || (lane[c] != n && from[c] != n) || seen[c] == epoch) return true;
+        if (!is_live(c) || (k.lane[c] != n && k.from[c] != n) || seen[c] == epoch) return true;
         seen[c] = epoch;
         return false;
       });
@@ -247,41 +266,50 @@ struct TrafficSim::Impl {
   }
 
   void sort_list(std::vector<std::uint32_t>& ln) const {
+    const Direct& k = direct;
     for (std::size_t j = 1; j < ln.size(); ++j) {
       const std::uint32_t c = ln[j];
-      const double key = u[c];
-      std::size_t k = j;
-      while (k > 0 && u[ln[k - 1]] > key) {
-        ln[k] = ln[k - 1];
-        --k;
+      const double key = k.u[c];
+      std::size_t at = j;
+      while (at > 0 && k.u[ln[at - 1]] > key) {
+        ln[at] = ln[at - 1];
+        --at;
       }
-      ln[k] = c;
+      ln[at] = c;
     }
   }
 
+  // The slot the next car gets: the last freed one, else a new one. Until add_entity() it is a ghost
+  // holding a new car's values (u, v, lane … cleared, the rest as the slot last had them).
   std::uint32_t new_slot() {
     std::uint32_t c;
     if (!free_slots.empty()) {
       c = free_slots.back();
       free_slots.pop_back();
     } else {
-      c = static_cast<std::uint32_t>(u.size());
-      for (auto* a : {&u, &v, &acc, &v0, &len, &lat, &lat0, &lc_t, &cooldown, &factor}) a->push_back(0.0);
-      for (auto* a : {&lane, &from, &prev_lane}) a->push_back(-1);
-      route.push_back(0);
+      c = slots();
+      rows.row.push_back(kGhostRow);
+      rows.entity.push_back(ecs::Entity{});
+      rows.ghost.emplace_back();
       gen.push_back(0);
       seen.push_back(0);
-      type.push_back(0);
       flags.push_back(0);
     }
-    u[c] = v[c] = acc[c] = lat[c] = lat0[c] = cooldown[c] = 0.0;
-    lc_t[c] = -1.0;
-    factor[c] = 1.0;
-    lane[c] = from[c] = prev_lane[c] = -1;
+    CarRow& g = rows.ghost[c];
+    g.place.u = g.speed.v = g.speed.acc = g.change.lat = g.change.lat0 = g.change.cooldown = 0.0;
+    g.change.t = -1.0;
+    g.driver.factor = 1.0;
+    g.place.lane = g.place.from = g.place.prev_lane = -1;
+    g.driver.slot = c;
     flags[c] = kAlive;
     return c;
   }
 
+  // Gives ghost slot c an entity carrying its values: `e` when given (the ego's), else a new one. False
+  // when the World has no room for another entity.
+  bool add_entity(std::uint32_t c, ecs::Entity e = ecs::Entity{});
+
+  // Frees slot c: its values stay readable as a ghost, its entity (if any) is destroyed.
   void free_slot(std::uint32_t c) {
     mark(lane[c]);
     mark(from[c]);
@@ -289,7 +317,12 @@ struct TrafficSim::Impl {
     lane[c] = from[c] = -1;
     ++gen[c];
     free_slots.push_back(c);
+    remove_entity(c);
   }
+  void remove_entity(std::uint32_t c);
+
+  // The pose of the car in row r.
+  bool pose_of_row(std::uint32_t r, CarPose& out) const;
 
   // t of the centre of lane node n at road coordinate s.
   double centre_t(int n, double s) const {
@@ -306,7 +339,7 @@ struct TrafficSim::Impl {
   }
 
   // The pose of live car c (TrafficSim::pose): false when it is on no lane.
-  bool pose_of(std::uint32_t c, CarPose& out) const;
+  bool pose_of(std::uint32_t c, CarPose& out) const { return pose_of_row(rows.row[c], out); }
 
   void accelerations();
   void lane_change_decisions(double dt);

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "clearway/ecs/state_hash.hpp"
+#include "clearway/platform/assert.hpp"
 #include "clearway/platform/workers.hpp"
 #include "clearway/road/query.hpp"
 #include "clearway/traffic/sim_state.hpp"
@@ -28,6 +29,16 @@ TrafficSim::~TrafficSim() = default;
 
 std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, const road::LaneGraph& graph,
                                                const TrafficConfig& config, std::string& error) {
+  auto own = std::make_unique<ecs::World>();
+  ecs::World& world = *own;
+  std::unique_ptr<TrafficSim> sim = create(net, graph, config, world, error);
+  if (sim) sim->impl_->own_world = std::move(own);
+  return sim;
+}
+
+std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, const road::LaneGraph& graph,
+                                               const TrafficConfig& config, ecs::World& world,
+                                               std::string& error) {
   std::string why;
   if (!validate(config.car, why)) {
     error = "traffic: car: " + why;
@@ -51,8 +62,18 @@ std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, con
         "stop_margin finite and not negative";
     return nullptr;
   }
+  if (world.count<Driver>() != 0) {
+    error = "traffic: the World already holds another traffic simulation's cars (one per World)";
+    return nullptr;
+  }
+  if (const ecs::Status grouped = world.group<LanePlace, LaneSpeed, LaneChange, Driver>(); !grouped) {
+    error = "traffic: the cars' state cannot be grouped: " + grouped.message();
+    return nullptr;
+  }
   auto impl = std::make_unique<Impl>();
   Impl& s = *impl;
+  s.rows.world = &world;
+  s.rows.refresh();
   s.net = &net;
   s.graph = &graph;
   s.config = config;
@@ -157,17 +178,17 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
   }
   const std::uint32_t c = s.new_slot();
   s.type[c] = static_cast<std::uint8_t>(vtype);
-  s.len[c] = s.par(c).length;
+  s.len[c] = s.par(s, c).length;
   s.u[c] = std::max(at_u, 0.0);
   s.v[c] = speed;
   s.lane[c] = n;
   s.route[c] = s.next_bits();
-  const VehicleParams& p = s.par(c);
+  const VehicleParams& p = s.par(s, c);
   s.factor[c] = p.speed_factor_min + (p.speed_factor_max - p.speed_factor_min) * s.next_random();
-  s.update_v0(c);
-  const std::size_t k = s.lower_index(n, s.u[c]);
-  const Leader l = s.find_leader(c, n, k, s.u[c]);
-  const Follower f = s.find_follower(n, k - 1, s.u[c] - s.len[c], c);
+  s.update_v0(s, c);
+  const std::size_t k = s.lower_index(s, n, s.u[c]);
+  const Leader l = s.find_leader(s, c, n, k, s.u[c]);
+  const Follower f = s.find_follower(s, n, k - 1, s.u[c] - s.len[c], c);
   if (l.gap < min_gap || f.gap < min_gap) {
     s.free_slot(c);
     error = "traffic: spawn: the place overlaps another car";
@@ -196,16 +217,40 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
     }
     s.v[c] = std::max(0.0, v_new);
     if (f.car != kNone && s.is_ai(f.car) &&
-        s.idm(f.car, {f.gap, s.v[c]}) < -p.mobil.b_safe) {  // the follower would brake too hard
+        s.idm(s, f.car, {f.gap, s.v[c]}) < -p.mobil.b_safe) {  // the follower would brake too hard
       s.free_slot(c);
       error = "traffic: spawn: the car behind could not brake in time";
       return {};
     }
   }
+  if (!s.add_entity(c)) {
+    s.free_slot(c);
+    error = "traffic: spawn: the World has no room for another entity";
+    return {};
+  }
   s.lists[static_cast<std::size_t>(n)].insert(
       s.lists[static_cast<std::size_t>(n)].begin() + static_cast<std::ptrdiff_t>(k), c);
   ++s.live;
   return {c, s.gen[c]};
+}
+
+ecs::World& TrafficSim::world() const {
+  return *impl_->rows.world;
+}
+
+ecs::Entity TrafficSim::entity(CarId id) const {
+  return alive(id) ? impl_->rows.entity[id.index] : ecs::Entity{};
+}
+
+bool TrafficSim::set_ego_entity(ecs::Entity e) {
+  Impl& s = *impl_;
+  if (s.ego != kNone || !s.rows.world->alive(e) || s.rows.world->has<Driver>(e)) return false;
+  s.ego_entity = e;
+  return true;
+}
+
+void TrafficSim::on_destroy(std::function<void(ecs::Entity)> hook) {
+  impl_->on_destroy = std::move(hook);
 }
 
 bool TrafficSim::alive(CarId id) const {
@@ -282,26 +327,29 @@ void TrafficSim::write_poses(std::span<const PoseTarget> targets, platform::Work
     range(0, targets.size());
 }
 
-bool TrafficSim::Impl::pose_of(std::uint32_t c, CarPose& out) const {
-  int n = lane[c];
+bool TrafficSim::Impl::pose_of_row(std::uint32_t r, CarPose& out) const {
+  const LanePlace& at = rows.place[r];
+  const LaneChange& lc = rows.change[r];
+  const Driver& d = rows.driver[r];
+  int n = at.lane;
   if (n < 0) return false;
-  double uc = u[c] - 0.5 * len[c];
-  if (uc < 0.0 && prev_lane[c] >= 0) {  // the centre is still on the lane before
-    n = prev_lane[c];
+  double uc = at.u - 0.5 * d.length;
+  if (uc < 0.0 && at.prev_lane >= 0) {  // the centre is still on the lane before
+    n = at.prev_lane;
     uc += lanes[static_cast<std::size_t>(n)].length;
   }
   const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
-  const road::Road& r = net->roads[static_cast<std::size_t>(li.road)];
+  const road::Road& r_road = net->roads[static_cast<std::size_t>(li.road)];
   const double sr = s_of(n, uc);
-  const double t = centre_t(n, sr) + li.dir * lat[c];
-  const road::Pose q = road::pose_at(r, sr, t);
+  const double t = centre_t(n, sr) + li.dir * lc.lat;
+  const road::Pose q = road::pose_at(r_road, sr, t);
   out.position = road::to_engine(q.position);
   double yaw = q.heading + (li.dir < 0 ? std::numbers::pi : 0.0);
-  if (lc_t[c] >= 0.0) {
+  if (lc.t >= 0.0) {
     // The lateral move turns the car: yaw += atan(lateral speed / speed), lateral speed positive left.
-    const double T = par(c).lane_change_s;
-    const double lat_rate = -lat0[c] * smooth5_rate(std::min(lc_t[c] / T, 1.0)) / T;
-    yaw += std::atan2(lat_rate, std::max(v[c], 0.5));
+    const double T = params[d.type].lane_change_s;
+    const double lat_rate = -lc.lat0 * smooth5_rate(std::min(lc.t / T, 1.0)) / T;
+    yaw += std::atan2(lat_rate, std::max(rows.speed[r].v, 0.5));
   }
   const double pitch = li.dir < 0 ? -q.pitch : q.pitch;
   // Inertial heading h points the engine direction (cos h, 0, −sin h); a model's front (+z) turns onto
@@ -315,12 +363,51 @@ bool TrafficSim::Impl::pose_of(std::uint32_t c, CarPose& out) const {
   return true;
 }
 
+bool TrafficSim::Impl::add_entity(std::uint32_t c, ecs::Entity e) {
+  ecs::World& w = *rows.world;
+  if (!w.alive(e) || w.has<Driver>(e)) e = w.create();
+  if (e.is_null()) return false;
+  const CarRow& g = rows.ghost[c];
+  // The group places an entity that has all four at the end of its rows.
+  [[maybe_unused]] const bool added = w.add<LanePlace>(e, g.place) && w.add<LaneSpeed>(e, g.speed) &&
+                                      w.add<LaneChange>(e, g.change) && w.add<Driver>(e, g.driver);
+  CW_ASSERT(added, "traffic: the car state is added to a live entity that has none");
+  rows.refresh();
+  rows.row[c] = rows.count - 1;
+  rows.entity[c] = e;
+  CW_ASSERT(rows.driver[rows.row[c]].slot == c, "traffic: a new car's state is the group's last row");
+  return true;
+}
+
+void TrafficSim::Impl::remove_entity(std::uint32_t c) {
+  const std::uint32_t r = rows.row[c];
+  if (r & kGhostRow) return;
+  rows.ghost[c] = CarRow{rows.place[r], rows.speed[r], rows.change[r], rows.driver[r]};
+  rows.row[c] = kGhostRow;
+  const ecs::Entity e = rows.entity[c];
+  rows.entity[c] = ecs::Entity{};
+  // Despawned cars only: the ego's slot is never freed.
+  if (on_destroy) on_destroy(e);
+  [[maybe_unused]] const bool destroyed = static_cast<bool>(rows.world->destroy(e));
+  CW_ASSERT(destroyed, "traffic: a car's entity is destroyed with the car");
+  // The group's last row moved into r.
+  rows.refresh();
+  if (r < rows.count) rows.row[rows.driver[r].slot] = r;
+}
+
 bool TrafficSim::set_ego(const road::LanePosition& at, double speed) {
   Impl& s = *impl_;
   if (s.ego == kNone) {
-    s.ego = s.new_slot();
-    s.flags[s.ego] = kAlive | kExternal | kEgo;
-    s.len[s.ego] = s.config.ego_length;
+    const std::uint32_t c = s.new_slot();
+    s.flags[c] = kAlive | kExternal | kEgo;
+    s.len[c] = s.config.ego_length;
+    if (!s.add_entity(c, s.ego_entity)) {  // no room in the World for the ego's state
+      s.flags[c] = 0;
+      ++s.gen[c];
+      s.free_slots.push_back(c);
+      return false;
+    }
+    s.ego = c;
   }
   const std::uint32_t c = s.ego;
   int n = -1;
@@ -373,7 +460,7 @@ bool TrafficSim::set_external(CarId id, const road::LanePosition& at, double spe
     s.lane[c] = n;
     s.lists[static_cast<std::size_t>(n)].push_back(c);
     s.mark(n);
-    s.update_v0(c);
+    s.update_v0(s, c);
   }
   s.u[c] = at_u;
   s.v[c] = std::max(speed, 0.0);
@@ -405,9 +492,9 @@ bool TrafficSim::set_speed_limit(int road_index, double speed) {
       !(std::isfinite(speed) && speed > 0.0))
     return false;
   s.road_limit[static_cast<std::size_t>(road_index)] = speed;
-  for (std::uint32_t c = 0; c < s.u.size(); ++c)
+  for (std::uint32_t c = 0; c < s.slots(); ++c)
     if (s.is_live(c) && s.lane[c] >= 0 && s.lanes[static_cast<std::size_t>(s.lane[c])].road == road_index)
-      s.update_v0(c);
+      s.update_v0(s, c);
   return true;
 }
 
@@ -439,7 +526,7 @@ std::size_t TrafficSim::count_collisions() const {
     }
     if (ln.empty() || !s.is_ai(ln.back())) continue;
     const std::uint32_t f = ln.back();
-    const int m = s.route_next(f, static_cast<int>(n));
+    const int m = s.route_next(s, f, static_cast<int>(n));
     if (m < 0) continue;
     for (const std::uint32_t r : s.lists[static_cast<std::size_t>(m)]) {
       if (r == f) continue;
@@ -452,7 +539,7 @@ std::size_t TrafficSim::count_collisions() const {
 
 bool TrafficSim::has_nan() const {
   const Impl& s = *impl_;
-  for (std::uint32_t c = 0; c < s.u.size(); ++c) {
+  for (std::uint32_t c = 0; c < s.slots(); ++c) {
     if (!s.is_live(c)) continue;
     if (!std::isfinite(s.u[c]) || !std::isfinite(s.v[c]) || !std::isfinite(s.acc[c]) ||
         !std::isfinite(s.lat[c]))
@@ -464,7 +551,7 @@ bool TrafficSim::has_nan() const {
 std::uint64_t TrafficSim::state_hash() const {
   const Impl& s = *impl_;
   ecs::StateHasher h;
-  for (std::uint32_t c = 0; c < s.u.size(); ++c) {
+  for (std::uint32_t c = 0; c < s.slots(); ++c) {
     if (!s.is_live(c)) continue;
     h.value(c);
     h.value(s.lane[c]);

@@ -1,18 +1,21 @@
 // The traffic simulation over a road network's lane graph: IDM car following, MOBIL lane changes with a
 // smooth lateral move, route choice at junctions, speed limits, lane ends, and external vehicles (the
-// player's car and cars handed to physics) that the AI treats as obstacles. It knows nothing of the ECS;
-// traffic_system.hpp connects it to a World.
+// player's car and cars handed to physics) that the AI treats as obstacles. traffic_system.hpp runs it
+// as a World's system.
 //
 // Positions. Each car lives on a lane node of road::LaneGraph (road, lane section, lane id). Along it, u
 // (m) is the distance of the car's front bumper from where traffic enters the lane: u = s − s0 on right
 // lanes (driving with s), u = s1 − s on left lanes (driving against s). u is measured along the reference
 // line, so curve radii do not change lane lengths.
 //
-// Layout (struct of arrays). Cars are slots in dense arrays (u, v, acceleration, lane, …) with a
-// generation per slot, so a CarId of a despawned car is detected as stale. Each lane keeps the slots on it
-// sorted by u; order barely changes between steps, so an insertion sort keeps it sorted in O(n) per step.
-// A car's leader is the next entry of its lane's list; for the front car of a lane the search continues
-// into the lanes its route takes next (no O(n²) search anywhere).
+// Layout. Each car is an entity whose state is four components (car_state.hpp: lane position, speed,
+// lane change, driver), grouped so that the passes over the cars walk contiguous arrays. A CarId is a
+// slot plus a generation, so a CarId of a despawned car is detected as stale; a slot maps to its
+// entity's row. Each lane keeps the slots on it sorted by u (the per-lane ordering is the simulation's
+// own structure, as the dynamic tree is the spatial system's); order barely changes between steps, so
+// an insertion sort keeps it sorted in O(n) per step. A car's leader is the next entry of its lane's
+// list; for the front car of a lane the search continues into the lanes its route takes next (no O(n²)
+// search anywhere).
 //
 // Lane changes. When MOBIL (mobil.hpp) says change, the car is entered in the target lane's list at once
 // and stays in the old lane's list until its lateral move ends: during the move it is a leader (and an
@@ -32,6 +35,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 #include <memory>
@@ -39,12 +43,16 @@
 #include <string>
 #include <vector>
 
+#include "clearway/ecs/entity.hpp"
 #include "clearway/road/lane_graph.hpp"
 #include "clearway/road/network.hpp"
 #include "clearway/traffic/vehicle.hpp"
 
 namespace cw::platform {
 class Workers;
+}
+namespace cw::ecs {
+class World;
 }
 
 namespace cw::traffic {
@@ -106,10 +114,16 @@ inline constexpr std::size_t kPosesPerThread = 1024;
 
 class TrafficSim {
  public:
-  // The network and graph must outlive the simulation and stay unchanged. nullptr with `error` set on
-  // bad parameters or a network without driving lanes.
+  // The network and graph must outlive the simulation and stay unchanged. Each car's state lives in
+  // `world`'s component pools (car_state.hpp) on an entity of its own, which the simulation creates when
+  // the car is spawned and destroys when it is despawned; the World must outlive the simulation, and
+  // holds one simulation at most. Without a World the simulation keeps one of its own. nullptr with
+  // `error` set on bad parameters, a network without driving lanes or a World already in use.
   static std::unique_ptr<TrafficSim> create(const road::RoadNetwork& net, const road::LaneGraph& graph,
                                             const TrafficConfig& config, std::string& error);
+  static std::unique_ptr<TrafficSim> create(const road::RoadNetwork& net, const road::LaneGraph& graph,
+                                            const TrafficConfig& config, ecs::World& world,
+                                            std::string& error);
   ~TrafficSim();
   TrafficSim(const TrafficSim&) = delete;
   TrafficSim& operator=(const TrafficSim&) = delete;
@@ -125,6 +139,11 @@ class TrafficSim {
               double min_gap = 0.5);
   bool despawn(CarId id);
   bool alive(CarId id) const;
+  // The car's entity, which carries its state; null for a stale id.
+  ecs::Entity entity(CarId id) const;
+  ecs::World& world() const;
+  // Called with a despawned car's entity just before the simulation destroys it.
+  void on_destroy(std::function<void(ecs::Entity)> hook);
   std::size_t car_count() const;  // AI and released cars, not the ego
   // The live cars (not the ego), in slot order.
   void cars(std::vector<CarId>& out) const;
@@ -140,8 +159,12 @@ class TrafficSim {
 
   // ---- the player's car --------------------------------------------------------------------------
   // Where the player's car is this step (front bumper) and how fast it goes; AI cars in its lane treat it
-  // as leader or follower. A position off the driving lanes clears it. The ego is never moved here.
+  // as leader or follower. A position off the driving lanes clears it, and false; false too when the
+  // World has no room for the ego's entity. The ego is never moved here.
   bool set_ego(const road::LanePosition& at, double speed);
+  // The entity to carry the ego's state (the player's car), instead of a new one; before the first
+  // set_ego(). False when the ego exists already or `e` is not a live entity without traffic state.
+  bool set_ego_entity(ecs::Entity e);
   void clear_ego();
 
   // ---- hand-over to physics ----------------------------------------------------------------------

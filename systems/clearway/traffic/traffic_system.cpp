@@ -11,11 +11,16 @@ namespace cw::traffic {
 std::unique_ptr<TrafficSystem> TrafficSystem::create(const road::RoadNetwork& net,
                                                      const road::LaneGraph& graph,
                                                      const TrafficConfig& config,
-                                                     const DensityOptions& density, std::string& error) {
+                                                     const DensityOptions& density, ecs::World& world,
+                                                     std::string& error) {
   if (!validate(density, error)) return nullptr;
   std::unique_ptr<TrafficSystem> s(new TrafficSystem());
-  s->sim_ = TrafficSim::create(net, graph, config, error);
+  s->sim_ = TrafficSim::create(net, graph, config, world, error);
   if (!s->sim_) return nullptr;
+  TrafficSystem* self = s.get();
+  s->sim_->on_destroy([self](ecs::Entity e) {
+    if (self->on_despawn_) self->on_despawn_(self->sim_->world(), e);
+  });
   s->spawner_ = std::make_unique<Spawner>(*s->sim_, density);
   s->locator_ = std::make_unique<road::RoadLocator>(net);
   return s;
@@ -37,39 +42,28 @@ bool TrafficSystem::set_ego(const road::LanePosition& at, double speed) {
 }
 
 ecs::Entity TrafficSystem::entity_of(CarId id) const {
-  if (!sim_->alive(id) || id.index >= entities_.size()) return ecs::Entity{};
-  return entities_[id.index];
+  return sim_->entity(id);
 }
 
+void TrafficSystem::follow(ecs::Entity ego) {
+  // The player's car carries the ego's traffic state, when it is named before the ego first drives.
+  [[maybe_unused]] const bool named = sim_->set_ego_entity(ego);
+}
+
+// The simulation made each new car's entity and destroyed each despawned car's (calling the despawn
+// hook first); a new car gets its Transform, TrafficCar and AiCar here, then the spawn hook's components.
 void TrafficSystem::apply_spawns(ecs::World& world) {
-  for (const CarId id : despawned_) {
-    if (id.index >= entities_.size()) continue;
-    const ecs::Entity e = entities_[id.index];
-    if (world.alive(e)) {
-      if (on_despawn_) on_despawn_(world, e);
-      [[maybe_unused]] const bool destroyed = static_cast<bool>(world.destroy(e));
-      CW_ASSERT(destroyed, "a live entity can be destroyed");
-    }
-    entities_[id.index] = ecs::Entity{};
-  }
+  CW_ASSERT(&world == &sim_->world(), "traffic: one World for the cars' state and their entities");
   despawned_.clear();
   CarState st;
   for (const CarId id : spawned_) {
     if (!sim_->state(id, st)) continue;
-    const ecs::Entity e = world.create();
-    if (e.is_null()) {  // the World is full: the car cannot be shown, so it does not drive either
-      sim_->despawn(id);
-      continue;
-    }
+    const ecs::Entity e = sim_->entity(id);
     CarPose p;
-    if (!sim_->pose(id, p)) {  // a car with no pose on the road cannot be shown either
-      [[maybe_unused]] const bool destroyed = static_cast<bool>(world.destroy(e));
-      CW_ASSERT(destroyed, "a new entity can be destroyed");
+    if (!sim_->pose(id, p)) {  // a car with no pose on the road cannot be shown, so it does not drive
       sim_->despawn(id);
       continue;
     }
-    if (entities_.size() <= id.index) entities_.resize(id.index + 1);
-    entities_[id.index] = e;
     world.add<scene::Transform>(e, scene::Transform{p.position, p.rotation, glm::vec3(1.0f)});
     world.add<TrafficCar>(e, TrafficCar{id, st.type, false});
     world.add<AiCar>(e, AiCar{st.type});

@@ -2,12 +2,13 @@
 // one entity per AI car.
 //
 // Wiring in the game (DESIGN.md §3: input → traffic AI → physics → …):
-//   auto traffic = TrafficSystem::create(net, graph, config, density, error);    // nullptr + error
+//   auto traffic = TrafficSystem::create(net, graph, config, density, world, error);  // nullptr + error
 //   traffic->on_spawn([&](ecs::World& w, ecs::Entity e, VehicleType t) {
 //     w.add<render::Renderable>(e, ...t == VehicleType::van ? van : sedan...); w.add<scene::Visibility>(e);
 //     w.add<spatial::WorldBounds>(e); w.add<spatial::Dynamic>(e);
 //   });
 //   traffic->on_despawn([&](ecs::World& w, ecs::Entity e) { ... });               // before destroy
+//   traffic->follow(player_car);          // before the first set_ego: it carries the ego's state
 //   add_traffic_system(world, *traffic);   // "traffic", Phase::simulation
 //   each frame, before run_frame: traffic->set_ego(ego_lane_position, ego_speed) (or set_centre()).
 // Each step the system (1) every `spawn_interval` s despawns far cars and spawns new ones around the
@@ -47,9 +48,11 @@ namespace cw::traffic {
 // The embedded traffic back end (backend.hpp).
 class TrafficSystem final : public TrafficBackend {
  public:
+  // The cars' entities and their state live in `world` (TrafficSim::create), which must outlive the
+  // system and be the World it runs in.
   static std::unique_ptr<TrafficSystem> create(const road::RoadNetwork& net, const road::LaneGraph& graph,
                                                const TrafficConfig& config, const DensityOptions& density,
-                                               std::string& error);
+                                               ecs::World& world, std::string& error);
   ~TrafficSystem() override;
 
   const char* name() const override { return "embedded"; }
@@ -57,6 +60,8 @@ class TrafficSystem final : public TrafficBackend {
   void on_spawn(SpawnHook hook) override { on_spawn_ = std::move(hook); }
   void on_despawn(DespawnHook hook) override { on_despawn_ = std::move(hook); }
   ecs::Status add_system(ecs::World& world) override;
+  // The player's car: it carries the ego's traffic state when named before the first set_ego().
+  void follow(ecs::Entity ego) override;
   std::uint64_t state_hash() const override { return sim_->state_hash(); }
   bool set_density(double cars_per_km_per_lane) override {
     spawner_->set_cars_per_km_per_lane(cars_per_km_per_lane);
@@ -102,7 +107,6 @@ class TrafficSystem final : public TrafficBackend {
   std::unique_ptr<road::RoadLocator> locator_;
   SpawnHook on_spawn_;
   DespawnHook on_despawn_;
-  std::vector<ecs::Entity> entities_;  // per car slot
   struct Released {
     ecs::Entity entity;
     glm::dvec3 last_position{0.0};  // its Transform's at the previous step, for its speed

@@ -1,0 +1,139 @@
+// How the traffic simulation reaches its cars' state in the World's pools (car_state.hpp): slot → row,
+// the ghosts of slots without an entity, and `u[c]`-style column access over both. Internal to the
+// traffic system (sim_state.hpp).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "clearway/ecs/world.hpp"
+#include "clearway/traffic/car_state.hpp"
+
+namespace cw::traffic {
+
+// A slot (a CarId's index) maps to its entity's row in the group. A slot without an entity, a despawned
+// car's or a spawn still being checked, keeps its values in `ghost`: spawns between two steps still meet
+// a despawned car in the lane lists (the step tidies them) and read its last values there, as they did
+// when the state was the simulation's own arrays; so every spawn decision, and with it every frame and
+// recording, stays the same to the bit.
+struct CarRow {
+  LanePlace place;
+  LaneSpeed speed;
+  LaneChange change;
+  Driver driver;
+};
+inline LanePlace& part_of(CarRow& r, LanePlace*) {
+  return r.place;
+}
+inline LaneSpeed& part_of(CarRow& r, LaneSpeed*) {
+  return r.speed;
+}
+inline LaneChange& part_of(CarRow& r, LaneChange*) {
+  return r.change;
+}
+inline Driver& part_of(CarRow& r, Driver*) {
+  return r.driver;
+}
+
+constexpr std::uint32_t kGhostRow = 0x80000000u;
+
+struct Rows {
+  ecs::World* world = nullptr;
+  // The group's arrays, re-read after every change of the pools' structure (refresh()).
+  LanePlace* place = nullptr;
+  LaneSpeed* speed = nullptr;
+  LaneChange* change = nullptr;
+  Driver* driver = nullptr;
+  std::uint32_t count = 0;          // rows in the group
+  std::vector<std::uint32_t> row;   // per slot: its entity's row, or kGhostRow
+  std::vector<ecs::Entity> entity;  // per slot: its entity (null for a ghost)
+  std::vector<CarRow> ghost;        // per slot: the values of a slot without an entity
+
+  LanePlace* base(LanePlace*) const { return place; }
+  LaneSpeed* base(LaneSpeed*) const { return speed; }
+  LaneChange* base(LaneChange*) const { return change; }
+  Driver* base(Driver*) const { return driver; }
+
+  void refresh() {
+    place = world->components<LanePlace>().data();
+    speed = world->components<LaneSpeed>().data();
+    change = world->components<LaneChange>().data();
+    driver = world->components<Driver>().data();
+    count = static_cast<std::uint32_t>(world->components<Driver>().size());
+  }
+};
+
+// One field of every slot, read and written as `u[c]`: through the slot's row, or (Checked) its ghost.
+// Within a step every car in the lane lists has its entity (fix_lists() dropped the rest first), so the
+// step's passes read the rows directly; spawn() and the queries between steps check for a ghost.
+template <class C, auto Field, bool Checked>
+struct Column {
+  Rows* rows;
+  auto& operator[](std::uint32_t c) const {
+    const std::uint32_t r = rows->row[c];
+    if constexpr (Checked) {
+      if (r & kGhostRow) [[unlikely]]
+        return part_of(rows->ghost[c], static_cast<C*>(nullptr)).*Field;
+    }
+    return (rows->base(static_cast<C*>(nullptr))[r]).*Field;
+  }
+};
+
+// One car's four components, resolved once for a pass that reads several of its fields.
+struct CarRef {
+  LanePlace& place;
+  LaneSpeed& speed;
+  LaneChange& change;
+  Driver& driver;
+};
+
+template <bool Checked>
+struct Columns {
+  CarRef car(std::uint32_t c) const {
+    Rows& r = *u.rows;
+    const std::uint32_t k = r.row[c];
+    if constexpr (Checked) {
+      if (k & kGhostRow) [[unlikely]] {
+        CarRow& g = r.ghost[c];
+        return {g.place, g.speed, g.change, g.driver};
+      }
+    }
+    return {r.place[k], r.speed[k], r.change[k], r.driver[k]};
+  }
+
+  explicit Columns(Rows* r)
+      : u{r},
+        lane{r},
+        from{r},
+        prev_lane{r},
+        v{r},
+        acc{r},
+        v0{r},
+        lat{r},
+        lat0{r},
+        lc_t{r},
+        cooldown{r},
+        len{r},
+        factor{r},
+        route{r},
+        type{r} {}
+  Column<LanePlace, &LanePlace::u, Checked> u;
+  Column<LanePlace, &LanePlace::lane, Checked> lane;
+  Column<LanePlace, &LanePlace::from, Checked> from;
+  Column<LanePlace, &LanePlace::prev_lane, Checked> prev_lane;
+  Column<LaneSpeed, &LaneSpeed::v, Checked> v;
+  Column<LaneSpeed, &LaneSpeed::acc, Checked> acc;
+  Column<LaneSpeed, &LaneSpeed::v0, Checked> v0;
+  Column<LaneChange, &LaneChange::lat, Checked> lat;
+  Column<LaneChange, &LaneChange::lat0, Checked> lat0;
+  Column<LaneChange, &LaneChange::t, Checked> lc_t;
+  Column<LaneChange, &LaneChange::cooldown, Checked> cooldown;
+  Column<Driver, &Driver::length, Checked> len;
+  Column<Driver, &Driver::factor, Checked> factor;
+  Column<Driver, &Driver::route, Checked> route;
+  Column<Driver, &Driver::type, Checked> type;
+};
+using Checked = Columns<true>;
+using Direct = Columns<false>;
+
+}  // namespace cw::traffic

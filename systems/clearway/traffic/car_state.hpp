@@ -1,0 +1,45 @@
+// A traffic car's state as ECS components: where it is on its lane, how fast it goes, its lane change
+// and its driver. The embedded traffic (simulation.hpp) keeps every car's state here, on the car's own
+// entity (the player's car carries them too, as the obstacle the AI sees), and declares the four pools
+// one group, so rows [0, n) of each are the same cars in the same order: the simulation's passes walk
+// contiguous arrays.
+//
+// The simulation owns these components: it adds them when a car is spawned, writes them every step and
+// destroys the entity when the car is despawned. Others may read them (world.view<LanePlace,
+// LaneSpeed>()), and must not add, remove or write them.
+#pragma once
+
+#include <cstdint>
+
+namespace cw::traffic {
+
+// Lane position. u (m) is the front bumper's distance along the lane node from where traffic enters it
+// (simulation.hpp); `from` is the node being left during a lane change, `prev_lane` the node before this
+// one on the car's way (where its centre may still be). −1: none.
+struct LanePlace {
+  std::int32_t lane = -1, from = -1, prev_lane = -1;
+  double u = 0;
+};
+
+// Speed (m/s) and the acceleration (m/s²) of the last step; v0 is the desired speed on this road.
+struct LaneSpeed {
+  double v = 0, acc = 0, v0 = 0;
+};
+
+// The lateral move of a lane change: offset (m, to the driver's left of the target lane's centre) now
+// and at its start, the time into it (s, −1 when not changing) and the wait (s) before MOBIL may move the
+// car again.
+struct LaneChange {
+  double lat = 0, lat0 = 0, t = -1, cooldown = 0;
+};
+
+// The driver: the simulation's slot of the car (its CarId index), its vehicle type (VehicleType), its
+// length (m), its desired-speed factor and its route seed (junction choices).
+struct Driver {
+  std::uint32_t slot = 0;
+  std::uint8_t type = 0;
+  double length = 0, factor = 1;
+  std::uint64_t route = 0;
+};
+
+}  // namespace cw::traffic
