@@ -1,5 +1,5 @@
 // The traffic's per-car state in ECS component arrays (car_state.hpp): every car's lane position, speed,
-// lane change and driver are components of its own entity, grouped; the simulation reads and writes
+// lane change, vehicle and route are components of its own entity, grouped; the simulation reads and writes
 // them there, keeps each slot on its entity's row through spawns and despawns, and leaves the World's
 // other entities alone.
 #include <gtest/gtest.h>
@@ -39,7 +39,7 @@ struct Road {
   }
 };
 
-// Every live car's components hold what state() reports, and its Driver names its slot.
+// Every live car's components hold what state() reports, and its Route names its slot.
 void expect_components_match(const TrafficSim& sim) {
   std::vector<CarId> ids;
   sim.cars(ids);
@@ -50,7 +50,7 @@ void expect_components_match(const TrafficSim& sim) {
     CarState st;
     ASSERT_TRUE(sim.state(id, st));
     const LanePlace& at = w.get<LanePlace>(e);
-    EXPECT_EQ(w.get<Driver>(e).slot, id.index);
+    EXPECT_EQ(w.get<Route>(e).slot, id.index);
     EXPECT_EQ(w.get<Driver>(e).type, static_cast<std::uint8_t>(st.type));
     EXPECT_EQ(w.get<Driver>(e).length, st.length);
     EXPECT_EQ(w.get<LaneSpeed>(e).v, st.speed);
@@ -79,7 +79,7 @@ TEST(CarState, every_car_is_an_entity_whose_grouped_components_are_its_state) {
   for (int i = 0; i < 120 * 20; ++i) sim->step(1.0 / 120.0);
   EXPECT_GT(sim->lane_changes(), 0u);  // lateral state is exercised, not only zeros
   EXPECT_EQ(world.count<Driver>(), sim->car_count());
-  EXPECT_TRUE((world.view<LanePlace, LaneSpeed, LaneChange, Driver>().grouped()));
+  EXPECT_TRUE((world.view<LanePlace, LaneSpeed, LaneChange, Driver, Route>().grouped()));
   expect_components_match(*sim);
   EXPECT_EQ(world.count<Junk>(), 5u);
 }

@@ -21,6 +21,7 @@ struct CarRow {
   LaneSpeed speed;
   LaneChange change;
   Driver driver;
+  Route route;
 };
 inline LanePlace& part_of(CarRow& r, LanePlace*) {
   return r.place;
@@ -34,6 +35,9 @@ inline LaneChange& part_of(CarRow& r, LaneChange*) {
 inline Driver& part_of(CarRow& r, Driver*) {
   return r.driver;
 }
+inline Route& part_of(CarRow& r, Route*) {
+  return r.route;
+}
 
 constexpr std::uint32_t kGhostRow = 0x80000000u;
 
@@ -44,6 +48,7 @@ struct Rows {
   LaneSpeed* speed = nullptr;
   LaneChange* change = nullptr;
   Driver* driver = nullptr;
+  Route* routes = nullptr;
   std::uint32_t count = 0;          // rows in the group
   std::vector<std::uint32_t> row;   // per slot: its entity's row, or kGhostRow
   std::vector<ecs::Entity> entity;  // per slot: its entity (null for a ghost)
@@ -53,12 +58,14 @@ struct Rows {
   LaneSpeed* base(LaneSpeed*) const { return speed; }
   LaneChange* base(LaneChange*) const { return change; }
   Driver* base(Driver*) const { return driver; }
+  Route* base(Route*) const { return routes; }
 
   void refresh() {
     place = world->components<LanePlace>().data();
     speed = world->components<LaneSpeed>().data();
     change = world->components<LaneChange>().data();
     driver = world->components<Driver>().data();
+    routes = world->components<Route>().data();
     count = static_cast<std::uint32_t>(world->components<Driver>().size());
   }
 };
@@ -79,12 +86,13 @@ struct Column {
   }
 };
 
-// One car's four components, resolved once for a pass that reads several of its fields.
+// One car's components, resolved once for a pass that reads several of its fields.
 struct CarRef {
   LanePlace& place;
   LaneSpeed& speed;
   LaneChange& change;
   Driver& driver;
+  Route& route;
 };
 
 template <bool Checked>
@@ -95,10 +103,10 @@ struct Columns {
     if constexpr (Checked) {
       if (k & kGhostRow) [[unlikely]] {
         CarRow& g = r.ghost[c];
-        return {g.place, g.speed, g.change, g.driver};
+        return {g.place, g.speed, g.change, g.driver, g.route};
       }
     }
-    return {r.place[k], r.speed[k], r.change[k], r.driver[k]};
+    return {r.place[k], r.speed[k], r.change[k], r.driver[k], r.routes[k]};
   }
 
   explicit Columns(Rows* r)
@@ -129,8 +137,8 @@ struct Columns {
   Column<LaneChange, &LaneChange::t, Checked> lc_t;
   Column<LaneChange, &LaneChange::cooldown, Checked> cooldown;
   Column<Driver, &Driver::length, Checked> len;
-  Column<Driver, &Driver::factor, Checked> factor;
-  Column<Driver, &Driver::route, Checked> route;
+  Column<Route, &Route::factor, Checked> factor;
+  Column<Route, &Route::seed, Checked> route;
   Column<Driver, &Driver::type, Checked> type;
 };
 using Checked = Columns<true>;

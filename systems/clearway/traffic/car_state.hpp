@@ -1,8 +1,9 @@
-// A traffic car's state as ECS components: where it is on its lane, how fast it goes, its lane change
-// and its driver. The embedded traffic (simulation.hpp) keeps every car's state here, on the car's own
-// entity (the player's car carries them too, as the obstacle the AI sees), and declares the four pools
-// one group, so rows [0, n) of each are the same cars in the same order: the simulation's passes walk
-// contiguous arrays.
+// A traffic car's state as ECS components: where it is on its lane, how fast it goes, its lane change,
+// its vehicle and its route. The embedded traffic (simulation.hpp) keeps every car's state here, on the
+// car's own entity (the player's car carries them too, as the obstacle the AI sees), and declares the
+// five pools one group, so rows [0, n) of each are the same cars in the same order: the simulation's
+// passes walk contiguous arrays. What a step reads for every car is kept apart from what it seldom reads
+// (Route), so that the arrays a pass walks stay small.
 //
 // The simulation owns these components: it adds them when a car is spawned, writes them every step and
 // destroys the entity when the car is despawned. Others may read them (world.view<LanePlace,
@@ -30,16 +31,21 @@ struct LaneSpeed {
 // and at its start, the time into it (s, −1 when not changing) and the wait (s) before MOBIL may move the
 // car again.
 struct LaneChange {
-  double lat = 0, lat0 = 0, t = -1, cooldown = 0;
+  double t = -1, cooldown = 0, lat = 0, lat0 = 0;
 };
 
-// The driver: the simulation's slot of the car (its CarId index), its vehicle type (VehicleType), its
-// length (m), its desired-speed factor and its route seed (junction choices).
+// The vehicle: its length (m) and type (VehicleType), read for every car in every step.
 struct Driver {
-  std::uint32_t slot = 0;
+  double length = 0;
   std::uint8_t type = 0;
-  double length = 0, factor = 1;
-  std::uint64_t route = 0;
+};
+
+// What the step seldom reads, apart from the rest: the route seed (junction choices), the driver's
+// desired-speed factor, and the simulation's slot of the car (its CarId index).
+struct Route {
+  std::uint64_t seed = 0;
+  double factor = 1;
+  std::uint32_t slot = 0;
 };
 
 }  // namespace cw::traffic

@@ -298,9 +298,9 @@ struct TrafficSim::Impl : Checked {
     CarRow& g = rows.ghost[c];
     g.place.u = g.speed.v = g.speed.acc = g.change.lat = g.change.lat0 = g.change.cooldown = 0.0;
     g.change.t = -1.0;
-    g.driver.factor = 1.0;
+    g.route.factor = 1.0;
     g.place.lane = g.place.from = g.place.prev_lane = -1;
-    g.driver.slot = c;
+    g.route.slot = c;
     flags[c] = kAlive;
     return c;
   }

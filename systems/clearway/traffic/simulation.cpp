@@ -66,7 +66,7 @@ std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, con
     error = "traffic: the World already holds another traffic simulation's cars (one per World)";
     return nullptr;
   }
-  if (const ecs::Status grouped = world.group<LanePlace, LaneSpeed, LaneChange, Driver>(); !grouped) {
+  if (const ecs::Status grouped = world.group<LanePlace, LaneSpeed, LaneChange, Driver, Route>(); !grouped) {
     error = "traffic: the cars' state cannot be grouped: " + grouped.message();
     return nullptr;
   }
@@ -368,21 +368,22 @@ bool TrafficSim::Impl::add_entity(std::uint32_t c, ecs::Entity e) {
   if (!w.alive(e) || w.has<Driver>(e)) e = w.create();
   if (e.is_null()) return false;
   const CarRow& g = rows.ghost[c];
-  // The group places an entity that has all four at the end of its rows.
+  // The group places an entity that has all five at the end of its rows.
   [[maybe_unused]] const bool added = w.add<LanePlace>(e, g.place) && w.add<LaneSpeed>(e, g.speed) &&
-                                      w.add<LaneChange>(e, g.change) && w.add<Driver>(e, g.driver);
+                                      w.add<LaneChange>(e, g.change) && w.add<Driver>(e, g.driver) &&
+                                      w.add<Route>(e, g.route);
   CW_ASSERT(added, "traffic: the car state is added to a live entity that has none");
   rows.refresh();
   rows.row[c] = rows.count - 1;
   rows.entity[c] = e;
-  CW_ASSERT(rows.driver[rows.row[c]].slot == c, "traffic: a new car's state is the group's last row");
+  CW_ASSERT(rows.routes[rows.row[c]].slot == c, "traffic: a new car's state is the group's last row");
   return true;
 }
 
 void TrafficSim::Impl::remove_entity(std::uint32_t c) {
   const std::uint32_t r = rows.row[c];
   if (r & kGhostRow) return;
-  rows.ghost[c] = CarRow{rows.place[r], rows.speed[r], rows.change[r], rows.driver[r]};
+  rows.ghost[c] = CarRow{rows.place[r], rows.speed[r], rows.change[r], rows.driver[r], rows.routes[r]};
   rows.row[c] = kGhostRow;
   const ecs::Entity e = rows.entity[c];
   rows.entity[c] = ecs::Entity{};
@@ -392,7 +393,7 @@ void TrafficSim::Impl::remove_entity(std::uint32_t c) {
   CW_ASSERT(destroyed, "traffic: a car's entity is destroyed with the car");
   // The group's last row moved into r.
   rows.refresh();
-  if (r < rows.count) rows.row[rows.driver[r].slot] = r;
+  if (r < rows.count) rows.row[rows.routes[r].slot] = r;
 }
 
 bool TrafficSim::set_ego(const road::LanePosition& at, double speed) {

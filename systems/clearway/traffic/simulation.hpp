@@ -8,8 +8,8 @@
 // lanes (driving with s), u = s1 − s on left lanes (driving against s). u is measured along the reference
 // line, so curve radii do not change lane lengths.
 //
-// Layout. Each car is an entity whose state is four components (car_state.hpp: lane position, speed,
-// lane change, driver), grouped so that the passes over the cars walk contiguous arrays. A CarId is a
+// Layout. Each car is an entity whose state is five components (car_state.hpp: lane position, speed,
+// lane change, vehicle, route), grouped so that the passes over the cars walk contiguous arrays. A CarId is a
 // slot plus a generation, so a CarId of a despawned car is detected as stale; a slot maps to its
 // entity's row. Each lane keeps the slots on it sorted by u (the per-lane ordering is the simulation's
 // own structure, as the dynamic tree is the spatial system's); order barely changes between steps, so
