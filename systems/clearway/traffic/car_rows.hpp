@@ -95,8 +95,31 @@ struct CarRef {
   Route& route;
 };
 
+// The lane lists hold entries: a car's row, or, for a slot whose entity went since the lists were last
+// tidied, kGhostEntry | slot. A row entry is renamed when its row moves (TrafficSim::Impl::remove_entity),
+// so it always names its car's current row; a ghost entry reads its slot as a slot always read: the
+// ghost's values, or those of the car the slot was given to since.
+constexpr std::uint32_t kGhostEntry = 0x80000000u;
+
 template <bool Checked>
 struct Columns {
+  // The car an entry names. Unchecked (within a step) every entry is a row.
+  CarRef at(std::uint32_t e) const {
+    Rows& r = *u.rows;
+    if constexpr (Checked) {
+      if (e & kGhostEntry) [[unlikely]]
+        return car(e & ~kGhostEntry);
+    }
+    return {r.place[e], r.speed[e], r.change[e], r.driver[e], r.routes[e]};
+  }
+  std::uint32_t slot_of(std::uint32_t e) const {
+    if constexpr (Checked) {
+      if (e & kGhostEntry) [[unlikely]]
+        return e & ~kGhostEntry;
+    }
+    return u.rows->routes[e].slot;
+  }
+
   CarRef car(std::uint32_t c) const {
     Rows& r = *u.rows;
     const std::uint32_t k = r.row[c];

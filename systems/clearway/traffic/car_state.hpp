@@ -34,10 +34,12 @@ struct LaneChange {
   double t = -1, cooldown = 0, lat = 0, lat0 = 0;
 };
 
-// The vehicle: its length (m) and type (VehicleType), read for every car in every step.
+// The vehicle: its length (m), its type (VehicleType) and the simulation's flags for it (alive, driven
+// from outside, the ego), read for every car in every step.
 struct Driver {
   double length = 0;
   std::uint8_t type = 0;
+  std::uint8_t flags = 0;
 };
 
 // What the step seldom reads, apart from the rest: the route seed (junction choices), the driver's

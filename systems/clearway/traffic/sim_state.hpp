@@ -100,7 +100,8 @@ struct TrafficSim::Impl : Checked {
   std::vector<std::vector<std::uint32_t>> lists;  // per lane node, sorted by u
   std::vector<std::uint8_t> dirty;
   std::vector<int> dirty_lanes;
-  std::vector<std::uint64_t> seen;  // per slot: the epoch of the last list that kept it
+  std::vector<std::uint64_t> seen;     // per row: the epoch of the last list that kept its car
+  std::vector<std::uint32_t> passing;  // integrate(): the slots passing into their next lane
   std::uint64_t epoch = 0;
 
   std::uint64_t rng_state = 0;
@@ -118,9 +119,20 @@ struct TrafficSim::Impl : Checked {
 
   bool is_live(std::uint32_t c) const { return flags[c] & kAlive; }
   bool is_ai(std::uint32_t c) const { return (flags[c] & (kAlive | kExternal)) == kAlive; }
+  static bool is_ai(const CarRef& o) { return (o.driver.flags & (kAlive | kExternal)) == kAlive; }
+  // Slot c's flags, kept in its Driver too, where the step reads them by row.
+  void set_flags(std::uint32_t c, std::uint8_t f) {
+    flags[c] = f;
+    car(c).driver.flags = f;
+  }
   template <class K>
   const VehicleParams& par(const K& k, std::uint32_t c) const {
     return params[k.type[c]];
+  }
+  // The list entry that stands for slot c: its row, or the slot marked when it has no entity.
+  std::uint32_t entry_of(std::uint32_t c) const {
+    const std::uint32_t r = rows.row[c];
+    return (r & kGhostRow) ? (kGhostEntry | c) : r;
   }
 
   void mark(int n) {
@@ -131,12 +143,12 @@ struct TrafficSim::Impl : Checked {
     }
   }
 
-  template <class K>
-  int route_next(const K& k, std::uint32_t c, int n) const {
+  // The lane after n on the route with this seed.
+  int route_next(std::uint64_t seed, int n) const {
     const std::vector<int>& nx = lanes[static_cast<std::size_t>(n)].next;
     if (nx.empty()) return -1;
     if (nx.size() == 1) return nx[0];
-    const std::uint64_t h = splitmix(k.route[c] ^ (static_cast<std::uint64_t>(n) * 0x9e3779b97f4a7c15ull));
+    const std::uint64_t h = splitmix(seed ^ (static_cast<std::uint64_t>(n) * 0x9e3779b97f4a7c15ull));
     return nx[static_cast<std::size_t>(h % nx.size())];
   }
 
@@ -147,54 +159,57 @@ struct TrafficSim::Impl : Checked {
     k.v0[c] = std::min(par(k, c).idm.v0, limit) * k.factor[c];
   }
 
-  template <class K>
-  double idm(const K& k, std::uint32_t c, const Leader& l) const {
-    return idm_acceleration(par(k, c).idm, k.v0[c], k.v[c], l.gap, k.v[c] - l.speed);
+  double idm(const CarRef& o, const Leader& l) const {
+    return idm_acceleration(params[o.driver.type].idm, o.speed.v0, o.speed.v, l.gap, o.speed.v - l.speed);
   }
   // IDM of an external car (the ego) standing in as a follower: car parameters at its own speed.
-  template <class K>
-  double idm_external(const K& k, std::uint32_t c, const Leader& l) const {
-    return idm_acceleration(params[0].idm, std::max(k.v[c], 1.0), k.v[c], l.gap, k.v[c] - l.speed);
+  double idm_external(const CarRef& o, const Leader& l) const {
+    return idm_acceleration(params[0].idm, std::max(o.speed.v, 1.0), o.speed.v, l.gap, o.speed.v - l.speed);
   }
 
-  // The leader of car c at position u_from on lane n, whose list entries from index `ahead` on lie
-  // ahead of it; past the lane's end along c's route, up to the look-ahead distance.
+  // The leader of the car with list entry `self` at position u_from on lane n, whose list entries from
+  // index `ahead` on lie ahead of it; past the lane's end along its route, up to the look-ahead distance.
   template <class K>
-  [[gnu::always_inline]] Leader find_leader(const K& k, std::uint32_t c, int n, std::size_t ahead,
+  [[gnu::always_inline]] Leader find_leader(const K& k, std::uint32_t self, int n, std::size_t ahead,
                                             double u_from) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
     for (std::size_t j = ahead; j < ln.size(); ++j) {
       const std::uint32_t l = ln[j];
-      if (l == c) continue;
-      const CarRef o = k.car(l);
+      if (l == self) continue;
+      const CarRef o = k.at(l);
       return {o.place.u - o.driver.length - u_from, o.speed.v};
     }
+    const std::uint64_t seed = k.at(self).route.seed;
     double dist = lanes[static_cast<std::size_t>(n)].length - u_from;
     int at = n;
     for (int hops = 0; dist < config.lookahead && hops < 64; ++hops) {
-      const int m = route_next(k, c, at);
+      const int m = route_next(seed, at);
       if (m < 0) return {dist - config.stop_margin, 0.0};  // a dead end: stop before it
       Leader best;
       const LaneInfo& lm = lanes[static_cast<std::size_t>(m)];
       if (lm.prev.size() > 1) {
-        // A merge: the front car of another lane into m that is nearer the merge point leads.
+        // A merge: the front car of another lane into m that is nearer the merge point leads; of two
+        // as near, the one in the lower slot.
         for (int q : lm.prev) {
           if (q == at) continue;
           const std::vector<std::uint32_t>& lq = lists[static_cast<std::size_t>(q)];
           if (lq.empty()) continue;
           const std::uint32_t f = lq.back();
-          if (f == c || route_next(k, f, q) != m) continue;
-          const double df = lanes[static_cast<std::size_t>(q)].length - k.u[f];
-          if (df < dist || (df == dist && f < c)) {
-            const double gap = dist - df - k.len[f];
-            if (gap < best.gap) best = {gap, k.v[f]};
+          if (f == self) continue;
+          const CarRef o = k.at(f);
+          if (route_next(o.route.seed, q) != m) continue;
+          const double df = lanes[static_cast<std::size_t>(q)].length - o.place.u;
+          if (df < dist || (df == dist && k.slot_of(f) < k.slot_of(self))) {
+            const double gap = dist - df - o.driver.length;
+            if (gap < best.gap) best = {gap, o.speed.v};
           }
         }
       }
       for (const std::uint32_t r : lists[static_cast<std::size_t>(m)]) {
-        if (r == c) continue;
-        const double gap = dist + k.u[r] - k.len[r];
-        if (gap < best.gap) best = {gap, k.v[r]};
+        if (r == self) continue;
+        const CarRef o = k.at(r);
+        const double gap = dist + o.place.u - o.driver.length;
+        if (gap < best.gap) best = {gap, o.speed.v};
         break;
       }
       if (best.gap < kInf) return best;
@@ -205,20 +220,20 @@ struct TrafficSim::Impl : Checked {
   }
 
   // The nearest car behind rear position u_rear on lane n: list entry `behind` (or none when it is
-  // kNone), else the front cars of the lanes leading into n.
+  // kNone), else the front cars of the lanes leading into n. Follower::car is a list entry.
   template <class K>
   Follower find_follower(const K& k, int n, std::size_t behind, double u_rear, std::uint32_t self) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
     for (std::size_t j = behind; j != static_cast<std::size_t>(-1) && j < ln.size(); --j) {
       if (ln[j] == self) continue;
-      return {ln[j], u_rear - k.u[ln[j]]};
+      return {ln[j], u_rear - k.at(ln[j]).place.u};
     }
     Follower best;
     for (int q : lanes[static_cast<std::size_t>(n)].prev) {
       const std::vector<std::uint32_t>& lq = lists[static_cast<std::size_t>(q)];
       if (lq.empty() || lq.back() == self) continue;
       const std::uint32_t f = lq.back();
-      const double gap = u_rear + lanes[static_cast<std::size_t>(q)].length - k.u[f];
+      const double gap = u_rear + lanes[static_cast<std::size_t>(q)].length - k.at(f).place.u;
       if (gap < best.gap) best = {f, gap};
     }
     return best;
@@ -228,35 +243,48 @@ struct TrafficSim::Impl : Checked {
   std::size_t lower_index(const K& k, int n, double at) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
     return static_cast<std::size_t>(
-        std::lower_bound(ln.begin(), ln.end(), at, [&](std::uint32_t e, double x) { return k.u[e] < x; }) -
+        std::lower_bound(ln.begin(), ln.end(), at,
+                         [&](std::uint32_t e, double x) { return k.at(e).place.u < x; }) -
         ln.begin());
   }
 
+  // Where entry `self`, at u, stands in lane n's list, or kNone.
   template <class K>
-  std::size_t index_in(const K& k, int n, std::uint32_t c) const {
+  std::size_t index_in(const K& k, int n, std::uint32_t self, double at) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
-    std::size_t j = lower_index(k, n, k.u[c]);
+    std::size_t j = lower_index(k, n, at);
     for (; j < ln.size(); ++j)
-      if (ln[j] == c) return j;
+      if (ln[j] == self) return j;
     for (std::size_t i = 0; i < ln.size(); ++i)
-      if (ln[i] == c) return i;
+      if (ln[i] == self) return i;
     return kNone;
   }
 
   // Erases entries that no longer belong to their lane (dirty lanes only), then insertion-sorts lists by
-  // u: every list when `all`, else the dirty ones.
+  // u: every list when `all`, else the dirty ones. Ghost entries only ever stand in dirty lists (their
+  // slot's lanes were marked when it was freed): each goes, or becomes its slot's row, so that after this
+  // every entry is a row.
   void fix_lists(bool all) {
-    const Direct& k = direct;  // a dead slot is not read: is_live() comes first
+    if (seen.size() < rows.count) seen.resize(rows.count, 0);
     for (int n : dirty_lanes) {
       std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
       // Keep each live car that is still on n once (a slot can be entered twice between two fixes: a
       // car that left and came back, or a slot despawned and reused).
       ++epoch;
-      std::erase_if(ln, [&](std::uint32_t c) {
-        if (!is_live(c) || (k.lane[c] != n && k.from[c] != n) || seen[c] == epoch) return true;
-        seen[c] = epoch;
-        return false;
-      });
+      std::size_t kept = 0;
+      for (const std::uint32_t e : ln) {
+        std::uint32_t r = e;  // a row is a live car's
+        if (e & kGhostEntry) {
+          const std::uint32_t c = e & ~kGhostEntry;
+          if (!is_live(c)) continue;
+          r = rows.row[c];
+        }
+        const LanePlace& at = rows.place[r];
+        if ((at.lane != n && at.from != n) || seen[r] == epoch) continue;
+        seen[r] = epoch;
+        ln[kept++] = r;
+      }
+      ln.resize(kept);
       dirty[static_cast<std::size_t>(n)] = 0;
       if (!all) sort_list(ln);
     }
@@ -266,16 +294,16 @@ struct TrafficSim::Impl : Checked {
   }
 
   void sort_list(std::vector<std::uint32_t>& ln) const {
-    const Direct& k = direct;
+    const LanePlace* place = rows.place;
     for (std::size_t j = 1; j < ln.size(); ++j) {
-      const std::uint32_t c = ln[j];
-      const double key = k.u[c];
+      const std::uint32_t e = ln[j];
+      const double key = place[e].u;
       std::size_t at = j;
-      while (at > 0 && k.u[ln[at - 1]] > key) {
+      while (at > 0 && place[ln[at - 1]].u > key) {
         ln[at] = ln[at - 1];
         --at;
       }
-      ln[at] = c;
+      ln[at] = e;
     }
   }
 
@@ -292,7 +320,6 @@ struct TrafficSim::Impl : Checked {
       rows.entity.push_back(ecs::Entity{});
       rows.ghost.emplace_back();
       gen.push_back(0);
-      seen.push_back(0);
       flags.push_back(0);
     }
     CarRow& g = rows.ghost[c];
@@ -301,6 +328,7 @@ struct TrafficSim::Impl : Checked {
     g.route.factor = 1.0;
     g.place.lane = g.place.from = g.place.prev_lane = -1;
     g.route.slot = c;
+    g.driver.flags = kAlive;
     flags[c] = kAlive;
     return c;
   }
@@ -313,7 +341,7 @@ struct TrafficSim::Impl : Checked {
   void free_slot(std::uint32_t c) {
     mark(lane[c]);
     mark(from[c]);
-    flags[c] = 0;
+    set_flags(c, 0);
     lane[c] = from[c] = -1;
     ++gen[c];
     free_slots.push_back(c);

@@ -186,9 +186,11 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
   const VehicleParams& p = s.par(s, c);
   s.factor[c] = p.speed_factor_min + (p.speed_factor_max - p.speed_factor_min) * s.next_random();
   s.update_v0(s, c);
+  // Until it is accepted the car has no entity: it stands for itself in the searches as a ghost entry.
+  const std::uint32_t self = kGhostEntry | c;
   const std::size_t k = s.lower_index(s, n, s.u[c]);
-  const Leader l = s.find_leader(s, c, n, k, s.u[c]);
-  const Follower f = s.find_follower(s, n, k - 1, s.u[c] - s.len[c], c);
+  const Leader l = s.find_leader(s, self, n, k, s.u[c]);
+  const Follower f = s.find_follower(s, n, k - 1, s.u[c] - s.len[c], self);
   if (l.gap < min_gap || f.gap < min_gap) {
     s.free_slot(c);
     error = "traffic: spawn: the place overlaps another car";
@@ -210,14 +212,14 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
     // The steady IDM speed for the gap ahead, no faster than the leader plus what it can close
     // comfortably, and no faster than desired.
     // As fast as the car behind, so that it need not brake, when the gap ahead allows.
-    double v_new = std::max(s.v0[c], f.car != kNone ? s.v[f.car] : 0.0);
+    double v_new = std::max(s.v0[c], f.car != kNone ? s.at(f.car).speed.v : 0.0);
     if (l.gap < kInf) {
       v_new = std::min(v_new, idm_equilibrium_speed(p.idm, s.v0[c], l.gap));
       v_new = std::min(v_new, l.speed + std::sqrt(2.0 * p.idm.b * std::max(0.0, l.gap - p.idm.s0)));
     }
     s.v[c] = std::max(0.0, v_new);
-    if (f.car != kNone && s.is_ai(f.car) &&
-        s.idm(s, f.car, {f.gap, s.v[c]}) < -p.mobil.b_safe) {  // the follower would brake too hard
+    if (f.car != kNone && Impl::is_ai(s.at(f.car)) &&
+        s.idm(s.at(f.car), {f.gap, s.v[c]}) < -p.mobil.b_safe) {  // the follower would brake too hard
       s.free_slot(c);
       error = "traffic: spawn: the car behind could not brake in time";
       return {};
@@ -229,7 +231,7 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
     return {};
   }
   s.lists[static_cast<std::size_t>(n)].insert(
-      s.lists[static_cast<std::size_t>(n)].begin() + static_cast<std::ptrdiff_t>(k), c);
+      s.lists[static_cast<std::size_t>(n)].begin() + static_cast<std::ptrdiff_t>(k), s.rows.row[c]);
   ++s.live;
   return {c, s.gen[c]};
 }
@@ -383,6 +385,23 @@ bool TrafficSim::Impl::add_entity(std::uint32_t c, ecs::Entity e) {
 void TrafficSim::Impl::remove_entity(std::uint32_t c) {
   const std::uint32_t r = rows.row[c];
   if (r & kGhostRow) return;
+  // The World moves the group's last row into r. In the lists, c's entries become ghost entries and the
+  // moved car's are renamed: in every dirty list, where stale entries of either may stand (c's own lanes
+  // were marked when its slot was freed), and in the moved car's lanes.
+  const std::uint32_t last = rows.count - 1;
+  const std::uint32_t moved = last != r ? rows.routes[last].slot : kNone;
+  auto rename = [&](int n) {
+    for (std::uint32_t& e : lists[static_cast<std::size_t>(n)]) {
+      if (e == r)
+        e = kGhostEntry | c;
+      else if (e == last && moved != kNone)
+        e = r;
+    }
+  };
+  for (const int n : dirty_lanes) rename(n);
+  if (moved != kNone)
+    for (const int n : {rows.place[last].lane, rows.place[last].from})
+      if (n >= 0 && !dirty[static_cast<std::size_t>(n)]) rename(n);
   rows.ghost[c] = CarRow{rows.place[r], rows.speed[r], rows.change[r], rows.driver[r], rows.routes[r]};
   rows.row[c] = kGhostRow;
   const ecs::Entity e = rows.entity[c];
@@ -391,19 +410,21 @@ void TrafficSim::Impl::remove_entity(std::uint32_t c) {
   if (on_destroy) on_destroy(e);
   [[maybe_unused]] const bool destroyed = static_cast<bool>(rows.world->destroy(e));
   CW_ASSERT(destroyed, "traffic: a car's entity is destroyed with the car");
-  // The group's last row moved into r.
   rows.refresh();
-  if (r < rows.count) rows.row[rows.routes[r].slot] = r;
+  if (moved != kNone) {
+    rows.row[moved] = r;
+    CW_ASSERT(rows.routes[r].slot == moved, "traffic: the group's last row moved into the freed one");
+  }
 }
 
 bool TrafficSim::set_ego(const road::LanePosition& at, double speed) {
   Impl& s = *impl_;
   if (s.ego == kNone) {
     const std::uint32_t c = s.new_slot();
-    s.flags[c] = kAlive | kExternal | kEgo;
+    s.set_flags(c, kAlive | kExternal | kEgo);
     s.len[c] = s.config.ego_length;
     if (!s.add_entity(c, s.ego_entity)) {  // no room in the World for the ego's state
-      s.flags[c] = 0;
+      s.set_flags(c, 0);
       ++s.gen[c];
       s.free_slots.push_back(c);
       return false;
@@ -421,7 +442,7 @@ bool TrafficSim::set_ego(const road::LanePosition& at, double speed) {
   }
   if (s.lane[c] != n) {
     s.lane[c] = n;
-    s.lists[static_cast<std::size_t>(n)].push_back(c);
+    s.lists[static_cast<std::size_t>(n)].push_back(s.entry_of(c));
     s.mark(n);
   }
   s.u[c] = at_u;
@@ -438,7 +459,7 @@ void TrafficSim::clear_ego() {
 
 bool TrafficSim::release(CarId id) {
   if (!alive(id)) return false;
-  impl_->flags[id.index] |= kExternal;
+  impl_->set_flags(id.index, impl_->flags[id.index] | kExternal);
   return true;
 }
 
@@ -459,7 +480,7 @@ bool TrafficSim::set_external(CarId id, const road::LanePosition& at, double spe
   }
   if (s.lane[c] != n) {
     s.lane[c] = n;
-    s.lists[static_cast<std::size_t>(n)].push_back(c);
+    s.lists[static_cast<std::size_t>(n)].push_back(s.entry_of(c));
     s.mark(n);
     s.update_v0(s, c);
   }
@@ -476,13 +497,14 @@ bool TrafficSim::reclaim(CarId id) {
   // not count: of two released cars pressed together the front one goes first and makes the room.
   const Impl& s = *impl_;
   const std::uint32_t c = id.index;
-  for (const std::uint32_t o : s.lists[static_cast<std::size_t>(s.lane[c])]) {
+  for (const std::uint32_t e : s.lists[static_cast<std::size_t>(s.lane[c])]) {
+    const std::uint32_t o = s.slot_of(e);
     if (o == c || !s.is_ai(o)) continue;
     const double ahead = s.u[o] - s.len[o] - s.u[c];   // bumper gap when o is in front of c
     const double behind = s.u[c] - s.len[c] - s.u[o];  // bumper gap when o is behind c
     if (ahead < kReclaimGap && behind < kReclaimGap) return false;
   }
-  impl_->flags[id.index] &= static_cast<std::uint8_t>(~kExternal);
+  impl_->set_flags(id.index, static_cast<std::uint8_t>(impl_->flags[id.index] & ~kExternal));
   impl_->cooldown[id.index] = kLaneChangeCooldown;
   return true;
 }
@@ -522,14 +544,15 @@ std::size_t TrafficSim::count_collisions() const {
   for (std::size_t n = 0; n < s.lists.size(); ++n) {
     const std::vector<std::uint32_t>& ln = s.lists[n];
     for (std::size_t j = 0; j + 1 < ln.size(); ++j) {
-      const std::uint32_t a = ln[j], b = ln[j + 1];
+      const std::uint32_t a = s.slot_of(ln[j]), b = s.slot_of(ln[j + 1]);
       if (s.is_ai(a) && s.is_ai(b) && s.u[b] - s.len[b] - s.u[a] < 0.0) ++hits;
     }
-    if (ln.empty() || !s.is_ai(ln.back())) continue;
-    const std::uint32_t f = ln.back();
-    const int m = s.route_next(s, f, static_cast<int>(n));
+    if (ln.empty() || !s.is_ai(s.slot_of(ln.back()))) continue;
+    const std::uint32_t f = s.slot_of(ln.back());
+    const int m = s.route_next(s.route[f], static_cast<int>(n));
     if (m < 0) continue;
-    for (const std::uint32_t r : s.lists[static_cast<std::size_t>(m)]) {
+    for (const std::uint32_t e : s.lists[static_cast<std::size_t>(m)]) {
+      const std::uint32_t r = s.slot_of(e);
       if (r == f) continue;
       if (s.is_ai(r) && s.lanes[n].length - s.u[f] + s.u[r] - s.len[r] < 0.0) ++hits;
       break;
@@ -567,8 +590,8 @@ std::uint64_t TrafficSim::state_hash() const {
 std::size_t TrafficSim::cars_on_lane(int node) const {
   if (node < 0 || static_cast<std::size_t>(node) >= impl_->lists.size()) return 0;
   std::size_t k = 0;
-  for (const std::uint32_t c : impl_->lists[static_cast<std::size_t>(node)])
-    if (!(impl_->flags[c] & kEgo)) ++k;
+  for (const std::uint32_t e : impl_->lists[static_cast<std::size_t>(node)])
+    if (!(impl_->flags[impl_->slot_of(e)] & kEgo)) ++k;
   return k;
 }
 
@@ -581,7 +604,8 @@ bool TrafficSim::nearest_ahead(const road::LanePosition& at, double half_length,
     if (s.lanes[static_cast<std::size_t>(n)].lane != at.lane) continue;
     // A list can hold a car that has left the lane, or a car twice, until the next step tidies it
     // (fix_lists): each entry is checked against the car's own lane, and a repeat cannot lower the gap.
-    for (const std::uint32_t c : s.lists[static_cast<std::size_t>(n)]) {
+    for (const std::uint32_t e : s.lists[static_cast<std::size_t>(n)]) {
+      const std::uint32_t c = s.slot_of(e);
       if (!s.is_live(c) || (s.flags[c] & kEgo) || s.lane[c] < 0) continue;
       const LaneInfo& on = s.lanes[static_cast<std::size_t>(s.lane[c])];
       const bool leaving = s.lc_t[c] >= 0.0 && s.from[c] >= 0 &&

@@ -12,10 +12,10 @@ void TrafficSim::Impl::accelerations() {
   for (std::size_t n = 0; n < lists.size(); ++n) {
     const std::vector<std::uint32_t>& ln = lists[n];
     for (std::size_t j = 0; j < ln.size(); ++j) {
-      const std::uint32_t c = ln[j];
-      if (flags[c] & kExternal) continue;
-      const CarRef o = k.car(c);
-      const Leader l = find_leader(k, c, static_cast<int>(n), j + 1, o.place.u);
+      const std::uint32_t e = ln[j];  // a row: fix_lists() left no ghost entry
+      const CarRef o = k.at(e);
+      if (o.driver.flags & kExternal) continue;
+      const Leader l = find_leader(k, e, static_cast<int>(n), j + 1, o.place.u);
       LaneSpeed& sp = o.speed;
       const double a = idm_acceleration(params[o.driver.type].idm, sp.v0, sp.v, l.gap, sp.v - l.speed);
       if (a < sp.acc) sp.acc = a;
@@ -27,7 +27,8 @@ void TrafficSim::Impl::accelerations() {
 
 bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
   const Direct& k = direct;
-  const CarRef self = k.car(c);
+  const std::uint32_t me_entry = rows.row[c];
+  const CarRef self = k.at(me_entry);
   // Not written before the decision below.
   const double uc = self.place.u, lenc = self.driver.length, vc = self.speed.v, acc_c = self.speed.acc;
   const int n = self.place.lane;
@@ -38,13 +39,13 @@ bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
   if (!li.next.empty() && li.length - uc < vc * p.lane_change_s + 10.0) return false;
   if (uc < lenc) return false;  // the rear is still in the lane before
 
-  const Leader old_leader = find_leader(k, c, n, j + 1, uc);
-  const Follower old_follower = find_follower(k, n, j - 1, uc - lenc, c);
+  const Leader old_leader = find_leader(k, me_entry, n, j + 1, uc);
+  const Follower old_follower = find_follower(k, n, j - 1, uc - lenc, me_entry);
   double old_follower_now = 0, old_follower_after = 0;
-  if (old_follower.car != kNone && is_ai(old_follower.car)) {
-    const std::uint32_t o = old_follower.car;
-    old_follower_now = k.acc[o];
-    old_follower_after = idm(k, o, {old_follower.gap + lenc + old_leader.gap, old_leader.speed});
+  if (old_follower.car != kNone && is_ai(k.at(old_follower.car))) {
+    const CarRef o = k.at(old_follower.car);
+    old_follower_now = o.speed.acc;
+    old_follower_after = idm(o, {old_follower.gap + lenc + old_leader.gap, old_leader.speed});
   }
 
   int best_target = -1;
@@ -56,23 +57,24 @@ bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
     const int t = side == Side::left ? li.left : li.right;
     if (t < 0) continue;
     const std::size_t at = lower_index(k, t, uc);
-    const Leader leader = find_leader(k, c, t, at, uc);
+    const Leader leader = find_leader(k, me_entry, t, at, uc);
     if (leader.gap < kMinChangeGap) continue;
-    const Follower f = find_follower(k, t, at - 1, uc - lenc, c);
+    const Follower f = find_follower(k, t, at - 1, uc - lenc, me_entry);
     if (f.gap < kMinChangeGap) continue;
     MobilInput in;
     in.self_now = acc_c;
-    in.self_after = idm(k, c, leader);
+    in.self_after = idm(self, leader);
     in.old_follower_now = old_follower_now;
     in.old_follower_after = old_follower_after;
     if (f.car != kNone) {
       const Leader me{f.gap, vc};
-      if (is_ai(f.car)) {
-        in.new_follower_now = k.acc[f.car];
-        in.new_follower_after = idm(k, f.car, me);
+      const CarRef behind = k.at(f.car);
+      if (is_ai(behind)) {
+        in.new_follower_now = behind.speed.acc;
+        in.new_follower_after = idm(behind, me);
       } else {
         // The player (or a released car) behind: only the safety criterion counts, with car parameters.
-        const double a = idm_external(k, f.car, me);
+        const double a = idm_external(behind, me);
         if (a < -p.mobil.b_safe) continue;
       }
     }
@@ -95,11 +97,13 @@ bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
   k.from[c] = n;
   k.lane[c] = best_target;
   std::vector<std::uint32_t>& lt = lists[static_cast<std::size_t>(best_target)];
-  lt.insert(lt.begin() + static_cast<std::ptrdiff_t>(best_index), c);
+  lt.insert(lt.begin() + static_cast<std::ptrdiff_t>(best_index), me_entry);
   // Both now see the change in this step's integration.
   k.acc[c] = std::min(k.acc[c], best_self);
-  if (best_follower != kNone && is_ai(best_follower))
-    k.acc[best_follower] = std::min(k.acc[best_follower], best_nf);
+  if (best_follower != kNone && is_ai(k.at(best_follower))) {
+    double& a = k.at(best_follower).speed.acc;
+    a = std::min(a, best_nf);
+  }
   ++changes;
   return true;
 }
@@ -111,28 +115,33 @@ void TrafficSim::Impl::lane_change_decisions(double dt) {
   const std::uint64_t first = (every - steps % every) % every;
   for (std::uint64_t slot = first; slot < slots(); slot += every) {
     const auto c = static_cast<std::uint32_t>(slot);
-    if (!is_ai(c) || k.lane[c] < 0 || k.lc_t[c] >= 0.0 || k.cooldown[c] > 0.0) continue;
-    const LaneInfo& li = lanes[static_cast<std::size_t>(k.lane[c])];
+    if (!is_ai(c)) continue;
+    const std::uint32_t e = rows.row[c];
+    const CarRef o = k.at(e);
+    if (o.place.lane < 0 || o.change.t >= 0.0 || o.change.cooldown > 0.0) continue;
+    const LaneInfo& li = lanes[static_cast<std::size_t>(o.place.lane)];
     if (li.left < 0 && li.right < 0) continue;
-    const std::size_t j = index_in(k, k.lane[c], c);
+    const std::size_t j = index_in(k, o.place.lane, e, o.place.u);
     if (j == kNone) continue;
     try_change(c, j);  // true when it started a lane change (counted in lane_changes())
   }
 }
 
 void TrafficSim::Impl::integrate(double dt) {
-  const Direct& k = direct;
-  for (std::uint32_t c = 0; c < slots(); ++c) {
-    if (!is_ai(c)) continue;
-    const CarRef o = k.car(c);
-    LanePlace& at = o.place;
-    LaneChange& lc = o.change;
-    if (at.lane < 0) continue;
-    ballistic_step(at.u, o.speed.v, o.speed.acc, dt);
+  // Each car's motion depends on its own state alone, so the cars are moved in row order, the order of
+  // the arrays. Passing into the next lane appends the car to that lane's list, and the order of a
+  // list's entries breaks ties of u in its sort: those passes go in slot order, as they always did.
+  passing.clear();
+  for (std::uint32_t r = 0; r < rows.count; ++r) {
+    Driver& d = rows.driver[r];
+    LanePlace& at = rows.place[r];
+    if ((d.flags & (kAlive | kExternal)) != kAlive || at.lane < 0) continue;
+    LaneChange& lc = rows.change[r];
+    ballistic_step(at.u, rows.speed[r].v, rows.speed[r].acc, dt);
     lc.cooldown -= dt;
     if (lc.t >= 0.0) {
       lc.t += dt;
-      const double x = lc.t / params[o.driver.type].lane_change_s;
+      const double x = lc.t / params[d.type].lane_change_s;
       if (x >= 1.0) {
         lc.lat = 0.0;
         lc.t = -1.0;
@@ -145,9 +154,17 @@ void TrafficSim::Impl::integrate(double dt) {
         lc.lat = lc.lat0 * (1.0 - smooth5(x));
       }
     }
+    if (at.u >= lanes[static_cast<std::size_t>(at.lane)].length) passing.push_back(rows.routes[r].slot);
+  }
+  std::sort(passing.begin(), passing.end());
+  const Direct& k = direct;
+  for (const std::uint32_t c : passing) {
+    const std::uint32_t e = rows.row[c];
+    const CarRef o = k.at(e);
+    LanePlace& at = o.place;
     while (at.u >= lanes[static_cast<std::size_t>(at.lane)].length) {
       const int n = at.lane;
-      const int m = route_next(k, c, n);
+      const int m = route_next(o.route.seed, n);
       if (m < 0) {  // IDM stops before a dead end; this only guards against overshoot
         at.u = lanes[static_cast<std::size_t>(n)].length;
         o.speed.v = 0.0;
@@ -156,19 +173,19 @@ void TrafficSim::Impl::integrate(double dt) {
       at.u -= lanes[static_cast<std::size_t>(n)].length;
       mark(n);
       mark(m);
-      lists[static_cast<std::size_t>(m)].push_back(c);
+      lists[static_cast<std::size_t>(m)].push_back(e);
       at.prev_lane = n;
       at.lane = m;
       update_v0(k, c);
       if (at.from >= 0) {
         // The lane being left continues beside the new lane, or the car stops occupying it.
-        const int fm = route_next(k, c, at.from);
+        const int fm = route_next(o.route.seed, at.from);
         mark(at.from);
         const LaneInfo& lm = lanes[static_cast<std::size_t>(m)];
         if (fm >= 0 && (lm.left == fm || lm.right == fm)) {
           at.from = fm;
           mark(fm);
-          lists[static_cast<std::size_t>(fm)].push_back(c);
+          lists[static_cast<std::size_t>(fm)].push_back(e);
         } else {
           at.from = -1;
         }
