@@ -11,6 +11,8 @@
 
 #include "clearway/ecs/world.hpp"
 #include "clearway/traffic/car_state.hpp"
+#include "clearway/road/xodr.hpp"
+#include "traffic/churn.hpp"
 #include "traffic/traffic_fixture.hpp"
 
 namespace cw::traffic {
@@ -160,6 +162,41 @@ TEST(CarState, slots_keep_their_rows_through_random_spawns_and_despawns) {
   // The reference is sensitive: one more car in one of them changes the hash.
   ASSERT_TRUE(ref->spawn({0, 0, -2, 3990.0}, VehicleType::car, 0.0, error).valid()) << error;
   EXPECT_NE(sim->state_hash(), ref->state_hash());
+}
+
+// The churn's hashes on the shipped town and highway with seeds 1 to 3, as the simulation gave them
+// before its cars' state moved into the World (commit 8842bc4, where each car's state was the
+// simulation's own arrays, indexed by slot): the same churn program (churn.hpp) built against that
+// commit's cw_traffic. Spawns that read despawned cars' last values through stale list entries are the
+// delicate part; tidying the lists before each spawn instead changes all six.
+TEST(CarState, a_churn_of_spawns_and_despawns_hashes_as_before_the_move_into_the_world) {
+  struct Case {
+    const char* road;
+    std::uint64_t seed, hash;
+  };
+  const Case cases[] = {
+      {"town.xodr", 1, 0x194909dfb113bc29ull},    {"town.xodr", 2, 0x7c4bcdcd1b35e927ull},
+      {"town.xodr", 3, 0xbf8a9fe927c86276ull},    {"highway.xodr", 1, 0x6df3d11620b72475ull},
+      {"highway.xodr", 2, 0xd42255b2a37b9504ull}, {"highway.xodr", 3, 0xfc2df7730d754035ull},
+  };
+  for (const Case& k : cases) {
+    road::RoadNetwork net;
+    std::string error;
+    ASSERT_TRUE(road::load_xodr(std::string(CW_ROAD_ASSETS) + "/" + k.road, net, error)) << error;
+    const road::LaneGraph graph(net);
+    // In a World of its own, and in one with other entities made and destroyed beforehand.
+    auto own = TrafficSim::create(net, graph, TrafficConfig{}, error);
+    ASSERT_TRUE(own) << error;
+    EXPECT_EQ(test::churn_hash(*own, k.seed, 400), k.hash) << k.road << " seed " << k.seed;
+    ecs::World world;
+    for (int i = 0; i < 7; ++i) world.add<Junk>(world.create(), Junk{i});
+    ASSERT_TRUE(world.destroy(world.create()));
+    auto shared = TrafficSim::create(net, graph, TrafficConfig{}, world, error);
+    ASSERT_TRUE(shared) << error;
+    EXPECT_EQ(test::churn_hash(*shared, k.seed, 400), k.hash)
+        << k.road << " seed " << k.seed << ", shared World";
+    EXPECT_GT(shared->car_count(), 20u);
+  }
 }
 
 TEST(CarState, a_despawned_cars_entity_is_shown_to_the_hook_then_destroyed) {
