@@ -21,8 +21,8 @@ void TrafficSim::Impl::accelerations() {
       if (a < sp.acc) sp.acc = a;
     }
   }
-  for (std::uint32_t r = 0; r < rows.count; ++r)
-    if (rows.speed[r].acc == kInf) rows.speed[r].acc = 0.0;  // external or on no lane
+  // A car no list entry reached (external, or on no lane) gets 0: integrate() sets it, in its own walk
+  // over the rows.
 }
 
 bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
@@ -135,9 +135,11 @@ void TrafficSim::Impl::integrate(double dt) {
   for (std::uint32_t r = 0; r < rows.count; ++r) {
     Driver& d = rows.driver[r];
     LanePlace& at = rows.place[r];
+    LaneSpeed& sp = rows.speed[r];
+    if (sp.acc == kInf) sp.acc = 0.0;  // accelerations() reached no entry of it
     if ((d.flags & (kAlive | kExternal)) != kAlive || at.lane < 0) continue;
     LaneChange& lc = rows.change[r];
-    ballistic_step(at.u, rows.speed[r].v, rows.speed[r].acc, dt);
+    ballistic_step(at.u, sp.v, sp.acc, dt);
     lc.cooldown -= dt;
     if (lc.t >= 0.0) {
       lc.t += dt;
