@@ -59,8 +59,9 @@ void expect_components_match(const TrafficSim& sim) {
     EXPECT_EQ(w.get<LaneSpeed>(e).acc, st.acceleration);
     EXPECT_EQ(w.get<LaneChange>(e).lat, st.lateral);
     ASSERT_GE(at.lane, 0);
-    EXPECT_EQ(sim.position_of(at.lane, at.u).s, st.position.s);
-    EXPECT_EQ(sim.position_of(at.lane, at.u).lane, st.position.lane);
+    const double u = w.get<LaneOffset>(e).u;
+    EXPECT_EQ(sim.position_of(at.lane, u).s, st.position.s);
+    EXPECT_EQ(sim.position_of(at.lane, u).lane, st.position.lane);
   }
 }
 
@@ -81,7 +82,7 @@ TEST(CarState, every_car_is_an_entity_whose_grouped_components_are_its_state) {
   for (int i = 0; i < 120 * 20; ++i) sim->step(1.0 / 120.0);
   EXPECT_GT(sim->lane_changes(), 0u);  // lateral state is exercised, not only zeros
   EXPECT_EQ(world.count<Driver>(), sim->car_count());
-  EXPECT_TRUE((world.view<LanePlace, LaneSpeed, LaneChange, Driver, Route>().grouped()));
+  EXPECT_TRUE((world.view<LanePlace, LaneOffset, LaneSpeed, LaneChange, Driver, Route>().grouped()));
   expect_components_match(*sim);
   EXPECT_EQ(world.count<Junk>(), 5u);
 }
@@ -254,7 +255,7 @@ TEST(CarState, the_egos_state_rides_on_the_entity_given_for_it) {
   ASSERT_TRUE(sim->set_ego_entity(player));
   ASSERT_TRUE(sim->set_ego({0, 0, -2, 700.0}, 30.0));
   ASSERT_TRUE(world.has<LanePlace>(player));
-  EXPECT_EQ(world.get<LanePlace>(player).u, 700.0);
+  EXPECT_EQ(world.get<LaneOffset>(player).u, 700.0);
   EXPECT_EQ(world.get<LaneSpeed>(player).v, 30.0);
   EXPECT_EQ(world.get<Junk>(player).value, 42);
   EXPECT_EQ(sim->car_count(), 0u);                    // the ego is no AI car

@@ -18,6 +18,7 @@ namespace cw::traffic {
 // recording, stays the same to the bit.
 struct CarRow {
   LanePlace place;
+  LaneOffset offset;
   LaneSpeed speed;
   LaneChange change;
   Driver driver;
@@ -25,6 +26,9 @@ struct CarRow {
 };
 inline LanePlace& part_of(CarRow& r, LanePlace*) {
   return r.place;
+}
+inline LaneOffset& part_of(CarRow& r, LaneOffset*) {
+  return r.offset;
 }
 inline LaneSpeed& part_of(CarRow& r, LaneSpeed*) {
   return r.speed;
@@ -45,6 +49,7 @@ struct Rows {
   ecs::World* world = nullptr;
   // The group's arrays, re-read after every change of the pools' structure (refresh()).
   LanePlace* place = nullptr;
+  LaneOffset* offset = nullptr;
   LaneSpeed* speed = nullptr;
   LaneChange* change = nullptr;
   Driver* driver = nullptr;
@@ -55,6 +60,7 @@ struct Rows {
   std::vector<CarRow> ghost;        // per slot: the values of a slot without an entity
 
   LanePlace* base(LanePlace*) const { return place; }
+  LaneOffset* base(LaneOffset*) const { return offset; }
   LaneSpeed* base(LaneSpeed*) const { return speed; }
   LaneChange* base(LaneChange*) const { return change; }
   Driver* base(Driver*) const { return driver; }
@@ -62,6 +68,7 @@ struct Rows {
 
   void refresh() {
     place = world->components<LanePlace>().data();
+    offset = world->components<LaneOffset>().data();
     speed = world->components<LaneSpeed>().data();
     change = world->components<LaneChange>().data();
     driver = world->components<Driver>().data();
@@ -89,6 +96,7 @@ struct Column {
 // One car's components, resolved once for a pass that reads several of its fields.
 struct CarRef {
   LanePlace& place;
+  LaneOffset& offset;
   LaneSpeed& speed;
   LaneChange& change;
   Driver& driver;
@@ -110,7 +118,7 @@ struct Columns {
       if (e & kGhostEntry) [[unlikely]]
         return car(e & ~kGhostEntry);
     }
-    return {r.place[e], r.speed[e], r.change[e], r.driver[e], r.routes[e]};
+    return {r.place[e], r.offset[e], r.speed[e], r.change[e], r.driver[e], r.routes[e]};
   }
   std::uint32_t slot_of(std::uint32_t e) const {
     if constexpr (Checked) {
@@ -126,10 +134,10 @@ struct Columns {
     if constexpr (Checked) {
       if (k & kGhostRow) [[unlikely]] {
         CarRow& g = r.ghost[c];
-        return {g.place, g.speed, g.change, g.driver, g.route};
+        return {g.place, g.offset, g.speed, g.change, g.driver, g.route};
       }
     }
-    return {r.place[k], r.speed[k], r.change[k], r.driver[k], r.routes[k]};
+    return {r.place[k], r.offset[k], r.speed[k], r.change[k], r.driver[k], r.routes[k]};
   }
 
   explicit Columns(Rows* r)
@@ -148,7 +156,7 @@ struct Columns {
         factor{r},
         route{r},
         type{r} {}
-  Column<LanePlace, &LanePlace::u, Checked> u;
+  Column<LaneOffset, &LaneOffset::u, Checked> u;
   Column<LanePlace, &LanePlace::lane, Checked> lane;
   Column<LanePlace, &LanePlace::from, Checked> from;
   Column<LanePlace, &LanePlace::prev_lane, Checked> prev_lane;

@@ -1,7 +1,7 @@
 // A traffic car's state as ECS components: where it is on its lane, how fast it goes, its lane change,
 // its vehicle and its route. The embedded traffic (simulation.hpp) keeps every car's state here, on the
 // car's own entity (the player's car carries them too, as the obstacle the AI sees), and declares the
-// five pools one group, so rows [0, n) of each are the same cars in the same order: the simulation's
+// six pools one group, so rows [0, n) of each are the same cars in the same order: the simulation's
 // passes walk contiguous arrays. What a step reads for every car is kept apart from what it seldom reads
 // (Route), so that the arrays a pass walks stay small.
 //
@@ -14,11 +14,15 @@
 
 namespace cw::traffic {
 
-// Lane position. u (m) is the front bumper's distance along the lane node from where traffic enters it
-// (simulation.hpp); `from` is the node being left during a lane change, `prev_lane` the node before this
-// one on the car's way (where its centre may still be). −1: none.
+// Lane position, in two parts: the lane node the car is on, the node being left during a lane change
+// (`from`) and the node before this one on its way (`prev_lane`, where its centre may still be), −1 for
+// none; and u (m), the front bumper's distance along the node from where traffic enters it
+// (simulation.hpp). u has a pool of its own, packed: the lane lists' searches and sorts read it for
+// every car.
 struct LanePlace {
   std::int32_t lane = -1, from = -1, prev_lane = -1;
+};
+struct LaneOffset {
   double u = 0;
 };
 

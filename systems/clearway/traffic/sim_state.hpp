@@ -177,7 +177,7 @@ struct TrafficSim::Impl : Checked {
       const std::uint32_t l = ln[j];
       if (l == self) continue;
       const CarRef o = k.at(l);
-      return {o.place.u - o.driver.length - u_from, o.speed.v};
+      return {o.offset.u - o.driver.length - u_from, o.speed.v};
     }
     const std::uint64_t seed = k.at(self).route.seed;
     double dist = lanes[static_cast<std::size_t>(n)].length - u_from;
@@ -198,7 +198,7 @@ struct TrafficSim::Impl : Checked {
           if (f == self) continue;
           const CarRef o = k.at(f);
           if (route_next(o.route.seed, q) != m) continue;
-          const double df = lanes[static_cast<std::size_t>(q)].length - o.place.u;
+          const double df = lanes[static_cast<std::size_t>(q)].length - o.offset.u;
           if (df < dist || (df == dist && k.slot_of(f) < k.slot_of(self))) {
             const double gap = dist - df - o.driver.length;
             if (gap < best.gap) best = {gap, o.speed.v};
@@ -208,7 +208,7 @@ struct TrafficSim::Impl : Checked {
       for (const std::uint32_t r : lists[static_cast<std::size_t>(m)]) {
         if (r == self) continue;
         const CarRef o = k.at(r);
-        const double gap = dist + o.place.u - o.driver.length;
+        const double gap = dist + o.offset.u - o.driver.length;
         if (gap < best.gap) best = {gap, o.speed.v};
         break;
       }
@@ -226,14 +226,14 @@ struct TrafficSim::Impl : Checked {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
     for (std::size_t j = behind; j != static_cast<std::size_t>(-1) && j < ln.size(); --j) {
       if (ln[j] == self) continue;
-      return {ln[j], u_rear - k.at(ln[j]).place.u};
+      return {ln[j], u_rear - k.at(ln[j]).offset.u};
     }
     Follower best;
     for (int q : lanes[static_cast<std::size_t>(n)].prev) {
       const std::vector<std::uint32_t>& lq = lists[static_cast<std::size_t>(q)];
       if (lq.empty() || lq.back() == self) continue;
       const std::uint32_t f = lq.back();
-      const double gap = u_rear + lanes[static_cast<std::size_t>(q)].length - k.at(f).place.u;
+      const double gap = u_rear + lanes[static_cast<std::size_t>(q)].length - k.at(f).offset.u;
       if (gap < best.gap) best = {f, gap};
     }
     return best;
@@ -244,7 +244,7 @@ struct TrafficSim::Impl : Checked {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
     return static_cast<std::size_t>(
         std::lower_bound(ln.begin(), ln.end(), at,
-                         [&](std::uint32_t e, double x) { return k.at(e).place.u < x; }) -
+                         [&](std::uint32_t e, double x) { return k.at(e).offset.u < x; }) -
         ln.begin());
   }
 
@@ -294,12 +294,12 @@ struct TrafficSim::Impl : Checked {
   }
 
   void sort_list(std::vector<std::uint32_t>& ln) const {
-    const LanePlace* place = rows.place;
+    const LaneOffset* offset = rows.offset;
     for (std::size_t j = 1; j < ln.size(); ++j) {
       const std::uint32_t e = ln[j];
-      const double key = place[e].u;
+      const double key = offset[e].u;
       std::size_t at = j;
-      while (at > 0 && place[ln[at - 1]].u > key) {
+      while (at > 0 && offset[ln[at - 1]].u > key) {
         ln[at] = ln[at - 1];
         --at;
       }
@@ -323,7 +323,7 @@ struct TrafficSim::Impl : Checked {
       flags.push_back(0);
     }
     CarRow& g = rows.ghost[c];
-    g.place.u = g.speed.v = g.speed.acc = g.change.lat = g.change.lat0 = g.change.cooldown = 0.0;
+    g.offset.u = g.speed.v = g.speed.acc = g.change.lat = g.change.lat0 = g.change.cooldown = 0.0;
     g.change.t = -1.0;
     g.route.factor = 1.0;
     g.place.lane = g.place.from = g.place.prev_lane = -1;

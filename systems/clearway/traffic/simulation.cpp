@@ -66,7 +66,7 @@ std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, con
     error = "traffic: the World already holds another traffic simulation's cars (one per World)";
     return nullptr;
   }
-  if (const ecs::Status grouped = world.group<LanePlace, LaneSpeed, LaneChange, Driver, Route>(); !grouped) {
+  if (const ecs::Status grouped = world.group<LanePlace, LaneOffset, LaneSpeed, LaneChange, Driver, Route>(); !grouped) {
     error = "traffic: the cars' state cannot be grouped: " + grouped.message();
     return nullptr;
   }
@@ -335,7 +335,7 @@ bool TrafficSim::Impl::pose_of_row(std::uint32_t r, CarPose& out) const {
   const Driver& d = rows.driver[r];
   int n = at.lane;
   if (n < 0) return false;
-  double uc = at.u - 0.5 * d.length;
+  double uc = rows.offset[r].u - 0.5 * d.length;
   if (uc < 0.0 && at.prev_lane >= 0) {  // the centre is still on the lane before
     n = at.prev_lane;
     uc += lanes[static_cast<std::size_t>(n)].length;
@@ -370,8 +370,9 @@ bool TrafficSim::Impl::add_entity(std::uint32_t c, ecs::Entity e) {
   if (!w.alive(e) || w.has<Driver>(e)) e = w.create();
   if (e.is_null()) return false;
   const CarRow& g = rows.ghost[c];
-  // The group places an entity that has all five at the end of its rows.
-  [[maybe_unused]] const bool added = w.add<LanePlace>(e, g.place) && w.add<LaneSpeed>(e, g.speed) &&
+  // The group places an entity that has all six at the end of its rows.
+  [[maybe_unused]] const bool added = w.add<LanePlace>(e, g.place) && w.add<LaneOffset>(e, g.offset) &&
+                                      w.add<LaneSpeed>(e, g.speed) &&
                                       w.add<LaneChange>(e, g.change) && w.add<Driver>(e, g.driver) &&
                                       w.add<Route>(e, g.route);
   CW_ASSERT(added, "traffic: the car state is added to a live entity that has none");
@@ -402,7 +403,7 @@ void TrafficSim::Impl::remove_entity(std::uint32_t c) {
   if (moved != kNone)
     for (const int n : {rows.place[last].lane, rows.place[last].from})
       if (n >= 0 && !dirty[static_cast<std::size_t>(n)]) rename(n);
-  rows.ghost[c] = CarRow{rows.place[r], rows.speed[r], rows.change[r], rows.driver[r], rows.routes[r]};
+  rows.ghost[c] = CarRow{rows.place[r], rows.offset[r], rows.speed[r], rows.change[r], rows.driver[r], rows.routes[r]};
   rows.row[c] = kGhostRow;
   const ecs::Entity e = rows.entity[c];
   rows.entity[c] = ecs::Entity{};

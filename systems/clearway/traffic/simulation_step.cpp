@@ -15,7 +15,7 @@ void TrafficSim::Impl::accelerations() {
       const std::uint32_t e = ln[j];  // a row: fix_lists() left no ghost entry
       const CarRef o = k.at(e);
       if (o.driver.flags & kExternal) continue;
-      const Leader l = find_leader(k, e, static_cast<int>(n), j + 1, o.place.u);
+      const Leader l = find_leader(k, e, static_cast<int>(n), j + 1, o.offset.u);
       LaneSpeed& sp = o.speed;
       const double a = idm_acceleration(params[o.driver.type].idm, sp.v0, sp.v, l.gap, sp.v - l.speed);
       if (a < sp.acc) sp.acc = a;
@@ -30,7 +30,7 @@ bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
   const std::uint32_t me_entry = rows.row[c];
   const CarRef self = k.at(me_entry);
   // Not written before the decision below.
-  const double uc = self.place.u, lenc = self.driver.length, vc = self.speed.v, acc_c = self.speed.acc;
+  const double uc = self.offset.u, lenc = self.driver.length, vc = self.speed.v, acc_c = self.speed.acc;
   const int n = self.place.lane;
   const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
   const VehicleParams& p = par(k, c);
@@ -121,7 +121,7 @@ void TrafficSim::Impl::lane_change_decisions(double dt) {
     if (o.place.lane < 0 || o.change.t >= 0.0 || o.change.cooldown > 0.0) continue;
     const LaneInfo& li = lanes[static_cast<std::size_t>(o.place.lane)];
     if (li.left < 0 && li.right < 0) continue;
-    const std::size_t j = index_in(k, o.place.lane, e, o.place.u);
+    const std::size_t j = index_in(k, o.place.lane, e, o.offset.u);
     if (j == kNone) continue;
     try_change(c, j);  // true when it started a lane change (counted in lane_changes())
   }
@@ -136,10 +136,11 @@ void TrafficSim::Impl::integrate(double dt) {
     Driver& d = rows.driver[r];
     LanePlace& at = rows.place[r];
     LaneSpeed& sp = rows.speed[r];
+    double& pos = rows.offset[r].u;
     if (sp.acc == kInf) sp.acc = 0.0;  // accelerations() reached no entry of it
     if ((d.flags & (kAlive | kExternal)) != kAlive || at.lane < 0) continue;
     LaneChange& lc = rows.change[r];
-    ballistic_step(at.u, sp.v, sp.acc, dt);
+    ballistic_step(pos, sp.v, sp.acc, dt);
     lc.cooldown -= dt;
     if (lc.t >= 0.0) {
       lc.t += dt;
@@ -156,7 +157,7 @@ void TrafficSim::Impl::integrate(double dt) {
         lc.lat = lc.lat0 * (1.0 - smooth5(x));
       }
     }
-    if (at.u >= lanes[static_cast<std::size_t>(at.lane)].length) passing.push_back(rows.routes[r].slot);
+    if (pos >= lanes[static_cast<std::size_t>(at.lane)].length) passing.push_back(rows.routes[r].slot);
   }
   std::sort(passing.begin(), passing.end());
   const Direct& k = direct;
@@ -164,15 +165,16 @@ void TrafficSim::Impl::integrate(double dt) {
     const std::uint32_t e = rows.row[c];
     const CarRef o = k.at(e);
     LanePlace& at = o.place;
-    while (at.u >= lanes[static_cast<std::size_t>(at.lane)].length) {
+    double& pos = o.offset.u;
+    while (pos >= lanes[static_cast<std::size_t>(at.lane)].length) {
       const int n = at.lane;
       const int m = route_next(o.route.seed, n);
       if (m < 0) {  // IDM stops before a dead end; this only guards against overshoot
-        at.u = lanes[static_cast<std::size_t>(n)].length;
+        pos = lanes[static_cast<std::size_t>(n)].length;
         o.speed.v = 0.0;
         break;
       }
-      at.u -= lanes[static_cast<std::size_t>(n)].length;
+      pos -= lanes[static_cast<std::size_t>(n)].length;
       mark(n);
       mark(m);
       lists[static_cast<std::size_t>(m)].push_back(e);
