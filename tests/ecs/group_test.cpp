@@ -2,6 +2,8 @@
 
 #include <random>
 #include <set>
+#include <span>
+#include <vector>
 
 #include "clearway/ecs/world.hpp"
 
@@ -106,4 +108,39 @@ TEST(Group, declaring_the_same_group_twice_is_a_no_op) {
   World w;
   ASSERT_TRUE((w.group<A, B>()));
   EXPECT_TRUE((w.group<B, A>()));
+}
+
+TEST(Group, components_are_contiguous_arrays_aligned_across_the_group) {
+  // components<T>() is what a system walks; with a group its first rows are the same entities in every
+  // grouped pool, through adds, destroys (a row moves into the hole) and entities with only one type.
+  World w;
+  ASSERT_TRUE((w.group<A, B>()));
+  std::mt19937 rng(3);
+  std::vector<Entity> alive;
+  for (int round = 0; round < 400; ++round) {
+    if (alive.empty() || rng() % 3) {
+      const Entity e = w.create();
+      w.add<A>(e, A{static_cast<int>(e.id)});
+      if (rng() % 4) w.add<B>(e, B{-static_cast<int>(e.id)});  // some have A alone: outside the group
+      alive.push_back(e);
+    } else {
+      const std::size_t i = rng() % alive.size();
+      ASSERT_TRUE(w.destroy(alive[i]));
+      alive.erase(alive.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+    const std::span<A> a = w.components<A>();
+    const std::span<B> b = w.components<B>();
+    const std::span<const Entity> ea = w.entities<A>(), eb = w.entities<B>();
+    ASSERT_EQ(a.size(), w.count<A>());
+    ASSERT_EQ(ea.size(), a.size());
+    ASSERT_EQ(b.size(), w.count<B>());
+    // Every entity with B has A too, so the group is all of B's pool: row i is one entity in both.
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      ASSERT_EQ(ea[i], eb[i]);
+      ASSERT_EQ(a[i].v, static_cast<int>(ea[i].id));
+      ASSERT_EQ(b[i].v, -static_cast<int>(eb[i].id));
+    }
+    for (std::size_t i = b.size(); i < a.size(); ++i) ASSERT_FALSE(w.has<B>(ea[i]));
+  }
+  EXPECT_TRUE(w.components<C>().empty());  // no pool yet
 }

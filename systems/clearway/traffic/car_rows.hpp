@@ -78,8 +78,8 @@ struct Rows {
 };
 
 // One field of every slot, read and written as `u[c]`: through the slot's row, or (Checked) its ghost.
-// Within a step every car in the lane lists has its entity (fix_lists() dropped the rest first), so the
-// step's passes read the rows directly; spawn() and the queries between steps check for a ghost.
+// Within a step only live cars are read, and each has its entity, so the step reads rows unchecked;
+// spawn() and the queries between steps check for a ghost.
 template <class C, auto Field, bool Checked>
 struct Column {
   Rows* rows;
