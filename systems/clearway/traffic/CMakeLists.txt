@@ -6,6 +6,7 @@ add_library(cw_traffic STATIC
   vehicle.cpp
   simulation.cpp
   simulation_step.cpp
+  car_rows.cpp
   ring.cpp
   bench.cpp
   spawner.cpp

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
 #include "clearway/ecs/world.hpp"
@@ -24,23 +25,10 @@ struct CarRow {
   Driver driver;
   Route route;
 };
-inline LanePlace& part_of(CarRow& r, LanePlace*) {
-  return r.place;
-}
-inline LaneOffset& part_of(CarRow& r, LaneOffset*) {
-  return r.offset;
-}
-inline LaneSpeed& part_of(CarRow& r, LaneSpeed*) {
-  return r.speed;
-}
-inline LaneChange& part_of(CarRow& r, LaneChange*) {
-  return r.change;
-}
-inline Driver& part_of(CarRow& r, Driver*) {
-  return r.driver;
-}
-inline Route& part_of(CarRow& r, Route*) {
-  return r.route;
+// The C of a ghost.
+template <class C>
+C& part_of(CarRow& r) {
+  return std::get<C&>(std::tie(r.place, r.offset, r.speed, r.change, r.driver, r.route));
 }
 
 constexpr std::uint32_t kGhostRow = 0x80000000u;
@@ -59,12 +47,11 @@ struct Rows {
   std::vector<ecs::Entity> entity;  // per slot: its entity (null for a ghost)
   std::vector<CarRow> ghost;        // per slot: the values of a slot without an entity
 
-  LanePlace* base(LanePlace*) const { return place; }
-  LaneOffset* base(LaneOffset*) const { return offset; }
-  LaneSpeed* base(LaneSpeed*) const { return speed; }
-  LaneChange* base(LaneChange*) const { return change; }
-  Driver* base(Driver*) const { return driver; }
-  Route* base(Route*) const { return routes; }
+  // The array of C.
+  template <class C>
+  C* base() const {
+    return std::get<C* const&>(std::tie(place, offset, speed, change, driver, routes));
+  }
 
   void refresh() {
     place = world->components<LanePlace>().data();
@@ -87,9 +74,9 @@ struct Column {
     const std::uint32_t r = rows->row[c];
     if constexpr (Checked) {
       if (r & kGhostRow) [[unlikely]]
-        return part_of(rows->ghost[c], static_cast<C*>(nullptr)).*Field;
+        return part_of<C>(rows->ghost[c]).*Field;
     }
-    return (rows->base(static_cast<C*>(nullptr))[r]).*Field;
+    return (rows->template base<C>()[r]).*Field;
   }
 };
 
