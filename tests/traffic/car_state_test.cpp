@@ -260,6 +260,7 @@ TEST(CarState, the_egos_state_rides_on_the_entity_given_for_it) {
   EXPECT_EQ(world.get<Junk>(player).value, 42);
   EXPECT_EQ(sim->car_count(), 0u);                    // the ego is no AI car
   EXPECT_FALSE(sim->set_ego_entity(world.create()));  // too late: the ego has its entity
+  EXPECT_TRUE(sim->set_ego_entity(player));           // naming the same one again is no change
   // AI cars behind it see it: a car spawned 20 m behind at speed brakes.
   std::string error;
   const CarId id = sim->spawn({0, 0, -2, 680.0}, VehicleType::car, 30.0, error);

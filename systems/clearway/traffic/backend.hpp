@@ -35,8 +35,9 @@ class TrafficBackend {
   virtual void on_despawn(DespawnHook hook) = 0;
   // Registers the "traffic" system in Phase::simulation.
   virtual ecs::Status add_system(ecs::World& world) = 0;
-  // The ego car's entity, for a source that reads its pose itself (SUMO writes it into its world each
-  // step). The embedded traffic is told where the ego is by the game's ego_to_traffic system instead.
+  // The ego car's entity. SUMO reads its pose itself and writes it into its world each step; the
+  // embedded traffic keeps the ego's traffic state on it (name it before the ego first drives) and is
+  // told where the ego is by the game's ego_to_traffic system.
   virtual void follow([[maybe_unused]] ecs::Entity ego) {}
   // A hash of the traffic's own state (beyond the entities' Transforms), for determinism checks.
   virtual std::uint64_t state_hash() const = 0;

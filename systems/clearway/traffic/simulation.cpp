@@ -65,7 +65,8 @@ std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, con
     error = "traffic: the World already holds another traffic simulation's cars (one per World)";
     return nullptr;
   }
-  if (const ecs::Status grouped = world.group<LanePlace, LaneOffset, LaneSpeed, LaneChange, Driver, Route>(); !grouped) {
+  if (const ecs::Status grouped = world.group<LanePlace, LaneOffset, LaneSpeed, LaneChange, Driver, Route>();
+      !grouped) {
     error = "traffic: the cars' state cannot be grouped: " + grouped.message();
     return nullptr;
   }
@@ -245,7 +246,8 @@ ecs::Entity TrafficSim::entity(CarId id) const {
 
 bool TrafficSim::set_ego_entity(ecs::Entity e) {
   Impl& s = *impl_;
-  if (s.ego != kNone || !s.rows.world->alive(e) || s.rows.world->has<Driver>(e)) return false;
+  if (s.ego != kNone) return !e.is_null() && s.rows.entity[s.ego] == e;  // named again: the same one
+  if (!s.rows.world->alive(e) || s.rows.world->has<Driver>(e)) return false;
   s.ego_entity = e;
   return true;
 }
@@ -555,8 +557,8 @@ bool TrafficSim::nearest_ahead(const road::LanePosition& at, double half_length,
       const std::uint32_t c = s.slot_of(e);
       if (!s.is_live(c) || (s.flags[c] & kEgo) || s.lane[c] < 0) continue;
       const LaneInfo& on = s.lanes[static_cast<std::size_t>(s.lane[c])];
-      const bool leaving = s.lc_t[c] >= 0.0 && s.from[c] >= 0 &&
-                           s.lanes[static_cast<std::size_t>(s.from[c])].lane == at.lane;
+      const bool leaving =
+          s.lc_t[c] >= 0.0 && s.from[c] >= 0 && s.lanes[static_cast<std::size_t>(s.from[c])].lane == at.lane;
       if (on.road != at.road || (on.lane != at.lane && !leaving)) continue;
       const double cs = s.s_of(s.lane[c], s.u[c]);
       const double ahead = at.lane < 0 ? cs - at.s : at.s - cs;

@@ -163,7 +163,8 @@ class TrafficSim {
   // World has no room for the ego's entity. The ego is never moved here.
   bool set_ego(const road::LanePosition& at, double speed);
   // The entity to carry the ego's state (the player's car), instead of a new one; before the first
-  // set_ego(). False when the ego exists already or `e` is not a live entity without traffic state.
+  // set_ego(). False when `e` is not a live entity without traffic state, or when the ego exists already
+  // on another entity (true when it is on `e`).
   bool set_ego_entity(ecs::Entity e);
   void clear_ego();
 

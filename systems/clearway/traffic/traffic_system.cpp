@@ -46,8 +46,9 @@ ecs::Entity TrafficSystem::entity_of(CarId id) const {
 }
 
 void TrafficSystem::follow(ecs::Entity ego) {
-  // The player's car carries the ego's traffic state, when it is named before the ego first drives.
   [[maybe_unused]] const bool named = sim_->set_ego_entity(ego);
+  CW_ASSERT(named,
+            "traffic: follow() names the player's car before the ego first drives, and no other after");
 }
 
 // The simulation made each new car's entity and destroyed each despawned car's (calling the despawn

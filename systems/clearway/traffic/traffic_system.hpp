@@ -60,7 +60,8 @@ class TrafficSystem final : public TrafficBackend {
   void on_spawn(SpawnHook hook) override { on_spawn_ = std::move(hook); }
   void on_despawn(DespawnHook hook) override { on_despawn_ = std::move(hook); }
   ecs::Status add_system(ecs::World& world) override;
-  // The player's car: it carries the ego's traffic state when named before the first set_ego().
+  // The player's car, which carries the ego's traffic state: named before the first set_ego(), and
+  // only that car after it (a contract).
   void follow(ecs::Entity ego) override;
   std::uint64_t state_hash() const override { return sim_->state_hash(); }
   bool set_density(double cars_per_km_per_lane) override {
