@@ -1,5 +1,6 @@
-// The traffic simulation's state, a struct of arrays (simulation.hpp describes the layout), and what its
-// two halves share: simulation.cpp (creation, spawning, queries, the ego and released cars) and
+// The traffic simulation's state (the cars' components in the World, car_rows.hpp; the lane lists and
+// slot bookkeeping here; simulation.hpp describes the layout), and what its parts share: simulation.cpp
+// (creation, spawning, queries, the ego and released cars), car_rows.cpp (the cars' entities) and
 // simulation_step.cpp (one step: IDM accelerations, MOBIL lane changes, integration). Internal to the
 // traffic system: include simulation.hpp instead.
 #pragma once
