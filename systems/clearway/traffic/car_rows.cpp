@@ -18,7 +18,6 @@ bool TrafficSim::Impl::add_entity(std::uint32_t c, ecs::Entity e) {
   CW_ASSERT(added, "traffic: the car state is added to a live entity that has none");
   rows.refresh();
   rows.row[c] = rows.count - 1;
-  rows.entity[c] = e;
   CW_ASSERT(rows.routes[rows.row[c]].slot == c, "traffic: a new car's state is the group's last row");
   return true;
 }
@@ -43,11 +42,10 @@ void TrafficSim::Impl::remove_entity(std::uint32_t c) {
   if (moved != kNone)
     for (const int n : {rows.place[last].lane, rows.place[last].from})
       if (n >= 0 && !dirty[static_cast<std::size_t>(n)]) rename(n);
+  const ecs::Entity e = rows.entity(c);
   rows.ghost[c] =
       CarRow{rows.place[r], rows.offset[r], rows.speed[r], rows.change[r], rows.driver[r], rows.routes[r]};
   rows.row[c] = kGhostRow;
-  const ecs::Entity e = rows.entity[c];
-  rows.entity[c] = ecs::Entity{};
   // Despawned cars only: the ego's slot is never freed.
   if (on_destroy) on_destroy(e);
   [[maybe_unused]] const bool destroyed = static_cast<bool>(rows.world->destroy(e));

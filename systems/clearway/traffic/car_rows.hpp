@@ -42,10 +42,14 @@ struct Rows {
   LaneChange* change = nullptr;
   Driver* driver = nullptr;
   Route* routes = nullptr;
-  std::uint32_t count = 0;          // rows in the group
-  std::vector<std::uint32_t> row;   // per slot: its entity's row, or kGhostRow
-  std::vector<ecs::Entity> entity;  // per slot: its entity (null for a ghost)
-  std::vector<CarRow> ghost;        // per slot: the values of a slot without an entity
+  std::uint32_t count = 0;         // rows in the group
+  std::vector<std::uint32_t> row;  // per slot: its entity's row, or kGhostRow
+  std::vector<CarRow> ghost;       // per slot: the values of a slot without an entity
+
+  // Slot c's entity, null for a ghost: the pool's own record of its rows' entities.
+  ecs::Entity entity(std::uint32_t c) const {
+    return (row[c] & kGhostRow) ? ecs::Entity{} : world->entities<Driver>()[row[c]];
+  }
 
   // The array of C.
   template <class C>
@@ -142,7 +146,8 @@ struct Columns {
         len{r},
         factor{r},
         route{r},
-        type{r} {}
+        type{r},
+        flags{r} {}
   Column<LaneOffset, &LaneOffset::u, Checked> u;
   Column<LanePlace, &LanePlace::lane, Checked> lane;
   Column<LanePlace, &LanePlace::from, Checked> from;
@@ -158,6 +163,7 @@ struct Columns {
   Column<Route, &Route::factor, Checked> factor;
   Column<Route, &Route::seed, Checked> route;
   Column<Driver, &Driver::type, Checked> type;
+  Column<Driver, &Driver::flags, Checked> flags;
 };
 using Checked = Columns<true>;
 using Direct = Columns<false>;

@@ -88,9 +88,9 @@ struct TrafficSim::Impl : Checked {
   Rows rows;
   Direct direct{&rows};  // the step's access (the Impl itself is the checked one)
   Impl() : Checked(&rows) {}
-  // Slot bookkeeping: generation, flags (kAlive, kExternal, kEgo), free slots (reused last in, first out).
+  // Slot bookkeeping: generation, free slots (reused last in, first out). A slot's flags (kAlive,
+  // kExternal, kEgo) are its Driver's, or its ghost's.
   std::vector<std::uint32_t> gen;
-  std::vector<std::uint8_t> flags;
   std::vector<std::uint32_t> free_slots;
   std::uint32_t ego = kNone;
   ecs::Entity ego_entity;  // the entity given for the ego (TrafficSim::set_ego_entity), else null
@@ -121,11 +121,6 @@ struct TrafficSim::Impl : Checked {
   bool is_live(std::uint32_t c) const { return flags[c] & kAlive; }
   bool is_ai(std::uint32_t c) const { return (flags[c] & (kAlive | kExternal)) == kAlive; }
   static bool is_ai(const CarRef& o) { return (o.driver.flags & (kAlive | kExternal)) == kAlive; }
-  // Slot c's flags, kept in its Driver too, where the step reads them by row.
-  void set_flags(std::uint32_t c, std::uint8_t f) {
-    flags[c] = f;
-    car(c).driver.flags = f;
-  }
   template <class K>
   const VehicleParams& par(const K& k, std::uint32_t c) const {
     return params[k.type[c]];
@@ -318,10 +313,8 @@ struct TrafficSim::Impl : Checked {
     } else {
       c = slots();
       rows.row.push_back(kGhostRow);
-      rows.entity.push_back(ecs::Entity{});
       rows.ghost.emplace_back();
       gen.push_back(0);
-      flags.push_back(0);
     }
     CarRow& g = rows.ghost[c];
     g.offset.u = g.speed.v = g.speed.acc = g.change.lat = g.change.lat0 = g.change.cooldown = 0.0;
@@ -330,7 +323,6 @@ struct TrafficSim::Impl : Checked {
     g.place.lane = g.place.from = g.place.prev_lane = -1;
     g.route.slot = c;
     g.driver.flags = kAlive;
-    flags[c] = kAlive;
     return c;
   }
 
@@ -342,7 +334,7 @@ struct TrafficSim::Impl : Checked {
   void free_slot(std::uint32_t c) {
     mark(lane[c]);
     mark(from[c]);
-    set_flags(c, 0);
+    flags[c] = 0;
     lane[c] = from[c] = -1;
     ++gen[c];
     free_slots.push_back(c);

@@ -241,12 +241,12 @@ ecs::World& TrafficSim::world() const {
 }
 
 ecs::Entity TrafficSim::entity(CarId id) const {
-  return alive(id) ? impl_->rows.entity[id.index] : ecs::Entity{};
+  return alive(id) ? impl_->rows.entity(id.index) : ecs::Entity{};
 }
 
 bool TrafficSim::set_ego_entity(ecs::Entity e) {
   Impl& s = *impl_;
-  if (s.ego != kNone) return !e.is_null() && s.rows.entity[s.ego] == e;  // named again: the same one
+  if (s.ego != kNone) return !e.is_null() && s.rows.entity(s.ego) == e;  // named again: the same one
   if (!s.rows.world->alive(e) || s.rows.world->has<Driver>(e)) return false;
   s.ego_entity = e;
   return true;
@@ -288,7 +288,7 @@ const TrafficConfig& TrafficSim::config() const {
 void TrafficSim::cars(std::vector<CarId>& out) const {
   out.clear();
   const Impl& s = *impl_;
-  for (std::uint32_t c = 0; c < s.flags.size(); ++c)
+  for (std::uint32_t c = 0; c < s.slots(); ++c)
     if ((s.flags[c] & kAlive) && !(s.flags[c] & kEgo)) out.push_back({c, s.gen[c]});
 }
 
@@ -370,10 +370,10 @@ bool TrafficSim::set_ego(const road::LanePosition& at, double speed) {
   Impl& s = *impl_;
   if (s.ego == kNone) {
     const std::uint32_t c = s.new_slot();
-    s.set_flags(c, kAlive | kExternal | kEgo);
+    s.flags[c] = kAlive | kExternal | kEgo;
     s.len[c] = s.config.ego_length;
     if (!s.add_entity(c, s.ego_entity)) {  // no room in the World for the ego's state
-      s.set_flags(c, 0);
+      s.flags[c] = 0;
       ++s.gen[c];
       s.free_slots.push_back(c);
       return false;
@@ -408,7 +408,7 @@ void TrafficSim::clear_ego() {
 
 bool TrafficSim::release(CarId id) {
   if (!alive(id)) return false;
-  impl_->set_flags(id.index, impl_->flags[id.index] | kExternal);
+  impl_->flags[id.index] |= kExternal;
   return true;
 }
 
@@ -453,7 +453,7 @@ bool TrafficSim::reclaim(CarId id) {
     const double behind = s.u[c] - s.len[c] - s.u[o];  // bumper gap when o is behind c
     if (ahead < kReclaimGap && behind < kReclaimGap) return false;
   }
-  impl_->set_flags(id.index, static_cast<std::uint8_t>(impl_->flags[id.index] & ~kExternal));
+  impl_->flags[id.index] &= static_cast<std::uint8_t>(~kExternal);
   impl_->cooldown[id.index] = kLaneChangeCooldown;
   return true;
 }

@@ -55,7 +55,6 @@ void TrafficSystem::follow(ecs::Entity ego) {
 // hook first); a new car gets its Transform, TrafficCar and AiCar here, then the spawn hook's components.
 void TrafficSystem::apply_spawns(ecs::World& world) {
   CW_ASSERT(&world == &sim_->world(), "traffic: one World for the cars' state and their entities");
-  despawned_.clear();
   CarState st;
   for (const CarId id : spawned_) {
     if (!sim_->state(id, st)) continue;
@@ -78,6 +77,7 @@ void TrafficSystem::step(ecs::World& world, double dt) {
   if (since_spawn_ >= spawn_interval) {
     since_spawn_ = 0.0;
     spawner_->update(*sim_, centre_, spawned_, despawned_);
+    despawned_.clear();  // their entities went with them
     apply_spawns(world);
   }
   // Released cars: where physics put them, as obstacles in the lane they are on, at the speed they
@@ -125,8 +125,10 @@ bool TrafficSystem::release(ecs::World& world, ecs::Entity e) {
   return true;
 }
 
-std::size_t TrafficSystem::clear_lane_around(ecs::World& world, const road::LanePosition& at, double ahead_m,
-                                             double behind_m) {
+std::size_t TrafficSystem::clear_lane_around([[maybe_unused]] ecs::World& world, const road::LanePosition& at,
+                                             double ahead_m, double behind_m) {
+  // The simulation destroys each despawned car's entity (after the despawn hook).
+  CW_ASSERT(&world == &sim_->world(), "traffic: one World for the cars' state and their entities");
   sim_->cars(cars_);
   // s grows along the road; a lane with a negative id drives with it (OpenDRIVE right-hand lanes).
   const double dir = at.lane < 0 ? 1.0 : -1.0;
@@ -137,12 +139,8 @@ std::size_t TrafficSystem::clear_lane_around(ecs::World& world, const road::Lane
       continue;
     const double ahead = dir * (st.position.s - at.s);
     if (ahead > ahead_m || ahead < -behind_m) continue;
-    if (sim_->despawn(id)) {
-      despawned_.push_back(id);
-      ++n;
-    }
+    if (sim_->despawn(id)) ++n;
   }
-  apply_spawns(world);
   return n;
 }
 
@@ -153,13 +151,10 @@ bool TrafficSystem::reclaim(ecs::World& world, ecs::Entity e) {
   return true;
 }
 
-void TrafficSystem::clear(ecs::World& world) {
+void TrafficSystem::clear([[maybe_unused]] ecs::World& world) {
+  CW_ASSERT(&world == &sim_->world(), "traffic: one World for the cars' state and their entities");
   sim_->cars(cars_);
-  for (const CarId id : cars_) {
-    sim_->despawn(id);
-    despawned_.push_back(id);
-  }
-  apply_spawns(world);
+  for (const CarId id : cars_) sim_->despawn(id);  // each entity goes with its car, after the hook
   released_.clear();
   spawner_ = std::make_unique<Spawner>(*sim_, spawner_->options());
   since_spawn_ = 1e9;

@@ -88,7 +88,8 @@ class TrafficSystem final : public TrafficBackend {
   // Despawns the AI cars on `at`'s road and lane whose front bumper lies from `behind_m` behind to
   // `ahead_m` ahead of at.s (m along the direction of travel): room for a car placed there. Returns how
   // many it despawned.
-  std::size_t clear_lane_around(ecs::World& world, const road::LanePosition& at, double ahead_m, double behind_m);
+  std::size_t clear_lane_around(ecs::World& world, const road::LanePosition& at, double ahead_m,
+                                double behind_m);
 
   TrafficSim& sim() { return *sim_; }
   const TrafficSim& sim() const { return *sim_; }
@@ -114,6 +115,8 @@ class TrafficSystem final : public TrafficBackend {
     bool moved = false;             // last_position is set
   };
   std::vector<Released> released_;
+  // spawned_: the spawner's new cars, dressed by apply_spawns(); despawned_: the cars it removed, whose
+  // entities the simulation has destroyed already.
   std::vector<CarId> spawned_, despawned_, cars_;
   std::vector<PoseTarget> pose_targets_;
   std::unique_ptr<platform::Workers> workers_;  // made when the cars first need more than one thread
