@@ -140,7 +140,7 @@ set_tests_properties(clearway_bench_traffic_help PROPERTIES LABELS game
 add_test(NAME clearway_bench_traffic_runs COMMAND clearway bench traffic --sizes 300,2500 --steps 20 --threads 2
   --hour-seconds 5 --hour-cars 100 --out ${CMAKE_CURRENT_BINARY_DIR}/bench_traffic)
 set_tests_properties(clearway_bench_traffic_runs PROPERTIES LABELS game
-  PASS_REGULAR_EXPRESSION " 2 thr\\.  \\| poses ms.*\n +2500 \\|.*collisions 0, NaN steps 0.*wrote .*traffic.csv")
+  PASS_REGULAR_EXPRESSION " 2 thr\\.  \\| on  2 thr\\..*\n +2500 \\|.*collisions 0, NaN steps 0.*wrote .*traffic.csv")
 # 10,000 AI cars on the ring for a simulated minute (7,200 steps, a few seconds): no AI-AI collision and no
 # NaN at any step. A correctness run, not a timing.
 add_test(NAME clearway_traffic_10000_cars_drive_a_minute_without_collision COMMAND clearway bench traffic

@@ -2,7 +2,8 @@
 // around them) anywhere on the driving lanes, an ego that jumps about, cars handed to physics and back,
 // and 0 to 3 steps per round, so that spawns often meet cars despawned since the lists were last tidied.
 // Returns a hash over the traffic's state after every round. It uses only TrafficSim's public calls, so
-// that the same churn could be run on the simulation as it was before its state moved into the ECS.
+// that the same churn could be run on the simulation as it was before its state moved into the ECS. The
+// steps run on `workers` when given.
 #pragma once
 
 #include <cstdint>
@@ -14,7 +15,8 @@
 
 namespace cw::traffic::test {
 
-inline std::uint64_t churn_hash(TrafficSim& sim, std::uint64_t seed, int rounds) {
+inline std::uint64_t churn_hash(TrafficSim& sim, std::uint64_t seed, int rounds,
+                                platform::Workers* workers = nullptr) {
   std::mt19937_64 rng(seed);
   std::vector<int> nodes;
   for (int n = 0; n < static_cast<int>(sim.graph().size()); ++n)
@@ -51,7 +53,7 @@ inline std::uint64_t churn_hash(TrafficSim& sim, std::uint64_t seed, int rounds)
         sim.reclaim(id);
       }
     }
-    for (int k = static_cast<int>(rng() % 4); k > 0; --k) sim.step(1.0 / 120.0);
+    for (int k = static_cast<int>(rng() % 4); k > 0; --k) sim.step(1.0 / 120.0, workers);
     h = h * 0x100000001b3ull ^ sim.state_hash();
   }
   return h;

@@ -39,7 +39,7 @@ class Workers {
   // How many threads run(n, min_per_thread, …) uses: between 1 and threads().
   unsigned threads_for(std::size_t n, std::size_t min_per_thread) const;
   // The size of the chunks run() hands out.
-  static std::size_t chunk_for(std::size_t min_per_thread) {
+  static constexpr std::size_t chunk_for(std::size_t min_per_thread) {
     return std::max<std::size_t>(1, min_per_thread / 4);
   }
 

@@ -77,20 +77,20 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
   }
   csv << "kind,cars,lanes,ring_km,steps,median_step_ms,us_per_car,vehicle_updates_per_s,median_pose_ms,"
          "lane_changes_per_car_min,collisions,nans,mean_speed_kmh,flow_veh_per_h_per_lane,pose_threads,"
-         "median_pose_threads_ms,step_plus_poses_ms\n";
+         "median_pose_threads_ms,step_plus_poses_ms,median_step_threads_ms\n";
 
   platform::Workers workers(options.threads);
   out << "traffic: " << kLanes << "-lane ring, " << kDensity << " cars/km/lane, 30% vans, dt = 1/120 s, "
-      << steps << " steps per size; the step on one thread, the poses on 1 and on " << workers.threads()
+      << steps << " steps per size; the step and the poses each timed on 1 and on " << workers.threads()
       << " threads\n";
-  char head[256];
+  char head[320];
   std::snprintf(head, sizeof head,
-                "        |          |  updates/s | poses ms on         | step +   |\n"
-                "   cars |  step ms |  per s     | 1 thread | %2u thr.  | poses ms | "
+                "        | step ms on          |  updates/s | poses ms on         | step + poses |\n"
+                "   cars | 1 thread | %2u thr.  | (1 thread) | 1 thread | %2u thr.  | on %2u thr.  | "
                 "SUMO 1.15 ref. (IDM, 3-lane ring)\n",
-                workers.threads());
+                workers.threads(), workers.threads(), workers.threads());
   out << head;
-  out << "--------+----------+------------+----------+----------+----------+"
+  out << "--------+----------+----------+------------+----------+----------+--------------+"
          "----------------------------------\n";
   for (const int n : sizes) {
     Ring r;
@@ -101,8 +101,8 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
     }
     for (int i = 0; i < 240; ++i) r.sim->step(kDt);  // 2 s to settle lane lists and lane changes
     const std::uint64_t changes0 = r.sim->lane_changes();
-    std::vector<double> times, pose_times, pose_times_n;
-    times.reserve(static_cast<std::size_t>(steps));
+    std::vector<double> times, times_n, pose_times, pose_times_n;
+    times_n.reserve(static_cast<std::size_t>(steps));
     std::vector<CarId> ids;
     r.sim->cars(ids);
     // The poses go where the traffic system puts them in the game, one target per car (here a plain
@@ -118,34 +118,37 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
     };
     double sink = 0;
     for (long i = 0; i < steps; ++i) {
+      // As in the game, the step and the poses run on the workers; every fifth step the step runs on
+      // one thread instead, and the poses are also timed on one thread, first. Either way the step
+      // gives the same bits, so the cars drive as they would on any number of threads.
+      const bool one = i % 5 == 0;
       const auto t0 = std::chrono::steady_clock::now();
-      r.sim->step(kDt);
+      r.sim->step(kDt, one ? nullptr : &workers);
       const auto t1 = std::chrono::steady_clock::now();
-      times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      // As in the game, every step's cars get their poses (on the workers); every fifth step they are
-      // also timed on one thread, first.
-      if (i % 5 == 0) {
+      (one ? times : times_n).push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      if (one) {
         pose_times.push_back(time_poses(nullptr));
         sink += poses.back().position.x;
       }
       pose_times_n.push_back(time_poses(&workers));
       sink += poses.front().position.x;
     }
-    const double ms = median(times), pose_ms = median(pose_times), pose_n_ms = median(pose_times_n);
+    const double ms = median(times), ms_n = median(times_n), pose_ms = median(pose_times),
+                 pose_n_ms = median(pose_times_n);
     const double us_car = ms * 1000.0 / n;
     const double ups = n / (ms / 1000.0);
     const double changes_per_car_min =
         static_cast<double>(r.sim->lane_changes() - changes0) / n / (static_cast<double>(steps) * kDt / 60.0);
-    // What the game's traffic system spends per step: the step, and the poses on the workers.
-    const double total_ms = ms + pose_n_ms;
+    // What the game's traffic system spends per step: the step and the poses, both on the workers.
+    const double total_ms = ms_n + pose_n_ms;
     char line[320];
     std::snprintf(line, sizeof line,
-                  "%7d | %8.3f | %10.3g | %8.3f | %8.3f | %8.3f | 2.5-7 us/car, 1.5e5-4e5 upd/s%s\n", n, ms,
-                  ups, pose_ms, pose_n_ms, total_ms, sink == 12345.678 ? " " : "");
+                  "%7d | %8.3f | %8.3f | %10.3g | %8.3f | %8.3f | %12.3f | 2.5-7 us/car, 1.5e5-4e5 upd/s%s\n",
+                  n, ms, ms_n, ups, pose_ms, pose_n_ms, total_ms, sink == 12345.678 ? " " : "");
     out << line;
-    std::snprintf(line, sizeof line, "step,%d,%d,%.3f,%ld,%.5f,%.5f,%.6g,%.5f,%.4f,,,,,%u,%.5f,%.5f\n", n,
-                  kLanes, r.length / 1000.0, steps, ms, us_car, ups, pose_ms, changes_per_car_min,
-                  workers.threads(), pose_n_ms, total_ms);
+    std::snprintf(line, sizeof line, "step,%d,%d,%.3f,%ld,%.5f,%.5f,%.6g,%.5f,%.4f,,,,,%u,%.5f,%.5f,%.5f\n",
+                  n, kLanes, r.length / 1000.0, steps, ms, us_car, ups, pose_ms, changes_per_car_min,
+                  workers.threads(), pose_n_ms, total_ms, ms_n);
     csv << line;
     if (n == 10000) out << "        target for 10,000 cars: step <= 2 ms; step + poses <= 0.5 ms\n";
   }
@@ -166,7 +169,7 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
     const long total = static_cast<long>(static_cast<double>(hour_seconds) / kDt);
     const auto t0 = std::chrono::steady_clock::now();
     for (long i = 0; i < total; ++i) {
-      r.sim->step(kDt);
+      r.sim->step(kDt, &workers);
       collisions += r.sim->count_collisions();
       if (r.sim->has_nan()) ++nan_steps;
       if (i % 120 == 0) {  // once per simulated second
@@ -191,7 +194,7 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
         ids.size(), hour_seconds, total, wall, collisions, nan_steps, mean_kmh, density, flow,
         static_cast<unsigned long long>(r.sim->lane_changes()));
     out << line;
-    std::snprintf(line, sizeof line, "long_run,%zu,%d,%.3f,%ld,,,,,,%zu,%zu,%.3f,%.1f,,,\n", ids.size(),
+    std::snprintf(line, sizeof line, "long_run,%zu,%d,%.3f,%ld,,,,,,%zu,%zu,%.3f,%.1f,,,,\n", ids.size(),
                   kLanes, r.length / 1000.0, total, collisions, nan_steps, mean_kmh, flow);
     csv << line;
     out << "wrote " << csv_path << "\n";

@@ -11,6 +11,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "clearway/ecs/world.hpp"
@@ -103,6 +104,18 @@ struct TrafficSim::Impl : Checked {
   std::vector<int> dirty_lanes;
   std::vector<std::uint64_t> seen;     // per row: the epoch of the last list that kept its car
   std::vector<std::uint32_t> passing;  // integrate(): the slots passing into their next lane
+  // A pass split over the workers (simulation_step.cpp) leaves what is done after it, in chunk order
+  // and so in the order one thread would have produced it, at each chunk's own items' places in these
+  // buffers, with its counts here.
+  struct ChunkCounts {
+    std::size_t seconds = 0, ended = 0, passing = 0;
+  };
+  std::vector<ChunkCounts> split_counts;
+  std::vector<std::pair<std::uint32_t, double>> second_buf;  // accelerations(): (row, a) in a `from` list
+  std::vector<int> ended_buf;                                // integrate(): lanes left by finished changes
+  std::vector<std::uint32_t> passing_buf;                    // integrate(): slots past their lane's end
+  std::vector<std::uint32_t> lane_index;  // per row: its index in its lane's list in accelerations()
+  std::vector<std::size_t> list_start;    // accelerations(): each list's first entry in all lists' entries
   std::uint64_t epoch = 0;
 
   std::uint64_t rng_state = 0;
@@ -362,9 +375,9 @@ struct TrafficSim::Impl : Checked {
   // The pose of live car c (TrafficSim::pose): false when it is on no lane.
   bool pose_of(std::uint32_t c, CarPose& out) const { return pose_of_row(rows.row[c], out); }
 
-  void accelerations();
+  void accelerations(platform::Workers* workers);
   void lane_change_decisions(double dt);
-  void integrate(double dt);
+  void integrate(double dt, platform::Workers* workers);
   bool try_change(std::uint32_t c, std::size_t j);
 };
 

@@ -476,13 +476,13 @@ double TrafficSim::speed_limit(int road_index) const {
   return s.road_limit[static_cast<std::size_t>(road_index)];
 }
 
-void TrafficSim::step(double dt) {
+void TrafficSim::step(double dt, platform::Workers* workers) {
   Impl& s = *impl_;
   if (!(std::isfinite(dt) && dt > 0.0)) return;
   s.fix_lists(false);
-  s.accelerations();
+  s.accelerations(workers);
   s.lane_change_decisions(dt);
-  s.integrate(dt);
+  s.integrate(dt, workers);
   s.fix_lists(true);
   ++s.steps;
 }

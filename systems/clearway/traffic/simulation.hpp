@@ -111,6 +111,9 @@ struct PoseTarget {
 
 // Below this many cars per thread, write_poses() leaves a thread out: waking one costs more than it saves.
 inline constexpr std::size_t kPosesPerThread = 1024;
+// Cars per thread from which step() splits its per-car passes (IDM accelerations, integration) over
+// the workers it is given: below it one thread does them, since a hand-off costs microseconds.
+inline constexpr std::size_t kStepCarsPerThread = 2048;
 
 class TrafficSim {
  public:
@@ -185,7 +188,10 @@ class TrafficSim {
 
   // ---- stepping ----------------------------------------------------------------------------------
   // One step of dt s (the game's fixed step, 1/120 s): accelerations, MOBIL, integration, lane lists.
-  void step(double dt);
+  // With `workers`, the accelerations and the integration, in which each car's result depends on the
+  // others' state from before the pass alone, are split over its threads once there are
+  // kStepCarsPerThread cars per thread; the bits are the same on any number of threads.
+  void step(double dt, platform::Workers* workers = nullptr);
 
   // ---- checks ------------------------------------------------------------------------------------
   // AI–AI pairs (the ego and released cars excluded) whose bumper gap is below 0 in the same lane,

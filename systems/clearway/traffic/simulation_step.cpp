@@ -3,22 +3,86 @@
 // integration of speed, position and the lateral move, with cars passing into the next lane of their route.
 #include "clearway/traffic/sim_state.hpp"
 
+#include "clearway/platform/workers.hpp"
+
 namespace cw::traffic {
 
-void TrafficSim::Impl::accelerations() {
-  const Direct& k = direct;
+namespace {
+
+// A pass over n items split over the workers: job(begin, end) for chunks of
+// platform::Workers::chunk_for(kStepCarsPerThread) items, or once for all of them. Each chunk's results
+// stand at its own items' places in flat buffers, with its counts at ChunkCounts[begin / chunk], so the
+// inner loops make no call (that would make the compiler re-read every array pointer after it).
+constexpr std::size_t kStepChunk = platform::Workers::chunk_for(kStepCarsPerThread);
+
+std::size_t chunks_of(std::size_t n) {
+  return std::max<std::size_t>(1, (n + kStepChunk - 1) / kStepChunk);
+}
+
+void run_split(platform::Workers* workers, std::size_t n,
+               const std::function<void(std::size_t, std::size_t)>& job) {
+  if (workers)
+    workers->run(n, kStepCarsPerThread, job);
+  else if (n > 0)
+    job(0, n);
+}
+
+}  // namespace
+
+void TrafficSim::Impl::accelerations(platform::Workers* workers) {
   // Every car with an entity, in row order (a slot without one is never read for its acceleration).
   for (std::uint32_t r = 0; r < rows.count; ++r) rows.speed[r].acc = kInf;
+  // A car's acceleration is the least of the IDM accelerations behind its leader in each list it stands
+  // in: its lane's, and during a lane change the lane it leaves. Each entry's value reads only positions
+  // and speeds, which this pass does not write, so the entries are split over the threads. The entry in
+  // the car's own lane writes its acceleration (one writer per car, as fix_lists() left each car in a
+  // list once); the one in the lane it leaves is kept in its chunk's `second` and taken after the pass.
+  // The least of two values is the same bits in either order: IDM never gives −0 or NaN here, and a NaN
+  // would lose both ways.
+  list_start.resize(lists.size() + 1);
+  std::size_t total = 0;
   for (std::size_t n = 0; n < lists.size(); ++n) {
-    const std::vector<std::uint32_t>& ln = lists[n];
-    for (std::size_t j = 0; j < ln.size(); ++j) {
-      const std::uint32_t e = ln[j];  // a row: fix_lists() left no ghost entry
-      const CarRef o = k.at(e);
-      if (o.driver.flags & kExternal) continue;
-      const Leader l = find_leader(k, e, static_cast<int>(n), j + 1, o.offset.u);
-      LaneSpeed& sp = o.speed;
-      const double a = idm_acceleration(params[o.driver.type].idm, sp.v0, sp.v, l.gap, sp.v - l.speed);
-      if (a < sp.acc) sp.acc = a;
+    list_start[n] = total;
+    total += lists[n].size();
+  }
+  list_start[lists.size()] = total;
+  const std::size_t chunks = chunks_of(total);
+  split_counts.assign(chunks, {});
+  if (second_buf.size() < total) second_buf.resize(total);
+  if (lane_index.size() < rows.count) lane_index.resize(rows.count);
+  run_split(workers, total, [this](std::size_t begin, std::size_t end) {
+    const Direct k = direct;
+    std::pair<std::uint32_t, double>* const second = second_buf.data() + begin;
+    std::size_t seconds = 0;
+    // The last list starting at or before `begin` (empty lists share their start with the next one).
+    auto n = static_cast<std::size_t>(std::upper_bound(list_start.begin(), list_start.end(), begin) -
+                                      list_start.begin()) -
+             1;
+    for (; n < lists.size() && list_start[n] < end; ++n) {
+      const std::vector<std::uint32_t>& ln = lists[n];
+      const std::size_t j_end = std::min(end, list_start[n + 1]) - list_start[n];
+      for (std::size_t j = begin > list_start[n] ? begin - list_start[n] : 0; j < j_end; ++j) {
+        const std::uint32_t e = ln[j];  // a row: fix_lists() left no ghost entry
+        const CarRef o = k.at(e);
+        if (o.driver.flags & kExternal) continue;
+        const Leader l = find_leader(k, e, static_cast<int>(n), j + 1, o.offset.u);
+        LaneSpeed& sp = o.speed;
+        const double a = idm_acceleration(params[o.driver.type].idm, sp.v0, sp.v, l.gap, sp.v - l.speed);
+        if (o.place.lane == static_cast<int>(n)) {
+          if (a < sp.acc) sp.acc = a;
+          lane_index[e] = static_cast<std::uint32_t>(j);
+        } else {
+          second[seconds++] = {e, a};
+        }
+      }
+    }
+    split_counts[begin / kStepChunk].seconds = seconds;
+  });
+  for (std::size_t i = 0; i < chunks; ++i) {
+    const std::pair<std::uint32_t, double>* second = second_buf.data() + i * kStepChunk;
+    for (std::size_t q = 0; q < split_counts[i].seconds; ++q) {
+      double& a = rows.speed[second[q].first].acc;
+      if (second[q].second < a) a = second[q].second;
     }
   }
   // A car no list entry reached (external, or on no lane) gets 0: integrate() sets it, in its own walk
@@ -121,43 +185,68 @@ void TrafficSim::Impl::lane_change_decisions(double dt) {
     if (o.place.lane < 0 || o.change.t >= 0.0 || o.change.cooldown > 0.0) continue;
     const LaneInfo& li = lanes[static_cast<std::size_t>(o.place.lane)];
     if (li.left < 0 && li.right < 0) continue;
-    const std::size_t j = index_in(k, o.place.lane, e, o.offset.u);
+    // Where accelerations() found the car in its lane's list, or one place on when a lane change
+    // before it in this pass put a car in front of it; else the search. The car stands in the list once,
+    // so either gives the same index.
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(o.place.lane)];
+    std::size_t j = lane_index[e];
+    if (!(j < ln.size() && ln[j] == e)) ++j;
+    if (!(j < ln.size() && ln[j] == e)) j = index_in(k, o.place.lane, e, o.offset.u);
     if (j == kNone) continue;
     try_change(c, j);  // true when it started a lane change (counted in lane_changes())
   }
 }
 
-void TrafficSim::Impl::integrate(double dt) {
-  // Each car's motion depends on its own state alone, so the cars are moved in row order, the order of
-  // the arrays. Passing into the next lane appends the car to that lane's list, and the order of a
-  // list's entries breaks ties of u in its sort: those passes go in slot order, as they always did.
-  passing.clear();
-  for (std::uint32_t r = 0; r < rows.count; ++r) {
-    Driver& d = rows.driver[r];
-    LanePlace& at = rows.place[r];
-    LaneSpeed& sp = rows.speed[r];
-    double& pos = rows.offset[r].u;
-    if (sp.acc == kInf) sp.acc = 0.0;  // accelerations() reached no entry of it
-    if ((d.flags & (kAlive | kExternal)) != kAlive || at.lane < 0) continue;
-    LaneChange& lc = rows.change[r];
-    ballistic_step(pos, sp.v, sp.acc, dt);
-    lc.cooldown -= dt;
-    if (lc.t >= 0.0) {
-      lc.t += dt;
-      const double x = lc.t / params[d.type].lane_change_s;
-      if (x >= 1.0) {
-        lc.lat = 0.0;
-        lc.t = -1.0;
-        lc.cooldown = kLaneChangeCooldown;
-        if (at.from >= 0) {
-          mark(at.from);
-          at.from = -1;
+void TrafficSim::Impl::integrate(double dt, platform::Workers* workers) {
+  // Each car's motion depends on its own state alone, so the rows are split over the threads. What a
+  // row changes beyond its own state, the lanes a finished change leaves and a pass into the next lane,
+  // is kept per chunk and done after, in row order. Passing into the next lane appends the car to that
+  // lane's list, and the order of a list's entries breaks ties of u in its sort: those passes go in slot
+  // order, as they always did.
+  const std::size_t chunks = chunks_of(rows.count);
+  split_counts.assign(chunks, {});
+  if (ended_buf.size() < rows.count) ended_buf.resize(rows.count);
+  if (passing_buf.size() < rows.count) passing_buf.resize(rows.count);
+  run_split(workers, rows.count, [this, dt](std::size_t begin, std::size_t end) {
+    const Rows& w = rows;
+    int* const ended = ended_buf.data() + begin;
+    std::uint32_t* const pass = passing_buf.data() + begin;
+    std::size_t n_ended = 0, n_pass = 0;
+    for (auto r = static_cast<std::uint32_t>(begin); r < end; ++r) {
+      Driver& d = w.driver[r];
+      LanePlace& at = w.place[r];
+      LaneSpeed& sp = w.speed[r];
+      double& pos = w.offset[r].u;
+      if (sp.acc == kInf) sp.acc = 0.0;  // accelerations() reached no entry of it
+      if ((d.flags & (kAlive | kExternal)) != kAlive || at.lane < 0) continue;
+      LaneChange& lc = w.change[r];
+      ballistic_step(pos, sp.v, sp.acc, dt);
+      lc.cooldown -= dt;
+      if (lc.t >= 0.0) {
+        lc.t += dt;
+        const double x = lc.t / params[d.type].lane_change_s;
+        if (x >= 1.0) {
+          lc.lat = 0.0;
+          lc.t = -1.0;
+          lc.cooldown = kLaneChangeCooldown;
+          if (at.from >= 0) {
+            ended[n_ended++] = at.from;
+            at.from = -1;
+          }
+        } else {
+          lc.lat = lc.lat0 * (1.0 - smooth5(x));
         }
-      } else {
-        lc.lat = lc.lat0 * (1.0 - smooth5(x));
       }
+      if (pos >= lanes[static_cast<std::size_t>(at.lane)].length) pass[n_pass++] = w.routes[r].slot;
     }
-    if (pos >= lanes[static_cast<std::size_t>(at.lane)].length) passing.push_back(rows.routes[r].slot);
+    split_counts[begin / kStepChunk] = {0, n_ended, n_pass};
+  });
+  passing.clear();
+  for (std::size_t i = 0; i < chunks; ++i) {
+    const std::size_t at = i * kStepChunk;
+    for (std::size_t q = 0; q < split_counts[i].ended; ++q) mark(ended_buf[at + q]);
+    passing.insert(passing.end(), passing_buf.begin() + static_cast<std::ptrdiff_t>(at),
+                   passing_buf.begin() + static_cast<std::ptrdiff_t>(at + split_counts[i].passing));
   }
   std::sort(passing.begin(), passing.end());
   const Direct& k = direct;

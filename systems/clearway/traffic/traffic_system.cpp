@@ -1,5 +1,7 @@
 #include "clearway/traffic/traffic_system.hpp"
 
+#include <algorithm>
+
 #include "clearway/platform/assert.hpp"
 #include "clearway/platform/workers.hpp"
 #include "clearway/road/locator.hpp"
@@ -105,15 +107,15 @@ void TrafficSystem::step(ecs::World& world, double dt) {
     sim_->set_external(tc->id, at, speed);  // false only off the road: then it is nobody's obstacle
     ++i;
   }
-  sim_->step(dt);
+  if (!workers_ && sim_->car_count() >= 2 * std::min(kPosesPerThread, kStepCarsPerThread))
+    workers_ = std::make_unique<platform::Workers>(pose_threads);
+  sim_->step(dt, workers_.get());
   // Each AI car's Transform is written in place from its TrafficCar's handle. The view walks the two
   // pools; no structural change happens until the poses are written.
   pose_targets_.clear();
   world.view<TrafficCar, scene::Transform>().each([this](const TrafficCar& tc, scene::Transform& tf) {
     if (!tc.released) pose_targets_.push_back(PoseTarget{tc.id, &tf.position, &tf.rotation});
   });
-  if (!workers_ && pose_targets_.size() >= 2 * kPosesPerThread)
-    workers_ = std::make_unique<platform::Workers>(pose_threads);
   sim_->write_poses(pose_targets_, workers_.get());
 }
 

@@ -96,8 +96,8 @@ class TrafficSystem final : public TrafficBackend {
   const Spawner& spawner() const { return *spawner_; }
   ecs::Entity entity_of(CarId id) const;
   double spawn_interval = 0.5;  // s between two spawner updates
-  // Threads for the AI cars' poses once there are kPosesPerThread cars per thread (0: one per core).
-  // The poses are the same bits on any number.
+  // Threads for the step's per-car passes and the AI cars' poses once there are kStepCarsPerThread,
+  // kPosesPerThread cars per thread (0: one per core). The bits are the same on any number.
   unsigned pose_threads = 0;
 
  private:
