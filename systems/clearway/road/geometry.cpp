@@ -25,13 +25,6 @@ double gauss5(const F& f, double a, double b) {
   return sum * h;
 }
 
-// Chord form of the arc, stable as k → 0: the chord of length 2 sin(kΔs/2)/k points along hdg + kΔs/2.
-RefPoint eval_arc(double x, double y, double hdg, double k, double ds) {
-  const double half = 0.5 * k * ds;
-  const double chord = std::abs(half) < 1e-8 ? ds * (1.0 - half * half / 6.0) : 2.0 * std::sin(half) / k;
-  return {x + chord * std::cos(hdg + half), y + chord * std::sin(hdg + half), hdg + k * ds, k};
-}
-
 // Local polynomial curve (u(p), v(p)) of poly3 / paramPoly3 and its first two derivatives.
 struct Local {
   double u, v, du, dv, ddu, ddv;
@@ -220,8 +213,7 @@ void Geometry::prepare() {
   build_table(*this, u_end, panels);
 }
 
-RefPoint Geometry::eval(double ds) const {
-  ds = std::clamp(ds, 0.0, length);
+RefPoint Geometry::eval_clamped(double ds) const {
   switch (kind) {
     case GeometryKind::line:
       if (prepared) return {x + ds * cos_hdg, y + ds * sin_hdg, hdg, 0.0};

@@ -12,6 +12,8 @@
 //     curve's computed arc length, so both ends stay exactly where the file puts them.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -60,9 +62,26 @@ struct Geometry {
 
   // Must be called once after the fields above are set (the parser and the generator do).
   void prepare();
-  // The reference point `ds` metres after the start; ds is clamped to [0, length].
+  // The reference point `ds` metres after the start; ds is clamped to [0, length]. Lines and arcs, the
+  // common case, inline; the other kinds in eval_clamped().
   RefPoint eval(double ds) const;
+  // eval() of a ds already in [0, length].
+  RefPoint eval_clamped(double ds) const;
 };
+
+// Chord form of the arc, stable as k → 0: the chord of length 2 sin(kΔs/2)/k points along hdg + kΔs/2.
+inline RefPoint eval_arc(double x, double y, double hdg, double k, double ds) {
+  const double half = 0.5 * k * ds;
+  const double chord = std::abs(half) < 1e-8 ? ds * (1.0 - half * half / 6.0) : 2.0 * std::sin(half) / k;
+  return {x + chord * std::cos(hdg + half), y + chord * std::sin(hdg + half), hdg + k * ds, k};
+}
+
+inline RefPoint Geometry::eval(double ds) const {
+  ds = std::clamp(ds, 0.0, length);
+  if (kind == GeometryKind::arc) return eval_arc(x, y, hdg, k0, ds);
+  if (kind == GeometryKind::line && prepared) return {x + ds * cos_hdg, y + ds * sin_hdg, hdg, 0.0};
+  return eval_clamped(ds);
+}
 
 // The clothoid of curvature k0 + (k1 − k0)·ds/L from (x, y, hdg): exposed for tests.
 RefPoint eval_spiral(double x, double y, double hdg, double k0, double k1, double length, double ds);

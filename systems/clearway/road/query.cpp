@@ -46,31 +46,6 @@ std::size_t geometry_at(const Road& road, double s) {
   return it == g.begin() ? 0 : static_cast<std::size_t>(it - g.begin()) - 1;
 }
 
-RefPoint reference_at(const Road& road, double s) {
-  if (road.geometry.empty()) return {};
-  const Geometry& g = road.geometry[geometry_at(road, s)];
-  return g.eval(s - g.s);
-}
-
-Pose pose_at(const Road& road, double s, double t) {
-  s = std::clamp(s, 0.0, road.length);
-  const RefPoint r = reference_at(road, s);
-  const double phi = road.superelevation.eval(s);
-  const double z = road.elevation.eval(s);
-  // On a level and uncambered road (most of them) cos, sin and atan of ±0 are 1, ±0 and ±0 exactly, so
-  // they are not called: the same bits, without three calls per point.
-  const double lateral = phi == 0.0 ? t : t * std::cos(phi);
-  const double sin_phi = phi == 0.0 ? phi : std::sin(phi);
-  const double slope = road.elevation.slope(s);
-  Pose p;
-  p.position = {r.x - std::sin(r.hdg) * lateral, r.y + std::cos(r.hdg) * lateral, z + t * sin_phi};
-  p.heading = r.hdg;
-  p.pitch = slope == 0.0 ? slope : std::atan(slope);
-  p.roll = phi;
-  p.curvature = r.curvature;
-  return p;
-}
-
 std::size_t section_at(const Road& road, double s) {
   const auto& secs = road.sections;
   if (secs.size() <= 1) return 0;

@@ -6,6 +6,8 @@
 // Lane boundaries are measured along the tilted section from the lane-offset curve (§9.3).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <glm/vec3.hpp>
 #include <vector>
 
@@ -23,10 +25,34 @@ struct Pose {
 
 // Index of the geometry covering s (clamped to the road).
 std::size_t geometry_at(const Road& road, double s);
-// The reference line at s, with heading and curvature.
-RefPoint reference_at(const Road& road, double s);
+
+// The reference line at s, with heading and curvature. Inline, with pose_at(), since the traffic writes
+// one pose per car and step.
+inline RefPoint reference_at(const Road& road, double s) {
+  if (road.geometry.empty()) return {};
+  const Geometry& g = road.geometry.size() == 1 ? road.geometry.front() : road.geometry[geometry_at(road, s)];
+  return g.eval(s - g.s);
+}
+
 // The pose of the road point (s, t); s is clamped to [0, length].
-Pose pose_at(const Road& road, double s, double t);
+inline Pose pose_at(const Road& road, double s, double t) {
+  s = std::clamp(s, 0.0, road.length);
+  const RefPoint r = reference_at(road, s);
+  const double phi = road.superelevation.eval(s);
+  const double z = road.elevation.eval(s);
+  // On a level and uncambered road (most of them) cos, sin and atan of ±0 are 1, ±0 and ±0 exactly, so
+  // they are not called: the same bits, without three calls per point.
+  const double lateral = phi == 0.0 ? t : t * std::cos(phi);
+  const double sin_phi = phi == 0.0 ? phi : std::sin(phi);
+  const double slope = road.elevation.slope(s);
+  Pose p;
+  p.position = {r.x - std::sin(r.hdg) * lateral, r.y + std::cos(r.hdg) * lateral, z + t * sin_phi};
+  p.heading = r.hdg;
+  p.pitch = slope == 0.0 ? slope : std::atan(slope);
+  p.roll = phi;
+  p.curvature = r.curvature;
+  return p;
+}
 inline double elevation_at(const Road& road, double s) {
   return road.elevation.eval(s);
 }
