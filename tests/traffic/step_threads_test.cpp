@@ -1,15 +1,18 @@
 // TrafficSim::step on several threads: the IDM accelerations and the integration are split over the
-// workers once there are kStepCarsPerThread cars per thread, and the result must be the same bits as on
-// one thread. The one-thread step is itself held to the implementation from before its state moved into
-// the ECS (car_state_test.cpp, the churn's hashes), so this is the chain back to that reference.
+// workers once there are kStepCarsPerThread cars per thread, the MOBIL decisions once there are
+// kDecisionsPerThread per thread, and the result must be the same bits as on one thread. The one-thread step
+// is itself held to the implementation from before its state moved into the ECS (car_state_test.cpp, the
+// churn's hashes), so this is the chain back to that reference.
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <string>
 #include <memory>
 #include <vector>
 
 #include "churn.hpp"
 #include "clearway/platform/workers.hpp"
+#include "clearway/road/xodr.hpp"
 #include "clearway/traffic/ring.hpp"
 #include "traffic_fixture.hpp"
 
@@ -83,6 +86,41 @@ TEST(StepThreads, a_churned_ring_of_10000_cars_steps_to_the_same_bits_on_1_2_3_a
       ASSERT_EQ(a.lateral, b.lateral) << threads << " threads, car " << i;
     }
     EXPECT_EQ(split.w->sim->lane_changes(), ref.lane_changes());
+  }
+}
+
+// Every car decides every step (mobil_interval = dt) on the shipped highway with slow vans, so that lane
+// changes are taken beside one another in the same step, near lane ends and merges: decisions that read a
+// list another change inserted into near the car, an acceleration another lowered, or lists past their
+// own lane's are made again, and the rest stand. Positive controls, tried by hand: standing every
+// decision whose searches went past their lists, or where the target's index is not taken again after an
+// insertion, or ignoring both nearby insertions and lowered accelerations, breaks the hashes.
+TEST(StepThreads, mobil_decisions_of_every_car_every_step_are_the_same_bits_on_several_threads) {
+  road::RoadNetwork net;
+  std::string error;
+  ASSERT_TRUE(road::load_xodr(std::string(CW_ROAD_ASSETS) + "/highway.xodr", net, error)) << error;
+  const road::LaneGraph graph(net);
+  TrafficConfig config;
+  config.mobil_interval = 1.0 / 120.0;
+  config.van.idm.v0 = 12.0;
+  auto churn = [&](platform::Workers* workers, std::uint64_t& hash) {
+    auto sim = TrafficSim::create(net, graph, config, error);
+    EXPECT_TRUE(sim) << error;
+    if (sim) hash = test::churn_hash(*sim, 5, 800, workers);
+    return sim;
+  };
+  std::uint64_t one_hash = 0;
+  const auto one = churn(nullptr, one_hash);
+  ASSERT_TRUE(one);
+  ASSERT_GE(one->car_count(), 3 * kDecisionsPerThread) << "decisions for three threads";
+  EXPECT_GT(one->lane_changes(), 1000u);
+  for (const unsigned threads : {2u, 3u}) {
+    platform::Workers workers(threads);
+    std::uint64_t hash = 0;
+    const auto split = churn(&workers, hash);
+    ASSERT_TRUE(split);
+    EXPECT_EQ(hash, one_hash) << threads << " threads";
+    EXPECT_EQ(split->lane_changes(), one->lane_changes()) << threads << " threads";
   }
 }
 

@@ -66,6 +66,17 @@ struct Leader {
   double speed = 0;   // m/s
 };
 
+// What a leader or follower search read of a lane list: the span of u of the entries it looked at, or
+// that it went past the list's end into other lanes' lists.
+struct ListRead {
+  double lo = kInf, hi = -kInf;
+  bool far = false;
+  void saw(double u) {
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+  }
+};
+
 struct Follower {
   std::uint32_t car = kNone;
   double gap = kInf;
@@ -178,16 +189,19 @@ struct TrafficSim::Impl : Checked {
 
   // The leader of the car with list entry `self` at position u_from on lane n, whose list entries from
   // index `ahead` on lie ahead of it; past the lane's end along its route, up to the look-ahead distance.
+  // `read`, when given, notes the entry found, or that the search went past lane n's list.
   template <class K>
   [[gnu::always_inline]] Leader find_leader(const K& k, std::uint32_t self, int n, std::size_t ahead,
-                                            double u_from) const {
+                                            double u_from, ListRead* read = nullptr) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
     for (std::size_t j = ahead; j < ln.size(); ++j) {
       const std::uint32_t l = ln[j];
       if (l == self) continue;
       const CarRef o = k.at(l);
+      if (read) read->saw(o.offset.u);
       return {o.offset.u - o.driver.length - u_from, o.speed.v};
     }
+    if (read) read->far = true;
     const std::uint64_t seed = k.at(self).route.seed;
     double dist = lanes[static_cast<std::size_t>(n)].length - u_from;
     int at = n;
@@ -229,14 +243,18 @@ struct TrafficSim::Impl : Checked {
   }
 
   // The nearest car behind rear position u_rear on lane n: list entry `behind` (or none when it is
-  // kNone), else the front cars of the lanes leading into n. Follower::car is a list entry.
+  // kNone), else the front cars of the lanes leading into n. Follower::car is a list entry. `read`, when
+  // given, notes the entry found, or that the search went past lane n's list.
   template <class K>
-  Follower find_follower(const K& k, int n, std::size_t behind, double u_rear, std::uint32_t self) const {
+  Follower find_follower(const K& k, int n, std::size_t behind, double u_rear, std::uint32_t self,
+                         ListRead* read = nullptr) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
     for (std::size_t j = behind; j != static_cast<std::size_t>(-1) && j < ln.size(); --j) {
       if (ln[j] == self) continue;
+      if (read) read->saw(k.at(ln[j]).offset.u);
       return {ln[j], u_rear - k.at(ln[j]).offset.u};
     }
+    if (read) read->far = true;
     Follower best;
     for (int q : lanes[static_cast<std::size_t>(n)].prev) {
       const std::vector<std::uint32_t>& lq = lists[static_cast<std::size_t>(q)];
@@ -376,9 +394,53 @@ struct TrafficSim::Impl : Checked {
   bool pose_of(std::uint32_t c, CarPose& out) const { return pose_of_row(rows.row[c], out); }
 
   void accelerations(platform::Workers* workers);
-  void lane_change_decisions(double dt);
+  void lane_change_decisions(double dt, platform::Workers* workers);
   void integrate(double dt, platform::Workers* workers);
-  bool try_change(std::uint32_t c, std::size_t j);
+
+  // One car's MOBIL decision, and what it read that another car's lane change in the same step alters:
+  // lane lists (an entry inserted) and accelerations (lowered for the car that changes and its new
+  // follower). Everything else it reads (positions, speeds, lengths, types, routes) no change alters.
+  // In each of its lane's and its neighbours' lists it read the entries from its nearest follower to its
+  // nearest leader, whose u span [lo, hi] includes its own; an entry inserted outside that span changes
+  // neither (lists are sorted by u, and an entry goes in before those of equal u), only the index where
+  // the car itself would go in.
+  struct ChangePlan {
+    int target = -1;        // the lane to move into, or −1: stay
+    std::size_t index = 0;  // where in the target's list
+    double self_after = 0, follower_after = 0;
+    std::uint32_t follower = kNone;                          // entry of the new follower, or kNone
+    int lanes[3] = {-1, -1, -1};                             // the lists of the car's lane and its neighbours
+    ListRead read[3];                                        // what it read in each
+    std::uint32_t acc_of[4] = {kNone, kNone, kNone, kNone};  // entries whose acceleration it read
+  };
+  // The decision of AI car c, at index j of its lane's list, on the current state; writes nothing.
+  void plan_change(std::uint32_t c, std::size_t j, ChangePlan& plan) const;
+  // Starts the lane change `plan` decided (target ≥ 0).
+  void commit_change(std::uint32_t c, const ChangePlan& plan);
+  bool try_change(std::uint32_t c, std::size_t j) {
+    ChangePlan plan;
+    plan_change(c, j, plan);
+    if (plan.target < 0) return false;
+    commit_change(c, plan);
+    return true;
+  }
+  // The index of entry e in lane n's list, from the hint accelerations() left (lane_index), else the
+  // search; kNone when it is not there.
+  std::size_t own_index(const Direct& k, int n, std::uint32_t e, double at) const {
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    std::size_t j = e < lane_index.size() ? lane_index[e] : 0;
+    if (!(j < ln.size() && ln[j] == e)) ++j;  // a lane change before it in this step put a car in front
+    if (!(j < ln.size() && ln[j] == e)) j = index_in(k, n, e, at);
+    return j;
+  }
+  struct Candidate {
+    std::uint32_t slot, entry;
+    std::size_t index;
+  };
+  std::vector<Candidate> candidates;             // lane_change_decisions(): this step's share of the cars
+  std::vector<ChangePlan> plans;                 // and their decisions, made on several threads
+  std::vector<std::pair<int, double>> inserted;  // lane changes taken in this step: (list, u)
+  std::vector<std::uint32_t> lowered;            // cars whose acceleration one of them lowered
 };
 
 }  // namespace cw::traffic

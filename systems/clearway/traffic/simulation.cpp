@@ -481,7 +481,7 @@ void TrafficSim::step(double dt, platform::Workers* workers) {
   if (!(std::isfinite(dt) && dt > 0.0)) return;
   s.fix_lists(false);
   s.accelerations(workers);
-  s.lane_change_decisions(dt);
+  s.lane_change_decisions(dt, workers);
   s.integrate(dt, workers);
   s.fix_lists(true);
   ++s.steps;

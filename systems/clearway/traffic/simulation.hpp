@@ -114,6 +114,9 @@ inline constexpr std::size_t kPosesPerThread = 1024;
 // Cars per thread from which step() splits its per-car passes (IDM accelerations, integration) over
 // the workers it is given: below it one thread does them, since a hand-off costs microseconds.
 inline constexpr std::size_t kStepCarsPerThread = 2048;
+// MOBIL decisions per thread (a step decides for one car in mobil_interval / dt) from which the step
+// makes them on several threads.
+inline constexpr std::size_t kDecisionsPerThread = 64;
 
 class TrafficSim {
  public:
@@ -190,7 +193,10 @@ class TrafficSim {
   // One step of dt s (the game's fixed step, 1/120 s): accelerations, MOBIL, integration, lane lists.
   // With `workers`, the accelerations and the integration, in which each car's result depends on the
   // others' state from before the pass alone, are split over its threads once there are
-  // kStepCarsPerThread cars per thread; the bits are the same on any number of threads.
+  // kStepCarsPerThread cars per thread, and the MOBIL decisions once there are kDecisionsPerThread of
+  // them per thread (each made on the state before the step's lane changes, and made again on one thread
+  // where a change before it in slot order touched what it read); the bits are the same on any number
+  // of threads.
   void step(double dt, platform::Workers* workers = nullptr);
 
   // ---- checks ------------------------------------------------------------------------------------

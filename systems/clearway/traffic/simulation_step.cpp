@@ -89,41 +89,44 @@ void TrafficSim::Impl::accelerations(platform::Workers* workers) {
   // over the rows.
 }
 
-bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
+void TrafficSim::Impl::plan_change(std::uint32_t c, std::size_t j, ChangePlan& plan) const {
   const Direct& k = direct;
   const std::uint32_t me_entry = rows.row[c];
   const CarRef self = k.at(me_entry);
-  // Not written before the decision below.
   const double uc = self.offset.u, lenc = self.driver.length, vc = self.speed.v, acc_c = self.speed.acc;
   const int n = self.place.lane;
   const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
   const VehicleParams& p = par(k, c);
+  plan.target = -1;
   // The move must end in this lane section, where the two lanes run side by side, except off a lane
   // that ends here: there the car leaves the ending lane behind as it crosses into the next section.
-  if (!li.next.empty() && li.length - uc < vc * p.lane_change_s + 10.0) return false;
-  if (uc < lenc) return false;  // the rear is still in the lane before
+  if (!li.next.empty() && li.length - uc < vc * p.lane_change_s + 10.0) return;
+  if (uc < lenc) return;  // the rear is still in the lane before
+  plan.lanes[0] = n;
+  plan.lanes[1] = li.left;
+  plan.lanes[2] = li.right;
+  for (ListRead& r : plan.read) r.saw(uc);
+  plan.acc_of[0] = me_entry;
 
-  const Leader old_leader = find_leader(k, me_entry, n, j + 1, uc);
-  const Follower old_follower = find_follower(k, n, j - 1, uc - lenc, me_entry);
+  const Leader old_leader = find_leader(k, me_entry, n, j + 1, uc, &plan.read[0]);
+  const Follower old_follower = find_follower(k, n, j - 1, uc - lenc, me_entry, &plan.read[0]);
   double old_follower_now = 0, old_follower_after = 0;
   if (old_follower.car != kNone && is_ai(k.at(old_follower.car))) {
     const CarRef o = k.at(old_follower.car);
     old_follower_now = o.speed.acc;
+    plan.acc_of[1] = old_follower.car;
     old_follower_after = idm(o, {old_follower.gap + lenc + old_leader.gap, old_leader.speed});
   }
 
-  int best_target = -1;
   double best_gain = -kInf;
-  std::size_t best_index = 0;
-  double best_self = 0, best_nf = 0;
-  std::uint32_t best_follower = kNone;
   for (const Side side : {Side::left, Side::right}) {
     const int t = side == Side::left ? li.left : li.right;
     if (t < 0) continue;
+    ListRead& read = plan.read[side == Side::left ? 1 : 2];
     const std::size_t at = lower_index(k, t, uc);
-    const Leader leader = find_leader(k, me_entry, t, at, uc);
+    const Leader leader = find_leader(k, me_entry, t, at, uc, &read);
     if (leader.gap < kMinChangeGap) continue;
-    const Follower f = find_follower(k, t, at - 1, uc - lenc, me_entry);
+    const Follower f = find_follower(k, t, at - 1, uc - lenc, me_entry, &read);
     if (f.gap < kMinChangeGap) continue;
     MobilInput in;
     in.self_now = acc_c;
@@ -135,6 +138,7 @@ bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
       const CarRef behind = k.at(f.car);
       if (is_ai(behind)) {
         in.new_follower_now = behind.speed.acc;
+        plan.acc_of[side == Side::left ? 2 : 3] = f.car;
         in.new_follower_after = idm(behind, me);
       } else {
         // The player (or a released car) behind: only the safety criterion counts, with car parameters.
@@ -146,37 +150,43 @@ bool TrafficSim::Impl::try_change(std::uint32_t c, std::size_t j) {
     const double gain = mobil_incentive(p.mobil, in) + (side == Side::right ? p.mobil.bias_right : 0.0);
     if (gain > best_gain) {
       best_gain = gain;
-      best_target = t;
-      best_index = at;
-      best_self = in.self_after;
-      best_nf = in.new_follower_after;
-      best_follower = f.car;
+      plan.target = t;
+      plan.index = at;
+      plan.self_after = in.self_after;
+      plan.follower_after = in.new_follower_after;
+      plan.follower = f.car;
     }
   }
-  if (best_target < 0) return false;
+}
+
+void TrafficSim::Impl::commit_change(std::uint32_t c, const ChangePlan& plan) {
+  const Direct& k = direct;
+  const int n = k.lane[c];
+  const LaneInfo& li = lanes[static_cast<std::size_t>(n)];
   const double s = s_of(n, k.u[c] - 0.5 * k.len[c]);
-  k.lat0[c] = li.dir * (centre_t(n, s) - centre_t(best_target, s));
+  k.lat0[c] = li.dir * (centre_t(n, s) - centre_t(plan.target, s));
   k.lat[c] = k.lat0[c];
   k.lc_t[c] = 0.0;
   k.from[c] = n;
-  k.lane[c] = best_target;
-  std::vector<std::uint32_t>& lt = lists[static_cast<std::size_t>(best_target)];
-  lt.insert(lt.begin() + static_cast<std::ptrdiff_t>(best_index), me_entry);
+  k.lane[c] = plan.target;
+  std::vector<std::uint32_t>& lt = lists[static_cast<std::size_t>(plan.target)];
+  lt.insert(lt.begin() + static_cast<std::ptrdiff_t>(plan.index), rows.row[c]);
   // Both now see the change in this step's integration.
-  k.acc[c] = std::min(k.acc[c], best_self);
-  if (best_follower != kNone && is_ai(k.at(best_follower))) {
-    double& a = k.at(best_follower).speed.acc;
-    a = std::min(a, best_nf);
+  k.acc[c] = std::min(k.acc[c], plan.self_after);
+  if (plan.follower != kNone && is_ai(k.at(plan.follower))) {
+    double& a = k.at(plan.follower).speed.acc;
+    a = std::min(a, plan.follower_after);
   }
   ++changes;
-  return true;
 }
 
-void TrafficSim::Impl::lane_change_decisions(double dt) {
+void TrafficSim::Impl::lane_change_decisions(double dt, platform::Workers* workers) {
   const Direct& k = direct;
   const auto every = static_cast<std::uint64_t>(std::max(1.0, std::round(config.mobil_interval / dt)));
-  // This step's share of the cars: the slots c with (steps + c) mod every = 0, in slot order.
+  // This step's share of the cars: the slots c with (steps + c) mod every = 0, in slot order, each
+  // deciding on the state the ones before it left.
   const std::uint64_t first = (every - steps % every) % every;
+  candidates.clear();
   for (std::uint64_t slot = first; slot < slots(); slot += every) {
     const auto c = static_cast<std::uint32_t>(slot);
     if (!is_ai(c)) continue;
@@ -185,15 +195,67 @@ void TrafficSim::Impl::lane_change_decisions(double dt) {
     if (o.place.lane < 0 || o.change.t >= 0.0 || o.change.cooldown > 0.0) continue;
     const LaneInfo& li = lanes[static_cast<std::size_t>(o.place.lane)];
     if (li.left < 0 && li.right < 0) continue;
-    // Where accelerations() found the car in its lane's list, or one place on when a lane change
-    // before it in this pass put a car in front of it; else the search. The car stands in the list once,
-    // so either gives the same index.
-    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(o.place.lane)];
-    std::size_t j = lane_index[e];
-    if (!(j < ln.size() && ln[j] == e)) ++j;
-    if (!(j < ln.size() && ln[j] == e)) j = index_in(k, o.place.lane, e, o.offset.u);
-    if (j == kNone) continue;
-    try_change(c, j);  // true when it started a lane change (counted in lane_changes())
+    candidates.push_back({c, e, 0});
+  }
+  const bool split = workers && workers->threads_for(candidates.size(), kDecisionsPerThread) > 1;
+  if (!split) {
+    for (const Candidate& d : candidates) {
+      const CarRef o = k.at(d.entry);
+      const std::size_t j = own_index(k, o.place.lane, d.entry, o.offset.u);
+      if (j != kNone) try_change(d.slot, j);  // true when it started a lane change
+    }
+    return;
+  }
+  // On several threads: every decision made at once on the state before any of them, then taken in
+  // slot order. A decision stands when no change taken before it in this step inserted into a list
+  // within what it read, or lowered an acceleration it read (most steps take no change or one, and
+  // most decisions are to stay); else it is made again, on the state the changes before it left, as one
+  // thread would have made it.
+  plans.resize(candidates.size());
+  workers->run(candidates.size(), kDecisionsPerThread, [this](std::size_t begin, std::size_t end) {
+    const Direct& kk = direct;
+    for (std::size_t i = begin; i < end; ++i) {
+      Candidate& d = candidates[i];
+      const CarRef o = kk.at(d.entry);
+      d.index = own_index(kk, o.place.lane, d.entry, o.offset.u);
+      plans[i] = ChangePlan{};
+      if (d.index != kNone) plan_change(d.slot, d.index, plans[i]);
+    }
+  });
+  inserted.clear();
+  lowered.clear();
+  auto stands = [&](const ChangePlan& plan) {
+    for (const auto& [t, at] : inserted)
+      for (int i = 0; i < 3; ++i)
+        if (plan.lanes[i] >= 0 &&
+            (plan.read[i].far || (plan.lanes[i] == t && plan.read[i].lo <= at && at <= plan.read[i].hi)))
+          return false;
+    for (const std::uint32_t e : plan.acc_of)
+      if (e != kNone && std::find(lowered.begin(), lowered.end(), e) != lowered.end()) return false;
+    return true;
+  };
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Candidate& d = candidates[i];
+    ChangePlan& plan = plans[i];
+    const CarRef o = k.at(d.entry);
+    if (!stands(plan)) {
+      const std::size_t j = own_index(k, o.place.lane, d.entry, o.offset.u);
+      plan = ChangePlan{};
+      if (j != kNone) plan_change(d.slot, j, plan);
+    } else if (d.index == kNone) {
+      continue;
+    }
+    if (plan.target < 0) continue;
+    // Where the car goes in, on the list as the changes before it left it.
+    for (const auto& [t, at] : inserted)
+      if (t == plan.target) {
+        plan.index = lower_index(k, t, o.offset.u);
+        break;
+      }
+    inserted.emplace_back(plan.target, o.offset.u);
+    lowered.push_back(d.entry);
+    if (plan.follower != kNone) lowered.push_back(plan.follower);
+    commit_change(d.slot, plan);
   }
 }
 
