@@ -14,6 +14,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <utility>
 #include <vector>
 
 using cw::platform::Workers;
@@ -99,6 +100,36 @@ TEST(Workers, with_several_threads_the_chunks_are_shared_between_them) {
   ASSERT_EQ(seen.ranges.size(), 64u);
   EXPECT_EQ(seen.threads.size(), 2u) << "a helper takes chunks";
   EXPECT_EQ(seen.threads.count(std::this_thread::get_id()), 1u) << "the caller takes chunks itself";
+}
+
+TEST(Workers, each_thread_starts_with_its_own_share_of_the_chunks_in_order) {
+  // 64 chunks of 1 ms on two threads: the caller's share is chunks 0-31, the helper's 32-63. The helper
+  // wakes long before the caller could reach its share, so the helper's first chunk is 32, and within
+  // each share the chunks go in order, so that a pass over the same items finds them where the last did.
+  Workers w(2);
+  std::mutex m;
+  std::vector<std::pair<std::thread::id, std::size_t>> order;
+  const std::size_t chunk = Workers::chunk_for(1024);
+  w.run(64 * chunk, 1024, [&](std::size_t b, std::size_t) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const std::lock_guard<std::mutex> lock(m);
+    order.emplace_back(std::this_thread::get_id(), b / chunk);
+  });
+  ASSERT_EQ(order.size(), 64u);
+  std::size_t caller_first = 64, helper_first = 64;
+  std::vector<std::size_t> caller_own, helper_own;
+  for (const auto& [id, c] : order) {
+    const bool caller = id == std::this_thread::get_id();
+    std::size_t& first = caller ? caller_first : helper_first;
+    if (first == 64) first = c;
+    if (caller && c < 32) caller_own.push_back(c);
+    if (!caller && c >= 32) helper_own.push_back(c);
+  }
+  EXPECT_EQ(caller_first, 0u);
+  EXPECT_EQ(helper_first, 32u);
+  EXPECT_TRUE(std::is_sorted(caller_own.begin(), caller_own.end()));
+  EXPECT_TRUE(std::is_sorted(helper_own.begin(), helper_own.end()));
+  EXPECT_GT(helper_own.size(), 16u) << "the helper does most of its own share";
 }
 
 TEST(Workers, a_pure_loop_gives_the_same_bits_on_any_number_of_threads) {

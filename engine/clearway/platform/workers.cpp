@@ -36,6 +36,7 @@ bool spin_until(Ready ready) {
 Workers::Workers(unsigned threads) {
   if (threads == 0) threads = std::thread::hardware_concurrency();
   threads_ = std::max(1u, threads);
+  shares_ = std::make_unique<Share[]>(threads_);
 }
 
 Workers::~Workers() {
@@ -57,11 +58,14 @@ void Workers::start_helpers() {
   for (unsigned i = 1; i < threads_; ++i) helpers_.emplace_back([this, i] { helper_loop(i); });
 }
 
-void Workers::take_chunks() {
-  for (;;) {
-    const std::size_t begin = next_.fetch_add(chunk_, std::memory_order_relaxed);
-    if (begin >= n_) return;
-    (*job_)(begin, std::min(begin + chunk_, n_));
+void Workers::take_chunks(unsigned index) {
+  for (unsigned k = 0; k < taking_; ++k) {
+    Share& share = shares_[(index + k) % taking_];
+    for (;;) {
+      const std::size_t c = share.next.fetch_add(1, std::memory_order_relaxed);
+      if (c >= share.end) break;
+      (*job_)(c * chunk_, std::min((c + 1) * chunk_, n_));
+    }
   }
 }
 
@@ -79,14 +83,18 @@ void Workers::run(std::size_t n, std::size_t min_per_thread,
   n_ = n;
   chunk_ = chunk_for(min_per_thread);
   taking_ = taking;
-  next_.store(0, std::memory_order_relaxed);
+  const std::size_t chunks = (n + chunk_ - 1) / chunk_;
+  for (unsigned i = 0; i < taking; ++i) {
+    shares_[i].next.store(chunks * i / taking, std::memory_order_relaxed);
+    shares_[i].end = chunks * (i + 1) / taking;
+  }
   pending_.store(threads_ - 1, std::memory_order_relaxed);
   {
     const std::lock_guard<std::mutex> lock(mutex_);  // a helper going to sleep sees it or is woken
     generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
-  take_chunks();
+  take_chunks(0);
   if (!spin_until([this] { return pending_.load(std::memory_order_acquire) == 0; })) {
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
@@ -106,7 +114,7 @@ void Workers::helper_loop(unsigned index) {
     }
     if (stopping_.load(std::memory_order_acquire)) return;
     seen = generation_.load(std::memory_order_acquire);
-    if (index < taking_) take_chunks();
+    if (index < taking_) take_chunks(index);
     if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
       const std::lock_guard<std::mutex> lock(mutex_);
       done_.notify_one();
