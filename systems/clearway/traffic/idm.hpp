@@ -50,13 +50,19 @@ inline double free_power(double ratio, double delta) {
 // speed limits and driver variation need no copy of the parameters). gap (m) may be +∞ for a free road;
 // gap ≤ 0 gives the strongest braking, floored at −kIdmMaxBraking. Inline: the traffic step calls it
 // once per car and lane.
-inline double idm_acceleration(const IdmParams& p, double v0, double v, double gap, double dv) {
+inline double idm_acceleration(const IdmParams& p, double v0, double v, double gap, double dv,
+                               double two_sqrt_ab) {
   const double free_term = 1.0 - detail::free_power(std::max(v, 0.0) / v0, p.delta);
   if (!(gap < std::numeric_limits<double>::infinity())) return std::max(p.a * free_term, -kIdmMaxBraking);
   if (gap <= 1e-3) return -kIdmMaxBraking;
-  const double s_star = p.s0 + std::max(0.0, v * p.T + v * dv / (2.0 * std::sqrt(p.a * p.b)));
+  const double s_star = p.s0 + std::max(0.0, v * p.T + v * dv / two_sqrt_ab);
   const double q = s_star / gap;
   return std::max(p.a * (free_term - q * q), -kIdmMaxBraking);
+}
+// The same, with s*'s constant 2·√(a·b) taken from p (the overload above lets a caller that evaluates
+// many cars with one set of parameters work it out once: the same bits).
+inline double idm_acceleration(const IdmParams& p, double v0, double v, double gap, double dv) {
+  return idm_acceleration(p, v0, v, gap, dv, 2.0 * std::sqrt(p.a * p.b));
 }
 
 // s_e(v) (m) for 0 ≤ v < v0: the gap at which a_IDM = 0 with Δv = 0. +∞ for v ≥ v0.

@@ -93,6 +93,7 @@ struct TrafficSim::Impl : Checked {
   const road::LaneGraph* graph = nullptr;
   TrafficConfig config;
   VehicleParams params[kVehicleTypes];
+  double idm_root[kVehicleTypes] = {};  // 2·√(a·b) of each type's IDM parameters (set with params)
   std::vector<LaneInfo> lanes;
   std::vector<double> road_limit;  // m/s per road
 
@@ -180,11 +181,13 @@ struct TrafficSim::Impl : Checked {
   }
 
   double idm(const CarRef& o, const Leader& l) const {
-    return idm_acceleration(params[o.driver.type].idm, o.speed.v0, o.speed.v, l.gap, o.speed.v - l.speed);
+    return idm_acceleration(params[o.driver.type].idm, o.speed.v0, o.speed.v, l.gap, o.speed.v - l.speed,
+                            idm_root[o.driver.type]);
   }
   // IDM of an external car (the ego) standing in as a follower: car parameters at its own speed.
   double idm_external(const CarRef& o, const Leader& l) const {
-    return idm_acceleration(params[0].idm, std::max(o.speed.v, 1.0), o.speed.v, l.gap, o.speed.v - l.speed);
+    return idm_acceleration(params[0].idm, std::max(o.speed.v, 1.0), o.speed.v, l.gap, o.speed.v - l.speed,
+                            idm_root[0]);
   }
 
   // The leader of the car with list entry `self` at position u_from on lane n, whose list entries from

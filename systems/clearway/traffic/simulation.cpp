@@ -80,6 +80,8 @@ std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, con
   s.params[0] = config.car;
   s.params[1] = config.van;
   s.params[2] = config.truck;
+  for (int t = 0; t < kVehicleTypes; ++t)
+    s.idm_root[t] = 2.0 * std::sqrt(s.params[t].idm.a * s.params[t].idm.b);
   s.rng_state = splitmix(config.seed ^ 0x7472616666696364ull);
   s.road_limit.assign(net.roads.size(), config.default_speed_limit);
   s.lanes.resize(graph.size());

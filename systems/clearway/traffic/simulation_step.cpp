@@ -67,7 +67,8 @@ void TrafficSim::Impl::accelerations(platform::Workers* workers) {
         if (o.driver.flags & kExternal) continue;
         const Leader l = find_leader(k, e, static_cast<int>(n), j + 1, o.offset.u);
         LaneSpeed& sp = o.speed;
-        const double a = idm_acceleration(params[o.driver.type].idm, sp.v0, sp.v, l.gap, sp.v - l.speed);
+        const double a = idm_acceleration(params[o.driver.type].idm, sp.v0, sp.v, l.gap, sp.v - l.speed,
+                                          idm_root[o.driver.type]);
         if (o.place.lane == static_cast<int>(n)) {
           if (a < sp.acc) sp.acc = a;
           lane_index[e] = static_cast<std::uint32_t>(j);
