@@ -294,7 +294,8 @@ struct TrafficSim::Impl : Checked {
   // u: every list when `all`, else the dirty ones. Ghost entries only ever stand in dirty lists (their
   // slot's lanes were marked when it was freed): each goes, or becomes its slot's row, so that after this
   // every entry is a row.
-  void fix_lists(bool all) {
+  // With `workers` (and `all`), the lists are sorted on its threads, each list on one.
+  void fix_lists(bool all, platform::Workers* workers = nullptr) {
     if (seen.size() < rows.count) seen.resize(rows.count, 0);
     for (int n : dirty_lanes) {
       std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
@@ -319,9 +320,9 @@ struct TrafficSim::Impl : Checked {
       if (!all) sort_list(ln);
     }
     dirty_lanes.clear();
-    if (all)
-      for (std::vector<std::uint32_t>& ln : lists) sort_list(ln);
+    if (all) sort_lists(workers);
   }
+  void sort_lists(platform::Workers* workers);
 
   void sort_list(std::vector<std::uint32_t>& ln) const {
     const LaneOffset* offset = rows.offset;

@@ -485,7 +485,7 @@ void TrafficSim::step(double dt, platform::Workers* workers) {
   s.accelerations(workers);
   s.lane_change_decisions(dt, workers);
   s.integrate(dt, workers);
-  s.fix_lists(true);
+  s.fix_lists(true, workers);
   ++s.steps;
 }
 

@@ -29,9 +29,28 @@ void run_split(platform::Workers* workers, std::size_t n,
 
 }  // namespace
 
+void TrafficSim::Impl::sort_lists(platform::Workers* workers) {
+  // Each list is sorted on its own, so the lists can go to different threads: by list, once the step
+  // splits its other passes.
+  std::size_t total = 0;
+  for (const std::vector<std::uint32_t>& ln : lists) total += ln.size();
+  const bool split = workers && workers->threads_for(total, kStepCarsPerThread) > 1;
+  auto job = [this](std::size_t begin, std::size_t end) {
+    for (std::size_t n = begin; n < end; ++n) sort_list(lists[n]);
+  };
+  if (split)
+    workers->run(lists.size(), 1, job);
+  else
+    job(0, lists.size());
+}
+
 void TrafficSim::Impl::accelerations(platform::Workers* workers) {
-  // Every car with an entity, in row order (a slot without one is never read for its acceleration).
-  for (std::uint32_t r = 0; r < rows.count; ++r) rows.speed[r].acc = kInf;
+  // Every car with an entity, in row order (a slot without one is never read for its acceleration), on
+  // the threads that move the same rows in integrate(), whose caches hold them.
+  run_split(workers, rows.count, [this](std::size_t begin, std::size_t end) {
+    LaneSpeed* const speed = rows.speed;
+    for (std::size_t r = begin; r < end; ++r) speed[r].acc = kInf;
+  });
   // A car's acceleration is the least of the IDM accelerations behind its leader in each list it stands
   // in: its lane's, and during a lane change the lane it leaves. Each entry's value reads only positions
   // and speeds, which this pass does not write, so the entries are split over the threads. The entry in
