@@ -10,6 +10,7 @@ cw_test(cw_test_traffic unit
   pose_test.cpp
   car_state_test.cpp
   step_threads_test.cpp
+  search_test.cpp
 )
 target_link_libraries(cw_test_traffic PRIVATE cw_traffic cw_road)
 target_compile_definitions(cw_test_traffic PRIVATE CW_ROAD_ASSETS="${PROJECT_SOURCE_DIR}/assets/roads"

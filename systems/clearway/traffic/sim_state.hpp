@@ -19,6 +19,7 @@
 #include "clearway/traffic/car_rows.hpp"
 #include "clearway/traffic/idm.hpp"
 #include "clearway/traffic/mobil.hpp"
+#include "clearway/traffic/search.hpp"
 #include "clearway/traffic/simulation.hpp"
 
 namespace cw::traffic::sim_detail {
@@ -127,7 +128,11 @@ struct TrafficSim::Impl : Checked {
   std::vector<int> ended_buf;                                // integrate(): lanes left by finished changes
   std::vector<std::uint32_t> passing_buf;                    // integrate(): slots past their lane's end
   std::vector<std::uint32_t> lane_index;  // per row: its index in its lane's list in accelerations()
-  std::vector<std::size_t> list_start;    // accelerations(): each list's first entry in all lists' entries
+  // Per row and side (left, right): the entry next to where its last MOBIL decision looked in that
+  // neighbour's list, where the next decision starts looking (written only for the deciding car's own
+  // row, so decisions on several threads never write the same element).
+  mutable std::vector<std::uint32_t> side_hint[2];
+  std::vector<std::size_t> list_start;  // accelerations(): each list's first entry in all lists' entries
   std::uint64_t epoch = 0;
 
   std::uint64_t rng_state = 0;
@@ -276,6 +281,14 @@ struct TrafficSim::Impl : Checked {
         std::lower_bound(ln.begin(), ln.end(), at,
                          [&](std::uint32_t e, double x) { return k.at(e).offset.u < x; }) -
         ln.begin());
+  }
+
+  // lower_index() found by galloping out from index `start` (search.hpp): the same answer, in fewer
+  // probes when it lies near `start`.
+  template <class K>
+  std::size_t lower_index_from(const K& k, int n, double at, std::size_t start) const {
+    const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
+    return lower_bound_from(ln.size(), start, [&](std::size_t i) { return k.at(ln[i]).offset.u < at; });
   }
 
   // Where entry `self`, at u, stands in lane n's list, or kNone.

@@ -69,6 +69,8 @@ void TrafficSim::Impl::accelerations(platform::Workers* workers) {
   split_counts.assign(chunks, {});
   if (second_buf.size() < total) second_buf.resize(total);
   if (lane_index.size() < rows.count) lane_index.resize(rows.count);
+  for (std::vector<std::uint32_t>& hint : side_hint)
+    if (hint.size() < rows.count) hint.resize(rows.count, kNone);
   run_split(workers, total, [this](std::size_t begin, std::size_t end) {
     const Direct k = direct;
     std::pair<std::uint32_t, double>* const second = second_buf.data() + begin;
@@ -143,7 +145,17 @@ void TrafficSim::Impl::plan_change(std::uint32_t c, std::size_t j, ChangePlan& p
     const int t = side == Side::left ? li.left : li.right;
     if (t < 0) continue;
     ListRead& read = plan.read[side == Side::left ? 1 : 2];
-    const std::size_t at = lower_index(k, t, uc);
+    // From where the car's last decision looked in this list, when that entry is still in it where
+    // accelerations() saw it: cars beside one another keep their order for a while.
+    const std::vector<std::uint32_t>& lt = lists[static_cast<std::size_t>(t)];
+    std::vector<std::uint32_t>& hint = side_hint[side == Side::left ? 0 : 1];
+    std::size_t at;
+    const std::uint32_t h = me_entry < hint.size() ? hint[me_entry] : kNone;
+    if (h < rows.count && h < lane_index.size() && lane_index[h] < lt.size() && lt[lane_index[h]] == h)
+      at = lower_index_from(k, t, uc, lane_index[h]);
+    else
+      at = lower_index(k, t, uc);
+    if (me_entry < hint.size() && !lt.empty()) hint[me_entry] = lt[std::min(at, lt.size() - 1)];
     const Leader leader = find_leader(k, me_entry, t, at, uc, &read);
     if (leader.gap < kMinChangeGap) continue;
     const Follower f = find_follower(k, t, at - 1, uc - lenc, me_entry, &read);
