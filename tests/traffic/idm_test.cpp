@@ -46,13 +46,15 @@ TEST(Idm, Approach_term_matches_the_hand_computed_acceleration) {
 TEST(Idm, Validate_refuses_nan_and_non_positive_parameters) {
   std::string error;
   IdmParams p;
-  EXPECT_TRUE(validate(p, error));
+  EXPECT_TRUE(validate(p));
   p.T = std::nan("");
-  EXPECT_FALSE(validate(p, error));
-  EXPECT_NE(error.find("T"), std::string::npos);
+  const Status nan_t = validate(p);
+  EXPECT_FALSE(nan_t);
+  EXPECT_EQ(nan_t.code(), Errc::bad_value);
+  EXPECT_NE(nan_t.message().find("T"), std::string::npos);
   p = IdmParams{};
   p.b = 0.0;
-  EXPECT_FALSE(validate(p, error));
+  EXPECT_FALSE(validate(p));
   TrafficConfig c;
   c.van.idm.a = -1.0;
   road::RoadNetwork net;

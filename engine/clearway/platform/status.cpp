@@ -32,6 +32,8 @@ const char* to_string(Errc code) {
       return "stale proxy";
     case Errc::invalid_tree:
       return "invalid tree";
+    case Errc::bad_value:
+      return "bad value";
   }
   return "unknown error";
 }

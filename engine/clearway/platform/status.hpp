@@ -28,6 +28,8 @@ enum class Errc : std::uint8_t {
   inverted_box,    // min > max on some axis
   stale_proxy,     // the id's generation no longer matches its node, or the node is not a leaf
   invalid_tree,    // validate(): a broken invariant (the message says which)
+  // Parameters (the systems' validate() functions).
+  bad_value,  // a parameter outside its range, or not finite (the message names it and the range)
 };
 
 const char* to_string(Errc code);

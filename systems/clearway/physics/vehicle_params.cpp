@@ -61,7 +61,8 @@ VehicleParams passenger_car() {
   return p;
 }
 
-bool validate(const VehicleParams& p, std::string& error) {
+Status validate(const VehicleParams& p) {
+  std::string error;
   Checker c{error};
   c.positive("mass", p.mass, 1e6);
   for (int a = 0; a < 3; ++a) {
@@ -144,7 +145,8 @@ bool validate(const VehicleParams& p, std::string& error) {
   c.positive("steering.ratio", p.steering.ratio, 100);
   c.range("steering.max_wheel_angle", p.steering.max_wheel_angle, 0, 1.2);
   c.positive("steering.rate", p.steering.rate, 100);
-  return c.ok;
+  if (c.ok) return Status::ok();
+  return {Errc::bad_value, std::move(error)};
 }
 
 }  // namespace cw::physics

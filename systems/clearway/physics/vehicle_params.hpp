@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "clearway/physics/pacejka.hpp"
+#include "clearway/platform/status.hpp"
 
 namespace cw::physics {
 
@@ -105,7 +106,8 @@ struct VehicleParams {
 VehicleParams passenger_car();
 
 // Checks every field for finiteness and physical range (positive mass, wheels not collinear, a rising
-// rpm axis...). On failure `error` names the field, e.g. "wheels[2].tyre.radius: expected > 0, got -1".
-bool validate(const VehicleParams& p, std::string& error);
+// rpm axis...). On failure, Errc::bad_value with a message naming the field, e.g.
+// "wheels[2].tyre.radius: expected > 0, got -1".
+Status validate(const VehicleParams& p);
 
 }  // namespace cw::physics

@@ -14,7 +14,7 @@ bool positive(double x) {
 
 }  // namespace
 
-bool validate(const IdmParams& p, std::string& error) {
+Status validate(const IdmParams& p) {
   const char* bad = nullptr;
   if (!positive(p.v0))
     bad = "v0";
@@ -28,10 +28,8 @@ bool validate(const IdmParams& p, std::string& error) {
     bad = "b";
   else if (!positive(p.delta))
     bad = "delta";
-  if (!bad) return true;
-  error = "IDM parameter ";
-  error.append(bad).append(" must be finite and positive");
-  return false;
+  if (!bad) return Status::ok();
+  return {Errc::bad_value, std::string("IDM parameter ").append(bad).append(" must be finite and positive")};
 }
 
 double idm_equilibrium_gap(const IdmParams& p, double v0, double v) {

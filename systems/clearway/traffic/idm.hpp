@@ -16,6 +16,8 @@
 #include <limits>
 #include <string>
 
+#include "clearway/platform/status.hpp"
+
 namespace cw::traffic {
 
 struct IdmParams {
@@ -27,9 +29,9 @@ struct IdmParams {
   double delta = 4.0;       // acceleration exponent
 };
 
-// False, with a message naming the bad field, unless every value is finite and positive (v0, T, a, b,
-// δ > 0, s0 ≥ 0).
-bool validate(const IdmParams& p, std::string& error);
+// Errc::bad_value, with a message naming the bad field, unless every value is finite and positive (v0, T,
+// a, b, δ > 0, s0 ≥ 0).
+Status validate(const IdmParams& p);
 
 // Deepest deceleration the model is allowed to ask for (m/s²): a numerical floor for gap → 0, far beyond
 // what a consistent IDM platoon ever needs.

@@ -4,7 +4,7 @@
 
 namespace cw::traffic {
 
-bool validate(const MobilParams& p, std::string& error) {
+Status validate(const MobilParams& p) {
   const char* bad = nullptr;
   if (!(std::isfinite(p.politeness) && p.politeness >= 0.0))
     bad = "politeness";
@@ -14,10 +14,10 @@ bool validate(const MobilParams& p, std::string& error) {
     bad = "threshold";
   else if (!std::isfinite(p.bias_right))
     bad = "bias_right";
-  if (!bad) return true;
-  error = "MOBIL parameter ";
-  error.append(bad).append(" must be finite (and positive, except the bias)");
-  return false;
+  if (!bad) return Status::ok();
+  return {
+      Errc::bad_value,
+      std::string("MOBIL parameter ").append(bad).append(" must be finite (and positive, except the bias)")};
 }
 
 bool mobil_safe(const MobilParams& p, const MobilInput& in) {

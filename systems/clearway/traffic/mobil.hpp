@@ -14,6 +14,8 @@
 
 #include <string>
 
+#include "clearway/platform/status.hpp"
+
 namespace cw::traffic {
 
 struct MobilParams {
@@ -23,7 +25,9 @@ struct MobilParams {
   double bias_right = 0.2;  // Δa_bias: the keep-right bias (m/s²)
 };
 
-bool validate(const MobilParams& p, std::string& error);
+// Errc::bad_value, with a message naming the bad field, unless every value is finite, and positive except
+// the bias.
+Status validate(const MobilParams& p);
 
 enum class Side : unsigned char { left, right };
 

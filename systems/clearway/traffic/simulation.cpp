@@ -38,17 +38,16 @@ std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, con
 std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, const road::LaneGraph& graph,
                                                const TrafficConfig& config, ecs::World& world,
                                                std::string& error) {
-  std::string why;
-  if (!validate(config.car, why)) {
-    error = "traffic: car: " + why;
+  if (const Status st = validate(config.car); !st) {
+    error = "traffic: car: " + st.message();
     return nullptr;
   }
-  if (!validate(config.van, why)) {
-    error = "traffic: van: " + why;
+  if (const Status st = validate(config.van); !st) {
+    error = "traffic: van: " + st.message();
     return nullptr;
   }
-  if (!validate(config.truck, why)) {
-    error = "traffic: truck: " + why;
+  if (const Status st = validate(config.truck); !st) {
+    error = "traffic: truck: " + st.message();
     return nullptr;
   }
   if (!(std::isfinite(config.default_speed_limit) && config.default_speed_limit > 0.0) ||

@@ -27,7 +27,7 @@ double dist2(const glm::dvec3& a, const glm::dvec3& b) {
 
 }  // namespace
 
-bool validate(const DensityOptions& o, std::string& error) {
+Status validate(const DensityOptions& o) {
   const bool ok = std::isfinite(o.cars_per_km_per_lane) && o.cars_per_km_per_lane >= 0.0 &&
                   o.cars_per_km_per_lane <= 200.0 && std::isfinite(o.van_fraction) && o.van_fraction >= 0.0 &&
                   o.van_fraction <= 1.0 && std::isfinite(o.truck_fraction) && o.truck_fraction >= 0.0 &&
@@ -36,13 +36,13 @@ bool validate(const DensityOptions& o, std::string& error) {
                   o.spawn_band >= 0.0 && o.spawn_band < 1.0 && std::isfinite(o.inner_spawn) &&
                   o.inner_spawn >= 0.0 && o.inner_spawn <= o.spawn_band && o.max_spawns_per_lane > 0 &&
                   std::isfinite(o.sample_step) && o.sample_step > 0.0;
-  if (!ok)
-    error =
-        "traffic density: expected 0 <= cars_per_km_per_lane <= 200, 0 <= van_fraction, 0 <= truck_fraction, "
-        "van_fraction + truck_fraction <= 1, radius > 0, "
-        "despawn_factor >= 1, 0 <= spawn_band < 1, 0 <= inner_spawn <= spawn_band, max_spawns_per_lane > 0, "
-        "sample_step > 0 (all finite)";
-  return ok;
+  if (ok) return Status::ok();
+  return {
+      Errc::bad_value,
+      "traffic density: expected 0 <= cars_per_km_per_lane <= 200, 0 <= van_fraction, 0 <= truck_fraction, "
+      "van_fraction + truck_fraction <= 1, radius > 0, "
+      "despawn_factor >= 1, 0 <= spawn_band < 1, 0 <= inner_spawn <= spawn_band, max_spawns_per_lane > 0, "
+      "sample_step > 0 (all finite)"};
 }
 
 Spawner::Spawner(const TrafficSim& sim, const DensityOptions& options)

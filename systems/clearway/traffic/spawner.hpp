@@ -44,7 +44,8 @@ struct DensityOptions {
   double sample_step = 20.0;    // m between lane samples
 };
 
-bool validate(const DensityOptions& o, std::string& error);
+// Errc::bad_value, with the ranges expected, unless every option is in range.
+Status validate(const DensityOptions& o);
 
 // What the spawner did since it was created (for tests and diagnostics).
 struct SpawnStats {

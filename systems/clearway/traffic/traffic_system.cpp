@@ -15,7 +15,10 @@ std::unique_ptr<TrafficSystem> TrafficSystem::create(const road::RoadNetwork& ne
                                                      const TrafficConfig& config,
                                                      const DensityOptions& density, ecs::World& world,
                                                      std::string& error) {
-  if (!validate(density, error)) return nullptr;
+  if (const Status st = validate(density); !st) {
+    error = st.message();
+    return nullptr;
+  }
   std::unique_ptr<TrafficSystem> s(new TrafficSystem());
   s->sim_ = TrafficSim::create(net, graph, config, world, error);
   if (!s->sim_) return nullptr;

@@ -30,8 +30,9 @@ VehicleParams default_params(VehicleType type) {
   return p;
 }
 
-bool validate(const VehicleParams& p, std::string& error) {
-  if (!validate(p.idm, error) || !validate(p.mobil, error)) return false;
+Status validate(const VehicleParams& p) {
+  if (Status st = validate(p.idm); !st) return st;
+  if (Status st = validate(p.mobil); !st) return st;
   const char* bad = nullptr;
   if (!(std::isfinite(p.length) && p.length > 0.0))
     bad = "length";
@@ -42,10 +43,9 @@ bool validate(const VehicleParams& p, std::string& error) {
   else if (!(std::isfinite(p.speed_factor_min) && std::isfinite(p.speed_factor_max) &&
              p.speed_factor_min > 0.0 && p.speed_factor_min <= p.speed_factor_max))
     bad = "speed_factor_min/max";
-  if (!bad) return true;
-  error = "vehicle parameter ";
-  error.append(bad).append(" must be finite and positive");
-  return false;
+  if (!bad) return Status::ok();
+  return {Errc::bad_value,
+          std::string("vehicle parameter ").append(bad).append(" must be finite and positive")};
 }
 
 }  // namespace cw::traffic

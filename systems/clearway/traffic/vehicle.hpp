@@ -33,6 +33,8 @@ struct VehicleParams {
 // lane changes over 5 s (Treiber and Kesting's truck values, scaled to a rigid truck).
 VehicleParams default_params(VehicleType type);
 
-bool validate(const VehicleParams& p, std::string& error);
+// Errc::bad_value, with a message naming the bad field, unless the IDM and MOBIL parameters, the size,
+// the lane-change time and the speed factors are in range.
+Status validate(const VehicleParams& p);
 
 }  // namespace cw::traffic
