@@ -35,13 +35,14 @@ using test::kDt;
 
 TEST(SumoAddress, ParsesAndRefuses) {
   sumo::Endpoint e;
-  std::string error;
-  ASSERT_TRUE(sumo::parse_address("sumo://10.0.0.2:8813", e, error)) << error;
+  const Status ok = sumo::parse_address("sumo://10.0.0.2:8813", e);
+  ASSERT_TRUE(ok) << ok.message();
   EXPECT_EQ(e.host, "10.0.0.2");
   EXPECT_EQ(e.port, 8813);
   for (const char* bad : {"sumo://host", "sumo://host:", "sumo://:80", "sumo://h:0", "sumo://h:70000", "sumo://h:8x"}) {
-    EXPECT_FALSE(sumo::parse_address(bad, e, error)) << bad;
-    EXPECT_NE(error.find(bad), std::string::npos) << error;
+    const Status st = sumo::parse_address(bad, e);
+    EXPECT_EQ(st.code(), Errc::bad_format) << bad;
+    EXPECT_NE(st.message().find(bad), std::string::npos) << st.message();
   }
 }
 
@@ -52,13 +53,14 @@ TEST(SumoNet, ReadsTheOffsetAndRefusesBadFiles) {
   std::ofstream(dir / "b.net.xml") << "<net><location netOffset=\"12\"/></net>";
   std::ofstream(dir / "c.net.xml") << "<net><location/></net>";
   sumo::NetOffset o;
-  std::string error;
-  ASSERT_TRUE(sumo::read_net_offset((dir / "a.net.xml").string(), o, error)) << error;
+  const Status ok = sumo::read_net_offset((dir / "a.net.xml").string(), o);
+  ASSERT_TRUE(ok) << ok.message();
   EXPECT_EQ(o.x, -5000.0);
   EXPECT_EQ(o.y, 300.5);
   for (const char* bad : {"b.net.xml", "c.net.xml", "missing.net.xml"}) {
-    EXPECT_FALSE(sumo::read_net_offset((dir / bad).string(), o, error));
-    EXPECT_NE(error.find(bad), std::string::npos) << error;
+    const Status st = sumo::read_net_offset((dir / bad).string(), o);
+    EXPECT_EQ(st.code(), std::string(bad) == "missing.net.xml" ? Errc::bad_file : Errc::bad_format) << bad;
+    EXPECT_NE(st.message().find(bad), std::string::npos) << st.message();
   }
   std::filesystem::remove_all(dir);
 }
@@ -75,8 +77,9 @@ TEST(SumoNet, VehicleClassesMapToModels) {
 TEST(SumoGrid, AllVehiclesRunOnTheStreets) {
   const auto dir = test::test_dir("grid");
   sumo::GridScenario g;
+  const Status made = sumo::make_grid_scenario(dir.string(), 400, g);
+  ASSERT_TRUE(made) << made.message();
   std::string error;
-  ASSERT_TRUE(sumo::make_grid_scenario(dir.string(), 400, g, error)) << error;
   EXPECT_EQ(g.junctions_per_side, 4);  // (K − 1)² blocks ≥ 400 / 80
   sumo::LocalServer server;
   sumo::ServerOptions so;

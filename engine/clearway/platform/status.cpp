@@ -34,6 +34,10 @@ const char* to_string(Errc code) {
       return "invalid tree";
     case Errc::bad_value:
       return "bad value";
+    case Errc::bad_file:
+      return "bad file";
+    case Errc::bad_format:
+      return "bad format";
   }
   return "unknown error";
 }

@@ -30,6 +30,9 @@ enum class Errc : std::uint8_t {
   invalid_tree,    // validate(): a broken invariant (the message says which)
   // Parameters (the systems' validate() functions).
   bad_value,  // a parameter outside its range, or not finite (the message names it and the range)
+  // Files and text.
+  bad_file,    // a file or folder that cannot be read, written or made (the message names it and why)
+  bad_format,  // a file or text that does not read as expected (the message names it and the part)
 };
 
 const char* to_string(Errc code);

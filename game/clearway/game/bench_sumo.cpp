@@ -127,8 +127,8 @@ int run_bench_sumo(SumoBenchOptions o) {
   for (const int n : o.sizes) {
     sumo::GridScenario g;
     const std::string dir = (fs::path(o.out_dir) / ("sumo_grid_" + std::to_string(n))).string();
-    if (!sumo::make_grid_scenario(dir, n, g, error)) {
-      std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+    if (const Status st = sumo::make_grid_scenario(dir, n, g); !st) {
+      std::fprintf(stderr, "clearway bench traffic: %s\n", st.message().c_str());
       return 1;
     }
     double t_short = 0, t_long = 0;

@@ -13,17 +13,15 @@
 
 namespace cw::sumo {
 
-bool make_grid_scenario(const std::string& dir, int vehicles, GridScenario& out, std::string& error) {
+Status make_grid_scenario(const std::string& dir, int vehicles, GridScenario& out) {
   namespace fs = std::filesystem;
   if (vehicles < 1) {
-    error = "a scenario needs at least one vehicle";
-    return false;
+    return {Errc::bad_value, "a scenario needs at least one vehicle"};
   }
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) {
-    error = "cannot create " + dir + ": " + ec.message();
-    return false;
+    return {Errc::bad_file, "cannot create " + dir + ": " + ec.message()};
   }
   const int blocks = static_cast<int>(std::ceil(std::sqrt(vehicles / 80.0)));
   const int k = std::max(2, blocks + 1);
@@ -34,15 +32,13 @@ bool make_grid_scenario(const std::string& dir, int vehicles, GridScenario& out,
        "2", "--default.speed", "13.89", "--no-turnarounds", "true", "--no-warnings", "true", "-o", "grid.net.xml"},
       dir, (fs::path(dir) / "netgenerate.log").string(), (fs::path(dir) / "netgenerate.out").string());
   if (!r.ok()) {
-    error = "netgenerate: " + r.error + " (see " + (fs::path(dir) / "netgenerate.log").string() + ")";
-    return false;
+    return {Errc::bad_file, "netgenerate: " + r.error + " (see " + (fs::path(dir) / "netgenerate.log").string() + ")"};
   }
   // Junctions by grid place (x, y in blocks), edges by their two ends.
   pugi::xml_document net;
   const std::string net_path = (fs::path(dir) / "grid.net.xml").string();
   if (const pugi::xml_parse_result p = net.load_file(net_path.c_str()); !p) {
-    error = net_path + ": " + p.description();
-    return false;
+    return {Errc::bad_file, net_path + ": " + p.description()};
   }
   std::map<std::pair<int, int>, std::string> junction;
   for (const pugi::xml_node j : net.child("net").children("junction")) {
@@ -71,8 +67,8 @@ bool make_grid_scenario(const std::string& dir, int vehicles, GridScenario& out,
       const std::string loop[4] = {find(x, y, x, y + 1), find(x, y + 1, x + 1, y + 1), find(x + 1, y + 1, x + 1, y),
                                    find(x + 1, y, x, y)};
       if (loop[0].empty() || loop[1].empty() || loop[2].empty() || loop[3].empty()) {
-        error = net_path + ": no street round block (" + std::to_string(x) + ", " + std::to_string(y) + ")";
-        return false;
+        return {Errc::bad_format,
+                net_path + ": no street round block (" + std::to_string(x) + ", " + std::to_string(y) + ")"};
       }
       for (int r0 = 0; r0 < 4; ++r0) {  // each of its four streets starts a route
         const std::string id = "b" + std::to_string(x) + "_" + std::to_string(y) + "_" + std::to_string(r0);
@@ -91,8 +87,7 @@ bool make_grid_scenario(const std::string& dir, int vehicles, GridScenario& out,
          "<time><step-length value=\"0.1\"/></time><report><no-step-log value=\"true\"/><no-warnings value=\"true\"/>"
          "<duration-log.disable value=\"true\"/></report></configuration>\n";
   if (!rou || !cfg) {
-    error = "cannot write the scenario into " + dir;
-    return false;
+    return {Errc::bad_file, "cannot write the scenario into " + dir};
   }
   out.config = (fs::path(dir) / "grid.sumocfg").string();
   out.junctions_per_side = k;
@@ -100,7 +95,7 @@ bool make_grid_scenario(const std::string& dir, int vehicles, GridScenario& out,
   // Beside the centre junction, on a street (not in the junction): half a block east of it.
   out.centre_x = (k / 2) * block + 0.5 * block;
   out.centre_y = (k / 2) * block - 1.6;
-  return true;
+  return Status::ok();
 }
 
 }  // namespace cw::sumo

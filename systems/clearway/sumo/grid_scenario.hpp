@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include "clearway/platform/status.hpp"
+
 namespace cw::sumo {
 
 struct GridScenario {
@@ -16,8 +18,9 @@ struct GridScenario {
   double centre_x = 0, centre_y = 0;  // the grid's centre, network frame (m): where a bench puts its ego
 };
 
-// Writes the network, routes and configuration into `dir` (created). False with `error` set (netgenerate
-// missing or failing, a file that cannot be written).
-bool make_grid_scenario(const std::string& dir, int vehicles, GridScenario& out, std::string& error);
+// Writes the network, routes and configuration into `dir` (created). Errc::bad_value for fewer than one
+// vehicle; bad_file when netgenerate is missing or fails, or a file cannot be made, read or written; the
+// message names the file.
+Status make_grid_scenario(const std::string& dir, int vehicles, GridScenario& out);
 
 }  // namespace cw::sumo

@@ -23,12 +23,12 @@
 
 namespace cw::sumo {
 
-bool parse_address(std::string_view text, Endpoint& out, std::string& error) {
-  if (platform::parse_host_port(text, "sumo://", out.host, out.port)) return true;
+Status parse_address(std::string_view text, Endpoint& out) {
+  if (platform::parse_host_port(text, "sumo://", out.host, out.port)) return Status::ok();
   std::string quoted = "'";
   quoted.append(text).append("'");
-  error = quoted + ": expected sumo://HOST:PORT with a port from 1 to 65535, for example sumo://127.0.0.1:8813";
-  return false;
+  return {Errc::bad_format,
+          quoted + ": expected sumo://HOST:PORT with a port from 1 to 65535, for example sumo://127.0.0.1:8813"};
 }
 
 int free_loopback_port(std::string& error) {

@@ -25,6 +25,8 @@
 #include <string_view>
 #include <vector>
 
+#include "clearway/platform/status.hpp"
+
 namespace cw::sumo {
 
 struct Endpoint {
@@ -33,8 +35,9 @@ struct Endpoint {
   std::string text() const { return host + ":" + std::to_string(port); }
 };
 
-// "sumo://HOST:PORT" (or "HOST:PORT") → endpoint. False with `error` naming what is wrong.
-bool parse_address(std::string_view text, Endpoint& out, std::string& error);
+// "sumo://HOST:PORT" (or "HOST:PORT") → endpoint. Errc::bad_format, with the text and the form expected, when
+// it is not one.
+Status parse_address(std::string_view text, Endpoint& out);
 
 // A free TCP port on 127.0.0.1 (bound once to port 0 and released), 0 with `error` set on failure.
 int free_loopback_port(std::string& error);

@@ -39,51 +39,46 @@ double turn(double a, double b) {
 
 }  // namespace
 
-bool read_net_offset(const std::string& net_path, NetOffset& out, std::string& error) {
-  pugi::xml_document doc;
-  const pugi::xml_parse_result r = doc.load_file(net_path.c_str());
-  if (!r) {
-    error = net_path + ": " + r.description();
-    return false;
-  }
-  const pugi::xml_node loc = doc.child("net").child("location");
-  const char* text = loc.attribute("netOffset").value();
-  if (!loc || !*text) {
-    error = net_path + ": no <location netOffset=\"x,y\"> in <net>";
-    return false;
-  }
-  char* end = nullptr;
-  const double x = std::strtod(text, &end);
-  if (end == text || *end != ',') {
-    error = net_path + ": netOffset '" + text + "': expected two numbers, x,y";
-    return false;
-  }
-  const char* second = end + 1;
-  const double y = std::strtod(second, &end);
-  if (end == second || *end != '\0' || !std::isfinite(x) || !std::isfinite(y)) {
-    error = net_path + ": netOffset '" + text + "': expected two numbers, x,y";
-    return false;
-  }
-  out = NetOffset{x, y};
-  return true;
+namespace {
+
+// pugixml's failure to load a file: the file could not be read, or it is not the XML expected.
+Errc load_failure(const pugi::xml_parse_result& r) {
+  return r.status == pugi::status_file_not_found || r.status == pugi::status_io_error ? Errc::bad_file
+                                                                                        : Errc::bad_format;
 }
 
-bool read_config_net(const std::string& config_path, std::string& net_path, std::string& error) {
+}  // namespace
+
+Status read_net_offset(const std::string& net_path, NetOffset& out) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result r = doc.load_file(net_path.c_str());
+  if (!r) return {load_failure(r), net_path + ": " + r.description()};
+  const pugi::xml_node loc = doc.child("net").child("location");
+  const char* text = loc.attribute("netOffset").value();
+  if (!loc || !*text) return {Errc::bad_format, net_path + ": no <location netOffset=\"x,y\"> in <net>"};
+  char* end = nullptr;
+  const double x = std::strtod(text, &end);
+  if (end == text || *end != ',')
+    return {Errc::bad_format, net_path + ": netOffset '" + text + "': expected two numbers, x,y"};
+  const char* second = end + 1;
+  const double y = std::strtod(second, &end);
+  if (end == second || *end != '\0' || !std::isfinite(x) || !std::isfinite(y))
+    return {Errc::bad_format, net_path + ": netOffset '" + text + "': expected two numbers, x,y"};
+  out = NetOffset{x, y};
+  return Status::ok();
+}
+
+Status read_config_net(const std::string& config_path, std::string& net_path) {
   pugi::xml_document doc;
   const pugi::xml_parse_result r = doc.load_file(config_path.c_str());
-  if (!r) {
-    error = config_path + ": " + r.description();
-    return false;
-  }
+  if (!r) return {load_failure(r), config_path + ": " + r.description()};
   const pugi::xml_node input = doc.child("configuration").child("input");
   const std::string value = input.child("net-file").attribute("value").value();
-  if (value.empty() || value.find(',') != std::string::npos) {
-    error = config_path + ": expected one <net-file value=\"…\"/> in <configuration><input>";
-    return false;
-  }
+  if (value.empty() || value.find(',') != std::string::npos)
+    return {Errc::bad_format, config_path + ": expected one <net-file value=\"…\"/> in <configuration><input>"};
   const std::filesystem::path p(value);
   net_path = (p.is_absolute() ? p : std::filesystem::path(config_path).parent_path() / p).string();
-  return true;
+  return Status::ok();
 }
 
 traffic::VehicleType vehicle_type_of(const std::string& vclass) {
@@ -104,8 +99,10 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
   }
   if (!o.config.empty()) {
     std::string net;
-    if (!read_config_net(o.config, net, error) || !read_net_offset(net, s->offset_, error)) {
-      error = "SUMO: " + error;
+    Status st = read_config_net(o.config, net);
+    if (st) st = read_net_offset(net, s->offset_);
+    if (!st) {
+      error = "SUMO: " + st.message();
       return nullptr;
     }
   }
@@ -131,8 +128,8 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
     lo.connect_timeout_s = o.in_process_timeout_s;
     lo.answer_timeout_s = o.in_process_timeout_s;
   } else if (!o.address.empty()) {
-    if (!parse_address(o.address, lo.at, error)) {
-      error = "SUMO: " + error;
+    if (const Status st = parse_address(o.address, lo.at); !st) {
+      error = "SUMO: " + st.message();
       return nullptr;
     }
     lo.connect_retries = 2;  // a server that is not there is reported after about 2 s

@@ -43,10 +43,12 @@ namespace cw::sumo {
 struct NetOffset {
   double x = 0, y = 0;
 };
-// The netOffset of a .net.xml file. False with `error` naming the file.
-bool read_net_offset(const std::string& net_path, NetOffset& out, std::string& error);
-// The net file a .sumocfg names (<net-file value=…>, relative to the configuration's folder).
-bool read_config_net(const std::string& config_path, std::string& net_path, std::string& error);
+// The netOffset of a .net.xml file. Errc::bad_file (unreadable) or bad_format (no netOffset of two numbers),
+// with a message naming the file.
+Status read_net_offset(const std::string& net_path, NetOffset& out);
+// The net file a .sumocfg names (<net-file value=…>, relative to the configuration's folder); errors as
+// read_net_offset's.
+Status read_config_net(const std::string& config_path, std::string& net_path);
 
 // SUMO's vehicle class → Clearway's model: trucks, trailers, buses and coaches draw as trucks,
 // "delivery" as vans, everything else as cars.
