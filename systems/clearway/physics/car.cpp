@@ -64,8 +64,7 @@ namespace {
 // 1/m_eff for a force along unit `n` at `r` (body frame, from the centre of mass): 1/m + Σ (r×n)_a² / I_a.
 double inverse_mass_at(const CarModel& m, const glm::dvec3& r, const glm::dvec3& n) {
   const glm::dvec3 rn = glm::cross(r, n);
-  return 1.0 / m.params.mass + rn.x * rn.x / m.inertia.x + rn.y * rn.y / m.inertia.y +
-         rn.z * rn.z / m.inertia.z;
+  return 1.0 / m.params.mass + rn.x * rn.x / m.inertia.x + rn.y * rn.y / m.inertia.y + rn.z * rn.z / m.inertia.z;
 }
 
 // Semi-implicit Euler on x'' = −(k/m) x − (c/m) x' with step h has the amplification matrix
@@ -85,12 +84,11 @@ std::string stability_error(const CarModel& m, double h) {
     const double wh = std::sqrt(k / mass) * h, ch = c * h / mass;
     const double q = wh * wh + 2 * ch;
     if (!out.empty() || q <= kStabilityBound) return;
-    std::snprintf(
-        buf, sizeof buf,
-        ": %s gives omega*h = %.3g and c*h/m = %.3g at the %.4g s sub-step (omega = sqrt(k/m), "
-        "m = %.3g); the integrator is stable for (omega*h)^2 + 2*c*h/m <= 4 and Clearway accepts up "
-        "to %g, got %.3g",
-        mode, wh, ch, h, mass, kStabilityBound, q);
+    std::snprintf(buf, sizeof buf,
+                  ": %s gives omega*h = %.3g and c*h/m = %.3g at the %.4g s sub-step (omega = sqrt(k/m), "
+                  "m = %.3g); the integrator is stable for (omega*h)^2 + 2*c*h/m <= 4 and Clearway accepts up "
+                  "to %g, got %.3g",
+                  mode, wh, ch, h, mass, kStabilityBound, q);
     out = field + buf;
   };
   const glm::dvec3 up(0, 1, 0), forward(0, 0, 1), side(1, 0, 0);
@@ -100,10 +98,10 @@ std::string stability_error(const CarModel& m, double h) {
     const glm::dvec3 mount = w.position - p.centre_of_mass;
     const glm::dvec3 patch = mount - glm::dvec3(0, w.tyre.radius, 0);
     const double body_up = 1.0 / inverse_mass_at(m, mount, up);
-    check(at + ".suspension.stiffness", "the spring on the body", w.suspension.stiffness,
+    check(at + ".suspension.stiffness", "the spring on the body", w.suspension.stiffness, w.suspension.damping,
+          body_up);
+    check(at + ".suspension.bump_stop", "the bump stop on the body", w.suspension.stiffness + w.suspension.bump_stop,
           w.suspension.damping, body_up);
-    check(at + ".suspension.bump_stop", "the bump stop on the body",
-          w.suspension.stiffness + w.suspension.bump_stop, w.suspension.damping, body_up);
     check(at + ".tyre.carcass_lateral", "the lateral carcass on the body", w.tyre.carcass_lat,
           w.tyre.carcass_damping, 1.0 / inverse_mass_at(m, patch, side));
     check(at + ".tyre.carcass_longitudinal", "the longitudinal carcass on the body", w.tyre.carcass_lon,

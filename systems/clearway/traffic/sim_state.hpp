@@ -434,13 +434,6 @@ struct TrafficSim::Impl : Checked {
   void plan_change(std::uint32_t c, std::size_t j, ChangePlan& plan) const;
   // Starts the lane change `plan` decided (target ≥ 0).
   void commit_change(std::uint32_t c, const ChangePlan& plan);
-  bool try_change(std::uint32_t c, std::size_t j) {
-    ChangePlan plan;
-    plan_change(c, j, plan);
-    if (plan.target < 0) return false;
-    commit_change(c, plan);
-    return true;
-  }
   // The index of entry e in lane n's list, from the hint accelerations() left (lane_index), else the
   // search; kNone when it is not there.
   std::size_t own_index(const Direct& k, int n, std::uint32_t e, double at) const {
@@ -452,7 +445,6 @@ struct TrafficSim::Impl : Checked {
   }
   struct Candidate {
     std::uint32_t slot, entry;
-    std::size_t index;
   };
   std::vector<Candidate> candidates;             // lane_change_decisions(): this step's share of the cars
   std::vector<ChangePlan> plans;                 // and their decisions, made on several threads

@@ -315,12 +315,13 @@ bool TrafficSim::pose(CarId id, CarPose& out) const {
 }
 
 void TrafficSim::write_poses(std::span<const PoseTarget> targets, platform::Workers* workers) const {
-  const Impl& s = *impl_;
-  auto range = [&](std::size_t begin, std::size_t end) {
+  // Two pointers' worth of captures, so the std::function that Workers::run takes holds it without an
+  // allocation each step.
+  auto range = [this, &targets](std::size_t begin, std::size_t end) {
     CarPose p;
     for (std::size_t i = begin; i < end; ++i) {
       const PoseTarget& t = targets[i];
-      if (!alive(t.id) || !s.pose_of(t.id.index, p)) continue;
+      if (!alive(t.id) || !impl_->pose_of(t.id.index, p)) continue;
       *t.position = p.position;
       *t.rotation = p.rotation;
     }

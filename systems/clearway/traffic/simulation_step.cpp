@@ -69,8 +69,6 @@ void TrafficSim::Impl::accelerations(platform::Workers* workers) {
   split_counts.assign(chunks, {});
   if (second_buf.size() < total) second_buf.resize(total);
   if (lane_index.size() < rows.count) lane_index.resize(rows.count);
-  for (std::vector<std::uint32_t>& hint : side_hint)
-    if (hint.size() < rows.count) hint.resize(rows.count, kNone);
   run_split(workers, total, [this](std::size_t begin, std::size_t end) {
     const Direct k = direct;
     std::pair<std::uint32_t, double>* const second = second_buf.data() + begin;
@@ -227,33 +225,29 @@ void TrafficSim::Impl::lane_change_decisions(double dt, platform::Workers* worke
     if (o.place.lane < 0 || o.change.t >= 0.0 || o.change.cooldown > 0.0) continue;
     const LaneInfo& li = lanes[static_cast<std::size_t>(o.place.lane)];
     if (li.left < 0 && li.right < 0) continue;
-    candidates.push_back({c, e, 0});
+    candidates.push_back({c, e});
   }
+  for (std::vector<std::uint32_t>& hint : side_hint)
+    if (hint.size() < rows.count) hint.resize(rows.count, kNone);
+  // On several threads every decision is made at once, on the state before any of them, and then taken
+  // in slot order. A decision stands when no change taken before it in this step inserted into a list
+  // within what it read, or lowered an acceleration it read (most steps take no change or one, and most
+  // decisions are to stay); else it is made again, on the state the changes before it left, as one
+  // thread makes every decision.
   const bool split = workers && workers->threads_for(candidates.size(), kDecisionsPerThread) > 1;
-  if (!split) {
-    for (const Candidate& d : candidates) {
-      const CarRef o = k.at(d.entry);
-      const std::size_t j = own_index(k, o.place.lane, d.entry, o.offset.u);
-      if (j != kNone) try_change(d.slot, j);  // true when it started a lane change
-    }
-    return;
+  if (split) {
+    plans.resize(candidates.size());
+    workers->run(candidates.size(), kDecisionsPerThread, [this](std::size_t begin, std::size_t end) {
+      const Direct& kk = direct;
+      for (std::size_t i = begin; i < end; ++i) {
+        const Candidate& d = candidates[i];
+        const CarRef o = kk.at(d.entry);
+        const std::size_t j = own_index(kk, o.place.lane, d.entry, o.offset.u);
+        plans[i] = ChangePlan{};
+        if (j != kNone) plan_change(d.slot, j, plans[i]);
+      }
+    });
   }
-  // On several threads: every decision made at once on the state before any of them, then taken in
-  // slot order. A decision stands when no change taken before it in this step inserted into a list
-  // within what it read, or lowered an acceleration it read (most steps take no change or one, and
-  // most decisions are to stay); else it is made again, on the state the changes before it left, as one
-  // thread would have made it.
-  plans.resize(candidates.size());
-  workers->run(candidates.size(), kDecisionsPerThread, [this](std::size_t begin, std::size_t end) {
-    const Direct& kk = direct;
-    for (std::size_t i = begin; i < end; ++i) {
-      Candidate& d = candidates[i];
-      const CarRef o = kk.at(d.entry);
-      d.index = own_index(kk, o.place.lane, d.entry, o.offset.u);
-      plans[i] = ChangePlan{};
-      if (d.index != kNone) plan_change(d.slot, d.index, plans[i]);
-    }
-  });
   inserted.clear();
   lowered.clear();
   auto stands = [&](const ChangePlan& plan) {
@@ -266,28 +260,29 @@ void TrafficSim::Impl::lane_change_decisions(double dt, platform::Workers* worke
       if (e != kNone && std::find(lowered.begin(), lowered.end(), e) != lowered.end()) return false;
     return true;
   };
+  ChangePlan fresh;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const Candidate& d = candidates[i];
-    ChangePlan& plan = plans[i];
     const CarRef o = k.at(d.entry);
-    if (!stands(plan)) {
-      const std::size_t j = own_index(k, o.place.lane, d.entry, o.offset.u);
+    const bool standing = split && stands(plans[i]);
+    ChangePlan& plan = standing ? plans[i] : fresh;
+    if (!standing) {
       plan = ChangePlan{};
+      const std::size_t j = own_index(k, o.place.lane, d.entry, o.offset.u);
       if (j != kNone) plan_change(d.slot, j, plan);
-    } else if (d.index == kNone) {
-      continue;
     }
     if (plan.target < 0) continue;
-    // Where the car goes in, on the list as the changes before it left it.
-    for (const auto& [t, at] : inserted)
-      if (t == plan.target) {
-        plan.index = lower_index(k, t, o.offset.u);
-        break;
-      }
+    // A standing change goes in where the list, as the changes before it left it, puts it.
+    if (standing)
+      for (const auto& [t, at] : inserted)
+        if (t == plan.target) {
+          plan.index = lower_index(k, t, o.offset.u);
+          break;
+        }
     inserted.emplace_back(plan.target, o.offset.u);
     lowered.push_back(d.entry);
     if (plan.follower != kNone) lowered.push_back(plan.follower);
-    commit_change(d.slot, plan);
+    commit_change(d.slot, plan);  // counted in lane_changes()
   }
 }
 
