@@ -175,3 +175,65 @@ TEST(World, get_on_const_world_reads_components) {
   EXPECT_EQ(cw.get<Position>(e).y, 4.0f);
   EXPECT_EQ(cw.try_get<Velocity>(e), nullptr);
 }
+
+namespace {
+// Appends its tag to a shared log when destroyed, to see the order resources go in.
+struct Logged {
+  std::string* log;
+  char tag;
+  Logged(std::string* l, char t) : log(l), tag(t) {}
+  Logged(const Logged&) = delete;
+  Logged& operator=(const Logged&) = delete;
+  ~Logged() { log->push_back(tag); }
+};
+struct OtherLogged : Logged {
+  using Logged::Logged;
+};
+struct ThirdLogged : Logged {
+  using Logged::Logged;
+};
+}  // namespace
+
+TEST(World, a_resource_is_one_value_per_type_at_a_stable_address) {
+  World w;
+  EXPECT_EQ(w.try_resource<Position>(), nullptr);
+  Position& p = w.emplace_resource<Position>(Position{1.0f, 2.0f});
+  Velocity& v = w.emplace_resource<Velocity>(Velocity{3.0f, 4.0f});
+  // Components of the same types are a different thing: entities' pools do not see resources.
+  const Entity e = w.create();
+  w.add<Position>(e, Position{9.0f, 9.0f});
+  for (int i = 0; i < 100; ++i) w.add<Position>(w.create());
+  EXPECT_EQ(&w.resource<Position>(), &p);
+  EXPECT_EQ(w.try_resource<Velocity>(), &v);
+  EXPECT_EQ(w.resource<Position>().x, 1.0f);
+  EXPECT_EQ(w.get<Position>(e).x, 9.0f);
+  const World& cw = w;
+  EXPECT_EQ(cw.resource<Velocity>().dy, 4.0f);
+  // Emplacing again replaces the value.
+  w.emplace_resource<Position>(Position{5.0f, 6.0f});
+  EXPECT_EQ(w.resource<Position>().y, 6.0f);
+  EXPECT_TRUE(w.erase_resource<Position>());
+  EXPECT_FALSE(w.erase_resource<Position>());
+  EXPECT_EQ(w.try_resource<Position>(), nullptr);
+  EXPECT_NE(w.try_resource<Velocity>(), nullptr);
+}
+
+TEST(World, a_missing_resource_is_an_error_that_names_the_type) {
+  World w;
+  CW_EXPECT_REJECTED(w.resource<Velocity>(), EXPECT_THROW(w.resource<Velocity>(), Error));
+  EXPECT_NE(w.last_error().find("holds no"), std::string::npos) << w.last_error();
+  EXPECT_NE(w.last_error().find("Velocity"), std::string::npos) << w.last_error();
+}
+
+TEST(World, resources_are_destroyed_newest_first_and_a_replaced_one_at_once) {
+  std::string log;
+  {
+    World w;
+    w.emplace_resource<Logged>(&log, 'a');
+    w.emplace_resource<OtherLogged>(&log, 'b');
+    w.emplace_resource<ThirdLogged>(&log, 'c');
+    w.emplace_resource<OtherLogged>(&log, 'B');  // replaces b, which goes now; B is the newest
+    EXPECT_EQ(log, "b");
+  }
+  EXPECT_EQ(log, "bBca");
+}

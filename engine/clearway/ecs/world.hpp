@@ -41,7 +41,14 @@ namespace cw::ecs {
 class World {
  public:
   World() = default;
-  ~World() = default;
+  // Resources go first, newest first, so that each may still refer to the entities and to the resources
+  // made before it while it is destroyed.
+  ~World() {
+    while (!resource_order_.empty()) {
+      resources_[resource_order_.back()].reset();
+      resource_order_.pop_back();
+    }
+  }
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
@@ -175,6 +182,63 @@ class World {
     return make_group({type_id<Ts>()...});
   }
 
+  // ---- resources --------------------------------------------------------------------------------------
+  // At most one value of each type that the World owns beside its entities: state the systems share that
+  // belongs to no one entity (a road network, a traffic back end, the frame's counts). A system takes it
+  // with resource<T>() when it runs. A resource stays at one address until it is replaced or erased.
+  //
+  // Makes a T from args, replacing (and destroying) a T the World already holds.
+  template <class T, class... Args>
+  T& emplace_resource(Args&&... args) {
+    static_assert(std::is_same_v<T, std::remove_cvref_t<T>>, "resource types are plain, unqualified");
+    const TypeId id = type_id<T>();
+    if (id >= resources_.size()) resources_.resize(id + 1);
+    erase_resource<T>();
+    auto value = std::make_shared<T>(std::forward<Args>(args)...);
+    T& ref = *value;
+    resources_[id] = std::move(value);
+    resource_order_.push_back(id);
+    return ref;
+  }
+  // The World's T, or nullptr when it holds none.
+  template <class T>
+  T* try_resource() {
+    const TypeId id = type_id<T>();
+    return id < resources_.size() ? static_cast<T*>(resources_[id].get()) : nullptr;
+  }
+  template <class T>
+  const T* try_resource() const {
+    return const_cast<World*>(this)->try_resource<T>();
+  }
+  // The World's T. Holding none is a caller's bug: the contract assert fires, or without asserts it
+  // throws ecs::Error (missing_resource), as get() does.
+  template <class T>
+  T& resource() {
+    if (T* r = try_resource<T>()) return *r;
+    last_status_ =
+        Status(Errc::missing_resource, "resource: the World holds no " + std::string(type_name<T>()));
+    CW_ASSERT(false, last_status_.message().c_str());
+    throw Error(last_status_.code(), last_status_.message());
+  }
+  template <class T>
+  const T& resource() const {
+    return const_cast<World*>(this)->resource<T>();
+  }
+  // Destroys the World's T; false when it held none.
+  template <class T>
+  bool erase_resource() {
+    const TypeId id = type_id<T>();
+    if (id >= resources_.size() || !resources_[id]) return false;
+    resources_[id].reset();
+    for (auto it = resource_order_.begin(); it != resource_order_.end(); ++it) {
+      if (*it == id) {
+        resource_order_.erase(it);
+        break;
+      }
+    }
+    return true;
+  }
+
   // ---- deferred changes -----------------------------------------------------------------------------
   // The World's own command buffer, applied by flush() (the Schedule calls it after each system).
   CommandBuffer& commands() { return commands_; }
@@ -271,6 +335,8 @@ class World {
   CommandBuffer commands_;
   Schedule schedule_;
   Status last_status_;
+  std::vector<std::shared_ptr<void>> resources_;  // indexed by TypeId; shared_ptr<void> keeps T's deleter
+  std::vector<TypeId> resource_order_;            // the ids held, oldest first
 };
 
 // ---- CommandBuffer templates (they need the complete World) ---------------------------------------------

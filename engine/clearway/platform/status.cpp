@@ -22,6 +22,8 @@ const char* to_string(Errc code) {
       return "bad phase";
     case Errc::group_conflict:
       return "group conflict";
+    case Errc::missing_resource:
+      return "missing resource";
     case Errc::non_finite_box:
       return "non-finite box";
     case Errc::out_of_range:
@@ -38,6 +40,8 @@ const char* to_string(Errc code) {
       return "bad file";
     case Errc::bad_format:
       return "bad format";
+    case Errc::unavailable:
+      return "unavailable";
   }
   return "unknown error";
 }

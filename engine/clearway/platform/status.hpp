@@ -5,6 +5,7 @@
 // it was. The code says what kind of failure it was; the message names the object and the field.
 #pragma once
 
+#include <cassert>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -22,6 +23,7 @@ enum class Errc : std::uint8_t {
   unknown_system,       // no system of that name
   bad_phase,            // an ill-formed phase specification
   group_conflict,       // a component type is already owned by another group
+  missing_resource,     // the World holds no resource of the requested type
   // The spatial hierarchy (systems/clearway/spatial).
   non_finite_box,  // a coordinate is NaN or ±inf
   out_of_range,    // |coordinate| > kMaxCoordinate (areas would overflow float)
@@ -33,6 +35,8 @@ enum class Errc : std::uint8_t {
   // Files and text.
   bad_file,    // a file or folder that cannot be read, written or made (the message names it and why)
   bad_format,  // a file or text that does not read as expected (the message names it and the part)
+  // Devices, drivers and services.
+  unavailable,  // a GL context, window, device, process or service that cannot be opened or started
 };
 
 const char* to_string(Errc code);
@@ -54,6 +58,37 @@ class [[nodiscard]] Status {
  private:
   Errc code_ = Errc::ok;
   std::string message_;
+};
+
+// What a fallible factory returns: a value, or the Status that says why there is none.
+// `if (auto r = make(...)) use(*r); else report(r.message());`
+template <class T>
+class [[nodiscard]] Result {
+ public:
+  Result(T value) : value_(std::move(value)) {}  // NOLINT(google-explicit-constructor): `return value;`
+  // A failure. An ok Status with no value is a caller's bug.
+  Result(Status failure) : status_(std::move(failure)) {  // NOLINT(google-explicit-constructor)
+    assert(!status_ && "Result built from an ok Status carries no value");
+  }
+
+  explicit operator bool() const { return static_cast<bool>(status_); }
+  const Status& status() const { return status_; }
+  Errc code() const { return status_.code(); }
+  const std::string& message() const { return status_.message(); }
+
+  // The value; on a failure, T's default (a null pointer, an invalid id).
+  T& value() & { return value_; }
+  const T& value() const& { return value_; }
+  T&& value() && { return std::move(value_); }
+  T& operator*() & { return value_; }
+  const T& operator*() const& { return value_; }
+  T&& operator*() && { return std::move(value_); }
+  T* operator->() { return &value_; }
+  const T* operator->() const { return &value_; }
+
+ private:
+  Status status_;
+  T value_{};
 };
 
 // For a run of fallible calls that must all succeed: `first` keeps the first failure among them.
