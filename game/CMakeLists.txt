@@ -18,7 +18,7 @@ add_custom_target(cw_build_id
   BYPRODUCTS ${build_id_cpp}
   COMMENT "Checking the build id")
 
-set(game_sources pipeline scene_desc scene_build traffic_source ego handover laps culling_overlay camera_rig demo_scene road_scene bench_culling bench_report bench_targets replay frame_loop play_loop lap_timer scripted_driver soak)
+set(game_sources pipeline scene_systems scene_desc scene_build traffic_source ego handover laps culling_overlay camera_rig demo_scene road_scene bench_culling bench_report bench_targets replay frame_loop play_loop lap_timer scripted_driver soak)
 list(TRANSFORM game_sources PREPEND clearway/game/)
 list(TRANSFORM game_sources APPEND .cpp)
 add_library(cw_game STATIC ${game_sources} ${build_id_cpp})

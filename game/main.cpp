@@ -38,7 +38,6 @@ int replay(cw::gfx::GlContext& gl, cw::game::RoadScene& scene, const cw::input::
            const std::string& file, const std::string& png) {
   cw::game::DriveReplayer replayer;
   replayer.attach(scene, rec);
-  std::string error;
   bool failed = false;
   cw::game::FrameLoopOptions lo;
   lo.gl = &gl;
@@ -48,8 +47,8 @@ int replay(cw::gfx::GlContext& gl, cw::game::RoadScene& scene, const cw::input::
   hooks.after = [&](const cw::game::FrameInfo&) {
     if (!replayer.finished() || png.empty()) return true;
     gl.bind_target();
-    if (!cw::gfx::write_png(png, gl.width(), gl.height(), gl.read_rgba(), error)) {
-      std::fprintf(stderr, "clearway replay: %s\n", error.c_str());
+    if (const cw::Status st = cw::gfx::write_png(png, gl.width(), gl.height(), gl.read_rgba()); !st) {
+      std::fprintf(stderr, "clearway replay: %s\n", st.message().c_str());
       failed = true;
       return false;
     }
@@ -126,12 +125,11 @@ int main(int argc, char** argv) {
     setup.sumo_order = opt.client_order;
   }
   if (replaying) {
-    std::string error;
     cw::game::LoadDriveOptions lo;
     lo.any_build = opt.any_build;
     std::string notice;
-    if (!cw::game::load_drive(opt.replay, recording, setup, error, lo, &notice)) {
-      std::fprintf(stderr, "clearway replay: %s\n", error.c_str());
+    if (cw::Status st = cw::game::load_drive(opt.replay, recording, setup, lo, &notice); !st) {
+      std::fprintf(stderr, "clearway replay: %s\n", st.message().c_str());
       return 1;
     }
     if (!notice.empty()) std::printf("clearway replay: %s\n", notice.c_str());
@@ -179,8 +177,8 @@ int main(int argc, char** argv) {
     settings_path = cw::hud::default_settings_path();
     const cw::hud::SettingsLoad sl = cw::hud::load_settings(settings_path);
     settings = sl.settings;
-    if (!sl.error.empty()) {
-      std::fprintf(stderr, "clearway: %s\n", sl.error.c_str());
+    if (!sl.status) {
+      std::fprintf(stderr, "clearway: %s\n", sl.status.message().c_str());
       settings_path.clear();
     }
     auto shipped = [](const std::vector<std::string>& names, const std::string& name) {
@@ -212,12 +210,12 @@ int main(int argc, char** argv) {
   desc.headless = opt.headless;
   desc.vsync = settings.vsync;
   desc.fullscreen = drive && settings.fullscreen;
-  std::string error;
-  auto gl = cw::gfx::GlContext::create(desc, error);
-  if (!gl) {
-    std::fprintf(stderr, "clearway: %s\n", error.c_str());
+  auto made = cw::gfx::GlContext::create(desc);
+  if (!made) {
+    std::fprintf(stderr, "clearway: %s\n", made.message().c_str());
     return 1;
   }
+  const std::unique_ptr<cw::gfx::GlContext> gl = std::move(*made);
 
   if (drive) {
     std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
@@ -240,22 +238,27 @@ int main(int argc, char** argv) {
   // Either a road scene or the smoke demo; both run one frame of their World per call.
   std::unique_ptr<cw::game::DemoScene> demo_scene;
   std::unique_ptr<cw::game::RoadScene> road_scene;
+  cw::Status built;
   if (opt.scene.empty()) {
     cw::game::DemoOptions demo;
     demo.seed = opt.seed;
     demo.cars = static_cast<std::uint32_t>(opt.cars);
     demo.algorithm = opt.algorithm;
     demo.shading = opt.shading;
-    demo_scene = cw::game::DemoScene::create(*gl, demo, error);
+    auto made_demo = cw::game::DemoScene::create(*gl, demo);
+    built = made_demo.status();
+    demo_scene = std::move(*made_demo);
   } else {
     // Headless runs and `demo` use the autopilot unless the scripted driver takes the wheel; a replay
     // drives what was recorded.
     if (!replaying && !opt.scripted) setup.vehicle.clear();
-    road_scene = cw::game::build_scene(*gl, setup, opt.algorithm, error);
+    auto made_road = cw::game::build_scene(*gl, setup, opt.algorithm);
+    built = made_road.status();
+    road_scene = std::move(*made_road);
     if (road_scene) road_scene->set_shading(opt.shading);
   }
-  if (!demo_scene && !road_scene) {
-    std::fprintf(stderr, "clearway: %s\n", error.c_str());
+  if (!built) {
+    std::fprintf(stderr, "clearway: %s\n", built.message().c_str());
     return 1;
   }
   if (cw::game::CameraMode mode{}; road_scene && cw::game::parse_camera_mode(opt.camera, mode))
@@ -289,8 +292,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> written;
   auto save = [&](const std::string& path) {
     gl->bind_target();
-    if (!cw::gfx::write_png(path, gl->width(), gl->height(), gl->read_rgba(), error)) {
-      std::fprintf(stderr, "clearway: %s\n", error.c_str());
+    if (const cw::Status st = cw::gfx::write_png(path, gl->width(), gl->height(), gl->read_rgba()); !st) {
+      std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
       return false;
     }
     written.push_back(path);

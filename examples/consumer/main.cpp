@@ -32,21 +32,22 @@ int fail(const std::string& what) {
 }  // namespace
 
 int main() {
-  std::string error;
   cw::gfx::ContextDesc desc;
   desc.width = 320;
   desc.height = 180;
   desc.headless = true;
-  auto gl = cw::gfx::GlContext::create(desc, error);
-  if (!gl) return fail("no OpenGL context: " + error);
+  auto made = cw::gfx::GlContext::create(desc);
+  if (!made) return fail("no OpenGL context: " + made.message());
+  const std::unique_ptr<cw::gfx::GlContext> gl = std::move(*made);
 
   cw::game::set_assets_dir(CLEARWAY_ASSETS_DIR);
   cw::game::SceneDesc scene_desc;
-  if (!cw::game::resolve_scene("highway", scene_desc, error)) return fail(error);
+  if (cw::Status st = cw::game::resolve_scene("highway", scene_desc); !st) return fail(st.message());
   cw::game::RoadSceneOptions options;
   options.player_vehicle = EXAMPLE_VEHICLE;
-  auto scene = cw::game::RoadScene::create(*gl, scene_desc, options, error);
-  if (!scene) return fail(error);
+  auto built = cw::game::RoadScene::create(*gl, scene_desc, options);
+  if (!built) return fail(built.message());
+  std::unique_ptr<cw::game::RoadScene> scene = std::move(*built);
 
   // Registered after the shipped systems of the simulation phase (input, traffic, physics), so it sees
   // each step's result.

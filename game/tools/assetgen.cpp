@@ -39,9 +39,8 @@ int main(int argc, char** argv) {
                         {"props/building.glb", cw::content::make_building()}};
   for (const Item& it : items) {
     const std::string path = (fs::path(out) / it.path).string();
-    std::string error;
-    if (!cw::assets::write_glb(path, it.model, error)) {
-      std::fprintf(stderr, "clearway-assetgen: %s\n", error.c_str());
+    if (const cw::Status st = cw::assets::write_glb(path, it.model); !st) {
+      std::fprintf(stderr, "clearway-assetgen: %s\n", st.message().c_str());
       return 1;
     }
     std::printf("clearway-assetgen: %s (%u triangles)\n", path.c_str(), it.model.triangles());

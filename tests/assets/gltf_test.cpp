@@ -10,9 +10,12 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "status_check.hpp"
+
 using namespace cw::assets;
 using nlohmann::json;
 namespace fs = std::filesystem;
+using cw::test::succeeded;
 
 namespace {
 
@@ -132,12 +135,14 @@ std::string make_glb(json j, const std::string& bin) {
   return out;
 }
 
-std::string load_error(const fs::path& p) {
+// The message of a load that must fail with `code`.
+std::string load_error(const fs::path& p, cw::Errc code = cw::Errc::bad_format) {
   Model m;
-  std::string error;
-  EXPECT_FALSE(load_gltf(p.string(), GltfOptions{}, m, error)) << p;
+  const cw::Status st = load_gltf(p.string(), GltfOptions{}, m);
+  EXPECT_FALSE(st) << p;
+  EXPECT_EQ(st.code(), code) << p << ": " << st.message();
   EXPECT_TRUE(m.meshes.empty());
-  return error;
+  return st.message();
 }
 
 }  // namespace
@@ -146,8 +151,7 @@ TEST(Gltf, toycar_loads_meshes_materials_textures_and_nodes) {
   if (!fs::exists(kToyCar))
     GTEST_SKIP() << kToyCar << " is absent (../shared/data is not beside the repository)";
   Model m;
-  std::string error;
-  ASSERT_TRUE(load_gltf(kToyCar, GltfOptions{}, m, error)) << error;
+  ASSERT_TRUE(succeeded(load_gltf(kToyCar, GltfOptions{}, m)));
   ASSERT_EQ(m.meshes.size(), 3u);
   EXPECT_EQ(m.nodes.size(), 11u);
   EXPECT_EQ(m.roots.size(), 11u);
@@ -172,8 +176,7 @@ TEST(Gltf, toycar_loads_meshes_materials_textures_and_nodes) {
 TEST(Gltf, toycar_node_bounds_follow_rotation_and_scale) {
   if (!fs::exists(kToyCar)) GTEST_SKIP() << kToyCar << " is absent";
   Model m;
-  std::string error;
-  ASSERT_TRUE(load_gltf(kToyCar, GltfOptions{}, m, error)) << error;
+  ASSERT_TRUE(succeeded(load_gltf(kToyCar, GltfOptions{}, m)));
   const ModelNode& n = m.nodes[static_cast<std::size_t>(m.find_node("ToyCar"))];
   // Accessor 1 bounds: min (-93.53764, -194.049515, -126.166245), max (93.5376358, 189.744751, -9.92424).
   // The node rotates +90° about x (q = (0.7071068, 0, 0, 0.7071067)), mapping (x, y, z) to (x, −z, y),
@@ -191,8 +194,7 @@ TEST(Gltf, toycar_node_bounds_follow_rotation_and_scale) {
 
 TEST(Gltf, node_hierarchy_keeps_wheels_separate_with_composed_transforms) {
   Model m;
-  std::string error;
-  ASSERT_TRUE(load_gltf(write_quad("tree").string(), GltfOptions{}, m, error)) << error;
+  ASSERT_TRUE(succeeded(load_gltf(write_quad("tree").string(), GltfOptions{}, m)));
   const int body = m.find_node("Body"), wl = m.find_node("WheelL"), wr = m.find_node("WheelR");
   ASSERT_GE(body, 0);
   ASSERT_GE(wl, 0);
@@ -214,8 +216,7 @@ TEST(Gltf, node_hierarchy_keeps_wheels_separate_with_composed_transforms) {
 
 TEST(Gltf, missing_normals_are_generated_facing_the_winding) {
   Model m;
-  std::string error;
-  ASSERT_TRUE(load_gltf(write_quad("no_normals", false).string(), GltfOptions{}, m, error)) << error;
+  ASSERT_TRUE(succeeded(load_gltf(write_quad("no_normals", false).string(), GltfOptions{}, m)));
   for (const cw::gfx::Vertex& v : m.meshes[0].primitives[0].mesh.vertices) {
     EXPECT_FLOAT_EQ(v.normal[0], 0.0f);
     EXPECT_FLOAT_EQ(v.normal[1], 0.0f);
@@ -226,16 +227,15 @@ TEST(Gltf, missing_normals_are_generated_facing_the_winding) {
 TEST(Gltf, scale_and_z_up_are_applied_above_the_roots) {
   const std::string path = write_quad("axes").string();
   Model m;
-  std::string error;
   GltfOptions o;
   o.scale = 2.0f;
-  ASSERT_TRUE(load_gltf(path, o, m, error)) << error;
+  ASSERT_TRUE(succeeded(load_gltf(path, o, m)));
   // Unscaled, the model spans x ∈ [−1, 2] and y ∈ [0.5, 1.5] (Body is lifted by 0.5).
   EXPECT_FLOAT_EQ(m.bounds.max.x, 4.0f);
   EXPECT_FLOAT_EQ(m.bounds.max.y, 3.0f);
   o.scale = 1.0f;
   o.up = UpAxis::z;
-  ASSERT_TRUE(load_gltf(path, o, m, error)) << error;
+  ASSERT_TRUE(succeeded(load_gltf(path, o, m)));
   // z-up source: its +y becomes −z, and its +z (depth 0 here) becomes +y.
   EXPECT_NEAR(m.bounds.min.z, -1.5f, 1e-6f);
   EXPECT_NEAR(m.bounds.max.z, -0.5f, 1e-6f);
@@ -249,8 +249,7 @@ TEST(Gltf, glb_loads_like_the_gltf_it_packs) {
   const fs::path d = out_dir("glb");
   write_file(d / "quad.glb", make_glb(j, bin));
   Model m;
-  std::string error;
-  ASSERT_TRUE(load_gltf((d / "quad.glb").string(), GltfOptions{}, m, error)) << error;
+  ASSERT_TRUE(succeeded(load_gltf((d / "quad.glb").string(), GltfOptions{}, m)));
   EXPECT_EQ(m.triangles(), 6u);
   EXPECT_EQ(m.nodes.size(), 3u);
 }
@@ -266,14 +265,13 @@ TEST(Gltf, triangle_strips_become_lists) {
   j["accessors"][2]["count"] = 4;
   j["meshes"][0]["primitives"][0]["mode"] = 5;
   Model m;
-  std::string error;
-  ASSERT_TRUE(load_gltf(write_quad("strip", true, &j, &b).string(), GltfOptions{}, m, error)) << error;
+  ASSERT_TRUE(succeeded(load_gltf(write_quad("strip", true, &j, &b).string(), GltfOptions{}, m)));
   const MeshData& mesh = m.meshes[0].primitives[0].mesh;
   ASSERT_EQ(mesh.indices, (std::vector<std::uint32_t>{0, 1, 3, 3, 1, 2}));
 }
 
 TEST(Gltf, missing_file_is_an_error_naming_it) {
-  const std::string e = load_error("/nonexistent/car.gltf");
+  const std::string e = load_error("/nonexistent/car.gltf", cw::Errc::bad_file);
   EXPECT_NE(e.find("/nonexistent/car.gltf: no such file"), std::string::npos) << e;
 }
 
@@ -402,9 +400,9 @@ TEST(Gltf, mutated_files_load_or_fail_cleanly) {
     write_file(d / "m.gltf", t);
     write_file(d / "quad.bin", b);  // the buffer's uri, unless the mutation changed it
     Model m;
-    std::string error;
-    const bool ok = load_gltf((d / "m.gltf").string(), GltfOptions{}, m, error);
-    if (ok) {
+    const cw::Status st = load_gltf((d / "m.gltf").string(), GltfOptions{}, m);
+    const std::string& error = st.message();
+    if (st) {
       ++loaded;
       for (const ModelMesh& mesh : m.meshes) {
         for (const ModelPrimitive& p : mesh.primitives) {

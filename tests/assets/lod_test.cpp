@@ -13,7 +13,10 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "status_check.hpp"
+
 using namespace cw::assets;
+using cw::test::succeeded;
 namespace fs = std::filesystem;
 
 namespace {
@@ -61,8 +64,7 @@ TEST(CreaseNormals, sphere_normals_are_smooth_and_radial) {
 TEST(LodChain, levels_have_the_requested_triangle_fractions) {
   const MeshData sphere = make_uv_sphere(1.0f, 96, 48);  // 9,024 triangles
   LodChain chain;
-  std::string error;
-  ASSERT_TRUE(build_lod_chain(sphere, LodOptions{}, chain, error)) << error;
+  ASSERT_TRUE(succeeded(build_lod_chain(sphere, LodOptions{}, chain)));
   ASSERT_EQ(chain.levels.size(), 4u);
   EXPECT_EQ(chain.levels[0].triangles(), sphere.triangles());
   const float expected[3] = {0.5f, 0.25f, 0.10f};
@@ -76,8 +78,7 @@ TEST(LodChain, levels_have_the_requested_triangle_fractions) {
 TEST(LodChain, decimated_surface_stays_close_to_the_sphere) {
   const MeshData sphere = make_uv_sphere(1.0f, 96, 48);
   LodChain chain;
-  std::string error;
-  ASSERT_TRUE(build_lod_chain(sphere, LodOptions{}, chain, error)) << error;
+  ASSERT_TRUE(succeeded(build_lod_chain(sphere, LodOptions{}, chain)));
   // Quadric collapses place vertices near the original surface: within 1% of the radius for LOD1 and
   // 3% for LOD3 (10% of the triangles).
   const float tolerance[4] = {1e-5f, 0.01f, 0.02f, 0.03f};
@@ -95,9 +96,10 @@ TEST(LodChain, bad_ratio_is_an_error) {
   LodOptions o;
   o.ratios = {0.5f, 1.5f};
   LodChain chain;
-  std::string error;
-  EXPECT_FALSE(build_lod_chain(make_uv_sphere(1, 16, 8), o, chain, error));
-  EXPECT_NE(error.find("not in (0, 1)"), std::string::npos) << error;
+  const cw::Status st = build_lod_chain(make_uv_sphere(1, 16, 8), o, chain);
+  EXPECT_FALSE(st);
+  EXPECT_EQ(st.code(), cw::Errc::bad_value);
+  EXPECT_NE(st.message().find("not in (0, 1)"), std::string::npos) << st.message();
 }
 
 TEST(LodCache, second_request_is_served_from_disk_with_identical_levels) {
@@ -105,10 +107,9 @@ TEST(LodCache, second_request_is_served_from_disk_with_identical_levels) {
   const MeshData sphere = make_uv_sphere(1.0f, 48, 24);
   LodChain a, b;
   bool from_cache = true;
-  std::string error;
-  ASSERT_TRUE(lod_chain_cached(sphere, LodOptions{}, dir, a, from_cache, error)) << error;
+  ASSERT_TRUE(succeeded(lod_chain_cached(sphere, LodOptions{}, dir, a, from_cache)));
   EXPECT_FALSE(from_cache);
-  ASSERT_TRUE(lod_chain_cached(sphere, LodOptions{}, dir, b, from_cache, error)) << error;
+  ASSERT_TRUE(succeeded(lod_chain_cached(sphere, LodOptions{}, dir, b, from_cache)));
   EXPECT_TRUE(from_cache);
   ASSERT_EQ(a.levels.size(), b.levels.size());
   for (std::size_t l = 0; l < a.levels.size(); ++l) {
@@ -126,15 +127,14 @@ TEST(LodCache, corrupt_cache_file_is_rebuilt_not_an_error) {
   const MeshData sphere = make_uv_sphere(1.0f, 32, 16);
   LodChain chain;
   bool from_cache = false;
-  std::string error;
-  ASSERT_TRUE(lod_chain_cached(sphere, LodOptions{}, dir, chain, from_cache, error)) << error;
+  ASSERT_TRUE(succeeded(lod_chain_cached(sphere, LodOptions{}, dir, chain, from_cache)));
   for (const auto& entry : fs::directory_iterator(dir)) {
     fs::resize_file(entry.path(), fs::file_size(entry.path()) / 2);  // truncate every cache file
   }
-  ASSERT_TRUE(lod_chain_cached(sphere, LodOptions{}, dir, chain, from_cache, error)) << error;
+  ASSERT_TRUE(succeeded(lod_chain_cached(sphere, LodOptions{}, dir, chain, from_cache)));
   EXPECT_FALSE(from_cache);
   EXPECT_EQ(chain.levels.size(), 4u);
-  ASSERT_TRUE(lod_chain_cached(sphere, LodOptions{}, dir, chain, from_cache, error)) << error;
+  ASSERT_TRUE(succeeded(lod_chain_cached(sphere, LodOptions{}, dir, chain, from_cache)));
   EXPECT_TRUE(from_cache);  // the rebuilt file is good again
 }
 
@@ -142,13 +142,14 @@ TEST(LodCache, different_source_or_options_do_not_share_an_entry) {
   const fs::path dir = fresh_dir("keys");
   LodChain chain;
   bool from_cache = false;
-  std::string error;
-  ASSERT_TRUE(lod_chain_cached(make_uv_sphere(1.0f, 32, 16), LodOptions{}, dir, chain, from_cache, error));
-  ASSERT_TRUE(lod_chain_cached(make_uv_sphere(1.1f, 32, 16), LodOptions{}, dir, chain, from_cache, error));
+  ASSERT_TRUE(
+      succeeded(lod_chain_cached(make_uv_sphere(1.0f, 32, 16), LodOptions{}, dir, chain, from_cache)));
+  ASSERT_TRUE(
+      succeeded(lod_chain_cached(make_uv_sphere(1.1f, 32, 16), LodOptions{}, dir, chain, from_cache)));
   EXPECT_FALSE(from_cache);
   LodOptions o;
   o.ratios = {0.5f};
-  ASSERT_TRUE(lod_chain_cached(make_uv_sphere(1.0f, 32, 16), o, dir, chain, from_cache, error));
+  ASSERT_TRUE(succeeded(lod_chain_cached(make_uv_sphere(1.0f, 32, 16), o, dir, chain, from_cache)));
   EXPECT_FALSE(from_cache);
   EXPECT_EQ(chain.levels.size(), 2u);
 }
@@ -296,8 +297,7 @@ TEST(SurfaceDeviation, is_zero_for_the_same_surface_and_the_offset_for_a_paralle
 TEST(LodChain, level_errors_are_the_measured_deviations_and_grow) {
   const MeshData sphere = make_uv_sphere(1.0f, 96, 48);
   LodChain chain;
-  std::string error;
-  ASSERT_TRUE(build_lod_chain(sphere, LodOptions{}, chain, error)) << error;
+  ASSERT_TRUE(succeeded(build_lod_chain(sphere, LodOptions{}, chain)));
   ASSERT_EQ(chain.error_m.size(), chain.levels.size());
   EXPECT_EQ(chain.error_m[0], 0.0f);
   for (std::size_t l = 1; l < chain.levels.size(); ++l) {
@@ -322,8 +322,7 @@ TEST(LodChain, open_boundaries_keep_every_vertex) {
   const auto rim = boundary_positions(dome);
   ASSERT_EQ(rim.size(), 64u);
   LodChain chain;
-  std::string error;
-  ASSERT_TRUE(build_lod_chain(dome, LodOptions{}, chain, error)) << error;
+  ASSERT_TRUE(succeeded(build_lod_chain(dome, LodOptions{}, chain)));
   for (std::size_t l = 1; l < chain.levels.size(); ++l) {
     EXPECT_LT(chain.levels[l].triangles(), dome.triangles());
     EXPECT_EQ(boundary_positions(chain.levels[l]), rim) << "level " << l;

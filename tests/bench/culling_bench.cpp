@@ -47,12 +47,12 @@ int main(int argc, char** argv) {
   gfx::ContextDesc desc;
   desc.width = 1280;
   desc.height = 720;
-  std::string error;
-  auto gl = gfx::GlContext::create(desc, error);
-  if (!gl) {
-    std::fprintf(stderr, "cw_bench_culling: %s\n", error.c_str());
+  auto made = gfx::GlContext::create(desc);
+  if (!made) {
+    std::fprintf(stderr, "cw_bench_culling: %s\n", made.message().c_str());
     return 1;
   }
+  const std::unique_ptr<gfx::GlContext> gl = std::move(*made);
   std::printf("culling bench: %d objects, %d frames, 1280x720, GL renderer: %s\n", objects, frames,
               gl->renderer().c_str());
   std::printf(
@@ -64,13 +64,13 @@ int main(int argc, char** argv) {
         visibility::Algorithm::chcpp, visibility::Algorithm::adaptive}) {
     gfx::Device device;
     render::Renderer renderer(device);
-    if (!renderer.init(error)) {
-      std::fprintf(stderr, "cw_bench_culling: %s\n", error.c_str());
+    if (const Status st = renderer.init(); !st) {
+      std::fprintf(stderr, "cw_bench_culling: %s\n", st.message().c_str());
       return 1;
     }
     visibility::Culler culler(device, renderer);
-    if (!culler.init(1280, 720, error)) {
-      std::fprintf(stderr, "cw_bench_culling: %s\n", error.c_str());
+    if (const Status st = culler.init(1280, 720); !st) {
+      std::fprintf(stderr, "cw_bench_culling: %s\n", st.message().c_str());
       return 1;
     }
     culler.params().algorithm = alg;

@@ -66,26 +66,27 @@ int main(int argc, char** argv) {
   desc.width = 1280;
   desc.height = 720;
   desc.debug = false;
-  std::string error;
-  auto gl = gfx::GlContext::create(desc, error);
-  if (!gl) {
-    std::fprintf(stderr, "cw_bench_render: %s\n", error.c_str());
+  auto made = gfx::GlContext::create(desc);
+  if (!made) {
+    std::fprintf(stderr, "cw_bench_render: %s\n", made.message().c_str());
     return 1;
   }
+  const std::unique_ptr<gfx::GlContext> gl = std::move(*made);
   gfx::Device device;
   render::Renderer renderer(device);
-  if (!renderer.init(error)) {
-    std::fprintf(stderr, "cw_bench_render: %s\n", error.c_str());
+  if (const Status st = renderer.init(); !st) {
+    std::fprintf(stderr, "cw_bench_render: %s\n", st.message().c_str());
     return 1;
   }
   render::UploadOptions up;
   up.tinted_materials = {"paint"};
-  const std::uint32_t sedan =
-      render::upload_model(device, renderer, content::make_vehicle(content::sedan()), up, error);
-  if (!sedan) {
-    std::fprintf(stderr, "cw_bench_render: %s\n", error.c_str());
+  const Result<std::uint32_t> uploaded =
+      render::upload_model(device, renderer, content::make_vehicle(content::sedan()), up);
+  if (!uploaded) {
+    std::fprintf(stderr, "cw_bench_render: %s\n", uploaded.message().c_str());
     return 1;
   }
+  const std::uint32_t sedan = *uploaded;
 
   // Cars in five lanes from 12 m to about 400 m ahead, facing the camera's direction of travel.
   ecs::World w;

@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   cw::assets::GltfOptions options;
   options.load_images = false;
   cw::assets::Model model;
-  std::string error;
-  (void)cw::assets::load_gltf(path, options, model, error);
+  // A refusal is a result like any other here; only a crash, a hang or a sanitizer report fails.
+  (void)cw::assets::load_gltf(path, options, model);
   return 0;
 }

@@ -10,7 +10,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = cw::fuzz::input_file(data, size, ".json");
   cw::game::SceneDesc desc;
-  std::string error;
-  (void)cw::game::load_scene_desc(path, desc, error);
+  // A refusal is a result like any other here; only a crash, a hang or a sanitizer report fails.
+  (void)cw::game::load_scene_desc(path, desc);
   return 0;
 }

@@ -11,8 +11,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = cw::fuzz::input_file(data, size, ".json");
   cw::content::VehicleDef def;
-  std::string error;
-  if (!cw::content::load_vehicle_def(path, def, error)) return 0;
-  if (def.has_physics) (void)cw::content::vehicle_model(def, error);
+  if (!cw::content::load_vehicle_def(path, def)) return 0;
+  // A refusal is a result like any other here; only a crash, a hang or a sanitizer report fails.
+  if (def.has_physics) (void)cw::content::vehicle_model(def);
   return 0;
 }

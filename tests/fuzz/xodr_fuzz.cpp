@@ -12,8 +12,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   cw::road::RoadNetwork net;
-  std::string error;
-  if (!cw::road::parse_xodr(text, "fuzz.xodr", net, error)) return 0;
+  if (!cw::road::parse_xodr(text, "fuzz.xodr", net)) return 0;
   const cw::road::RoadLocator locator(net);
   for (const cw::road::Road& r : net.roads) {
     const cw::road::RefPoint p = cw::road::reference_at(r, 0.5 * r.length);

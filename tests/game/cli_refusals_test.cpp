@@ -12,6 +12,7 @@
 #include "clearway/input/recording.hpp"
 #include "clearway/platform/process.hpp"
 #include "clearway/game/replay.hpp"
+#include "status_check.hpp"
 
 namespace fs = std::filesystem;
 using cw::platform::run_process;
@@ -50,15 +51,15 @@ TEST(CliRefusals, a_recording_with_no_steps_or_no_state_hash_is_refused) {
   // No steps at all.
   {
     cw::input::RecordingWriter w;
-    ASSERT_EQ(w.open((dir / "empty.cwrec").string(), h), "");
-    ASSERT_EQ(w.close(), "");
+    ASSERT_TRUE(cw::test::succeeded(w.open((dir / "empty.cwrec").string(), h)));
+    ASSERT_TRUE(cw::test::succeeded(w.close()));
   }
   // 30 steps, less than the second after which the first state hash is taken.
   {
     cw::input::RecordingWriter w;
-    ASSERT_EQ(w.open((dir / "short.cwrec").string(), h), "");
+    ASSERT_TRUE(cw::test::succeeded(w.open((dir / "short.cwrec").string(), h)));
     for (int k = 0; k < 30; ++k) w.append(cw::input::DriverInput{});
-    ASSERT_EQ(w.close(), "");
+    ASSERT_TRUE(cw::test::succeeded(w.close()));
   }
   for (const char* name : {"empty.cwrec", "short.cwrec"}) {
     const Outcome r = clearway({"replay", (dir / name).string(), "--headless"});

@@ -10,6 +10,7 @@
 #include "clearway/assets/lod.hpp"
 #include "clearway/content/vehicle_def.hpp"
 #include "clearway/content/vehicle_shapes.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 
@@ -130,10 +131,9 @@ TEST(DefaultVehicles, body_paint_and_glass_together_form_a_closed_surface) {
 TEST(DefaultVehicles, glb_round_trip_keeps_nodes_and_geometry) {
   const assets::Model car = content::make_vehicle(content::van());
   const std::string path = std::string(CW_TEST_OUT_DIR) + "/van_roundtrip.glb";
-  std::string error;
-  ASSERT_TRUE(assets::write_glb(path, car, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(assets::write_glb(path, car)));
   assets::Model back;
-  ASSERT_TRUE(assets::load_gltf(path, assets::GltfOptions{}, back, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(assets::load_gltf(path, assets::GltfOptions{}, back)));
   EXPECT_EQ(back.triangles(), car.triangles());
   EXPECT_EQ(back.nodes.size(), car.nodes.size());
   EXPECT_GE(back.find_node("wheel_rl"), 0);
@@ -147,8 +147,7 @@ TEST(DefaultVehicles, build_generated_files_load) {
   for (const char* f : {"vehicles/sedan.glb", "vehicles/van.glb", "vehicles/truck.glb", "props/tree.glb",
                         "props/noise_barrier.glb", "props/building.glb"}) {
     assets::Model m;
-    std::string error;
-    EXPECT_TRUE(assets::load_gltf((dir / f).string(), assets::GltfOptions{}, m, error)) << error;
+    EXPECT_TRUE(cw::test::succeeded(assets::load_gltf((dir / f).string(), assets::GltfOptions{}, m)));
     EXPECT_GT(m.triangles(), 0u) << f;
   }
 }
@@ -162,21 +161,19 @@ TEST(DefaultProps, occluders_have_their_sizes) {
 TEST(VehicleDef, shipped_definitions_name_nodes_of_their_models) {
   for (const char* name : {"sedan", "van", "truck"}) {
     content::VehicleDef def;
-    std::string error;
-    ASSERT_TRUE(
-        content::load_vehicle_def(std::string(CW_ASSETS_DIR) + "/vehicles/" + name + ".json", def, error))
-        << error;
+    ASSERT_TRUE(cw::test::succeeded(
+        content::load_vehicle_def(std::string(CW_ASSETS_DIR) + "/vehicles/" + name + ".json", def)));
     EXPECT_EQ(def.name, name);
     EXPECT_EQ(def.wheels.size(), 4u);
     assets::Model model;
-    ASSERT_TRUE(assets::load_gltf(std::string(CW_GENERATED_ASSETS) + "/" + def.model, assets::GltfOptions{},
-                                  model, error))
-        << error;
-    EXPECT_TRUE(content::check_vehicle_nodes(def, model, error)) << error;
+    ASSERT_TRUE(cw::test::succeeded(
+        assets::load_gltf(std::string(CW_GENERATED_ASSETS) + "/" + def.model, assets::GltfOptions{}, model)));
+    EXPECT_TRUE(cw::test::succeeded(content::check_vehicle_nodes(def, model)));
     // Each ships its physics: the model builds and its wheels follow the definition's wheels.
     ASSERT_TRUE(def.has_physics) << name;
-    const auto sim = content::vehicle_model(def, error);
-    ASSERT_TRUE(sim) << error;
+    const auto made = content::vehicle_model(def);
+    ASSERT_TRUE(cw::test::succeeded(made));
+    const auto& sim = *made;
     ASSERT_EQ(sim->params.wheels.size(), def.wheels.size());
     for (std::size_t i = 0; i < def.wheels.size(); ++i) {
       EXPECT_EQ(sim->params.wheels[i].steered, def.wheels[i].steered);
@@ -205,14 +202,13 @@ TEST(VehicleDef, a_new_vehicle_is_a_json_file_over_any_gltf) {
                         {"node": "Glass", "axle": "rear", "side": "right"}]})";
   }
   content::VehicleDef def;
-  std::string error;
-  ASSERT_TRUE(content::load_vehicle_def(path, def, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(content::load_vehicle_def(path, def)));
   assets::Model model;
-  ASSERT_TRUE(assets::load_gltf(toycar, assets::GltfOptions{}, model, error)) << error;
-  EXPECT_TRUE(content::check_vehicle_nodes(def, model, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(assets::load_gltf(toycar, assets::GltfOptions{}, model)));
+  EXPECT_TRUE(cw::test::succeeded(content::check_vehicle_nodes(def, model)));
   def.wheels[0].node = "wheel_fl";
-  EXPECT_FALSE(content::check_vehicle_nodes(def, model, error));
-  EXPECT_NE(error.find("wheel node 'wheel_fl'"), std::string::npos) << error;
+  const Status st = cw::test::refused(content::check_vehicle_nodes(def, model));
+  EXPECT_NE(st.message().find("wheel node 'wheel_fl'"), std::string::npos) << st.message();
 }
 
 TEST(VehicleDef, bad_fields_name_the_file_and_the_json_path) {
@@ -271,8 +267,8 @@ TEST(VehicleDef, bad_fields_name_the_file_and_the_json_path) {
       f << t;
     }
     content::VehicleDef def;
-    std::string error;
-    EXPECT_FALSE(content::load_vehicle_def(path, def, error)) << text;
+    SCOPED_TRACE(text);
+    const std::string error = cw::test::refused(content::load_vehicle_def(path, def)).message();
     EXPECT_NE(error.find("bad_vehicle.json"), std::string::npos) << error;
     EXPECT_NE(error.find(expected), std::string::npos) << error;
   }

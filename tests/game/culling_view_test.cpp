@@ -13,6 +13,7 @@
 #include "clearway/scene/components.hpp"
 #include "clearway/traffic/traffic_system.hpp"
 #include "clearway/visibility/culler.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 
@@ -24,11 +25,10 @@ class CullingView : public test::GlTest {
   std::unique_ptr<game::RoadScene> make(visibility::Algorithm algorithm) {
     game::SceneDesc desc;
     std::string error;
-    EXPECT_TRUE(game::resolve_scene("hills", desc, error)) << error;
+    EXPECT_TRUE(cw::test::succeeded(game::resolve_scene("hills", desc)));
     game::RoadSceneOptions o;
     o.algorithm = algorithm;
-    auto s = game::RoadScene::create(*gl_, desc, o, error);
-    EXPECT_NE(s, nullptr) << error;
+    auto s = cw::test::value_of(game::RoadScene::create(*gl_, desc, o));
     return s;
   }
 };

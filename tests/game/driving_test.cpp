@@ -31,6 +31,7 @@
 #include "clearway/traffic/components.hpp"
 #include "clearway/traffic/idm.hpp"
 #include "clearway/traffic/simulation.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 
@@ -45,11 +46,10 @@ class Driving : public test::GlTest {
   std::unique_ptr<game::RoadScene> make(const std::string& scene) {
     game::SceneDesc desc;
     std::string error;
-    EXPECT_TRUE(game::resolve_scene(scene, desc, error)) << error;
+    EXPECT_TRUE(cw::test::succeeded(game::resolve_scene(scene, desc)));
     game::RoadSceneOptions o;
     o.player_vehicle = "sedan";
-    auto s = game::RoadScene::create(*gl_, desc, o, error);
-    EXPECT_NE(s, nullptr) << error;
+    auto s = cw::test::value_of(game::RoadScene::create(*gl_, desc, o));
     return s;
   }
 };
@@ -191,11 +191,11 @@ TEST_F(Driving, the_drive_that_once_launched_the_car_keeps_it_on_the_road) {
   std::string error;
   game::LoadDriveOptions lo;
   lo.any_build = true;  // recorded by an earlier build: its inputs are driven again, its hashes not compared
-  ASSERT_TRUE(game::load_drive(file, rec, setup, error, lo)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::load_drive(file, rec, setup, lo)));
   game::SceneDesc desc;
-  ASSERT_TRUE(game::resolve_scene(setup.scene, desc, error)) << error;
-  auto s = game::RoadScene::create(*gl_, desc, setup.scene_options(), error);
-  ASSERT_NE(s, nullptr) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene(setup.scene, desc)));
+  auto s = cw::test::value_of(game::RoadScene::create(*gl_, desc, setup.scene_options()));
+  ASSERT_NE(s, nullptr);
   // Its inputs, step by step; the state hashes are not compared (the physics changed since it was
   // recorded, and the drive with it).
   game::DriveReplayer replayer;

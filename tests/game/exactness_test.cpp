@@ -18,6 +18,7 @@
 #include "clearway/scene/components.hpp"
 #include "clearway/visibility/culler.hpp"
 #include "clearway/visibility/metrics.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 
@@ -44,7 +45,7 @@ TEST_P(Exactness, every_frame_equals_the_none_frame) {
   const Case c = GetParam();
   game::SceneDesc desc;
   std::string error;
-  ASSERT_TRUE(game::resolve_scene(c.scene, desc, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene(c.scene, desc)));
   const bool hills = std::string(c.scene) == "hills";
   // On hills, start before the hump at s = 1800–2100 m so that the 500 m drive climbs it and goes over
   // its crest (the road's elevation profile in assets/roads/hills.xodr).
@@ -53,8 +54,8 @@ TEST_P(Exactness, every_frame_equals_the_none_frame) {
   options.algorithm = c.algorithm;
   options.ego_speed_kmh = 120.0;
   options.autopilot_ghost = true;  // a drive of known length, through other cars' boxes too
-  auto scene = game::RoadScene::create(*gl_, desc, options, error);
-  ASSERT_NE(scene, nullptr) << error;
+  auto scene = cw::test::value_of(game::RoadScene::create(*gl_, desc, options));
+  ASSERT_NE(scene, nullptr);
   scene->cull_params().threshold_px = 0.0f;
   double min_pitch = 1e9, max_pitch = -1e9, min_heading = 1e9, max_heading = -1e9, last_heading = 0.0;
   double unwrapped = 0.0;
@@ -67,7 +68,7 @@ TEST_P(Exactness, every_frame_equals_the_none_frame) {
     scene->frame(50'000'000);
     visibility::FrameMetrics m = scene->metrics();
     // Ids and colour on every frame.
-    ASSERT_TRUE(scene->measure_truth(m, error)) << error;
+    ASSERT_TRUE(cw::test::succeeded(scene->measure_truth(m)));
     ASSERT_EQ(m.id_error, 0.0) << c.scene << " " << visibility::to_string(c.algorithm) << " frame " << k;
     ASSERT_EQ(m.pixel_error, 0.0) << c.scene << " " << visibility::to_string(c.algorithm) << " frame " << k;
     ASSERT_EQ(m.colour_mae, 0.0) << "bit-identical colour, frame " << k;

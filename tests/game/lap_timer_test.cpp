@@ -9,6 +9,7 @@
 #include "gfx/gl_test.hpp"
 #include "clearway/game/lap_timer.hpp"
 #include "clearway/game/road_scene.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 using game::LapTimer;
@@ -72,7 +73,7 @@ class HillsLap : public test::GlTest {
 TEST_F(HillsLap, a_ghost_at_a_known_speed_times_the_course_length_over_the_speed) {
   game::SceneDesc desc;
   std::string error;
-  ASSERT_TRUE(game::resolve_scene("hills", desc, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("hills", desc)));
   ASSERT_TRUE(desc.laps.enabled) << "the hills scene ships with a course";
   // A short course on the same road, so the test drives seconds, not minutes.
   desc.laps.start_s_m = desc.spawn_s_m + 20.0;
@@ -82,8 +83,8 @@ TEST_F(HillsLap, a_ghost_at_a_known_speed_times_the_course_length_over_the_speed
   game::RoadSceneOptions o;
   o.ego_speed_kmh = 108.0;  // 30 m/s
   o.autopilot_ghost = true;
-  auto scene = game::RoadScene::create(*gl_, desc, o, error);
-  ASSERT_NE(scene, nullptr) << error;
+  auto scene = cw::test::value_of(game::RoadScene::create(*gl_, desc, o));
+  ASSERT_NE(scene, nullptr);
   ASSERT_NE(scene->laps(), nullptr);
   for (int k = 0; k < 400 && scene->laps()->laps() == 0; ++k) scene->frame(50'000'000);  // 6 steps a frame
   const game::LapTimer& lap = *scene->laps();
@@ -105,15 +106,16 @@ TEST(LapScene, a_course_off_the_road_or_backwards_is_refused_with_the_json_path)
     std::fclose(f);
   };
   game::SceneDesc d;
-  std::string error;
   write(R"({"road":"1","lane":-1,"start_s_m":500,"finish_s_m":100,"checkpoints":2})");
-  EXPECT_FALSE(game::load_scene_desc(path, d, error));
-  EXPECT_NE(error.find("/laps/finish_s_m"), std::string::npos) << error;
+  Status st = cw::test::refused(game::load_scene_desc(path, d));
+  EXPECT_NE(st.message().find("/laps/finish_s_m"), std::string::npos) << st.message();
   write(R"({"road":"1","lane":0,"start_s_m":100,"finish_s_m":500,"checkpoints":2})");
-  EXPECT_FALSE(game::load_scene_desc(path, d, error));
-  EXPECT_NE(error.find("/laps/lane"), std::string::npos) << error;
+  st = cw::test::refused(game::load_scene_desc(path, d));
+  EXPECT_NE(st.message().find("/laps/lane"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), Errc::bad_value);  // a lane id that is not a whole non-zero number
   write(R"({"road":"1","lane":-1,"start_s_m":100,"finish_s_m":500,"checkpoints":"two"})");
-  EXPECT_FALSE(game::load_scene_desc(path, d, error));
-  EXPECT_NE(error.find("/laps"), std::string::npos) << error;
+  st = cw::test::refused(game::load_scene_desc(path, d));
+  EXPECT_NE(st.message().find("/laps"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), Errc::bad_format);  // a string where a number belongs
   std::remove(path.c_str());
 }

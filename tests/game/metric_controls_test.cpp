@@ -20,6 +20,7 @@
 #include "clearway/visibility/culler.hpp"
 #include "clearway/visibility/image_error.hpp"
 #include "clearway/visibility/metrics.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 
@@ -35,20 +36,19 @@ class MetricControls : public test::GlTest {
   std::unique_ptr<game::RoadScene> make(visibility::Algorithm a) {
     game::SceneDesc desc;
     std::string error;
-    EXPECT_TRUE(game::resolve_scene("highway", desc, error)) << error;
+    EXPECT_TRUE(cw::test::succeeded(game::resolve_scene("highway", desc)));
     game::RoadSceneOptions options;
     options.algorithm = a;
     options.ego_speed_kmh = 90.0;
     options.autopilot_ghost = true;
-    auto scene = game::RoadScene::create(*gl_, desc, options, error);
-    EXPECT_NE(scene, nullptr) << error;
+    auto scene = cw::test::value_of(game::RoadScene::create(*gl_, desc, options));
     return scene;
   }
 
   visibility::FrameMetrics measure(game::RoadScene& scene) {
     visibility::FrameMetrics m = scene.metrics();
     std::string error;
-    EXPECT_TRUE(scene.measure_truth(m, error)) << error;
+    EXPECT_TRUE(cw::test::succeeded(scene.measure_truth(m)));
     return m;
   }
 

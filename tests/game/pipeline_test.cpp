@@ -15,6 +15,7 @@
 #include "clearway/game/replay.hpp"
 #include "clearway/game/road_scene.hpp"
 #include "gfx/gl_test.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 using game::DriveMode;
@@ -91,9 +92,8 @@ class PipelineScenes : public test::GlTest {
   std::unique_ptr<game::RoadScene> make(const std::string& scene, const game::RoadSceneOptions& o) {
     game::SceneDesc desc;
     std::string error;
-    EXPECT_TRUE(game::resolve_scene(scene, desc, error)) << error;
-    auto s = game::RoadScene::create(*gl_, desc, o, error);
-    EXPECT_NE(s, nullptr) << error;
+    EXPECT_TRUE(cw::test::succeeded(game::resolve_scene(scene, desc)));
+    auto s = cw::test::value_of(game::RoadScene::create(*gl_, desc, o));
     return s;
   }
   // The scene's schedule is the table's for its mode, in the table's order, and the printed schedule

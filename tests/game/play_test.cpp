@@ -12,6 +12,7 @@
 #include "clearway/game/play_loop.hpp"
 #include "clearway/game/replay.hpp"
 #include "clearway/game/road_scene.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 
@@ -69,18 +70,18 @@ TEST_F(Play, slider_and_menu_act_on_the_drive_and_settings_persist) {
   EXPECT_LT(steps_after_restart, steps_before_restart) << "a fresh drive: one frame old";
   game::SceneDesc highway;
   std::string error;
-  ASSERT_TRUE(game::resolve_scene("highway", highway, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("highway", highway)));
   EXPECT_EQ(density_at_4, highway.cars_per_km_per_lane) << "the scene's own: the slider waits while recording";
   EXPECT_EQ(density_at_11, 3.0) << "the slider acts at once when not recording";
 
   // The recording ended at the restart and is whole.
   const input::RecordingRead rec = input::read_recording(recording);
-  ASSERT_TRUE(rec.ok()) << rec.error;
+  ASSERT_TRUE(rec.ok()) << rec.status.message();
   EXPECT_EQ(rec.recording.header.scene, "highway");
 
   const hud::SettingsLoad sl = hud::load_settings(settings_file);
   ASSERT_TRUE(sl.found);
-  ASSERT_EQ(sl.error, "");
+  ASSERT_TRUE(cw::test::succeeded(sl.status));
   EXPECT_EQ(sl.settings.scene, "hills");
   EXPECT_EQ(sl.settings.vehicle, "van");
   EXPECT_EQ(sl.settings.algorithm, "adaptive");
@@ -109,7 +110,7 @@ TEST_F(Play, a_stop_signal_during_a_recorded_drive_finishes_the_recording) {
     };
     EXPECT_EQ(game::run_play(*gl_, o), 0) << sig;
     const input::RecordingRead r = input::read_recording(recording);
-    ASSERT_TRUE(r.ok()) << r.error;
+    ASSERT_TRUE(r.ok()) << r.status.message();
     EXPECT_TRUE(r.truncated.empty()) << r.truncated;
     EXPECT_GE(r.recording.hashes.size(), 3u);
     EXPECT_GE(r.recording.steps.size(), 3u * game::kHashEverySteps);

@@ -19,6 +19,7 @@
 #include "clearway/game/road_scene.hpp"
 #include "clearway/spatial/components.hpp"
 #include "clearway/scene/components.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 
@@ -35,13 +36,12 @@ class Player : public test::GlTest {
                                         const char* vehicle = "sedan") {
     game::SceneDesc desc;
     std::string error;
-    EXPECT_TRUE(game::resolve_scene(scene_name, desc, error)) << error;
+    EXPECT_TRUE(cw::test::succeeded(game::resolve_scene(scene_name, desc)));
     desc.cars_per_km_per_lane = density;  // 0: an empty road, the car's motion is its own
     game::RoadSceneOptions o;
     o.player_vehicle = vehicle;
     o.ego_speed_kmh = speed_kmh;
-    auto s = game::RoadScene::create(*gl_, desc, o, error);
-    EXPECT_NE(s, nullptr) << error;
+    auto s = cw::test::value_of(game::RoadScene::create(*gl_, desc, o));
     return s;
   }
   static glm::dvec3 camera_position(game::RoadScene& s) {
@@ -142,11 +142,12 @@ TEST_F(Player, cameras_follow_the_car) {
 TEST_F(Player, unknown_vehicle_is_refused_with_the_file_named) {
   game::SceneDesc desc;
   std::string error;
-  ASSERT_TRUE(game::resolve_scene("highway", desc, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("highway", desc)));
   game::RoadSceneOptions o;
   o.player_vehicle = "hovercraft";
-  EXPECT_EQ(game::RoadScene::create(*gl_, desc, o, error), nullptr);
-  EXPECT_NE(error.find("hovercraft.json"), std::string::npos) << error;
+  const Status st = cw::test::refused(game::RoadScene::create(*gl_, desc, o));
+  EXPECT_NE(st.message().find("hovercraft.json"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), Errc::bad_file);  // no such vehicle file
 }
 
 // A vehicle of the user's own, outside assets/, named like a shipped one: it draws the model it names (a
@@ -157,9 +158,10 @@ TEST_F(Player, a_vehicle_file_of_your_own_named_sedan_uses_its_own_model) {
   std::filesystem::create_directories(dir);
   std::string error;
   const assets::Model van = content::make_vehicle(content::van());
-  ASSERT_TRUE(assets::write_glb((dir / "mine.glb").string(), van, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(assets::write_glb((dir / "mine.glb").string(), van)));
   nlohmann::json def;
-  ASSERT_TRUE(platform::read_json_file(std::string(CW_ASSETS_DIR) + "/vehicles/sedan.json", def, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(
+      platform::read_json_file(std::string(CW_ASSETS_DIR) + "/vehicles/sedan.json", def)));
   def["model"] = "mine.glb";  // beside the definition
   std::ofstream((dir / "sedan.json").string()) << def.dump(2);
   def["model"] = "absent.glb";
@@ -178,11 +180,12 @@ TEST_F(Player, a_vehicle_file_of_your_own_named_sedan_uses_its_own_model) {
   EXPECT_GT(a.max.y - a.min.y, b.max.y - b.min.y + 0.3f) << "the van is 0.9 m taller than the sedan";
 
   game::SceneDesc desc;
-  ASSERT_TRUE(game::resolve_scene("highway", desc, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("highway", desc)));
   game::RoadSceneOptions o;
   o.player_vehicle = (dir / "absent.json").string();
-  EXPECT_EQ(game::RoadScene::create(*gl_, desc, o, error), nullptr);
-  EXPECT_NE(error.find("absent.glb"), std::string::npos) << error;
+  const Status st = cw::test::refused(game::RoadScene::create(*gl_, desc, o));
+  EXPECT_NE(st.message().find("absent.glb"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), Errc::bad_file);  // the model the definition names is not there
 }
 
 TEST_F(Player, hitting_an_ai_car_hands_it_to_physics_and_back) {

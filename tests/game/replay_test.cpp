@@ -14,6 +14,7 @@
 #include "clearway/game/replay.hpp"
 #include "clearway/game/road_scene.hpp"
 #include "clearway/traffic/simulation.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 
@@ -26,9 +27,8 @@ class Replay : public test::GlTest {
   std::unique_ptr<game::RoadScene> make(const game::DriveSetup& setup) {
     game::SceneDesc desc;
     std::string error;
-    EXPECT_TRUE(game::resolve_scene(setup.scene, desc, error)) << error;
-    auto s = game::RoadScene::create(*gl_, desc, setup.scene_options(), error);
-    EXPECT_NE(s, nullptr) << error;
+    EXPECT_TRUE(cw::test::succeeded(game::resolve_scene(setup.scene, desc)));
+    auto s = cw::test::value_of(game::RoadScene::create(*gl_, desc, setup.scene_options()));
     return s;
   }
 
@@ -57,8 +57,7 @@ class Replay : public test::GlTest {
     if (!scene) return out;
     game::DriveRecorder rec;
     rec.attach(*scene);
-    std::string error;
-    EXPECT_TRUE(rec.open(path, setup.header(), error)) << error;
+    EXPECT_TRUE(cw::test::succeeded(rec.open(path, setup.header())));
     std::mt19937 rng(7);
     std::uniform_int_distribution<int> ms(3, 40);
     double t = 0.0, prev = -1.0;
@@ -72,10 +71,10 @@ class Replay : public test::GlTest {
       t = static_cast<double>(scene->steps()) / 120.0;
       ++frame;
     }
-    EXPECT_EQ(rec.close(), "");
+    EXPECT_TRUE(cw::test::succeeded(rec.close()));
     rec.detach();
     const input::RecordingRead read = input::read_recording(path);
-    EXPECT_TRUE(read.ok()) << read.error;
+    EXPECT_TRUE(read.ok()) << read.status.message();
     return read.recording;
   }
 
@@ -88,7 +87,7 @@ class Replay : public test::GlTest {
   Outcome replay(const input::Recording& rec, const game::PipelineOrder* order = nullptr) {
     game::DriveSetup setup;
     std::string error;
-    EXPECT_TRUE(game::drive_setup_from(rec.header, "recording", setup, error)) << error;
+    EXPECT_TRUE(cw::test::succeeded(game::drive_setup_from(rec.header, "recording", setup)));
     if (order) setup.pipeline = *order;
     auto scene = make(setup);
     Outcome o;
@@ -167,7 +166,7 @@ TEST(ReplaySetup, recordings_from_another_version_or_with_bad_settings_are_refus
 
   game::DriveSetup back;
   std::string error;
-  ASSERT_TRUE(game::drive_setup_from(rec.header, "f.cwrec", back, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::drive_setup_from(rec.header, "f.cwrec", back)));
   EXPECT_EQ(back.scene, "highway");
   EXPECT_EQ(back.vehicle, "sedan");
   EXPECT_EQ(back.seed, -1) << "the scene's own seed";
@@ -179,21 +178,22 @@ TEST(ReplaySetup, recordings_from_another_version_or_with_bad_settings_are_refus
   ro.expected_program = game::program_version();
   const input::RecordingRead r = input::parse_recording(input::recording_to_text(old), "old.cwrec", ro);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error.find("old.cwrec"), std::string::npos) << r.error;
-  EXPECT_NE(r.error.find("0.0.1"), std::string::npos) << r.error;
+  EXPECT_NE(r.status.message().find("old.cwrec"), std::string::npos) << r.status.message();
+  EXPECT_NE(r.status.message().find("0.0.1"), std::string::npos) << r.status.message();
 
   input::RecordingHeader h = rec.header;
   h.step_hz = 60;
-  EXPECT_FALSE(game::drive_setup_from(h, "f.cwrec", back, error));
-  EXPECT_NE(error.find("step_hz"), std::string::npos) << error;
+  Status st = cw::test::refused(game::drive_setup_from(h, "f.cwrec", back));
+  EXPECT_NE(st.message().find("step_hz"), std::string::npos) << st.message();
   h = rec.header;
   h.settings["cars_per_km_per_lane"] = "lots";
-  EXPECT_FALSE(game::drive_setup_from(h, "f.cwrec", back, error));
-  EXPECT_NE(error.find("settings/cars_per_km_per_lane"), std::string::npos) << error;
+  st = cw::test::refused(game::drive_setup_from(h, "f.cwrec", back));
+  EXPECT_NE(st.message().find("settings/cars_per_km_per_lane"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), Errc::bad_value);
   h = rec.header;
   h.scene.clear();
-  EXPECT_FALSE(game::drive_setup_from(h, "f.cwrec", back, error));
-  EXPECT_NE(error.find("scene"), std::string::npos) << error;
+  st = cw::test::refused(game::drive_setup_from(h, "f.cwrec", back));
+  EXPECT_NE(st.message().find("scene"), std::string::npos) << st.message();
 }
 
 // The state hash covers what a divergence reaches first, not only poses: a change of 1e-9 in the player's
@@ -246,12 +246,12 @@ TEST_F(Replay, the_state_hash_sees_velocities_wheel_spin_gear_engine_and_ai_spee
 // diverges, which shows the check can fail.
 TEST_F(Replay, a_recording_from_before_traffic_moved_ahead_replays_with_every_hash_matching) {
   const input::RecordingRead read = input::read_recording(CW_GAME_TEST_DATA "/scripted_highway_traffic_last.cwrec");
-  ASSERT_TRUE(read.ok()) << read.error;
+  ASSERT_TRUE(read.ok()) << read.status.message();
   const input::Recording& rec = read.recording;
   EXPECT_EQ(rec.header.settings.count("pipeline"), 0u);
   game::DriveSetup setup;
   std::string error;
-  ASSERT_TRUE(game::drive_setup_from(rec.header, "recording", setup, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::drive_setup_from(rec.header, "recording", setup)));
   EXPECT_EQ(setup.pipeline, game::PipelineOrder::traffic_last);
   ASSERT_EQ(rec.hashes.size(), 65u);
   const Outcome o = replay(rec);
@@ -268,10 +268,10 @@ TEST(ReplaySetup, a_new_recording_names_its_pipeline_and_a_bad_name_is_refused) 
   input::RecordingHeader h = setup.header();
   EXPECT_EQ(h.settings.at("pipeline"), "design");
   game::DriveSetup back;
-  std::string error;
-  ASSERT_TRUE(game::drive_setup_from(h, "a.cwrec", back, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::drive_setup_from(h, "a.cwrec", back)));
   EXPECT_EQ(back.pipeline, game::PipelineOrder::design);
   h.settings["pipeline"] = "physics-first";
-  EXPECT_FALSE(game::drive_setup_from(h, "a.cwrec", back, error));
-  EXPECT_EQ(error, "a.cwrec: header field \"settings/pipeline\": expected design or traffic-last, got \"physics-first\"");
+  EXPECT_EQ(
+      cw::test::refused(game::drive_setup_from(h, "a.cwrec", back)).message(),
+      "a.cwrec: header field \"settings/pipeline\": expected design or traffic-last, got \"physics-first\"");
 }

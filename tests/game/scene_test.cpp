@@ -14,6 +14,7 @@
 #include "clearway/road/xodr.hpp"
 #include "clearway/game/road_scene.hpp"
 #include "clearway/visibility/culler.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 namespace fs = std::filesystem;
@@ -36,8 +37,7 @@ class SceneRender : public test::GlTest {
   // that are not the sky colour.
   double render(const game::SceneDesc& desc, const std::string& shot, int frames = 20) {
     std::string error;
-    auto scene = game::RoadScene::create(*gl_, desc, game::RoadSceneOptions{}, error);
-    EXPECT_NE(scene, nullptr) << error;
+    auto scene = cw::test::value_of(game::RoadScene::create(*gl_, desc, game::RoadSceneOptions{}));
     if (!scene) return 0.0;
     EXPECT_GT(scene->tiles(), 0u);
     for (int k = 0; k < frames; ++k) scene->frame(1'000'000'000 / 60 + 1);
@@ -45,8 +45,8 @@ class SceneRender : public test::GlTest {
     const std::vector<std::uint8_t> px = gl_->read_rgba();
     const fs::path out = fs::path(CW_TEST_OUT_DIR) / "scenes";
     fs::create_directories(out);
-    EXPECT_TRUE(gfx::write_png((out / (shot + ".png")).string(), gl_->width(), gl_->height(), px, error))
-        << error;
+    const Status st = gfx::write_png((out / (shot + ".png")).string(), gl_->width(), gl_->height(), px);
+    EXPECT_TRUE(st) << st.message();
     std::size_t ground = 0;
     for (std::size_t i = 0; i < px.size(); i += 4)
       ground += !(px[i] == 158 && px[i + 1] == 191 && px[i + 2] == 230);
@@ -63,9 +63,9 @@ class SceneRender : public test::GlTest {
 TEST(SceneFiles, shipped_scenes_describe_the_thesis_scenes) {
   game::SceneDesc hw, hills, town;
   std::string error;
-  ASSERT_TRUE(game::resolve_scene("highway", hw, error)) << error;
-  ASSERT_TRUE(game::resolve_scene("hills", hills, error)) << error;
-  ASSERT_TRUE(game::resolve_scene("town", town, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("highway", hw)));
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("hills", hills)));
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("town", town)));
   EXPECT_GE(hw.cars_per_km_per_lane, 25.0);  // Scene 1: dense traffic
   EXPECT_GE(hills.cars_per_km_per_lane, 15.0);
   EXPECT_TRUE(fs::exists(hw.road)) << hw.road;
@@ -91,8 +91,8 @@ TEST(SceneFiles, errors_name_the_file_and_the_json_path) {
   for (const auto& [text, expected] : cases) {
     const std::string path = write("bad" + std::to_string(i++) + ".json", text);
     game::SceneDesc d;
-    std::string error;
-    EXPECT_FALSE(game::load_scene_desc(path, d, error)) << text;
+    SCOPED_TRACE(text);
+    const std::string error = cw::test::refused(game::load_scene_desc(path, d)).message();
     EXPECT_NE(error.find(path), std::string::npos) << error;
     EXPECT_NE(error.find(expected), std::string::npos) << error;
   }
@@ -101,21 +101,23 @@ TEST(SceneFiles, errors_name_the_file_and_the_json_path) {
 TEST_F(SceneRender, a_scene_without_traffic_or_visibility_gets_neither) {
   game::SceneDesc desc;
   std::string error;
-  ASSERT_TRUE(game::resolve_scene("hills", desc, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("hills", desc)));
   desc.systems = {"spatial", "render"};
   render(desc, "hills_empty", 3);
   EXPECT_EQ(cars_, 0u);
   EXPECT_EQ(last_stats_.queries, 0u);                               // culling is off: algorithm none
   EXPECT_EQ(last_stats_.rendered_objects, last_stats_.candidates);  // everything drawn
   desc.systems = {"render", "weather"};
-  EXPECT_EQ(game::RoadScene::create(*gl_, desc, game::RoadSceneOptions{}, error), nullptr);
-  EXPECT_NE(error.find("unknown system 'weather'"), std::string::npos) << error;
+  const Status st = cw::test::refused(game::RoadScene::create(*gl_, desc, game::RoadSceneOptions{}));
+  EXPECT_NE(st.message().find("unknown system 'weather'"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), Errc::bad_value);
 }
 
 TEST(SceneFiles, unknown_scene_name_lists_what_exists) {
   game::SceneDesc d;
-  std::string error;
-  EXPECT_FALSE(game::resolve_scene("motorway", d, error));
+  const Status st = cw::test::refused(game::resolve_scene("motorway", d));
+  EXPECT_EQ(st.code(), Errc::bad_file);
+  const std::string& error = st.message();
   EXPECT_NE(error.find("expected highway, hills, town"), std::string::npos) << error;
 }
 
@@ -123,7 +125,7 @@ TEST_F(SceneRender, shipped_scenes_load_render_and_cull) {
   for (const char* name : {"highway", "hills", "town"}) {
     game::SceneDesc desc;
     std::string error;
-    ASSERT_TRUE(game::resolve_scene(name, desc, error)) << error;
+    ASSERT_TRUE(cw::test::succeeded(game::resolve_scene(name, desc)));
     const double covered = render(desc, name);
     EXPECT_GT(covered, 0.3) << name << ": the road and terrain should fill much of the frame";
     EXPECT_GT(cars_, 20u) << name;
@@ -140,7 +142,7 @@ TEST_F(SceneRender, every_esmini_road_loads_and_renders) {
     if (entry.path().extension() != ".xodr") continue;
     game::SceneDesc desc;
     std::string error;
-    ASSERT_TRUE(game::resolve_scene(entry.path().string(), desc, error)) << error;
+    ASSERT_TRUE(cw::test::succeeded(game::resolve_scene(entry.path().string(), desc)));
     EXPECT_GT(render(desc, "esmini_" + entry.path().stem().string(), 5), 0.2) << entry.path();
     ++n;
   }
@@ -154,9 +156,10 @@ TEST_F(SceneRender, every_esmini_road_loads_and_renders) {
 TEST(SceneFiles, the_hills_terrain_cuts_through_hills_on_both_sides_of_the_road) {
   game::SceneDesc d;
   std::string error;
-  ASSERT_TRUE(game::resolve_scene("hills", d, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("hills", d)));
   road::RoadNetwork net;
-  ASSERT_TRUE(road::load_xodr(d.road, net, error)) << error;
+  const Status st = road::load_xodr(d.road, net);
+  ASSERT_TRUE(st) << st.message();
   road::TerrainOptions o;
   o.seed = d.terrain_seed;
   o.amplitude = d.terrain_amplitude_m;

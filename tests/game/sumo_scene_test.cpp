@@ -15,6 +15,7 @@
 #include "clearway/sumo/sumo_traffic.hpp"
 #include "clearway/traffic/components.hpp"
 #include "clearway/visibility/metrics.hpp"
+#include "status_check.hpp"
 
 using namespace cw;
 
@@ -28,14 +29,14 @@ class SumoScene : public test::GlTest {
 TEST_F(SumoScene, SumoCarsAreEntitiesTheCullerAndRendererTakeAlike) {
   game::SceneDesc desc;
   std::string error;
-  ASSERT_TRUE(game::resolve_scene("highway", desc, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("highway", desc)));
   ASSERT_FALSE(desc.sumo.empty());
   game::RoadSceneOptions o;
   o.traffic_source = game::TrafficSource::sumo;
   // Faster than any SUMO driver on the highway (at most 120 km/h × 1.2), so the autopilot must follow.
   o.ego_speed_kmh = 180.0;
-  auto scene = game::RoadScene::create(*gl_, desc, o, error);
-  ASSERT_NE(scene, nullptr) << error;
+  auto scene = cw::test::value_of(game::RoadScene::create(*gl_, desc, o));
+  ASSERT_NE(scene, nullptr);
   EXPECT_EQ(scene->traffic_source(), game::TrafficSource::sumo);
   EXPECT_EQ(scene->traffic_sim(), nullptr);
   EXPECT_NE(scene->describe_schedule().find("traffic"), std::string::npos);
@@ -97,13 +98,12 @@ namespace {
 TEST_F(SumoScene, TheSameSeedGivesTheSameDrive) {
   game::SceneDesc desc;
   std::string error;
-  ASSERT_TRUE(game::resolve_scene("highway", desc, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("highway", desc)));
   auto drive = [&](long long seed) {
     game::RoadSceneOptions o;
     o.traffic_source = game::TrafficSource::sumo;
     o.traffic_seed = seed;
-    auto scene = game::RoadScene::create(*gl_, desc, o, error);
-    EXPECT_NE(scene, nullptr) << error;
+    auto scene = cw::test::value_of(game::RoadScene::create(*gl_, desc, o));
     std::vector<std::uint64_t> hashes;
     if (!scene) return hashes;
     for (int k = 0; k < 300; ++k) {

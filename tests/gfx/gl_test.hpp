@@ -19,10 +19,9 @@ inline std::unique_ptr<gfx::GlContext> make_headless(int width, int height) {
   d.height = height;
   d.headless = true;
   d.debug = true;
-  std::string error;
-  auto ctx = gfx::GlContext::create(d, error);
-  EXPECT_NE(ctx, nullptr) << error;
-  return ctx;
+  auto ctx = gfx::GlContext::create(d);
+  EXPECT_TRUE(ctx) << ctx.message();
+  return std::move(*ctx);  // nullptr on a failure
 }
 
 class GlTest : public ::testing::Test {

@@ -12,6 +12,7 @@
 #include "clearway/gfx/gl_context.hpp"
 #include "clearway/gfx/image_io.hpp"
 #include "clearway/gfx/shader.hpp"
+#include "status_check.hpp"
 
 using cw::gfx::ContextDesc;
 using cw::gfx::GlContext;
@@ -23,10 +24,9 @@ std::unique_ptr<GlContext> headless(int w, int h) {
   d.width = w;
   d.height = h;
   d.headless = true;
-  std::string error;
-  auto ctx = GlContext::create(d, error);
-  EXPECT_NE(ctx, nullptr) << error;
-  return ctx;
+  auto ctx = GlContext::create(d);
+  EXPECT_TRUE(ctx) << ctx.message();
+  return std::move(*ctx);  // nullptr on a failure
 }
 
 std::uint64_t hash_bytes(const std::vector<std::uint8_t>& v) {
@@ -42,8 +42,7 @@ std::vector<std::uint8_t> render_demo(int frames, std::uint64_t seed) {
   std::string error;
   cw::game::DemoOptions opt;
   opt.seed = seed;
-  auto scene = cw::game::DemoScene::create(*gl, opt, error);
-  EXPECT_NE(scene, nullptr) << error;
+  auto scene = cw::test::value_of(cw::game::DemoScene::create(*gl, opt));
   if (!scene) return {};
   for (int k = 0; k < frames; ++k) scene->frame(1'000'000'000 / 60);
   EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
@@ -99,20 +98,23 @@ TEST(HeadlessContext, bad_resolution_is_refused_with_a_message) {
   ContextDesc d;
   d.width = 0;
   d.height = 100;
-  std::string error;
-  EXPECT_EQ(GlContext::create(d, error), nullptr);
-  EXPECT_NE(error.find("out of range"), std::string::npos) << error;
+  const auto made = GlContext::create(d);
+  EXPECT_FALSE(made);
+  EXPECT_EQ(made.code(), cw::Errc::bad_value);
+  EXPECT_EQ(*made, nullptr);
+  EXPECT_NE(made.message().find("out of range"), std::string::npos) << made.message();
 }
 
 TEST(Shader, compile_error_names_the_program_and_stage) {
   auto gl = headless(8, 8);
   ASSERT_NE(gl, nullptr);
-  std::string error;
-  const unsigned p =
+  const cw::Result<unsigned> p =
       cw::gfx::build_program("broken", "#version 450 core\nvoid main() { gl_Position = vec4(0); }\n",
-                             "#version 450 core\nvoid main() { this is not glsl }\n", error);
-  EXPECT_EQ(p, 0u);
-  EXPECT_NE(error.find("broken: fragment shader"), std::string::npos) << error;
+                             "#version 450 core\nvoid main() { this is not glsl }\n");
+  EXPECT_FALSE(p);
+  EXPECT_EQ(p.code(), cw::Errc::bad_format);
+  EXPECT_EQ(*p, 0u);
+  EXPECT_NE(p.message().find("broken: fragment shader"), std::string::npos) << p.message();
 }
 
 TEST(DemoFrame, is_bit_identical_across_runs) {
@@ -147,10 +149,13 @@ TEST(DemoFrame, shows_sky_above_and_road_below) {
 }
 
 TEST(ImageIo, refuses_a_size_mismatch_and_an_unwritable_path) {
-  std::string error;
   const std::vector<std::uint8_t> px(4 * 4 * 4, 0);
-  EXPECT_FALSE(cw::gfx::write_png("/tmp/x.png", 5, 4, px, error));
-  EXPECT_NE(error.find("does not match 5x4"), std::string::npos) << error;
-  EXPECT_FALSE(cw::gfx::write_png("/nonexistent-dir/x.png", 4, 4, px, error));
-  EXPECT_NE(error.find("/nonexistent-dir/x.png"), std::string::npos) << error;
+  cw::Status st = cw::gfx::write_png("/tmp/x.png", 5, 4, px);
+  EXPECT_FALSE(st);
+  EXPECT_EQ(st.code(), cw::Errc::bad_value);
+  EXPECT_NE(st.message().find("does not match 5x4"), std::string::npos) << st.message();
+  st = cw::gfx::write_png("/nonexistent-dir/x.png", 4, 4, px);
+  EXPECT_FALSE(st);
+  EXPECT_EQ(st.code(), cw::Errc::bad_file);
+  EXPECT_NE(st.message().find("/nonexistent-dir/x.png"), std::string::npos) << st.message();
 }

@@ -12,6 +12,7 @@
 #include "clearway/gfx/image_io.hpp"
 #include "clearway/hud/hud.hpp"
 #include "clearway/visibility/algorithm.hpp"
+#include "status_check.hpp"
 
 using namespace cw::hud;
 
@@ -96,7 +97,7 @@ class HudTest : public cw::test::GlTest {
 TEST_F(HudTest, Runs_headless_for_a_few_frames_and_draws_every_panel) {
   Hud hud;
   std::string error;
-  ASSERT_TRUE(hud.init(nullptr, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(hud.init(nullptr)));
   HudModel m = busy_model();
   HudControls c;
   std::vector<std::uint8_t> rgba;
@@ -105,7 +106,8 @@ TEST_F(HudTest, Runs_headless_for_a_few_frames_and_draws_every_panel) {
     rgba = draw(hud, m, c);
   }
   ASSERT_EQ(rgba.size(), static_cast<std::size_t>(kW) * kH * 4);
-  EXPECT_TRUE(cw::gfx::write_png(std::string(CW_TEST_OUT_DIR) + "/hud.png", kW, kH, rgba, error)) << error;
+  const cw::Status st = cw::gfx::write_png(std::string(CW_TEST_OUT_DIR) + "/hud.png", kW, kH, rgba);
+  EXPECT_TRUE(st) << st.message();
   EXPECT_GT(changed(rgba), kW * kH / 20) << "the panels cover a good part of the frame";
   EXPECT_GT(changed(rgba, kW - 200, kH - 60, kW, kH), 1000) << "speedometer, bottom right";
   EXPECT_GT(changed(rgba, 0, 0, 200, 100), 1000) << "performance panel, top left";
@@ -120,7 +122,7 @@ TEST_F(HudTest, Runs_headless_for_a_few_frames_and_draws_every_panel) {
 TEST_F(HudTest, Frames_without_input_leave_the_controls_unchanged) {
   Hud hud;
   std::string error;
-  ASSERT_TRUE(hud.init(nullptr, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(hud.init(nullptr)));
   HudModel m = busy_model();
   m.paused = true;  // the menu's widgets too
   HudControls c;
@@ -144,15 +146,15 @@ TEST_F(HudTest, Frames_without_input_leave_the_controls_unchanged) {
   const std::vector<std::uint8_t> rgba = draw(hud, m, c);
   EXPECT_GT(changed(rgba, kW / 2 - 50, kH / 2 - 30, kW / 2 + 50, kH / 2 + 30), 1000)
       << "the pause menu, centre";
-  EXPECT_TRUE(cw::gfx::write_png(std::string(CW_TEST_OUT_DIR) + "/hud_paused.png", kW, kH, rgba, error))
-      << error;
+  const cw::Status st = cw::gfx::write_png(std::string(CW_TEST_OUT_DIR) + "/hud_paused.png", kW, kH, rgba);
+  EXPECT_TRUE(st) << st.message();
   EXPECT_EQ(c, before);
 }
 
 TEST_F(HudTest, A_click_on_a_toggle_is_written_back_and_nothing_else_changes) {
   Hud hud;
   std::string error;
-  ASSERT_TRUE(hud.init(nullptr, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(hud.init(nullptr)));
   const HudModel m = busy_model();
   HudControls c;
   for (int i = 0; i < 3; ++i) draw(hud, m, c);  // auto-sized panels settle over their first frames
@@ -170,7 +172,7 @@ TEST_F(HudTest, A_click_on_a_toggle_is_written_back_and_nothing_else_changes) {
 TEST_F(HudTest, Pause_menu_buttons_set_their_requests) {
   Hud hud;
   std::string error;
-  ASSERT_TRUE(hud.init(nullptr, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(hud.init(nullptr)));
   HudModel m = busy_model();
   m.paused = true;
   HudControls c;
@@ -191,7 +193,7 @@ TEST_F(HudTest, Pause_menu_buttons_set_their_requests) {
 TEST_F(HudTest, Hidden_hud_draws_only_notices_and_nothing_without_them) {
   Hud hud;
   std::string error;
-  ASSERT_TRUE(hud.init(nullptr, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(hud.init(nullptr)));
   HudModel m = busy_model();
   HudControls c;
   c.show_hud = false;
@@ -208,8 +210,8 @@ TEST_F(HudTest, Hidden_hud_draws_only_notices_and_nothing_without_them) {
 TEST_F(HudTest, Two_huds_keep_their_own_state) {
   Hud a, b;
   std::string error;
-  ASSERT_TRUE(a.init(nullptr, error)) << error;
-  ASSERT_TRUE(b.init(nullptr, error)) << error;
+  ASSERT_TRUE(cw::test::succeeded(a.init(nullptr)));
+  ASSERT_TRUE(cw::test::succeeded(b.init(nullptr)));
   const HudModel m = busy_model();
   HudControls ca, cb;
   for (int i = 0; i < 3; ++i) {
@@ -234,14 +236,15 @@ TEST(HudWindow, Draws_into_a_glfw_window) {
   d.headless = false;
   d.vsync = false;
   d.debug = true;
+  auto made = cw::gfx::GlContext::create(d);
+  ASSERT_TRUE(made) << made.message();
+  const std::unique_ptr<cw::gfx::GlContext> gl = std::move(*made);
   std::string error;
-  auto gl = cw::gfx::GlContext::create(d, error);
-  ASSERT_NE(gl, nullptr) << error;
   const std::uint32_t errors_before = cw::gfx::gl_debug_error_count();
   std::vector<std::uint8_t> rgba;
   {
     Hud hud;  // destroyed before the window: its GLFW back end puts the window's callbacks back
-    ASSERT_TRUE(hud.init(gl->window(), error)) << error;
+    ASSERT_TRUE(cw::test::succeeded(hud.init(gl->window())));
     const HudModel m = busy_model();
     HudControls c;
     const HudControls before = c;
@@ -261,9 +264,9 @@ TEST(HudWindow, Draws_into_a_glfw_window) {
   for (std::size_t i = 0; i < rgba.size(); i += 4)
     n += !(rgba[i] == 0 && rgba[i + 1] == 255 && rgba[i + 2] == 0);
   EXPECT_GT(n, d.width * d.height / 20);
-  EXPECT_TRUE(
-      cw::gfx::write_png(std::string(CW_TEST_OUT_DIR) + "/hud_window.png", d.width, d.height, rgba, error))
-      << error;
+  const cw::Status st =
+      cw::gfx::write_png(std::string(CW_TEST_OUT_DIR) + "/hud_window.png", d.width, d.height, rgba);
+  EXPECT_TRUE(st) << st.message();
   EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
   EXPECT_EQ(cw::gfx::gl_debug_error_count(), errors_before);
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "clearway/hud/settings.hpp"
+#include "status_check.hpp"
 
 using namespace cw::hud;
 namespace fs = std::filesystem;
@@ -38,7 +39,7 @@ std::string error_of(const std::string& text) {
   const SettingsLoad l = parse_settings(text, "FILE");
   EXPECT_TRUE(l.found);
   EXPECT_EQ(l.settings, Settings{}) << "defaults are used";
-  return l.error;
+  return l.status.message();
 }
 
 TEST(Settings, Save_then_load_gives_the_same_settings) {
@@ -55,10 +56,10 @@ TEST(Settings, Save_then_load_gives_the_same_settings) {
   s.camera = "culling";
   s.show_hud = false;
   s.traffic_density = 42.5f;
-  ASSERT_EQ(save_settings(path, s), "") << "creates the folder";
+  ASSERT_TRUE(cw::test::succeeded(save_settings(path, s))) << "creates the folder";
   const SettingsLoad l = load_settings(path);
   EXPECT_TRUE(l.found);
-  EXPECT_EQ(l.error, "");
+  EXPECT_TRUE(cw::test::succeeded(l.status));
   EXPECT_EQ(l.settings, s);
   // Only the file itself is left behind: the temporary was renamed.
   int files = 0;
@@ -69,10 +70,10 @@ TEST(Settings, Save_then_load_gives_the_same_settings) {
   EXPECT_EQ(files, 1);
 
   // Defaults, with no density override (null), round trip too, over the old file.
-  ASSERT_EQ(save_settings(path, Settings{}), "");
+  ASSERT_TRUE(cw::test::succeeded(save_settings(path, Settings{})));
   EXPECT_NE(read_text(path).find("\"traffic_density\": null"), std::string::npos);
   const SettingsLoad d = load_settings(path);
-  EXPECT_EQ(d.error, "");
+  EXPECT_TRUE(cw::test::succeeded(d.status));
   EXPECT_EQ(d.settings, Settings{});
 }
 
@@ -80,7 +81,7 @@ TEST(Settings, A_missing_file_gives_the_defaults_without_error) {
   const fs::path dir = fresh_dir("missing");
   const SettingsLoad l = load_settings((dir / "settings.json").string());
   EXPECT_FALSE(l.found);
-  EXPECT_EQ(l.error, "");
+  EXPECT_TRUE(cw::test::succeeded(l.status));
   EXPECT_EQ(l.settings, Settings{});
   EXPECT_FALSE(fs::exists(dir)) << "loading never writes";
   EXPECT_EQ(load_settings("").settings, Settings{});
@@ -88,7 +89,7 @@ TEST(Settings, A_missing_file_gives_the_defaults_without_error) {
 
 TEST(Settings, Every_key_is_optional) {
   const SettingsLoad l = parse_settings(R"({"width": 800, "algorithm": "vfc"})", "FILE");
-  EXPECT_EQ(l.error, "");
+  EXPECT_TRUE(cw::test::succeeded(l.status));
   Settings expected;
   expected.width = 800;
   expected.algorithm = "vfc";
@@ -103,7 +104,7 @@ TEST(Settings, Malformed_json_names_the_file_line_and_column_and_leaves_it_untou
   const SettingsLoad l = load_settings(path.string());
   EXPECT_TRUE(l.found);
   EXPECT_EQ(l.settings, Settings{});
-  EXPECT_EQ(l.error,
+  EXPECT_EQ(l.status.message(),
             path.string() +
                 ":3:15: not valid JSON ([json.exception.parse_error.101] parse error at line 4, "
                 "column 0: syntax error while parsing value - invalid literal; last read: "
@@ -139,7 +140,7 @@ TEST(Settings, Unknown_keys_are_refused) {
   const std::string text = R"({"width": 1024, "widht": 800})";
   write_text(path, text);
   const SettingsLoad l = load_settings(path.string());
-  EXPECT_EQ(l.error,
+  EXPECT_EQ(l.status.message(),
             path.string() +
                 ": /widht: unknown key; expected one of version, width, height, fullscreen, vsync, scene, "
                 "vehicle, algorithm, camera, show_hud, traffic_density; using default settings");
@@ -160,7 +161,7 @@ TEST(Settings, Lives_in_the_users_config_directory) {
   EXPECT_EQ(default_settings_path(), "/home/someone/.config/clearway/settings.json");
   unsetenv("HOME");
   EXPECT_EQ(default_settings_path(), "");
-  EXPECT_NE(save_settings("", Settings{}), "");
+  EXPECT_EQ(cw::test::refused(save_settings("", Settings{})).code(), cw::Errc::bad_file);
   if (old_xdg != nullptr) setenv("XDG_CONFIG_HOME", saved_xdg.c_str(), 1);
   if (old_home != nullptr) setenv("HOME", saved_home.c_str(), 1);
 }
@@ -169,7 +170,9 @@ TEST(Settings, Save_reports_a_folder_it_cannot_create) {
   const fs::path dir = fresh_dir("blocked");
   write_text(dir / "file", "not a folder");
   const std::string path = (dir / "file" / "settings.json").string();
-  const std::string error = save_settings(path, Settings{});
+  const cw::Status st = cw::test::refused(save_settings(path, Settings{}));
+  EXPECT_EQ(st.code(), cw::Errc::bad_file);
+  const std::string& error = st.message();
   EXPECT_EQ(error.substr(0, path.size() + 24), path + ": cannot create folder: ") << error;
 }
 

@@ -9,6 +9,7 @@
 #include "clearway/input/gamepad.hpp"
 #include "clearway/input/input_config.hpp"
 #include "clearway/input/keyboard.hpp"
+#include "status_check.hpp"
 
 using namespace cw::input;
 
@@ -137,9 +138,9 @@ TEST(InputConfig, Round_trip_through_a_file) {
   const auto dir = std::filesystem::temp_directory_path() / "cw_input_config_test";
   std::filesystem::remove_all(dir);
   const std::string path = (dir / "clearway" / "input.json").string();
-  ASSERT_EQ(save_input_config(path, c), "");
+  ASSERT_TRUE(cw::test::succeeded(save_input_config(path, c)));
   const InputConfigLoad back = load_input_config(path);
-  ASSERT_EQ(back.error, "");
+  ASSERT_TRUE(cw::test::succeeded(back.status));
   EXPECT_TRUE(back.found);
   EXPECT_EQ(back.config.steer.min, c.steer.min);
   EXPECT_EQ(back.config.steer.centre, c.steer.centre);
@@ -159,13 +160,13 @@ TEST(InputConfig, Round_trip_through_a_file) {
 TEST(InputConfig, Missing_file_gives_defaults_without_error) {
   const InputConfigLoad l = load_input_config("/nonexistent/clearway/input.json");
   EXPECT_FALSE(l.found);
-  EXPECT_EQ(l.error, "");
+  EXPECT_TRUE(cw::test::succeeded(l.status));
   EXPECT_EQ(l.config.force_feedback.range_deg, 900);
 }
 
 TEST(InputConfig, Partial_file_keeps_defaults_for_the_rest) {
   const InputConfigLoad l = parse_input_config(R"({"force_feedback": {"gain": 0.5}})", "input.json");
-  ASSERT_EQ(l.error, "");
+  ASSERT_TRUE(cw::test::succeeded(l.status));
   EXPECT_EQ(l.config.force_feedback.gain, 0.5f);
   EXPECT_EQ(l.config.force_feedback.max_torque_nm, 6.0f);
   EXPECT_EQ(l.config.throttle.dead_zone, default_pedal_calibration().dead_zone);
@@ -175,16 +176,16 @@ TEST(InputConfig, Malformed_json_names_file_line_and_column_and_uses_defaults) {
   const InputConfigLoad l =
       parse_input_config("{\n  \"axes\": {\n    \"steer\": {\"min\": -1,,}\n", "/cfg/input.json");
   EXPECT_TRUE(l.found);
-  EXPECT_NE(l.error.find("/cfg/input.json:3:"), std::string::npos) << l.error;
-  EXPECT_NE(l.error.find("not valid JSON"), std::string::npos) << l.error;
-  EXPECT_NE(l.error.find("using default input settings"), std::string::npos) << l.error;
+  EXPECT_NE(l.status.message().find("/cfg/input.json:3:"), std::string::npos) << l.status.message();
+  EXPECT_NE(l.status.message().find("not valid JSON"), std::string::npos) << l.status.message();
+  EXPECT_NE(l.status.message().find("using default input settings"), std::string::npos) << l.status.message();
   EXPECT_EQ(l.config.steer.min, -1.0f);
 }
 
 TEST(InputConfig, Wrong_type_names_the_json_path_and_what_was_expected) {
   const InputConfigLoad l = parse_input_config(
       R"({"axes": {"brake": {"dead_zone": "lots"}}, "force_feedback": {"gain": 0.3}})", "f.json");
-  EXPECT_EQ(l.error,
+  EXPECT_EQ(l.status.message(),
             "f.json: /axes/brake/dead_zone: expected a number in [0, 0.9], got \"lots\"; "
             "using default input settings");
   EXPECT_EQ(l.config.force_feedback.gain, 1.0f) << "nothing from a bad file is half-applied";
@@ -192,18 +193,21 @@ TEST(InputConfig, Wrong_type_names_the_json_path_and_what_was_expected) {
 
 TEST(InputConfig, Out_of_range_unknown_key_and_bad_travel_are_errors) {
   EXPECT_NE(parse_input_config(R"({"force_feedback": {"range_deg": 2000}})", "f")
-                .error.find("/force_feedback/range_deg: expected an integer in [40, 1080], got 2000"),
+                .status.message()
+                .find("/force_feedback/range_deg: expected an integer in [40, 1080], got 2000"),
             std::string::npos);
-  EXPECT_NE(
-      parse_input_config(R"({"axes": {"stear": {}}})", "f")
-          .error.find("/axes/stear: unknown key; expected one of the keys steer, throttle, brake, clutch"),
-      std::string::npos);
+  EXPECT_NE(parse_input_config(R"({"axes": {"stear": {}}})", "f")
+                .status.message()
+                .find("/axes/stear: unknown key; expected one of the keys steer, throttle, brake, clutch"),
+            std::string::npos);
   EXPECT_NE(parse_input_config(R"({"axes": {"throttle": {"min": 0.5, "max": 0.5}}})", "f")
-                .error.find("/axes/throttle: expected max - min >= 0.05"),
+                .status.message()
+                .find("/axes/throttle: expected max - min >= 0.05"),
             std::string::npos);
-  EXPECT_NE(parse_input_config(R"({"version": 2})", "f").error.find("/version: expected 1, got 2"),
+  EXPECT_NE(parse_input_config(R"({"version": 2})", "f").status.message().find("/version: expected 1, got 2"),
             std::string::npos);
-  EXPECT_NE(parse_input_config("[1, 2]", "f").error.find("/: expected an object"), std::string::npos);
+  EXPECT_NE(parse_input_config("[1, 2]", "f").status.message().find("/: expected an object"),
+            std::string::npos);
 }
 
 TEST(InputConfig, Loading_a_bad_file_does_not_touch_it) {
@@ -212,7 +216,7 @@ TEST(InputConfig, Loading_a_bad_file_does_not_touch_it) {
   const std::string path = (dir / "input.json").string();
   { std::ofstream(path) << "{ not json"; }
   const InputConfigLoad l = load_input_config(path);
-  EXPECT_NE(l.error.find(path), std::string::npos);
+  EXPECT_NE(l.status.message().find(path), std::string::npos);
   std::ifstream in(path);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, "{ not json");

@@ -57,9 +57,9 @@ TEST(FakeHid, Replays_reports_records_writes_and_dies_on_unplug) {
   FakeHidBackend hid;
   hid.plug(g29_info());
   hid.push_report(kG29Path, {1, 2, 3});
-  std::string err;
-  auto dev = hid.open(g29_info(), &err);
-  ASSERT_TRUE(dev);
+  auto opened = hid.open(g29_info());
+  ASSERT_TRUE(opened) << opened.message();
+  const std::unique_ptr<HidDevice> dev = std::move(*opened);
   std::uint8_t buf[16];
   EXPECT_EQ(dev->read(buf, 0), 3);
   EXPECT_EQ(buf[2], 3);
@@ -71,10 +71,12 @@ TEST(FakeHid, Replays_reports_records_writes_and_dies_on_unplug) {
   EXPECT_EQ(dev->read(buf, 0), -1);
   EXPECT_EQ(dev->write(out), -1);
   EXPECT_TRUE(hid.enumerate().empty());
-  EXPECT_FALSE(hid.open(g29_info(), &err));
+  const auto unplugged = hid.open(g29_info());
+  EXPECT_FALSE(unplugged);
+  EXPECT_EQ(unplugged.code(), cw::Errc::unavailable);
   hid.replug(kG29Path);
   EXPECT_EQ(dev->read(buf, 0), -1) << "a handle from before the unplug stays dead";
-  EXPECT_TRUE(hid.open(g29_info(), &err));
+  EXPECT_TRUE(hid.open(g29_info()));
 }
 
 TEST(DeviceManager, Keyboard_only_without_hid) {
@@ -285,9 +287,11 @@ TEST(HidapiBackend, Enumerates_without_hardware_and_refuses_a_bad_path) {
   auto hid = make_hidapi_backend();
   for (const HidDeviceInfo& d : hid->enumerate())
     EXPECT_TRUE(d.vendor_id == kVendorLogitech || d.vendor_id == kVendorThrustmaster);
-  std::string error;
   HidDeviceInfo missing;
   missing.path = "/dev/hidraw-does-not-exist";
-  EXPECT_EQ(hid->open(missing, &error), nullptr);
-  EXPECT_NE(error.find("/dev/hidraw-does-not-exist: cannot open"), std::string::npos) << error;
+  const auto opened = hid->open(missing);
+  EXPECT_FALSE(opened);
+  EXPECT_EQ(*opened, nullptr);
+  EXPECT_NE(opened.message().find("/dev/hidraw-does-not-exist: cannot open"), std::string::npos)
+      << opened.message();
 }

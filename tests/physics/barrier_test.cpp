@@ -27,8 +27,8 @@ constexpr double kPi = std::numbers::pi;
 
 road::RoadNetwork load(const std::string& path) {
   road::RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(road::load_xodr(path, net, error)) << error;
+  const Status st = road::load_xodr(path, net);
+  EXPECT_TRUE(st) << st.message();
   return net;
 }
 

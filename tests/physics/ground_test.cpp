@@ -20,8 +20,8 @@ namespace {
 
 road::RoadNetwork load(const char* name) {
   road::RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(road::load_xodr(std::string(CW_ASSETS_DIR) + "/roads/" + name, net, error)) << error;
+  const Status st = road::load_xodr(std::string(CW_ASSETS_DIR) + "/roads/" + name, net);
+  EXPECT_TRUE(st) << st.message();
   return net;
 }
 

@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <glm/geometric.hpp>
 
@@ -28,8 +29,9 @@ std::shared_ptr<const CarModel> model(bool losses) {
     for (WheelParams& w : p.wheels) w.tyre.rolling_resistance = 0;
   }
   p.brakes.max_torque = 12000;
-  std::string error;
-  return build_car_model(p, error);
+  cw::Result<std::shared_ptr<const CarModel>> m = build_car_model(p);
+  if (!m) std::fprintf(stderr, "%s\n", m.message().c_str());
+  return std::move(*m);
 }
 
 bool finite(const RigidCar& c) {
@@ -177,9 +179,8 @@ BENCHMARK(BM_200_cars_frame)->Unit(benchmark::kMillisecond);
 void BM_200_cars_frame_among_guardrails(benchmark::State& state) {
   const char* file = state.range(0) == 0 ? "highway.xodr" : "hills.xodr";
   cw::road::RoadNetwork net;
-  std::string error;
-  if (!cw::road::load_xodr(std::string(CW_ASSETS_DIR) + "/roads/" + file, net, error)) {
-    state.SkipWithError(error.c_str());
+  if (cw::Status st = cw::road::load_xodr(std::string(CW_ASSETS_DIR) + "/roads/" + file, net); !st) {
+    state.SkipWithError(st.message().c_str());
     return;
   }
   const cw::road::RoadLocator locator(net, 2.0, 3.0);

@@ -174,50 +174,62 @@ TEST(Stress, nan_and_out_of_range_controls_are_rejected_and_never_reach_the_stat
 }
 
 TEST(Stress, invalid_params_are_refused_with_the_field_named) {
-  std::string error;
   VehicleParams p = passenger_car();
   p.mass = 0;
-  EXPECT_FALSE(build_car_model(p, error));
-  EXPECT_NE(error.find("mass"), std::string::npos) << error;
+  auto m = build_car_model(p);
+  EXPECT_FALSE(m);
+  EXPECT_EQ(m.code(), Errc::bad_value);
+  EXPECT_NE(m.message().find("mass"), std::string::npos) << m.message();
   p = passenger_car();
   p.wheels[2].tyre.radius = std::nan("");
-  EXPECT_FALSE(build_car_model(p, error));
-  EXPECT_NE(error.find("wheels[2].tyre.radius"), std::string::npos) << error;
+  m = build_car_model(p);
+  EXPECT_FALSE(m);
+  EXPECT_NE(m.message().find("wheels[2].tyre.radius"), std::string::npos) << m.message();
   p = passenger_car();
   p.centre_of_mass.z = 5;  // in front of the front axle
-  EXPECT_FALSE(build_car_model(p, error));
-  EXPECT_NE(error.find("centre of mass"), std::string::npos) << error;
+  m = build_car_model(p);
+  EXPECT_FALSE(m);
+  EXPECT_EQ(m.code(), Errc::bad_value);
+  EXPECT_NE(m.message().find("centre of mass"), std::string::npos) << m.message();
 }
 
 // The check of build_car_model (car.cpp): semi-implicit Euler is stable for (ωh)² + 2ch/m ≤ 4 on each
 // spring, with m the mass it moves. A tiny inertia makes the body's mass at the wheel tiny; a 1 kg car on
 // 1e8 N/m springs has ω = 20,000 rad/s. Both passed the old range checks and are refused by name now.
 TEST(Stress, springs_too_stiff_for_the_sub_step_are_refused_naming_the_stable_range) {
-  std::string error;
   VehicleParams p = passenger_car();
   p.inertia = glm::dvec3(1e-6);
-  EXPECT_FALSE(build_car_model(p, error));
-  EXPECT_NE(error.find("wheels[0].suspension.stiffness: the spring on the body gives omega*h = "), std::string::npos)
-      << error;
-  EXPECT_NE(error.find("(omega*h)^2 + 2*c*h/m <= 4 and Clearway accepts up to 3"), std::string::npos) << error;
+  auto m = build_car_model(p);
+  EXPECT_FALSE(m);
+  EXPECT_EQ(m.code(), Errc::bad_value);
+  EXPECT_NE(m.message().find("wheels[0].suspension.stiffness: the spring on the body gives omega*h = "),
+            std::string::npos)
+      << m.message();
+  EXPECT_NE(m.message().find("(omega*h)^2 + 2*c*h/m <= 4 and Clearway accepts up to 3"), std::string::npos)
+      << m.message();
   p = passenger_car();
   p.mass = 1;
   p.inertia = glm::dvec3(0.0);  // a box of the dimensions
   for (WheelParams& w : p.wheels) w.suspension.stiffness = 1e8;
-  EXPECT_FALSE(build_car_model(p, error));
-  EXPECT_EQ(error.rfind("wheels[0].suspension.stiffness", 0), 0u) << error;
+  m = build_car_model(p);
+  EXPECT_FALSE(m);
+  EXPECT_EQ(m.message().rfind("wheels[0].suspension.stiffness", 0), 0u) << m.message();
   p = passenger_car();
   p.wheels[3].tyre.inertia = 0.05;  // a wheel of 50 g·m² on the sedan's carcass
-  EXPECT_FALSE(build_car_model(p, error));
-  EXPECT_EQ(error.rfind("wheels[3].tyre.inertia: the wheel's spin against its carcass", 0), 0u) << error;
+  m = build_car_model(p);
+  EXPECT_FALSE(m);
+  EXPECT_EQ(m.message().rfind("wheels[3].tyre.inertia: the wheel's spin against its carcass", 0), 0u)
+      << m.message();
   // What is shipped and the race-car springs of the test above pass.
   p = passenger_car();
-  EXPECT_TRUE(build_car_model(p, error)) << error;
+  m = build_car_model(p);
+  EXPECT_TRUE(m) << m.message();
   for (WheelParams& w : p.wheels) {
     w.suspension.stiffness = 250000;
     w.suspension.damping = 12000;
   }
-  EXPECT_TRUE(build_car_model(p, error)) << error;
+  m = build_car_model(p);
+  EXPECT_TRUE(m) << m.message();
 }
 
 // The real stability limit, with no sub-steps (max_substep = the step), measured: the sedan at rest with

@@ -11,6 +11,7 @@
 #include "clearway/road/query.hpp"
 #include "clearway/road/xodr.hpp"
 #include "test_car.hpp"
+#include "status_check.hpp"
 
 namespace cw::physics {
 namespace {
@@ -18,12 +19,11 @@ namespace {
 // Creates a car entity from a vehicle definition file, as the game does.
 ecs::Entity spawn(ecs::World& world, const std::string& json, const Ground& ground, glm::dvec3 at) {
   content::VehicleDef def;
-  std::string error;
-  EXPECT_TRUE(content::load_vehicle_def(json, def, error)) << error;
-  auto model = content::vehicle_model(def, error);
-  EXPECT_TRUE(model) << error;
+  EXPECT_TRUE(cw::test::succeeded(content::load_vehicle_def(json, def)));
+  auto model = content::vehicle_model(def);
+  EXPECT_TRUE(cw::test::succeeded(model));
   if (!model) return {};
-  RigidCar car = make_car(model);
+  RigidCar car = make_car(*model);
   EXPECT_TRUE(place_on_ground(car, ground, at, 0.0));
   const ecs::Entity e = world.create();
   world.add<scene::Transform>(e, car_transform(car));
@@ -107,8 +107,8 @@ TEST(PhysicsSystem, a_new_vehicle_is_a_json_file_over_any_gltf_and_drives) {
 
 TEST(PhysicsSystem, road_ground_carries_a_car_along_the_hills_road) {
   road::RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(road::load_xodr(std::string(CW_ASSETS_DIR) + "/roads/hills.xodr", net, error)) << error;
+  const Status st = road::load_xodr(std::string(CW_ASSETS_DIR) + "/roads/hills.xodr", net);
+  ASSERT_TRUE(st) << st.message();
   const road::RoadLocator locator(net);
   const RoadGround ground(net, locator, nullptr);
   // Start on the first road's right lane centre, facing along s.

@@ -12,10 +12,9 @@
 namespace cw::physics::test {
 
 inline std::shared_ptr<const CarModel> model_of(const VehicleParams& p) {
-  std::string error;
-  auto m = build_car_model(p, error);
-  EXPECT_TRUE(m) << error;
-  return m;
+  Result<std::shared_ptr<const CarModel>> m = build_car_model(p);
+  EXPECT_TRUE(m) << m.message();
+  return std::move(*m);
 }
 
 inline bool finite(const RigidCar& c) {

@@ -66,10 +66,9 @@ TEST(RunProcess, a_missing_program_or_folder_is_reported_without_starting) {
 TEST(ChildProcess, runs_beside_the_caller_and_stops) {
   const fs::path dir = fresh_dir("cw_child_process");
   cw::platform::ChildProcess p;
-  std::string error;
-  ASSERT_TRUE(p.start({"sh", "-c", "echo ready; exec sleep 30", "it's $(touch pwned)"}, error, dir.string(), {},
-                      (dir / "out.txt").string()))
-      << error;
+  cw::Status st = p.start({"sh", "-c", "echo ready; exec sleep 30", "it's $(touch pwned)"}, dir.string(), {},
+                          (dir / "out.txt").string());
+  ASSERT_TRUE(st) << st.message();
   EXPECT_TRUE(p.running());
   // It runs beside the test: its line arrives while it is still running.
   for (int i = 0; i < 500 && fs::file_size(dir / "out.txt") == 0; ++i) usleep(10000);
@@ -83,11 +82,14 @@ TEST(ChildProcess, runs_beside_the_caller_and_stops) {
   EXPECT_EQ(line, "ready");
   EXPECT_FALSE(fs::exists(dir / "pwned"));
 
-  ASSERT_TRUE(p.start({"sh", "-c", "exit 3"}, error)) << error;
+  st = p.start({"sh", "-c", "exit 3"});
+  ASSERT_TRUE(st) << st.message();
   for (int i = 0; i < 500 && p.running(); ++i) usleep(10000);
   EXPECT_FALSE(p.running());
   EXPECT_NE(p.ended().find("exited with status 3"), std::string::npos) << p.ended();
 
-  EXPECT_FALSE(p.start({"clearway-no-such-program"}, error));
-  EXPECT_NE(error.find("cannot run 'clearway-no-such-program'"), std::string::npos) << error;
+  st = p.start({"clearway-no-such-program"});
+  EXPECT_FALSE(st);
+  EXPECT_EQ(st.code(), cw::Errc::unavailable);
+  EXPECT_NE(st.message().find("cannot run 'clearway-no-such-program'"), std::string::npos) << st.message();
 }

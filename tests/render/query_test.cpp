@@ -30,8 +30,8 @@ class QueryTest : public test::GlTest {
     if (HasFatalFailure()) return;
     device_ = std::make_unique<gfx::Device>();
     renderer_ = std::make_unique<render::Renderer>(*device_);
-    std::string error;
-    ASSERT_TRUE(renderer_->init(error)) << error;
+    const Status st = renderer_->init();
+    ASSERT_TRUE(st) << st.message();
     proxy_program_ = device_->create_program("proxy", embedded::scene_vert, kDepthOnlyFrag);
     ASSERT_TRUE(proxy_program_.valid()) << device_->last_error();
     box_ = device_->create_mesh(assets::make_box({0.5f, 0.5f, 0.5f}).vertices,

@@ -81,8 +81,8 @@ class RenderTest : public test::GlTest {
                                          render::Shading shading = render::Shading::per_vertex) {
     gfx::Device device;
     render::Renderer renderer(device);
-    std::string error;
-    EXPECT_TRUE(renderer.init(error)) << error;
+    const Status st = renderer.init();
+    EXPECT_TRUE(st) << st.message();
     renderer.set_shading(shading);
     g_renderer = &renderer;
     ecs::World w;
@@ -101,13 +101,14 @@ class RenderTest : public test::GlTest {
 TEST_F(RenderTest, golden_image_of_the_fixed_scene_matches_exactly) {
   const std::vector<std::uint8_t> px = render_scene(glm::dvec3(0.0));
   const std::string golden = std::string(CW_GOLDEN_DIR) + "/render_basic.png";
-  std::string error;
   if (std::getenv("CW_UPDATE_GOLDEN")) {
-    ASSERT_TRUE(gfx::write_png(golden, gl_->width(), gl_->height(), px, error)) << error;
+    const Status st = gfx::write_png(golden, gl_->width(), gl_->height(), px);
+    ASSERT_TRUE(st) << st.message();
   }
   int w = 0, h = 0;
   std::vector<std::uint8_t> expected;
-  ASSERT_TRUE(gfx::read_png(golden, w, h, expected, error)) << error << " (CW_UPDATE_GOLDEN=1 writes it)";
+  const Status read = gfx::read_png(golden, w, h, expected);
+  ASSERT_TRUE(read) << read.message() << " (CW_UPDATE_GOLDEN=1 writes it)";
   ASSERT_EQ(w, gl_->width());
   ASSERT_EQ(h, gl_->height());
   std::size_t differing = 0;
@@ -121,7 +122,7 @@ TEST_F(RenderTest, golden_image_of_the_fixed_scene_matches_exactly) {
   }
   if (differing) {
     const std::string actual = std::string(CW_TEST_OUT_DIR) + "/render_basic.actual.png";
-    (void)gfx::write_png(actual, gl_->width(), gl_->height(), px, error);
+    (void)gfx::write_png(actual, gl_->width(), gl_->height(), px);  // best effort: only for looking at
     ADD_FAILURE() << differing << " pixels differ from " << golden << "; this frame is in " << actual;
   }
   EXPECT_EQ(stats_.drawn_objects, 5u);
@@ -186,8 +187,8 @@ TEST_F(RenderTest, per_vertex_lighting_of_a_sphere_stays_within_the_gouraud_boun
   for (int k = 0; k < 2; ++k) {
     gfx::Device device;
     render::Renderer renderer(device);
-    std::string error;
-    ASSERT_TRUE(renderer.init(error)) << error;
+    const Status st = renderer.init();
+    ASSERT_TRUE(st) << st.message();
     renderer.set_shading(k == 0 ? render::Shading::per_vertex : render::Shading::per_pixel);
     g_renderer = &renderer;
     // The sun from the side, so the terminator crosses the visible half of the sphere.
@@ -214,8 +215,8 @@ TEST_F(RenderTest, per_vertex_lighting_of_a_sphere_stays_within_the_gouraud_boun
 TEST_F(RenderTest, instances_of_one_mesh_and_material_are_one_draw_call) {
   gfx::Device device;
   render::Renderer renderer(device);
-  std::string error;
-  ASSERT_TRUE(renderer.init(error)) << error;
+  const Status st = renderer.init();
+  ASSERT_TRUE(st) << st.message();
   g_renderer = &renderer;
   ecs::World w;
   const gfx::MeshId box = upload(device, assets::make_box({0.5f, 0.5f, 0.5f}));
@@ -236,8 +237,8 @@ TEST_F(RenderTest, instances_of_one_mesh_and_material_are_one_draw_call) {
 TEST_F(RenderTest, a_visible_list_draws_exactly_its_entities_and_matches_the_full_walk) {
   gfx::Device device;
   render::Renderer renderer(device);
-  std::string error;
-  ASSERT_TRUE(renderer.init(error)) << error;
+  const Status st = renderer.init();
+  ASSERT_TRUE(st) << st.message();
   g_renderer = &renderer;
   ecs::World w;
   const gfx::MeshId box = upload(device, assets::make_box({0.5f, 0.5f, 0.5f}));
@@ -270,8 +271,8 @@ class IdPassTest : public test::GlTest {
 TEST_F(IdPassTest, quad_covering_a_known_rectangle_counts_its_pixels) {
   gfx::Device device;
   render::Renderer renderer(device);
-  std::string error;
-  ASSERT_TRUE(renderer.init(error)) << error;
+  const Status st = renderer.init();
+  ASSERT_TRUE(st) << st.message();
   g_renderer = &renderer;
   ecs::World w;
   // With a 90° vertical field of view and a square target, the plane at 1 m spans [-1, 1] in x and y.
@@ -306,8 +307,8 @@ TEST_F(IdPassTest, quad_covering_a_known_rectangle_counts_its_pixels) {
 TEST_F(IdPassTest, entities_marked_invisible_are_not_drawn) {
   gfx::Device device;
   render::Renderer renderer(device);
-  std::string error;
-  ASSERT_TRUE(renderer.init(error)) << error;
+  const Status st = renderer.init();
+  ASSERT_TRUE(st) << st.message();
   g_renderer = &renderer;
   ecs::World w;
   const gfx::MeshId quad = upload(device, assets::make_wall_quad(1.0f, 1.0f));
@@ -343,13 +344,13 @@ assets::Model sphere_model() {
 }
 // A renderer with the LOD chain of sphere_model(), uploaded through the LOD cache; model 0 on failure.
 std::uint32_t sphere_with_lods(gfx::Device& device, render::Renderer& renderer) {
-  std::string error;
-  EXPECT_TRUE(renderer.init(error)) << error;
+  const Status st = renderer.init();
+  EXPECT_TRUE(st) << st.message();
   render::UploadOptions opt;
   opt.cache_dir = std::string(CW_TEST_OUT_DIR) + "/lod_cache";
-  const std::uint32_t model = render::upload_model(device, renderer, sphere_model(), opt, error);
-  EXPECT_NE(model, 0u) << error;
-  return model;
+  const Result<std::uint32_t> model = render::upload_model(device, renderer, sphere_model(), opt);
+  EXPECT_TRUE(model) << model.message();
+  return *model;
 }
 
 }  // namespace
@@ -481,12 +482,13 @@ TEST_F(RenderTest, faces_dropped_for_a_fixed_eye_leave_its_frame_bit_identical) 
   auto frame = [&](const assets::Model& m, const glm::quat& look) {
     gfx::Device device;
     render::Renderer renderer(device);
-    std::string error;
-    EXPECT_TRUE(renderer.init(error)) << error;
+    const Status st = renderer.init();
+    EXPECT_TRUE(st) << st.message();
     render::UploadOptions opt;
     opt.lod = false;
-    const std::uint32_t id = render::upload_model(device, renderer, m, opt, error);
-    EXPECT_NE(id, 0u) << error;
+    const Result<std::uint32_t> uploaded = render::upload_model(device, renderer, m, opt);
+    EXPECT_TRUE(uploaded) << uploaded.message();
+    const std::uint32_t id = *uploaded;
     ecs::World w;
     const ecs::Entity e = w.create();
     w.add<scene::Transform>(e,

@@ -20,11 +20,12 @@ namespace {
 
 std::string error_of(const std::string& text) {
   RoadNetwork net;
-  std::string error;
-  EXPECT_FALSE(parse_xodr(text, "bad.xodr", net, error));
+  const cw::Status st = parse_xodr(text, "bad.xodr", net);
+  EXPECT_FALSE(st);
+  EXPECT_EQ(st.code(), cw::Errc::bad_format) << st.message();
   EXPECT_TRUE(net.roads.empty());
-  EXPECT_EQ(error.rfind("bad.xodr:", 0), 0u) << error;
-  return error;
+  EXPECT_EQ(st.message().rfind("bad.xodr:", 0), 0u) << st.message();
+  return st.message();
 }
 
 bool contains(const std::string& s, const std::string& what) {
@@ -40,8 +41,8 @@ std::string good_two_geometries() {
 
 TEST(BadInput, well_formed_base_document_loads) {
   RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(parse_xodr(good_two_geometries(), "good.xodr", net, error)) << error;
+  const cw::Status st = parse_xodr(good_two_geometries(), "good.xodr", net);
+  EXPECT_TRUE(st) << st.message();
 }
 
 TEST(BadInput, malformed_xml_names_the_file_and_line) {
@@ -83,11 +84,10 @@ TEST(BadInput, discontinuous_reference_line_is_refused) {
   EXPECT_TRUE(contains(error_of(k), "discontinuous reference line"));
   // Within tolerance (0.5 mm) it loads.
   RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(parse_xodr(test::road_xml(150, test::geometry_xml(0, 0, 0, 0, 100, "<line/>") +
-                                                 test::geometry_xml(100, 100, 0.0005, 0, 50, "<line/>")),
-                         "ok.xodr", net, error))
-      << error;
+  const std::string text = test::road_xml(150, test::geometry_xml(0, 0, 0, 0, 100, "<line/>") +
+                                                   test::geometry_xml(100, 100, 0.0005, 0, 50, "<line/>"));
+  const cw::Status st = parse_xodr(text, "ok.xodr", net);
+  EXPECT_TRUE(st) << st.message();
 }
 
 TEST(BadInput, missing_lanes_are_refused) {
@@ -122,9 +122,10 @@ TEST(BadInput, bad_numbers_links_and_lane_ids_are_refused) {
   EXPECT_FALSE(error_of(t).empty());
   EXPECT_TRUE(contains(error_of("<?xml version=\"1.0\"?><NotDrive/>"), "not <OpenDRIVE>"));
   RoadNetwork net;
-  std::string error;
-  EXPECT_FALSE(load_xodr("/nonexistent/road.xodr", net, error));
-  EXPECT_TRUE(contains(error, "/nonexistent/road.xodr: cannot open")) << error;
+  const cw::Status st = load_xodr("/nonexistent/road.xodr", net);
+  EXPECT_FALSE(st);
+  EXPECT_EQ(st.code(), cw::Errc::bad_file);
+  EXPECT_TRUE(contains(st.message(), "/nonexistent/road.xodr: cannot open")) << st.message();
 }
 
 // Curvature beyond ±10 1/m, or a geometry that turns more than 1000 rad, is refused by name; before the
@@ -143,22 +144,20 @@ TEST(BadInput, extreme_curvature_and_turn_are_refused_naming_the_shape) {
   EXPECT_TRUE(contains(e, "turns 5e+06 rad over its 1e+06 m; at most 1000 rad")) << e;
   // Through zero the turn is L(a² + b²)/(2(a + b)): here 100·(100 + 1)/(2·11) ≈ 459 rad, which loads.
   RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(parse_xodr(test::road_xml(100, test::geometry_xml(0, 0, 0, 0, 100,
-                                                                "<spiral curvStart=\"-10\" curvEnd=\"1\"/>")),
-                         "through_zero.xodr", net, error))
-      << error;
+  const cw::Status st = parse_xodr(
+      test::road_xml(100, test::geometry_xml(0, 0, 0, 0, 100, "<spiral curvStart=\"-10\" curvEnd=\"1\"/>")),
+      "through_zero.xodr", net);
+  EXPECT_TRUE(st) << st.message();
 }
 
 // The sharpest spiral the parser accepts, far from its curvature zero (the explicit-heading branch of
 // eval_spiral on every point): the network loads, projects and meshes in bounded time.
 TEST(BadInput, the_sharpest_accepted_spiral_loads_and_meshes) {
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(parse_xodr(test::road_xml(99, test::geometry_xml(0, 0, 0, 0, 99,
-                                                               "<spiral curvStart=\"10\" curvEnd=\"9.9\"/>")),
-                         "sharp.xodr", net, error))
-      << error;
+  const cw::Status st = parse_xodr(
+      test::road_xml(99, test::geometry_xml(0, 0, 0, 0, 99, "<spiral curvStart=\"10\" curvEnd=\"9.9\"/>")),
+      "sharp.xodr", net);
+  ASSERT_TRUE(st) << st.message();
   const Geometry& g = net.roads[0].geometry[0];
   EXPECT_GT(g.sp_panel, 0.0);  // the tabulated branch is the one taken
   const RoadLocator locator(net);
@@ -180,8 +179,8 @@ TEST(BadInput, a_network_with_more_chords_than_the_cap_builds_its_locator) {
   }
   doc += "</OpenDRIVE>\n";
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(parse_xodr(doc, "five_roads.xodr", net, error)) << error;
+  const cw::Status st = parse_xodr(doc, "five_roads.xodr", net);
+  ASSERT_TRUE(st) << st.message();
   const RoadLocator locator(net);
   EXPECT_LE(locator.chord_count(), std::size_t{1} << 20);
   EXPECT_GE(locator.chord_count(), 5u * 200000u);
@@ -199,11 +198,12 @@ TEST(BadInput, mutated_files_load_or_fail_cleanly) {
   const std::string geos = test::geometry_xml(0, 0, 0, 0, 50, "<line/>") +
                            test::geometry_xml(50, 50, 0, 0, 40, "<spiral curvStart=\"0\" curvEnd=\"0.02\"/>");
   RoadNetwork probe;
-  std::string error;
-  ASSERT_TRUE(parse_xodr(test::road_xml(90, geos), "probe.xodr", probe, error)) << error;
+  cw::Status probe_st = parse_xodr(test::road_xml(90, geos), "probe.xodr", probe);
+  ASSERT_TRUE(probe_st) << probe_st.message();
   const RefPoint e = reference_at(probe.roads[0], 90);
   const std::string all = geos + test::geometry_xml(90, e.x, e.y, e.hdg, 30, "<arc curvature=\"0.02\"/>");
-  ASSERT_TRUE(parse_xodr(test::road_xml(120, all), "probe.xodr", probe, error)) << error;
+  probe_st = parse_xodr(test::road_xml(120, all), "probe.xodr", probe);
+  ASSERT_TRUE(probe_st) << probe_st.message();
   const RefPoint e2 = reference_at(probe.roads[0], 120);
   const std::string all2 =
       all + test::geometry_xml(120, e2.x, e2.y, e2.hdg, 25,
@@ -215,7 +215,8 @@ TEST(BadInput, mutated_files_load_or_fail_cleanly) {
       "c=\"-0.0001\" d=\"0\"/></elevationProfile>"
       "<lateralProfile><superelevation s=\"0\" a=\"0\" b=\"0.001\" c=\"0\" d=\"0\"/></lateralProfile>";
   std::string base = test::road_xml(145, all2, extra);
-  ASSERT_TRUE(parse_xodr(base, "probe.xodr", probe, error)) << error;
+  probe_st = parse_xodr(base, "probe.xodr", probe);
+  ASSERT_TRUE(probe_st) << probe_st.message();
   // A second road and a junction referring to the first.
   const std::string second =
       "<road name=\"b\" id=\"2\" junction=\"7\" length=\"10\"><link><predecessor elementType=\"road\" "
@@ -226,7 +227,8 @@ TEST(BadInput, mutated_files_load_or_fail_cleanly) {
       "</road><junction id=\"7\" name=\"j\"><connection id=\"0\" incomingRoad=\"1\" connectingRoad=\"2\" "
       "contactPoint=\"start\"><laneLink from=\"-1\" to=\"-1\"/></connection></junction>";
   base.insert(base.find("</OpenDRIVE>"), second);
-  ASSERT_TRUE(parse_xodr(base, "probe.xodr", probe, error)) << error;
+  probe_st = parse_xodr(base, "probe.xodr", probe);
+  ASSERT_TRUE(probe_st) << probe_st.message();
 
   std::mt19937 rng(4);
   int loaded = 0, failed = 0;
@@ -271,8 +273,8 @@ TEST(BadInput, mutated_files_load_or_fail_cleanly) {
       t.insert(at + 2, numbers[rng() % 7]);
     }
     RoadNetwork net;
-    std::string err;
-    if (parse_xodr(t, "m.xodr", net, err)) {
+    const cw::Status st = parse_xodr(t, "m.xodr", net);
+    if (st) {
       ++loaded;
       for (const Road& r : net.roads) {
         for (double s = 0; s <= r.length; s += std::max(1.0, r.length / 50)) {
@@ -291,7 +293,7 @@ TEST(BadInput, mutated_files_load_or_fail_cleanly) {
       (void)build_road_surface(net, so);
     } else {
       ++failed;
-      EXPECT_EQ(err.rfind("m.xodr", 0), 0u) << "mutation " << i << ": " << err;
+      EXPECT_EQ(st.message().rfind("m.xodr", 0), 0u) << "mutation " << i << ": " << st.message();
     }
   }
   EXPECT_GT(failed, 0);

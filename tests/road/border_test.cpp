@@ -42,8 +42,8 @@ double lane_m2(double s) {
 
 TEST(LaneBorder, edges_follow_the_border_polynomials_across_record_starts) {
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(parse_xodr(with_lanes(kBorders), "borders.xodr", net, error)) << error;
+  const cw::Status st = parse_xodr(with_lanes(kBorders), "borders.xodr", net);
+  ASSERT_TRUE(st) << st.message();
   const Road& r = net.roads[0];
   for (double s = 0.0; s <= 200.0; s += 2.5) {
     double ti = 0, to = 0;
@@ -61,12 +61,13 @@ TEST(LaneBorder, edges_follow_the_border_polynomials_across_record_starts) {
 
 TEST(LaneBorder, the_lane_offset_moves_bordered_lanes_as_it_moves_widths) {
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(parse_xodr(with_lanes(kBorders, ""), "a.xodr", net, error)) << error;
+  cw::Status st = parse_xodr(with_lanes(kBorders, ""), "a.xodr", net);
+  ASSERT_TRUE(st) << st.message();
   RoadNetwork shifted;
   const std::string offset_lanes =
       std::string("<laneOffset s=\"0\" a=\"0.5\" b=\"0\" c=\"0\" d=\"0\"/>") + kBorders;
-  ASSERT_TRUE(parse_xodr(with_lanes(offset_lanes), "b.xodr", shifted, error)) << error;
+  st = parse_xodr(with_lanes(offset_lanes), "b.xodr", shifted);
+  ASSERT_TRUE(st) << st.message();
   for (double s = 0.0; s <= 200.0; s += 10.0) {
     double a0 = 0, a1 = 0, b0 = 0, b1 = 0;
     ASSERT_TRUE(lane_edges(net.roads[0], 0, -2, s, a0, a1));
@@ -78,12 +79,12 @@ TEST(LaneBorder, the_lane_offset_moves_bordered_lanes_as_it_moves_widths) {
 
 TEST(LaneBorder, widths_win_in_a_lane_with_both_and_mixing_on_one_side_is_refused) {
   RoadNetwork net;
-  std::string error;
   const char* both =
       "<laneSection s=\"0\"><center><lane id=\"0\" type=\"none\"/></center>"
       "<right><lane id=\"-1\" type=\"driving\"><width sOffset=\"0\" a=\"3.25\" b=\"0\" c=\"0\" d=\"0\"/>"
       "<border sOffset=\"0\" a=\"-9\" b=\"0\" c=\"0\" d=\"0\"/></lane></right></laneSection>";
-  ASSERT_TRUE(parse_xodr(with_lanes(both), "both.xodr", net, error)) << error;
+  cw::Status st = parse_xodr(with_lanes(both), "both.xodr", net);
+  ASSERT_TRUE(st) << st.message();
   double ti = 0, to = 0;
   ASSERT_TRUE(lane_edges(net.roads[0], 0, -1, 50.0, ti, to));
   EXPECT_NEAR(to, -3.25, 1e-12) << "the <width> record, as the standard requires";
@@ -94,7 +95,10 @@ TEST(LaneBorder, widths_win_in_a_lane_with_both_and_mixing_on_one_side_is_refuse
       "d=\"0\"/></lane>"
       "<lane id=\"-2\" type=\"driving\"><border sOffset=\"0\" a=\"-7\" b=\"0\" c=\"0\" d=\"0\"/></lane>"
       "</right></laneSection>";
-  EXPECT_FALSE(parse_xodr(with_lanes(mixed), "mixed.xodr", net, error));
+  st = parse_xodr(with_lanes(mixed), "mixed.xodr", net);
+  EXPECT_FALSE(st);
+  EXPECT_EQ(st.code(), cw::Errc::bad_format);
+  const std::string& error = st.message();
   EXPECT_NE(error.find("mixed.xodr"), std::string::npos) << error;
   EXPECT_NE(error.find("<lane> -2"), std::string::npos) << error;
   EXPECT_NE(error.find("not supported"), std::string::npos) << error;

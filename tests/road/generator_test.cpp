@@ -19,8 +19,8 @@ namespace {
 
 RoadNetwork parse(const std::string& text, const char* name) {
   RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(parse_xodr(text, name, net, error)) << error;
+  const cw::Status st = parse_xodr(text, name, net);
+  EXPECT_TRUE(st) << st.message();
   return net;
 }
 
@@ -126,7 +126,7 @@ TEST(Generator, committed_assets_are_the_current_generator_output) {
     ss << f.rdbuf();
     EXPECT_TRUE(ss.str() == text) << name << " is stale: run clearway-xodrgen " << dir;
     RoadNetwork net;
-    std::string error;
-    EXPECT_TRUE(load_xodr(dir + "/" + name, net, error)) << error;
+    const cw::Status st = load_xodr(dir + "/" + name, net);
+    EXPECT_TRUE(st) << st.message();
   }
 }

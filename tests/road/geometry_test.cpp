@@ -29,8 +29,8 @@ double simpson(const F& f, double a, double b, int n) {
 
 RoadNetwork load_text(const std::string& text) {
   RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(parse_xodr(text, "inline.xodr", net, error)) << error;
+  const cw::Status st = parse_xodr(text, "inline.xodr", net);
+  EXPECT_TRUE(st) << st.message();
   return net;
 }
 
@@ -63,8 +63,8 @@ TEST(Geometry, arc_r100_points_lie_100m_from_the_centre) {
   const std::string path = kXodrDir + "/curve_r100.xodr";
   if (!fs::exists(path)) GTEST_SKIP() << path << " is absent (../shared/data is not beside the repository)";
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(load_xodr(path, net, error)) << error;
+  const cw::Status st = load_xodr(path, net);
+  ASSERT_TRUE(st) << st.message();
   const Road& r = net.roads.at(0);
   const Geometry* arc = nullptr;
   for (const Geometry& g : r.geometry) {
@@ -198,10 +198,9 @@ TEST(Geometry, poly3_and_param_poly3_use_true_arc_length) {
        len_norm, 1.0}};
   for (const Case& c : cases) {
     RoadNetwork net;
-    std::string error;
-    ASSERT_TRUE(parse_xodr(test::road_xml(c.length, test::geometry_xml(0, 5, 6, 0.2, c.length, c.shape)),
-                           "p.xodr", net, error))
-        << error;
+    const std::string text = test::road_xml(c.length, test::geometry_xml(0, 5, 6, 0.2, c.length, c.shape));
+    const cw::Status st = parse_xodr(text, "p.xodr", net);
+    ASSERT_TRUE(st) << st.message();
     const Road& r = net.roads[0];
     for (double s = 0.0005; s < c.length - 0.001; s += 3.7) {
       const RefPoint a = reference_at(r, s), b = reference_at(r, s + 0.001);
@@ -213,9 +212,9 @@ TEST(Geometry, poly3_and_param_poly3_use_true_arc_length) {
   const std::string shapes[] = {cases[0].shape};
   // poly3: the end is where the arc length of v(u) = 0.004u² − 0.00002u³ reaches 120 m.
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(
-      parse_xodr(test::road_xml(len, test::geometry_xml(0, 0, 0, 0, len, shapes[0])), "p.xodr", net, error));
+  const cw::Status st =
+      parse_xodr(test::road_xml(len, test::geometry_xml(0, 0, 0, 0, len, shapes[0])), "p.xodr", net);
+  ASSERT_TRUE(st) << st.message();
   const RefPoint end = reference_at(net.roads[0], len);
   auto speed = [](double u) {
     const double dv = 0.008 * u - 0.00006 * u * u;
@@ -258,8 +257,8 @@ TEST(SharedFiles, every_esmini_file_loads_and_road_lengths_match) {
     if (e.path().extension() != ".xodr") continue;
     ++files;
     RoadNetwork net;
-    std::string error;
-    ASSERT_TRUE(load_xodr(e.path().string(), net, error)) << error;
+    const cw::Status st = load_xodr(e.path().string(), net);
+    ASSERT_TRUE(st) << st.message();
     EXPECT_FALSE(net.roads.empty());
     for (const Road& r : net.roads) {
       EXPECT_NEAR(r.geometry_length(), r.length, 1e-3) << e.path() << " road " << r.id;
@@ -278,8 +277,8 @@ TEST(SharedFiles, heading_is_continuous_where_geometries_meet) {
   for (const char* name :
        {"straight_500m.xodr", "curve_r100.xodr", "crest-curve.xodr", "e6mini.xodr", "fabriksgatan.xodr"}) {
     RoadNetwork net;
-    std::string error;
-    ASSERT_TRUE(load_xodr(kXodrDir + "/" + name, net, error)) << error;
+    const cw::Status st = load_xodr(kXodrDir + "/" + name, net);
+    ASSERT_TRUE(st) << st.message();
     for (const Road& r : net.roads) {
       for (std::size_t i = 0; i + 1 < r.geometry.size(); ++i) {
         const RefPoint e = r.geometry[i].eval(r.geometry[i].length);

@@ -22,8 +22,8 @@ const std::string kXodrDir = std::string(CW_SHARED_DATA) + "/xodr";
 
 RoadNetwork parse(const std::string& text, const char* name) {
   RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(parse_xodr(text, name, net, error)) << error;
+  const cw::Status st = parse_xodr(text, name, net);
+  EXPECT_TRUE(st) << st.message();
   return net;
 }
 
@@ -68,8 +68,8 @@ TEST(Projection, round_trip_returns_within_0_1mm_on_the_esmini_files) {
   for (const auto& e : fs::directory_iterator(kXodrDir)) {
     if (e.path().extension() != ".xodr") continue;
     RoadNetwork net;
-    std::string error;
-    ASSERT_TRUE(load_xodr(e.path().string(), net, error)) << error;
+    const cw::Status st = load_xodr(e.path().string(), net);
+    ASSERT_TRUE(st) << st.message();
     round_trip(net, e.path().filename().string(), 2000, seed++);
   }
 }
@@ -166,8 +166,8 @@ TEST(LaneGraph, fabriksgatan_junction_connects_incoming_roads_through_connecting
   const std::string path = kXodrDir + "/fabriksgatan.xodr";
   if (!fs::exists(path)) GTEST_SKIP() << path << " is absent";
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(load_xodr(path, net, error)) << error;
+  const cw::Status st = load_xodr(path, net);
+  ASSERT_TRUE(st) << st.message();
   const LaneGraph g(net);
   ASSERT_EQ(net.junctions.size(), 1u);
   int through = 0;
@@ -190,8 +190,8 @@ TEST(LaneGraph, fabriksgatan_junction_connects_incoming_roads_through_connecting
 // lane (driven against s) back into road 1's.
 TEST(LaneGraph, a_direct_junction_links_the_roads_end_to_end) {
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(load_xodr(std::string(CW_ROAD_TEST_DATA) + "/direct_junction.xodr", net, error)) << error;
+  cw::Status st = load_xodr(std::string(CW_ROAD_TEST_DATA) + "/direct_junction.xodr", net);
+  ASSERT_TRUE(st) << st.message();
   ASSERT_EQ(net.junctions.size(), 1u);
   EXPECT_TRUE(net.junctions[0].direct);
   const LaneGraph g(net);
@@ -207,8 +207,9 @@ TEST(LaneGraph, a_direct_junction_links_the_roads_end_to_end) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text.replace(text.find("linkedRoad=\"2\""), 14, "linkedRoad=\"9\"");
   RoadNetwork bad;
-  EXPECT_FALSE(parse_xodr(text, "direct.xodr", bad, error));
-  EXPECT_NE(error.find("linkedRoad '9' does not exist"), std::string::npos) << error;
+  st = parse_xodr(text, "direct.xodr", bad);
+  EXPECT_FALSE(st);
+  EXPECT_NE(st.message().find("linkedRoad '9' does not exist"), std::string::npos) << st.message();
 }
 
 namespace {
@@ -223,8 +224,8 @@ std::vector<std::pair<std::string, RoadNetwork>> all_networks() {
     for (const auto& e : fs::directory_iterator(kXodrDir)) {
       if (e.path().extension() != ".xodr") continue;
       RoadNetwork net;
-      std::string error;
-      EXPECT_TRUE(load_xodr(e.path().string(), net, error)) << error;
+      const cw::Status st = load_xodr(e.path().string(), net);
+      EXPECT_TRUE(st) << st.message();
       out.emplace_back(e.path().filename().string(), std::move(net));
     }
   }

@@ -30,8 +30,8 @@ TEST(Markings, types_are_read_from_the_esmini_files) {
   const std::string path = std::string(CW_SHARED_DATA) + "/xodr/straight_500m.xodr";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared data at " << path;
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(load_xodr(path, net, error)) << error;
+  const cw::Status st = load_xodr(path, net);
+  ASSERT_TRUE(st) << st.message();
   const Road& r = net.roads[0];
   EXPECT_TRUE(r.has_marks);
   const LaneSection& sec = r.sections[0];
@@ -59,10 +59,9 @@ TEST(Markings, roads_without_marks_get_a_solid_centre_and_edge_and_broken_lines_
       "d=\"0\"/></lane></right>"
       "</laneSection></lanes>";
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(parse_xodr(test::road_xml(100, test::geometry_xml(0, 0, 0, 0, 100, "<line/>"), "", lanes),
-                         "a.xodr", net, error))
-      << error;
+  const std::string text = test::road_xml(100, test::geometry_xml(0, 0, 0, 0, 100, "<line/>"), "", lanes);
+  const Status st = parse_xodr(text, "a.xodr", net);
+  ASSERT_TRUE(st) << st.message();
   const Road& r = net.roads[0];
   EXPECT_FALSE(r.has_marks);
   const LaneSection& sec = r.sections[0];
@@ -89,10 +88,9 @@ TEST(Markings, a_mark_changing_at_its_s_offset_changes_the_column_on_a_cross_sec
       "<roadMark sOffset=\"0\" type=\"broken\"/><roadMark sOffset=\"37.5\" type=\"solid\"/></lane></right>"
       "</laneSection></lanes>";
   RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(parse_xodr(test::road_xml(100, test::geometry_xml(0, 0, 0, 0, 100, "<line/>"), "", lanes),
-                         "b.xodr", net, error))
-      << error;
+  const std::string text = test::road_xml(100, test::geometry_xml(0, 0, 0, 0, 100, "<line/>"), "", lanes);
+  const Status st = parse_xodr(text, "b.xodr", net);
+  ASSERT_TRUE(st) << st.message();
   SurfaceOptions o;
   o.guardrails = false;
   const RoadSurface surf = build_road_surface(net, o);

@@ -21,8 +21,8 @@ namespace {
 
 RoadNetwork parse(const std::string& text, const char* name) {
   RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(parse_xodr(text, name, net, error)) << error;
+  const cw::Status st = parse_xodr(text, name, net);
+  EXPECT_TRUE(st) << st.message();
   return net;
 }
 
@@ -181,8 +181,8 @@ TEST(Tiles, every_esmini_file_meshes_into_tiles) {
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() != ".xodr") continue;
     RoadNetwork net;
-    std::string error;
-    ASSERT_TRUE(load_xodr(e.path().string(), net, error)) << error;
+    const cw::Status st = load_xodr(e.path().string(), net);
+    ASSERT_TRUE(st) << st.message();
     SceneOptions o;
     o.terrain.spacing = 8.0;
     const std::vector<Tile> tiles = build_scene_tiles(net, o);

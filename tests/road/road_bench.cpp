@@ -18,8 +18,9 @@ const std::string kAssets = CW_ROAD_ASSETS;
 
 RoadNetwork load(const std::string& name) {
   RoadNetwork net;
-  std::string error;
-  if (!load_xodr(kAssets + "/" + name, net, error)) std::fprintf(stderr, "%s\n", error.c_str());
+  if (cw::Status st = load_xodr(kAssets + "/" + name, net); !st) {
+    std::fprintf(stderr, "%s\n", st.message().c_str());
+  }
   return net;
 }
 

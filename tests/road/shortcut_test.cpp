@@ -20,15 +20,15 @@ namespace {
 
 RoadNetwork load_file(const std::string& name) {
   RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(load_xodr(std::string(CW_ROAD_ASSETS) + "/" + name, net, error)) << error;
+  const cw::Status st = load_xodr(std::string(CW_ROAD_ASSETS) + "/" + name, net);
+  EXPECT_TRUE(st) << st.message();
   return net;
 }
 
 RoadNetwork load_text(const std::string& text) {
   RoadNetwork net;
-  std::string error;
-  EXPECT_TRUE(parse_xodr(text, "inline.xodr", net, error)) << error;
+  const cw::Status st = parse_xodr(text, "inline.xodr", net);
+  EXPECT_TRUE(st) << st.message();
   return net;
 }
 

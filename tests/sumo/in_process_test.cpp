@@ -67,19 +67,21 @@ TEST(SumoInProcess, SumosErrorsArePassedOn) {
   o.in_process = true;
   o.config = test::make_straight_sumo(
       dir, 1, "<flow id=\"e\" route=\"nowhere\" begin=\"0\" end=\"9\" number=\"3\"/>");
-  std::string error;
-  EXPECT_EQ(sumo::SumoTraffic::create(o, error), nullptr);
-  EXPECT_NE(error.find("in this process"), std::string::npos) << error;
-  EXPECT_NE(error.find("straight.sumocfg"), std::string::npos) << error;
-  EXPECT_NE(error.find("nowhere"), std::string::npos) << error;  // SUMO's message
+  auto refused = sumo::SumoTraffic::create(o);
+  EXPECT_FALSE(refused);
+  EXPECT_NE(refused.message().find("in this process"), std::string::npos) << refused.message();
+  EXPECT_NE(refused.message().find("straight.sumocfg"), std::string::npos) << refused.message();
+  EXPECT_NE(refused.message().find("nowhere"), std::string::npos) << refused.message();  // SUMO's message
   o.config = test::make_straight_sumo(dir, 1, "");
-  auto good = sumo::SumoTraffic::create(o, error);
-  EXPECT_NE(good, nullptr) << error;
-  good.reset();
+  auto good = sumo::SumoTraffic::create(o);
+  EXPECT_TRUE(good) << good.message();
+  good->reset();
   // Options that need a server.
   o.num_clients = 2;
-  EXPECT_EQ(sumo::SumoTraffic::create(o, error), nullptr);
-  EXPECT_NE(error.find("--traffic sumo"), std::string::npos) << error;
+  refused = sumo::SumoTraffic::create(o);
+  EXPECT_FALSE(refused);
+  EXPECT_EQ(refused.code(), Errc::bad_value);
+  EXPECT_NE(refused.message().find("--traffic sumo"), std::string::npos) << refused.message();
   std::filesystem::remove_all(dir);
 }
 
@@ -89,14 +91,16 @@ TEST(SumoInProcess, AMissingModuleIsNamed) {
   o.in_process = true;
   o.config = test::make_straight_sumo(dir, 1, "");
   ASSERT_EQ(setenv("CLEARWAY_LIBSUMO_MODULE", "/nonexistent/libclearway_libsumo.so", 1), 0);
-  std::string error;
-  EXPECT_EQ(sumo::SumoTraffic::create(o, error), nullptr);
-  EXPECT_NE(error.find("/nonexistent/libclearway_libsumo.so"), std::string::npos) << error;
-  EXPECT_NE(error.find("--traffic sumo"), std::string::npos) << error;  // what to do instead
+  const auto missing = sumo::SumoTraffic::create(o);
+  EXPECT_FALSE(missing);
+  EXPECT_EQ(missing.code(), Errc::unavailable);
+  const std::string& why = missing.message();
+  EXPECT_NE(why.find("/nonexistent/libclearway_libsumo.so"), std::string::npos) << why;
+  EXPECT_NE(why.find("--traffic sumo"), std::string::npos) << why;  // what to do instead
   ASSERT_EQ(unsetenv("CLEARWAY_LIBSUMO_MODULE"), 0);
-  auto good = sumo::SumoTraffic::create(o, error);  // the failed try left no connection open
-  EXPECT_NE(good, nullptr) << error;
-  good.reset();
+  auto good = sumo::SumoTraffic::create(o);  // the failed try left no connection open
+  EXPECT_TRUE(good) << good.message();
+  good->reset();
   std::filesystem::remove_all(dir);
 }
 

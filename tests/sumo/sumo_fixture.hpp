@@ -93,8 +93,12 @@ struct Drive {
   bool start(const sumo::SumoOptions& o, const scene::Transform& ego_pose, std::string& error) {
     ego = world.create();
     world.add<scene::Transform>(ego, ego_pose);
-    sumo = sumo::SumoTraffic::create(o, error);
-    if (!sumo) return false;
+    Result<std::unique_ptr<sumo::SumoTraffic>> made = sumo::SumoTraffic::create(o);
+    if (!made) {
+      error = made.message();
+      return false;
+    }
+    sumo = std::move(*made);
     sumo->on_spawn([this](ecs::World&, ecs::Entity, traffic::VehicleType) { ++spawned; });
     sumo->on_despawn([this](ecs::World&, ecs::Entity) { ++despawned; });
     sumo->follow(ego);

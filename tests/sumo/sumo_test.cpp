@@ -79,19 +79,20 @@ TEST(SumoGrid, AllVehiclesRunOnTheStreets) {
   sumo::GridScenario g;
   const Status made = sumo::make_grid_scenario(dir.string(), 400, g);
   ASSERT_TRUE(made) << made.message();
-  std::string error;
   EXPECT_EQ(g.junctions_per_side, 4);  // (K − 1)² blocks ≥ 400 / 80
   sumo::LocalServer server;
   sumo::ServerOptions so;
   so.config = g.config;
-  ASSERT_TRUE(server.start(so, error)) << error;
+  const Status started = server.start(so);
+  ASSERT_TRUE(started) << started.message();
   sumo::LinkOptions lo;
   lo.at = server.endpoint();
   lo.connect_retries = 0;
   lo.radius_m = 2000.0;
   lo.clear_m = 0.0;  // no room made for the ego: every vehicle stays
-  auto link = sumo::Link::open(lo, error);
-  ASSERT_NE(link, nullptr) << error;
+  Result<std::unique_ptr<sumo::Link>> opened = sumo::Link::open(lo);
+  ASSERT_TRUE(opened) << opened.message();
+  std::unique_ptr<sumo::Link> link = std::move(*opened);
   sumo::Snapshot snap;
   for (int i = 0; i < 100; ++i) {
     sumo::EgoSample ego;
@@ -100,7 +101,8 @@ TEST(SumoGrid, AllVehiclesRunOnTheStreets) {
     ego.y = g.centre_y;
     ego.angle_deg = 90.0;
     ASSERT_TRUE(link->request(ego));
-    ASSERT_TRUE(link->wait(snap, error)) << error;
+    const Status answered = link->wait(snap);
+    ASSERT_TRUE(answered) << answered.message();
   }
   EXPECT_EQ(snap.total, 401u);  // the 400 and the ego
   EXPECT_GT(snap.vehicles.size(), 300u);
@@ -314,12 +316,14 @@ TEST(SumoTraffic, WaitingForAbsentDriversEnds) {
   o.config = test::make_straight_sumo(dir, 1, "");
   o.num_clients = 2;
   o.wait_for_drivers_s = 1.0;
-  std::string notice, error;
+  std::string notice;
   const auto t0 = std::chrono::steady_clock::now();
-  auto s = SumoTraffic::create(o, error, [&](const std::string& n) { notice = n; });
-  EXPECT_EQ(s, nullptr);
+  auto s = SumoTraffic::create(o, [&](const std::string& n) { notice = n; });
+  EXPECT_FALSE(s);
+  EXPECT_EQ(*s, nullptr);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3.0);
-  EXPECT_NE(error.find("are all the drivers connected?"), std::string::npos) << error;
+  EXPECT_EQ(s.code(), Errc::unavailable);
+  EXPECT_NE(s.message().find("are all the drivers connected?"), std::string::npos) << s.message();
   EXPECT_NE(notice.find("waits for 1 more driver"), std::string::npos) << notice;
   EXPECT_NE(notice.find("--client-order 2"), std::string::npos) << notice;
   std::filesystem::remove_all(dir);
@@ -327,24 +331,30 @@ TEST(SumoTraffic, WaitingForAbsentDriversEnds) {
 
 TEST(SumoTraffic, NoServerAndBadConfigurationsAreClearErrors) {
   SumoOptions o;
-  std::string error;
-  o.address = "sumo://127.0.0.1:" + std::to_string(sumo::free_loopback_port(error));
+  const Result<int> port = sumo::free_loopback_port();
+  ASSERT_TRUE(port) << port.message();
+  o.address = "sumo://127.0.0.1:" + std::to_string(*port);
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(SumoTraffic::create(o, error), nullptr);
+  auto s = SumoTraffic::create(o);
+  EXPECT_FALSE(s);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
-  EXPECT_NE(error.find(o.address.substr(7)), std::string::npos) << error;
+  EXPECT_EQ(s.code(), Errc::unavailable);
+  EXPECT_NE(s.message().find(o.address.substr(7)), std::string::npos) << s.message();
 
   const auto dir = test::test_dir("badcfg");
   const std::string cfg = test::make_straight_sumo(dir, 1, "<flow id=\"e\" route=\"nowhere\" begin=\"0\" end=\"9\" number=\"3\"/>");
   o = SumoOptions{};
   o.config = cfg;
-  EXPECT_EQ(SumoTraffic::create(o, error), nullptr);
-  EXPECT_NE(error.find("straight.sumocfg"), std::string::npos) << error;
-  EXPECT_NE(error.find("nowhere"), std::string::npos) << error;  // SUMO's own message, passed on
+  s = SumoTraffic::create(o);
+  EXPECT_FALSE(s);
+  EXPECT_NE(s.message().find("straight.sumocfg"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("nowhere"), std::string::npos) << s.message();  // SUMO's own message, passed on
 
   o.config = (dir / "missing.sumocfg").string();
-  EXPECT_EQ(SumoTraffic::create(o, error), nullptr);
-  EXPECT_NE(error.find("missing.sumocfg"), std::string::npos) << error;
+  s = SumoTraffic::create(o);
+  EXPECT_FALSE(s);
+  EXPECT_EQ(s.code(), Errc::bad_file);
+  EXPECT_NE(s.message().find("missing.sumocfg"), std::string::npos) << s.message();
   std::filesystem::remove_all(dir);
 }
 
@@ -373,8 +383,8 @@ TEST(SumoTraffic, TwoClientsSeeEachOther) {
   sumo::ServerOptions so;
   so.config = cfg;
   so.num_clients = 2;
-  std::string error;
-  ASSERT_TRUE(server.start(so, error)) << error;
+  const Status started = server.start(so);
+  ASSERT_TRUE(started) << started.message();
   const std::string address = "sumo://" + server.endpoint().text();
   // Each driver stands still in its own lane: driver 1 at x0 + 300 (lane −1), driver 2 at x0 + 320 (lane −2).
   auto drive = [&](int order, double x, double y, const char* other, double other_x, double other_y) {

@@ -27,17 +27,16 @@ struct Road {
   road::RoadNetwork net;
   std::unique_ptr<road::LaneGraph> graph;
   Road() {
-    std::string error;
-    EXPECT_TRUE(road::parse_xodr(test::straight_xodr(4000.0, 3), "test.xodr", net, error)) << error;
+    const Status st = road::parse_xodr(test::straight_xodr(4000.0, 3), "test.xodr", net);
+    EXPECT_TRUE(st) << st.message();
     graph = std::make_unique<road::LaneGraph>(net);
   }
   std::unique_ptr<TrafficSim> sim(ecs::World* world,
                                   const TrafficConfig& config = test::exact_config()) const {
-    std::string error;
-    auto s = world ? TrafficSim::create(net, *graph, config, *world, error)
-                   : TrafficSim::create(net, *graph, config, error);
-    EXPECT_TRUE(s) << error;
-    return s;
+    Result<std::unique_ptr<TrafficSim>> s =
+        world ? TrafficSim::create(net, *graph, config, *world) : TrafficSim::create(net, *graph, config);
+    EXPECT_TRUE(s) << s.message();
+    return std::move(*s);
   }
 };
 
@@ -71,13 +70,12 @@ TEST(CarState, every_car_is_an_entity_whose_grouped_components_are_its_state) {
   for (int i = 0; i < 5; ++i) world.add<Junk>(world.create(), Junk{i});  // the World's other entities
   auto sim = road.sim(&world, TrafficConfig{});  // drivers' desired speeds vary: some change lanes
   ASSERT_TRUE(sim);
-  std::string error;
   int spawned = 0;
   for (int k = 0; k < 60; ++k)
     for (int lane = -1; lane >= -3; --lane)
       spawned += sim->spawn({0, 0, lane, 100.0 + 60.0 * k},
-                            (k - lane) % 3 ? VehicleType::car : VehicleType::truck, 20.0, error)
-                     .valid();
+                            (k - lane) % 3 ? VehicleType::car : VehicleType::truck, 20.0)
+                     ->valid();
   ASSERT_EQ(spawned, 180);
   for (int i = 0; i < 120 * 20; ++i) sim->step(1.0 / 120.0);
   EXPECT_GT(sim->lane_changes(), 0u);  // lateral state is exercised, not only zeros
@@ -94,9 +92,9 @@ TEST(CarState, the_simulation_reads_the_components_themselves) {
   Road road;
   ecs::World world;
   auto sim = road.sim(&world);
-  std::string error;
-  const CarId id = sim->spawn({0, 0, -1, 500.0}, VehicleType::car, 30.0, error);
-  ASSERT_TRUE(id.valid()) << error;
+  const Result<CarId> spawned = sim->spawn({0, 0, -1, 500.0}, VehicleType::car, 30.0);
+  ASSERT_TRUE(spawned) << spawned.message();
+  const CarId id = *spawned;
   world.get<LaneSpeed>(sim->entity(id)).v = 0.0;
   CarState st;
   ASSERT_TRUE(sim->state(id, st));
@@ -120,15 +118,14 @@ TEST(CarState, slots_keep_their_rows_through_random_spawns_and_despawns) {
   std::mt19937_64 rng(7);
   std::vector<ecs::Entity> junk;
   std::vector<CarId> ids, ref_ids;
-  std::string error;
   for (int round = 0; round < 300; ++round) {
     const int spawns = static_cast<int>(rng() % 6);
     for (int k = 0; k < spawns; ++k) {
       const road::LanePosition at{0, 0, -1 - static_cast<int>(rng() % 3),
                                   50.0 + static_cast<double>(rng() % 3800)};
       const double speed = static_cast<double>(rng() % 30);
-      const CarId a = sim->spawn(at, VehicleType::car, speed, error);
-      const CarId b = ref->spawn(at, VehicleType::car, speed, error);
+      const CarId a = *sim->spawn(at, VehicleType::car, speed);
+      const CarId b = *ref->spawn(at, VehicleType::car, speed);
       ASSERT_EQ(a, b);
       if (a.valid()) {
         ids.push_back(a);
@@ -161,7 +158,8 @@ TEST(CarState, slots_keep_their_rows_through_random_spawns_and_despawns) {
   EXPECT_GT(ids.size(), 50u);
   expect_components_match(*sim);
   // The reference is sensitive: one more car in one of them changes the hash.
-  ASSERT_TRUE(ref->spawn({0, 0, -2, 3990.0}, VehicleType::car, 0.0, error).valid()) << error;
+  const Result<CarId> one_more = ref->spawn({0, 0, -2, 3990.0}, VehicleType::car, 0.0);
+  ASSERT_TRUE(one_more) << one_more.message();
   EXPECT_NE(sim->state_hash(), ref->state_hash());
 }
 
@@ -182,21 +180,21 @@ TEST(CarState, a_churn_of_spawns_and_despawns_hashes_as_before_the_move_into_the
   };
   for (const Case& k : cases) {
     road::RoadNetwork net;
-    std::string error;
-    ASSERT_TRUE(road::load_xodr(std::string(CW_ROAD_ASSETS) + "/" + k.road, net, error)) << error;
+    const Status loaded = road::load_xodr(std::string(CW_ROAD_ASSETS) + "/" + k.road, net);
+    ASSERT_TRUE(loaded) << loaded.message();
     const road::LaneGraph graph(net);
     // In a World of its own, and in one with other entities made and destroyed beforehand.
-    auto own = TrafficSim::create(net, graph, TrafficConfig{}, error);
-    ASSERT_TRUE(own) << error;
-    EXPECT_EQ(test::churn_hash(*own, k.seed, 400), k.hash) << k.road << " seed " << k.seed;
+    const Result<std::unique_ptr<TrafficSim>> own = TrafficSim::create(net, graph, TrafficConfig{});
+    ASSERT_TRUE(own) << own.message();
+    EXPECT_EQ(test::churn_hash(**own, k.seed, 400), k.hash) << k.road << " seed " << k.seed;
     ecs::World world;
     for (int i = 0; i < 7; ++i) world.add<Junk>(world.create(), Junk{i});
     ASSERT_TRUE(world.destroy(world.create()));
-    auto shared = TrafficSim::create(net, graph, TrafficConfig{}, world, error);
-    ASSERT_TRUE(shared) << error;
-    EXPECT_EQ(test::churn_hash(*shared, k.seed, 400), k.hash)
+    const Result<std::unique_ptr<TrafficSim>> shared = TrafficSim::create(net, graph, TrafficConfig{}, world);
+    ASSERT_TRUE(shared) << shared.message();
+    EXPECT_EQ(test::churn_hash(**shared, k.seed, 400), k.hash)
         << k.road << " seed " << k.seed << ", shared World";
-    EXPECT_GT(shared->car_count(), 20u);
+    EXPECT_GT((*shared)->car_count(), 20u);
   }
 }
 
@@ -204,9 +202,9 @@ TEST(CarState, a_despawned_cars_entity_is_shown_to_the_hook_then_destroyed) {
   Road road;
   ecs::World world;
   auto sim = road.sim(&world);
-  std::string error;
-  const CarId id = sim->spawn({0, 0, -2, 300.0}, VehicleType::van, 20.0, error);
-  ASSERT_TRUE(id.valid()) << error;
+  const Result<CarId> spawned = sim->spawn({0, 0, -2, 300.0}, VehicleType::van, 20.0);
+  ASSERT_TRUE(spawned) << spawned.message();
+  const CarId id = *spawned;
   const ecs::Entity e = sim->entity(id);
   int calls = 0;
   sim->on_destroy([&](ecs::Entity gone) {
@@ -224,11 +222,13 @@ TEST(CarState, a_refused_spawn_leaves_the_world_untouched) {
   Road road;
   ecs::World world;
   auto sim = road.sim(&world);
-  std::string error;
-  ASSERT_TRUE(sim->spawn({0, 0, -1, 300.0}, VehicleType::car, 20.0, error).valid()) << error;
+  const Result<CarId> first = sim->spawn({0, 0, -1, 300.0}, VehicleType::car, 20.0);
+  ASSERT_TRUE(first) << first.message();
   const std::uint32_t alive = world.alive_count();
-  EXPECT_FALSE(sim->spawn({0, 0, -1, 301.0}, VehicleType::car, 20.0, error).valid());  // overlaps
-  EXPECT_NE(error.find("overlaps"), std::string::npos) << error;
+  const Result<CarId> overlapping = sim->spawn({0, 0, -1, 301.0}, VehicleType::car, 20.0);
+  EXPECT_FALSE(overlapping);
+  EXPECT_FALSE(overlapping->valid());
+  EXPECT_NE(overlapping.message().find("overlaps"), std::string::npos) << overlapping.message();
   EXPECT_EQ(world.alive_count(), alive);
   // The next entity is the one the World would have given anyway: no id was spent.
   const ecs::Entity probe = world.create();
@@ -239,11 +239,14 @@ TEST(CarState, one_simulation_per_world) {
   Road road;
   ecs::World world;
   auto first = road.sim(&world);
-  std::string error;
-  ASSERT_TRUE(first->spawn({0, 0, -1, 300.0}, VehicleType::car, 20.0, error).valid()) << error;
-  error.clear();
-  EXPECT_EQ(TrafficSim::create(road.net, *road.graph, TrafficConfig{}, world, error), nullptr);
-  EXPECT_NE(error.find("one per World"), std::string::npos) << error;
+  const Result<CarId> car = first->spawn({0, 0, -1, 300.0}, VehicleType::car, 20.0);
+  ASSERT_TRUE(car) << car.message();
+  const Result<std::unique_ptr<TrafficSim>> second =
+      TrafficSim::create(road.net, *road.graph, TrafficConfig{}, world);
+  EXPECT_FALSE(second);
+  EXPECT_EQ(*second, nullptr);
+  EXPECT_EQ(second.code(), Errc::bad_value);
+  EXPECT_NE(second.message().find("one per World"), std::string::npos) << second.message();
 }
 
 TEST(CarState, the_egos_state_rides_on_the_entity_given_for_it) {
@@ -262,9 +265,9 @@ TEST(CarState, the_egos_state_rides_on_the_entity_given_for_it) {
   EXPECT_FALSE(sim->set_ego_entity(world.create()));  // too late: the ego has its entity
   EXPECT_TRUE(sim->set_ego_entity(player));           // naming the same one again is no change
   // AI cars behind it see it: a car spawned 20 m behind at speed brakes.
-  std::string error;
-  const CarId id = sim->spawn({0, 0, -2, 680.0}, VehicleType::car, 30.0, error);
-  ASSERT_TRUE(id.valid()) << error;
+  const Result<CarId> spawned = sim->spawn({0, 0, -2, 680.0}, VehicleType::car, 30.0);
+  ASSERT_TRUE(spawned) << spawned.message();
+  const CarId id = *spawned;
   ASSERT_TRUE(sim->set_ego({0, 0, -2, 700.0}, 0.0));
   sim->step(1.0 / 120.0);
   CarState st;

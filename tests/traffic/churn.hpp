@@ -28,7 +28,6 @@ inline std::uint64_t churn_hash(TrafficSim& sim, std::uint64_t seed, int rounds,
   };
   std::uint64_t h = 0;
   std::vector<CarId> ids;
-  std::string error;
   for (int round = 0; round < rounds; ++round) {
     sim.cars(ids);
     for (int k = static_cast<int>(rng() % 8); k > 0 && !ids.empty(); --k) {
@@ -39,8 +38,7 @@ inline std::uint64_t churn_hash(TrafficSim& sim, std::uint64_t seed, int rounds,
     for (int k = static_cast<int>(rng() % 12); k > 0; --k) {
       const auto type = static_cast<VehicleType>(rng() % 3);
       const double speed = rng() % 4 ? kMatchTraffic : static_cast<double>(rng() % 30);
-      const CarId id = sim.spawn(place(), type, speed, error);
-      if (id.valid()) ids.push_back(id);
+      if (const Result<CarId> id = sim.spawn(place(), type, speed)) ids.push_back(*id);
     }
     if (rng() % 3 == 0) sim.set_ego(place(), uniform() * 30.0);
     if (!ids.empty() && rng() % 4 == 0) {

@@ -44,7 +44,6 @@ TEST(Idm, Approach_term_matches_the_hand_computed_acceleration) {
 }
 
 TEST(Idm, Validate_refuses_nan_and_non_positive_parameters) {
-  std::string error;
   IdmParams p;
   EXPECT_TRUE(validate(p));
   p.T = std::nan("");
@@ -59,8 +58,10 @@ TEST(Idm, Validate_refuses_nan_and_non_positive_parameters) {
   c.van.idm.a = -1.0;
   road::RoadNetwork net;
   const road::LaneGraph graph(net);
-  EXPECT_EQ(TrafficSim::create(net, graph, c, error), nullptr);
-  EXPECT_NE(error.find("van"), std::string::npos) << error;
+  const Result<std::unique_ptr<TrafficSim>> sim = TrafficSim::create(net, graph, c);
+  EXPECT_FALSE(sim);
+  EXPECT_EQ(sim.code(), Errc::bad_value);
+  EXPECT_NE(sim.message().find("van"), std::string::npos) << sim.message();
 }
 
 TEST(Idm, Follower_behind_steady_leader_settles_at_equilibrium_gap) {

@@ -91,13 +91,16 @@ TEST(Spawn, A_car_that_could_not_brake_in_time_for_the_car_ahead_is_refused) {
   test::World w(test::straight_xodr(1000, 1), test::exact_config());
   ASSERT_TRUE(w.sim);
   const CarId slow = w.spawn(0, -1, 100, 4.2);
-  std::string error;
   const double len = w.state(slow).length;
-  const CarId fast = w.sim->spawn(road::LanePosition{0, 0, -1, 100 - len - 4.4}, VehicleType::car, 21.6, error);
-  EXPECT_FALSE(fast.valid());
-  EXPECT_EQ(error, "traffic: spawn: the car could not brake in time for the car ahead");
-  EXPECT_TRUE(w.sim->spawn(road::LanePosition{0, 0, -1, 100 - len - 75}, VehicleType::car, 4.2 + 18, error).valid())
-      << error;
+  const Result<CarId> fast =
+      w.sim->spawn(road::LanePosition{0, 0, -1, 100 - len - 4.4}, VehicleType::car, 21.6);
+  EXPECT_FALSE(fast);
+  EXPECT_FALSE(fast->valid());
+  EXPECT_EQ(fast.code(), Errc::bad_value);
+  EXPECT_EQ(fast.message(), "traffic: spawn: the car could not brake in time for the car ahead");
+  const Result<CarId> behind =
+      w.sim->spawn(road::LanePosition{0, 0, -1, 100 - len - 75}, VehicleType::car, 4.2 + 18);
+  EXPECT_TRUE(behind) << behind.message();
 }
 
 TEST(LaneEnd, Car_on_an_ending_lane_merges_off_it_and_drives_on) {
@@ -158,17 +161,17 @@ TEST(Ego, Ai_car_stops_behind_the_stopped_player_and_keeps_its_distance) {
 TEST(BadInput, Unknown_lanes_nan_and_overlaps_are_refused_with_a_message) {
   test::World w(test::straight_xodr(1000, 1));
   ASSERT_TRUE(w.sim);
-  std::string error;
-  EXPECT_FALSE(w.sim->spawn(road::LanePosition{0, 0, -7, 10.0}, VehicleType::car, 10.0, error).valid());
-  EXPECT_NE(error.find("no driving lane"), std::string::npos) << error;
-  EXPECT_FALSE(w.sim->spawn(road::LanePosition{4, 0, -1, 10.0}, VehicleType::car, 10.0, error).valid());
-  EXPECT_FALSE(
-      w.sim->spawn(road::LanePosition{0, 0, -1, std::nan("")}, VehicleType::car, 10.0, error).valid());
-  EXPECT_FALSE(
-      w.sim->spawn(road::LanePosition{0, 0, -1, 10.0}, VehicleType::car, std::nan(""), error).valid());
+  const Result<CarId> unknown = w.sim->spawn(road::LanePosition{0, 0, -7, 10.0}, VehicleType::car, 10.0);
+  EXPECT_FALSE(unknown);
+  EXPECT_EQ(unknown.code(), Errc::bad_value);
+  EXPECT_NE(unknown.message().find("no driving lane"), std::string::npos) << unknown.message();
+  EXPECT_FALSE(w.sim->spawn(road::LanePosition{4, 0, -1, 10.0}, VehicleType::car, 10.0));
+  EXPECT_FALSE(w.sim->spawn(road::LanePosition{0, 0, -1, std::nan("")}, VehicleType::car, 10.0));
+  EXPECT_FALSE(w.sim->spawn(road::LanePosition{0, 0, -1, 10.0}, VehicleType::car, std::nan("")));
   const CarId a = w.spawn(0, -1, 100, 10.0);
-  EXPECT_FALSE(w.sim->spawn(road::LanePosition{0, 0, -1, 102.0}, VehicleType::car, 10.0, error).valid());
-  EXPECT_NE(error.find("overlaps"), std::string::npos) << error;
+  const Result<CarId> overlap = w.sim->spawn(road::LanePosition{0, 0, -1, 102.0}, VehicleType::car, 10.0);
+  EXPECT_FALSE(overlap);
+  EXPECT_NE(overlap.message().find("overlaps"), std::string::npos) << overlap.message();
   EXPECT_TRUE(w.sim->despawn(a));
   EXPECT_FALSE(w.sim->despawn(a));  // stale id
   CarState st;
@@ -176,8 +179,10 @@ TEST(BadInput, Unknown_lanes_nan_and_overlaps_are_refused_with_a_message) {
   w.sim->step(std::nan(""));  // ignored
   road::RoadNetwork empty;
   const road::LaneGraph graph(empty);
-  EXPECT_EQ(TrafficSim::create(empty, graph, TrafficConfig{}, error), nullptr);
-  EXPECT_NE(error.find("no driving lane"), std::string::npos) << error;
+  const Result<std::unique_ptr<TrafficSim>> none = TrafficSim::create(empty, graph, TrafficConfig{});
+  EXPECT_FALSE(none);
+  EXPECT_EQ(*none, nullptr);
+  EXPECT_NE(none.message().find("no driving lane"), std::string::npos) << none.message();
 }
 
 }  // namespace

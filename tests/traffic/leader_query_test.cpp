@@ -42,8 +42,8 @@ bool reference_ahead(const TrafficSim& sim, const road::LanePosition& at, double
 // `lane_changes`: the network has lanes side by side (the town has one lane each way).
 void check_against_reference(const char* file, std::uint32_t seed, bool lane_changes) {
   road::RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(road::load_xodr(std::string(CW_ROAD_ASSETS) + "/" + file, net, error)) << error;
+  const Status loaded = road::load_xodr(std::string(CW_ROAD_ASSETS) + "/" + file, net);
+  ASSERT_TRUE(loaded) << loaded.message();
   const road::LaneGraph graph(net);
   TrafficConfig config;
   config.seed = seed;
@@ -53,8 +53,9 @@ void check_against_reference(const char* file, std::uint32_t seed, bool lane_cha
   density.radius = 1500.0;
   density.seed = seed;
   ecs::World world;
-  std::unique_ptr<TrafficSystem> traffic = TrafficSystem::create(net, graph, config, density, world, error);
-  ASSERT_TRUE(traffic) << error;
+  Result<std::unique_ptr<TrafficSystem>> made = TrafficSystem::create(net, graph, config, density, world);
+  ASSERT_TRUE(made) << made.message();
+  std::unique_ptr<TrafficSystem> traffic = std::move(*made);
   ASSERT_TRUE(add_traffic_system(world, *traffic));
   std::mt19937 rng(seed);
   // The player drives the first driving lane found, so the spawner keeps traffic around it.

@@ -72,13 +72,12 @@ std::vector<Placed> place_everywhere(test::World& w, double spacing) {
     const double s0 = sec.s0, s1 = std::min(sec.s1, r.length), length = std::max(0.0, s1 - s0);
     for (double u = 6.0; u < length; u += spacing) {
       const double s = k.lane < 0 ? s0 + u : s1 - u;
-      std::string error;
-      const CarId id =
-          w.sim->spawn(road::LanePosition{k.road, k.section, k.lane, s}, VehicleType::car, 10.0, error);
-      if (!id.valid()) continue;  // too close to a car on a lane joining this one
+      const Result<CarId> id =
+          w.sim->spawn(road::LanePosition{k.road, k.section, k.lane, s}, VehicleType::car, 10.0);
+      if (!id) continue;  // too close to a car on a lane joining this one
       // locate(): u = s − s0 on right lanes, s1 − s on left lanes, clamped to the lane.
       const double at_u = std::clamp(k.lane < 0 ? s - s0 : s1 - s, 0.0, length);
-      out.push_back({id, k.road, k.section, k.lane, at_u});
+      out.push_back({*id, k.road, k.section, k.lane, at_u});
     }
   }
   return out;

@@ -97,17 +97,17 @@ TEST(StepThreads, a_churned_ring_of_10000_cars_steps_to_the_same_bits_on_1_2_3_a
 // insertion, or ignoring both nearby insertions and lowered accelerations, breaks the hashes.
 TEST(StepThreads, mobil_decisions_of_every_car_every_step_are_the_same_bits_on_several_threads) {
   road::RoadNetwork net;
-  std::string error;
-  ASSERT_TRUE(road::load_xodr(std::string(CW_ROAD_ASSETS) + "/highway.xodr", net, error)) << error;
+  const Status loaded = road::load_xodr(std::string(CW_ROAD_ASSETS) + "/highway.xodr", net);
+  ASSERT_TRUE(loaded) << loaded.message();
   const road::LaneGraph graph(net);
   TrafficConfig config;
   config.mobil_interval = 1.0 / 120.0;
   config.van.idm.v0 = 12.0;
   auto churn = [&](platform::Workers* workers, std::uint64_t& hash) {
-    auto sim = TrafficSim::create(net, graph, config, error);
-    EXPECT_TRUE(sim) << error;
-    if (sim) hash = test::churn_hash(*sim, 5, 800, workers);
-    return sim;
+    Result<std::unique_ptr<TrafficSim>> sim = TrafficSim::create(net, graph, config);
+    EXPECT_TRUE(sim) << sim.message();
+    if (sim) hash = test::churn_hash(**sim, 5, 800, workers);
+    return std::move(*sim);
   };
   std::uint64_t one_hash = 0;
   const auto one = churn(nullptr, one_hash);

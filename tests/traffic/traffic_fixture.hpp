@@ -51,20 +51,19 @@ struct World {
   std::unique_ptr<TrafficSim> sim;
 
   explicit World(const std::string& xodr, const TrafficConfig& config = {}) {
-    std::string error;
-    if (!road::parse_xodr(xodr, "test.xodr", net, error)) {
-      ADD_FAILURE() << error;
+    if (const Status st = road::parse_xodr(xodr, "test.xodr", net); !st) {
+      ADD_FAILURE() << st.message();
       return;
     }
     graph = std::make_unique<road::LaneGraph>(net);
-    sim = TrafficSim::create(net, *graph, config, error);
-    if (!sim) ADD_FAILURE() << error;
+    Result<std::unique_ptr<TrafficSim>> made = TrafficSim::create(net, *graph, config);
+    if (!made) ADD_FAILURE() << made.message();
+    sim = std::move(*made);
   }
   CarId spawn(int road, int lane, double s, double speed, VehicleType type = VehicleType::car) {
-    std::string error;
-    const CarId id = sim->spawn(road::LanePosition{road, 0, lane, s}, type, speed, error);
-    EXPECT_TRUE(id.valid()) << error;
-    return id;
+    const Result<CarId> id = sim->spawn(road::LanePosition{road, 0, lane, s}, type, speed);
+    EXPECT_TRUE(id) << id.message();
+    return *id;
   }
   CarState state(CarId id) const {
     CarState st;

@@ -31,11 +31,10 @@ struct Drive {
   explicit Drive(std::uint64_t seed, const char* file = "highway.xodr", double density = 25.0, int lane = -2,
                  double van_fraction = 0.3, double truck_fraction = 0.0)
       : ego{0, 0, lane, 200.0} {
-    std::string error;
     std::string path = CW_ROAD_ASSETS;
     path.append("/").append(file);
-    if (!road::load_xodr(path, net, error)) {
-      ADD_FAILURE() << error;
+    if (const Status st = road::load_xodr(path, net); !st) {
+      ADD_FAILURE() << st.message();
       return;
     }
     graph = std::make_unique<road::LaneGraph>(net);
@@ -47,11 +46,12 @@ struct Drive {
     d.truck_fraction = truck_fraction;
     d.radius = 2000.0;
     d.seed = seed;
-    traffic = TrafficSystem::create(net, *graph, c, d, world, error);
-    if (!traffic) {
-      ADD_FAILURE() << error;
+    Result<std::unique_ptr<TrafficSystem>> made = TrafficSystem::create(net, *graph, c, d, world);
+    if (!made) {
+      ADD_FAILURE() << made.message();
       return;
     }
+    traffic = std::move(*made);
     traffic->on_spawn([this](ecs::World& w, ecs::Entity e, VehicleType) {
       EXPECT_TRUE(w.has<scene::Transform>(e));
       ++spawned;
@@ -211,13 +211,15 @@ TEST(TrafficSystem, Transforms_are_the_same_bits_on_one_thread_and_on_several) {
     ecs::World world;
     std::unique_ptr<TrafficSystem> traffic;
     explicit RingDrive(unsigned threads) {
-      std::string error;
-      EXPECT_TRUE(road::parse_xodr(make_ring_xodr(30000.0, 3), "ring.xodr", net, error)) << error;
+      const Status st = road::parse_xodr(make_ring_xodr(30000.0, 3), "ring.xodr", net);
+      EXPECT_TRUE(st) << st.message();
       graph = std::make_unique<road::LaneGraph>(net);
       DensityOptions d;
       d.radius = 20000.0;
-      traffic = TrafficSystem::create(net, *graph, TrafficConfig{}, d, world, error);
-      EXPECT_TRUE(traffic) << error;
+      Result<std::unique_ptr<TrafficSystem>> made =
+          TrafficSystem::create(net, *graph, TrafficConfig{}, d, world);
+      EXPECT_TRUE(made) << made.message();
+      traffic = std::move(*made);
       traffic->pose_threads = threads;
       EXPECT_TRUE(add_traffic_system(world, *traffic));
     }

@@ -145,7 +145,10 @@ struct Rig {
   std::string error;
   bool ok = false;
   Rig() {
-    ok = renderer.init(error) && culler.init(kW, kH, error);
+    Status st = renderer.init();
+    if (st) st = culler.init(kW, kH);
+    ok = static_cast<bool>(st);
+    error = st.message();
     renderer.set_lod_enabled(false);
   }
 };

@@ -314,18 +314,10 @@ bool finite_matrix(const glm::mat4& m) {
   return true;
 }
 
+// The file exists and the options are valid: what fails from here on is the file's content.
 bool load_gltf_unguarded(const std::string& path, const GltfOptions& options, Model& out, std::string& error) {
   out = Model{};
   const std::string file = std::filesystem::path(path).filename().string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    error = path + ": no such file";
-    return false;
-  }
-  if (!(options.scale > 0.0f) || !std::isfinite(options.scale)) {
-    error = path + ": scale must be a positive finite number";
-    return false;
-  }
   tinygltf::TinyGLTF loader;
   tinygltf::Model g;
   std::string err, warn;
@@ -519,16 +511,22 @@ bool load_gltf_unguarded(const std::string& path, const GltfOptions& options, Mo
 
 }  // namespace
 
-bool load_gltf(const std::string& path, const GltfOptions& options, Model& out, std::string& error) {
+Status load_gltf(const std::string& path, const GltfOptions& options, Model& out) {
+  out = Model{};
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return Status(Errc::bad_file, path + ": no such file");
+  if (!(options.scale > 0.0f) || !std::isfinite(options.scale))
+    return Status(Errc::bad_value, path + ": scale must be a positive finite number");
   // Sizes the checks above let through can still be too large to allocate (a huge image, a vast but
   // consistent accessor); those become an error naming the file, never an escaped exception.
+  std::string error;
   try {
-    return load_gltf_unguarded(path, options, out, error);
+    if (load_gltf_unguarded(path, options, out, error)) return Status::ok();
   } catch (const std::exception& e) {
     out = Model{};
     error = path + ": cannot be loaded (" + e.what() + ")";
-    return false;
   }
+  return Status(Errc::bad_format, std::move(error));
 }
 
 namespace {
@@ -560,7 +558,7 @@ int add_accessor(tinygltf::Model& g, int view, std::size_t offset, int component
 }
 }  // namespace
 
-bool write_glb(const std::string& path, const Model& model, std::string& error) {
+Status write_glb(const std::string& path, const Model& model) {
   tinygltf::Model g;
   g.asset.version = "2.0";
   g.asset.generator = "Clearway";
@@ -578,10 +576,8 @@ bool write_glb(const std::string& path, const Model& model, std::string& error) 
     gm.name = mesh.name;
     for (const ModelPrimitive& prim : mesh.primitives) {
       const MeshData& m = prim.mesh;
-      if (m.vertices.empty() || m.indices.empty()) {
-        error = path + ": mesh '" + mesh.name + "' has an empty primitive";
-        return false;
-      }
+      if (m.vertices.empty() || m.indices.empty())
+        return Status(Errc::bad_value, path + ": mesh '" + mesh.name + "' has an empty primitive");
       // Interleaved vertices in one view (stride 32), as the Vertex struct lays them out.
       const int vview = add_view(g, m.vertices.data(), m.vertices.size() * sizeof(gfx::Vertex),
                                  TINYGLTF_TARGET_ARRAY_BUFFER);
@@ -626,10 +622,10 @@ bool write_glb(const std::string& path, const Model& model, std::string& error) 
   g.defaultScene = 0;
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToFile(&g, path, false, true, false, true)) {
-    error = path + ": cannot write the .glb (does the folder exist and is it writable?)";
-    return false;
+    return Status(Errc::bad_file,
+                  path + ": cannot write the .glb (does the folder exist and is it writable?)");
   }
-  return true;
+  return Status::ok();
 }
 
 void keep_faces_towards(Model& model, const glm::vec3& eye) {

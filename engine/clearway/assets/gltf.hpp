@@ -21,6 +21,7 @@
 
 #include "clearway/assets/mesh_data.hpp"
 #include "clearway/math/aabb.hpp"
+#include "clearway/platform/status.hpp"
 
 namespace cw::assets {
 
@@ -82,12 +83,13 @@ struct Model {
 
 // Writes `model` as a binary .glb: meshes (positions with bounds, normals, UVs, u32 indices), materials
 // (base-colour factor; textures are not written), and the node tree with each node's local matrix.
-// False with `error` naming the file on failure.
-bool write_glb(const std::string& path, const Model& model, std::string& error);
+// Failures name the file: Errc::bad_value for an empty primitive, Errc::bad_file when it cannot be written.
+Status write_glb(const std::string& path, const Model& model);
 
-// Loads `path` (.gltf or .glb by extension). On failure returns false, leaves `out` empty and sets
-// `error` to a message that begins with the file name.
-bool load_gltf(const std::string& path, const GltfOptions& options, Model& out, std::string& error);
+// Loads `path` (.gltf or .glb by extension). On failure leaves `out` empty and returns a message that
+// begins with the file name: Errc::bad_file when there is no such file, Errc::bad_value for a bad
+// options.scale, Errc::bad_format for content that is not a valid model.
+Status load_gltf(const std::string& path, const GltfOptions& options, Model& out);
 
 // Drops the triangles of `model` that face away from `eye` (model space). From a fixed eye, GL's
 // back-face culling (the sign of a triangle's projected area, which is the sign of n·(eye − p) for the

@@ -334,20 +334,18 @@ double surface_deviation(const MeshData& a, const MeshData& b) {
   return surface_deviation(a, SurfaceDistance(a), b);
 }
 
-bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain& out, std::string& error) {
+Status build_lod_chain(const MeshData& source, const LodOptions& options, LodChain& out) {
   out.levels.clear();
-  if (source.indices.empty() || source.indices.size() % 3 != 0) {
-    error = "build_lod_chain: the source mesh has no whole triangles";
-    return false;
-  }
+  if (source.indices.empty() || source.indices.size() % 3 != 0)
+    return Status(Errc::bad_value, "build_lod_chain: the source mesh has no whole triangles");
   out.levels.push_back(source);
   out.error_m.assign(1, 0.0f);
   const SurfaceDistance to_source(source);  // every level is measured against it
   const MeshData welded = weld(source, options.weld_epsilon);
   for (float ratio : options.ratios) {
     if (!(ratio > 0.0f && ratio < 1.0f)) {
-      error = "build_lod_chain: LOD ratio " + std::to_string(ratio) + " is not in (0, 1)";
-      return false;
+      return Status(Errc::bad_value,
+                    "build_lod_chain: LOD ratio " + std::to_string(ratio) + " is not in (0, 1)");
     }
     OmMesh om;
     om.request_vertex_texcoords2D();
@@ -373,10 +371,8 @@ bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain
     OpenMesh::Decimater::ModQuadricT<OmMesh>::Handle quadric;
     decimater.add(quadric);
     decimater.module(quadric).unset_max_err();
-    if (!decimater.initialize()) {
-      error = "build_lod_chain: the OpenMesh decimater failed to initialise";
-      return false;
-    }
+    if (!decimater.initialize())
+      return Status(Errc::bad_value, "build_lod_chain: the OpenMesh decimater failed to initialise");
     const auto target =
         static_cast<std::size_t>(std::max(4.0, std::round(ratio * static_cast<double>(source.triangles()))));
     decimater.decimate_to_faces(0, target);
@@ -392,19 +388,18 @@ bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain
       for (const auto v : om.fv_range(f)) level.indices.push_back(static_cast<std::uint32_t>(v.idx()));
     }
     if (level.indices.empty()) {
-      error = "build_lod_chain: decimation to " + std::to_string(ratio) + " left no triangles";
-      return false;
+      return Status(Errc::bad_value,
+                    "build_lod_chain: decimation to " + std::to_string(ratio) + " left no triangles");
     }
     const auto deviation = static_cast<float>(surface_deviation(source, to_source, level));
     out.error_m.push_back(std::max(out.error_m.back(), deviation));
     out.levels.push_back(with_crease_normals(level, options.crease_deg));
   }
-  return true;
+  return Status::ok();
 }
 
-bool lod_chain_cached(const MeshData& source, const LodOptions& options,
-                      const std::filesystem::path& cache_dir, LodChain& out, bool& from_cache,
-                      std::string& error) {
+Status lod_chain_cached(const MeshData& source, const LodOptions& options,
+                        const std::filesystem::path& cache_dir, LodChain& out, bool& from_cache) {
   char name[32];
   std::snprintf(name, sizeof name, "%016llx.lod",
                 static_cast<unsigned long long>(cache_key(source, options)));
@@ -412,12 +407,12 @@ bool lod_chain_cached(const MeshData& source, const LodOptions& options,
   if (read_cache(file, out) && out.levels.size() == options.ratios.size() + 1 &&
       out.error_m.size() == out.levels.size()) {
     from_cache = true;
-    return true;
+    return Status::ok();
   }
   from_cache = false;
-  if (!build_lod_chain(source, options, out, error)) return false;
+  if (Status st = build_lod_chain(source, options, out); !st) return st;
   write_cache(file, out);  // best effort: an unwritable cache only costs the rebuild next time
-  return true;
+  return Status::ok();
 }
 
 std::uint32_t LodSelector::select(std::uint32_t current, float diameter_px) const {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "clearway/assets/mesh_data.hpp"
+#include "clearway/platform/status.hpp"
 
 namespace cw::assets {
 
@@ -73,14 +74,14 @@ MeshData with_crease_normals(const MeshData& mesh, float crease_deg);
 
 // Builds the chain: LOD0 is `source` unchanged; each further level is the welded source decimated to the
 // ratio's triangle count (or as close as the quadric decimater gets while keeping the mesh manifold).
-bool build_lod_chain(const MeshData& source, const LodOptions& options, LodChain& out, std::string& error);
+// Errc::bad_value for a mesh without whole triangles, a ratio outside (0, 1) or a failed decimation.
+Status build_lod_chain(const MeshData& source, const LodOptions& options, LodChain& out);
 
 // The chain from `cache_dir`, keyed by a 64-bit FNV-1a hash of the source mesh and the options, built and
 // stored on a miss. A missing, corrupt or stale cache file is rebuilt, never an error. `from_cache` tells
 // which happened. Errors only when decimation itself fails.
-bool lod_chain_cached(const MeshData& source, const LodOptions& options,
-                      const std::filesystem::path& cache_dir, LodChain& out, bool& from_cache,
-                      std::string& error);
+Status lod_chain_cached(const MeshData& source, const LodOptions& options,
+                        const std::filesystem::path& cache_dir, LodChain& out, bool& from_cache);
 
 // Chooses a level from the projected size of an object, with hysteresis so that an object at a threshold
 // does not flicker between levels.

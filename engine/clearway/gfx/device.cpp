@@ -149,13 +149,12 @@ TextureId Device::create_texture(const TextureDesc& d) {
 }
 
 ProgramId Device::create_program(const char* name, const char* vertex_src, const char* fragment_src) {
-  std::string error;
-  const unsigned p = build_program(name, vertex_src, fragment_src, error);
+  Result<unsigned> p = build_program(name, vertex_src, fragment_src);
   if (!p) {
-    last_error_ = error;
+    last_error_ = p.message();
     return {};
   }
-  return programs_.insert(Program{p});
+  return programs_.insert(Program{*p});
 }
 
 TargetId Device::create_target(int width, int height, TargetFormat format) {

@@ -76,22 +76,22 @@ EGLContext create_core_context(EGLDisplay display, bool debug, std::string& why)
 
 }  // namespace
 
-std::unique_ptr<GlContext> GlContext::create(const ContextDesc& desc, std::string& error) {
+Result<std::unique_ptr<GlContext>> GlContext::create(const ContextDesc& desc) {
   std::unique_ptr<GlContext> ctx(new GlContext());
   ctx->width_ = desc.width;
   ctx->height_ = desc.height;
   if (desc.width <= 0 || desc.height <= 0 || desc.width > 16384 || desc.height > 16384) {
-    error = "resolution " + std::to_string(desc.width) + "x" + std::to_string(desc.height) +
-            " is out of range: expected 1..16384 in each dimension";
-    return nullptr;
+    return Status(Errc::bad_value, "resolution " + std::to_string(desc.width) + "x" +
+                                       std::to_string(desc.height) +
+                                       " is out of range: expected 1..16384 in each dimension");
   }
-  const bool ok = desc.headless ? ctx->init_headless(desc, error) : ctx->init_window(desc, error);
-  if (!ok || !ctx->init_common(error)) return nullptr;
+  if (Status st = desc.headless ? ctx->init_headless(desc) : ctx->init_window(desc); !st) return st;
+  if (Status st = ctx->init_common(); !st) return st;
   if (desc.debug) install_debug_output();
   return ctx;
 }
 
-bool GlContext::init_headless(const ContextDesc& desc, std::string& error) {
+Status GlContext::init_headless(const ContextDesc& desc) {
   const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   std::string why_surfaceless = "EGL_MESA_platform_surfaceless is not offered";
   if (has_extension(client_ext, "EGL_MESA_platform_surfaceless")) {
@@ -102,7 +102,7 @@ bool GlContext::init_headless(const ContextDesc& desc, std::string& error) {
         egl_display_ = d;
         egl_context_ = c;
         origin_ = "EGL surfaceless";
-        return true;
+        return Status::ok();
       }
     }
   }
@@ -120,25 +120,24 @@ bool GlContext::init_headless(const ContextDesc& desc, std::string& error) {
           egl_display_ = d;
           egl_context_ = c;
           origin_ = "EGL device " + std::to_string(i);
-          return true;
+          return Status::ok();
         }
       }
     } else {
       why_device = "eglQueryDevicesEXT found no device";
     }
   }
-  error = "headless OpenGL 4.5 core through EGL is not available: surfaceless: " + why_surfaceless +
-          "; device: " + why_device + " (install libegl-mesa0 and libgl1-mesa-dri)";
-  return false;
+  return Status(Errc::unavailable,
+                "headless OpenGL 4.5 core through EGL is not available: surfaceless: " + why_surfaceless +
+                    "; device: " + why_device + " (install libegl-mesa0 and libgl1-mesa-dri)");
 }
 
-bool GlContext::init_window(const ContextDesc& desc, std::string& error) {
+Status GlContext::init_window(const ContextDesc& desc) {
   if (!glfwInit()) {
     const char* msg = nullptr;
     glfwGetError(&msg);
-    error = std::string("cannot open a window: ") + (msg ? msg : "glfwInit failed") +
-            ". Without a display, run with --headless (or under xvfb-run -a)";
-    return false;
+    return Status(Errc::unavailable, std::string("cannot open a window: ") + (msg ? msg : "glfwInit failed") +
+                                         ". Without a display, run with --headless (or under xvfb-run -a)");
   }
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
@@ -150,22 +149,23 @@ bool GlContext::init_window(const ContextDesc& desc, std::string& error) {
   if (!window_) {
     const char* msg = nullptr;
     glfwGetError(&msg);
-    error = std::string("cannot create an OpenGL 4.5 core window: ") + (msg ? msg : "unknown GLFW error");
+    std::string error =
+        std::string("cannot create an OpenGL 4.5 core window: ") + (msg ? msg : "unknown GLFW error");
     glfwTerminate();
-    return false;
+    return Status(Errc::unavailable, std::move(error));
   }
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(desc.vsync ? 1 : 0);
   if (desc.fullscreen) set_fullscreen(true);
   origin_ = "GLFW window";
-  return true;
+  return Status::ok();
 }
 
-bool GlContext::init_common(std::string& error) {
+Status GlContext::init_common() {
   if (epoxy_gl_version() < 45) {
-    error = "OpenGL 4.5 core is required, the context offers " + std::to_string(epoxy_gl_version() / 10) +
-            "." + std::to_string(epoxy_gl_version() % 10);
-    return false;
+    return Status(Errc::unavailable, "OpenGL 4.5 core is required, the context offers " +
+                                         std::to_string(epoxy_gl_version() / 10) + "." +
+                                         std::to_string(epoxy_gl_version() % 10));
   }
   // Reversed-Z: clip depth in [0, 1] with the near plane at 1, stored as 32-bit float, so depth precision
   // is nearly uniform in relative terms (Reed, "Depth Precision Visualized", 2015). A driving scene spans
@@ -181,12 +181,10 @@ bool GlContext::init_common(std::string& error) {
   glCreateFramebuffers(1, &fbo_);
   glNamedFramebufferRenderbuffer(fbo_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb_);
   glNamedFramebufferRenderbuffer(fbo_, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
-  if (glCheckNamedFramebufferStatus(fbo_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    error = "the off-screen framebuffer is incomplete";
-    return false;
-  }
+  if (glCheckNamedFramebufferStatus(fbo_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    return Status(Errc::unavailable, "the off-screen framebuffer is incomplete");
   bind_target();
-  return true;
+  return Status::ok();
 }
 
 GlContext::~GlContext() {

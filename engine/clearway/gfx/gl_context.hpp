@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "clearway/platform/assert.hpp"
+#include "clearway/platform/status.hpp"
 
 struct GLFWwindow;
 
@@ -42,9 +43,9 @@ struct ContextDesc {
 
 class GlContext {
  public:
-  // Creates and makes current a context. On failure returns nullptr and sets `error` to a message that
-  // names what was missing (no display, no EGL platform, no GL 4.5 core).
-  static std::unique_ptr<GlContext> create(const ContextDesc& desc, std::string& error);
+  // Creates and makes current a context. Errc::bad_value for a resolution out of range; Errc::unavailable
+  // with a message that names what was missing (no display, no EGL platform, no GL 4.5 core).
+  static Result<std::unique_ptr<GlContext>> create(const ContextDesc& desc);
   ~GlContext();
   GlContext(const GlContext&) = delete;
   GlContext& operator=(const GlContext&) = delete;
@@ -86,9 +87,9 @@ class GlContext {
 
  private:
   GlContext() = default;
-  bool init_headless(const ContextDesc& desc, std::string& error);
-  bool init_window(const ContextDesc& desc, std::string& error);
-  bool init_common(std::string& error);
+  Status init_headless(const ContextDesc& desc);
+  Status init_window(const ContextDesc& desc);
+  Status init_common();
 
   int width_ = 0, height_ = 0;
   std::string renderer_, version_, origin_;

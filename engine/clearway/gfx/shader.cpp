@@ -40,14 +40,14 @@ GLuint compile(GLenum stage, const char* src, const char* name, std::string& err
 
 }  // namespace
 
-unsigned build_program(const char* name, const char* vertex_src, const char* fragment_src,
-                       std::string& error) {
+Result<unsigned> build_program(const char* name, const char* vertex_src, const char* fragment_src) {
+  std::string error;
   GLuint vs = compile(GL_VERTEX_SHADER, vertex_src, name, error);
-  if (!vs) return 0;
+  if (!vs) return Status(Errc::bad_format, std::move(error));
   GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_src, name, error);
   if (!fs) {
     glDeleteShader(vs);
-    return 0;
+    return Status(Errc::bad_format, std::move(error));
   }
   GLuint program = glCreateProgram();
   glAttachShader(program, vs);
@@ -58,9 +58,9 @@ unsigned build_program(const char* name, const char* vertex_src, const char* fra
   GLint ok = 0;
   glGetProgramiv(program, GL_LINK_STATUS, &ok);
   if (!ok) {
-    error = std::string(name) + ": link: " + info_log(program, true);
+    std::string log = info_log(program, true);
     glDeleteProgram(program);
-    return 0;
+    return Status(Errc::bad_format, std::string(name) + ": link: " + log);
   }
   return program;
 }

@@ -3,12 +3,13 @@
 
 #include <string>
 
+#include "clearway/platform/status.hpp"
+
 namespace cw::gfx {
 
-// Compiles and links a vertex + fragment program. Returns the GL program name, or 0 with `error` set to
-// "<name>: <stage> shader: <driver log>".
-unsigned build_program(const char* name, const char* vertex_src, const char* fragment_src,
-                       std::string& error);
+// Compiles and links a vertex + fragment program. Returns the GL program name, or Errc::bad_format with
+// "<name>: <stage> shader: <driver log>" (or "<name>: link: <driver log>").
+Result<unsigned> build_program(const char* name, const char* vertex_src, const char* fragment_src);
 void destroy_program(unsigned program);
 
 }  // namespace cw::gfx

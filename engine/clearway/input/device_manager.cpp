@@ -89,23 +89,23 @@ void InputDeviceManager::scan_for_wheel(double now_s) {
     const auto id = identify_wheel(info.vendor_id, info.product_id, info.release_number);
     if (!id || contains(open_failed_, info.path)) continue;
     if (id->compatibility_mode && contains(mode_switched_, info.path)) continue;
-    std::string error;
-    std::unique_ptr<HidDevice> device = hid_->open(info, &error);
-    if (!device) {
+    Result<std::unique_ptr<HidDevice>> opened = hid_->open(info);
+    if (!opened) {
       open_failed_.push_back(info.path);
       std::string msg = wheel_name(id->model);
-      msg.append(" found but cannot be opened: ").append(error);
+      msg.append(" found but cannot be opened: ").append(opened.message());
       raise(std::move(msg), now_s);
       continue;
     }
+    std::unique_ptr<HidDevice> device = std::move(*opened);
     if (id->compatibility_mode) {
       mode_switched_.push_back(info.path);
-      const std::string err = switch_to_native_mode(*device, id->model);
+      const Status switched = switch_to_native_mode(*device, id->model);
       std::string msg = wheel_name(id->model);
-      if (err.empty())
+      if (switched)
         msg.append(": switching to native mode");
       else
-        msg = err;
+        msg = switched.message();
       raise(std::move(msg), now_s);
       // The wheel re-enumerates with its native id; look again soon.
       next_scan_s_ = now_s + std::min(options_.rescan_interval_s, 0.5);

@@ -114,20 +114,19 @@ std::vector<HidDeviceInfo> FakeHidBackend::enumerate() {
   return out;
 }
 
-std::unique_ptr<HidDevice> FakeHidBackend::open(const HidDeviceInfo& info, std::string* error) {
+Result<std::unique_ptr<HidDevice>> FakeHidBackend::open(const HidDeviceInfo& info) {
   for (auto& d : devices_) {
     if (d->info.path != info.path) continue;
     if (!d->plugged) break;
     if (!d->open_error.empty()) {
-      if (error != nullptr) *error = std::move(d->open_error);
+      Status failure(Errc::unavailable, std::move(d->open_error));
       d->open_error.clear();
-      return nullptr;
+      return failure;
     }
     ++d->opens;
-    return std::make_unique<FakeHidDevice>(d, d->generation);
+    return std::unique_ptr<HidDevice>(std::make_unique<FakeHidDevice>(d, d->generation));
   }
-  if (error != nullptr) *error = info.path + ": no such device";
-  return nullptr;
+  return Status(Errc::unavailable, info.path + ": no such device");
 }
 
 }  // namespace cw::input

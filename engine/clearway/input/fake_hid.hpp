@@ -30,7 +30,7 @@ class FakeHidBackend final : public HidBackend {
   int enumerate_count() const { return enumerate_count_; }
 
   std::vector<HidDeviceInfo> enumerate() override;
-  std::unique_ptr<HidDevice> open(const HidDeviceInfo& info, std::string* error) override;
+  Result<std::unique_ptr<HidDevice>> open(const HidDeviceInfo& info) override;
 
   struct Device {
     HidDeviceInfo info;

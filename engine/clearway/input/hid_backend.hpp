@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "clearway/platform/status.hpp"
+
 namespace cw::input {
 
 struct HidDeviceInfo {
@@ -37,8 +39,9 @@ class HidBackend {
   virtual ~HidBackend() = default;
   // Devices of the wheel vendors (Logitech, Thrustmaster) that are plugged in now.
   virtual std::vector<HidDeviceInfo> enumerate() = 0;
-  // nullptr with *error set when the device cannot be opened (permissions: see the udev note in hidapi).
-  virtual std::unique_ptr<HidDevice> open(const HidDeviceInfo& info, std::string* error) = 0;
+  // Errc::unavailable, with a message naming the path, when the device cannot be opened (permissions: see
+  // the udev note in hidapi).
+  virtual Result<std::unique_ptr<HidDevice>> open(const HidDeviceInfo& info) = 0;
 };
 
 // hidapi over Linux hidraw. Opening a wheel needs read/write access to its /dev/hidraw node (a udev rule

@@ -62,18 +62,16 @@ class HidapiBackend final : public HidBackend {
     return out;
   }
 
-  std::unique_ptr<HidDevice> open(const HidDeviceInfo& info, std::string* error) override {
+  Result<std::unique_ptr<HidDevice>> open(const HidDeviceInfo& info) override {
     hid_device* dev = ok_ ? hid_open_path(info.path.c_str()) : nullptr;
     if (dev == nullptr) {
-      if (error != nullptr) {
-        *error = info.path;
-        error->append(": cannot open (");
-        error->append(ok_ ? narrow(hid_error(nullptr)) : "hid_init failed");
-        error->append("); check read/write permission on the hidraw node");
-      }
-      return nullptr;
+      std::string error = info.path;
+      error.append(": cannot open (");
+      error.append(ok_ ? narrow(hid_error(nullptr)) : "hid_init failed");
+      error.append("); check read/write permission on the hidraw node");
+      return Status(Errc::unavailable, std::move(error));
     }
-    return std::make_unique<HidapiDevice>(dev);
+    return std::unique_ptr<HidDevice>(std::make_unique<HidapiDevice>(dev));
   }
 
  private:

@@ -168,16 +168,15 @@ InputConfigLoad parse_input_config(const std::string& text, const std::string& f
   InputConfigLoad out;
   out.found = true;
   json root;
-  if (!platform::parse_json(text, file_name, root, out.error)) {
-    out.error.append("; using default input settings");
+  if (Status st = platform::parse_json(text, file_name, root); !st) {
+    out.status = Status(st.code(), st.message() + "; using default input settings");
     return out;
   }
   InputConfig parsed;
   try {
     read_config(root, parsed);
   } catch (const FieldError& e) {
-    out.error = file_name;
-    out.error.append(": ").append(e.message).append("; using default input settings");
+    out.status = Status(Errc::bad_format, file_name + ": " + e.message + "; using default input settings");
     return out;
   }
   out.config = parsed;
@@ -192,8 +191,7 @@ InputConfigLoad load_input_config(const std::string& path) {
     case FileRead::unreadable: {
       InputConfigLoad out;
       out.found = true;
-      out.error = path;
-      out.error.append(": cannot be read; using default input settings");
+      out.status = Status(Errc::bad_file, path + ": cannot be read; using default input settings");
       return out;
     }
     case FileRead::ok:
@@ -233,7 +231,7 @@ std::string input_config_to_json(const InputConfig& c) {
   return platform::dump_json(root, 2) + "\n";
 }
 
-std::string save_input_config(const std::string& path, const InputConfig& config) {
+Status save_input_config(const std::string& path, const InputConfig& config) {
   return write_file_atomically(path, input_config_to_json(config));
 }
 

@@ -24,6 +24,7 @@
 #include <string>
 
 #include "clearway/input/calibration.hpp"
+#include "clearway/platform/status.hpp"
 
 namespace cw::input {
 
@@ -74,7 +75,8 @@ struct InputConfig {
 struct InputConfigLoad {
   InputConfig config;  // the file's settings, or the defaults when it is missing or malformed
   bool found = false;  // the file exists
-  std::string error;   // empty on success; else "FILE: /json/path: expected ..., got ..."
+  // ok, or why the defaults are used: "FILE: /json/path: expected ..., got ...; using default input settings"
+  Status status;
 };
 
 // $XDG_CONFIG_HOME/clearway/input.json, else $HOME/.config/clearway/input.json; empty if neither is set.
@@ -84,7 +86,7 @@ InputConfigLoad load_input_config(const std::string& path);
 InputConfigLoad parse_input_config(const std::string& text, const std::string& file_name);
 
 std::string input_config_to_json(const InputConfig& config);
-// Writes the file (creating its folder) through a temporary and a rename. Returns an error or "".
-std::string save_input_config(const std::string& path, const InputConfig& config);
+// Writes the file (creating its folder) through a temporary and a rename; a failure names the file.
+Status save_input_config(const std::string& path, const InputConfig& config);
 
 }  // namespace cw::input

@@ -120,9 +120,8 @@ bool parse_number(std::string_view s, T& out, int base = 10) {
 bool read_header(Reader& rd, std::string_view line, const RecordingReadOptions& opt, RecordingHeader& h,
                  bool& other_build) {
   json j;
-  std::string error;
-  if (!platform::parse_json(line, "the header", j, error))
-    return rd.fail(1, "expected a JSON header line (" + error + "), got " + shown(line));
+  if (Status st = platform::parse_json(line, "the header", j); !st)
+    return rd.fail(1, "expected a JSON header line (" + st.message() + "), got " + shown(line));
   if (!j.is_object()) return rd.fail(1, "expected a JSON object as the header, got " + shown(line));
   const auto str = [&](const char* key, std::string& out) {
     auto it = j.find(key);
@@ -222,15 +221,15 @@ bool read_step(Reader& rd, std::size_t line_no, std::string_view line, std::uint
 
 RecordingWriter::~RecordingWriter() = default;
 
-std::string RecordingWriter::open(const std::string& path, const RecordingHeader& header) {
+Status RecordingWriter::open(const std::string& path, const RecordingHeader& header) {
   out_.open(path, std::ios::binary | std::ios::trunc);
-  if (!out_) return path + ": cannot be created for writing";
+  if (!out_) return {Errc::bad_file, path + ": cannot be created for writing"};
   path_ = path;
   steps_ = 0;
   checksum_ = kFnvOffset;
   const std::string h = header_line(header);
   out_.write(h.data(), static_cast<std::streamsize>(h.size()));
-  return out_ ? std::string() : path + ": write failed";
+  return out_ ? Status::ok() : Status(Errc::bad_file, path + ": write failed");
 }
 
 void RecordingWriter::write_line(const char* data, std::size_t size) {
@@ -252,12 +251,12 @@ void RecordingWriter::append_state_hash(std::uint64_t hash) {
   out_.flush();  // a crash after this loses only the steps since this hash
 }
 
-std::string RecordingWriter::close() {
-  if (!out_.is_open()) return {};
+Status RecordingWriter::close() {
+  if (!out_.is_open()) return Status::ok();
   const std::string e = end_line(steps_, checksum_);
   out_.write(e.data(), static_cast<std::streamsize>(e.size()));
   out_.close();
-  return out_ ? std::string() : path_ + ": write failed";
+  return out_ ? Status::ok() : Status(Errc::bad_file, path_ + ": write failed");
 }
 
 // ---- reader ----
@@ -370,7 +369,7 @@ RecordingRead parse_recording(const std::string& text, const std::string& file_n
                        std::to_string(last + 1) + " steps, up to its last state hash";
     rd.error.clear();
   }
-  result.error = rd.error;
+  if (!rd.error.empty()) result.status = Status(Errc::bad_format, rd.error);
   if (!result.ok()) result.recording = Recording{};
   return result;
 }
@@ -379,7 +378,7 @@ RecordingRead read_recording(const std::string& path, const RecordingReadOptions
   std::string text;
   if (read_text_file(path, text) != FileRead::ok) {
     RecordingRead r;
-    r.error = path + ": cannot be opened for reading";
+    r.status = Status(Errc::bad_file, path + ": cannot be opened for reading");
     return r;
   }
   return parse_recording(text, path, options);

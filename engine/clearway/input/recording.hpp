@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "clearway/input/driver_input.hpp"
+#include "clearway/platform/status.hpp"
 
 namespace cw::input {
 
@@ -67,11 +68,11 @@ class RecordingWriter {
   RecordingWriter(const RecordingWriter&) = delete;
   RecordingWriter& operator=(const RecordingWriter&) = delete;
 
-  // Returns an error naming the file, or "".
-  std::string open(const std::string& path, const RecordingHeader& header);
+  // A failure (bad_file) names the file.
+  Status open(const std::string& path, const RecordingHeader& header);
   void append(const DriverInput& input);
   void append_state_hash(std::uint64_t hash);  // after the last appended step
-  std::string close();                         // writes the end line; returns an error or ""
+  Status close();                              // writes the end line; a failure names the file
   bool is_open() const { return out_.is_open(); }
   std::uint32_t steps() const { return steps_; }
 
@@ -90,12 +91,12 @@ struct RecordingReadOptions {
 
 struct RecordingRead {
   Recording recording;
-  std::string error;  // empty on success
+  Status status;  // ok, or why the file was refused: bad_file (cannot be read) or bad_format, naming the line
   // Not empty when the file was cut short (no end line, or a last line without its newline) after at
   // least one state hash: the recording then holds the steps up to that hash, and this says so.
   std::string truncated;
   bool other_build = false;  // refused because another build (expected_build) recorded it
-  bool ok() const { return error.empty(); }
+  bool ok() const { return static_cast<bool>(status); }
 };
 
 RecordingRead read_recording(const std::string& path, const RecordingReadOptions& options = {});

@@ -86,13 +86,14 @@ void Wheel::release_force() {
   last_force_ = 0x7fffffff;
 }
 
-std::string switch_to_native_mode(HidDevice& device, WheelModel model) {
+Status switch_to_native_mode(HidDevice& device, WheelModel model) {
   const auto commands = logitech_native_mode_switch(model);
-  if (commands.empty()) return std::string(wheel_name(model)) + ": has no native-mode switch";
+  if (commands.empty())
+    return {Errc::bad_value, std::string(wheel_name(model)) + ": has no native-mode switch"};
   for (const auto& c : commands)
     if (device.write(c) < 0)
-      return std::string(wheel_name(model)) + ": mode switch failed: " + device.error();
-  return {};
+      return {Errc::unavailable, std::string(wheel_name(model)) + ": mode switch failed: " + device.error()};
+  return Status::ok();
 }
 
 }  // namespace cw::input

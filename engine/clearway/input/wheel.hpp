@@ -57,7 +57,8 @@ class Wheel {
 };
 
 // Sends the native-mode switch to a classic Logitech wheel that enumerated in compatibility mode. The
-// wheel then disconnects and comes back with its native product id. Returns an error or "".
-std::string switch_to_native_mode(HidDevice& device, WheelModel model);
+// wheel then disconnects and comes back with its native product id. A failure names the wheel: bad_value
+// for a model without the switch, unavailable when the device refuses the write.
+Status switch_to_native_mode(HidDevice& device, WheelModel model);
 
 }  // namespace cw::input

@@ -9,8 +9,7 @@ struct TooDeep {};
 
 }  // namespace
 
-bool parse_json(std::string_view text, std::string_view what, nlohmann::json& out, std::string& error,
-                int max_depth) {
+Status parse_json(std::string_view text, std::string_view what, nlohmann::json& out, int max_depth) {
   using json = nlohmann::json;
   // The callback sees each event with its depth as the parser meets it: a structure too deep is refused
   // at its first level too many, before it is built.
@@ -19,9 +18,10 @@ bool parse_json(std::string_view text, std::string_view what, nlohmann::json& ou
     return true;
   };
   const std::string name(what);
+  std::string error;
   try {
     out = json::parse(text.begin(), text.end(), depth_guard);
-    return true;
+    return Status::ok();
   } catch (const TooDeep&) {
     error = name + ": not valid JSON: arrays and objects nested deeper than " + std::to_string(max_depth) +
             " levels";
@@ -35,18 +35,18 @@ bool parse_json(std::string_view text, std::string_view what, nlohmann::json& ou
     error = name + ": not valid JSON: too large to hold in memory";
   }
   out = json();
-  return false;
+  return Status(Errc::bad_format, std::move(error));
 }
 
-bool read_json_file(const std::string& path, nlohmann::json& out, std::string& error, std::string_view cannot_read,
-                    int max_depth) {
+Status read_json_file(const std::string& path, nlohmann::json& out, std::string_view cannot_read,
+                      int max_depth) {
   std::string text;
   if (read_text_file(path, text) != FileRead::ok) {
-    error = path + ": ";
+    std::string error = path + ": ";
     error.append(cannot_read);
-    return false;
+    return Status(Errc::bad_file, std::move(error));
   }
-  return parse_json(text, path, out, error, max_depth);
+  return parse_json(text, path, out, max_depth);
 }
 
 std::string dump_json(const nlohmann::json& j, int indent) {

@@ -108,14 +108,16 @@ ChildProcess::~ChildProcess() {
   stop();
 }
 
-bool ChildProcess::start(const std::vector<std::string>& argv, std::string& error, const std::string& cwd,
-                         const std::string& stderr_path, const std::string& stdout_path) {
+Status ChildProcess::start(const std::vector<std::string>& argv, const std::string& cwd,
+                           const std::string& stderr_path, const std::string& stdout_path) {
   stop();
   int status = 0;
+  std::string error;
   pid_ = spawn(argv, cwd, stderr_path, stdout_path, error, status);
   name_ = argv.empty() ? std::string() : argv[0];
   ended_.clear();
-  return pid_ > 0;
+  if (pid_ <= 0) return Status(Errc::unavailable, std::move(error));
+  return Status::ok();
 }
 
 void ChildProcess::note_status(int status) {

@@ -8,6 +8,8 @@
 #include <sys/types.h>
 #include <vector>
 
+#include "clearway/platform/status.hpp"
+
 namespace cw::platform {
 
 struct ProcessResult {
@@ -35,9 +37,9 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 
-  // False, with `error` set, when it could not be started (the same reasons as run_process).
-  bool start(const std::vector<std::string>& argv, std::string& error, const std::string& cwd = {},
-             const std::string& stderr_path = {}, const std::string& stdout_path = {});
+  // Errc::unavailable when it could not be started (the same reasons as run_process).
+  Status start(const std::vector<std::string>& argv, const std::string& cwd = {},
+               const std::string& stderr_path = {}, const std::string& stdout_path = {});
   // Whether it is still running (reaps it when it has ended).
   bool running();
   // How it ended ("exited with status 1", "was killed by signal 9"), empty while it runs.

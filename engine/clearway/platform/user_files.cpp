@@ -34,12 +34,12 @@ FileRead read_text_file(const std::string& path, std::string& text) {
   return FileRead::ok;
 }
 
-std::string write_file_atomically(const std::string& path, std::string_view contents) {
+Status write_file_atomically(const std::string& path, std::string_view contents) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path p(path);
   if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  if (ec) return path + ": cannot create folder: " + ec.message();
+  if (ec) return {Errc::bad_file, path + ": cannot create folder: " + ec.message()};
   const std::string tmp = path + "." + std::to_string(::getpid()) + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -47,16 +47,16 @@ std::string write_file_atomically(const std::string& path, std::string_view cont
     out.flush();
     if (!out) {
       fs::remove(tmp, ec);
-      return tmp + ": cannot be written";
+      return {Errc::bad_file, tmp + ": cannot be written"};
     }
   }
   fs::rename(tmp, p, ec);
   if (ec) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
-    return path + ": cannot be replaced: " + ec.message();
+    return {Errc::bad_file, path + ": cannot be replaced: " + ec.message()};
   }
-  return {};
+  return Status::ok();
 }
 
 std::string text_position(std::string_view text, std::size_t offset) {

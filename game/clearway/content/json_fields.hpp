@@ -7,17 +7,23 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "clearway/platform/status.hpp"
+
 namespace cw::content {
 
 class JsonFields {
  public:
   explicit JsonFields(std::string file) : file_(std::move(file)) {}
 
-  bool fail(const std::string& path, const std::string& what) {
+  // A field of the wrong type, or missing, is bad_format; a number outside its range is bad_value.
+  bool fail(const std::string& path, const std::string& what, Errc code = Errc::bad_format) {
     error_ = file_ + ": " + path + ": " + what;
+    code_ = code;
     return false;
   }
   const std::string& error() const { return error_; }
+  // The first recorded failure (the getters stop at one), or ok.
+  Status status() const { return code_ == Errc::ok ? Status::ok() : Status(code_, error_); }
 
   // A required string must be present and non-empty.
   bool string(const nlohmann::json& j, const std::string& path, const char* key, std::string& out,
@@ -49,8 +55,10 @@ class JsonFields {
       return fail(path + "/" + key, std::string("expected a number, got ") + it->type_name());
     const double v = it->get<double>();
     if (!(v >= lo && v <= hi)) {
-      return fail(path + "/" + key, "expected a number from " + std::to_string(lo) + " to " +
-                                        std::to_string(hi) + ", got " + std::to_string(v));
+      return fail(path + "/" + key,
+                  "expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
+                      std::to_string(v),
+                  Errc::bad_value);
     }
     out = v;
     return true;
@@ -83,6 +91,7 @@ class JsonFields {
  private:
   std::string file_;
   std::string error_;
+  Errc code_ = Errc::ok;
 };
 
 }  // namespace cw::content

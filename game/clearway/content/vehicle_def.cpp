@@ -28,8 +28,10 @@ bool vec3(JsonFields& c, const json& j, const std::string& path, const char* key
       return c.fail(p + "/" + std::to_string(k), std::string("expected a number, got ") + v.type_name());
     const double x = v.get<double>();
     if (!(x >= lo && x <= hi))
-      return c.fail(p + "/" + std::to_string(k), "expected a number from " + std::to_string(lo) + " to " +
-                                                     std::to_string(hi) + ", got " + std::to_string(x));
+      return c.fail(p + "/" + std::to_string(k),
+                    "expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
+                        std::to_string(x),
+                    Errc::bad_value);
     out[static_cast<int>(k)] = x;
   }
   return true;
@@ -135,9 +137,9 @@ bool physics_block(JsonFields& c, const json& j, const json& wheels, VehicleDef&
           return c.fail(pp, "expected [rpm, N·m], two numbers");
         const double rpm = pt[0].get<double>(), nm = pt[1].get<double>();
         if (!(rpm > 0 && rpm < 1e5) || !(nm >= 0 && nm < 1e5))
-          return c.fail(pp, "expected rpm in (0, 100000) and torque in [0, 100000) N·m");
+          return c.fail(pp, "expected rpm in (0, 100000) and torque in [0, 100000) N·m", Errc::bad_value);
         if (i > 0 && rpm <= p.engine.torque_curve.back().first)
-          return c.fail(pp, "expected rpm rising along the curve");
+          return c.fail(pp, "expected rpm rising along the curve", Errc::bad_value);
         p.engine.torque_curve.emplace_back(rpm, nm);
       }
     }
@@ -189,21 +191,18 @@ bool physics_block(JsonFields& c, const json& j, const json& wheels, VehicleDef&
   p.name = d.name;
   // What the ranges above cannot see: wheels on one line, no driven wheel, the centre of mass outside the
   // wheels, idle above the redline.
-  std::string error;
-  if (!physics::build_car_model(p, error)) return c.fail(root, error);
+  if (const auto model = physics::build_car_model(p); !model)
+    return c.fail(root, model.message(), model.code());
   return true;
 }
 
 }  // namespace
 
-bool load_vehicle_def(const std::string& path, VehicleDef& out, std::string& error) {
+Status load_vehicle_def(const std::string& path, VehicleDef& out) {
   JsonFields c(path);
   json j;
-  if (!platform::read_json_file(path, j, error, "cannot open the vehicle definition")) return false;
-  if (!j.is_object()) {
-    error = path + ": /: expected an object";
-    return false;
-  }
+  if (Status st = platform::read_json_file(path, j, "cannot open the vehicle definition"); !st) return st;
+  if (!j.is_object()) return {Errc::bad_format, path + ": /: expected an object"};
   VehicleDef d;
   bool ok = c.string(j, "", "name", d.name, true) && c.string(j, "", "description", d.description, false) &&
             c.string(j, "", "model", d.model, true) && c.string(j, "", "body_node", d.body_node, true);
@@ -238,36 +237,27 @@ bool load_vehicle_def(const std::string& path, VehicleDef& out, std::string& err
       ok = physics_block(c, *phys, j["wheels"], d);
     }
   }
-  if (!ok) {
-    error = c.error();
-    return false;
-  }
+  if (!ok) return c.status();
   out = std::move(d);
-  return true;
+  return Status::ok();
 }
 
-std::shared_ptr<const physics::CarModel> vehicle_model(const VehicleDef& def, std::string& error) {
-  if (!def.has_physics) {
-    error = def.name + ": the definition has no \"physics\" block";
-    return nullptr;
-  }
-  auto model = physics::build_car_model(def.physics, error);
-  if (!model) error = def.name + ": " + error;
+Result<std::shared_ptr<const physics::CarModel>> vehicle_model(const VehicleDef& def) {
+  if (!def.has_physics)
+    return Status(Errc::bad_format, def.name + ": the definition has no \"physics\" block");
+  auto model = physics::build_car_model(def.physics);
+  if (!model) return Status(model.code(), def.name + ": " + model.message());
   return model;
 }
 
-bool check_vehicle_nodes(const VehicleDef& def, const assets::Model& model, std::string& error) {
-  if (model.find_node(def.body_node) < 0) {
-    error = def.name + ": body node '" + def.body_node + "' is not in " + model.source;
-    return false;
-  }
+Status check_vehicle_nodes(const VehicleDef& def, const assets::Model& model) {
+  if (model.find_node(def.body_node) < 0)
+    return {Errc::bad_format, def.name + ": body node '" + def.body_node + "' is not in " + model.source};
   for (const WheelDef& w : def.wheels) {
-    if (model.find_node(w.node) < 0) {
-      error = def.name + ": wheel node '" + w.node + "' is not in " + model.source;
-      return false;
-    }
+    if (model.find_node(w.node) < 0)
+      return {Errc::bad_format, def.name + ": wheel node '" + w.node + "' is not in " + model.source};
   }
-  return true;
+  return Status::ok();
 }
 
 std::string vehicle_def_path(const std::string& vehicle, const std::string& assets_dir) {

@@ -12,6 +12,7 @@
 
 #include "clearway/assets/gltf.hpp"
 #include "clearway/physics/components.hpp"
+#include "clearway/platform/status.hpp"
 
 namespace cw::content {
 
@@ -37,11 +38,11 @@ struct VehicleDef {
 
 // Parses a definition. Errors name the file, the JSON path and what was expected, e.g.
 // "sedan.json: /wheels/2/axle: expected \"front\" or \"rear\", got \"middle\"".
-bool load_vehicle_def(const std::string& path, VehicleDef& out, std::string& error);
+Status load_vehicle_def(const std::string& path, VehicleDef& out);
 
 // The simulation model of a definition with a "physics" block (validated again, so a definition edited in
-// code is checked too); null with `error` set otherwise.
-std::shared_ptr<const physics::CarModel> vehicle_model(const VehicleDef& def, std::string& error);
+// code is checked too); a failure naming the definition otherwise.
+Result<std::shared_ptr<const physics::CarModel>> vehicle_model(const VehicleDef& def);
 
 // The definition file for `vehicle`: a path when it names a .json file or holds a '/', else the shipped
 // `assets/vehicles/<vehicle>.json`.
@@ -53,6 +54,6 @@ std::string vehicle_def_path(const std::string& vehicle, const std::string& asse
 std::string vehicle_model_path(const VehicleDef& def, const std::string& def_path, const std::string& assets_dir);
 
 // Checks that the nodes the definition names exist in `model`; the error names the missing node.
-bool check_vehicle_nodes(const VehicleDef& def, const assets::Model& model, std::string& error);
+Status check_vehicle_nodes(const VehicleDef& def, const assets::Model& model);
 
 }  // namespace cw::content

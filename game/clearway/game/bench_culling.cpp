@@ -77,7 +77,6 @@ RoadSceneOptions bench_drive_options(double speed_kmh, long long seed) {
 
 int run_bench_culling(const BenchCullingOptions& options) {
   BenchCullingOptions o = options;  // --replay takes the recording's scene, speed and length
-  std::string error;
   // --replay: every run drives the recorded drive (its scene, vehicle, seed and inputs) instead of the
   // autopilot; the speeds list does not apply, and each run reports the drive's mean speed.
   input::Recording recording;
@@ -86,8 +85,8 @@ int run_bench_culling(const BenchCullingOptions& options) {
     // The benchmark drives the recorded inputs; it checks no hash, so any build's recording serves.
     LoadDriveOptions lo;
     lo.any_build = true;
-    if (!load_drive(o.replay, recording, setup, error, lo)) {
-      std::fprintf(stderr, "clearway bench culling: --replay: %s\n", error.c_str());
+    if (Status st = load_drive(o.replay, recording, setup, lo); !st) {
+      std::fprintf(stderr, "clearway bench culling: --replay: %s\n", st.message().c_str());
       return 1;
     }
     const int recorded_frames = static_cast<int>(recording.steps.size() / 2);  // two 120 Hz steps per frame
@@ -107,8 +106,8 @@ int run_bench_culling(const BenchCullingOptions& options) {
     o.speeds = {-1.0};
   }
   SceneDesc desc;
-  if (!resolve_scene(o.scene, desc, error)) {
-    std::fprintf(stderr, "clearway bench culling: %s\n", error.c_str());
+  if (Status st = resolve_scene(o.scene, desc); !st) {
+    std::fprintf(stderr, "clearway bench culling: %s\n", st.message().c_str());
     return 1;
   }
   std::error_code ec;
@@ -122,11 +121,12 @@ int run_bench_culling(const BenchCullingOptions& options) {
   cd.width = o.width;
   cd.height = o.height;
   cd.headless = true;
-  auto gl = gfx::GlContext::create(cd, error);
-  if (!gl) {
-    std::fprintf(stderr, "clearway bench culling: %s\n", error.c_str());
+  auto made = gfx::GlContext::create(cd);
+  if (!made) {
+    std::fprintf(stderr, "clearway bench culling: %s\n", made.message().c_str());
     return 1;
   }
+  const std::unique_ptr<gfx::GlContext> gl = std::move(*made);
   std::printf(
       "bench culling: scene %s, %dx%d, %d frames (+%d warm-up) per run, %s lighting, GL renderer: %s\n",
       desc.name.c_str(), o.width, o.height, o.frames, o.warmup, render::to_string(o.shading),
@@ -157,11 +157,12 @@ int run_bench_culling(const BenchCullingOptions& options) {
     Run run = plan[ri];
     RoadSceneOptions ro = recording.steps.empty() ? bench_drive_options(run.speed_kmh, o.seed) : setup.scene_options();
     ro.algorithm = run.algorithm;
-    std::unique_ptr<RoadScene> scene = RoadScene::create(*gl, desc, ro, error);
-    if (!scene) {
-      std::fprintf(stderr, "\nclearway bench culling: %s\n", error.c_str());
+    Result<std::unique_ptr<RoadScene>> built = RoadScene::create(*gl, desc, ro);
+    if (!built) {
+      std::fprintf(stderr, "\nclearway bench culling: %s\n", built.message().c_str());
       return 1;
     }
+    std::unique_ptr<RoadScene> scene = std::move(*built);
     scene->set_shading(o.shading);
     DriveReplayer replayer;
     if (!recording.steps.empty()) replayer.attach(*scene, recording);
@@ -195,10 +196,12 @@ int run_bench_culling(const BenchCullingOptions& options) {
       scene->report_frame_ms(m.frame_ms);
       m.gpu_ms = gpu.latest_ms(true);
       const int measured = k - o.warmup;
-      if (measured % o.truth_every == 0 && !scene->measure_truth(m, error)) {
-        std::fprintf(stderr, "\nclearway bench culling: %s\n", error.c_str());
-        failed = true;
-        return false;
+      if (measured % o.truth_every == 0) {
+        if (Status st = scene->measure_truth(m); !st) {
+          std::fprintf(stderr, "\nclearway bench culling: %s\n", st.message().c_str());
+          failed = true;
+          return false;
+        }
       }
       run.frames.push_back(m);
       speed_sum += scene->ego_speed_kmh();

@@ -59,7 +59,10 @@ bool time_link(const sumo::GridScenario& g, const SumoBenchOptions& o, bool in_p
     sumo::ServerOptions so;
     so.config = g.config;
     so.start_timeout_s = 120.0;  // 50,000 vehicles take a while to load
-    if (!server.start(so, error)) return false;
+    if (Status st = server.start(so); !st) {
+      error = st.message();
+      return false;
+    }
     lo.at = server.endpoint();
   }
   lo.connect_retries = 0;
@@ -68,8 +71,12 @@ bool time_link(const sumo::GridScenario& g, const SumoBenchOptions& o, bool in_p
   lo.measure_context = true;
   lo.connect_timeout_s = 120.0;
   lo.answer_timeout_s = 120.0;  // the first steps insert every vehicle
-  std::unique_ptr<sumo::Link> link = sumo::Link::open(lo, error);
-  if (!link) return false;
+  Result<std::unique_ptr<sumo::Link>> opened = sumo::Link::open(lo);
+  if (!opened) {
+    error = opened.message();
+    return false;
+  }
+  std::unique_ptr<sumo::Link> link = std::move(*opened);
   std::vector<double> counts;
   sumo::Snapshot snap;
   for (long i = 0; i < o.warmup_steps + o.steps; ++i) {
@@ -78,8 +85,12 @@ bool time_link(const sumo::GridScenario& g, const SumoBenchOptions& o, bool in_p
     ego.x = g.centre_x + 13.89 * 0.1 * static_cast<double>(i % 200);  // 277 m east, then back
     ego.y = g.centre_y;
     ego.angle_deg = 90.0;
-    if (!link->request(ego) || !link->wait(snap, error)) {
-      if (error.empty()) error = lo.where() + ": the exchange failed";
+    if (!link->request(ego)) {
+      error = lo.where() + ": the exchange failed";
+      return false;
+    }
+    if (Status st = link->wait(snap); !st) {
+      error = st.message();
       return false;
     }
     if (i >= std::max(2L, o.warmup_steps)) {
@@ -170,19 +181,20 @@ int run_bench_sumo(SumoBenchOptions o) {
 
   if (o.frames > 0) {
     SceneDesc desc;
-    if (!resolve_scene("highway", desc, error)) {
-      std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+    if (Status st = resolve_scene("highway", desc); !st) {
+      std::fprintf(stderr, "clearway bench traffic: %s\n", st.message().c_str());
       return 1;
     }
     gfx::ContextDesc cd;
     cd.width = o.width;
     cd.height = o.height;
     cd.headless = true;
-    auto gl = gfx::GlContext::create(cd, error);
-    if (!gl) {
-      std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+    auto made = gfx::GlContext::create(cd);
+    if (!made) {
+      std::fprintf(stderr, "clearway bench traffic: %s\n", made.message().c_str());
       return 1;
     }
+    const std::unique_ptr<gfx::GlContext> gl = std::move(*made);
     constexpr int kWarmup = 60;
     FrameRun runs[3];  // embedded, SUMO over TraCI, SUMO in process
     const char* const names[3] = {"embedded", "TraCI", "libsumo"};
@@ -193,11 +205,12 @@ int run_bench_sumo(SumoBenchOptions o) {
         ro.algorithm = visibility::Algorithm::adaptive;
         ro.traffic_source = which == 0 ? TrafficSource::embedded : TrafficSource::sumo;
         ro.sumo_in_process = which == 2;
-        std::unique_ptr<RoadScene> scene = RoadScene::create(*gl, desc, ro, error);
-        if (!scene) {
-          std::fprintf(stderr, "clearway bench traffic: %s\n", error.c_str());
+        Result<std::unique_ptr<RoadScene>> built = RoadScene::create(*gl, desc, ro);
+        if (!built) {
+          std::fprintf(stderr, "clearway bench traffic: %s\n", built.message().c_str());
           return 1;
         }
+        std::unique_ptr<RoadScene> scene = std::move(*built);
         FrameLoopOptions lo;
         lo.frames = kWarmup + o.frames;
         double cars = 0;

@@ -41,6 +41,7 @@ struct CameraRig {
   std::uint32_t model_cockpit = 0;  // and from the driver's seat
   glm::dvec3 free_position{0.0};    // the free camera's pose: world position, yaw and pitch in rad
   double free_yaw = 0.0, free_pitch = 0.0;
+  bool boxes = false;  // the HUD's wireframe boxes: the hierarchy's traversal front over the driver's view
 };
 
 // The car's model for the rig's view: the cockpit from the driver's seat (and in the culling view), else

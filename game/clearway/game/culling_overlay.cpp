@@ -77,9 +77,8 @@ void CullingOverlay::draw(const Scene& s, bool top) {
   if (failed_) return;
   if (!lines_) {
     lines_ = std::make_unique<render::Lines>(s.device);
-    std::string error;
-    if (!lines_->init(error)) {
-      std::fprintf(stderr, "clearway: the culling view is off: %s\n", error.c_str());
+    if (const Status st = lines_->init(); !st) {
+      std::fprintf(stderr, "clearway: the culling view is off: %s\n", st.message().c_str());
       lines_.reset();
       failed_ = true;
       return;

@@ -65,13 +65,12 @@ struct DemoScene::Gpu {
   visibility::CullStats cull_stats;
 };
 
-std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptions& options,
-                                             std::string& error) {
+Result<std::unique_ptr<DemoScene>> DemoScene::create(gfx::GlContext& gl, const DemoOptions& options) {
   std::unique_ptr<DemoScene> scene(new DemoScene());
   scene->gpu_ = std::make_unique<Gpu>();
   gfx::Device& device = scene->gpu_->device;
   render::Renderer& renderer = scene->gpu_->renderer;
-  if (!renderer.init(error)) return nullptr;
+  if (Status st = renderer.init(); !st) return st;
   renderer.set_shading(options.shading);
   renderer.lighting().fog_distance_m = 450.0;
 
@@ -93,13 +92,13 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
   render::UploadOptions upload_options;
   upload_options.cache_dir = options.lod_cache_dir;
   upload_options.tinted_materials = {"paint"};
-  const std::uint32_t sedan =
-      render::upload_model(device, renderer, content::make_vehicle(content::sedan()), upload_options, error);
-  const std::uint32_t van =
-      sedan ? render::upload_model(device, renderer, content::make_vehicle(content::van()), upload_options,
-                                   error)
-            : 0;
-  if (!sedan || !van) return nullptr;
+  const Result<std::uint32_t> sedan_id =
+      render::upload_model(device, renderer, content::make_vehicle(content::sedan()), upload_options);
+  if (!sedan_id) return sedan_id.status();
+  const Result<std::uint32_t> van_id =
+      render::upload_model(device, renderer, content::make_vehicle(content::van()), upload_options);
+  if (!van_id) return van_id.status();
+  const std::uint32_t sedan = *sedan_id, van = *van_id;
 
   scene->world_ = std::make_unique<ecs::World>();
   ecs::World& w = *scene->world_;
@@ -173,17 +172,14 @@ std::unique_ptr<DemoScene> DemoScene::create(gfx::GlContext& gl, const DemoOptio
         world.view<scene::Transform, FollowsCamera>().each(
             [z](scene::Transform& tr, FollowsCamera&) { tr.position.z = z; });
       }));
-  if (!scene->gpu_->culler.init(gl.width(), gl.height(), error)) return nullptr;
+  if (Status st = scene->gpu_->culler.init(gl.width(), gl.height()); !st) return st;
   scene->gpu_->culler.params().algorithm = options.algorithm;
   gfx::GlContext* context = &gl;
   check(visibility::add_visibility_systems(w, scene->gpu_->culler, renderer, scene->gpu_->hierarchy,
                                            scene->gpu_->spatial_update, gl.width(), gl.height(),
                                            [context] { context->bind_target(); }, scene->gpu_->cull_stats));
   check(render::add_render_system(w, renderer, gl.width(), gl.height(), /*clear=*/false));
-  if (!registered) {
-    error = "smoke demo: " + registered.message();
-    return nullptr;
-  }
+  if (!registered) return Status(registered.code(), "smoke demo: " + registered.message());
   scene->gl_ = &gl;
   return scene;
 }

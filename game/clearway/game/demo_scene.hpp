@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "clearway/platform/status.hpp"
 #include "clearway/render/shading.hpp"
 #include "clearway/visibility/algorithm.hpp"
 
@@ -36,9 +37,8 @@ struct DemoOptions {
 // Owns the demo's World (entities and systems) and its GL resources. Needs a current GL context.
 class DemoScene {
  public:
-  // nullptr with `error` set when the GL programs cannot be built. `gl` must outlive the scene.
-  static std::unique_ptr<DemoScene> create(gfx::GlContext& gl, const DemoOptions& options,
-                                           std::string& error);
+  // Fails (unavailable) when the GL programs cannot be built. `gl` must outlive the scene.
+  static Result<std::unique_ptr<DemoScene>> create(gfx::GlContext& gl, const DemoOptions& options);
   ~DemoScene();
 
   // Runs one frame of the schedule (simulation at the fixed rate, then the render phase) into the

@@ -57,23 +57,22 @@ visibility::Algorithm chosen_algorithm(const hud::HudControls& controls) {
 
 }  // namespace
 
-std::unique_ptr<RoadScene> build_scene(gfx::GlContext& gl, const DriveSetup& setup,
-                                       visibility::Algorithm algorithm, std::string& error,
-                                       double* scene_density) {
+Result<std::unique_ptr<RoadScene>> build_scene(gfx::GlContext& gl, const DriveSetup& setup,
+                                               visibility::Algorithm algorithm, double* scene_density) {
   SceneDesc desc;
-  if (!resolve_scene(setup.scene, desc, error)) return nullptr;
+  if (Status st = resolve_scene(setup.scene, desc); !st) return st;
   if (scene_density) *scene_density = desc.cars_per_km_per_lane;
   RoadSceneOptions ro = setup.scene_options();
   ro.algorithm = algorithm;
   const auto t0 = std::chrono::steady_clock::now();
-  std::unique_ptr<RoadScene> scene = RoadScene::create(gl, desc, ro, error);
+  Result<std::unique_ptr<RoadScene>> scene = RoadScene::create(gl, desc, ro);
   if (scene) {
     std::printf("clearway: scene '%s' (%s): %u tiles, %u props, %u cars, built in %.2f s\n",
-                desc.name.c_str(), desc.road.c_str(), scene->tiles(), scene->props(), scene->cars(),
+                desc.name.c_str(), desc.road.c_str(), (*scene)->tiles(), (*scene)->props(), (*scene)->cars(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (scene->traffic_source() == TrafficSource::sumo)
+    if ((*scene)->traffic_source() == TrafficSource::sumo)
       std::printf("clearway: traffic: %s; its cars appear after the first exchange (0.1 s)\n",
-                  scene->traffic_description().c_str());
+                  (*scene)->traffic_description().c_str());
   }
   return scene;
 }
@@ -95,12 +94,12 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
   hud::HudModel model;
   std::vector<ecs::SystemStats> stats;  // the schedule's timings, refilled in place every frame
   hud::HudControls controls;
-  std::string error;
-  const bool have_hud = options.hud && hud.init(gl.window(), error);
-  if (options.hud && !have_hud) std::fprintf(stderr, "clearway: no HUD: %s\n", error.c_str());
-  if (!cfg.error.empty()) {
-    std::fprintf(stderr, "clearway: %s\n", cfg.error.c_str());
-    model.notify(cfg.error, 8.0);
+  const Status hud_started = options.hud ? hud.init(gl.window()) : Status::ok();
+  const bool have_hud = options.hud && hud_started;
+  if (!hud_started) std::fprintf(stderr, "clearway: no HUD: %s\n", hud_started.message().c_str());
+  if (!cfg.status) {
+    std::fprintf(stderr, "clearway: %s\n", cfg.status.message().c_str());
+    model.notify(cfg.status.message(), 8.0);
   }
   DriveSetup setup = options.setup;
   hud::Settings settings = options.settings;
@@ -110,11 +109,12 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
   controls.scene = index_in(model.scenes, setup.scene);
   controls.vehicle = index_in(model.vehicles, setup.vehicle);
   double scene_density = 0.0;
-  std::unique_ptr<RoadScene> scene_owner = build_scene(gl, setup, options.algorithm, error, &scene_density);
-  if (!scene_owner) {
-    std::fprintf(stderr, "clearway: %s\n", error.c_str());
+  Result<std::unique_ptr<RoadScene>> built = build_scene(gl, setup, options.algorithm, &scene_density);
+  if (!built) {
+    std::fprintf(stderr, "clearway: %s\n", built.message().c_str());
     return 1;
   }
+  std::unique_ptr<RoadScene> scene_owner = std::move(*built);
   RoadScene* scene = scene_owner.get();
   scene->set_shading(options.shading);
   if (scene->traffic_source() == TrafficSource::sumo) model.notify("Traffic: " + scene->traffic_description(), 6.0);
@@ -139,8 +139,8 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
   DriveRecorder recorder;
   recorder.attach(*scene);
   if (!options.record.empty()) {
-    if (!recorder.open(options.record, setup.header(), error)) {
-      std::fprintf(stderr, "clearway: %s\n", error.c_str());
+    if (Status st = recorder.open(options.record, setup.header()); !st) {
+      std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
       return 1;
     }
     std::printf("clearway: recording the drive to %s\n", options.record.c_str());
@@ -148,9 +148,9 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
   auto end_recording = [&]() -> bool {
     if (!recorder.recording()) return true;
     const std::uint32_t n = recorder.recorded_steps();
-    if (const std::string e = recorder.close(); !e.empty()) {
-      std::fprintf(stderr, "clearway: %s\n", e.c_str());
-      model.notify(e, 8.0);
+    if (const Status st = recorder.close(); !st) {
+      std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
+      model.notify(st.message(), 8.0);
       return false;
     }
     std::printf("clearway: recorded %u steps (%.1f s) to %s\n", n, static_cast<double>(n) / kStepHz,
@@ -162,8 +162,8 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
     settings.scene = setup.scene;
     settings.vehicle = setup.vehicle;
     if (options.settings_path.empty()) return;
-    if (const std::string e = hud::save_settings(options.settings_path, settings); !e.empty())
-      std::fprintf(stderr, "clearway: %s\n", e.c_str());
+    if (const Status st = hud::save_settings(options.settings_path, settings); !st)
+      std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
   };
 
   bool paused = false;
@@ -220,9 +220,9 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       if (was_recording) model.notify("Recording ended at the restart: " + options.record, 6.0);
       recorder.detach();
       double density = 0.0;
-      std::unique_ptr<RoadScene> fresh = build_scene(gl, next, chosen_algorithm(controls), error, &density);
+      Result<std::unique_ptr<RoadScene>> fresh = build_scene(gl, next, chosen_algorithm(controls), &density);
       if (fresh) {
-        scene_owner = std::move(fresh);
+        scene_owner = std::move(*fresh);
         scene = scene_owner.get();
         scene->set_shading(options.shading);
         setup = next;
@@ -235,8 +235,8 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
         model.notify("Restarted: " + setup.scene + ", " + setup.vehicle, 4.0);
         save();
       } else {
-        std::fprintf(stderr, "clearway: %s\n", error.c_str());
-        model.notify("Cannot restart: " + error, 8.0);
+        std::fprintf(stderr, "clearway: %s\n", fresh.message().c_str());
+        model.notify("Cannot restart: " + fresh.message(), 8.0);
       }
       recorder.attach(*scene);
     }
@@ -352,7 +352,7 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       if (!controls.ground_truth_overlay) model.culling.history.clear();
       if (controls.ground_truth_overlay) {
         visibility::FrameMetrics t = m;
-        if (scene->measure_truth(t, error)) {
+        if (scene->measure_truth(t)) {
           model.culling.visible_objects = t.visible_objects;
           model.culling.pixel_error = t.pixel_error;
           model.culling.pixel_error_px = std::lround(t.pixel_error * gl.width() * gl.height());
@@ -376,8 +376,8 @@ int run_play(gfx::GlContext& gl, const PlayOptions& options) {
       if (!have_hud) gl.show_frame();  // else the HUD is already drawn over the shown frame
       int sw = 0, sh = 0;
       const std::vector<std::uint8_t> shown = gl.read_shown_rgba(sw, sh);
-      if (!gfx::write_png(options.screenshot, sw, sh, shown, error)) {
-        std::fprintf(stderr, "clearway: %s\n", error.c_str());
+      if (const Status st = gfx::write_png(options.screenshot, sw, sh, shown); !st) {
+        std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
         failed = true;
         return false;
       }

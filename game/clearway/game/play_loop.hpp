@@ -39,11 +39,11 @@ struct PlayOptions {
   std::function<void(long frame, hud::HudControls& controls, RoadScene& scene)> on_frame;
 };
 
-// Resolves setup.scene, builds it with `algorithm` and prints what was built and how long it took; null
-// with `error` set on failure. `scene_density`, when given, receives the scene file's traffic density.
-std::unique_ptr<RoadScene> build_scene(gfx::GlContext& gl, const DriveSetup& setup,
-                                       visibility::Algorithm algorithm, std::string& error,
-                                       double* scene_density = nullptr);
+// Resolves setup.scene, builds it with `algorithm` and prints what was built and how long it took.
+// `scene_density`, when given, receives the scene file's traffic density.
+Result<std::unique_ptr<RoadScene>> build_scene(gfx::GlContext& gl, const DriveSetup& setup,
+                                               visibility::Algorithm algorithm,
+                                               double* scene_density = nullptr);
 
 // Runs until the window closes (or `frames` frames). Returns the process exit status.
 int run_play(gfx::GlContext& gl, const PlayOptions& options);

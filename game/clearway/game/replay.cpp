@@ -61,17 +61,13 @@ RoadSceneOptions DriveSetup::scene_options() const {
   return o;
 }
 
-bool drive_setup_from(const input::RecordingHeader& h, const std::string& file, DriveSetup& out,
-                      std::string& error) {
+Status drive_setup_from(const input::RecordingHeader& h, const std::string& file, DriveSetup& out) {
   if (h.step_hz != static_cast<int>(kStepHz)) {
-    error = file + ": header field \"step_hz\": expected " + std::to_string(kStepHz) + ", got " +
-            std::to_string(h.step_hz);
-    return false;
+    return {Errc::bad_value, file + ": header field \"step_hz\": expected " + std::to_string(kStepHz) +
+                                 ", got " + std::to_string(h.step_hz)};
   }
-  if (h.scene.empty()) {
-    error = file + ": header field \"scene\": expected a scene name or file, got \"\"";
-    return false;
-  }
+  if (h.scene.empty())
+    return {Errc::bad_format, file + ": header field \"scene\": expected a scene name or file, got \"\""};
   DriveSetup d;
   d.scene = h.scene;
   d.vehicle = h.vehicle;
@@ -80,39 +76,39 @@ bool drive_setup_from(const input::RecordingHeader& h, const std::string& file, 
   if (const auto it = h.settings.find("algorithm"); it != h.settings.end()) d.algorithm = it->second;
   d.pipeline = PipelineOrder::traffic_last;  // recorded before the setting existed
   if (const auto it = h.settings.find("pipeline"); it != h.settings.end() && !parse_pipeline_order(it->second, d.pipeline)) {
-    error = file + ": header field \"settings/pipeline\": expected design or traffic-last, got \"" + it->second + "\"";
-    return false;
+    return {Errc::bad_value,
+            file + ": header field \"settings/pipeline\": expected design or traffic-last, got \"" +
+                it->second + "\""};
   }
   if (const auto it = h.settings.find("cars_per_km_per_lane"); it != h.settings.end()) {
     char* end = nullptr;
     const double v = std::strtod(it->second.c_str(), &end);
     if (end == it->second.c_str() || *end != '\0' || !std::isfinite(v) || v < 0.0 || v > 200.0) {
-      error =
-          file +
-          ": header field \"settings/cars_per_km_per_lane\": expected cars/km/lane from 0 to 200, got \"" +
-          it->second + "\"";
-      return false;
+      return {Errc::bad_value, file +
+                                   ": header field \"settings/cars_per_km_per_lane\": expected cars/km/lane "
+                                   "from 0 to 200, got \"" +
+                                   it->second + "\""};
     }
     d.cars_per_km_per_lane = v;
   }
   out = d;
-  return true;
+  return Status::ok();
 }
 
-bool load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup, std::string& error,
-                const LoadDriveOptions& options, std::string* notice) {
+Status load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup,
+                  const LoadDriveOptions& options, std::string* notice) {
   input::RecordingReadOptions ro;
   if (!options.any_build) ro.expected_build = build_id();
   input::RecordingRead read = input::read_recording(file, ro);
   if (!read.ok()) {
-    error = read.error;
-    if (read.other_build) error += "; --any-build replays it anyway and reports where it diverges";
-    return false;
+    if (!read.other_build) return read.status;
+    return {read.status.code(),
+            read.status.message() + "; --any-build replays it anyway and reports where it diverges"};
   }
   if (notice) *notice = read.truncated;
-  if (!drive_setup_from(read.recording.header, file, setup, error)) return false;
+  if (Status st = drive_setup_from(read.recording.header, file, setup); !st) return st;
   recording = std::move(read.recording);
-  return true;
+  return Status::ok();
 }
 
 void DriveRecorder::attach(RoadScene& scene) {
@@ -141,9 +137,8 @@ void DriveRecorder::detach() {
   scene_ = nullptr;
 }
 
-bool DriveRecorder::open(const std::string& path, const input::RecordingHeader& header, std::string& error) {
-  error = writer_.open(path, header);
-  return error.empty();
+Status DriveRecorder::open(const std::string& path, const input::RecordingHeader& header) {
+  return writer_.open(path, header);
 }
 
 void DriveRecorder::set_frame_input(const input::DriverInput& in) {
@@ -155,8 +150,8 @@ void DriveRecorder::set_frame_input(const input::DriverInput& in) {
   next_ = n;
 }
 
-std::string DriveRecorder::close() {
-  return writer_.is_open() ? writer_.close() : std::string();
+Status DriveRecorder::close() {
+  return writer_.close();  // ok when it was not open
 }
 
 void DriveReplayer::attach(RoadScene& scene, const input::Recording& recording) {

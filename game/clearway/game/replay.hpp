@@ -50,8 +50,7 @@ struct DriveSetup {
 };
 
 // Reads a header back into a setup. Errors name the file and the setting.
-bool drive_setup_from(const input::RecordingHeader& header, const std::string& file, DriveSetup& out,
-                      std::string& error);
+Status drive_setup_from(const input::RecordingHeader& header, const std::string& file, DriveSetup& out);
 // How load_drive treats a recording.
 struct LoadDriveOptions {
   bool any_build = false;  // accept a recording from another build (its replay reports where it diverges)
@@ -59,8 +58,8 @@ struct LoadDriveOptions {
 // Reads a recording made by this build and the setup to rebuild its drive. Errors name the file: another
 // build (unless options.any_build), a corrupt log, a bad setting. A log cut short after a state hash loads
 // up to that hash, with `notice` saying so.
-bool load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup, std::string& error,
-                const LoadDriveOptions& options = {}, std::string* notice = nullptr);
+Status load_drive(const std::string& file, input::Recording& recording, DriveSetup& setup,
+                  const LoadDriveOptions& options = {}, std::string* notice = nullptr);
 
 // The fixed step a recording is made at (its header's step_hz), and how often a state hash is logged.
 inline constexpr std::uint32_t kStepHz = ecs::FixedStep::kDefaultRateHz;
@@ -75,11 +74,11 @@ class DriveRecorder {
   // Hooks the scene's steps. The recorder must outlive the scene's frames (or detach() first).
   void attach(RoadScene& scene);
   void detach();
-  // Starts writing FILE from the next step. Returns false with `error` naming the file.
-  bool open(const std::string& path, const input::RecordingHeader& header, std::string& error);
+  // Starts writing FILE from the next step. A failure names the file.
+  Status open(const std::string& path, const input::RecordingHeader& header);
   void set_frame_input(const input::DriverInput& in);
-  // Writes the end line and closes; returns an error naming the file, or "".
-  std::string close();
+  // Writes the end line and closes (ok when nothing is being recorded); a failure names the file.
+  Status close();
   bool recording() const { return writer_.is_open(); }
   std::uint32_t recorded_steps() const { return writer_.steps(); }
 

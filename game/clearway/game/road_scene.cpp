@@ -15,6 +15,9 @@
 #include "clearway/game/laps.hpp"
 #include "clearway/game/pipeline.hpp"
 #include "clearway/game/scene_build.hpp"
+#include "clearway/game/scene_road.hpp"
+#include "clearway/game/scene_systems.hpp"
+#include "clearway/game/traffic_source.hpp"
 #include "clearway/gfx/device.hpp"
 #include "clearway/gfx/gl_context.hpp"
 #include "clearway/physics/car.hpp"
@@ -32,10 +35,8 @@
 #include "clearway/scene/components.hpp"
 #include "clearway/spatial/components.hpp"
 #include "clearway/spatial/spatial_update.hpp"
-#include "clearway/spatial/world_bounds.hpp"
 #include "clearway/traffic/idm.hpp"
 #include "clearway/traffic/traffic_system.hpp"
-#include "clearway/game/traffic_source.hpp"
 #include "clearway/visibility/culler.hpp"
 #include "clearway/visibility/metrics.hpp"
 
@@ -51,6 +52,8 @@ constexpr double kDriverSpacingM = 30.0;
 
 }  // namespace
 
+// The scene's World, and what draws it. The state its systems share is in the World's resources
+// (scene_road.hpp); the rest is entities.
 struct RoadScene::Impl {
   gfx::GlContext* gl = nullptr;
   gfx::Device device;
@@ -60,116 +63,86 @@ struct RoadScene::Impl {
   spatial::SpatialUpdate spatial_update{hierarchy};
   visibility::CullStats cull_stats;
   ecs::World world;
-  road::RoadNetwork net;
-  std::unique_ptr<road::LaneGraph> graph;
-  // The AI traffic, null when the scene has none; and the same back end when it is the embedded one, for
-  // what only it does (the hand-over to physics, the lane index, the first fill).
-  std::unique_ptr<traffic::TrafficBackend> backend;
-  traffic::TrafficSystem* traffic = nullptr;
-  TrafficSource source = TrafficSource::embedded;
-  // Player mode: the car is a physics::RigidCar on the road and terrain surface.
-  bool player = false;
-  std::shared_ptr<physics::PhysicsScene> physics_scene;
-  road::Heightfield terrain_field;
-  std::unique_ptr<road::RoadLocator> locator;
-  EgoRoad road;                        // what the ego systems read
-  std::unique_ptr<Handover> handover;  // player mode
   ecs::Entity camera;
   ecs::Entity ego_car;  // the car the camera rides in: in the driver's view only its body, seen from inside
-  std::unique_ptr<visibility::GroundTruth> truth;
-  render::Lighting scene_lighting;  // the scene's own lighting and fog
-  std::uint32_t tiles = 0;
-  std::uint32_t props = 0;
-  std::uint32_t spawned = 0;  // AI cars spawned so far (their paint cycles through a palette)
-  StepHooks hooks;
+  std::unique_ptr<visibility::GroundTruth> truth;  // made by the first measure_truth()
+  render::Lighting scene_lighting;                 // the scene's own lighting and fog
   std::string scene_name;
-  CullingOverlay overlay;
-  bool wireframe = false;
   double fog_m = 0.0;
+  std::uint32_t tiles = 0, props = 0;
   PipelineOrder order = PipelineOrder::design;
 
+  SceneRoad& road() { return world.resource<SceneRoad>(); }
+  const SceneRoad& road() const { return world.resource<SceneRoad>(); }
+  SceneTraffic& traffic() { return world.resource<SceneTraffic>(); }
+  const SceneTraffic& traffic() const { return world.resource<SceneTraffic>(); }
   EgoDrive& drive() { return world.get<EgoDrive>(ego_car); }
   const EgoDrive& drive() const { return world.get<EgoDrive>(ego_car); }
   CameraRig& rig() { return world.get<CameraRig>(camera); }
-
-  // The culling view and the wireframe boxes, after the frame was rendered from the driver's eye.
-  void draw_overlays() {
-    const bool top = rig().mode == CameraMode::culling;
-    if (!top && !wireframe) return;
-    overlay.draw({world, *gl, device, renderer, culler, hierarchy, cull_stats, fog_m, camera, ego_car}, top);
+  bool player() const { return world.has<physics::RigidCar>(ego_car); }
+  DriveMode mode() const { return player() ? DriveMode::player : DriveMode::autopilot; }
+  bool has_traffic() const { return traffic().backend != nullptr; }
+  SceneParts parts() {
+    return {world,          *gl,        device, renderer, culler, hierarchy,
+            spatial_update, cull_stats, fog_m,  camera,   ego_car};
   }
 
-  void track_ego_motion() { game::track_ego_motion(world, culler); }
-
-  bool build(const SceneDesc& desc, const RoadSceneOptions& options, std::string& error);
-  bool has_traffic() const { return backend != nullptr; }
-  bool add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const TrafficModels& models,
-                   std::string& error);
-  bool add_ego(const SceneDesc& desc, const RoadSceneOptions& options, const render::UploadOptions& up,
-               const road::LanePosition& start, std::string& error);
-  DriveMode mode() const { return player ? DriveMode::player : DriveMode::autopilot; }
-  ecs::Status add_system(const PipelineEntry& p);
-  ecs::Status add_systems();
-
-  // The stats system: the frame's counts, once everything is drawn.
-  void count_frame() {
-    visibility::FrameMetrics m;
-    visibility::add_cull_stats(cull_stats, m);
-    m.rendered_triangles = renderer.last_stats().drawn_triangles;
-    world.view<traffic::AiCar, scene::Visibility>().each(
-        [&](const traffic::AiCar&, const scene::Visibility& v) { m.rendered_cars += v.visible ? 1 : 0; });
-    frame_counts = m;
-  }
-  visibility::FrameMetrics frame_counts;  // the latest frame's, by the stats system
+  Status build(const SceneDesc& desc, const RoadSceneOptions& options);
+  Status add_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const TrafficModels& models);
+  Status add_ego(const SceneDesc& desc, const RoadSceneOptions& options, const render::UploadOptions& up,
+                 const road::LanePosition& start);
 };
 
-std::unique_ptr<RoadScene> RoadScene::create(gfx::GlContext& gl, const SceneDesc& desc,
-                                             const RoadSceneOptions& options, std::string& error) {
+Result<std::unique_ptr<RoadScene>> RoadScene::create(gfx::GlContext& gl, const SceneDesc& desc,
+                                                     const RoadSceneOptions& options) {
   std::unique_ptr<RoadScene> scene(new RoadScene());
   scene->impl_ = std::make_unique<Impl>();
   Impl& s = *scene->impl_;
   s.gl = &gl;
   s.scene_name = desc.name;
-  if (!s.build(desc, options, error)) return nullptr;
+  if (Status st = s.build(desc, options); !st) return st;
   s.order = options.pipeline;
-  if (const ecs::Status registered = s.add_systems(); !registered) {
-    error = "scene '" + desc.name + "': " + registered.message();
-    return nullptr;
-  }
-  if (s.backend) s.backend->follow(s.ego_car);
+  if (Status st = add_scene_systems(s.parts(), s.mode(), s.order, s.has_traffic()); !st)
+    return Status(st.code(), "scene '" + desc.name + "': " + st.message());
+  SceneTraffic& t = s.traffic();
+  if (t.backend) t.backend->follow(s.ego_car);
 
-  if (s.traffic) {
-    s.traffic->step(s.world, 0.0);  // the first fill, so that the scene starts with its traffic
-    if (s.player) {
+  if (t.embedded) {
+    t.embedded->step(s.world, 0.0);  // the first fill, so that the scene starts with its traffic
+    if (s.player()) {
       // Room for the player's car: at least the IDM equilibrium gap at its speed to the car ahead and
       // from the car behind, as traffic keeps for itself (idm.hpp), so the first throttle is no crash.
-      const traffic::IdmParams& idm = s.traffic->sim().config().car.idm;
+      const traffic::IdmParams& idm = t.embedded->sim().config().car.idm;
       const double speed = s.drive().speed;
       const double gap =
           std::min(traffic::idm_equilibrium_gap(idm, idm.v0, std::min(speed, 0.95 * idm.v0)), kMaxSpawnGapM);
       // Traffic places a car by its front bumper: the leader's must be the gap, its own length (a truck's
       // at most) and half the ego beyond the ego's centre; the follower's the gap and half the ego behind.
-      const double half = 0.5 * s.traffic->sim().config().ego_length;
-      s.traffic->clear_lane_around(s.world, s.drive().lane, half + gap + kLongestVehicleM, half + gap);
+      const double half = 0.5 * t.embedded->sim().config().ego_length;
+      t.embedded->clear_lane_around(s.world, s.drive().lane, half + gap + kLongestVehicleM, half + gap);
     }
   }
   return scene;
 }
 
-bool RoadScene::Impl::build(const SceneDesc& desc, const RoadSceneOptions& options, std::string& error) {
+Status RoadScene::Impl::build(const SceneDesc& desc, const RoadSceneOptions& options) {
   constexpr double kPi = std::numbers::pi;
-  if (!road::load_xodr(desc.road, net, error)) return false;
-  graph = std::make_unique<road::LaneGraph>(net);
-  road.net = &net;
-  road.graph = graph.get();
+  SceneRoad& r = world.emplace_resource<SceneRoad>();
+  if (Status st = road::load_xodr(desc.road, r.net); !st) return st;
+  r.graph = std::make_unique<road::LaneGraph>(r.net);
+  r.ego.net = &r.net;
+  r.ego.graph = r.graph.get();
+  world.emplace_resource<StepHooks>();
+  world.emplace_resource<CullingOverlay>();
+  world.emplace_resource<FrameCounts>();
   for (const std::string& name : desc.systems) {
     if (name != "traffic" && name != "spatial" && name != "visibility" && name != "render") {
-      error = desc.name + ": unknown system '" + name +
-              "' in /systems; expected traffic, spatial, visibility or render";
-      return false;
+      return {Errc::bad_value, desc.name + ": unknown system '" + name +
+                                   "' in /systems; expected traffic, spatial, visibility or render"};
     }
   }
-  if (!renderer.init(error) || !culler.init(gl->width(), gl->height(), error)) return false;
+  if (Status st = renderer.init(); !st) return st;
+  if (Status st = culler.init(gl->width(), gl->height()); !st) return st;
   culler.params().algorithm = desc.wants("visibility") ? options.algorithm : visibility::Algorithm::none;
   render::Lighting& light = renderer.lighting();
   light.fog_distance_m = desc.fog_m;
@@ -182,52 +155,52 @@ bool RoadScene::Impl::build(const SceneDesc& desc, const RoadSceneOptions& optio
                                   std::cos(azimuth) * std::cos(elevation));
   scene_lighting = light;  // the reference's lighting (DESIGN.md §5), whatever a culler does later
 
-  if (!build_static_scene(world, device, renderer, net, desc, tiles, props, error)) return false;
-  if (const cw::Status st = spatial::build_static_hierarchy(world, hierarchy); !st) {
-    error = desc.road + ": " + st.message();
-    return false;
-  }
+  if (Status st = build_static_scene(world, device, renderer, r.net, desc, tiles, props); !st) return st;
+  if (const Status st = spatial::build_static_hierarchy(world, hierarchy); !st)
+    return {st.code(), desc.road + ": " + st.message()};
   const render::UploadOptions up = vehicle_upload_options(options.lod_cache_dir);
   TrafficModels models;
-  if (!upload_traffic_models(device, renderer, desc, up, models, error,
-                             options.traffic_source == TrafficSource::sumo))
-    return false;
+  if (Status st = upload_traffic_models(device, renderer, desc, up, models,
+                                        options.traffic_source == TrafficSource::sumo);
+      !st)
+    return st;
   road::LanePosition start;
-  if (!spawn_position(net, desc, start, error)) return false;
+  if (Status st = spawn_position(r.net, desc, start); !st) return st;
   if (options.traffic_source == TrafficSource::sumo && options.sumo_order > 1) {
     // Drivers sharing a SUMO server start one behind the other, 30 m apart along the lane, not inside
     // each other.
-    start = road::walk(net, *graph, start, kDriverSpacingM * (options.sumo_order - 1), 0).position;
+    start = road::walk(r.net, *r.graph, start, kDriverSpacingM * (options.sumo_order - 1), 0).position;
   }
-  if (!add_traffic(desc, options, models, error)) return false;
-  return add_ego(desc, options, up, start, error);
+  if (Status st = add_traffic(desc, options, models); !st) return st;
+  return add_ego(desc, options, up, start);
 }
 
 // Traffic from the source the options name (traffic_source.hpp); each AI car is an entity with the sedan,
 // van or truck model, whatever its source.
-bool RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions& options,
-                                  const TrafficModels& models, std::string& error) {
-  source = options.traffic_source;
-  SceneTraffic made;
-  if (!make_traffic(desc, options, net, *graph, world, made, error)) return false;
-  backend = std::move(made.backend);
-  if (backend) {
-    backend->on_spawn([this, models](ecs::World& w, ecs::Entity e, traffic::VehicleType type) {
-      dress_ai_car(w, e, type, models, renderer, spawned);
+Status RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOptions& options,
+                                    const TrafficModels& models) {
+  SceneRoad& r = road();
+  SceneTraffic& t = world.emplace_resource<SceneTraffic>();
+  if (Status st = make_traffic(desc, options, r.net, *r.graph, world, t); !st) return st;
+  if (t.backend) {
+    // Each car gets the next paint of the palette, in the order they are spawned.
+    t.backend->on_spawn([&rd = renderer, models, painted = std::uint32_t{0}](
+                            ecs::World& w, ecs::Entity e, traffic::VehicleType type) mutable {
+      dress_ai_car(w, e, type, models, rd, painted);
     });
   }
-  traffic = made.embedded;
-  road.traffic = traffic;
-  road.leader_ahead = std::move(made.leader_ahead);
-  return true;
+  r.ego.traffic = t.embedded;
+  r.ego.leader_ahead = t.leader_ahead;
+  return Status::ok();
 }
 
 // The ego car, and the camera that rides in it. The driver's eye sits inside the car's box, so every
 // frame exercises the culler's camera-inside-box case. In the driver's view the car is drawn as a
 // cockpit (scene_build.hpp).
-bool RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& options,
-                              const render::UploadOptions& up, const road::LanePosition& start,
-                              std::string& error) {
+Status RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& options,
+                                const render::UploadOptions& up, const road::LanePosition& start) {
+  SceneRoad& r = road();
+  const road::RoadNetwork& net = r.net;
   EgoDrive d;
   d.lane = start;
   d.speed = (options.ego_speed_kmh >= 0.0 ? options.ego_speed_kmh : desc.spawn_speed_kmh) / 3.6;
@@ -236,15 +209,12 @@ bool RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& opt
   std::unique_ptr<LapRun> lap_run;
   if (desc.laps.enabled) {
     const int lap_road = net.road_index(desc.laps.road);
-    if (lap_road < 0) {
-      error = desc.name + ": /laps/road: no road '" + desc.laps.road + "' in " + desc.road;
-      return false;
-    }
+    if (lap_road < 0)
+      return {Errc::bad_value, desc.name + ": /laps/road: no road '" + desc.laps.road + "' in " + desc.road};
     const double len = net.roads[static_cast<std::size_t>(lap_road)].length;
     if (std::max(desc.laps.start_s_m, desc.laps.finish_s_m) > len) {
-      error = desc.name + ": /laps: start_s_m and finish_s_m must lie on road '" + desc.laps.road +
-              "' (0 to " + std::to_string(len) + " m)";
-      return false;
+      return {Errc::bad_value, desc.name + ": /laps: start_s_m and finish_s_m must lie on road '" +
+                                   desc.laps.road + "' (0 to " + std::to_string(len) + " m)"};
     }
     lap_run =
         std::make_unique<LapRun>(LapRun{LapTimer(make_course(lap_road, desc.laps.lane, desc.laps.start_s_m,
@@ -253,8 +223,9 @@ bool RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& opt
   }
 
   EgoModels looks;
-  if (!upload_ego_models(device, renderer, options.player_vehicle, up, looks, error)) return false;
-  player = !options.player_vehicle.empty();
+  if (Status st = upload_ego_models(device, renderer, options.player_vehicle, up, looks); !st) return st;
+  const bool at_the_wheel = !options.player_vehicle.empty();
+  traffic::TrafficSystem* embedded = traffic().embedded;
   ego_car = world.create();
   world.add<scene::Transform>(ego_car);
   world.add<render::Renderable>(ego_car, render::Renderable{looks.cockpit, content::kCarPaints[0]});
@@ -263,30 +234,30 @@ bool RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& opt
   world.add<spatial::WorldBounds>(ego_car);
   world.add<spatial::Dynamic>(ego_car);
   world.add<EgoDrive>(ego_car, d);
-  if (traffic) {
-    traffic->follow(ego_car);  // the ego's traffic state rides on its own entity
-    traffic->set_ego(front_bumper(road, start), d.speed);
+  if (embedded) {
+    embedded->follow(ego_car);  // the ego's traffic state rides on its own entity
+    embedded->set_ego(front_bumper(r.ego, start), d.speed);
   }
   if (lap_run) world.add<LapRun>(ego_car, std::move(*lap_run));
   place_on_lane(world, ego_car, net, start);
-  if (player) {
+  if (at_the_wheel) {
     // The surface the tyres touch: the road network and the same terrain the tiles were meshed from.
     const road::SceneOptions so = tile_options(desc);
-    locator = std::make_unique<road::RoadLocator>(net, 2.0, 3.0);
-    if (desc.terrain) terrain_field = road::build_heightfield(net, so.terrain);
-    physics_scene = std::make_shared<physics::PhysicsScene>();
-    physics_scene->ground =
-        std::make_shared<physics::RoadGround>(net, *locator, desc.terrain ? &terrain_field : nullptr);
+    r.locator = std::make_unique<road::RoadLocator>(net, 2.0, 3.0);
+    if (desc.terrain) r.terrain = road::build_heightfield(net, so.terrain);
+    r.physics = std::make_shared<physics::PhysicsScene>();
+    r.physics->ground =
+        std::make_shared<physics::RoadGround>(net, *r.locator, desc.terrain ? &r.terrain : nullptr);
     // The guardrails the tiles draw, as boxes the car cannot pass (physics/guardrails.hpp).
-    physics_scene->barriers = physics::BarrierSet(physics::guardrail_barriers(net, so.surface));
-    road.locator = locator.get();
-    road.ground = physics_scene->ground.get();
+    r.physics->barriers = physics::BarrierSet(physics::guardrail_barriers(net, so.surface));
+    r.ego.locator = r.locator.get();
+    r.ego.ground = r.physics->ground.get();
     world.add<physics::RigidCar>(ego_car, physics::make_car(looks.physics_model));
-    Handover::Setup hs{traffic, road.ground, &renderer, &hierarchy, {}};
-    if (!load_traffic_physics(desc, hs.models, error)) return false;
-    handover = std::make_unique<Handover>(std::move(hs));
+    Handover::Setup hs{embedded, r.ego.ground, &renderer, &hierarchy, {}};
+    if (Status st = load_traffic_physics(desc, hs.models); !st) return st;
+    world.emplace_resource<Handover>(std::move(hs));
     world.add<physics::CarControls>(ego_car);
-    reset_to_lane(world, ego_car, road, start);
+    reset_to_lane(world, ego_car, r.ego, start);
     physics::set_speed(world.get<physics::RigidCar>(ego_car), d.speed);
   }
   camera = world.create();
@@ -296,84 +267,8 @@ bool RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& opt
   world.add<render::ActiveCamera>(camera);
   world.add<CameraRig>(camera, CameraRig{ego_car, CameraMode::driver, looks.full, looks.cockpit});
   update_camera_rigs(world, renderer);
-  track_ego_motion();
-  return true;
-}
-
-ecs::Status RoadScene::Impl::add_system(const PipelineEntry& p) {
-  ecs::Schedule& sched = world.schedule();
-  const EgoRoad* r = &road;
-  Handover* h = handover.get();
-  using ecs::FrameTime;
-  using ecs::World;
-  switch (p.id) {
-    case SystemId::camera_view:
-      return sched.add<CameraRig>(p.name, p.phase,
-                                  [this](World& w, const FrameTime&) { select_rig_models(w, renderer); });
-    case SystemId::step_begin:
-      return sched.add(p.name, p.phase, [this](World&, const FrameTime& t) {
-        if (hooks.before) hooks.before(t.step);
-      });
-    case SystemId::player_controls:
-      return sched.add<EgoDrive, physics::CarControls>(p.name, p.phase,
-                                                       [](World& w, const FrameTime&) { player_controls(w); });
-    case SystemId::traffic:
-      return backend->add_system(world);
-    case SystemId::ego_autopilot:
-      return sched.add<EgoDrive>(p.name, p.phase, [r](World& w, const FrameTime& t) { ego_autopilot(w, *r, t); });
-    case SystemId::physics:
-      return physics::add_physics_system(world, physics_scene);
-    case SystemId::ego_follow:
-      return sched.add<EgoDrive, physics::RigidCar>(p.name, p.phase,
-                                                    [r](World& w, const FrameTime& t) { ego_follow(w, *r, t); });
-    case SystemId::ego_to_traffic:
-      return sched.add<EgoDrive>(p.name, p.phase, [r](World& w, const FrameTime&) { ego_to_traffic(w, *r); });
-    case SystemId::player_contacts:
-      return sched.add<EgoDrive, physics::RigidCar>(p.name, p.phase,
-                                                    [h](World& w, const FrameTime&) { h->player_contacts(w); });
-    case SystemId::ego_reset:
-      return sched.add<EgoDrive, physics::RigidCar>(p.name, p.phase,
-                                                    [r](World& w, const FrameTime&) { ego_reset(w, *r); });
-    case SystemId::laps:
-      return sched.add<EgoDrive, LapRun>(p.name, p.phase, [r](World& w, const FrameTime& t) { time_laps(w, *r, t); });
-    case SystemId::handover:
-      return sched.add<Released>(p.name, p.phase, [h](World& w, const FrameTime& t) { h->settle(w, t); });
-    case SystemId::step_end:
-      return sched.add(p.name, p.phase, [this](World&, const FrameTime& t) {
-        if (hooks.after) hooks.after(t.step);
-      });
-    case SystemId::world_bounds:
-      return spatial::add_world_bounds_system(world);
-    case SystemId::spatial_update:
-      return spatial::add_spatial_update_system(world, spatial_update);
-    case SystemId::camera_rig:
-      return sched.add<CameraRig, scene::Transform>(
-          p.name, p.phase, [this](World& w, const FrameTime&) { place_camera_rigs(w, renderer); });
-    case SystemId::ego_motion:
-      return sched.add<render::ActiveCamera>(p.name, p.phase, [this](World&, const FrameTime&) { track_ego_motion(); });
-    case SystemId::visibility: {
-      gfx::GlContext* context = gl;
-      return visibility::add_visibility_system(world, culler, renderer, hierarchy, gl->width(), gl->height(),
-                                               [context] { context->bind_target(); }, cull_stats);
-    }
-    case SystemId::render:
-      return render::add_render_system(world, renderer, gl->width(), gl->height(), /*clear=*/false,
-                                       &culler.visible_list());
-    case SystemId::overlays:
-      return sched.add(p.name, p.phase, [this](World&, const FrameTime&) { draw_overlays(); });
-    case SystemId::stats:
-      return sched.add(p.name, p.phase, [this](World&, const FrameTime&) { count_frame(); });
-  }
-  return ecs::Status(ecs::Errc::unknown_system, std::string("no such system in the pipeline: ") + p.name);
-}
-
-ecs::Status RoadScene::Impl::add_systems() {
-  // Every system from the pipeline table, in its order; the first that cannot be registered fails the
-  // scene, naming it.
-  ecs::Status registered;
-  for (const PipelineEntry* p : pipeline_for(mode(), order, has_traffic()))
-    ecs::keep_first_failure(registered, add_system(*p));
-  return registered;
+  track_ego_motion(world, culler);
+  return Status::ok();
 }
 
 RoadScene::~RoadScene() = default;
@@ -424,26 +319,31 @@ std::uint64_t RoadScene::state_hash() const {
   const ecs::World& w = impl_->world;
   std::uint64_t h = w.state_hash<scene::Transform, physics::RigidCar>() -
                     w.state_hash_term<scene::Transform>(impl_->camera);
-  if (impl_->backend) h += impl_->backend->state_hash();
+  if (const auto& backend = impl_->traffic().backend) h += backend->state_hash();
   return h;
 }
 TrafficSource RoadScene::traffic_source() const {
-  return impl_->source;
+  return impl_->traffic().source;
 }
 std::string RoadScene::traffic_description() const {
-  return impl_->backend ? impl_->backend->describe() : std::string();
+  const auto& backend = impl_->traffic().backend;
+  return backend ? backend->describe() : std::string();
 }
 std::string RoadScene::traffic_failure() const {
-  return impl_->backend ? impl_->backend->failure() : std::string();
+  const auto& backend = impl_->traffic().backend;
+  return backend ? backend->failure() : std::string();
 }
 traffic::TrafficSim* RoadScene::traffic_sim() {
-  return impl_->traffic ? &impl_->traffic->sim() : nullptr;
+  traffic::TrafficSystem* embedded = impl_->traffic().embedded;
+  return embedded ? &embedded->sim() : nullptr;
 }
 bool RoadScene::set_traffic_density(double cars_per_km_per_lane) {
-  return impl_->backend && impl_->backend->set_density(cars_per_km_per_lane);
+  const auto& backend = impl_->traffic().backend;
+  return backend && backend->set_density(cars_per_km_per_lane);
 }
 double RoadScene::traffic_density() const {
-  return impl_->backend ? impl_->backend->density() : 0.0;
+  const auto& backend = impl_->traffic().backend;
+  return backend ? backend->density() : 0.0;
 }
 const LapTimer* RoadScene::laps() const {
   const LapRun* run = impl_->world.try_get<LapRun>(impl_->ego_car);
@@ -456,20 +356,20 @@ const std::string& RoadScene::scene_name() const {
   return impl_->scene_name;
 }
 void RoadScene::set_step_hooks(StepHooks hooks) {
-  impl_->hooks = std::move(hooks);
+  impl_->world.resource<StepHooks>() = std::move(hooks);
 }
 std::uint64_t RoadScene::steps() const {
   return impl_->world.schedule().fixed_step().steps();
 }
 bool RoadScene::player_mode() const {
-  return impl_->player;
+  return impl_->player();
 }
 ecs::Entity RoadScene::player_car() const {
-  return impl_->player ? impl_->ego_car : ecs::Entity{};
+  return impl_->player() ? impl_->ego_car : ecs::Entity{};
 }
 bool RoadScene::driver_view(DriverView& out) const {
   const Impl& s = *impl_;
-  if (!s.player) return false;
+  if (!s.player()) return false;
   const physics::RigidCar& car = s.world.get<physics::RigidCar>(s.ego_car);
   out = DriverView{};
   out.position = physics::model_origin(car);
@@ -479,14 +379,15 @@ bool RoadScene::driver_view(DriverView& out) const {
   out.rpm = car.state.engine_rpm;
   out.gear = car.state.gear;
   road::LanePosition at;
-  if (!driving_lane_at(s.road, out.position, at)) return true;
+  const SceneRoad& road = s.road();
+  if (!driving_lane_at(road.ego, out.position, at)) return true;
   out.on_lane = true;
   out.road = at.road;
   out.lane = at.lane;
   out.section = at.section;
   out.s = at.s;
   // Driving lanes beside it: same sign of id (same direction), type driving.
-  const road::Road& r = s.net.roads[static_cast<std::size_t>(at.road)];
+  const road::Road& r = road.net.roads[static_cast<std::size_t>(at.road)];
   const road::LaneSection& sec = r.sections[static_cast<std::size_t>(at.section)];
   const int dir = at.lane < 0 ? -1 : 1;  // ids grow outwards: to the right for right lanes
   for (int id = at.lane + dir; sec.lane(id); id += dir)
@@ -494,47 +395,49 @@ bool RoadScene::driver_view(DriverView& out) const {
   for (int id = at.lane - dir; id != 0 && sec.lane(id); id -= dir)
     out.lanes_left += sec.lane(id)->type == road::LaneType::driving;
   // The nearest car ahead in the lane, as the autopilot finds its leader.
-  leader_in_lane(s.road, at, out.leader_gap, out.leader_speed);
+  leader_in_lane(road.ego, at, out.leader_gap, out.leader_speed);
   return true;
 }
 bool RoadScene::lane_target(const DriverView& view, double lookahead_m, double lateral_m,
                             glm::dvec3& out) const {
   const Impl& s = *impl_;
-  if (!s.player || !view.on_lane) return false;
+  if (!s.player() || !view.on_lane) return false;
+  const SceneRoad& road = s.road();
   const road::LanePosition at{view.road, view.section, view.lane, view.s};
   // The lane centre ahead, shifted sideways in the lane's own frame.
-  const road::WalkResult w = road::walk(s.net, *s.graph, at, std::max(0.0, lookahead_m), 0);
+  const road::WalkResult w = road::walk(road.net, *road.graph, at, std::max(0.0, lookahead_m), 0);
   glm::dvec3 pos;
   glm::quat rot;
-  if (!lane_pose(s.net, w.position, 0.0, pos, rot, false)) return false;
+  if (!lane_pose(road.net, w.position, 0.0, pos, rot, false)) return false;
   out = pos + lateral_m * glm::dvec3(rot * glm::vec3(1, 0, 0));
   return true;
 }
 bool RoadScene::surface_below(const glm::dvec3& p, double& surface_y) const {
-  if (!impl_->player || !impl_->physics_scene || !impl_->physics_scene->ground) return false;
+  const std::shared_ptr<physics::PhysicsScene>& physics = impl_->road().physics;
+  if (!impl_->player() || !physics || !physics->ground) return false;
   physics::GroundHit hit;
-  if (!impl_->physics_scene->ground->raycast(p + glm::dvec3(0, 100, 0), glm::dvec3(0, -1, 0), 1e4, hit))
-    return false;
+  if (!physics->ground->raycast(p + glm::dvec3(0, 100, 0), glm::dvec3(0, -1, 0), 1e4, hit)) return false;
   surface_y = hit.point.y;
   return true;
 }
 int RoadScene::player_gear() const {
-  if (!impl_->player) return 1;
+  if (!impl_->player()) return 1;
   return impl_->world.get<physics::RigidCar>(impl_->ego_car).state.gear;
 }
 double RoadScene::player_rpm() const {
-  if (!impl_->player) return 0.0;
+  if (!impl_->player()) return 0.0;
   return impl_->world.get<physics::RigidCar>(impl_->ego_car).state.engine_rpm;
 }
 double RoadScene::steering_torque_nm() const {
-  if (!impl_->player) return 0.0;
+  if (!impl_->player()) return 0.0;
   return impl_->world.get<physics::RigidCar>(impl_->ego_car).state.steering_torque;
 }
 std::uint32_t RoadScene::resets() const {
   return impl_->drive().resets;
 }
 std::uint32_t RoadScene::handovers() const {
-  return impl_->handover ? impl_->handover->handovers() : 0;
+  const Handover* h = impl_->world.try_resource<Handover>();
+  return h ? h->handovers() : 0;
 }
 std::uint32_t RoadScene::cars_on_physics() const {
   return impl_->world.count<Released>();
@@ -543,10 +446,10 @@ void RoadScene::set_camera(CameraMode m) {
   impl_->rig().mode = m;
 }
 void RoadScene::set_wireframe_boxes(bool on) {
-  impl_->wireframe = on;
+  impl_->rig().boxes = on;
 }
 OverlayCounts RoadScene::overlay_counts() const {
-  return impl_->overlay.counts();
+  return impl_->world.resource<CullingOverlay>().counts();
 }
 CameraMode RoadScene::camera() const {
   return impl_->world.get<CameraRig>(impl_->camera).mode;
@@ -581,7 +484,7 @@ double RoadScene::ego_speed_kmh() const {
 }
 
 visibility::FrameMetrics RoadScene::metrics() const {
-  return impl_->frame_counts;
+  return impl_->world.resource<FrameCounts>().metrics;
 }
 
 std::string RoadScene::describe_schedule() const {
@@ -596,27 +499,25 @@ const visibility::GroundTruth* RoadScene::ground_truth() const {
   return impl_->truth.get();
 }
 
-bool RoadScene::measure_truth(visibility::FrameMetrics& m, std::string& error, bool colour) {
+Status RoadScene::measure_truth(visibility::FrameMetrics& m, bool colour) {
   Impl& s = *impl_;
   if (!s.truth) {
     s.truth = std::make_unique<visibility::GroundTruth>(s.device, s.renderer);
-    if (!s.truth->init(s.gl->width(), s.gl->height(), error)) {
+    if (Status st = s.truth->init(s.gl->width(), s.gl->height()); !st) {
       s.truth.reset();
-      return false;
+      return st;
     }
     s.truth->set_reference_lighting(s.scene_lighting);
   }
   render::CameraView view;
-  if (!s.renderer.camera_view(s.world, s.gl->width(), s.gl->height(), view)) {
-    error = "ground truth: the scene has no active camera";
-    return false;
-  }
+  if (!s.renderer.camera_view(s.world, s.gl->width(), s.gl->height(), view))
+    return {Errc::missing_component, "ground truth: the scene has no active camera"};
   s.gl->bind_target();
   s.truth->colour = colour;
   const std::vector<std::uint8_t> frame = colour ? s.gl->read_rgba() : std::vector<std::uint8_t>{};
-  const bool ok = s.truth->measure(s.world, view, frame, m, error);
+  Status measured = s.truth->measure(s.world, view, frame, m);
   s.gl->bind_target();
-  return ok;
+  return measured;
 }
 
 }  // namespace cw::game

@@ -1,7 +1,8 @@
 // A driving scene on an OpenDRIVE road network: the shipped scenes (assets/scenes/*.json: highway, hills,
-// town) or any .xodr file with default settings. RoadScene owns the World, the renderer, the culler and
-// the state its systems share (the road network, traffic, the physics surface); the rest is entities and
-// systems, registered from the pipeline table (pipeline.hpp): static tiles and props (scene_build.hpp) in
+// town) or any .xodr file with default settings. RoadScene owns the World, the renderer and the culler.
+// The state the systems share (the road network, traffic, the physics surface) is in the World's
+// resources (scene_road.hpp); the rest is entities and systems, registered from the pipeline table
+// (pipeline.hpp, scene_systems.hpp): static tiles and props (scene_build.hpp) in
 // the scene hierarchy, AI cars driven by traffic, the ego car's drive (ego.hpp) on autopilot or at the
 // player's wheel, hand-over of hit cars (handover.hpp), laps (laps.hpp), the camera rig
 // (camera_rig.hpp), visibility, and the renderer shading what is visible.
@@ -22,6 +23,7 @@
 #include "clearway/game/ego.hpp"
 #include "clearway/game/pipeline.hpp"
 #include "clearway/game/scene_desc.hpp"
+#include "clearway/platform/status.hpp"
 #include "clearway/render/shading.hpp"
 #include "clearway/visibility/algorithm.hpp"
 
@@ -86,8 +88,9 @@ struct StepHooks {
 
 class RoadScene {
  public:
-  static std::unique_ptr<RoadScene> create(gfx::GlContext& gl, const SceneDesc& desc,
-                                           const RoadSceneOptions& options, std::string& error);
+  // A failure names the scene, or the file or part of it that is wrong.
+  static Result<std::unique_ptr<RoadScene>> create(gfx::GlContext& gl, const SceneDesc& desc,
+                                                   const RoadSceneOptions& options);
   ~RoadScene();
 
   void frame(std::int64_t frame_ns);
@@ -118,7 +121,7 @@ class RoadScene {
   // Renders the `none` frame of the latest frame's state off the clock and fills the error fields of `m`
   // (DESIGN.md §5). Call after frame() and before presenting; rebinds the default target afterwards.
   // With `colour` off only the object ids are compared (pixel_error stays 0), at about half the cost.
-  bool measure_truth(visibility::FrameMetrics& m, std::string& error, bool colour = true);
+  Status measure_truth(visibility::FrameMetrics& m, bool colour = true);
   // The ground truth of the latest measure_truth(), or null before the first.
   const visibility::GroundTruth* ground_truth() const;
   double ego_speed_kmh() const;

@@ -37,9 +37,9 @@ road::SceneOptions tile_options(const SceneDesc& desc) {
   return so;
 }
 
-bool build_static_scene(ecs::World& world, gfx::Device& device, render::Renderer& renderer,
-                        const road::RoadNetwork& net, const SceneDesc& desc, std::uint32_t& tiles,
-                        std::uint32_t& props, std::string& error) {
+Status build_static_scene(ecs::World& world, gfx::Device& device, render::Renderer& renderer,
+                          const road::RoadNetwork& net, const SceneDesc& desc, std::uint32_t& tiles,
+                          std::uint32_t& props) {
   tiles = props = 0;
   const std::vector<road::Tile> made = road::build_scene_tiles(net, tile_options(desc));
   // The lane-marking atlas (road/surface.hpp): one 64-texel column per (inner, outer) marking pair.
@@ -77,10 +77,7 @@ bool build_static_scene(ecs::World& world, gfx::Device& device, render::Renderer
     for (std::size_t l = 0; l <= tile.coarser.size(); ++l) {
       const assets::MeshData& m = l == 0 ? tile.mesh : tile.coarser[l - 1];
       const gfx::MeshId mesh = device.create_mesh(m.vertices, m.indices);
-      if (!mesh.valid()) {
-        error = desc.road + ": " + device.last_error();
-        return false;
-      }
+      if (!mesh.valid()) return {Errc::bad_format, desc.road + ": " + device.last_error()};
       model.lods.push_back({render::RenderPart{mesh, material, glm::mat4(1.0f)}});
     }
     if (!tile.coarser.empty()) {
@@ -105,8 +102,9 @@ bool build_static_scene(ecs::World& world, gfx::Device& device, render::Renderer
       const assets::Model model = row.kind == "building" ? content::make_building()
                                   : row.kind == "tree"   ? content::make_tree()
                                                          : content::make_noise_barrier();
-      const std::uint32_t id = render::upload_model(device, renderer, model, prop_upload, error);
-      if (!id) return false;
+      const Result<std::uint32_t> uploaded = render::upload_model(device, renderer, model, prop_upload);
+      if (!uploaded) return uploaded.status();
+      const std::uint32_t id = *uploaded;
       const glm::vec3 half = 0.5f * model.bounds.extent();
       const double sink = row.kind == "building" ? 1.0 : 0.3;  // m into the ground, so slopes leave no gap
       for (const road::Road& r : net.roads) {
@@ -146,7 +144,7 @@ bool build_static_scene(ecs::World& world, gfx::Device& device, render::Renderer
       }
     }
   }
-  return true;
+  return Status::ok();
 }
 
 render::UploadOptions vehicle_upload_options(const std::string& lod_cache_dir) {
@@ -161,23 +159,20 @@ render::UploadOptions vehicle_upload_options(const std::string& lod_cache_dir) {
   return up;
 }
 
-bool upload_traffic_models(gfx::Device& device, render::Renderer& renderer, const SceneDesc& desc,
-                           const render::UploadOptions& up, TrafficModels& out, std::string& error,
-                           bool trucks) {
+Status upload_traffic_models(gfx::Device& device, render::Renderer& renderer, const SceneDesc& desc,
+                             const render::UploadOptions& up, TrafficModels& out, bool trucks) {
   trucks = trucks || desc.truck_fraction > 0.0;
-  const std::uint32_t sedan =
-      render::upload_model(device, renderer, content::make_vehicle(content::sedan()), up, error);
-  const std::uint32_t van =
-      sedan ? render::upload_model(device, renderer, content::make_vehicle(content::van()), up, error) : 0;
-  if (!sedan || !van) return false;
-  const std::uint32_t truck =
-      trucks ? render::upload_model(device, renderer, content::make_vehicle(content::truck()), up, error) : 0;
-  if (trucks && !truck) return false;
-
-  out.ids[0] = sedan;
-  out.ids[1] = van;
-  out.ids[2] = truck;
-  return true;
+  const content::VehicleShape shapes[traffic::kVehicleTypes] = {content::sedan(), content::van(),
+                                                                content::truck()};
+  TrafficModels made;
+  for (int i = 0; i < (trucks ? 3 : 2); ++i) {
+    const Result<std::uint32_t> id =
+        render::upload_model(device, renderer, content::make_vehicle(shapes[i]), up);
+    if (!id) return id.status();
+    made.ids[i] = *id;
+  }
+  out = made;
+  return Status::ok();
 }
 
 void dress_ai_car(ecs::World& world, ecs::Entity e, traffic::VehicleType type, const TrafficModels& models,
@@ -193,13 +188,11 @@ void dress_ai_car(ecs::World& world, ecs::Entity e, traffic::VehicleType type, c
   world.add<spatial::Dynamic>(e);
 }
 
-bool spawn_position(const road::RoadNetwork& net, const SceneDesc& desc, road::LanePosition& out,
-                    std::string& error) {
+Status spawn_position(const road::RoadNetwork& net, const SceneDesc& desc, road::LanePosition& out) {
   int spawn_road = desc.spawn_road.empty() ? -1 : net.road_index(desc.spawn_road);
-  if (!desc.spawn_road.empty() && spawn_road < 0) {
-    error = desc.road + ": the scene's spawn road '" + desc.spawn_road + "' is not in the network";
-    return false;
-  }
+  if (!desc.spawn_road.empty() && spawn_road < 0)
+    return {Errc::bad_value,
+            desc.road + ": the scene's spawn road '" + desc.spawn_road + "' is not in the network"};
   auto driving_lane_of = [&](int road_index, int preferred) -> int {
     const road::Road& r = net.roads[static_cast<std::size_t>(road_index)];
     if (r.sections.empty()) return 0;
@@ -220,26 +213,25 @@ bool spawn_position(const road::RoadNetwork& net, const SceneDesc& desc, road::L
     }
   }
   const int spawn_lane = spawn_road >= 0 ? driving_lane_of(spawn_road, desc.spawn_lane) : 0;
-  if (spawn_road < 0 || spawn_lane == 0) {
-    error = desc.road + ": no road with a driving lane to start on";
-    return false;
-  }
+  if (spawn_road < 0 || spawn_lane == 0)
+    return {Errc::bad_format, desc.road + ": no road with a driving lane to start on"};
   const road::Road& sr = net.roads[static_cast<std::size_t>(spawn_road)];
   out = road::LanePosition{spawn_road, 0, spawn_lane, std::clamp(desc.spawn_s_m, 0.0, sr.length)};
-  return true;
+  return Status::ok();
 }
 
-bool upload_ego_models(gfx::Device& device, render::Renderer& renderer, const std::string& vehicle,
-                       const render::UploadOptions& up, EgoModels& out, std::string& error) {
+Status upload_ego_models(gfx::Device& device, render::Renderer& renderer, const std::string& vehicle,
+                         const render::UploadOptions& up, EgoModels& out) {
   assets::Model full;
   content::VehicleDef def;
   std::shared_ptr<const physics::CarModel> car_model;
   if (!vehicle.empty()) {
     // A shipped name (assets/vehicles/NAME.json) or the path of a vehicle file of the user's own.
     const std::string path = content::vehicle_def_path(vehicle, assets_dir());
-    if (!content::load_vehicle_def(path, def, error)) return false;
-    car_model = content::vehicle_model(def, error);
-    if (!car_model) return false;
+    if (Status st = content::load_vehicle_def(path, def); !st) return st;
+    auto made = content::vehicle_model(def);
+    if (!made) return made.status();
+    car_model = std::move(*made);
     // The shipped vehicles are generated (their .glb files are build outputs, not in assets/); any other
     // file, whatever its name, draws the model it names.
     content::VehicleShape shape;
@@ -250,8 +242,8 @@ bool upload_ego_models(gfx::Device& device, render::Renderer& renderer, const st
       full = content::make_vehicle(shape);
     } else {
       const std::filesystem::path mp = content::vehicle_model_path(def, path, assets_dir());
-      if (!assets::load_gltf(mp.string(), assets::GltfOptions{}, full, error)) return false;
-      if (!content::check_vehicle_nodes(def, full, error)) return false;
+      if (Status st = assets::load_gltf(mp.string(), assets::GltfOptions{}, full); !st) return st;
+      if (Status st = content::check_vehicle_nodes(def, full); !st) return st;
     }
   } else {
     full = content::make_vehicle(content::sedan());  // the autopilot drives a sedan
@@ -275,26 +267,29 @@ bool upload_ego_models(gfx::Device& device, render::Renderer& renderer, const st
   assets::keep_faces_towards(cockpit, glm::vec3(0.0f, static_cast<float>(kDriverEyeM), 0.0f));
   render::UploadOptions cu = up;
   cu.lod = false;
-  out.cockpit = render::upload_model(device, renderer, cockpit, cu, error);
-  out.full = out.cockpit ? render::upload_model(device, renderer, full, up, error) : 0;
-  if (!out.cockpit || !out.full) return false;
+  const Result<std::uint32_t> cockpit_id = render::upload_model(device, renderer, cockpit, cu);
+  if (!cockpit_id) return cockpit_id.status();
+  const Result<std::uint32_t> full_id = render::upload_model(device, renderer, full, up);
+  if (!full_id) return full_id.status();
+  out.cockpit = *cockpit_id;
+  out.full = *full_id;
   out.physics_model = std::move(car_model);
-  return true;
+  return Status::ok();
 }
 
-bool load_traffic_physics(const SceneDesc& desc, std::shared_ptr<const physics::CarModel> (&out)[3],
-                          std::string& error) {
+Status load_traffic_physics(const SceneDesc& desc, std::shared_ptr<const physics::CarModel> (&out)[3]) {
   for (int i = 0; i < traffic::kVehicleTypes; ++i) {
     if (static_cast<traffic::VehicleType>(i) == traffic::VehicleType::truck && !(desc.truck_fraction > 0.0))
       continue;
     content::VehicleDef ai;
     constexpr const char* kFiles[traffic::kVehicleTypes] = {"sedan.json", "van.json", "truck.json"};
     const std::string ai_path = (std::filesystem::path(assets_dir()) / "vehicles" / kFiles[i]).string();
-    if (!content::load_vehicle_def(ai_path, ai, error)) return false;
-    out[i] = content::vehicle_model(ai, error);
-    if (!out[i]) return false;
+    if (Status st = content::load_vehicle_def(ai_path, ai); !st) return st;
+    auto made = content::vehicle_model(ai);
+    if (!made) return made.status();
+    out[i] = std::move(*made);
   }
-  return true;
+  return Status::ok();
 }
 
 }  // namespace cw::game

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "clearway/ecs/entity.hpp"
+#include "clearway/platform/status.hpp"
 #include "clearway/road/lane_graph.hpp"
 #include "clearway/road/scene_tiles.hpp"
 #include "clearway/traffic/vehicle.hpp"
@@ -36,9 +37,9 @@ road::SceneOptions tile_options(const SceneDesc& desc);
 
 // Static tiles and props, as entities with Transform, Renderable, Visibility and WorldBounds (no Dynamic:
 // the static part of the hierarchy is built from them). `tiles` and `props` are set to the counts made.
-bool build_static_scene(ecs::World& world, gfx::Device& device, render::Renderer& renderer,
-                        const road::RoadNetwork& net, const SceneDesc& desc, std::uint32_t& tiles,
-                        std::uint32_t& props, std::string& error);
+Status build_static_scene(ecs::World& world, gfx::Device& device, render::Renderer& renderer,
+                          const road::RoadNetwork& net, const SceneDesc& desc, std::uint32_t& tiles,
+                          std::uint32_t& props);
 
 // The upload options of every vehicle model; `lod_cache_dir` keeps simplified levels between runs.
 render::UploadOptions vehicle_upload_options(const std::string& lod_cache_dir);
@@ -49,17 +50,15 @@ struct TrafficModels {
   std::uint32_t ids[3] = {0, 0, 0};
 };
 // The truck only where the scene has trucks, or `trucks` asks for it (a source that brings its own, SUMO).
-bool upload_traffic_models(gfx::Device& device, render::Renderer& renderer, const SceneDesc& desc,
-                           const render::UploadOptions& up, TrafficModels& out, std::string& error,
-                           bool trucks = false);
+Status upload_traffic_models(gfx::Device& device, render::Renderer& renderer, const SceneDesc& desc,
+                             const render::UploadOptions& up, TrafficModels& out, bool trucks = false);
 // What every AI car entity gets, whatever its source: its type's model, the next paint of the palette
 // (`painted` counts the cars painted so far), and what the spatial hierarchy and the culler need.
 void dress_ai_car(ecs::World& world, ecs::Entity e, traffic::VehicleType type, const TrafficModels& models,
                   const render::Renderer& renderer, std::uint32_t& painted);
 
 // Where the ego car starts: the scene's spawn road and lane, or else the first road with a driving lane.
-bool spawn_position(const road::RoadNetwork& net, const SceneDesc& desc, road::LanePosition& out,
-                    std::string& error);
+Status spawn_position(const road::RoadNetwork& net, const SceneDesc& desc, road::LanePosition& out);
 
 // The ego car's models: a shipped vehicle name or a vehicle file of the user's own (`vehicle`, with its
 // physics model in `physics_model`), or the autopilot's sedan when `vehicle` is empty (physics_model
@@ -69,11 +68,10 @@ struct EgoModels {
   std::uint32_t cockpit = 0;  // from the driver's seat: the painted body's faces towards the eye only
   std::shared_ptr<const physics::CarModel> physics_model;
 };
-bool upload_ego_models(gfx::Device& device, render::Renderer& renderer, const std::string& vehicle,
-                       const render::UploadOptions& up, EgoModels& out, std::string& error);
+Status upload_ego_models(gfx::Device& device, render::Renderer& renderer, const std::string& vehicle,
+                         const render::UploadOptions& up, EgoModels& out);
 
 // The physics model of each traffic::VehicleType, from assets/vehicles (the truck only with trucks).
-bool load_traffic_physics(const SceneDesc& desc, std::shared_ptr<const physics::CarModel> (&out)[3],
-                          std::string& error);
+Status load_traffic_physics(const SceneDesc& desc, std::shared_ptr<const physics::CarModel> (&out)[3]);
 
 }  // namespace cw::game

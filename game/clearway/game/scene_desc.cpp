@@ -59,13 +59,10 @@ std::string assets_dir() {
   return CW_SOURCE_ASSETS;
 }
 
-bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error) {
+Status load_scene_desc(const std::string& path, SceneDesc& out) {
   json j;
-  if (!platform::read_json_file(path, j, error, "cannot open the scene file")) return false;
-  if (!j.is_object()) {
-    error = path + ": not a JSON object";
-    return false;
-  }
+  if (Status st = platform::read_json_file(path, j, "cannot open the scene file"); !st) return st;
+  if (!j.is_object()) return {Errc::bad_format, path + ": not a JSON object"};
   content::JsonFields r(path);
   SceneDesc d;
   const json *terrain = nullptr, *traffic = nullptr, *spawn = nullptr;
@@ -90,7 +87,7 @@ bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error
          r.number(*traffic, "/traffic", "seed", 0, 4e9, tseed);
   }
   if (ok && traffic && d.van_fraction + d.truck_fraction > 1.0)
-    ok = r.fail("/traffic/truck_fraction", "expected van_fraction + truck_fraction <= 1");
+    ok = r.fail("/traffic/truck_fraction", "expected van_fraction + truck_fraction <= 1", Errc::bad_value);
   if (ok && spawn) {
     ok = r.string(*spawn, "/spawn", "road", d.spawn_road, false) &&
          r.number(*spawn, "/spawn", "s_m", 0, 1e7, d.spawn_s_m) &&
@@ -133,9 +130,11 @@ bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error
            r.number(*laps, "/laps", "finish_s_m", 0, 1e7, d.laps.finish_s_m) &&
            r.number(*laps, "/laps", "checkpoints", 0, 100, gates);
       if (ok && (lap_lane == 0 || lap_lane != std::floor(lap_lane)))
-        ok = r.fail("/laps/lane", "expected a non-zero whole lane id, got " + std::to_string(lap_lane));
+        ok = r.fail("/laps/lane", "expected a non-zero whole lane id, got " + std::to_string(lap_lane),
+                    Errc::bad_value);
       if (ok && gates != std::floor(gates))
-        ok = r.fail("/laps/checkpoints", "expected a whole number, got " + std::to_string(gates));
+        ok = r.fail("/laps/checkpoints", "expected a whole number, got " + std::to_string(gates),
+                    Errc::bad_value);
       // The finish lies ahead of the start in the lane's direction of travel (lanes < 0 drive with s).
       if (ok &&
           (lap_lane < 0 ? d.laps.finish_s_m <= d.laps.start_s_m : d.laps.finish_s_m >= d.laps.start_s_m))
@@ -162,14 +161,10 @@ bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error
       }
     }
   }
-  if (!ok) {
-    error = r.error();
-    return false;
-  }
-  if (lane == 0 || lane != std::floor(lane)) {
-    error = path + ": /spawn/lane: expected a non-zero whole lane id, got " + std::to_string(lane);
-    return false;
-  }
+  if (!ok) return r.status();
+  if (lane == 0 || lane != std::floor(lane))
+    return {Errc::bad_value,
+            path + ": /spawn/lane: expected a non-zero whole lane id, got " + std::to_string(lane)};
   d.terrain_seed = static_cast<std::uint32_t>(seed);
   d.traffic_seed = static_cast<std::uint32_t>(tseed);
   d.spawn_lane = static_cast<int>(lane);
@@ -181,10 +176,10 @@ bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error
     d.sumo = (std::filesystem::path(path).parent_path().parent_path() / d.sumo).string();
   }
   out = std::move(d);
-  return true;
+  return Status::ok();
 }
 
-bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string& error) {
+Status resolve_scene(const std::string& scene_or_file, SceneDesc& out) {
   namespace fs = std::filesystem;
   const fs::path p(scene_or_file);
   if (p.extension() == ".xodr") {
@@ -193,16 +188,15 @@ bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string
     out.road = scene_or_file;
     out.spawn_lane = -1;
     out.spawn_speed_kmh = 50.0;
-    return true;
+    return Status::ok();
   }
-  if (p.extension() == ".json") return load_scene_desc(scene_or_file, out, error);
+  if (p.extension() == ".json") return load_scene_desc(scene_or_file, out);
   const fs::path shipped = fs::path(assets_dir()) / "scenes" / (scene_or_file + ".json");
   if (!fs::exists(shipped)) {
-    error = "no scene named '" + scene_or_file + "' (looked for " + shipped.string() +
-            "); expected highway, hills, town, a .json scene file or a .xodr road file";
-    return false;
+    return {Errc::bad_file, "no scene named '" + scene_or_file + "' (looked for " + shipped.string() +
+                                "); expected highway, hills, town, a .json scene file or a .xodr road file"};
   }
-  return load_scene_desc(shipped.string(), out, error);
+  return load_scene_desc(shipped.string(), out);
 }
 
 }  // namespace cw::game

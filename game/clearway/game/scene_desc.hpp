@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "clearway/platform/status.hpp"
+
 namespace cw::game {
 
 // What a scene file says (assets/scenes/<name>.json). Units: m, km/h, hours.
@@ -61,7 +63,7 @@ struct SceneDesc {
 };
 
 // Reads and validates a scene file. Errors name the file, the JSON path and what was expected.
-bool load_scene_desc(const std::string& path, SceneDesc& out, std::string& error);
+Status load_scene_desc(const std::string& path, SceneDesc& out);
 
 // The folder holding scenes/, roads/ and vehicles/: the one set_assets_dir() named, else assets/ beside
 // the executable, else ../share/clearway from it (an installed program), else $CLEARWAY_ASSETS, else the
@@ -73,6 +75,6 @@ void set_assets_dir(std::string dir);
 
 // Resolves --scene NAME (a shipped scene) or a path to a .json file, or builds a default description
 // for a bare .xodr file.
-bool resolve_scene(const std::string& scene_or_file, SceneDesc& out, std::string& error);
+Status resolve_scene(const std::string& scene_or_file, SceneDesc& out);
 
 }  // namespace cw::game

@@ -35,21 +35,21 @@ int run_soak(const SoakOptions& options) {
                drive_minutes = options.drive_minutes;
   const std::string& scene_name = options.scene;
   const long long seed = options.seed;
-  std::string error;
   SceneDesc desc;
-  if (!resolve_scene(scene_name, desc, error)) {
-    std::fprintf(stderr, "clearway soak: %s\n", error.c_str());
+  if (Status st = resolve_scene(scene_name, desc); !st) {
+    std::fprintf(stderr, "clearway soak: %s\n", st.message().c_str());
     return 2;
   }
   gfx::ContextDesc cd;  // small: only the simulation is under test
   cd.width = 160;
   cd.height = 90;
   cd.headless = true;
-  auto gl = gfx::GlContext::create(cd, error);
-  if (!gl) {
-    std::fprintf(stderr, "clearway soak: %s\n", error.c_str());
+  auto made = gfx::GlContext::create(cd);
+  if (!made) {
+    std::fprintf(stderr, "clearway soak: %s\n", made.message().c_str());
     return 1;
   }
+  const std::unique_ptr<gfx::GlContext> gl = std::move(*made);
   // The drive is a run of scripted drives of `drive_minutes` each, every one in a fresh scene with the next
   // traffic seed: the script (a launch, a lane change, a rear-end, 30 s pressed against the struck car,
   // reverse, then driving on in traffic) exercises physics and the hand-over, and no shipped road is long
@@ -72,11 +72,12 @@ int run_soak(const SoakOptions& options) {
     RoadSceneOptions o;
     o.player_vehicle = "sedan";
     o.traffic_seed = (seed >= 0 ? seed : 1) + drives;
-    auto scene = RoadScene::create(*gl, desc, o, error);
-    if (!scene) {
-      std::fprintf(stderr, "clearway soak: %s\n", error.c_str());
+    Result<std::unique_ptr<RoadScene>> built = RoadScene::create(*gl, desc, o);
+    if (!built) {
+      std::fprintf(stderr, "clearway soak: %s\n", built.message().c_str());
       return 1;
     }
+    std::unique_ptr<RoadScene> scene = std::move(*built);
     ++drives;
     // Checked after every fixed step, once traffic and physics have moved.
     StepHooks hooks;

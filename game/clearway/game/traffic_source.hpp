@@ -25,17 +25,19 @@ class TrafficSystem;
 
 namespace cw::game {
 
+// A World resource of the scene (scene_road.hpp).
 struct SceneTraffic {
+  TrafficSource source = TrafficSource::embedded;
   std::unique_ptr<traffic::TrafficBackend> backend;  // null: the scene has no traffic
   traffic::TrafficSystem* embedded = nullptr;        // the same back end when it is the embedded one
   // SUMO: the nearest car ahead of a pose, for the autopilot (EgoRoad::leader_ahead); empty otherwise.
   std::function<bool(const scene::Transform& ego, double& gap, double& speed)> leader_ahead;
 };
 
-// False with `error` naming the scene and what is wrong (a SUMO server that cannot start or be reached,
-// a scene without a SUMO configuration, a build without SUMO).
-// The embedded traffic keeps its cars' entities and state in `world`.
-bool make_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const road::RoadNetwork& net,
-                  const road::LaneGraph& graph, ecs::World& world, SceneTraffic& out, std::string& error);
+// A failure names the scene and what is wrong (a SUMO server that cannot start or be reached, a scene
+// without a SUMO configuration, a build without SUMO). The embedded traffic keeps its cars' entities and
+// state in `world`.
+Status make_traffic(const SceneDesc& desc, const RoadSceneOptions& options, const road::RoadNetwork& net,
+                    const road::LaneGraph& graph, ecs::World& world, SceneTraffic& out);
 
 }  // namespace cw::game

@@ -170,11 +170,8 @@ Hud::~Hud() {
   ImGui::SetCurrentContext(previous == impl_->context ? nullptr : previous);
 }
 
-bool Hud::init(GLFWwindow* window_or_null, std::string& error) {
-  if (impl_->context != nullptr) {
-    error = "HUD: init called twice";
-    return false;
-  }
+Status Hud::init(GLFWwindow* window_or_null) {
+  if (impl_->context != nullptr) return {Errc::bad_value, "HUD: init called twice"};
   IMGUI_CHECKVERSION();
   impl_->context = ImGui::CreateContext();
   ImGui::SetCurrentContext(impl_->context);
@@ -202,18 +199,16 @@ bool Hud::init(GLFWwindow* window_or_null, std::string& error) {
   impl_->window = window_or_null;
   if (window_or_null != nullptr) {
     // Installs the mouse, scroll, key and char callbacks, chained to those the window already had.
-    if (!ImGui_ImplGlfw_InitForOpenGL(window_or_null, true)) {
-      error = "HUD: ImGui's GLFW back end did not start";
-      return false;
-    }
+    if (!ImGui_ImplGlfw_InitForOpenGL(window_or_null, true))
+      return {Errc::unavailable, "HUD: ImGui's GLFW back end did not start"};
     impl_->platform_ready = true;
   }
   if (!ImGui_ImplOpenGL3_Init("#version 410 core")) {
-    error = "HUD: ImGui's OpenGL 3 renderer did not start (no GL context current, or libGL.so.1 missing)";
-    return false;
+    return {Errc::unavailable,
+            "HUD: ImGui's OpenGL 3 renderer did not start (no GL context current, or libGL.so.1 missing)"};
   }
   impl_->gl_ready = true;
-  return true;
+  return Status::ok();
 }
 
 void Hud::set_headless_mouse(float x, float y, bool down) {

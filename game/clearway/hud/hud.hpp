@@ -23,6 +23,8 @@
 #include <string_view>
 #include <vector>
 
+#include "clearway/platform/status.hpp"
+
 struct GLFWwindow;
 
 namespace cw::hud {
@@ -175,8 +177,8 @@ class Hud {
   Hud(const Hud&) = delete;
   Hud& operator=(const Hud&) = delete;
 
-  // Needs the GL 4.5 context current. False with `error` set when ImGui's GL renderer cannot start.
-  bool init(GLFWwindow* window_or_null, std::string& error);
+  // Needs the GL 4.5 context current. Fails (unavailable) when ImGui's GL renderer cannot start.
+  Status init(GLFWwindow* window_or_null);
   // Builds the frame and renders it into the bound framebuffer over what is there (no clear). width and
   // height are the framebuffer's, in pixels; with a window, ImGui's GLFW back end reads the window's size
   // and time instead. dt_s is the time since the last frame.

@@ -137,16 +137,15 @@ SettingsLoad parse_settings(const std::string& text, const std::string& file_nam
   SettingsLoad out;
   out.found = true;
   json root;
-  if (!platform::parse_json(text, file_name, root, out.error)) {
-    out.error.append(kUsingDefaults);
+  if (Status st = platform::parse_json(text, file_name, root); !st) {
+    out.status = Status(st.code(), st.message() + kUsingDefaults);
     return out;
   }
   Settings parsed;
   try {
     read_settings(root, parsed);
   } catch (const FieldError& e) {
-    out.error = file_name;
-    out.error.append(": ").append(e.message).append(kUsingDefaults);
+    out.status = Status(Errc::bad_format, file_name + ": " + e.message + kUsingDefaults);
     return out;
   }
   out.settings = parsed;
@@ -161,8 +160,7 @@ SettingsLoad load_settings(const std::string& path) {
     case FileRead::unreadable: {
       SettingsLoad out;
       out.found = true;
-      out.error = path;
-      out.error.append(": cannot be read").append(kUsingDefaults);
+      out.status = Status(Errc::bad_file, path + ": cannot be read" + kUsingDefaults);
       return out;
     }
     case FileRead::ok:
@@ -184,8 +182,8 @@ std::string settings_to_json(const Settings& s) {
   return platform::dump_json(root, 2) + "\n";
 }
 
-std::string save_settings(const std::string& path, const Settings& settings) {
-  if (path.empty()) return "settings: no path (neither XDG_CONFIG_HOME nor HOME is set)";
+Status save_settings(const std::string& path, const Settings& settings) {
+  if (path.empty()) return {Errc::bad_file, "settings: no path (neither XDG_CONFIG_HOME nor HOME is set)"};
   return write_file_atomically(path, settings_to_json(settings));
 }
 

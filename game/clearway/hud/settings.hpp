@@ -23,6 +23,7 @@
 #include <string>
 
 #include "clearway/hud/hud.hpp"
+#include "clearway/platform/status.hpp"
 
 namespace cw::hud {
 
@@ -44,8 +45,8 @@ struct Settings {
 struct SettingsLoad {
   Settings settings;   // the file's settings, or the defaults when it is missing or malformed
   bool found = false;  // the file exists
-  std::string
-      error;  // empty on success; else "FILE: /json/path: expected ..., got ...; using default settings"
+  // ok, or why the defaults are used: "FILE: /json/path: expected ..., got ...; using default settings"
+  Status status;
 };
 
 // $XDG_CONFIG_HOME/clearway/settings.json (when XDG_CONFIG_HOME is an absolute path), else
@@ -56,8 +57,8 @@ SettingsLoad load_settings(const std::string& path);
 SettingsLoad parse_settings(const std::string& text, const std::string& file_name);
 
 std::string settings_to_json(const Settings& settings);
-// Writes the file (creating its folder) through a temporary and a rename. Returns an error or "".
-std::string save_settings(const std::string& path, const Settings& settings);
+// Writes the file (creating its folder) through a temporary and a rename; a failure names the file.
+Status save_settings(const std::string& path, const Settings& settings);
 
 // Settings <-> the HUD's controls: algorithm, camera, vsync, fullscreen, show_hud and the traffic
 // density (when overridden). scene and vehicle are names here and indices there: the game maps them.

@@ -116,11 +116,8 @@ std::string stability_error(const CarModel& m, double h) {
 
 }  // namespace
 
-std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std::string& error) {
-  if (const Status st = validate(params); !st) {
-    error = st.message();
-    return nullptr;
-  }
+Result<std::shared_ptr<const CarModel>> build_car_model(const VehicleParams& params) {
+  if (Status st = validate(params); !st) return st;
   auto m = std::make_shared<CarModel>();
   m->params = params;
   const VehicleParams& p = m->params;
@@ -138,9 +135,8 @@ std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std
     const glm::dvec3 a(1.0, w.position.x - p.centre_of_mass.x, w.position.z - p.centre_of_mass.z);
     m->static_load[static_cast<std::size_t>(i)] = glm::dot(a, lambda);
     if (!(m->static_load[static_cast<std::size_t>(i)] > 0)) {
-      error =
-          "wheels[" + std::to_string(i) + "]: the centre of mass lies outside the wheels (no static load)";
-      return nullptr;
+      return Status(Errc::bad_value, "wheels[" + std::to_string(i) +
+                                         "]: the centre of mass lies outside the wheels (no static load)");
     }
     m->kappa_peak[static_cast<std::size_t>(i)] = magic_formula_peak(w.tyre.lon);
     m->alpha_peak[static_cast<std::size_t>(i)] = magic_formula_peak(w.tyre.lat);
@@ -158,12 +154,13 @@ std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std
   if (m->inertia.z <= 0) m->inertia.z = p.mass * (d.x * d.x + d.y * d.y) / 12.0;
   m->max_reach = glm::length(glm::abs(p.box_centre - p.centre_of_mass) + 0.5 * d);
   if (m->inertia.x <= 0 || m->inertia.y <= 0 || m->inertia.z <= 0) {
-    error = "inertia: expected each axis above 0 kg*m^2 (or 0 for a box of the dimensions)";
-    return nullptr;
+    return Status(Errc::bad_value,
+                  "inertia: expected each axis above 0 kg*m^2 (or 0 for a box of the dimensions)");
   }
-  error = stability_error(*m, kDefaultMaxSubstep);
-  if (!error.empty()) return nullptr;
-  return m;
+  if (std::string error = stability_error(*m, kDefaultMaxSubstep); !error.empty()) {
+    return Status(Errc::bad_value, std::move(error));
+  }
+  return std::shared_ptr<const CarModel>(std::move(m));
 }
 
 LinearBicycle linear_bicycle(const CarModel& m) {

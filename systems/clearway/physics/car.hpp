@@ -20,6 +20,7 @@
 
 #include "clearway/physics/components.hpp"
 #include "clearway/physics/ground.hpp"
+#include "clearway/platform/status.hpp"
 #include "clearway/scene/components.hpp"
 
 namespace cw::physics {
@@ -28,10 +29,10 @@ namespace cw::physics {
 // the tyre carcass at ω_n ≈ 230 rad/s, has ω_n h ≈ 0.5 there.
 inline constexpr double kDefaultMaxSubstep = 1.0 / 480.0;
 
-// Validates `params` and derives the model; null with `error` set when the params are invalid, including
-// springs and dampers too stiff for the mass they move to be integrated stably at kDefaultMaxSubstep (the
-// error names the field, ω·h and the bound).
-std::shared_ptr<const CarModel> build_car_model(const VehicleParams& params, std::string& error);
+// Validates `params` and derives the model; bad_value when the params are invalid, including springs and
+// dampers too stiff for the mass they move to be integrated stably at kDefaultMaxSubstep (the message
+// names the field, ω·h and the bound).
+Result<std::shared_ptr<const CarModel>> build_car_model(const VehicleParams& params);
 
 // The linear bicycle model of a car (Rajamani 2012, §3.2; Gillespie 1992, ch. 6): the wheelbase L (m, the
 // mean front and the mean rear axle distance from the centre of mass, a + b) and the understeer gradient

@@ -8,6 +8,7 @@
 
 #include "clearway/physics/collision.hpp"
 #include "clearway/physics/drivetrain.hpp"
+#include "clearway/platform/assert.hpp"
 
 namespace cw::physics {
 namespace {
@@ -120,8 +121,9 @@ CarControls ControlTrack::at(double t, double step) const {
 }
 
 std::shared_ptr<const CarModel> manoeuvre_car_model() {
-  std::string error;
-  return build_car_model(passenger_car(), error);
+  Result<std::shared_ptr<const CarModel>> model = build_car_model(passenger_car());
+  CW_ASSERT(model, model.message().c_str());  // the shipped car is valid
+  return std::move(*model);
 }
 
 RigidCar manoeuvre_start(Manoeuvre m, const std::shared_ptr<const CarModel>& model) {

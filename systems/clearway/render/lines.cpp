@@ -30,12 +30,9 @@ Lines::~Lines() {
   if (program_.valid()) device_.destroy(program_);
 }
 
-bool Lines::init(std::string& error) {
+Status Lines::init() {
   program_ = device_.create_program("lines", kVertex, kFragment);
-  if (!program_.valid()) {
-    error = device_.last_error();
-    return false;
-  }
+  if (!program_.valid()) return Status(Errc::unavailable, device_.last_error());
   loc_view_proj_ = device_.uniform(program_, "view_proj");
   glCreateVertexArrays(1, &vao_);
   glEnableVertexArrayAttrib(vao_, 0);
@@ -44,7 +41,7 @@ bool Lines::init(std::string& error) {
   glEnableVertexArrayAttrib(vao_, 1);
   glVertexArrayAttribFormat(vao_, 1, 4, GL_FLOAT, GL_FALSE, 3 * sizeof(float));
   glVertexArrayAttribBinding(vao_, 1, 0);
-  return true;
+  return Status::ok();
 }
 
 void Lines::add(const glm::dvec3& a, const glm::dvec3& b, const glm::vec4& colour) {

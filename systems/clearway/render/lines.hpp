@@ -22,8 +22,8 @@ class Lines {
   Lines(const Lines&) = delete;
   Lines& operator=(const Lines&) = delete;
 
-  // Builds the program and the vertex array. False with `error` naming the shader on failure.
-  bool init(std::string& error);
+  // Builds the program and the vertex array. Errc::unavailable, naming the shader, on failure.
+  Status init();
 
   void clear() { points_.clear(); }
   void add(const glm::dvec3& a, const glm::dvec3& b, const glm::vec4& colour);

@@ -14,8 +14,8 @@ std::filesystem::path default_lod_cache_dir() {
   return std::filesystem::path(".cache") / "clearway" / "lod";
 }
 
-std::uint32_t upload_model(gfx::Device& device, Renderer& renderer, const assets::Model& model,
-                           const UploadOptions& options, std::string& error, std::uint32_t* lod_cache_hits) {
+Result<std::uint32_t> upload_model(gfx::Device& device, Renderer& renderer, const assets::Model& model,
+                                   const UploadOptions& options, std::uint32_t* lod_cache_hits) {
   std::vector<gfx::TextureId> textures(model.images.size());
   for (std::size_t i = 0; i < model.images.size(); ++i) {
     const assets::ModelImage& img = model.images[i];
@@ -69,8 +69,8 @@ std::uint32_t upload_model(gfx::Device& device, Renderer& renderer, const assets
                 {}};
       if (options.lod && prim.mesh.triangles() >= 64) {
         bool hit = false;
-        if (!assets::lod_chain_cached(prim.mesh, options.lod_options, cache, part.chain, hit, error))
-          return 0;
+        Status st = assets::lod_chain_cached(prim.mesh, options.lod_options, cache, part.chain, hit);
+        if (!st) return st;
         if (hit && lod_cache_hits) ++*lod_cache_hits;
       }
       bounds.grow(math::transform(prim.mesh.bounds(), node.world));
@@ -78,8 +78,7 @@ std::uint32_t upload_model(gfx::Device& device, Renderer& renderer, const assets
     }
   }
   if (parts.empty()) {
-    error = model.source + ": the model has no meshes under its root nodes";
-    return 0;
+    return Status(Errc::bad_format, model.source + ": the model has no meshes under its root nodes");
   }
   // The model's level l allows the deviation the largest part (most triangles: a vehicle's body) has
   // at its level l. Every part takes the coarsest of its own levels within that deviation, so small parts
@@ -107,10 +106,7 @@ std::uint32_t upload_model(gfx::Device& device, Renderer& renderer, const assets
       if (!uploaded[k].valid()) {
         const assets::MeshData& mesh = part.chain.levels.empty() ? part.prim->mesh : part.chain.levels[k];
         uploaded[k] = device.create_mesh(mesh.vertices, mesh.indices);
-        if (!uploaded[k].valid()) {
-          error = model.source + ": " + device.last_error();
-          return 0;
-        }
+        if (!uploaded[k].valid()) return Status(Errc::bad_format, model.source + ": " + device.last_error());
       }
       out.lods[l].push_back(RenderPart{uploaded[k], part.material, part.world});
       if (k > 0) out.lod_error_m[l] = std::max(out.lod_error_m[l], part.chain.error_m[k] * part.scale);

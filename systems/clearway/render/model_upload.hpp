@@ -29,10 +29,9 @@ struct UploadOptions {
 // $XDG_CACHE_HOME/clearway/lod, else $HOME/.cache/clearway/lod, else ./.cache/clearway/lod.
 std::filesystem::path default_lod_cache_dir();
 
-// Returns the model id (0 with `error` set on failure). `lod_cache_hits` counts primitives whose chain
-// came from the cache.
-std::uint32_t upload_model(gfx::Device& device, Renderer& renderer, const assets::Model& model,
-                           const UploadOptions& options, std::string& error,
-                           std::uint32_t* lod_cache_hits = nullptr);
+// Returns the model id; fails with bad_format for a model without meshes or with a mesh the device
+// refuses, or as the LOD cache does. `lod_cache_hits` counts primitives whose chain came from the cache.
+Result<std::uint32_t> upload_model(gfx::Device& device, Renderer& renderer, const assets::Model& model,
+                                   const UploadOptions& options, std::uint32_t* lod_cache_hits = nullptr);
 
 }  // namespace cw::render

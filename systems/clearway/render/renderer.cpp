@@ -53,7 +53,7 @@ std::string with_defines(const char* src, const std::string& defines) {
 
 }  // namespace
 
-bool Renderer::init(std::string& error) {
+Status Renderer::init() {
   for (int lighting = 0; lighting < 2; ++lighting) {
     for (int textured = 0; textured < 2; ++textured) {
       const bool per_pixel = lighting == static_cast<int>(Shading::per_pixel);
@@ -65,10 +65,7 @@ bool Renderer::init(std::string& error) {
       const std::string frag = with_defines(embedded::scene_frag, defines);
       ShadeProgram& p = shade_[lighting][textured];
       p.program = device_.create_program(name.c_str(), vert.c_str(), frag.c_str());
-      if (!p.program.valid()) {
-        error = device_.last_error();
-        return false;
-      }
+      if (!p.program.valid()) return Status(Errc::unavailable, device_.last_error());
       p.loc.view_proj = device_.uniform(p.program, "u_view_proj");
       p.loc.base_colour = device_.uniform(p.program, "u_base_colour");
       p.loc.texture = device_.uniform(p.program, "u_texture");
@@ -82,15 +79,12 @@ bool Renderer::init(std::string& error) {
     }
   }
   ids_ = device_.create_program("ids", embedded::scene_vert, embedded::ids_frag);
-  if (!ids_.valid()) {
-    error = device_.last_error();
-    return false;
-  }
+  if (!ids_.valid()) return Status(Errc::unavailable, device_.last_error());
   ids_view_proj_ = device_.uniform(ids_, "u_view_proj");
   instances_ = device_.create_buffer(64 * sizeof(gfx::Instance), nullptr, true);
   materials_.push_back(Material{});                             // material 0: plain white
   models_.push_back(RenderModel{{{}}, math::Aabb{}, {0}, {}});  // model 0: nothing
-  return true;
+  return Status::ok();
 }
 
 glm::mat4 reversed_z_perspective(float fov_y_rad, float aspect, float near_m, float far_m) {

@@ -99,8 +99,8 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Builds the programs. False with `error` naming the shader on failure.
-  bool init(std::string& error);
+  // Builds the programs. Errc::unavailable, naming the shader, on failure.
+  Status init();
 
   std::uint32_t add_material(const Material& material);
   // Registers a model and returns its id for Renderable::model. Model 0 is reserved (draws nothing).

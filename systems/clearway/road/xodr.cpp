@@ -548,25 +548,23 @@ class Parser {
 
 }  // namespace
 
-bool parse_xodr(std::string_view text, const std::string& name, RoadNetwork& out, std::string& error) {
+Status parse_xodr(std::string_view text, const std::string& name, RoadNetwork& out) {
   out = RoadNetwork{};
   Parser p(text, name);
   if (!p.run(out)) {
-    error = p.error;
     out = RoadNetwork{};
-    return false;
+    return Status(Errc::bad_format, std::move(p.error));
   }
-  return true;
+  return Status::ok();
 }
 
-bool load_xodr(const std::string& path, RoadNetwork& out, std::string& error) {
+Status load_xodr(const std::string& path, RoadNetwork& out) {
   out = RoadNetwork{};
   std::string text;
   if (read_text_file(path, text) != FileRead::ok) {
-    error = path + ": cannot open the file";
-    return false;
+    return Status(Errc::bad_file, path + ": cannot open the file");
   }
-  return parse_xodr(text, path, out, error);
+  return parse_xodr(text, path, out);
 }
 
 }  // namespace cw::road

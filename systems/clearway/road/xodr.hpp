@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 
+#include "clearway/platform/status.hpp"
 #include "clearway/road/network.hpp"
 
 namespace cw::road {
@@ -24,8 +25,9 @@ namespace cw::road {
 // Largest gap tolerated between consecutive geometries of one road (m, and rad for heading).
 inline constexpr double kContinuityTolerance = 1e-3;
 
-bool load_xodr(const std::string& path, RoadNetwork& out, std::string& error);
-// Parses `text` as if it were the file `name` (used in messages).
-bool parse_xodr(std::string_view text, const std::string& name, RoadNetwork& out, std::string& error);
+// Fails with bad_file when the file cannot be read, bad_format when its content does not load.
+Status load_xodr(const std::string& path, RoadNetwork& out);
+// Parses `text` as if it were the file `name` (used in messages). Fails with bad_format.
+Status parse_xodr(std::string_view text, const std::string& name, RoadNetwork& out);
 
 }  // namespace cw::road

@@ -33,7 +33,7 @@ std::vector<std::filesystem::path> candidates() {
 
 }  // namespace
 
-std::unique_ptr<Session> make_libsumo_session(std::string& error) {
+Result<std::unique_ptr<Session>> make_libsumo_session() {
   std::string looked;
   for (const std::filesystem::path& p : candidates()) {
     std::error_code ec;
@@ -46,20 +46,19 @@ std::unique_ptr<Session> make_libsumo_session(std::string& error) {
     void* handle = dlopen(p.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
       const char* why = dlerror();
-      error = "cannot load " + p.string() + ": " + (why ? why : "dlopen failed");
-      return nullptr;
+      return Status(Errc::unavailable, "cannot load " + p.string() + ": " + (why ? why : "dlopen failed"));
     }
     const auto entry = reinterpret_cast<LibsumoEntry>(dlsym(handle, kLibsumoEntry));
     if (!entry) {
-      error = p.string() + ": no " + std::string(kLibsumoEntry) + " (a module of another Clearway version?)";
-      return nullptr;
+      return Status(Errc::bad_format, p.string() + ": no " + std::string(kLibsumoEntry) +
+                                          " (a module of another Clearway version?)");
     }
     return std::unique_ptr<Session>(entry());
   }
-  error = "the in-process module " + std::string(kModuleFile) + " is not there (looked at " + looked +
-          "); it is built when Debian's libsumocpp is found (package sumo), or use --traffic sumo for a "
-          "local server";
-  return nullptr;
+  return Status(Errc::unavailable, "the in-process module " + std::string(kModuleFile) +
+                                       " is not there (looked at " + looked +
+                                       "); it is built when Debian's libsumocpp is found (package sumo), or "
+                                       "use --traffic sumo for a local server");
 }
 
 }  // namespace cw::sumo::detail

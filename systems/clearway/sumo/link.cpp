@@ -31,25 +31,20 @@ Status parse_address(std::string_view text, Endpoint& out) {
           quoted + ": expected sumo://HOST:PORT with a port from 1 to 65535, for example sumo://127.0.0.1:8813"};
 }
 
-int free_loopback_port(std::string& error) {
+Result<int> free_loopback_port() {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) {
-    error = std::string("socket: ") + std::strerror(errno);
-    return 0;
-  }
+  if (fd < 0) return Status(Errc::unavailable, std::string("socket: ") + std::strerror(errno));
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   a.sin_port = 0;
   socklen_t len = sizeof a;
-  int port = 0;
-  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
-      getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
-    port = ntohs(a.sin_port);
-  else
-    error = std::string("cannot find a free port on 127.0.0.1: ") + std::strerror(errno);
+  const bool bound = bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+                     getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
+  const std::string why = bound ? "" : std::strerror(errno);
   close(fd);
-  return port;
+  if (!bound) return Status(Errc::unavailable, "cannot find a free port on 127.0.0.1: " + why);
+  return static_cast<int>(ntohs(a.sin_port));
 }
 
 namespace {
@@ -187,30 +182,26 @@ void run_worker(std::shared_ptr<Shared> sh, std::shared_ptr<detail::Session> ses
 
 }  // namespace
 
-std::unique_ptr<Link> Link::open(const LinkOptions& options, std::string& error) {
+Result<std::unique_ptr<Link>> Link::open(const LinkOptions& options) {
   const std::string where = options.where();
-  if (options.order < 1) {
-    error = where + ": the client order must be 1 or more";
-    return nullptr;
-  }
+  if (options.order < 1) return Status(Errc::bad_value, where + ": the client order must be 1 or more");
   if (!(options.radius_m > 0.0) || !(options.answer_timeout_s > 0.0)) {
-    error = where + ": the context radius and the answer timeout must be positive";
-    return nullptr;
+    return Status(Errc::bad_value, where + ": the context radius and the answer timeout must be positive");
   }
   bool expected = false;
   if (!g_open.compare_exchange_strong(expected, true)) {
-    error = where + ": this process already has a SUMO connection (libtraci and libsumo allow one per process)";
-    return nullptr;
+    return Status(Errc::unavailable, where +
+                                         ": this process already has a SUMO connection (libtraci and "
+                                         "libsumo allow one per process)");
   }
   std::shared_ptr<detail::Session> session;
   if (options.in_process) {
-    std::string why;
-    session = detail::make_libsumo_session(why);
-    if (!session) {
+    Result<std::unique_ptr<detail::Session>> made = detail::make_libsumo_session();
+    if (!made) {
       g_open = false;
-      error = where + ": " + why;
-      return nullptr;
+      return Status(made.code(), where + ": " + made.message());
     }
+    session = std::move(*made);
   } else {
     session = detail::make_traci_session();
   }
@@ -227,18 +218,19 @@ std::unique_ptr<Link> Link::open(const LinkOptions& options, std::string& error)
   const bool answered = sh.cv.wait_for(lock, std::chrono::duration<double>(options.connect_timeout_s),
                                        [&] { return sh.state != Shared::State::connecting; });
   if (!answered || sh.state == Shared::State::failed) {
-    error = where + ": " +
-            (answered ? sh.failure
-                      : "no answer within " + std::to_string(static_cast<int>(options.connect_timeout_s)) +
-                            " s after connecting" +
-                            (options.order > 1 || options.waiting_for_others ? " (are all the drivers connected?)" : ""));
+    const bool others = options.order > 1 || options.waiting_for_others;
+    std::string error =
+        where + ": " +
+        (answered ? sh.failure
+                  : "no answer within " + std::to_string(static_cast<int>(options.connect_timeout_s)) +
+                        " s after connecting" + (others ? " (are all the drivers connected?)" : ""));
     if (!answered) sh.state = Shared::State::closing;
     lock.unlock();
     if (!answered && can_hang(options))
       impl->worker.detach();
     else
       impl->worker.join();
-    return nullptr;
+    return Status(Errc::unavailable, std::move(error));
   }
   impl->step_length = sh.step_length;
   lock.unlock();
@@ -272,11 +264,8 @@ bool Link::request(const EgoSample& ego) {
   return true;
 }
 
-bool Link::wait(Snapshot& out, std::string& error) {
-  if (!impl_->failure.empty()) {
-    error = impl_->failure;
-    return false;
-  }
+Status Link::wait(Snapshot& out) {
+  if (!impl_->failure.empty()) return Status(Errc::unavailable, impl_->failure);
   Shared& sh = *impl_->shared;
   std::unique_lock lock(sh.m);
   const auto deadline = std::chrono::steady_clock::now() +
@@ -293,15 +282,13 @@ bool Link::wait(Snapshot& out, std::string& error) {
   } else if (sh.state == Shared::State::failed) {
     impl_->failure = impl_->options.where() + ": " + sh.failure;
   } else if (sh.state == Shared::State::idle) {
-    error = impl_->options.where() + ": wait() without a request";
-    return false;
+    return Status(Errc::bad_value, impl_->options.where() + ": wait() without a request");
   } else {
     out = std::move(sh.answer);
     sh.state = Shared::State::idle;
-    return true;
+    return Status::ok();
   }
-  error = impl_->failure;
-  return false;
+  return Status(Errc::unavailable, impl_->failure);
 }
 
 double Link::step_length() const {

@@ -39,8 +39,8 @@ struct Endpoint {
 // it is not one.
 Status parse_address(std::string_view text, Endpoint& out);
 
-// A free TCP port on 127.0.0.1 (bound once to port 0 and released), 0 with `error` set on failure.
-int free_loopback_port(std::string& error);
+// A free TCP port on 127.0.0.1 (bound once to port 0 and released); Errc::unavailable when there is none.
+Result<int> free_loopback_port();
 
 struct VehicleSample {
   std::string id;
@@ -105,17 +105,18 @@ inline std::string seed_option(std::uint64_t seed) {
 
 class Link {
  public:
-  // Connects (or loads, in process) and sets the client order. nullptr with `error` ("SUMO at HOST:PORT: …").
-  static std::unique_ptr<Link> open(const LinkOptions& options, std::string& error);
+  // Connects (or loads, in process) and sets the client order. Fails ("SUMO at HOST:PORT: …") with
+  // bad_value on bad options, unavailable when SUMO cannot be reached or loaded.
+  static Result<std::unique_ptr<Link>> open(const LinkOptions& options);
   ~Link();
   Link(const Link&) = delete;
   Link& operator=(const Link&) = delete;
 
   // Starts one exchange (false while one is outstanding or after a failure).
   bool request(const EgoSample& ego);
-  // The answer of the outstanding exchange, waiting at most answer_timeout_s. False with `error` set on
-  // failure; from then on the link stays failed.
-  bool wait(Snapshot& out, std::string& error);
+  // The answer of the outstanding exchange, waiting at most answer_timeout_s. Errc::unavailable when SUMO
+  // failed or did not answer, after which the link stays failed; bad_value without a request.
+  Status wait(Snapshot& out);
   double step_length() const;  // SUMO's step (s), read at open()
 
  private:

@@ -59,23 +59,23 @@ std::string LocalServer::log_text() const {
   return text;
 }
 
-bool LocalServer::start(const ServerOptions& o, std::string& error) {
+Status LocalServer::start(const ServerOptions& o) {
   stop();
   config_ = o.config;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(o.config, ec)) {
-    error = "sumo: " + o.config + ": no such configuration file";
-    return false;
+    return Status(Errc::bad_file, "sumo: " + o.config + ": no such configuration file");
   }
   if (o.num_clients < 1 || o.num_clients > 64) {
-    error = "sumo: --num-clients must be from 1 to 64, not " + std::to_string(o.num_clients);
-    return false;
+    return Status(Errc::bad_value,
+                  "sumo: --num-clients must be from 1 to 64, not " + std::to_string(o.num_clients));
   }
   ensure_sumo_home();
   at_ = Endpoint{"127.0.0.1", o.port};
   if (at_.port == 0) {
-    at_.port = free_loopback_port(error);
-    if (at_.port == 0) return false;
+    Result<int> port = free_loopback_port();
+    if (!port) return port.status();
+    at_.port = *port;
   }
   log_path_ = o.log_path;
   if (log_path_.empty())
@@ -89,25 +89,22 @@ bool LocalServer::start(const ServerOptions& o, std::string& error) {
                                    seed_option(o.seed),           "--no-step-log",
                                    "true"};
   argv.insert(argv.end(), o.extra.begin(), o.extra.end());
-  if (!process_.start(argv, error, {}, log_path_, log_path_ + ".out")) {
-    error = "sumo: " + error + " (Debian package 'sumo')";
-    return false;
+  if (Status st = process_.start(argv, {}, log_path_, log_path_ + ".out"); !st) {
+    return Status(st.code(), "sumo: " + st.message() + " (Debian package 'sumo')");
   }
   // Polls every 10 ms until it listens, it ends (a configuration it refuses) or the time is up.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.start_timeout_s);
   while (std::chrono::steady_clock::now() < deadline) {
     if (!process_.running()) {
       const std::string log = log_text();
-      error = "sumo: " + o.config + ": " + (log.empty() ? process_.ended() : log);
-      return false;
+      return Status(Errc::unavailable, "sumo: " + o.config + ": " + (log.empty() ? process_.ended() : log));
     }
-    if (listening(at_.port)) return true;
+    if (listening(at_.port)) return Status::ok();
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   process_.stop();
-  error = "sumo: " + o.config + ": not listening on " + at_.text() + " after " +
-          std::to_string(static_cast<int>(o.start_timeout_s)) + " s";
-  return false;
+  return Status(Errc::unavailable, "sumo: " + o.config + ": not listening on " + at_.text() + " after " +
+                                       std::to_string(static_cast<int>(o.start_timeout_s)) + " s");
 }
 
 void LocalServer::kill_now() {

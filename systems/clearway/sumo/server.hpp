@@ -31,8 +31,9 @@ class LocalServer {
   LocalServer(const LocalServer&) = delete;
   LocalServer& operator=(const LocalServer&) = delete;
 
-  // Starts SUMO and waits until it accepts connections. False with `error` set ("sumo: FILE: …").
-  bool start(const ServerOptions& options, std::string& error);
+  // Starts SUMO and waits until it accepts connections. Fails ("sumo: FILE: …") with bad_file when the
+  // configuration is not there, bad_value on bad options, unavailable when SUMO does not start or listen.
+  Status start(const ServerOptions& options);
   const Endpoint& endpoint() const { return at_; }
   bool running() { return process_.running(); }
   void kill_now();  // SIGKILL, as a crash would end it (tests)

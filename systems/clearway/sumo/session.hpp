@@ -27,8 +27,9 @@ class Session {
 std::unique_ptr<Session> make_traci_session();
 
 // The in-process session from the module (CLEARWAY_LIBSUMO_MODULE, else beside the executable, else
-// where this build or its installation put it). nullptr with `error` naming the file and what failed.
-std::unique_ptr<Session> make_libsumo_session(std::string& error);
+// where this build or its installation put it). Fails, naming the file and what failed, with unavailable
+// when there is no module or it does not load, bad_format when it lacks the entry point.
+Result<std::unique_ptr<Session>> make_libsumo_session();
 
 // The module's one exported symbol: extern "C" Session* clearway_libsumo_session_v1().
 inline constexpr const char* kLibsumoEntry = "clearway_libsumo_session_v1";

@@ -88,23 +88,19 @@ traffic::VehicleType vehicle_type_of(const std::string& vclass) {
   return traffic::VehicleType::car;
 }
 
-std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::string& error, Notice notice) {
+Result<std::unique_ptr<SumoTraffic>> SumoTraffic::create(const SumoOptions& o, Notice notice) {
   std::unique_ptr<SumoTraffic> s(new SumoTraffic());
   s->options_ = o;
   s->notice_ = std::move(notice);
   if (o.order < 1 || o.order > std::max(1, o.num_clients)) {
-    error = "SUMO: client order " + std::to_string(o.order) + " is outside 1.." + std::to_string(o.num_clients) +
-            " (--num-clients)";
-    return nullptr;
+    return Status(Errc::bad_value, "SUMO: client order " + std::to_string(o.order) + " is outside 1.." +
+                                       std::to_string(o.num_clients) + " (--num-clients)");
   }
   if (!o.config.empty()) {
     std::string net;
     Status st = read_config_net(o.config, net);
     if (st) st = read_net_offset(net, s->offset_);
-    if (!st) {
-      error = "SUMO: " + st.message();
-      return nullptr;
-    }
+    if (!st) return Status(st.code(), "SUMO: " + st.message());
   }
   LinkOptions lo;
   lo.order = o.order;
@@ -115,10 +111,12 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
   lo.connect_timeout_s = o.num_clients > 1 ? o.wait_for_drivers_s : 10.0;
   if (o.in_process) {
     if (o.config.empty() || !o.address.empty() || o.num_clients > 1) {
-      error = o.config.empty() ? "SUMO in process: name a configuration (--sumo-config FILE.sumocfg)"
-                               : "SUMO in process has no server and no other drivers: for sumo://HOST:PORT or "
-                                 "--num-clients, use --traffic sumo";
-      return nullptr;
+      if (o.config.empty()) {
+        return Status(Errc::bad_value, "SUMO in process: name a configuration (--sumo-config FILE.sumocfg)");
+      }
+      return Status(Errc::bad_value,
+                    "SUMO in process has no server and no other drivers: for sumo://HOST:PORT or "
+                    "--num-clients, use --traffic sumo");
     }
     ensure_sumo_home();
     lo.in_process = true;
@@ -129,15 +127,14 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
     lo.answer_timeout_s = o.in_process_timeout_s;
   } else if (!o.address.empty()) {
     if (const Status st = parse_address(o.address, lo.at); !st) {
-      error = "SUMO: " + st.message();
-      return nullptr;
+      return Status(st.code(), "SUMO: " + st.message());
     }
     lo.connect_retries = 2;  // a server that is not there is reported after about 2 s
     lo.waiting_for_others = o.num_clients > 1;
   } else {
     if (o.config.empty()) {
-      error = "SUMO: name a configuration (--sumo-config FILE.sumocfg) or a server (sumo://HOST:PORT)";
-      return nullptr;
+      return Status(Errc::bad_value,
+                    "SUMO: name a configuration (--sumo-config FILE.sumocfg) or a server (sumo://HOST:PORT)");
     }
     s->server_ = std::make_unique<LocalServer>();
     ServerOptions so;
@@ -145,7 +142,7 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
     so.num_clients = o.num_clients;
     so.seed = o.seed;
     so.log_path = o.log_path;
-    if (!s->server_->start(so, error)) return nullptr;
+    if (Status st = s->server_->start(so); !st) return st;
     lo.at = s->server_->endpoint();
     lo.connect_retries = 0;  // it is listening already
     lo.waiting_for_others = o.num_clients > 1;
@@ -156,15 +153,18 @@ std::unique_ptr<SumoTraffic> SumoTraffic::create(const SumoOptions& o, std::stri
                  std::to_string(o.num_clients) + " --client-order 2");
   }
   s->address_ = o.in_process ? "this process" : lo.at.text();
-  s->link_ = Link::open(lo, error);
-  if (!s->link_ && s->server_) {
+  Result<std::unique_ptr<Link>> link = Link::open(lo);
+  if (!link && s->server_) {
     // SUMO listens before it reads the routes, so a configuration it refuses shows up as a connection
     // that it drops: its own error, with the file named, says more than the socket's.
     for (int i = 0; i < 30 && s->server_->running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const std::string log = s->server_->log_text();
-    if (!s->server_->running() && !log.empty()) error = "sumo: " + o.config + ": " + log;
+    if (!s->server_->running() && !log.empty()) {
+      return Status(Errc::unavailable, "sumo: " + o.config + ": " + log);
+    }
   }
-  if (!s->link_) return nullptr;
+  if (!link) return link.status();
+  s->link_ = std::move(*link);
   return s;
 }
 
@@ -282,10 +282,9 @@ void SumoTraffic::place(ecs::World& world, double a) {
 void SumoTraffic::boundary(ecs::World& world) {
   if (outstanding_) {
     Snapshot s;
-    std::string error;
     outstanding_ = false;
-    if (!link_->wait(s, error)) {
-      failure_ = error + "; SUMO's cars stay where they were";
+    if (const Status st = link_->wait(s); !st) {
+      failure_ = st.message() + "; SUMO's cars stay where they were";
       return;
     }
     apply(world, s);

@@ -86,9 +86,11 @@ class SumoTraffic final : public traffic::TrafficBackend {
  public:
 
   using Notice = std::function<void(const std::string&)>;
-  // Starts the local server (or reaches `address`) and connects. nullptr with `error` set. `notice`
-  // hears what the user should know while it waits (a server waiting for the other drivers).
-  static std::unique_ptr<SumoTraffic> create(const SumoOptions& options, std::string& error, Notice notice = {});
+  // Starts the local server (or reaches `address`) and connects. Fails with bad_value on bad options,
+  // bad_file or bad_format for a configuration or net file that does not read, unavailable when SUMO does
+  // not start or cannot be reached. `notice` hears what the user should know while it waits (a server
+  // waiting for the other drivers).
+  static Result<std::unique_ptr<SumoTraffic>> create(const SumoOptions& options, Notice notice = {});
   ~SumoTraffic() override;
 
   const char* name() const override { return "sumo"; }

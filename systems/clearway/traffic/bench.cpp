@@ -31,12 +31,19 @@ struct Ring {
 bool make_ring(int cars, double density, std::uint64_t seed, Ring& r, std::string& error) {
   const int per_lane = (cars + kLanes - 1) / kLanes;
   r.length = per_lane / density * 1000.0;
-  if (!road::parse_xodr(make_ring_xodr(r.length, kLanes), "ring.xodr", r.net, error)) return false;
+  if (Status st = road::parse_xodr(make_ring_xodr(r.length, kLanes), "ring.xodr", r.net); !st) {
+    error = st.message();
+    return false;
+  }
   r.graph = std::make_unique<road::LaneGraph>(r.net);
   TrafficConfig c;
   c.seed = seed;
-  r.sim = TrafficSim::create(r.net, *r.graph, c, error);
-  if (!r.sim) return false;
+  Result<std::unique_ptr<TrafficSim>> sim = TrafficSim::create(r.net, *r.graph, c);
+  if (!sim) {
+    error = sim.message();
+    return false;
+  }
+  r.sim = std::move(*sim);
   std::uint64_t x = seed;
   auto rnd = [&x] {
     x = x * 6364136223846793005ull + 1442695040888963407ull;
@@ -49,7 +56,10 @@ bool make_ring(int cars, double density, std::uint64_t seed, Ring& r, std::strin
       const int road = at < 0.5 * r.length ? 0 : 1;
       const double s = road == 0 ? at : at - 0.5 * r.length;
       const VehicleType t = rnd() < 0.3 ? VehicleType::van : VehicleType::car;
-      if (!r.sim->spawn(road::LanePosition{road, 0, -l, s}, t, 20.0, error).valid()) return false;
+      if (const Result<CarId> id = r.sim->spawn(road::LanePosition{road, 0, -l, s}, t, 20.0); !id) {
+        error = id.message();
+        return false;
+      }
     }
   }
   return true;

@@ -26,48 +26,40 @@ const glm::quat kLevel[2] = {glm::angleAxis(0.0f, glm::vec3(1, 0, 0)),
 TrafficSim::TrafficSim(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 TrafficSim::~TrafficSim() = default;
 
-std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, const road::LaneGraph& graph,
-                                               const TrafficConfig& config, std::string& error) {
+Result<std::unique_ptr<TrafficSim>> TrafficSim::create(const road::RoadNetwork& net,
+                                                       const road::LaneGraph& graph,
+                                                       const TrafficConfig& config) {
   auto own = std::make_unique<ecs::World>();
   ecs::World& world = *own;
-  std::unique_ptr<TrafficSim> sim = create(net, graph, config, world, error);
-  if (sim) sim->impl_->own_world = std::move(own);
+  Result<std::unique_ptr<TrafficSim>> sim = create(net, graph, config, world);
+  if (sim) (*sim)->impl_->own_world = std::move(own);
   return sim;
 }
 
-std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, const road::LaneGraph& graph,
-                                               const TrafficConfig& config, ecs::World& world,
-                                               std::string& error) {
-  if (const Status st = validate(config.car); !st) {
-    error = "traffic: car: " + st.message();
-    return nullptr;
-  }
-  if (const Status st = validate(config.van); !st) {
-    error = "traffic: van: " + st.message();
-    return nullptr;
-  }
+Result<std::unique_ptr<TrafficSim>> TrafficSim::create(const road::RoadNetwork& net,
+                                                       const road::LaneGraph& graph,
+                                                       const TrafficConfig& config, ecs::World& world) {
+  if (const Status st = validate(config.car); !st) return Status(st.code(), "traffic: car: " + st.message());
+  if (const Status st = validate(config.van); !st) return Status(st.code(), "traffic: van: " + st.message());
   if (const Status st = validate(config.truck); !st) {
-    error = "traffic: truck: " + st.message();
-    return nullptr;
+    return Status(st.code(), "traffic: truck: " + st.message());
   }
   if (!(std::isfinite(config.default_speed_limit) && config.default_speed_limit > 0.0) ||
       !(std::isfinite(config.mobil_interval) && config.mobil_interval > 0.0) ||
       !(std::isfinite(config.lookahead) && config.lookahead > 0.0) ||
       !(std::isfinite(config.stop_margin) && config.stop_margin >= 0.0) ||
       !(std::isfinite(config.ego_length) && config.ego_length > 0.0)) {
-    error =
-        "traffic: default_speed_limit, mobil_interval, lookahead, ego_length must be finite and positive, "
-        "stop_margin finite and not negative";
-    return nullptr;
+    return Status(Errc::bad_value,
+                  "traffic: default_speed_limit, mobil_interval, lookahead, ego_length must be finite and "
+                  "positive, stop_margin finite and not negative");
   }
   if (world.count<Driver>() != 0) {
-    error = "traffic: the World already holds another traffic simulation's cars (one per World)";
-    return nullptr;
+    return Status(Errc::bad_value,
+                  "traffic: the World already holds another traffic simulation's cars (one per World)");
   }
   if (const ecs::Status grouped = world.group<LanePlace, LaneOffset, LaneSpeed, LaneChange, Driver, Route>();
       !grouped) {
-    error = "traffic: the cars' state cannot be grouped: " + grouped.message();
-    return nullptr;
+    return Status(grouped.code(), "traffic: the cars' state cannot be grouped: " + grouped.message());
   }
   auto impl = std::make_unique<Impl>();
   Impl& s = *impl;
@@ -101,9 +93,9 @@ std::unique_ptr<TrafficSim> TrafficSim::create(const road::RoadNetwork& net, con
     driving += li.driving ? 1 : 0;
   }
   if (driving == 0) {
-    error = "traffic: the road network";
+    std::string error = "traffic: the road network";
     error.append(net.source.empty() ? "" : " " + net.source).append(" has no driving lane");
-    return nullptr;
+    return Status(Errc::bad_value, std::move(error));
   }
   auto neighbour = [&](const LaneInfo& li, int id) {
     if (id == 0 || (id > 0) != (li.lane > 0)) return -1;
@@ -157,25 +149,25 @@ bool TrafficSim::is_driving(int node) const {
          impl_->lanes[static_cast<std::size_t>(node)].driving;
 }
 
-CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double speed, std::string& error,
-                        double min_gap) {
+Result<CarId> TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double speed,
+                                double min_gap) {
   Impl& s = *impl_;
   int n = -1;
   double at_u = 0;
   if (!locate(at, n, at_u)) {
-    error = "traffic: spawn: no driving lane (road ";
+    std::string error = "traffic: spawn: no driving lane (road ";
     error.append(std::to_string(at.road))
         .append(", section ")
         .append(std::to_string(at.section))
         .append(", lane ")
         .append(std::to_string(at.lane))
         .append(") or a non-finite s");
-    return {};
+    return Status(Errc::bad_value, std::move(error));
   }
   if (!(std::isfinite(speed) && (speed >= 0.0 || speed == kMatchTraffic)) ||
       static_cast<int>(vtype) >= kVehicleTypes) {
-    error = "traffic: spawn: speed must be finite and not negative, the type car or van";
-    return {};
+    return Status(Errc::bad_value,
+                  "traffic: spawn: speed must be finite and not negative, the type car or van");
   }
   const std::uint32_t c = s.new_slot();
   s.type[c] = static_cast<std::uint8_t>(vtype);
@@ -194,8 +186,7 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
   const Follower f = s.find_follower(s, n, k - 1, s.u[c] - s.len[c], self);
   if (l.gap < min_gap || f.gap < min_gap) {
     s.free_slot(c);
-    error = "traffic: spawn: the place overlaps another car";
-    return {};
+    return Status(Errc::bad_value, "traffic: spawn: the place overlaps another car");
   }
   // At a given speed the new car must be able to match its leader's speed before the jam distance s0
   // with at most the deceleration MOBIL calls safe (b_safe): (v − v_l)² / (2 (gap − s0)) ≤ b_safe. The
@@ -206,8 +197,7 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
   if (speed != kMatchTraffic && l.gap < kInf && closing > 0.0 &&
       closing * closing > 2.0 * p.mobil.b_safe * std::max(l.gap - p.idm.s0, 1e-3)) {
     s.free_slot(c);
-    error = "traffic: spawn: the car could not brake in time for the car ahead";
-    return {};
+    return Status(Errc::bad_value, "traffic: spawn: the car could not brake in time for the car ahead");
   }
   if (speed == kMatchTraffic) {
     // The steady IDM speed for the gap ahead, no faster than the leader plus what it can close
@@ -222,19 +212,17 @@ CarId TrafficSim::spawn(const road::LanePosition& at, VehicleType vtype, double 
     if (f.car != kNone && Impl::is_ai(s.at(f.car)) &&
         s.idm(s.at(f.car), {f.gap, s.v[c]}) < -p.mobil.b_safe) {  // the follower would brake too hard
       s.free_slot(c);
-      error = "traffic: spawn: the car behind could not brake in time";
-      return {};
+      return Status(Errc::bad_value, "traffic: spawn: the car behind could not brake in time");
     }
   }
   if (!s.add_entity(c)) {
     s.free_slot(c);
-    error = "traffic: spawn: the World has no room for another entity";
-    return {};
+    return Status(Errc::entity_limit, "traffic: spawn: the World has no room for another entity");
   }
   s.lists[static_cast<std::size_t>(n)].insert(
       s.lists[static_cast<std::size_t>(n)].begin() + static_cast<std::ptrdiff_t>(k), s.rows.row[c]);
   ++s.live;
-  return {c, s.gen[c]};
+  return CarId{c, s.gen[c]};
 }
 
 ecs::World& TrafficSim::world() const {

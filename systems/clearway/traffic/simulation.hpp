@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "clearway/ecs/entity.hpp"
+#include "clearway/platform/status.hpp"
 #include "clearway/road/lane_graph.hpp"
 #include "clearway/road/network.hpp"
 #include "clearway/traffic/vehicle.hpp"
@@ -123,13 +124,15 @@ class TrafficSim {
   // The network and graph must outlive the simulation and stay unchanged. Each car's state lives in
   // `world`'s component pools (car_state.hpp) on an entity of its own, which the simulation creates when
   // the car is spawned and destroys when it is despawned; the World must outlive the simulation, and
-  // holds one simulation at most. Without a World the simulation keeps one of its own. nullptr with
-  // `error` set on bad parameters, a network without driving lanes or a World already in use.
-  static std::unique_ptr<TrafficSim> create(const road::RoadNetwork& net, const road::LaneGraph& graph,
-                                            const TrafficConfig& config, std::string& error);
-  static std::unique_ptr<TrafficSim> create(const road::RoadNetwork& net, const road::LaneGraph& graph,
-                                            const TrafficConfig& config, ecs::World& world,
-                                            std::string& error);
+  // holds one simulation at most. Without a World the simulation keeps one of its own. Fails with
+  // bad_value on bad parameters, a network without driving lanes or a World already in use, and as
+  // World::group does when another group owns one of the cars' components.
+  static Result<std::unique_ptr<TrafficSim>> create(const road::RoadNetwork& net,
+                                                    const road::LaneGraph& graph,
+                                                    const TrafficConfig& config);
+  static Result<std::unique_ptr<TrafficSim>> create(const road::RoadNetwork& net,
+                                                    const road::LaneGraph& graph, const TrafficConfig& config,
+                                                    ecs::World& world);
   ~TrafficSim();
   TrafficSim(const TrafficSim&) = delete;
   TrafficSim& operator=(const TrafficSim&) = delete;
@@ -139,10 +142,10 @@ class TrafficSim {
   // kMatchTraffic the larger of its desired speed and the follower's speed, capped by the IDM
   // equilibrium speed for the gap ahead and by the leader's speed plus what braking at b closes; then a
   // place where the car behind would brake harder than b_safe is refused.
-  // An invalid CarId, with `error` set, for an unknown or non-driving lane, a non-finite or negative
-  // speed, or a place that overlaps another car in that lane (a bumper gap below `min_gap` m).
-  CarId spawn(const road::LanePosition& at, VehicleType type, double speed, std::string& error,
-              double min_gap = 0.5);
+  // Fails with bad_value for an unknown or non-driving lane, a non-finite or negative speed, or a place
+  // that overlaps another car in that lane (a bumper gap below `min_gap` m); with entity_limit when the
+  // World has no room for the car's entity.
+  Result<CarId> spawn(const road::LanePosition& at, VehicleType type, double speed, double min_gap = 0.5);
   bool despawn(CarId id);
   bool alive(CarId id) const;
   // The car's entity, which carries its state; null for a stale id.

@@ -161,9 +161,9 @@ bool Spawner::try_spawn(TrafficSim& sim, int node, double u, VehicleType type, d
                         std::vector<CarId>& spawned) {
   const VehicleParams& p = sim.config().params(type);
   // A gap of s0 + 1 m to either car is enough: the speed fits the traffic around.
-  std::string error;
-  const CarId id = sim.spawn(sim.position_of(node, u), type, speed, error, p.idm.s0 + 1.0);
-  if (!id.valid()) {
+  const Result<CarId> id = sim.spawn(sim.position_of(node, u), type, speed, p.idm.s0 + 1.0);
+  if (!id) {
+    const std::string& error = id.message();
     if (error.find("overlaps") != std::string::npos)
       ++stats_.refused_overlap;
     else if (error.find("brake") != std::string::npos)
@@ -173,7 +173,7 @@ bool Spawner::try_spawn(TrafficSim& sim, int node, double u, VehicleType type, d
     return false;
   }
   ++stats_.spawned;
-  spawned.push_back(id);
+  spawned.push_back(*id);
   return true;
 }
 

@@ -10,18 +10,16 @@
 
 namespace cw::traffic {
 
-std::unique_ptr<TrafficSystem> TrafficSystem::create(const road::RoadNetwork& net,
-                                                     const road::LaneGraph& graph,
-                                                     const TrafficConfig& config,
-                                                     const DensityOptions& density, ecs::World& world,
-                                                     std::string& error) {
-  if (const Status st = validate(density); !st) {
-    error = st.message();
-    return nullptr;
-  }
+Result<std::unique_ptr<TrafficSystem>> TrafficSystem::create(const road::RoadNetwork& net,
+                                                             const road::LaneGraph& graph,
+                                                             const TrafficConfig& config,
+                                                             const DensityOptions& density,
+                                                             ecs::World& world) {
+  if (Status st = validate(density); !st) return st;
   std::unique_ptr<TrafficSystem> s(new TrafficSystem());
-  s->sim_ = TrafficSim::create(net, graph, config, world, error);
-  if (!s->sim_) return nullptr;
+  Result<std::unique_ptr<TrafficSim>> sim = TrafficSim::create(net, graph, config, world);
+  if (!sim) return sim.status();
+  s->sim_ = std::move(*sim);
   TrafficSystem* self = s.get();
   s->sim_->on_destroy([self](ecs::Entity e) {
     if (self->on_despawn_) self->on_despawn_(self->sim_->world(), e);

@@ -2,7 +2,8 @@
 // one entity per AI car.
 //
 // Wiring in the game (DESIGN.md §3: input → traffic AI → physics → …):
-//   auto traffic = TrafficSystem::create(net, graph, config, density, world, error);  // nullptr + error
+//   auto made = TrafficSystem::create(net, graph, config, density, world);  // if (!made) made.message()
+//   std::unique_ptr<TrafficSystem> traffic = std::move(*made);
 //   traffic->on_spawn([&](ecs::World& w, ecs::Entity e, VehicleType t) {
 //     w.add<render::Renderable>(e, ...t == VehicleType::van ? van : sedan...); w.add<scene::Visibility>(e);
 //     w.add<spatial::WorldBounds>(e); w.add<spatial::Dynamic>(e);
@@ -49,10 +50,12 @@ namespace cw::traffic {
 class TrafficSystem final : public TrafficBackend {
  public:
   // The cars' entities and their state live in `world` (TrafficSim::create), which must outlive the
-  // system and be the World it runs in.
-  static std::unique_ptr<TrafficSystem> create(const road::RoadNetwork& net, const road::LaneGraph& graph,
-                                               const TrafficConfig& config, const DensityOptions& density,
-                                               ecs::World& world, std::string& error);
+  // system and be the World it runs in. Fails as TrafficSim::create does, or with bad_value on bad
+  // density options.
+  static Result<std::unique_ptr<TrafficSystem>> create(const road::RoadNetwork& net,
+                                                       const road::LaneGraph& graph,
+                                                       const TrafficConfig& config,
+                                                       const DensityOptions& density, ecs::World& world);
   ~TrafficSystem() override;
 
   const char* name() const override { return "embedded"; }

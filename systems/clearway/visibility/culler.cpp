@@ -79,23 +79,17 @@ Culler::~Culler() {
   device_.destroy(id_target_);
 }
 
-bool Culler::init(int width, int height, std::string& error) {
+Status Culler::init(int width, int height) {
   query_program_ = device_.create_program("occlusion query", embedded::scene_vert, kQueryFrag);
-  if (!query_program_.valid()) {
-    error = device_.last_error();
-    return false;
-  }
+  if (!query_program_.valid()) return Status(Errc::unavailable, device_.last_error());
   loc_view_proj_ = device_.uniform(query_program_, "u_view_proj");
   const assets::MeshData box = assets::make_box(glm::vec3(0.5f));
   box_mesh_ = device_.create_mesh(box.vertices, box.indices);
   box_capacity_ = 1024;
   box_instances_ = device_.create_buffer(box_capacity_ * sizeof(gfx::Instance), nullptr, true);
   id_target_ = device_.create_target(width, height, gfx::TargetFormat::r32ui);
-  if (!box_mesh_.valid() || !id_target_.valid()) {
-    error = device_.last_error();
-    return false;
-  }
-  return true;
+  if (!box_mesh_.valid() || !id_target_.valid()) return Status(Errc::unavailable, device_.last_error());
+  return Status::ok();
 }
 
 void Culler::reset_coherence() {

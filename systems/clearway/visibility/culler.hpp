@@ -128,7 +128,8 @@ class Culler {
   Culler& operator=(const Culler&) = delete;
 
   // Builds the query program and box mesh, and (for the oracle) an id target of width × height px.
-  bool init(int width, int height, std::string& error);
+  // Errc::unavailable when the device refuses one of them.
+  Status init(int width, int height);
 
   CullParams& params() { return params_; }
   // The ego car's motion for this frame (look-ahead distance, speed-aware n_av).

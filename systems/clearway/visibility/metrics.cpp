@@ -30,16 +30,15 @@ GroundTruth::~GroundTruth() {
   device_.destroy(ids_);
 }
 
-bool GroundTruth::init(int width, int height, std::string& error) {
+Status GroundTruth::init(int width, int height) {
   width_ = width;
   height_ = height;
   colour_ = device_.create_target(width, height, gfx::TargetFormat::rgba8);
   ids_ = device_.create_target(width, height, gfx::TargetFormat::r32ui);
   if (!colour_.valid() || !ids_.valid()) {
-    error = "ground truth: " + device_.last_error();
-    return false;
+    return Status(Errc::unavailable, "ground truth: " + device_.last_error());
   }
-  return true;
+  return Status::ok();
 }
 
 void GroundTruth::set_reference_lighting(const render::Lighting& lighting) {
@@ -47,14 +46,13 @@ void GroundTruth::set_reference_lighting(const render::Lighting& lighting) {
   have_reference_lighting_ = true;
 }
 
-bool GroundTruth::measure(ecs::World& world, const render::CameraView& view,
-                          std::span<const std::uint8_t> frame_rgba, FrameMetrics& m, std::string& error) {
+Status GroundTruth::measure(ecs::World& world, const render::CameraView& view,
+                            std::span<const std::uint8_t> frame_rgba, FrameMetrics& m) {
   const std::size_t pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   if (colour && frame_rgba.size() != pixels * 4) {
-    error = "ground truth: the frame is " + std::to_string(frame_rgba.size()) + " bytes, expected " +
-            std::to_string(pixels * 4) + " (" + std::to_string(width_) + "x" + std::to_string(height_) +
-            " RGBA)";
-    return false;
+    return Status(Errc::bad_value, "ground truth: the frame is " + std::to_string(frame_rgba.size()) +
+                                       " bytes, expected " + std::to_string(pixels * 4) + " (" +
+                                       std::to_string(width_) + "x" + std::to_string(height_) + " RGBA)");
   }
   renderer_.set_lod_frozen(true);
   // 1. The algorithm's id image: what it drew.
@@ -81,10 +79,7 @@ bool GroundTruth::measure(ecs::World& world, const render::CameraView& view,
     ok = ok && device_.read_rgba(colour_, ref_rgba_);
   }
   renderer_.set_lod_frozen(false);
-  if (!ok) {
-    error = "ground truth: " + device_.last_error();
-    return false;
-  }
+  if (!ok) return Status(Errc::unavailable, "ground truth: " + device_.last_error());
   const std::vector<std::uint32_t>& ref_ids = ref_ids_;
 
   std::size_t id_diff = 0;
@@ -120,7 +115,7 @@ bool GroundTruth::measure(ecs::World& world, const render::CameraView& view,
   m.overdraw = m.visible_objects > 0
                    ? static_cast<double>(m.rendered_objects) / static_cast<double>(m.visible_objects)
                    : 0.0;
-  return true;
+  return Status::ok();
 }
 
 GpuTimer::~GpuTimer() = default;

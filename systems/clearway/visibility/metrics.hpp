@@ -74,7 +74,8 @@ class GroundTruth {
   GroundTruth(const GroundTruth&) = delete;
   GroundTruth& operator=(const GroundTruth&) = delete;
 
-  bool init(int width, int height, std::string& error);
+  // Makes the truth's colour and id targets; Errc::unavailable when the device refuses them.
+  Status init(int width, int height);
   // The scene's own lighting and fog, which every reference frame is lit with. Until it is set, the
   // renderer's lighting at the first measure() is taken.
   void set_reference_lighting(const render::Lighting& lighting);
@@ -89,9 +90,10 @@ class GroundTruth {
   // `frame_rgba` is the algorithm's finished frame (width × height, RGBA8, top row first), drawn from
   // `view` with the entities' current Visibility. Draws the algorithm's id image and the `none` frame
   // (colour and ids) into the truth's own targets and fills the error fields of `m`. Visibility is left
-  // as it was. The caller rebinds its own target afterwards.
-  bool measure(ecs::World& world, const render::CameraView& view, std::span<const std::uint8_t> frame_rgba,
-               FrameMetrics& m, std::string& error);
+  // as it was. The caller rebinds its own target afterwards. Fails with bad_value for a frame of the
+  // wrong size, unavailable when the device fails to draw or read back.
+  Status measure(ecs::World& world, const render::CameraView& view, std::span<const std::uint8_t> frame_rgba,
+                 FrameMetrics& m);
 
   // The latest reference frame, for overlays (RGBA8, top row first).
   const std::vector<std::uint8_t>& reference_rgba() const { return ref_rgba_; }

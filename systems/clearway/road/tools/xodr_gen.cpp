@@ -22,9 +22,8 @@ bool write_checked(const std::string& path, const std::string& text) {
     return false;
   }
   cw::road::RoadNetwork net;
-  std::string error;
-  if (!cw::road::load_xodr(path, net, error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
+  if (cw::Status st = cw::road::load_xodr(path, net); !st) {
+    std::fprintf(stderr, "%s\n", st.message().c_str());
     return false;
   }
   double length = 0;
