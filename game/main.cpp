@@ -79,39 +79,8 @@ int replay(cw::gfx::GlContext& gl, cw::game::RoadScene& scene, const cw::input::
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  cw::apply_malloc_tuning();
-  cw::cli::CommandLine cl;
-  if (const int status = cw::cli::parse(argc, argv, cl); status >= 0) return status;
-  switch (cl.command) {
-    case cw::cli::Command::bench_culling:
-      return cw::game::run_bench_culling(cl.culling);
-    case cw::cli::Command::bench_physics:
-      return cw::physics::run_bench(cl.physics, std::cout);
-    case cw::cli::Command::bench_traffic:
-      if (cl.traffic_sumo) {
-#if CW_WITH_SUMO
-        return cw::game::run_bench_sumo(cl.sumo_bench);
-#else
-        std::fprintf(stderr, "clearway bench traffic: --backend sumo: this build has no SUMO back end (it needs "
-                             "Debian's sumo package: install it and rebuild)\n");
-        return 1;
-#endif
-      }
-      return cw::traffic::run_bench(cl.traffic, std::cout);
-    case cw::cli::Command::soak:
-      return cw::game::run_soak(cl.soak);
-    case cw::cli::Command::play:
-    case cw::cli::Command::demo:
-    case cw::cli::Command::replay:
-      break;
-  }
-  cw::cli::DriveOptions& opt = cl.drive;
-  const bool replaying = cl.command == cw::cli::Command::replay;
-  // A replay rebuilds the recorded drive: its scene, vehicle, seed and density come from the recording.
-  cw::input::Recording recording;
+// The drive the command line asks for (a replay's comes from its recording instead).
+cw::game::DriveSetup setup_from(const cw::cli::DriveOptions& opt) {
   cw::game::DriveSetup setup;
   setup.scene = opt.scene;
   setup.vehicle = opt.autopilot ? "" : opt.vehicle;
@@ -124,117 +93,84 @@ int main(int argc, char** argv) {
     setup.sumo_clients = opt.num_clients;
     setup.sumo_order = opt.client_order;
   }
-  if (replaying) {
-    cw::game::LoadDriveOptions lo;
-    lo.any_build = opt.any_build;
-    std::string notice;
-    if (cw::Status st = cw::game::load_drive(opt.replay, recording, setup, lo, &notice); !st) {
-      std::fprintf(stderr, "clearway replay: %s\n", st.message().c_str());
-      return 1;
-    }
-    if (!notice.empty()) std::printf("clearway replay: %s\n", notice.c_str());
-    if (opt.any_build && recording.header.build != cw::game::build_id())
-      std::printf("clearway replay: %s was recorded by build %s, this is build %s: replaying it anyway\n",
-                  opt.replay.c_str(), recording.header.build.empty() ? "(unnamed)" : recording.header.build.c_str(),
-                  cw::game::build_id());
-    // A replay checks a drive by its state hashes: with no step or no hash it would check nothing.
-    if (recording.steps.empty() || recording.hashes.empty()) {
-      std::fprintf(stderr,
-                   "clearway replay: %s: %s, so there is nothing to check; expected a drive of at least one "
-                   "second (a state hash is taken every %u steps)\n",
-                   opt.replay.c_str(),
-                   recording.steps.empty() ? "the recording has no steps" : "the recording has no state hash",
-                   static_cast<unsigned>(cw::game::kHashEverySteps));
-      return 1;
-    }
-    opt.scene = setup.scene;
-    if (!opt.algorithm_given && !cw::visibility::parse_algorithm(setup.algorithm, opt.algorithm))
-      std::printf("clearway replay: the recording names the algorithm '%s', which this build does not have; "
-                  "replaying with %s (culling does not change the drive)\n",
-                  setup.algorithm.c_str(), cw::visibility::to_string(opt.algorithm));
-  }
-  // At the wheel in a window: the only place a drive can be recorded, and where the settings file applies.
-  const bool drive = cl.command == cw::cli::Command::play && !opt.headless && !opt.autopilot && !opt.scene.empty();
-  if (!opt.record.empty() && !drive) {
-    cw::cli::usage_error(cl.command,
-                         "--record: records a drive at the wheel: 'clearway play --record FILE' in a window, "
-                         "without --autopilot, --headless or --smoke");
-  }
+  return setup;
+}
 
-  if (!opt.headless && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+// A replay rebuilds the recorded drive: its scene, vehicle, seed and density come from the recording.
+// False (after saying why) when the recording cannot be replayed.
+bool load_replay(cw::cli::DriveOptions& opt, cw::game::DriveSetup& setup, cw::input::Recording& recording) {
+  cw::game::LoadDriveOptions lo;
+  lo.any_build = opt.any_build;
+  std::string notice;
+  if (cw::Status st = cw::game::load_drive(opt.replay, recording, setup, lo, &notice); !st) {
+    std::fprintf(stderr, "clearway replay: %s\n", st.message().c_str());
+    return false;
+  }
+  if (!notice.empty()) std::printf("clearway replay: %s\n", notice.c_str());
+  if (opt.any_build && recording.header.build != cw::game::build_id())
+    std::printf("clearway replay: %s was recorded by build %s, this is build %s: replaying it anyway\n",
+                opt.replay.c_str(),
+                recording.header.build.empty() ? "(unnamed)" : recording.header.build.c_str(),
+                cw::game::build_id());
+  // A replay checks a drive by its state hashes: with no step or no hash it would check nothing.
+  if (recording.steps.empty() || recording.hashes.empty()) {
     std::fprintf(stderr,
-                 "clearway: no display (DISPLAY is unset), so no window can open.\n"
-                 "Run 'clearway --headless' to render off-screen, or start it under 'xvfb-run -a'.\n");
-    return 2;
+                 "clearway replay: %s: %s, so there is nothing to check; expected a drive of at least one "
+                 "second (a state hash is taken every %u steps)\n",
+                 opt.replay.c_str(),
+                 recording.steps.empty() ? "the recording has no steps" : "the recording has no state hash",
+                 static_cast<unsigned>(cw::game::kHashEverySteps));
+    return false;
   }
+  opt.scene = setup.scene;
+  if (!opt.algorithm_given && !cw::visibility::parse_algorithm(setup.algorithm, opt.algorithm))
+    std::printf(
+        "clearway replay: the recording names the algorithm '%s', which this build does not have; "
+        "replaying with %s (culling does not change the drive)\n",
+        setup.algorithm.c_str(), cw::visibility::to_string(opt.algorithm));
+  return true;
+}
 
-  // At the wheel in a window, the settings file gives what the command line does not: the window, the
-  // scene, the vehicle, the algorithm and the traffic density. A malformed file is reported, its
-  // defaults are used, and it is left as it is (not saved over).
-  cw::hud::Settings settings;
-  std::string settings_path;
-  if (drive) {
-    settings_path = cw::hud::default_settings_path();
-    const cw::hud::SettingsLoad sl = cw::hud::load_settings(settings_path);
-    settings = sl.settings;
-    if (!sl.status) {
-      std::fprintf(stderr, "clearway: %s\n", sl.status.message().c_str());
-      settings_path.clear();
-    }
-    auto shipped = [](const std::vector<std::string>& names, const std::string& name) {
-      return std::find(names.begin(), names.end(), name) != names.end();
-    };
-    if (!opt.resolution_given) {
-      opt.width = settings.width;
-      opt.height = settings.height;
-    }
-    if (!opt.scene_given && shipped(cw::game::shipped_scenes(), settings.scene)) opt.scene = settings.scene;
-    if (!opt.vehicle_given && shipped(cw::game::shipped_vehicles(), settings.vehicle))
-      opt.vehicle = settings.vehicle;
-    if (!opt.algorithm_given && !cw::visibility::parse_algorithm(settings.algorithm, opt.algorithm))
-      std::fprintf(stderr, "clearway: %s: algorithm '%s' is not one of %s; using %s\n", settings_path.c_str(),
-                   settings.algorithm.c_str(), cw::visibility::algorithm_names(),
-                   cw::visibility::to_string(opt.algorithm));
-    settings.width = opt.width;
-    settings.height = opt.height;
-    if (!opt.camera.empty()) settings.camera = opt.camera;
-    setup.scene = opt.scene;
-    setup.vehicle = opt.vehicle;
-    setup.algorithm = cw::visibility::to_string(opt.algorithm);
-    if (settings.traffic_density && !opt.scene_given) setup.cars_per_km_per_lane = *settings.traffic_density;
+// At the wheel in a window, the settings file gives what the command line does not: the window, the
+// scene, the vehicle, the algorithm and the traffic density. A malformed file is reported, its defaults
+// are used, and it is left as it is (not saved over: the path returned is empty then).
+std::string apply_settings_file(cw::cli::DriveOptions& opt, cw::game::DriveSetup& setup,
+                                cw::hud::Settings& settings) {
+  std::string settings_path = cw::hud::default_settings_path();
+  const cw::hud::SettingsLoad sl = cw::hud::load_settings(settings_path);
+  settings = sl.settings;
+  if (!sl.status) {
+    std::fprintf(stderr, "clearway: %s\n", sl.status.message().c_str());
+    settings_path.clear();
   }
-
-  cw::gfx::ContextDesc desc;
-  desc.width = opt.width;
-  desc.height = opt.height;
-  desc.headless = opt.headless;
-  desc.vsync = settings.vsync;
-  desc.fullscreen = drive && settings.fullscreen;
-  auto made = cw::gfx::GlContext::create(desc);
-  if (!made) {
-    std::fprintf(stderr, "clearway: %s\n", made.message().c_str());
-    return 1;
+  auto shipped = [](const std::vector<std::string>& names, const std::string& name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
+  if (!opt.resolution_given) {
+    opt.width = settings.width;
+    opt.height = settings.height;
   }
-  const std::unique_ptr<cw::gfx::GlContext> gl = std::move(*made);
+  if (!opt.scene_given && shipped(cw::game::shipped_scenes(), settings.scene)) opt.scene = settings.scene;
+  if (!opt.vehicle_given && shipped(cw::game::shipped_vehicles(), settings.vehicle))
+    opt.vehicle = settings.vehicle;
+  if (!opt.algorithm_given && !cw::visibility::parse_algorithm(settings.algorithm, opt.algorithm))
+    std::fprintf(stderr, "clearway: %s: algorithm '%s' is not one of %s; using %s\n", settings_path.c_str(),
+                 settings.algorithm.c_str(), cw::visibility::algorithm_names(),
+                 cw::visibility::to_string(opt.algorithm));
+  settings.width = opt.width;
+  settings.height = opt.height;
+  if (!opt.camera.empty()) settings.camera = opt.camera;
+  setup.scene = opt.scene;
+  setup.vehicle = opt.vehicle;
+  setup.algorithm = cw::visibility::to_string(opt.algorithm);
+  if (settings.traffic_density && !opt.scene_given) setup.cars_per_km_per_lane = *settings.traffic_density;
+  return settings_path;
+}
 
-  if (drive) {
-    std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
-                gl->renderer().c_str());
-    std::printf("clearway: driving the %s: arrows or WASD, Space handbrake, R reset, V camera, P pause\n",
-                opt.vehicle.c_str());
-    cw::game::PlayOptions po;
-    po.frames = opt.frames;
-    po.screenshot = opt.screenshot;
-    po.hud = opt.hud;
-    po.record = opt.record;
-    po.setup = setup;
-    po.algorithm = opt.algorithm;
-    po.shading = opt.shading;
-    po.settings = settings;
-    po.settings_path = settings_path;
-    return cw::game::run_play(*gl, po);
-  }
-
+// `clearway demo`, a headless run, or a replay: a road scene (or the smoke demo without one) for a number
+// of frames, with pictures and a summary.
+int run_view(const cw::cli::DriveOptions& opt, bool replaying, cw::game::DriveSetup setup,
+             const cw::input::Recording& recording, cw::gfx::GlContext& gl) {
   // Either a road scene or the smoke demo; both run one frame of their World per call.
   std::unique_ptr<cw::game::DemoScene> demo_scene;
   std::unique_ptr<cw::game::RoadScene> road_scene;
@@ -245,14 +181,14 @@ int main(int argc, char** argv) {
     demo.cars = static_cast<std::uint32_t>(opt.cars);
     demo.algorithm = opt.algorithm;
     demo.shading = opt.shading;
-    auto made_demo = cw::game::DemoScene::create(*gl, demo);
+    auto made_demo = cw::game::DemoScene::create(gl, demo);
     built = made_demo.status();
     demo_scene = std::move(*made_demo);
   } else {
     // Headless runs and `demo` use the autopilot unless the scripted driver takes the wheel; a replay
     // drives what was recorded.
     if (!replaying && !opt.scripted) setup.vehicle.clear();
-    auto made_road = cw::game::build_scene(*gl, setup, opt.algorithm);
+    auto made_road = cw::game::build_scene(gl, setup, opt.algorithm);
     built = made_road.status();
     road_scene = std::move(*made_road);
     if (road_scene) road_scene->set_shading(opt.shading);
@@ -291,17 +227,17 @@ int main(int argc, char** argv) {
   // holds them.
   std::vector<std::string> written;
   auto save = [&](const std::string& path) {
-    gl->bind_target();
-    if (const cw::Status st = cw::gfx::write_png(path, gl->width(), gl->height(), gl->read_rgba()); !st) {
+    gl.bind_target();
+    if (const cw::Status st = cw::gfx::write_png(path, gl.width(), gl.height(), gl.read_rgba()); !st) {
       std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
       return false;
     }
     written.push_back(path);
     return true;
   };
-  std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
-              gl->renderer().c_str());
-  if (replaying) return replay(*gl, *road_scene, recording, opt.replay, png);
+  std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl.origin().c_str(), gl.width(), gl.height(),
+              gl.renderer().c_str());
+  if (replaying) return replay(gl, *road_scene, recording, opt.replay, png);
   // The scripted driver sets the player's controls before every fixed step, as a player's input does.
   cw::game::ScriptedDriver driver;
   if (opt.scripted && road_scene) {
@@ -313,7 +249,7 @@ int main(int argc, char** argv) {
   cw::game::FrameLoopOptions lo;
   lo.clock = opt.headless ? cw::game::FrameClock::fixed_60hz : cw::game::FrameClock::wall;
   lo.frames = frames;
-  lo.gl = gl.get();
+  lo.gl = &gl;
   bool failed = false;
   cw::game::FrameHooks hooks;
   bool traffic_failed = false;
@@ -368,4 +304,88 @@ int main(int argc, char** argv) {
   if (opt.print_schedule)
     std::fputs((road_scene ? road_scene->describe_schedule() : world.schedule().describe()).c_str(), stdout);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cw::apply_malloc_tuning();
+  cw::cli::CommandLine cl;
+  if (const int status = cw::cli::parse(argc, argv, cl); status >= 0) return status;
+  switch (cl.command) {
+    case cw::cli::Command::bench_culling:
+      return cw::game::run_bench_culling(cl.culling);
+    case cw::cli::Command::bench_physics:
+      return cw::physics::run_bench(cl.physics, std::cout);
+    case cw::cli::Command::bench_traffic:
+      if (cl.traffic_sumo) {
+#if CW_WITH_SUMO
+        return cw::game::run_bench_sumo(cl.sumo_bench);
+#else
+        std::fprintf(stderr,
+                     "clearway bench traffic: --backend sumo: this build has no SUMO back end (it needs "
+                     "Debian's sumo package: install it and rebuild)\n");
+        return 1;
+#endif
+      }
+      return cw::traffic::run_bench(cl.traffic, std::cout);
+    case cw::cli::Command::soak:
+      return cw::game::run_soak(cl.soak);
+    case cw::cli::Command::play:
+    case cw::cli::Command::demo:
+    case cw::cli::Command::replay:
+      break;
+  }
+  cw::cli::DriveOptions& opt = cl.drive;
+  const bool replaying = cl.command == cw::cli::Command::replay;
+  cw::input::Recording recording;
+  cw::game::DriveSetup setup = setup_from(opt);
+  if (replaying && !load_replay(opt, setup, recording)) return 1;
+  // At the wheel in a window: the only place a drive can be recorded, and where the settings file applies.
+  const bool drive =
+      cl.command == cw::cli::Command::play && !opt.headless && !opt.autopilot && !opt.scene.empty();
+  if (!opt.record.empty() && !drive) {
+    cw::cli::usage_error(cl.command,
+                         "--record: records a drive at the wheel: 'clearway play --record FILE' in a window, "
+                         "without --autopilot, --headless or --smoke");
+  }
+
+  if (!opt.headless && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+    std::fprintf(stderr,
+                 "clearway: no display (DISPLAY is unset), so no window can open.\n"
+                 "Run 'clearway --headless' to render off-screen, or start it under 'xvfb-run -a'.\n");
+    return 2;
+  }
+  cw::hud::Settings settings;
+  const std::string settings_path = drive ? apply_settings_file(opt, setup, settings) : std::string();
+
+  cw::gfx::ContextDesc desc;
+  desc.width = opt.width;
+  desc.height = opt.height;
+  desc.headless = opt.headless;
+  desc.vsync = settings.vsync;
+  desc.fullscreen = drive && settings.fullscreen;
+  auto made = cw::gfx::GlContext::create(desc);
+  if (!made) {
+    std::fprintf(stderr, "clearway: %s\n", made.message().c_str());
+    return 1;
+  }
+  const std::unique_ptr<cw::gfx::GlContext> gl = std::move(*made);
+  if (!drive) return run_view(opt, replaying, setup, recording, *gl);
+
+  std::printf("clearway: %s, %dx%d, GL renderer: %s\n", gl->origin().c_str(), gl->width(), gl->height(),
+              gl->renderer().c_str());
+  std::printf("clearway: driving the %s: arrows or WASD, Space handbrake, R reset, V camera, P pause\n",
+              opt.vehicle.c_str());
+  cw::game::PlayOptions po;
+  po.frames = opt.frames;
+  po.screenshot = opt.screenshot;
+  po.hud = opt.hud;
+  po.record = opt.record;
+  po.setup = setup;
+  po.algorithm = opt.algorithm;
+  po.shading = opt.shading;
+  po.settings = settings;
+  po.settings_path = settings_path;
+  return cw::game::run_play(*gl, po);
 }

@@ -32,6 +32,16 @@ ecs::Entity spawn(ecs::World& world, const std::string& json, const Ground& grou
   return e;
 }
 
+TEST(PhysicsSystem, a_scene_without_ground_is_refused_and_nothing_is_registered) {
+  ecs::World world;
+  EXPECT_EQ(cw::test::refused(add_physics_system(world, nullptr)).code(), Errc::bad_value);
+  auto scene = std::make_shared<PhysicsScene>();  // no ground
+  const Status st = cw::test::refused(add_physics_system(world, scene));
+  EXPECT_EQ(st.code(), Errc::bad_value);
+  EXPECT_NE(st.message().find("ground"), std::string::npos) << st.message();
+  EXPECT_TRUE(world.schedule().order().empty());
+}
+
 TEST(PhysicsSystem, registers_in_the_simulation_phase_and_drives_the_shipped_vehicles) {
   ecs::World world;
   auto scene = std::make_shared<PhysicsScene>();

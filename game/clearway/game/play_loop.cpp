@@ -84,322 +84,400 @@ std::vector<std::string> shipped_vehicles() {
   return json_stems_in(std::filesystem::path(assets_dir()) / "vehicles");
 }
 
-int run_play(gfx::GlContext& gl, const PlayOptions& options) {
+namespace {
+
+// One `clearway play` session: the devices, the HUD and its model, the scene (rebuilt by a restart) and
+// the recorder; before_frame() and after_frame() are the frame loop's hooks.
+class PlaySession {
+ public:
+  PlaySession(gfx::GlContext& gl, const PlayOptions& options)
+      : gl_(gl),
+        options_(options),
+        cfg_(input::load_input_config(input::default_config_path())),
+        hid_(gl.window() ? input::make_hidapi_backend() : nullptr),
+        devices_(hid_.get(), cfg_.config),
+        setup_(options.setup),
+        settings_(options.settings),
+        loop_(loop_options(gl, options)) {}
+
+  int run();
+
+ private:
+  static FrameLoopOptions loop_options(gfx::GlContext& gl, const PlayOptions& options) {
+    // Frames take the wall time since the previous one, at most 0.25 s.
+    FrameLoopOptions lo;
+    lo.clock = FrameClock::wall;
+    lo.frames = options.frames;
+    lo.gl = &gl;
+    return lo;
+  }
+
+  Status start();
+  bool before_frame(FrameInfo& f);
+  bool restart();  // false when the drive must end (its recording could not be closed)
+  void apply_traffic_density();
+  void apply_controls();
+  bool after_frame(const FrameInfo& f);
+  void fill_model(double dt, double frame_ms);
+  void fill_lap();
+  void fill_culling();
+  bool write_screenshot();
+  bool end_recording();
+  void save();
+
+  gfx::GlContext& gl_;
+  const PlayOptions& options_;
   // Input: the calibration file (defaults when missing; a malformed one is reported and not used).
-  const input::InputConfigLoad cfg = input::load_input_config(input::default_config_path());
-  std::unique_ptr<input::HidBackend> hid = gl.window() ? input::make_hidapi_backend() : nullptr;
-  input::InputDeviceManager devices(hid.get(), cfg.config);
-
-  hud::Hud hud;
-  hud::HudModel model;
-  std::vector<ecs::SystemStats> stats;  // the schedule's timings, refilled in place every frame
-  hud::HudControls controls;
-  const Status hud_started = options.hud ? hud.init(gl.window()) : Status::ok();
-  const bool have_hud = options.hud && hud_started;
-  if (!hud_started) std::fprintf(stderr, "clearway: no HUD: %s\n", hud_started.message().c_str());
-  if (!cfg.status) {
-    std::fprintf(stderr, "clearway: %s\n", cfg.status.message().c_str());
-    model.notify(cfg.status.message(), 8.0);
-  }
-  DriveSetup setup = options.setup;
-  hud::Settings settings = options.settings;
-  hud::apply_settings(settings, controls);
-  model.scenes = shipped_scenes();
-  model.vehicles = shipped_vehicles();
-  controls.scene = index_in(model.scenes, setup.scene);
-  controls.vehicle = index_in(model.vehicles, setup.vehicle);
-  double scene_density = 0.0;
-  Result<std::unique_ptr<RoadScene>> built = build_scene(gl, setup, options.algorithm, &scene_density);
-  if (!built) {
-    std::fprintf(stderr, "clearway: %s\n", built.message().c_str());
-    return 1;
-  }
-  std::unique_ptr<RoadScene> scene_owner = std::move(*built);
-  RoadScene* scene = scene_owner.get();
-  scene->set_shading(options.shading);
-  if (scene->traffic_source() == TrafficSource::sumo) model.notify("Traffic: " + scene->traffic_description(), 6.0);
-  const visibility::CullParams& p0 = scene->cull_params();
-  controls.algorithm = static_cast<int>(p0.algorithm);
-  controls.threshold_level = p0.cascade.level;
-  controls.lookahead = p0.lookahead.enabled;
-  controls.budget = p0.budget;
-  controls.budget_ms = static_cast<float>(p0.budget_config.budget_ms);
-  controls.camera = std::clamp(controls.camera, 0, kCameraModes - 1);
-  controls.traffic_density =
-      static_cast<float>(setup.cars_per_km_per_lane >= 0.0 ? setup.cars_per_km_per_lane : scene_density);
-  float applied_density = controls.traffic_density;
-  bool applied_vsync = controls.vsync;
-  gl.set_vsync(controls.vsync);
-  gl.set_fullscreen(controls.fullscreen);
-  bool density_notice_shown = false;
-  int laps_seen = 0;
-
+  const input::InputConfigLoad cfg_;
+  std::unique_ptr<input::HidBackend> hid_;
+  input::InputDeviceManager devices_;
+  hud::Hud hud_;
+  hud::HudModel model_;
+  std::vector<ecs::SystemStats> stats_;  // the schedule's timings, refilled in place every frame
+  hud::HudControls controls_;
+  bool have_hud_ = false;
+  DriveSetup setup_;
+  hud::Settings settings_;
+  double scene_density_ = 0.0;  // the scene file's, cars/km/lane
+  std::unique_ptr<RoadScene> scene_;
+  float applied_density_ = 0.0f;
+  bool applied_vsync_ = false;
+  bool density_notice_shown_ = false;
+  int laps_seen_ = 0;
   // The driver's input reaches the car one fixed step at a time through the recorder, recording or not,
   // so that a replay hands every step exactly what it had here.
-  DriveRecorder recorder;
-  recorder.attach(*scene);
-  if (!options.record.empty()) {
-    if (Status st = recorder.open(options.record, setup.header()); !st) {
-      std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
-      return 1;
-    }
-    std::printf("clearway: recording the drive to %s\n", options.record.c_str());
-  }
-  auto end_recording = [&]() -> bool {
-    if (!recorder.recording()) return true;
-    const std::uint32_t n = recorder.recorded_steps();
-    if (const Status st = recorder.close(); !st) {
-      std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
-      model.notify(st.message(), 8.0);
-      return false;
-    }
-    std::printf("clearway: recorded %u steps (%.1f s) to %s\n", n, static_cast<double>(n) / kStepHz,
-                options.record.c_str());
-    return true;
-  };
-  auto save = [&] {
-    hud::store_settings(controls, static_cast<float>(scene_density), settings);
-    settings.scene = setup.scene;
-    settings.vehicle = setup.vehicle;
-    if (options.settings_path.empty()) return;
-    if (const Status st = hud::save_settings(options.settings_path, settings); !st)
-      std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
-  };
+  DriveRecorder recorder_;
+  bool paused_ = false;
+  bool failed_ = false;
+  double now_s_ = 0.0;           // s since the drive began, for the devices' and the notices' timing
+  std::string traffic_failure_;  // said once per drive
+  FrameLoop loop_;
+};
 
-  bool paused = false;
-  bool failed = false;
-  double now_s = 0.0;  // s since the drive began, for the devices' and the notices' timing
+Status PlaySession::start() {
+  const Status hud_started = options_.hud ? hud_.init(gl_.window()) : Status::ok();
+  have_hud_ = options_.hud && hud_started;
+  if (!hud_started) std::fprintf(stderr, "clearway: no HUD: %s\n", hud_started.message().c_str());
+  if (!cfg_.status) {
+    std::fprintf(stderr, "clearway: %s\n", cfg_.status.message().c_str());
+    model_.notify(cfg_.status.message(), 8.0);
+  }
+  hud::apply_settings(settings_, controls_);
+  model_.scenes = shipped_scenes();
+  model_.vehicles = shipped_vehicles();
+  controls_.scene = index_in(model_.scenes, setup_.scene);
+  controls_.vehicle = index_in(model_.vehicles, setup_.vehicle);
+  Result<std::unique_ptr<RoadScene>> built = build_scene(gl_, setup_, options_.algorithm, &scene_density_);
+  if (!built) return built.status();
+  scene_ = std::move(*built);
+  scene_->set_shading(options_.shading);
+  if (scene_->traffic_source() == TrafficSource::sumo)
+    model_.notify("Traffic: " + scene_->traffic_description(), 6.0);
+  const visibility::CullParams& p0 = scene_->cull_params();
+  controls_.algorithm = static_cast<int>(p0.algorithm);
+  controls_.threshold_level = p0.cascade.level;
+  controls_.lookahead = p0.lookahead.enabled;
+  controls_.budget = p0.budget;
+  controls_.budget_ms = static_cast<float>(p0.budget_config.budget_ms);
+  controls_.camera = std::clamp(controls_.camera, 0, kCameraModes - 1);
+  controls_.traffic_density =
+      static_cast<float>(setup_.cars_per_km_per_lane >= 0.0 ? setup_.cars_per_km_per_lane : scene_density_);
+  applied_density_ = controls_.traffic_density;
+  applied_vsync_ = controls_.vsync;
+  gl_.set_vsync(controls_.vsync);
+  gl_.set_fullscreen(controls_.fullscreen);
+
+  recorder_.attach(*scene_);
+  if (!options_.record.empty()) {
+    if (Status st = recorder_.open(options_.record, setup_.header()); !st) return st;
+    std::printf("clearway: recording the drive to %s\n", options_.record.c_str());
+  }
+  return Status::ok();
+}
+
+bool PlaySession::end_recording() {
+  if (!recorder_.recording()) return true;
+  const std::uint32_t n = recorder_.recorded_steps();
+  if (const Status st = recorder_.close(); !st) {
+    std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
+    model_.notify(st.message(), 8.0);
+    return false;
+  }
+  std::printf("clearway: recorded %u steps (%.1f s) to %s\n", n, static_cast<double>(n) / kStepHz,
+              options_.record.c_str());
+  return true;
+}
+
+void PlaySession::save() {
+  hud::store_settings(controls_, static_cast<float>(scene_density_), settings_);
+  settings_.scene = setup_.scene;
+  settings_.vehicle = setup_.vehicle;
+  if (options_.settings_path.empty()) return;
+  if (const Status st = hud::save_settings(options_.settings_path, settings_); !st)
+    std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
+}
+
+// Before each frame: the driver's input, the HUD's choices onto the scene, a restart.
+bool PlaySession::before_frame(FrameInfo& f) {
+  if (g_stop_signal) {
+    std::printf("clearway: %s: ending the drive\n", g_stop_signal == SIGINT ? "interrupted" : "terminated");
+    return false;
+  }
+  const long k = static_cast<long>(f.index);
+  const double dt = f.dt_s;
+  now_s_ = loop_.elapsed_s();
+
+  input::PolledDevices polled;
+  if (gl_.window()) polled = input::poll_glfw_devices(gl_.window());
+  if (have_hud_ && hud_.wants_keyboard()) polled.keys = {};
+  const input::DriverInput in = devices_.update(polled, now_s_, static_cast<float>(dt));
+  if (in.pause) paused_ = !paused_;
+  if (in.camera_next || in.camera_prev) {
+    controls_.camera = (controls_.camera + (in.camera_next ? 1 : kCameraModes - 1)) % kCameraModes;
+  }
+  recorder_.set_frame_input(in);
+  // Force feedback: the front tyres' aligning torque (physics: + turns left) as a rim torque (+ clockwise).
+  devices_.send_aligning_torque(-scene_->steering_torque_nm());
+
+  // The HUD's toggles act on the scene.
+  if (options_.on_frame) options_.on_frame(k, controls_, *scene_);
+  if (controls_.restart_requested && !restart()) return false;
+  apply_traffic_density();
+  apply_controls();
+  if (controls_.resume_requested) paused_ = false;
+  controls_.resume_requested = false;
+  if (controls_.quit_requested) return false;
+  if (paused_) f.sim_ns = 0;
+  return true;
+}
+
+// The pause menu's restart: the chosen scene and vehicle, the same seed; a recording ends here.
+bool PlaySession::restart() {
+  controls_.restart_requested = false;
+  DriveSetup next = setup_;
+  next.scene = model_.scenes[static_cast<std::size_t>(
+      std::clamp(controls_.scene, 0, static_cast<int>(model_.scenes.size()) - 1))];
+  next.vehicle = model_.vehicles[static_cast<std::size_t>(
+      std::clamp(controls_.vehicle, 0, static_cast<int>(model_.vehicles.size()) - 1))];
+  next.cars_per_km_per_lane = -1.0;
+  const bool overridden =
+      next.scene == setup_.scene && controls_.traffic_density != static_cast<float>(scene_density_);
+  if (overridden) next.cars_per_km_per_lane = controls_.traffic_density;
+  const bool was_recording = recorder_.recording();
+  if (!end_recording()) return false;
+  if (was_recording) model_.notify("Recording ended at the restart: " + options_.record, 6.0);
+  recorder_.detach();
+  double density = 0.0;
+  Result<std::unique_ptr<RoadScene>> fresh = build_scene(gl_, next, chosen_algorithm(controls_), &density);
+  if (fresh) {
+    scene_ = std::move(*fresh);
+    scene_->set_shading(options_.shading);
+    setup_ = next;
+    scene_density_ = density;
+    if (!overridden) controls_.traffic_density = static_cast<float>(density);
+    applied_density_ = controls_.traffic_density;
+    paused_ = false;
+    laps_seen_ = 0;
+    loop_.restart_clock();  // the time spent building is not driving time
+    model_.notify("Restarted: " + setup_.scene + ", " + setup_.vehicle, 4.0);
+    save();
+  } else {
+    std::fprintf(stderr, "clearway: %s\n", fresh.message().c_str());
+    model_.notify("Cannot restart: " + fresh.message(), 8.0);
+  }
+  recorder_.attach(*scene_);
+  return true;
+}
+
+// The traffic slider acts at once, except while recording: a recording holds one density.
+void PlaySession::apply_traffic_density() {
+  if (controls_.traffic_density == applied_density_) return;
+  if (recorder_.recording()) {
+    if (!density_notice_shown_)
+      model_.notify("The traffic density is fixed while recording; restart to change it", 6.0);
+    density_notice_shown_ = true;
+  } else if (scene_->set_traffic_density(controls_.traffic_density)) {
+    applied_density_ = controls_.traffic_density;
+  } else if (scene_->traffic_source() == TrafficSource::sumo) {
+    model_.notify("SUMO's routes set its traffic density (the scene's .rou.xml)", 6.0);
+    applied_density_ = controls_.traffic_density;
+  } else {
+    model_.notify("This drive started without traffic: restart (pause menu) to add it", 6.0);
+    applied_density_ = controls_.traffic_density;
+  }
+}
+
+// The display and culling toggles onto the context and the scene.
+void PlaySession::apply_controls() {
+  if (controls_.vsync != applied_vsync_) {
+    gl_.set_vsync(controls_.vsync);
+    applied_vsync_ = controls_.vsync;
+  }
+  if (controls_.fullscreen != gl_.fullscreen()) {
+    gl_.set_fullscreen(controls_.fullscreen);
+    controls_.fullscreen = gl_.fullscreen();  // stays windowed where there is no monitor to fill
+  }
+  visibility::CullParams& p = scene_->cull_params();
+  p.algorithm = chosen_algorithm(controls_);
+  p.cascade.level = std::clamp(controls_.threshold_level, 1, 4);
+  p.lookahead.enabled = controls_.lookahead;
+  p.budget = controls_.budget;
+  p.budget_config.budget_ms = controls_.budget_ms;
+  scene_->set_lod(controls_.lod);
+  scene_->set_wireframe_boxes(controls_.wireframe_boxes);
+  scene_->set_camera(static_cast<CameraMode>(std::clamp(controls_.camera, 0, kCameraModes - 1)));
+}
+
+// After each frame: the HUD over it, and the screenshot.
+bool PlaySession::after_frame(const FrameInfo& f) {
+  if (const std::string why = scene_->traffic_failure(); !why.empty() && why != traffic_failure_) {
+    traffic_failure_ = why;
+    std::fprintf(stderr, "clearway: %s\n", why.c_str());
+    model_.notify(why, 10.0);
+  }
+  if (have_hud_) {
+    fill_model(f.dt_s, f.frame_ms);
+    // The HUD is drawn at the window's resolution, over the frame scaled to it.
+    gl_.show_frame();
+    int fw = 0, fh = 0;
+    gl_.framebuffer_size(fw, fh);
+    hud_.frame(model_, controls_, fw, fh, f.dt_s);
+  }
+  const long k = static_cast<long>(f.index);
+  if (!options_.screenshot.empty() && options_.frames >= 0 && k + 1 == options_.frames)
+    return write_screenshot();
+  return true;
+}
+
+// The HUD's model from the scene: driving, laps, timings, culling, notices.
+void PlaySession::fill_model(double dt, double frame_ms) {
+  model_.now_s = now_s_;
+  model_.paused = paused_;
+  model_.speed_kmh = static_cast<float>(scene_->ego_speed_kmh());
+  model_.gear = scene_->player_gear();
+  model_.rpm = static_cast<float>(scene_->player_rpm());
+  model_.traffic_density = applied_density_;
+  model_.traffic_source.clear();
+  if (scene_->traffic_source() == TrafficSource::sumo)
+    model_.traffic_source = "SUMO, " + std::to_string(scene_->cars()) + " cars";
+  fill_lap();
+  model_.frame_times.push(static_cast<float>(frame_ms));
+  model_.fps = dt > 0 ? static_cast<float>(1.0 / dt) : 0.0f;
+  // Rows are overwritten in place: their strings keep their capacity from frame to frame.
+  scene_->world().schedule().stats(stats_);
+  model_.systems.resize(stats_.size());
+  for (std::size_t i = 0; i < stats_.size(); ++i) {
+    hud::SystemTiming& row = model_.systems[i];
+    row.name = stats_[i].name;
+    row.phase = ecs::to_string(stats_[i].phase);
+    row.mean_ms = stats_[i].mean_ms;
+    row.max_ms = stats_[i].max_ms;
+    row.ran = stats_[i].last == ecs::RunState::ran;
+  }
+  fill_culling();
+  if (const std::string_view n = devices_.notice(now_s_); !n.empty()) {
+    if (model_.notices.empty() || model_.notices.back().text != n) model_.notify(std::string(n), 5.0);
+  }
+  model_.input_device = devices_.device_name();
+  model_.expire_notices();
+}
+
+void PlaySession::fill_lap() {
+  const LapTimer* lap = scene_->laps();
+  if (!lap) {
+    model_.lap.reset();
+    return;
+  }
+  // Filled in place: the splits keep their capacity from frame to frame.
+  hud::LapTimes& t = model_.lap ? *model_.lap : model_.lap.emplace();
+  const double sim = scene_->sim_time_s();
+  t.current_s = lap->current_s(sim);
+  t.last_s = lap->last_s();
+  t.best_s = lap->best_s();
+  t.checkpoint = lap->checkpoint();
+  t.checkpoints = lap->checkpoints();
+  t.splits_s = lap->splits_s();
+  if (lap->laps() != laps_seen_) {
+    laps_seen_ = lap->laps();
+    char b[96];
+    std::snprintf(b, sizeof b, "Lap %d: %.2f s%s - back to the start", laps_seen_, lap->last_s(),
+                  lap->last_s() <= lap->best_s() ? " (best)" : "");
+    model_.notify(b, 6.0);
+  }
+}
+
+// The culling panel; with the ground-truth overlay on, the frame is measured against its reference.
+void PlaySession::fill_culling() {
+  const visibility::FrameMetrics m = scene_->metrics();
+  hud::CullingStats& c = model_.culling;
+  c.algorithm = visibility::to_string(scene_->cull_params().algorithm);
+  c.queries = m.queries;
+  c.rendered_objects = m.rendered_objects;
+  c.visible_objects = -1;
+  c.pixel_error = -1.0;
+  c.pixel_error_px = -1;
+  c.ssim = -1.0;
+  c.popping = -1;
+  c.cull_ms = m.cull_ms;
+  c.wait_ms = m.wait_ms;
+  c.lookahead_m = static_cast<float>(scene_->cull_stats().lookahead_m);
+  c.threshold_level = scene_->cull_stats().threshold_level;
+  if (!controls_.ground_truth_overlay) {
+    c.history.clear();
+    return;
+  }
+  visibility::FrameMetrics t = m;
+  if (scene_->measure_truth(t)) {
+    c.visible_objects = t.visible_objects;
+    c.pixel_error = t.pixel_error;
+    c.pixel_error_px = std::lround(t.pixel_error * gl_.width() * gl_.height());
+    c.ssim = t.ssim;
+    c.popping = t.popping_events;
+    c.history.push(t.pixel_error, t.ssim);
+  }
+}
+
+bool PlaySession::write_screenshot() {
+  if (!have_hud_) gl_.show_frame();  // else the HUD is already drawn over the shown frame
+  int sw = 0, sh = 0;
+  const std::vector<std::uint8_t> shown = gl_.read_shown_rgba(sw, sh);
+  if (const Status st = gfx::write_png(options_.screenshot, sw, sh, shown); !st) {
+    std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
+    failed_ = true;
+    return false;
+  }
+  std::printf("clearway: wrote %s\n", options_.screenshot.c_str());
+  return true;
+}
+
+int PlaySession::run() {
+  if (Status st = start(); !st) {
+    std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
+    return 1;
+  }
   g_stop_signal = 0;
   const auto old_int = std::signal(SIGINT, on_stop_signal);
   const auto old_term = std::signal(SIGTERM, on_stop_signal);
-  // Frames take the wall time since the previous one, at most 0.25 s.
-  FrameLoopOptions lo;
-  lo.clock = FrameClock::wall;
-  lo.frames = options.frames;
-  lo.gl = &gl;
-  FrameLoop loop(lo);
   FrameHooks hooks;
-  // Before each frame: the driver's input, the HUD's choices onto the scene, a restart.
-  hooks.before = [&](FrameInfo& f) {
-    if (g_stop_signal) {
-      std::printf("clearway: %s: ending the drive\n", g_stop_signal == SIGINT ? "interrupted" : "terminated");
-      return false;
-    }
-    const long k = static_cast<long>(f.index);
-    const double dt = f.dt_s;
-    now_s = loop.elapsed_s();
-
-    input::PolledDevices polled;
-    if (gl.window()) polled = input::poll_glfw_devices(gl.window());
-    if (have_hud && hud.wants_keyboard()) polled.keys = {};
-    const input::DriverInput in = devices.update(polled, now_s, static_cast<float>(dt));
-    if (in.pause) paused = !paused;
-    if (in.camera_next || in.camera_prev) {
-      controls.camera = (controls.camera + (in.camera_next ? 1 : kCameraModes - 1)) % kCameraModes;
-    }
-    recorder.set_frame_input(in);
-    // Force feedback: the front tyres' aligning torque (physics: + turns left) as a rim torque (+ clockwise).
-    devices.send_aligning_torque(-scene->steering_torque_nm());
-
-    // The HUD's toggles act on the scene.
-    if (options.on_frame) options.on_frame(k, controls, *scene);
-    // The pause menu's restart: the chosen scene and vehicle, the same seed; a recording ends here.
-    if (controls.restart_requested) {
-      controls.restart_requested = false;
-      DriveSetup next = setup;
-      next.scene = model.scenes[static_cast<std::size_t>(
-          std::clamp(controls.scene, 0, static_cast<int>(model.scenes.size()) - 1))];
-      next.vehicle = model.vehicles[static_cast<std::size_t>(
-          std::clamp(controls.vehicle, 0, static_cast<int>(model.vehicles.size()) - 1))];
-      next.cars_per_km_per_lane = -1.0;
-      const bool overridden =
-          next.scene == setup.scene && controls.traffic_density != static_cast<float>(scene_density);
-      if (overridden) next.cars_per_km_per_lane = controls.traffic_density;
-      const bool was_recording = recorder.recording();
-      if (!end_recording()) return false;
-      if (was_recording) model.notify("Recording ended at the restart: " + options.record, 6.0);
-      recorder.detach();
-      double density = 0.0;
-      Result<std::unique_ptr<RoadScene>> fresh = build_scene(gl, next, chosen_algorithm(controls), &density);
-      if (fresh) {
-        scene_owner = std::move(*fresh);
-        scene = scene_owner.get();
-        scene->set_shading(options.shading);
-        setup = next;
-        scene_density = density;
-        if (!overridden) controls.traffic_density = static_cast<float>(density);
-        applied_density = controls.traffic_density;
-        paused = false;
-        laps_seen = 0;
-        loop.restart_clock();  // the time spent building is not driving time
-        model.notify("Restarted: " + setup.scene + ", " + setup.vehicle, 4.0);
-        save();
-      } else {
-        std::fprintf(stderr, "clearway: %s\n", fresh.message().c_str());
-        model.notify("Cannot restart: " + fresh.message(), 8.0);
-      }
-      recorder.attach(*scene);
-    }
-    // The traffic slider acts at once, except while recording: a recording holds one density.
-    if (controls.traffic_density != applied_density) {
-      if (recorder.recording()) {
-        if (!density_notice_shown)
-          model.notify("The traffic density is fixed while recording; restart to change it", 6.0);
-        density_notice_shown = true;
-      } else if (scene->set_traffic_density(controls.traffic_density)) {
-        applied_density = controls.traffic_density;
-      } else if (scene->traffic_source() == TrafficSource::sumo) {
-        model.notify("SUMO's routes set its traffic density (the scene's .rou.xml)", 6.0);
-        applied_density = controls.traffic_density;
-      } else {
-        model.notify("This drive started without traffic: restart (pause menu) to add it", 6.0);
-        applied_density = controls.traffic_density;
-      }
-    }
-    if (controls.vsync != applied_vsync) {
-      gl.set_vsync(controls.vsync);
-      applied_vsync = controls.vsync;
-    }
-    if (controls.fullscreen != gl.fullscreen()) {
-      gl.set_fullscreen(controls.fullscreen);
-      controls.fullscreen = gl.fullscreen();  // stays windowed where there is no monitor to fill
-    }
-
-    visibility::CullParams& p = scene->cull_params();
-    p.algorithm = chosen_algorithm(controls);
-    p.cascade.level = std::clamp(controls.threshold_level, 1, 4);
-    p.lookahead.enabled = controls.lookahead;
-    p.budget = controls.budget;
-    p.budget_config.budget_ms = controls.budget_ms;
-    scene->set_lod(controls.lod);
-    scene->set_wireframe_boxes(controls.wireframe_boxes);
-    scene->set_camera(static_cast<CameraMode>(std::clamp(controls.camera, 0, kCameraModes - 1)));
-    if (controls.resume_requested) paused = false;
-    controls.resume_requested = false;
-    if (controls.quit_requested) return false;
-    if (paused) f.sim_ns = 0;
-    return true;
-  };
-  // After each frame: the HUD over it, and the screenshot.
-  std::string traffic_failure;  // said once per drive
-  hooks.after = [&](const FrameInfo& f) {
-    const long k = static_cast<long>(f.index);
-    const double dt = f.dt_s;
-    const double frame_ms = f.frame_ms;
-    visibility::CullParams& p = scene->cull_params();
-    if (const std::string why = scene->traffic_failure(); !why.empty() && why != traffic_failure) {
-      traffic_failure = why;
-      std::fprintf(stderr, "clearway: %s\n", why.c_str());
-      model.notify(why, 10.0);
-    }
-
-    if (have_hud) {
-      model.now_s = now_s;
-      model.paused = paused;
-      model.speed_kmh = static_cast<float>(scene->ego_speed_kmh());
-      model.gear = scene->player_gear();
-      model.rpm = static_cast<float>(scene->player_rpm());
-      model.traffic_density = applied_density;
-      model.traffic_source.clear();
-      if (scene->traffic_source() == TrafficSource::sumo)
-        model.traffic_source = "SUMO, " + std::to_string(scene->cars()) + " cars";
-      if (const LapTimer* lap = scene->laps(); !lap) {
-        model.lap.reset();
-      } else {
-        // Filled in place: the splits keep their capacity from frame to frame.
-        hud::LapTimes& t = model.lap ? *model.lap : model.lap.emplace();
-        const double sim = scene->sim_time_s();
-        t.current_s = lap->current_s(sim);
-        t.last_s = lap->last_s();
-        t.best_s = lap->best_s();
-        t.checkpoint = lap->checkpoint();
-        t.checkpoints = lap->checkpoints();
-        t.splits_s = lap->splits_s();
-        if (lap->laps() != laps_seen) {
-          laps_seen = lap->laps();
-          char b[96];
-          std::snprintf(b, sizeof b, "Lap %d: %.2f s%s - back to the start", laps_seen, lap->last_s(),
-                        lap->last_s() <= lap->best_s() ? " (best)" : "");
-          model.notify(b, 6.0);
-        }
-      }
-      model.frame_times.push(static_cast<float>(frame_ms));
-      model.fps = dt > 0 ? static_cast<float>(1.0 / dt) : 0.0f;
-      // Rows are overwritten in place: their strings keep their capacity from frame to frame.
-      scene->world().schedule().stats(stats);
-      model.systems.resize(stats.size());
-      for (std::size_t i = 0; i < stats.size(); ++i) {
-        hud::SystemTiming& row = model.systems[i];
-        row.name = stats[i].name;
-        row.phase = ecs::to_string(stats[i].phase);
-        row.mean_ms = stats[i].mean_ms;
-        row.max_ms = stats[i].max_ms;
-        row.ran = stats[i].last == ecs::RunState::ran;
-      }
-      const visibility::FrameMetrics m = scene->metrics();
-      model.culling.algorithm = visibility::to_string(p.algorithm);
-      model.culling.queries = m.queries;
-      model.culling.rendered_objects = m.rendered_objects;
-      model.culling.visible_objects = -1;
-      model.culling.pixel_error = -1.0;
-      model.culling.pixel_error_px = -1;
-      model.culling.ssim = -1.0;
-      model.culling.popping = -1;
-      model.culling.cull_ms = m.cull_ms;
-      model.culling.wait_ms = m.wait_ms;
-      model.culling.lookahead_m = static_cast<float>(scene->cull_stats().lookahead_m);
-      model.culling.threshold_level = scene->cull_stats().threshold_level;
-      if (!controls.ground_truth_overlay) model.culling.history.clear();
-      if (controls.ground_truth_overlay) {
-        visibility::FrameMetrics t = m;
-        if (scene->measure_truth(t)) {
-          model.culling.visible_objects = t.visible_objects;
-          model.culling.pixel_error = t.pixel_error;
-          model.culling.pixel_error_px = std::lround(t.pixel_error * gl.width() * gl.height());
-          model.culling.ssim = t.ssim;
-          model.culling.popping = t.popping_events;
-          model.culling.history.push(t.pixel_error, t.ssim);
-        }
-      }
-      if (const std::string_view n = devices.notice(now_s); !n.empty()) {
-        if (model.notices.empty() || model.notices.back().text != n) model.notify(std::string(n), 5.0);
-      }
-      model.input_device = devices.device_name();
-      model.expire_notices();
-      // The HUD is drawn at the window's resolution, over the frame scaled to it.
-      gl.show_frame();
-      int fw = 0, fh = 0;
-      gl.framebuffer_size(fw, fh);
-      hud.frame(model, controls, fw, fh, dt);
-    }
-    if (!options.screenshot.empty() && options.frames >= 0 && k + 1 == options.frames) {
-      if (!have_hud) gl.show_frame();  // else the HUD is already drawn over the shown frame
-      int sw = 0, sh = 0;
-      const std::vector<std::uint8_t> shown = gl.read_shown_rgba(sw, sh);
-      if (const Status st = gfx::write_png(options.screenshot, sw, sh, shown); !st) {
-        std::fprintf(stderr, "clearway: %s\n", st.message().c_str());
-        failed = true;
-        return false;
-      }
-      std::printf("clearway: wrote %s\n", options.screenshot.c_str());
-    }
-    return true;
-  };
-  const long k = static_cast<long>(loop.run([&](std::int64_t ns) { scene->frame(ns); }, hooks));
-  if (failed) {
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
-    return 1;
-  }
+  hooks.before = [this](FrameInfo& f) { return before_frame(f); };
+  hooks.after = [this](const FrameInfo& f) { return after_frame(f); };
+  const long k = static_cast<long>(loop_.run([this](std::int64_t ns) { scene_->frame(ns); }, hooks));
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
-  devices.release_force();
+  if (failed_) return 1;
+  devices_.release_force();
   const bool recorded = end_recording();
-  recorder.detach();
+  recorder_.detach();
   save();
-  const double wall = loop.elapsed_s();
-  std::printf("clearway: played %ld frames in %.1f s, %u resets\n", k, wall, scene->resets());
+  std::printf("clearway: played %ld frames in %.1f s, %u resets\n", k, loop_.elapsed_s(), scene_->resets());
   return recorded ? 0 : 1;
+}
+
+}  // namespace
+
+int run_play(gfx::GlContext& gl, const PlayOptions& options) {
+  PlaySession session(gl, options);
+  return session.run();
 }
 
 }  // namespace cw::game

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
-#include <stdexcept>
 
 #include "clearway/ecs/world.hpp"
 #include "clearway/math/to_int.hpp"
@@ -154,9 +153,9 @@ void step_cars(std::span<const CarRef> cars, const Ground& ground, const Barrier
 }
 
 ecs::Status add_physics_system(ecs::World& world, std::shared_ptr<PhysicsScene> scene) {
-  // A scene without ground is a programming error at set-up, never a frame-loop failure.
+  // Refused at set-up, so that the frame loop never meets a scene without ground.
   if (!scene || !scene->ground)
-    throw std::invalid_argument("physics: add_physics_system needs a scene with ground");
+    return ecs::Status(Errc::bad_value, "physics: add_physics_system needs a scene with ground");
   auto refs = std::make_shared<std::vector<CarRef>>();
   return world.schedule().add<RigidCar, scene::Transform>(
       "physics", ecs::Phase::simulation, [scene, refs](ecs::World& w, const ecs::FrameTime& t) {

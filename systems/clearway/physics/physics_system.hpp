@@ -55,8 +55,8 @@ int substeps_for(std::span<const CarRef> cars, const PhysicsSettings& settings, 
 void step_cars(std::span<const CarRef> cars, const Ground& ground, const BarrierSet& barriers,
                const PhysicsSettings& settings, double dt);
 
-// Registers "physics" in Phase::simulation over RigidCar + scene::Transform. Fails (duplicate_system) when
-// already registered; throws std::invalid_argument for a null scene or ground.
+// Registers "physics" in Phase::simulation over RigidCar + scene::Transform. Fails with duplicate_system
+// when already registered, and with bad_value for a null scene or ground.
 ecs::Status add_physics_system(ecs::World& world, std::shared_ptr<PhysicsScene> scene);
 
 }  // namespace cw::physics
