@@ -8,6 +8,8 @@
 
 #include "gfx/gl_test.hpp"
 #include "clearway/game/lap_timer.hpp"
+#include "clearway/game/laps.hpp"
+#include "clearway/road/xodr.hpp"
 #include "clearway/game/road_scene.hpp"
 #include "status_check.hpp"
 
@@ -118,4 +120,32 @@ TEST(LapScene, a_course_off_the_road_or_backwards_is_refused_with_the_json_path)
   EXPECT_NE(st.message().find("/laps"), std::string::npos) << st.message();
   EXPECT_EQ(st.code(), Errc::bad_format);  // a string where a number belongs
   std::remove(path.c_str());
+}
+
+// The course is checked against the road network the scene is built on (laps.hpp: make_lap_run).
+TEST(LapScene, a_course_on_a_missing_road_or_past_its_end_is_refused_by_name) {
+  game::SceneDesc desc;
+  ASSERT_TRUE(cw::test::succeeded(game::resolve_scene("hills", desc)));
+  road::RoadNetwork net;
+  ASSERT_TRUE(cw::test::succeeded(road::load_xodr(desc.road, net)));
+  const road::LanePosition start{0, 0, -1, 10.0};
+  {
+    const auto run = cw::test::value_of(game::make_lap_run(desc, net, start));
+    ASSERT_TRUE(run.has_value()) << "the hills scene ships with a course";
+    EXPECT_EQ(run->restart.s, 10.0);
+    // The gates after the start: the scene's checkpoints between start and finish, and the finish.
+    EXPECT_EQ(run->timer.checkpoints(), desc.laps.checkpoints + 1);
+  }
+  game::SceneDesc off = desc;
+  off.laps.road = "no-such-road";
+  Status st = cw::test::refused(game::make_lap_run(off, net, start));
+  EXPECT_EQ(st.code(), Errc::bad_value);
+  EXPECT_NE(st.message().find("/laps/road: no road 'no-such-road'"), std::string::npos) << st.message();
+  off = desc;
+  off.laps.finish_s_m = 1e7;  // beyond any road of the network
+  st = cw::test::refused(game::make_lap_run(off, net, start));
+  EXPECT_NE(st.message().find("must lie on road"), std::string::npos) << st.message();
+  game::SceneDesc none = desc;
+  none.laps.enabled = false;
+  EXPECT_FALSE(cw::test::value_of(game::make_lap_run(none, net, start)).has_value());
 }

@@ -3,7 +3,10 @@
 // start for the next lap (in player mode as a physics reset, on autopilot as a move).
 #pragma once
 
+#include <optional>
+
 #include "clearway/game/lap_timer.hpp"
+#include "clearway/platform/status.hpp"
 #include "clearway/road/lane_graph.hpp"
 
 namespace cw::ecs {
@@ -14,11 +17,17 @@ struct FrameTime;
 namespace cw::game {
 
 struct EgoRoad;
+struct SceneDesc;
 
 struct LapRun {
   LapTimer timer;
   road::LanePosition restart;  // where the next lap starts after the finish (the scene's spawn place)
 };
+
+// The scene's course (its "laps" block) on `net`, restarting at `start`; nullopt when the scene has none.
+// A failure (bad_value) names the scene and the road or the positions that do not fit it.
+Result<std::optional<LapRun>> make_lap_run(const SceneDesc& desc, const road::RoadNetwork& net,
+                                           const road::LanePosition& start);
 
 // The laps system (simulation, after the ego's drive): over every entity with EgoDrive and LapRun.
 void time_laps(ecs::World& world, const EgoRoad& road, const ecs::FrameTime& t);

@@ -206,21 +206,8 @@ Status RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& o
   d.speed = (options.ego_speed_kmh >= 0.0 ? options.ego_speed_kmh : desc.spawn_speed_kmh) / 3.6;
   d.set_speed = d.speed;
   d.ghost = options.autopilot_ghost;
-  std::unique_ptr<LapRun> lap_run;
-  if (desc.laps.enabled) {
-    const int lap_road = net.road_index(desc.laps.road);
-    if (lap_road < 0)
-      return {Errc::bad_value, desc.name + ": /laps/road: no road '" + desc.laps.road + "' in " + desc.road};
-    const double len = net.roads[static_cast<std::size_t>(lap_road)].length;
-    if (std::max(desc.laps.start_s_m, desc.laps.finish_s_m) > len) {
-      return {Errc::bad_value, desc.name + ": /laps: start_s_m and finish_s_m must lie on road '" +
-                                   desc.laps.road + "' (0 to " + std::to_string(len) + " m)"};
-    }
-    lap_run =
-        std::make_unique<LapRun>(LapRun{LapTimer(make_course(lap_road, desc.laps.lane, desc.laps.start_s_m,
-                                                             desc.laps.finish_s_m, desc.laps.checkpoints)),
-                                        start});
-  }
+  Result<std::optional<LapRun>> lap_run = make_lap_run(desc, net, start);
+  if (!lap_run) return lap_run.status();
 
   EgoModels looks;
   if (Status st = upload_ego_models(device, renderer, options.player_vehicle, up, looks); !st) return st;
@@ -238,7 +225,7 @@ Status RoadScene::Impl::add_ego(const SceneDesc& desc, const RoadSceneOptions& o
     embedded->follow(ego_car);  // the ego's traffic state rides on its own entity
     embedded->set_ego(front_bumper(r.ego, start), d.speed);
   }
-  if (lap_run) world.add<LapRun>(ego_car, std::move(*lap_run));
+  if (*lap_run) world.add<LapRun>(ego_car, std::move(**lap_run));
   place_on_lane(world, ego_car, net, start);
   if (at_the_wheel) {
     // The surface the tyres touch: the road network and the same terrain the tiles were meshed from.

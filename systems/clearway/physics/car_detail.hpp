@@ -5,13 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "clearway/physics/components.hpp"
 #include "clearway/physics/pacejka.hpp"
 
 namespace cw::physics::detail {
 
-inline constexpr double kTwoPi = 6.28318530717958647692;
+inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 inline constexpr double kMinRelaxation = 0.002;  // m: floor of σ past the force peak (slope ≤ 0)
 inline constexpr double kMaxSlip = 30.0;         // |κ'|, |tan α'| bound; forces are saturated long before
 
@@ -33,7 +34,7 @@ inline double relaxation_length(const MagicFormula& mf, double slip, double d, d
 
 // Carcass damping weight: 1 below 1 m/s, 0 above 3 m/s, a half cosine between.
 inline double carcass_damping_fade(double speed) {
-  return speed < 1 ? 1.0 : speed < 3 ? 0.5 * (1 + std::cos(1.5707963267948966 * (speed - 1))) : 0.0;
+  return speed < 1 ? 1.0 : speed < 3 ? 0.5 * (1 + std::cos(0.5 * std::numbers::pi * (speed - 1))) : 0.0;
 }
 
 // Adds the tyre carcass's damping of the contact patch's sliding velocity (vsx, vy in m/s; damping in

@@ -14,8 +14,8 @@
 //             Visibility. The occlusion-query algorithms draw the visible set as the traversal finds it
 //             (shaded, Renderer::draw_shaded; or depth only with shade_in_traversal = false), so later
 //             queries test against a filled depth buffer;
-//   Renderer::render(world, view, /*clear=*/false) then shades the rest of the visible set (everything,
-//             for the algorithms without queries) and skips what is already shaded.
+//   the render system then shades the rest of the visible set from visible_list() (everything, for the
+//             algorithms without queries) and skips what is already shaded.
 //
 // Pitfalls handled (DESIGN.md §4): a node whose box the camera is inside, or that the near plane cuts,
 // is treated as visible without a query (its query would return 0); queries run with colour and depth
