@@ -178,7 +178,8 @@ Result<std::unique_ptr<DemoScene>> DemoScene::create(gfx::GlContext& gl, const D
   check(visibility::add_visibility_systems(w, scene->gpu_->culler, renderer, scene->gpu_->hierarchy,
                                            scene->gpu_->spatial_update, gl.width(), gl.height(),
                                            [context] { context->bind_target(); }, scene->gpu_->cull_stats));
-  check(render::add_render_system(w, renderer, gl.width(), gl.height(), /*clear=*/false));
+  check(render::add_render_system(w, renderer, gl.width(), gl.height(), /*clear=*/false,
+                                  &scene->gpu_->culler.visible_list()));
   if (!registered) return Status(registered.code(), "smoke demo: " + registered.message());
   scene->gl_ = &gl;
   return scene;
