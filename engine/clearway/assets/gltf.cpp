@@ -314,9 +314,10 @@ bool finite_matrix(const glm::mat4& m) {
   return true;
 }
 
-// The file exists and the options are valid: what fails from here on is the file's content.
-bool load_gltf_unguarded(const std::string& path, const GltfOptions& options, Model& out, std::string& error) {
-  out = Model{};
+// The file exists, the options are valid and `out` is empty (load_gltf): what fails from here on is the
+// file's content.
+bool load_gltf_unguarded(const std::string& path, const GltfOptions& options, Model& out,
+                         std::string& error) {
   const std::string file = std::filesystem::path(path).filename().string();
   tinygltf::TinyGLTF loader;
   tinygltf::Model g;

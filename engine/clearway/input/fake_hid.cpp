@@ -124,7 +124,7 @@ Result<std::unique_ptr<HidDevice>> FakeHidBackend::open(const HidDeviceInfo& inf
       return failure;
     }
     ++d->opens;
-    return std::unique_ptr<HidDevice>(std::make_unique<FakeHidDevice>(d, d->generation));
+    return std::make_unique<FakeHidDevice>(d, d->generation);
   }
   return Status(Errc::unavailable, info.path + ": no such device");
 }

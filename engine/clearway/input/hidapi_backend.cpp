@@ -71,7 +71,7 @@ class HidapiBackend final : public HidBackend {
       error.append("); check read/write permission on the hidraw node");
       return Status(Errc::unavailable, std::move(error));
     }
-    return std::unique_ptr<HidDevice>(std::make_unique<HidapiDevice>(dev));
+    return std::make_unique<HidapiDevice>(dev);
   }
 
  private:

@@ -369,7 +369,7 @@ RecordingRead parse_recording(const std::string& text, const std::string& file_n
                        std::to_string(last + 1) + " steps, up to its last state hash";
     rd.error.clear();
   }
-  if (!rd.error.empty()) result.status = Status(Errc::bad_format, rd.error);
+  if (!rd.error.empty()) result.status = Status(Errc::bad_format, std::move(rd.error));
   if (!result.ok()) result.recording = Recording{};
   return result;
 }

@@ -5,10 +5,12 @@
 // it was. The code says what kind of failure it was; the message names the object and the field.
 #pragma once
 
-#include <cassert>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <utility>
+
+#include "clearway/platform/assert.hpp"
 
 namespace cw {
 
@@ -65,10 +67,14 @@ class [[nodiscard]] Status {
 template <class T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : value_(std::move(value)) {}  // NOLINT(google-explicit-constructor): `return value;`
+  // The value, or anything T is made from (`return std::make_unique<Derived>(...);` for a base pointer).
+  template <class U = T>
+  requires(std::is_constructible_v<T, U&&> && !std::is_same_v<std::remove_cvref_t<U>, Status> &&
+           !std::is_same_v<std::remove_cvref_t<U>, Result>) Result(U&& value)
+      : value_(std::forward<U>(value)) {}  // NOLINT(google-explicit-constructor)
   // A failure. An ok Status with no value is a caller's bug.
   Result(Status failure) : status_(std::move(failure)) {  // NOLINT(google-explicit-constructor)
-    assert(!status_ && "Result built from an ok Status carries no value");
+    CW_ASSERT(!status_, "Result built from an ok Status carries no value");
   }
 
   explicit operator bool() const { return static_cast<bool>(status_); }

@@ -17,13 +17,11 @@ class JsonFields {
 
   // A field of the wrong type, or missing, is bad_format; a number outside its range is bad_value.
   bool fail(const std::string& path, const std::string& what, Errc code = Errc::bad_format) {
-    error_ = file_ + ": " + path + ": " + what;
-    code_ = code;
+    status_ = Status(code, file_ + ": " + path + ": " + what);
     return false;
   }
-  const std::string& error() const { return error_; }
-  // The first recorded failure (the getters stop at one), or ok.
-  Status status() const { return code_ == Errc::ok ? Status::ok() : Status(code_, error_); }
+  // The failure recorded last (the loaders stop at the first), or ok.
+  const Status& status() const { return status_; }
 
   // A required string must be present and non-empty.
   bool string(const nlohmann::json& j, const std::string& path, const char* key, std::string& out,
@@ -90,8 +88,7 @@ class JsonFields {
 
  private:
   std::string file_;
-  std::string error_;
-  Errc code_ = Errc::ok;
+  Status status_;
 };
 
 }  // namespace cw::content

@@ -25,7 +25,7 @@ CullingOverlay::~CullingOverlay() = default;
 
 // The traversal front of the latest cull: nodes are walked from the root and not descended below a culled
 // or occluded one; visible leaves are the objects drawn.
-void CullingOverlay::collect_front(const Scene& s, bool with_culled) {
+void CullingOverlay::collect_front(const SceneParts& s, bool with_culled) {
   const spatial::SceneHierarchy& hierarchy = s.hierarchy;
   counts_ = {};
   if (hierarchy.empty()) return;
@@ -58,7 +58,7 @@ void CullingOverlay::collect_front(const Scene& s, bool with_culled) {
 }
 
 // The footprint of an entity's model at its pose, as four segments `lift` m above it.
-void CullingOverlay::add_footprint(const Scene& s, ecs::Entity e, const glm::vec4& colour, double lift) {
+void CullingOverlay::add_footprint(const SceneParts& s, ecs::Entity e, const glm::vec4& colour, double lift) {
   const scene::Transform* t = s.world.try_get<scene::Transform>(e);
   const render::Renderable* r = s.world.try_get<render::Renderable>(e);
   const render::RenderModel* m = r ? s.renderer.model(r->model) : nullptr;
@@ -73,7 +73,7 @@ void CullingOverlay::add_footprint(const Scene& s, ecs::Entity e, const glm::vec
   for (int i = 0; i < 4; ++i) lines_->add(q[i], q[(i + 1) % 4], colour);
 }
 
-void CullingOverlay::draw(const Scene& s, bool top) {
+void CullingOverlay::draw(const SceneParts& s, bool top) {
   if (failed_) return;
   if (!lines_) {
     lines_ = std::make_unique<render::Lines>(s.device);
@@ -96,7 +96,9 @@ void CullingOverlay::draw(const Scene& s, bool top) {
     return;
   }
   // From above: centred ahead of the driver so that the look-ahead distance d fits the height.
-  const double d = s.stats.lookahead_m > 0.0 ? s.stats.lookahead_m : s.fog_m > 0.0 ? s.fog_m : 500.0;
+  const double d = s.cull_stats.lookahead_m > 0.0 ? s.cull_stats.lookahead_m
+                   : s.fog_m > 0.0                ? s.fog_m
+                                                  : 500.0;
   const glm::dmat3 to_world = glm::transpose(glm::dmat3(glm::mat3(driver.view_rot)));
   glm::dvec3 fwd = to_world * glm::dvec3(0, 0, -1);
   fwd.y = 0.0;

@@ -13,23 +13,12 @@
 #include <glm/vec4.hpp>
 
 #include "clearway/ecs/entity.hpp"
+#include "clearway/game/scene_systems.hpp"
 #include "clearway/spatial/scene_hierarchy.hpp"
 
-namespace cw::ecs {
-class World;
-}
-namespace cw::gfx {
-class Device;
-class GlContext;
-}  // namespace cw::gfx
 namespace cw::render {
 class Lines;
-class Renderer;
-}  // namespace cw::render
-namespace cw::visibility {
-class Culler;
-struct CullStats;
-}  // namespace cw::visibility
+}
 
 namespace cw::game {
 
@@ -40,19 +29,6 @@ struct OverlayCounts {
 
 class CullingOverlay {
  public:
-  // What a picture is drawn from: the scene's parts, and which entities are the driver's camera and car.
-  struct Scene {
-    ecs::World& world;
-    gfx::GlContext& gl;
-    gfx::Device& device;
-    render::Renderer& renderer;
-    const visibility::Culler& culler;
-    const spatial::SceneHierarchy& hierarchy;
-    const visibility::CullStats& stats;
-    double fog_m;  // the scene's fog distance: how far the picture reaches without a look-ahead
-    ecs::Entity camera, ego_car;
-  };
-
   CullingOverlay();
   ~CullingOverlay();
   CullingOverlay(const CullingOverlay&) = delete;
@@ -61,12 +37,12 @@ class CullingOverlay {
   // Draws into the frame's target: from above with `top` (the culling view), else the wireframe boxes over
   // the driver's view. Without a line renderer (it failed to start, which is reported once) it draws
   // nothing.
-  void draw(const Scene& s, bool top);
+  void draw(const SceneParts& s, bool top);
   const OverlayCounts& counts() const { return counts_; }
 
  private:
-  void collect_front(const Scene& s, bool with_culled);
-  void add_footprint(const Scene& s, ecs::Entity e, const glm::vec4& colour, double lift);
+  void collect_front(const SceneParts& s, bool with_culled);
+  void add_footprint(const SceneParts& s, ecs::Entity e, const glm::vec4& colour, double lift);
 
   std::unique_ptr<render::Lines> lines_;
   bool failed_ = false;

@@ -190,7 +190,7 @@ Status RoadScene::Impl::add_traffic(const SceneDesc& desc, const RoadSceneOption
     });
   }
   r.ego.traffic = t.embedded;
-  r.ego.leader_ahead = t.leader_ahead;
+  r.ego.leader_ahead = std::move(t.leader_ahead);  // EgoRoad is its only reader
   return Status::ok();
 }
 

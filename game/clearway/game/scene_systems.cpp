@@ -32,9 +32,7 @@ void draw_overlays(const SceneParts& p) {
   const CameraRig& rig = p.world.get<CameraRig>(p.camera);
   const bool top = rig.mode == CameraMode::culling;
   if (!top && !rig.boxes) return;
-  p.world.resource<CullingOverlay>().draw({p.world, p.gl, p.device, p.renderer, p.culler, p.hierarchy,
-                                           p.cull_stats, p.fog_m, p.camera, p.ego_car},
-                                          top);
+  p.world.resource<CullingOverlay>().draw(p, top);
 }
 
 // The stats system: the frame's counts, once everything is drawn.

@@ -28,7 +28,8 @@ struct CullStats;
 
 namespace cw::game {
 
-// The parts of a road scene its systems draw with. They outlive the World's schedule.
+// The parts of a road scene its systems draw with, the culling overlay's too. They outlive the World's
+// schedule.
 struct SceneParts {
   ecs::World& world;
   gfx::GlContext& gl;

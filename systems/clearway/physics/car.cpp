@@ -160,7 +160,7 @@ Result<std::shared_ptr<const CarModel>> build_car_model(const VehicleParams& par
   if (std::string error = stability_error(*m, kDefaultMaxSubstep); !error.empty()) {
     return Status(Errc::bad_value, std::move(error));
   }
-  return std::shared_ptr<const CarModel>(std::move(m));
+  return m;
 }
 
 LinearBicycle linear_bicycle(const CarModel& m) {

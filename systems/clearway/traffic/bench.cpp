@@ -28,21 +28,15 @@ struct Ring {
   double length = 0;
 };
 
-bool make_ring(int cars, double density, std::uint64_t seed, Ring& r, std::string& error) {
+Status make_ring(int cars, double density, std::uint64_t seed, Ring& r) {
   const int per_lane = (cars + kLanes - 1) / kLanes;
   r.length = per_lane / density * 1000.0;
-  if (Status st = road::parse_xodr(make_ring_xodr(r.length, kLanes), "ring.xodr", r.net); !st) {
-    error = st.message();
-    return false;
-  }
+  if (Status st = road::parse_xodr(make_ring_xodr(r.length, kLanes), "ring.xodr", r.net); !st) return st;
   r.graph = std::make_unique<road::LaneGraph>(r.net);
   TrafficConfig c;
   c.seed = seed;
   Result<std::unique_ptr<TrafficSim>> sim = TrafficSim::create(r.net, *r.graph, c);
-  if (!sim) {
-    error = sim.message();
-    return false;
-  }
+  if (!sim) return sim.status();
   r.sim = std::move(*sim);
   std::uint64_t x = seed;
   auto rnd = [&x] {
@@ -56,13 +50,11 @@ bool make_ring(int cars, double density, std::uint64_t seed, Ring& r, std::strin
       const int road = at < 0.5 * r.length ? 0 : 1;
       const double s = road == 0 ? at : at - 0.5 * r.length;
       const VehicleType t = rnd() < 0.3 ? VehicleType::van : VehicleType::car;
-      if (const Result<CarId> id = r.sim->spawn(road::LanePosition{road, 0, -l, s}, t, 20.0); !id) {
-        error = id.message();
-        return false;
-      }
+      if (const Result<CarId> id = r.sim->spawn(road::LanePosition{road, 0, -l, s}, t, 20.0); !id)
+        return id.status();
     }
   }
-  return true;
+  return Status::ok();
 }
 
 double median(std::vector<double> v) {
@@ -104,9 +96,8 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
          "----------------------------------\n";
   for (const int n : sizes) {
     Ring r;
-    std::string error;
-    if (!make_ring(n, kDensity, 1, r, error)) {
-      out << "bench traffic: " << error << "\n";
+    if (Status st = make_ring(n, kDensity, 1, r); !st) {
+      out << "bench traffic: " << st.message() << "\n";
       return 2;
     }
     for (int i = 0; i < 240; ++i) r.sim->step(kDt);  // 2 s to settle lane lists and lane changes
@@ -166,9 +157,8 @@ int run_bench(const BenchOptions& options, std::ostream& out) {
   // The long run: collisions (bumper gap < 0 between AI cars in one lane) and NaNs, every step.
   {
     Ring r;
-    std::string error;
-    if (!make_ring(static_cast<int>(hour_cars), kDensity, 7, r, error)) {
-      out << "bench traffic: " << error << "\n";
+    if (Status st = make_ring(static_cast<int>(hour_cars), kDensity, 7, r); !st) {
+      out << "bench traffic: " << st.message() << "\n";
       return 2;
     }
     std::vector<CarId> ids;

@@ -61,10 +61,14 @@ inline double idm_acceleration(const IdmParams& p, double v0, double v, double g
   const double q = s_star / gap;
   return std::max(p.a * (free_term - q * q), -kIdmMaxBraking);
 }
-// The same, with s*'s constant 2·√(a·b) taken from p (the overload above lets a caller that evaluates
-// many cars with one set of parameters work it out once: the same bits).
+// s*'s constant 2·√(a·b) (m/s², Treiber et al. 2000), for the overload above: a caller that evaluates
+// many cars with one set of parameters works it out once, with the same bits.
+inline double idm_root(const IdmParams& p) {
+  return 2.0 * std::sqrt(p.a * p.b);
+}
+// The same, with s*'s constant taken from p.
 inline double idm_acceleration(const IdmParams& p, double v0, double v, double gap, double dv) {
-  return idm_acceleration(p, v0, v, gap, dv, 2.0 * std::sqrt(p.a * p.b));
+  return idm_acceleration(p, v0, v, gap, dv, idm_root(p));
 }
 
 // s_e(v) (m) for 0 ≤ v < v0: the gap at which a_IDM = 0 with Δv = 0. +∞ for v ≥ v0.

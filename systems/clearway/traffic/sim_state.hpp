@@ -438,7 +438,7 @@ struct TrafficSim::Impl : Checked {
   // search; kNone when it is not there.
   std::size_t own_index(const Direct& k, int n, std::uint32_t e, double at) const {
     const std::vector<std::uint32_t>& ln = lists[static_cast<std::size_t>(n)];
-    std::size_t j = e < lane_index.size() ? lane_index[e] : 0;
+    std::size_t j = lane_index[e];  // sized to the rows by accelerations(), which runs first in a step
     if (!(j < ln.size() && ln[j] == e)) ++j;  // a lane change before it in this step put a car in front
     if (!(j < ln.size() && ln[j] == e)) j = index_in(k, n, e, at);
     return j;

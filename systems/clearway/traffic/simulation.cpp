@@ -39,10 +39,10 @@ Result<std::unique_ptr<TrafficSim>> TrafficSim::create(const road::RoadNetwork& 
 Result<std::unique_ptr<TrafficSim>> TrafficSim::create(const road::RoadNetwork& net,
                                                        const road::LaneGraph& graph,
                                                        const TrafficConfig& config, ecs::World& world) {
-  if (const Status st = validate(config.car); !st) return Status(st.code(), "traffic: car: " + st.message());
-  if (const Status st = validate(config.van); !st) return Status(st.code(), "traffic: van: " + st.message());
-  if (const Status st = validate(config.truck); !st) {
-    return Status(st.code(), "traffic: truck: " + st.message());
+  for (int t = 0; t < kVehicleTypes; ++t) {
+    const auto type = static_cast<VehicleType>(t);
+    if (const Status st = validate(config.params(type)); !st)
+      return Status(st.code(), std::string("traffic: ") + to_string(type) + ": " + st.message());
   }
   if (!(std::isfinite(config.default_speed_limit) && config.default_speed_limit > 0.0) ||
       !(std::isfinite(config.mobil_interval) && config.mobil_interval > 0.0) ||
@@ -71,8 +71,7 @@ Result<std::unique_ptr<TrafficSim>> TrafficSim::create(const road::RoadNetwork& 
   s.params[0] = config.car;
   s.params[1] = config.van;
   s.params[2] = config.truck;
-  for (int t = 0; t < kVehicleTypes; ++t)
-    s.idm_root[t] = 2.0 * std::sqrt(s.params[t].idm.a * s.params[t].idm.b);
+  for (int t = 0; t < kVehicleTypes; ++t) s.idm_root[t] = idm_root(s.params[t].idm);
   s.rng_state = splitmix(config.seed ^ 0x7472616666696364ull);
   s.road_limit.assign(net.roads.size(), config.default_speed_limit);
   s.lanes.resize(graph.size());

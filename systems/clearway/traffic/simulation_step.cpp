@@ -32,9 +32,9 @@ void run_split(platform::Workers* workers, std::size_t n,
 void TrafficSim::Impl::sort_lists(platform::Workers* workers) {
   // Each list is sorted on its own, so the lists can go to different threads: by list, once the step
   // splits its other passes.
-  std::size_t total = 0;
-  for (const std::vector<std::uint32_t>& ln : lists) total += ln.size();
-  const bool split = workers && workers->threads_for(total, kStepCarsPerThread) > 1;
+  // The rows stand for the entries (one per car, two during a lane change): enough to choose the split,
+  // which cannot change the bits.
+  const bool split = workers && workers->threads_for(rows.count, kStepCarsPerThread) > 1;
   auto job = [this](std::size_t begin, std::size_t end) {
     for (std::size_t n = begin; n < end; ++n) sort_list(lists[n]);
   };
@@ -148,12 +148,14 @@ void TrafficSim::Impl::plan_change(std::uint32_t c, std::size_t j, ChangePlan& p
     const std::vector<std::uint32_t>& lt = lists[static_cast<std::size_t>(t)];
     std::vector<std::uint32_t>& hint = side_hint[side == Side::left ? 0 : 1];
     std::size_t at;
-    const std::uint32_t h = me_entry < hint.size() ? hint[me_entry] : kNone;
-    if (h < rows.count && h < lane_index.size() && lane_index[h] < lt.size() && lt[lane_index[h]] == h)
+    // Both the hints and lane_index are sized to the rows before the decisions (accelerations(),
+    // lane_change_decisions()).
+    const std::uint32_t h = hint[me_entry];
+    if (h < rows.count && lane_index[h] < lt.size() && lt[lane_index[h]] == h)
       at = lower_index_from(k, t, uc, lane_index[h]);
     else
       at = lower_index(k, t, uc);
-    if (me_entry < hint.size() && !lt.empty()) hint[me_entry] = lt[std::min(at, lt.size() - 1)];
+    if (!lt.empty()) hint[me_entry] = lt[std::min(at, lt.size() - 1)];
     const Leader leader = find_leader(k, me_entry, t, at, uc, &read);
     if (leader.gap < kMinChangeGap) continue;
     const Follower f = find_follower(k, t, at - 1, uc - lenc, me_entry, &read);
@@ -272,16 +274,20 @@ void TrafficSim::Impl::lane_change_decisions(double dt, platform::Workers* worke
       if (j != kNone) plan_change(d.slot, j, plan);
     }
     if (plan.target < 0) continue;
-    // A standing change goes in where the list, as the changes before it left it, puts it.
+    // A standing change goes in where the list, as the changes before it left it, puts it: a few places
+    // from where it was planned.
     if (standing)
       for (const auto& [t, at] : inserted)
         if (t == plan.target) {
-          plan.index = lower_index(k, t, o.offset.u);
+          plan.index = lower_index_from(k, t, o.offset.u, plan.index);
           break;
         }
-    inserted.emplace_back(plan.target, o.offset.u);
-    lowered.push_back(d.entry);
-    if (plan.follower != kNone) lowered.push_back(plan.follower);
+    // What later planned decisions are checked against (stands()); plans are only made ahead when split.
+    if (split) {
+      inserted.emplace_back(plan.target, o.offset.u);
+      lowered.push_back(d.entry);
+      if (plan.follower != kNone) lowered.push_back(plan.follower);
+    }
     commit_change(d.slot, plan);  // counted in lane_changes()
   }
 }
